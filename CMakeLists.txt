@@ -1,0 +1,88 @@
+# voxgrasp: multi-fingered grasp planning by MAP inference in learned networks.
+cmake_minimum_required(VERSION 3.18)
+project(voxgrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(VOXGRASP_NATIVE "Compile with -march=native" ON)
+option(VOXGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VOXGRASP_BUILD_BENCH "Build voxgrasp_bench (Google Benchmark)" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# Warnings and machine flags as INTERFACE targets every library links privately.
+add_library(voxgrasp_warnings INTERFACE)
+target_compile_options(voxgrasp_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
+add_library(voxgrasp_arch INTERFACE)
+if(VOXGRASP_NATIVE)
+  target_compile_options(voxgrasp_arch INTERFACE -march=native)
+endif()
+
+# ---- dependencies (all from Debian's packages; scripts/setup.sh installs them) ----
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(spdlog CONFIG REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(assimp REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common sample_consensus segmentation filters search kdtree)
+
+# HDF5 as one imported target.
+add_library(voxgrasp_hdf5 INTERFACE)
+target_include_directories(voxgrasp_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(voxgrasp_hdf5 INTERFACE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_compile_definitions(voxgrasp_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+
+# voxgrasp_library(<folder> [PUBLIC deps...] [PRIVATE deps...]): one library per folder, built
+# from the folder's *.cpp files, aliased voxgrasp::<folder>. Headers are included as "<folder>/x.h".
+function(voxgrasp_library folder)
+  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  set(target voxgrasp_${folder})
+  if(sources)
+    add_library(${target} STATIC ${sources})
+    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE} voxgrasp_warnings)
+    target_link_libraries(${target} PUBLIC voxgrasp_arch)
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} INTERFACE ${ARG_PUBLIC} voxgrasp_arch)
+  endif()
+  add_library(voxgrasp::${folder} ALIAS ${target})
+endfunction()
+
+# Library dependency order: core <- nn <- (train, plan) <- tools; data <- (train, plan).
+add_subdirectory(core)
+add_subdirectory(nn)
+add_subdirectory(data)
+add_subdirectory(train)
+add_subdirectory(plan)
+add_subdirectory(tools)
+
+if(VOXGRASP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,2 @@
+# plan: L-BFGS-B, priors, the MAP objective, multi-start planning, depth-image pipeline, benchmark.
+voxgrasp_library(plan PUBLIC voxgrasp::nn voxgrasp::data)

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Install the Debian packages voxgrasp needs (only those missing), then configure and build into
+# build/. Idempotent: with nothing to install or rebuild it finishes in seconds.
+#   scripts/setup.sh            # install + configure + build everything
+#   BUILD_DIR=out scripts/setup.sh  # another build folder
+#   VOXGRASP_NATIVE=OFF scripts/setup.sh  # portable binaries (no -march=native)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config ccache
+  libeigen3-dev libopencv-dev libpcl-dev libassimp-dev libembree-dev libceres-dev
+  libyaml-cpp-dev libcli11-dev libhdf5-dev liburdfdom-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${#missing[@]} missing packages: ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+BUILD_DIR=${BUILD_DIR:-build}
+NATIVE=${VOXGRASP_NATIVE:-ON}
+JOBS=${JOBS:-$(nproc)}
+export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-5G}
+if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+  echo "setup: configuring $BUILD_DIR (Release, -march=native=$NATIVE)"
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVOXGRASP_NATIVE="$NATIVE"
+fi
+echo "setup: building $BUILD_DIR with $JOBS jobs"
+cmake --build "$BUILD_DIR" -j "$JOBS"
+echo "setup: done; binaries in $BUILD_DIR/bin (voxgrasp, voxgrasp_bench)"

@@ -1,0 +1,32 @@
+# One GoogleTest executable per source folder (test_<folder>), built from tests/<folder>/*.cpp;
+# gtest_discover_tests makes each case its own CTest entry. VOXGRASP_SOURCE_DIR and
+# VOXGRASP_BIN_DIR let tests find configs and the built `voxgrasp` binary.
+function(voxgrasp_test_suite folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE voxgrasp::${folder} ${ARGN} GTest::gtest GTest::gtest_main
+                        voxgrasp_warnings)
+  target_compile_definitions(${target} PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VOXGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+voxgrasp_test_suite(core)
+voxgrasp_test_suite(nn)
+voxgrasp_test_suite(data voxgrasp_hdf5)
+voxgrasp_test_suite(train)
+voxgrasp_test_suite(plan)
+# CLI smoke tests run the real binary.
+file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+if(tools_tests)
+  add_executable(test_tools ${tools_tests})
+  target_link_libraries(test_tools PRIVATE voxgrasp::core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_tools PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VOXGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(test_tools voxgrasp)
+  gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

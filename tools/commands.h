@@ -1,0 +1,13 @@
+// Each subcommand lives in tools/cmd_<name>.cpp and exposes one function that adds itself to the
+// app: it parses into its own Options struct and runs from the subcommand's callback.
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace voxgrasp::tools {
+
+void setup_info(CLI::App& app);
+
+}  // namespace voxgrasp::tools
