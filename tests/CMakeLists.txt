@@ -24,7 +24,7 @@ voxgrasp_test_suite(plan)
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 if(tools_tests)
   add_executable(test_tools ${tools_tests})
-  target_link_libraries(test_tools PRIVATE voxgrasp::core GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_tools PRIVATE voxgrasp::cli GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_tools PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VOXGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(test_tools voxgrasp)

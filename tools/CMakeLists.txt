@@ -1,8 +1,18 @@
-# tools: the `voxgrasp` command line, one file per subcommand (cmd_<name>.cpp), wired in main.cpp.
-file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(voxgrasp ${tool_sources})
-target_link_libraries(voxgrasp PRIVATE voxgrasp::core voxgrasp::nn voxgrasp::data voxgrasp::train
-                                       voxgrasp::plan CLI11::CLI11 spdlog::spdlog voxgrasp_warnings)
+# tools: the `voxgrasp` command line. One file per subcommand (cmd_<name>.cpp, each exposing
+# setup_<name>(CLI::App&)), wired in main.cpp; shared helpers of the command line (config.cpp, ...)
+# form the voxgrasp_cli library so tests can use them.
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER cli_sources EXCLUDE REGEX "/(main|cmd_[^/]*)\\.cpp$")
+add_library(voxgrasp_cli STATIC ${cli_sources})
+target_include_directories(voxgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(voxgrasp_cli PUBLIC voxgrasp::core yaml-cpp CLI11::CLI11 PRIVATE voxgrasp_warnings)
+add_library(voxgrasp::cli ALIAS voxgrasp_cli)
+
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(voxgrasp ${command_sources})
+target_link_libraries(voxgrasp PRIVATE voxgrasp::cli voxgrasp::core voxgrasp::nn voxgrasp::data
+                                       voxgrasp::train voxgrasp::plan spdlog::spdlog voxgrasp_warnings)
 
 if(VOXGRASP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
