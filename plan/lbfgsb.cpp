@@ -1,0 +1,712 @@
+// L-BFGS-B (Byrd, Lu, Nocedal, Zhu 1995; L-BFGS-B 3.0 subspace projection, Morales & Nocedal 2011).
+// Sections: options and summary; compact representation; generalised Cauchy point; subspace
+// minimisation; Moré–Thuente line search; the driver.
+#include "plan/lbfgsb.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "core/error.h"
+
+namespace voxgrasp {
+
+namespace {
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Largest step along an unbounded direction (the Fortran code's `big`).
+constexpr double kBigStep = 1e10;
+
+bool all_finite(const Eigen::VectorXd& v) { return v.allFinite(); }
+
+Eigen::VectorXd clamp_to_box(const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper) {
+  return x.cwiseMax(lower).cwiseMin(upper);
+}
+}  // namespace
+
+// =============================================================================================
+// Options and summary
+// =============================================================================================
+
+bool LbfgsbOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (memory < 1) os << "memory is " << memory << ", expected >= 1";
+  else if (max_iterations < 0) os << "max_iterations is " << max_iterations << ", expected >= 0";
+  else if (max_evaluations < 1) os << "max_evaluations is " << max_evaluations << ", expected >= 1";
+  else if (!(pgtol >= 0.0)) os << "pgtol is " << pgtol << ", expected >= 0";
+  else if (!(ftol >= 0.0)) os << "ftol is " << ftol << ", expected >= 0";
+  else if (!(wolfe_c1 > 0.0 && wolfe_c1 < wolfe_c2 && wolfe_c2 < 1.0))
+    os << "wolfe_c1 = " << wolfe_c1 << ", wolfe_c2 = " << wolfe_c2 << ", expected 0 < c1 < c2 < 1";
+  else if (max_line_search_evaluations < 1)
+    os << "max_line_search_evaluations is " << max_line_search_evaluations << ", expected >= 1";
+  const std::string msg = os.str();
+  if (why != nullptr) *why = msg;
+  return msg.empty();
+}
+
+const char* to_string(LbfgsbStatus status) {
+  switch (status) {
+    case LbfgsbStatus::kConverged: return "converged";
+    case LbfgsbStatus::kFunctionTolerance: return "function tolerance";
+    case LbfgsbStatus::kMaxIterations: return "max iterations";
+    case LbfgsbStatus::kMaxEvaluations: return "max evaluations";
+    case LbfgsbStatus::kLineSearchFailed: return "line search failed";
+    case LbfgsbStatus::kInvalidInput: return "invalid input";
+  }
+  return "unknown";
+}
+
+LbfgsbSummary::operator bool() const {
+  return status == LbfgsbStatus::kConverged || status == LbfgsbStatus::kFunctionTolerance;
+}
+
+std::string LbfgsbSummary::str() const {
+  std::ostringstream os;
+  os << "L-BFGS-B " << to_string(status) << " after " << iterations << " iterations, "
+     << evaluations << " evaluations: cost " << initial_cost << " -> " << final_cost
+     << ", |pg|inf " << projected_gradient_norm;
+  if (skipped_updates > 0) os << ", " << skipped_updates << " skipped updates";
+  if (memory_resets > 0) os << ", " << memory_resets << " memory resets";
+  if (!message.empty()) os << " (" << message << ")";
+  return os.str();
+}
+
+namespace lbfgsb {
+
+double projected_gradient_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
+                               const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  double norm = 0.0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    double gi = g[i];
+    if (gi < 0.0) gi = std::max(x[i] - upper[i], gi);  // room to move up is u - x
+    else gi = std::min(x[i] - lower[i], gi);            // room to move down is x - l
+    norm = std::max(norm, std::abs(gi));
+  }
+  return norm;
+}
+
+// =============================================================================================
+// Compact representation: B = θI − W M Wᵀ, W = [Y, θS], M = [[−D, Lᵀ], [L, θSᵀS]]⁻¹
+// =============================================================================================
+
+CompactBfgs::CompactBfgs(int n, int memory) : n_(n), memory_(memory) {
+  VG_CHECK(n >= 1 && memory >= 1,
+           "CompactBfgs: n = " << n << ", memory = " << memory << ", expected both >= 1");
+  reset();
+}
+
+void CompactBfgs::reset() {
+  theta_ = 1.0;
+  S_.resize(n_, 0);
+  Y_.resize(n_, 0);
+  W_.resize(n_, 0);
+  M_.resize(0, 0);
+  K_.resize(0, 0);
+}
+
+bool CompactBfgs::add(const Eigen::VectorXd& s, const Eigen::VectorXd& y) {
+  VG_CHECK(s.size() == n_ && y.size() == n_, "CompactBfgs::add: s has " << s.size() << ", y has "
+                                                 << y.size() << " values, expected " << n_);
+  const double sy = s.dot(y);
+  const double yy = y.squaredNorm();
+  if (!(sy > kEps * yy) || !std::isfinite(sy) || !std::isfinite(yy)) return false;
+
+  const Eigen::MatrixXd S_old = S_, Y_old = Y_;
+  const double theta_old = theta_;
+  const int k = pairs();
+  const int keep = std::min(k, memory_ - 1);  // newest `keep` old pairs survive
+  Eigen::MatrixXd S(n_, keep + 1), Y(n_, keep + 1);
+  S.leftCols(keep) = S_.rightCols(keep);
+  Y.leftCols(keep) = Y_.rightCols(keep);
+  S.col(keep) = s;
+  Y.col(keep) = y;
+  S_ = std::move(S);
+  Y_ = std::move(Y);
+  theta_ = yy / sy;
+  if (rebuild()) return true;
+  S_ = S_old;
+  Y_ = Y_old;
+  theta_ = theta_old;
+  rebuild();
+  return false;
+}
+
+bool CompactBfgs::rebuild() {
+  const int k = pairs();
+  if (k == 0) {
+    W_.resize(n_, 0);
+    M_.resize(0, 0);
+    K_.resize(0, 0);
+    return true;
+  }
+  // k × k products of tall matrices: lazyProduct keeps them off Eigen's (OpenMP-threaded) GEMM,
+  // whose thread start-up costs far more than these few dot products.
+  const Eigen::MatrixXd SY = S_.transpose().lazyProduct(Y_);  // (i, j) = sᵢᵀyⱼ
+  const Eigen::MatrixXd SS = S_.transpose().lazyProduct(S_);
+  const Eigen::VectorXd D = SY.diagonal();
+  Eigen::MatrixXd L = SY.triangularView<Eigen::StrictlyLower>();
+
+  // K is invertible iff its Schur complement θSᵀS + L D⁻¹ Lᵀ is positive definite (D > 0 here).
+  const Eigen::MatrixXd schur = theta_ * SS + L * D.cwiseInverse().asDiagonal() * L.transpose();
+  Eigen::LLT<Eigen::MatrixXd> llt(schur);
+  if (llt.info() != Eigen::Success) return false;
+
+  Eigen::MatrixXd K(2 * k, 2 * k);
+  K.topLeftCorner(k, k) = (-D).asDiagonal();
+  K.topRightCorner(k, k) = L.transpose();
+  K.bottomLeftCorner(k, k) = L;
+  K.bottomRightCorner(k, k) = theta_ * SS;
+  Eigen::MatrixXd M = K.partialPivLu().inverse();
+  if (!M.allFinite()) return false;
+
+  W_.resize(n_, 2 * k);
+  W_.leftCols(k) = Y_;
+  W_.rightCols(k) = theta_ * S_;
+  M_ = std::move(M);
+  K_ = std::move(K);
+  return true;
+}
+
+Eigen::VectorXd CompactBfgs::times(const Eigen::VectorXd& v) const {
+  if (pairs() == 0) return theta_ * v;
+  return theta_ * v - W_ * (M_ * (W_.transpose() * v));
+}
+
+Eigen::MatrixXd CompactBfgs::dense() const {
+  Eigen::MatrixXd B = theta_ * Eigen::MatrixXd::Identity(n_, n_);
+  if (pairs() > 0) B -= W_ * M_ * W_.transpose();
+  return B;
+}
+
+// =============================================================================================
+// Generalised Cauchy point (Byrd et al. 1995, section 4, algorithm CP)
+// =============================================================================================
+
+CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
+                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                         const CompactBfgs& B) {
+  const Eigen::Index n = x.size();
+  VG_CHECK(g.size() == n && lower.size() == n && upper.size() == n && B.n() == n,
+           "cauchy_point: x has " << n << " values, g " << g.size() << ", lower " << lower.size()
+                                  << ", upper " << upper.size() << ", B is " << B.n());
+  const Eigen::MatrixXd& W = B.W();
+  const Eigen::MatrixXd& M = B.M();
+  const double theta = B.theta();
+  const Eigen::Index k2 = W.cols();
+
+  CauchyPoint out;
+  out.xcp = x;
+  out.c = Eigen::VectorXd::Zero(k2);
+
+  // Breakpoints tᵢ: where the path x − t g meets a bound; d = −g except at tᵢ = 0.
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+  std::vector<double> tb(static_cast<size_t>(n), kInf);
+  std::vector<Eigen::Index> order;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double t = kInf;
+    if (g[i] < 0.0 && std::isfinite(upper[i])) t = (x[i] - upper[i]) / g[i];
+    else if (g[i] > 0.0 && std::isfinite(lower[i])) t = (x[i] - lower[i]) / g[i];
+    tb[static_cast<size_t>(i)] = t;
+    if (g[i] != 0.0 && t > 0.0) {
+      d[i] = -g[i];
+      if (std::isfinite(t)) order.push_back(i);
+    }
+  }
+  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return tb[static_cast<size_t>(a)] < tb[static_cast<size_t>(b)];
+  });
+
+  Eigen::VectorXd p = W.transpose() * d;  // Wᵀd
+  double f1 = -d.squaredNorm();           // f' = gᵀd
+  Eigen::Index moving = (d.array() != 0.0).count();
+  if (f1 < 0.0) {
+    double f2 = -theta * f1 - (k2 > 0 ? p.dot(M * p) : 0.0);  // f'' = dᵀBd
+    const double f2_org = f2;
+    f2 = std::max(f2, kEps * f2_org);
+    double dtm = -f1 / f2;
+    double t_old = 0.0;
+    Eigen::VectorXd v(k2);
+    for (Eigen::Index b : order) {
+      const double t = tb[static_cast<size_t>(b)];
+      const double dt = t - t_old;
+      if (dtm < dt) break;
+      // Pass breakpoint b: variable b becomes fixed at its bound.
+      const double gb = g[b];
+      out.xcp[b] = d[b] > 0.0 ? upper[b] : lower[b];
+      const double zb = out.xcp[b] - x[b];
+      out.c += dt * p;
+      f1 += dt * f2 + gb * gb + theta * gb * zb;
+      f2 -= theta * gb * gb;
+      if (k2 > 0) {
+        const Eigen::VectorXd wb = W.row(b).transpose();
+        v.noalias() = M * wb;
+        f1 -= gb * out.c.dot(v);
+        f2 -= 2.0 * gb * p.dot(v) + gb * gb * wb.dot(v);
+        p += gb * wb;
+      }
+      d[b] = 0.0;
+      --moving;
+      ++out.breakpoints_passed;
+      f2 = std::max(f2, kEps * f2_org);
+      dtm = -f1 / f2;
+      t_old = t;
+    }
+    dtm = moving > 0 ? std::max(dtm, 0.0) : 0.0;
+    out.t = t_old + dtm;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (d[i] != 0.0) out.xcp[i] = x[i] + out.t * d[i];
+    out.c += dtm * p;
+  }
+  out.xcp = clamp_to_box(out.xcp, lower, upper);
+  out.free = Eigen::VectorXi::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    out.free[i] = (out.xcp[i] > lower[i] && out.xcp[i] < upper[i]) ? 1 : 0;
+  return out;
+}
+
+// =============================================================================================
+// Subspace minimisation (section 5.1, direct primal method; projection as in L-BFGS-B 3.0)
+// =============================================================================================
+
+Eigen::VectorXd subspace_minimization(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
+                                      const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                      const CauchyPoint& gcp, const CompactBfgs& B) {
+  const Eigen::Index n = x.size();
+  std::vector<Eigen::Index> F;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (gcp.free[i]) F.push_back(i);
+  const Eigen::Index nf = static_cast<Eigen::Index>(F.size());
+  if (nf == 0) return gcp.xcp;
+
+  const double theta = B.theta();
+  const Eigen::MatrixXd& W = B.W();
+  const Eigen::Index k2 = W.cols();
+
+  // Reduced gradient of the model at the GCP: r = Zᵀ(g + B(xcp − x)), B(xcp − x) = θ(xcp − x) − W M c.
+  Eigen::VectorXd full = g + theta * (gcp.xcp - x);
+  if (k2 > 0) full -= W * (B.M() * gcp.c);
+  Eigen::VectorXd r(nf);
+  Eigen::MatrixXd WF(nf, k2);
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    r[j] = full[F[static_cast<size_t>(j)]];
+    if (k2 > 0) WF.row(j) = W.row(F[static_cast<size_t>(j)]);
+  }
+
+  // du = −B̂⁻¹ r with B̂ = θI − W_F M W_Fᵀ (Sherman–Morrison–Woodbury):
+  // B̂⁻¹ = I/θ + W_F (K − W_FᵀW_F/θ)⁻¹ W_Fᵀ / θ², K = M⁻¹.
+  Eigen::VectorXd du = -r / theta;
+  if (k2 > 0) {
+    const Eigen::MatrixXd A = B.K() - WF.transpose().lazyProduct(WF) / theta;
+    const Eigen::VectorXd u = A.partialPivLu().solve(WF.transpose() * r);
+    const Eigen::VectorXd corr = WF * u / (theta * theta);
+    if (corr.allFinite()) du -= corr;
+  }
+  if (!du.allFinite()) return gcp.xcp;
+
+  // Projection of the subspace step into the box; keep it if it is a descent direction from x.
+  Eigen::VectorXd xbar = gcp.xcp;
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    const Eigen::Index i = F[static_cast<size_t>(j)];
+    xbar[i] = std::clamp(gcp.xcp[i] + du[j], lower[i], upper[i]);
+  }
+  if ((xbar - x).dot(g) < 0.0) return xbar;
+
+  // Otherwise backtrack: the largest α <= 1 with xcp + α du inside the box (model still decreases).
+  double alpha = 1.0;
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    const Eigen::Index i = F[static_cast<size_t>(j)];
+    if (du[j] < 0.0 && std::isfinite(lower[i])) alpha = std::min(alpha, (lower[i] - gcp.xcp[i]) / du[j]);
+    else if (du[j] > 0.0 && std::isfinite(upper[i]))
+      alpha = std::min(alpha, (upper[i] - gcp.xcp[i]) / du[j]);
+  }
+  alpha = std::max(alpha, 0.0);
+  xbar = gcp.xcp;
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    const Eigen::Index i = F[static_cast<size_t>(j)];
+    xbar[i] = std::clamp(gcp.xcp[i] + alpha * du[j], lower[i], upper[i]);
+  }
+  return xbar;
+}
+
+// =============================================================================================
+// Moré–Thuente line search (Moré & Thuente 1994; MINPACK-2 dcsrch and dcstep)
+// =============================================================================================
+
+namespace {
+
+// One safeguarded step: updates the interval [stx, sty] that holds a step satisfying the
+// conditions and computes the next trial step stp within [stpmin, stpmax].
+void dcstep(double& stx, double& fx, double& dx, double& sty, double& fy, double& dy, double& stp,
+            double fp, double dp, bool& brackt, double stpmin, double stpmax) {
+  const double sgnd = dp * (dx / std::abs(dx));
+  double stpf;
+  auto cubic_gamma = [](double theta, double a, double b, double s) {
+    return s * std::sqrt(std::max(0.0, (theta / s) * (theta / s) - (a / s) * (b / s)));
+  };
+  if (fp > fx) {
+    // Case 1: higher function value, the minimum is bracketed.
+    const double theta = 3.0 * (fx - fp) / (stp - stx) + dx + dp;
+    const double s = std::max({std::abs(theta), std::abs(dx), std::abs(dp)});
+    double gamma = cubic_gamma(theta, dx, dp, s);
+    if (stp < stx) gamma = -gamma;
+    const double p = (gamma - dx) + theta;
+    const double q = ((gamma - dx) + gamma) + dp;
+    const double r = p / q;
+    const double stpc = stx + r * (stp - stx);
+    const double stpq = stx + ((dx / ((fx - fp) / (stp - stx) + dx)) / 2.0) * (stp - stx);
+    stpf = std::abs(stpc - stx) < std::abs(stpq - stx) ? stpc : stpc + (stpq - stpc) / 2.0;
+    brackt = true;
+  } else if (sgnd < 0.0) {
+    // Case 2: lower value, derivatives of opposite sign: bracketed.
+    const double theta = 3.0 * (fx - fp) / (stp - stx) + dx + dp;
+    const double s = std::max({std::abs(theta), std::abs(dx), std::abs(dp)});
+    double gamma = cubic_gamma(theta, dx, dp, s);
+    if (stp > stx) gamma = -gamma;
+    const double p = (gamma - dp) + theta;
+    const double q = ((gamma - dp) + gamma) + dx;
+    const double r = p / q;
+    const double stpc = stp + r * (stx - stp);
+    const double stpq = stp + (dp / (dp - dx)) * (stx - stp);
+    stpf = std::abs(stpc - stp) > std::abs(stpq - stp) ? stpc : stpq;
+    brackt = true;
+  } else if (std::abs(dp) < std::abs(dx)) {
+    // Case 3: lower value, same sign, derivative magnitude decreases.
+    const double theta = 3.0 * (fx - fp) / (stp - stx) + dx + dp;
+    const double s = std::max({std::abs(theta), std::abs(dx), std::abs(dp)});
+    double gamma = cubic_gamma(theta, dx, dp, s);
+    if (stp > stx) gamma = -gamma;
+    const double p = (gamma - dp) + theta;
+    const double q = (gamma + (dx - dp)) + gamma;
+    const double r = p / q;
+    double stpc;
+    if (r < 0.0 && gamma != 0.0) stpc = stp + r * (stx - stp);
+    else if (stp > stx) stpc = stpmax;
+    else stpc = stpmin;
+    const double stpq = stp + (dp / (dp - dx)) * (stx - stp);
+    if (brackt) {
+      stpf = std::abs(stpc - stp) < std::abs(stpq - stp) ? stpc : stpq;
+      if (stp > stx) stpf = std::min(stp + 0.66 * (sty - stp), stpf);
+      else stpf = std::max(stp + 0.66 * (sty - stp), stpf);
+    } else {
+      stpf = std::abs(stpc - stp) > std::abs(stpq - stp) ? stpc : stpq;
+      stpf = std::clamp(stpf, stpmin, stpmax);
+    }
+  } else {
+    // Case 4: lower value, same sign, derivative magnitude does not decrease.
+    if (brackt) {
+      const double theta = 3.0 * (fp - fy) / (sty - stp) + dy + dp;
+      const double s = std::max({std::abs(theta), std::abs(dy), std::abs(dp)});
+      double gamma = cubic_gamma(theta, dy, dp, s);
+      if (stp > sty) gamma = -gamma;
+      const double p = (gamma - dp) + theta;
+      const double q = ((gamma - dp) + gamma) + dy;
+      const double r = p / q;
+      stpf = stp + r * (sty - stp);
+    } else {
+      stpf = stp > stx ? stpmax : stpmin;
+    }
+  }
+  // Update the interval.
+  if (fp > fx) {
+    sty = stp;
+    fy = fp;
+    dy = dp;
+  } else {
+    if (sgnd < 0.0) {
+      sty = stx;
+      fy = fx;
+      dy = dx;
+    }
+    stx = stp;
+    fx = fp;
+    dx = dp;
+  }
+  stp = stpf;
+}
+
+}  // namespace
+
+LineSearchResult more_thuente(const std::function<double(double, double*)>& phi, double phi0,
+                              double dphi0, double alpha0, double alpha_max, double c1, double c2,
+                              int max_evaluations, double xtol) {
+  constexpr double kXtrapLower = 1.1, kXtrapUpper = 4.0;
+  LineSearchResult res;
+  if (!(dphi0 < 0.0)) {
+    res.message = "not a descent direction (phi'(0) = " + std::to_string(dphi0) + ")";
+    return res;
+  }
+  if (!(alpha_max > 0.0) || !(alpha0 > 0.0)) {
+    res.message = "no room to move (alpha0 = " + std::to_string(alpha0) +
+                  ", alpha_max = " + std::to_string(alpha_max) + ")";
+    return res;
+  }
+  double stpmax = alpha_max;
+  const double stpmin = 0.0;
+  double stp = std::min(alpha0, stpmax);
+
+  bool brackt = false;
+  int stage = 1;
+  const double finit = phi0, ginit = dphi0, gtest = c1 * ginit;
+  double width = stpmax - stpmin, width1 = 2.0 * width;
+  double stx = 0.0, fx = finit, gx = ginit;
+  double sty = 0.0, fy = finit, gy = ginit;
+  double stmin = 0.0, stmax = stp + kXtrapUpper * stp;
+
+  while (true) {
+    if (res.evaluations >= max_evaluations) {
+      res.message = "no strong Wolfe step in " + std::to_string(max_evaluations) + " evaluations";
+      return res;
+    }
+    double g = 0.0;
+    const double f = phi(stp, &g);
+    ++res.evaluations;
+    res.alpha = stp;
+    res.phi = f;
+    res.dphi = g;
+    if (!std::isfinite(f) || !std::isfinite(g)) {
+      // Outside the objective's domain: never go this far again, retreat towards stx.
+      stpmax = stx + 0.5 * (stp - stx);
+      stmax = std::min(stmax, stpmax);
+      if (!(stpmax > stx) || stpmax - stx <= kEps * std::max(1.0, stx)) {
+        res.message = "non-finite cost or gradient along the search direction";
+        return res;
+      }
+      stp = stpmax;
+      continue;
+    }
+
+    const double ftest = finit + stp * gtest;
+    if (stage == 1 && f <= ftest && g >= 0.0) stage = 2;
+
+    if (f <= ftest && std::abs(g) <= c2 * (-ginit)) {
+      res.ok = true;
+      return res;
+    }
+    const char* warning = nullptr;
+    if (brackt && (stp <= stmin || stp >= stmax)) warning = "rounding errors prevent progress";
+    if (brackt && stmax - stmin <= xtol * stmax) warning = "interval below xtol";
+    if (stp == stpmax && f <= ftest && g <= gtest) warning = "step at alpha_max";
+    if (stp == stpmin && (f > ftest || g >= gtest)) warning = "step at alpha_min";
+    if (warning != nullptr) {
+      // Accept the last step only when it decreases f sufficiently.
+      res.ok = f <= ftest;
+      res.message = warning;
+      return res;
+    }
+
+    // Modified function ψ(α) = φ(α) − φ(0) − c1·α·φ'(0) in stage 1 while f is above the line.
+    if (stage == 1 && f <= fx && f > ftest) {
+      double fm = f - stp * gtest, fxm = fx - stx * gtest, fym = fy - sty * gtest;
+      double gm = g - gtest, gxm = gx - gtest, gym = gy - gtest;
+      dcstep(stx, fxm, gxm, sty, fym, gym, stp, fm, gm, brackt, stmin, stmax);
+      fx = fxm + stx * gtest;
+      fy = fym + sty * gtest;
+      gx = gxm + gtest;
+      gy = gym + gtest;
+    } else {
+      dcstep(stx, fx, gx, sty, fy, gy, stp, f, g, brackt, stmin, stmax);
+    }
+
+    if (brackt) {
+      if (std::abs(sty - stx) >= 0.66 * width1) stp = stx + 0.5 * (sty - stx);
+      width1 = width;
+      width = std::abs(sty - stx);
+      stmin = std::min(stx, sty);
+      stmax = std::max(stx, sty);
+    } else {
+      stmin = stp + kXtrapLower * (stp - stx);
+      stmax = stp + kXtrapUpper * (stp - stx);
+    }
+    stp = std::clamp(stp, stpmin, stpmax);
+    if ((brackt && (stp <= stmin || stp >= stmax)) || (brackt && stmax - stmin <= xtol * stmax))
+      stp = stx;
+  }
+}
+
+}  // namespace lbfgsb
+
+// =============================================================================================
+// The driver
+// =============================================================================================
+
+LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower,
+                              const Eigen::VectorXd& upper, Eigen::VectorXd* x_inout,
+                              const LbfgsbOptions& options) {
+  std::string why;
+  VG_CHECK(options.IsValid(&why), "lbfgsb_minimize: invalid options: " << why);
+  VG_CHECK(x_inout != nullptr, "lbfgsb_minimize: x is null");
+  VG_CHECK(static_cast<bool>(f), "lbfgsb_minimize: objective is empty");
+  const Eigen::Index n = x_inout->size();
+  VG_CHECK(n >= 1, "lbfgsb_minimize: x has 0 values");
+  VG_CHECK(lower.size() == n && upper.size() == n,
+           "lbfgsb_minimize: x has " << n << " values, lower " << lower.size() << ", upper "
+                                     << upper.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    VG_CHECK(!std::isnan(lower[i]) && !std::isnan(upper[i]) && lower[i] <= upper[i] &&
+                 lower[i] < kInf && upper[i] > -kInf,
+             "lbfgsb_minimize: bounds of variable " << i << " are [" << lower[i] << ", "
+                                                    << upper[i] << "], expected lower <= upper, "
+                                                    << "lower < +inf, upper > -inf");
+    VG_CHECK(!std::isnan((*x_inout)[i]), "lbfgsb_minimize: x[" << i << "] is NaN");
+  }
+
+  LbfgsbSummary sum;
+  Eigen::VectorXd x = clamp_to_box(*x_inout, lower, upper);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  auto evaluate = [&](const Eigen::VectorXd& at, Eigen::VectorXd* grad) {
+    grad->setZero(n);
+    const double value = f(at, grad);
+    ++sum.evaluations;
+    VG_CHECK(grad->size() == n, "lbfgsb_minimize: objective wrote a gradient of "
+                                    << grad->size() << " values, expected " << n);
+    return value;
+  };
+
+  double fx = evaluate(x, &g);
+  sum.initial_cost = sum.final_cost = fx;
+  *x_inout = x;
+  if (!std::isfinite(fx) || !all_finite(g)) {
+    sum.status = LbfgsbStatus::kInvalidInput;
+    sum.projected_gradient_norm = kInf;
+    std::ostringstream os;
+    os << "non-finite " << (std::isfinite(fx) ? "gradient" : "cost") << " at the start (cost "
+       << fx << ")";
+    sum.message = os.str();
+    return sum;
+  }
+
+  bool boxed = true, constrained = false;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const bool lo = std::isfinite(lower[i]), hi = std::isfinite(upper[i]);
+    boxed = boxed && lo && hi;
+    constrained = constrained || lo || hi;
+  }
+
+  lbfgsb::CompactBfgs B(static_cast<int>(n), options.memory);
+  auto finish = [&](LbfgsbStatus status, std::string message) {
+    sum.status = status;
+    sum.message = std::move(message);
+    sum.final_cost = fx;
+    sum.projected_gradient_norm = lbfgsb::projected_gradient_norm(x, g, lower, upper);
+    *x_inout = x;
+    return sum;
+  };
+  auto fmt = [](const char* what, double a, const char* rel, double b) {
+    std::ostringstream os;
+    os << what << " " << a << " " << rel << " " << b;
+    return os.str();
+  };
+
+  double pg = lbfgsb::projected_gradient_norm(x, g, lower, upper);
+  if (pg <= options.pgtol) return finish(LbfgsbStatus::kConverged, fmt("|pg|inf", pg, "<=", options.pgtol));
+
+  Eigen::VectorXd xt(n), gt(n), best_x = x, best_g = g;
+  double best_f = fx;
+  double failed_model_decrease = kInf;  // of the last failed quasi-Newton step, see below
+  while (true) {
+    if (sum.iterations >= options.max_iterations)
+      return finish(LbfgsbStatus::kMaxIterations, "reached max_iterations");
+    if (sum.evaluations >= options.max_evaluations)
+      return finish(LbfgsbStatus::kMaxEvaluations, "reached max_evaluations");
+
+    // (1) generalised Cauchy point, (2) subspace minimisation: search direction d = x̄ − x.
+    const lbfgsb::CauchyPoint gcp = lbfgsb::cauchy_point(x, g, lower, upper, B);
+    const Eigen::VectorXd xbar =
+        B.pairs() > 0 ? lbfgsb::subspace_minimization(x, g, lower, upper, gcp, B) : gcp.xcp;
+    const Eigen::VectorXd d = xbar - x;
+    const double gd = g.dot(d);
+
+    // (3) line search, capped at the largest step that stays in the box.
+    double alpha_max = kInf;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (d[i] > 0.0 && std::isfinite(upper[i])) alpha_max = std::min(alpha_max, (upper[i] - x[i]) / d[i]);
+      else if (d[i] < 0.0 && std::isfinite(lower[i]))
+        alpha_max = std::min(alpha_max, (lower[i] - x[i]) / d[i]);
+    }
+    alpha_max = std::min(alpha_max, kBigStep);
+    if (B.pairs() == 0 && constrained) alpha_max = std::min(alpha_max, 1.0);
+    const double dnorm = d.norm();
+    const double alpha0 = (B.pairs() == 0 && !boxed) ? std::min(1.0 / dnorm, alpha_max)
+                                                     : std::min(1.0, alpha_max);
+
+    lbfgsb::LineSearchResult ls;
+    const int budget = std::min(options.max_line_search_evaluations,
+                                options.max_evaluations - sum.evaluations);
+    if (gd < 0.0 && dnorm > 0.0) {
+      auto phi = [&](double alpha, double* dphi) {
+        xt = clamp_to_box(x + alpha * d, lower, upper);
+        const double value = evaluate(xt, &gt);
+        *dphi = gt.dot(d);
+        if (std::isfinite(value) && gt.allFinite() && value < best_f) {
+          best_f = value;
+          best_x = xt;
+          best_g = gt;
+        }
+        return value;
+      };
+      ls = lbfgsb::more_thuente(phi, fx, gd, alpha0, alpha_max, options.wolfe_c1, options.wolfe_c2,
+                                budget);
+    } else {
+      ls.message = "search direction is not a descent direction";
+    }
+
+    if (!ls.ok) {
+      const bool out_of_evaluations = sum.evaluations >= options.max_evaluations;
+      if (best_f < fx) {  // keep the best feasible point seen
+        x = best_x;
+        g = best_g;
+        fx = best_f;
+      }
+      if (out_of_evaluations)
+        return finish(LbfgsbStatus::kMaxEvaluations, "reached max_evaluations in a line search");
+      if (B.pairs() > 0) {  // retry from steepest descent with an empty memory
+        // Decrease the model m(x̄) = gᵀd + ½ dᵀBd promised along the failed direction.
+        failed_model_decrease = std::max(0.0, -(gd + 0.5 * d.dot(B.times(d))));
+        B.reset();
+        ++sum.memory_resets;
+        continue;
+      }
+      // Steepest descent failed too. When the quasi-Newton model of the failed attempt predicted a
+      // decrease below the cost's own rounding error, x is as good as f's precision allows; a
+      // wrong gradient, in contrast, predicts decreases that the cost never shows.
+      if (failed_model_decrease <= 10.0 * kEps * std::max(std::abs(fx), 1.0)) {
+        std::ostringstream os;
+        os << "predicted decrease " << failed_model_decrease << " is below the rounding error of f ("
+           << ls.message << ")";
+        return finish(LbfgsbStatus::kFunctionTolerance, os.str());
+      }
+      return finish(LbfgsbStatus::kLineSearchFailed, ls.message);
+    }
+
+    // Accept the step (the last point the line search evaluated).
+    failed_model_decrease = kInf;
+    const Eigen::VectorXd s = xt - x;
+    const Eigen::VectorXd y = gt - g;
+    const double f_old = fx;
+    x = xt;
+    g = gt;
+    fx = ls.phi;
+    best_x = x;
+    best_g = g;
+    best_f = fx;
+    ++sum.iterations;
+
+    // (4) limited-memory update.
+    if (!B.add(s, y)) ++sum.skipped_updates;
+
+    pg = lbfgsb::projected_gradient_norm(x, g, lower, upper);
+    if (pg <= options.pgtol) return finish(LbfgsbStatus::kConverged, fmt("|pg|inf", pg, "<=", options.pgtol));
+    const double reduction = (f_old - fx) / std::max({std::abs(f_old), std::abs(fx), 1.0});
+    if (reduction <= options.ftol)
+      return finish(LbfgsbStatus::kFunctionTolerance, fmt("relative reduction", reduction, "<=", options.ftol));
+  }
+}
+
+}  // namespace voxgrasp
