@@ -1,0 +1,43 @@
+// Helpers shared by the op implementations (core/ops_*.cpp); not needed by users of the ops.
+#pragma once
+
+#include <string>
+
+#include "core/error.h"
+#include "core/tape.h"
+
+namespace voxgrasp::detail {
+
+// Element count above which elementwise loops use OpenMP threads.
+constexpr Index kParallelGrain = 1 << 15;
+
+// Both values live on the same tape (returns it).
+template <typename T>
+Tape<T>& same_tape(const char* op, const Var<T>& a, const Var<T>& b) {
+  VG_CHECK(a.valid() && b.valid(), op << ": invalid (default-constructed) input");
+  VG_CHECK(a.tape_ptr() == b.tape_ptr(), op << ": inputs are on different tapes");
+  return a.tape();
+}
+
+template <typename T>
+Tape<T>& tape_of(const char* op, const Var<T>& a) {
+  VG_CHECK(a.valid(), op << ": invalid (default-constructed) input");
+  return a.tape();
+}
+
+// Normalises a possibly negative axis for ndim dims (throws naming the op).
+inline int norm_axis(const char* op, int axis, int ndim, const Shape& s) {
+  int a = axis < 0 ? axis + ndim : axis;
+  VG_CHECK(a >= 0 && a < ndim, op << ": axis " << axis << " out of range for shape " << s);
+  return a;
+}
+
+// Accumulates g into the gradient buffer of input k of node n if it needs one.
+template <typename T>
+Tensor<T>* grad_if_needed(Tape<T>& tape, const Node<T>& n, size_t k) {
+  if (k >= n.in.size()) return nullptr;
+  int id = n.in[k];
+  return tape.needs_grad(id) ? &tape.grad_buffer(id) : nullptr;
+}
+
+}  // namespace voxgrasp::detail

@@ -1,0 +1,148 @@
+#include "core/tape.h"
+
+#include "core/error.h"
+
+namespace voxgrasp {
+
+template <typename T>
+void Tape<T>::clear() {
+  count_ = 0;
+  backward_calls_ = 0;
+}
+
+template <typename T>
+Node<T>& Tape<T>::new_node(const char* op) {
+  if (static_cast<size_t>(count_) == nodes_.size()) nodes_.push_back(std::make_unique<Node<T>>());
+  Node<T>& n = *nodes_[static_cast<size_t>(count_)];
+  ++count_;
+  n.op = op;
+  n.backward = nullptr;
+  n.in.clear();
+  n.requires_grad = false;
+  n.grad_ready = false;
+  n.ref = nullptr;
+  n.param = nullptr;
+  return n;
+}
+
+template <typename T>
+Var<T> Tape<T>::constant(const Tensor<T>& value) {
+  Node<T>& n = new_node("constant");
+  n.value.resize(value.shape());
+  std::copy(value.data(), value.data() + value.size(), n.value.data());
+  return Var<T>(this, count_ - 1);
+}
+
+template <typename T>
+Var<T> Tape<T>::input(const Tensor<T>& value, bool requires_grad) {
+  Node<T>& n = new_node("input");
+  n.value.resize(value.shape());
+  std::copy(value.data(), value.data() + value.size(), n.value.data());
+  n.requires_grad = requires_grad && grad_enabled_;
+  return Var<T>(this, count_ - 1);
+}
+
+template <typename T>
+Var<T> Tape<T>::param(Parameter<T>& p) {
+  Node<T>& n = new_node("param");
+  n.ref = &p.value;
+  n.param = &p;
+  n.requires_grad = grad_enabled_;
+  return Var<T>(this, count_ - 1);
+}
+
+template <typename T>
+Var<T> Tape<T>::record(const char* op, BackwardFn<T> backward, std::initializer_list<Var<T>> inputs) {
+  Node<T>& n = new_node(op);
+  n.backward = backward;
+  bool rg = false;
+  for (const Var<T>& v : inputs) {
+    VG_CHECK(v.valid() && v.tape_ptr() == this && v.id() < count_ - 1,
+             op << ": input is not a value of this tape (invalid, cleared or from another tape)");
+    n.in.push_back(v.id());
+    rg = rg || node(v.id()).requires_grad;
+  }
+  n.requires_grad = rg && grad_enabled_ && backward != nullptr;
+  return Var<T>(this, count_ - 1);
+}
+
+template <typename T>
+Var<T> Tape<T>::record(const char* op, BackwardFn<T> backward, const std::vector<Var<T>>& inputs) {
+  Node<T>& n = new_node(op);
+  n.backward = backward;
+  bool rg = false;
+  for (const Var<T>& v : inputs) {
+    VG_CHECK(v.valid() && v.tape_ptr() == this && v.id() < count_ - 1,
+             op << ": input is not a value of this tape (invalid, cleared or from another tape)");
+    n.in.push_back(v.id());
+    rg = rg || node(v.id()).requires_grad;
+  }
+  n.requires_grad = rg && grad_enabled_ && backward != nullptr;
+  return Var<T>(this, count_ - 1);
+}
+
+template <typename T>
+Tensor<T>& Tape<T>::grad_buffer(int id) {
+  Node<T>& n = node(id);
+  if (n.param) {
+    Parameter<T>& p = *n.param;
+    if (p.grad.shape() != p.value.shape()) p.zero_grad();
+    return p.grad;
+  }
+  if (!n.grad_ready) {
+    n.grad.resize(n.val().shape());
+    n.grad.set_zero();
+    n.grad_ready = true;
+  }
+  return n.grad;
+}
+
+template <typename T>
+void Tape<T>::backward(const Var<T>& loss) {
+  VG_CHECK(loss.valid() && loss.tape_ptr() == this, "backward: loss is not a value of this tape");
+  VG_CHECK(loss.size() == 1, "backward: loss has shape " << loss.shape()
+                                                         << ", expected one element (or pass a seed)");
+  Tensor<T> seed(loss.shape(), T(1));
+  backward(loss, seed);
+}
+
+template <typename T>
+void Tape<T>::backward(const Var<T>& out, const Tensor<T>& seed) {
+  VG_CHECK(out.valid() && out.tape_ptr() == this, "backward: output is not a value of this tape");
+  VG_CHECK(grad_enabled_, "backward: the tape is in no-grad mode (nothing was recorded)");
+  VG_CHECK(seed.shape() == out.shape(),
+           "backward: seed has shape " << seed.shape() << ", output has " << out.shape());
+  for (int i = 0; i < count_; ++i) nodes_[static_cast<size_t>(i)]->grad_ready = false;
+  backward_calls_ = 0;
+  if (!needs_grad(out.id())) return;
+  grad_buffer(out.id()).add_(seed);
+  for (int i = out.id(); i >= 0; --i) {
+    Node<T>& n = *nodes_[static_cast<size_t>(i)];
+    if (!n.requires_grad || !n.backward || !n.grad_ready) continue;
+    n.backward(*this, n);
+    ++backward_calls_;
+  }
+}
+
+template <typename T>
+const Tensor<T>& Tape<T>::grad(const Var<T>& v) const {
+  VG_CHECK(v.valid() && v.tape_ptr() == this, "grad: value is not of this tape");
+  const Node<T>& n = node(v.id());
+  if (n.param) return n.param->grad;
+  if (n.grad_ready) return n.grad;
+  auto& z = const_cast<Tensor<T>&>(zeros_);
+  z.resize(n.val().shape());
+  z.set_zero();
+  return zeros_;
+}
+
+template <typename T>
+bool Tape<T>::has_grad(const Var<T>& v) const {
+  const Node<T>& n = node(v.id());
+  return n.grad_ready || (n.param != nullptr && n.requires_grad);
+}
+
+template class Tape<float>;
+template class Tape<double>;
+
+}  // namespace voxgrasp

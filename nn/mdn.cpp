@@ -1,0 +1,169 @@
+// Mixture density network prior.
+#include "nn/mdn.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "core/ops_elementwise.h"
+#include "core/ops_loss.h"
+#include "core/ops_reduce.h"
+#include "core/ops_shape.h"
+
+namespace voxgrasp {
+
+double DiagonalMixture::log_density(const Eigen::VectorXd& theta) const {
+  VG_CHECK(theta.size() == means.cols(),
+           "mdn mixture: theta has " << theta.size() << " dims, expected " << means.cols());
+  const double c = 0.5 * std::log(2.0 * M_PI);
+  Eigen::VectorXd lp(components());
+  for (int k = 0; k < components(); ++k) {
+    const Eigen::ArrayXd z = (theta - means.row(k).transpose()).array() /
+                             scales.row(k).transpose().array();
+    lp[k] = std::log(weights[k]) - 0.5 * z.square().sum() - scales.row(k).array().log().sum() -
+            c * static_cast<double>(theta.size());
+  }
+  const double m = lp.maxCoeff();
+  return m + std::log((lp.array() - m).exp().sum());
+}
+
+Eigen::VectorXd DiagonalMixture::sample(int component, Rng& rng) const {
+  VG_CHECK(component >= 0 && component < components(),
+           "mdn mixture: component " << component << " out of range [0, " << components() << ")");
+  Eigen::VectorXd x(means.cols());
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    x[i] = means(component, i) + scales(component, i) * rng.normal();
+  return x;
+}
+
+int DiagonalMixture::overhead_component(int index) const {
+  VG_CHECK(index >= 0 && index < means.cols(),
+           "mdn mixture: index " << index << " out of range [0, " << means.cols() << ")");
+  Eigen::Index k;
+  means.col(index).maxCoeff(&k);
+  return static_cast<int>(k);
+}
+
+int DiagonalMixture::side_component(int index) const {
+  VG_CHECK(index >= 0 && index < means.cols(),
+           "mdn mixture: index " << index << " out of range [0, " << means.cols() << ")");
+  Eigen::Index k;
+  means.col(index).minCoeff(&k);
+  return static_cast<int>(k);
+}
+
+template <typename T>
+Mdn<T>::Mdn(const MdnConfig& config) : config_(config) {
+  config.validate();
+  Rng rng(config.seed);
+  encoder_ = this->add_module("encoder", std::make_unique<VoxelEncoder<T>>(config.encoder));
+  object_ = this->add_module("object", std::make_unique<Sequential<T>>());
+  const Index w = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim,
+                                    config.object_widths, config.norm, config.activation, rng);
+  const Index k = config.components, d = config.theta_dim;
+  logits_ = this->add_module("logits", std::make_unique<Linear<T>>(w, k, rng, true,
+                                                                   InitKind::Xavier));
+  means_ = this->add_module("means", std::make_unique<Linear<T>>(w, k * d, rng, true,
+                                                                 InitKind::Xavier));
+  log_scales_ = this->add_module("log_scales", std::make_unique<Linear<T>>(w, k * d, rng, true,
+                                                                           InitKind::Xavier));
+  encoder_->train(false);
+  encoder_->set_requires_grad(false);
+}
+
+template <typename T>
+MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size) {
+  VG_CHECK(features.ndim() == 2 && features.dim(1) == config_.encoder.latent,
+           "mdn: features " << features.shape() << ", expected [B," << config_.encoder.latent
+                            << "]");
+  VG_CHECK(size.ndim() == 2 && size.dim(0) == features.dim(0) && size.dim(1) == config_.size_dim,
+           "mdn: size " << size.shape() << ", expected [" << features.dim(0) << ","
+                        << config_.size_dim << "]");
+  Var<T> in = config_.size_dim > 0 ? concat<T>({features, size}, 1) : features;
+  Var<T> h = object_->forward(in);
+  return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
+}
+
+template <typename T>
+Var<T> Mdn<T>::encode(const Var<T>& voxels) {
+  NoGradGuard<T> guard(voxels.tape());
+  encoder_->train(false);
+  return encoder_->forward(voxels);
+}
+
+template <typename T>
+MdnOutput<T> Mdn<T>::forward(const Var<T>& voxels, const Var<T>& size) {
+  return forward_features(encode(voxels), size);
+}
+
+template <typename T>
+Var<T> Mdn<T>::log_density(const MdnOutput<T>& out, const Var<T>& theta) {
+  const Index k_count = config_.components, d = config_.theta_dim;
+  const Index b = out.logits.dim(0);
+  VG_CHECK(theta.ndim() == 2 && theta.dim(0) == b && theta.dim(1) == d,
+           "mdn: theta " << theta.shape() << ", expected [" << b << "," << d << "]");
+  std::vector<Var<T>> comps;
+  for (Index k = 0; k < k_count; ++k) {
+    Var<T> mu = slice_cols(out.means, k * d, d);
+    Var<T> ls = slice_cols(out.log_scales, k * d, d);
+    comps.push_back(reshape(gaussian_diag_log_density(theta, mu, ls), Shape{b, 1}));
+  }
+  Var<T> lp = k_count == 1 ? comps[0] : concat<T>(comps, 1);               // [B, K]
+  Var<T> log_w = out.logits - logsumexp(out.logits, 1, true);              // [B, K]
+  return logsumexp(lp + log_w, 1);                                          // [B]
+}
+
+template <typename T>
+Var<T> Mdn<T>::nll(const MdnOutput<T>& out, const Var<T>& theta) {
+  return -mean(log_density(out, theta));
+}
+
+template <typename T>
+std::vector<DiagonalMixture> Mdn<T>::mixtures(Tape<T>& tape, const Tensor<T>& features,
+                                              const Tensor<T>& size) {
+  tape.clear();
+  NoGradGuard<T> guard(tape);
+  MdnOutput<T> out = forward_features(tape.constant(features), tape.constant(size));
+  const Index b = features.dim(0), k_count = config_.components, d = config_.theta_dim;
+  const Tensor<T>& lg = out.logits.value();
+  const Tensor<T>& mu = out.means.value();
+  const Tensor<T>& ls = out.log_scales.value();
+  std::vector<DiagonalMixture> mixes(static_cast<size_t>(b));
+  for (Index i = 0; i < b; ++i) {
+    DiagonalMixture& m = mixes[static_cast<size_t>(i)];
+    m.weights.resize(k_count);
+    m.means.resize(k_count, d);
+    m.scales.resize(k_count, d);
+    double mx = -1e300;
+    for (Index k = 0; k < k_count; ++k) mx = std::max(mx, double(lg[i * k_count + k]));
+    for (Index k = 0; k < k_count; ++k) m.weights[k] = std::exp(double(lg[i * k_count + k]) - mx);
+    m.weights /= m.weights.sum();
+    for (Index k = 0; k < k_count; ++k)
+      for (Index j = 0; j < d; ++j) {
+        const Index idx = i * k_count * d + k * d + j;
+        m.means(k, j) = mu[idx];
+        m.scales(k, j) = std::exp(double(ls[idx]));
+      }
+  }
+  return mixes;
+}
+
+template <typename T>
+std::vector<Parameter<T>*> Mdn<T>::trainable_parameters() {
+  std::vector<Parameter<T>*> out;
+  for (Module<T>* m : std::initializer_list<Module<T>*>{object_, logits_, means_, log_scales_}) {
+    auto p = m->parameters();
+    out.insert(out.end(), p.begin(), p.end());
+  }
+  return out;
+}
+
+template <typename T>
+void Mdn<T>::train(bool on) {
+  Module<T>::train(on);
+  encoder_->train(false);
+}
+
+template class Mdn<float>;
+template class Mdn<double>;
+
+}  // namespace voxgrasp

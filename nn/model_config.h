@@ -1,0 +1,133 @@
+// Model configurations: widths, norms, activations and seeds of every network (DESIGN.md "The
+// networks" gives the full sizes, which are the defaults), small variants for tests and laptop
+// training, and YAML conversion. A checkpoint stores its model's config as YAML (to_yaml), so a
+// model can be rebuilt from the file alone.
+//
+// YAML keys (all optional; unknown keys throw naming them):
+//   encoder:     {grid: 32, channels: [8, 16, 32, 64], fc: 343, latent: 100, norm: batch,
+//                 activation: elu, seed: 1}
+//   decoder:     {channels: [64, 32, 16, 8], norm: batch, activation: elu, seed: 2}
+//   autoencoder: {encoder: {...}, decoder: {...}, pos_weight: 1.0}
+//   classifier:  {object_widths: [128, 64], config_widths: [14, 8], head_widths: [64, 32],
+//                 norm: batch, activation: elu, theta_dim: 14, size_dim: 3, pos_weight: 1.0,
+//                 seed: 3, encoder: {...}}
+//   mdn:         {object_widths: [128, 32], components: 2, norm: batch, activation: relu,
+//                 theta_dim: 14, size_dim: 3, seed: 4, encoder: {...}}
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nn/activation.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace voxgrasp {
+
+// Voxel encoder: four 3³ convolutions (no bias when normalised) + norm + activation with
+// strides 1, 2, 1, 2 and padding valid, same, valid, same (32³ → 30³ → 15³ → 13³ → 7³), flatten,
+// FC → fc, FC → latent, each with norm + activation.
+struct EncoderConfig {
+  int grid = 32;                         // input voxels [B, 1, grid, grid, grid]
+  std::vector<int> channels{8, 16, 32, 64};
+  int fc = 343;
+  int latent = 100;
+  NormKind norm = NormKind::Batch;
+  ActivationKind activation = ActivationKind::Elu;
+  std::uint64_t seed = 1;
+
+  // Spatial size after the four convolutions (7 for grid 32).
+  int conv_output_size() const;
+  // Features entering the first FC layer (21952 for the full encoder).
+  int flat_size() const;
+  bool IsValid(std::string* why) const;
+  void validate() const;
+  // grid 12, channels {2, 3, 3, 4}, fc 8, latent 6.
+  static EncoderConfig small();
+};
+
+// Voxel decoder: FC latent → s³ (s = (grid − 4)/4, 7 for 32) + norm + act, reshape [1, s, s, s],
+// conv 3³ same → c0, deconv 3³ s2 valid → (2s+1)³ × c1, conv 3³ same → c2, deconv 4³ s2 valid
+// → grid³ × c3, each + norm + act, conv 3³ same → 1 (the logits, with bias).
+struct DecoderConfig {
+  int grid = 32;    // output logits [B, 1, grid, grid, grid]; grid % 4 == 0, grid >= 8
+  int latent = 100;
+  std::vector<int> channels{64, 32, 16, 8};
+  NormKind norm = NormKind::Batch;
+  ActivationKind activation = ActivationKind::Elu;
+  std::uint64_t seed = 2;
+
+  int seed_size() const { return (grid - 4) / 4; }
+  bool IsValid(std::string* why) const;
+  void validate() const;
+  static DecoderConfig small();  // grid 12, latent 6, channels {3, 3, 2, 2}
+};
+
+struct AutoencoderConfig {
+  EncoderConfig encoder;
+  DecoderConfig decoder;  // its grid and latent must match the encoder's
+  double pos_weight = 1.0;  // positive-class weight of the sigmoid cross-entropy
+
+  bool IsValid(std::string* why) const;
+  void validate() const;
+  static AutoencoderConfig small();
+};
+
+// Grasp success network: object branch [latent ‖ size] → object_widths, config branch θ →
+// config_widths, head concat → head_widths → 1 logit (Xavier-initialised, with bias).
+struct GraspNetConfig {
+  EncoderConfig encoder;  // frozen; its weights come from the trained autoencoder
+  std::vector<int> object_widths{128, 64};
+  std::vector<int> config_widths{14, 8};
+  std::vector<int> head_widths{64, 32};
+  NormKind norm = NormKind::Batch;
+  ActivationKind activation = ActivationKind::Elu;
+  int theta_dim = 14;
+  int size_dim = 3;
+  double pos_weight = 1.0;
+  std::uint64_t seed = 3;
+
+  bool IsValid(std::string* why) const;
+  void validate() const;
+  // encoder small(), object {6, 5}, config {4, 3}, head {5, 4}.
+  static GraspNetConfig small();
+};
+
+// Mixture density network prior: object branch [latent ‖ size] → object_widths (last with
+// `activation`, ReLU by default), then K logits, K×D means and K×D log-scales.
+struct MdnConfig {
+  EncoderConfig encoder;
+  std::vector<int> object_widths{128, 32};
+  int components = 2;
+  NormKind norm = NormKind::Batch;
+  ActivationKind activation = ActivationKind::Relu;
+  int theta_dim = 14;
+  int size_dim = 3;
+  std::uint64_t seed = 4;
+
+  bool IsValid(std::string* why) const;
+  void validate() const;
+  static MdnConfig small();  // encoder small(), object {6, 5}
+};
+
+// YAML conversion. from_yaml starts from the defaults and overrides the keys present.
+EncoderConfig encoder_config_from_yaml(const YAML::Node& node);
+DecoderConfig decoder_config_from_yaml(const YAML::Node& node);
+AutoencoderConfig autoencoder_config_from_yaml(const YAML::Node& node);
+GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& node);
+MdnConfig mdn_config_from_yaml(const YAML::Node& node);
+// Same from YAML text.
+AutoencoderConfig autoencoder_config_from_yaml(const std::string& yaml);
+GraspNetConfig grasp_net_config_from_yaml(const std::string& yaml);
+MdnConfig mdn_config_from_yaml(const std::string& yaml);
+
+std::string to_yaml(const EncoderConfig& c);
+std::string to_yaml(const DecoderConfig& c);
+std::string to_yaml(const AutoencoderConfig& c);
+std::string to_yaml(const GraspNetConfig& c);
+std::string to_yaml(const MdnConfig& c);
+
+}  // namespace voxgrasp

@@ -1,0 +1,110 @@
+// Benchmarks of nn/: a full-size autoencoder training step, an encoder forward pass, a classifier
+// training step on cached encoder features, and a GMM fit. Each reports samples/s.
+//
+//   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter='Autoencoder|Encoder|Classifier|Gmm'
+#include <benchmark/benchmark.h>
+
+#include "core/random.h"
+#include "nn/gmm.h"
+#include "nn/grasp_net.h"
+#include "nn/optim.h"
+#include "nn/voxel_autoencoder.h"
+
+namespace voxgrasp {
+namespace {
+
+TensorF bench_voxels(Index b, Index g, std::uint64_t seed) {
+  Rng rng(seed);
+  TensorF t(Shape{b, 1, g, g, g});
+  for (Index i = 0; i < t.size(); ++i) t[i] = rng.bernoulli(0.2) ? 1.0f : 0.0f;
+  return t;
+}
+
+// Full-size autoencoder: forward, backward and a momentum-SGD step on a batch.
+void BM_AutoencoderTrainStep(benchmark::State& state) {
+  const Index b = state.range(0);
+  VoxelAutoencoder<float> ae(AutoencoderConfig{});
+  SgdOptions so;
+  so.lr = 1e-3;
+  so.momentum = 0.9;
+  Sgd<float> opt(ae.parameters(), so);
+  const TensorF partial = bench_voxels(b, 32, 1), full = bench_voxels(b, 32, 2);
+  TapeF tape;
+  for (auto _ : state) {
+    tape.clear();
+    opt.zero_grad();
+    auto loss = ae.loss(tape.constant(partial), tape.constant(full));
+    tape.backward(loss);
+    opt.step();
+    benchmark::DoNotOptimize(loss.item());
+  }
+  state.SetItemsProcessed(state.iterations() * b);
+}
+BENCHMARK(BM_AutoencoderTrainStep)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Full-size encoder in eval mode without gradients (planning / feature caching).
+void BM_EncoderForward(benchmark::State& state) {
+  const Index b = state.range(0);
+  VoxelEncoder<float> enc(EncoderConfig{});
+  enc.eval();
+  const TensorF x = bench_voxels(b, 32, 3);
+  TapeF tape;
+  NoGradGuard<float> ng(tape);
+  for (auto _ : state) {
+    tape.clear();
+    auto z = enc.forward(tape.constant(x));
+    benchmark::DoNotOptimize(z.value().data());
+  }
+  state.SetItemsProcessed(state.iterations() * b);
+}
+BENCHMARK(BM_EncoderForward)->Arg(1)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Grasp success net training step (Adam) on precomputed encoder features.
+void BM_ClassifierTrainStepCached(benchmark::State& state) {
+  const Index b = state.range(0);
+  GraspSuccessNet<float> net(GraspNetConfig{});
+  net.train();
+  Adam<float> opt(net.trainable_parameters(), AdamOptions{});
+  Rng rng(4);
+  TensorF feat(Shape{b, 100}), size(Shape{b, 3}), theta(Shape{b, 14}), labels(Shape{b, 1});
+  for (Index i = 0; i < feat.size(); ++i) feat[i] = static_cast<float>(rng.normal());
+  for (Index i = 0; i < size.size(); ++i) size[i] = static_cast<float>(rng.uniform(0.05, 0.3));
+  for (Index i = 0; i < theta.size(); ++i) theta[i] = static_cast<float>(rng.uniform(-1, 1));
+  for (Index i = 0; i < b; ++i) labels[i] = rng.bernoulli(0.5) ? 1.0f : 0.0f;
+  TapeF tape;
+  for (auto _ : state) {
+    tape.clear();
+    opt.zero_grad();
+    auto loss = net.loss(net.forward_features(tape.constant(feat), tape.constant(size),
+                                              tape.constant(theta)),
+                         tape.constant(labels));
+    tape.backward(loss);
+    opt.step();
+    benchmark::DoNotOptimize(loss.item());
+  }
+  state.SetItemsProcessed(state.iterations() * b);
+}
+BENCHMARK(BM_ClassifierTrainStepCached)->Arg(64)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// GMM prior fit: 9000 grasps × 14, 2 components, full covariance, 1 restart.
+void BM_GmmFit(benchmark::State& state) {
+  const int n = 9000, d = 14;
+  Rng rng(5);
+  Eigen::MatrixXd x(n, d);
+  for (int i = 0; i < n; ++i) {
+    const bool over = rng.bernoulli(0.4);
+    for (int j = 0; j < d; ++j) x(i, j) = rng.normal(over ? 0.1 : -0.1, over ? 0.05 : 0.08);
+    x(i, 2) += over ? 0.15 : 0.0;
+  }
+  GmmOptions opt;
+  opt.restarts = 1;
+  for (auto _ : state) {
+    Gmm g = Gmm::fit(x, opt);
+    benchmark::DoNotOptimize(g.weights().data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_GmmFit)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace voxgrasp
