@@ -3,6 +3,8 @@
 // GEMM then runs single-threaded inside each thread); the conv3d forward runs over (sample, slab)
 // pairs instead, so a batch of one (planning, inference) uses every thread too. Passes whose
 // slabs would scatter into overlapping regions (col2vol) stay parallel over samples only.
+// Stride-1 convolutions with one output channel use direct kernels instead (core/conv_direct.h)
+// for the forward and the input gradient: for them vol2col / col2vol cost more than the GEMM.
 
 // GCC 12 reports false -Wmaybe-uninitialized inside Eigen's AVX-512 intrinsics (hundreds per
 // file); silence them for this file only.
@@ -17,6 +19,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/conv_direct.h"
 #include "core/op_util.h"
 #include "core/vol2col.h"
 
@@ -32,10 +35,11 @@ using MapM = Eigen::Map<RowMat<T>>;
 template <typename T>
 using CMapM = Eigen::Map<const RowMat<T>>;
 
-// A per-thread scratch buffer that grows and is never shrunk.
+// A per-thread scratch buffer that grows and is never shrunk; 64-byte aligned like tensor
+// storage, so the GEMMs reading it give the same bits whichever thread runs the slab.
 template <typename T>
 T* workspace(int slot, Index n) {
-  thread_local std::vector<T> buf[2];
+  thread_local std::vector<T, AlignedAllocator<T>> buf[2];
   auto& b = buf[slot];
   if (static_cast<Index>(b.size()) < n) b.resize(static_cast<size_t>(n));
   return b.data();
@@ -104,7 +108,7 @@ void add_bias_backward(const Tensor<T>& g, Tensor<T>& gb) {
 // Sums per-thread partial weight gradients into gw.
 template <typename T>
 struct Partials {
-  std::vector<T> data;
+  std::vector<T, AlignedAllocator<T>> data;
   Index n = 0;
   int threads = 1;
   Partials(Index n_, int threads_) : data(static_cast<size_t>(n_ * threads_), T(0)), n(n_), threads(threads_) {}
@@ -135,6 +139,9 @@ void conv3d_backward(Tape<T>& tape, Node<T>& n) {
   const bool par = batch_parallel(B, B * Cout * K * P);
   const int threads = par ? omp_get_max_threads() : 1;
   Partials<T> part(gw ? Cout * K : 0, gw ? threads : 0);
+  // One output channel: the input gradient by the direct kernel (no col2vol); the
+  // weight gradient stays a GEMM over vol2col columns (faster than short direct dot products).
+  const bool direct_gx = gx && detail::conv_direct_applies(g, Cout);
   CMapM<T> Wm(w.data(), Cout, K);
 #pragma omp parallel num_threads(threads) if (par)
   {
@@ -143,6 +150,10 @@ void conv3d_backward(Tape<T>& tape, Node<T>& n) {
     T* col = workspace<T>(0, K * slab * HW);
 #pragma omp for schedule(static)
     for (Index b = 0; b < B; ++b) {
+      if (direct_gx)
+        detail::conv_direct_input_grad(g, Cout, w.data(), n.grad.data() + b * Cout * P,
+                                       gx->data() + b * V);
+      if (!gw && direct_gx) continue;
       for (Index d0 = 0; d0 < g.Do; d0 += slab) {
         const Index d1 = std::min(g.Do, d0 + slab), Pc = (d1 - d0) * HW;
         CStridedMapM<T> G(n.grad.data() + b * Cout * P + d0 * HW, Cout, Pc, Eigen::OuterStride<>(P));
@@ -151,7 +162,7 @@ void conv3d_backward(Tape<T>& tape, Node<T>& n) {
           MapM<T> GW(part.slot(t), Cout, K);
           GW.noalias() += G * CMapM<T>(col, K, Pc).transpose();
         }
-        if (gx) {
+        if (gx && !direct_gx) {
           MapM<T>(col, K, Pc).noalias() = Wm.transpose() * G;
           detail::col2vol(g, col, gx->data() + b * V, d0, d1);
         }
@@ -194,6 +205,19 @@ Var<T> conv3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const C
   const T* px = x.value().data();
   T* py = n.value.data();
   CMapM<T> Wm(w.value().data(), Cout, K);
+  if (detail::conv_direct_applies(g, Cout)) {
+    // One output channel: direct kernel, parallel over samples.
+    const Index items = B * Cout;
+    const bool dpar = batch_parallel(items, B * Cout * K * P);
+#pragma omp parallel for schedule(static) if (dpar)
+    for (Index item = 0; item < items; ++item) {
+      const Index b = item / Cout, co = item % Cout;
+      detail::conv_direct_forward(g, Cout, w.value().data(), px + b * V, py + b * Cout * P, co,
+                                  co + 1);
+    }
+    if (bias) add_bias_forward(n.value, bias->value());
+    return out;
+  }
   const Index HW = g.Ho * g.Wo, slab = slab_depth(K, HW, g.Do);
   const Index nslab = (g.Do + slab - 1) / slab;
   const bool par = batch_parallel(B * nslab, B * Cout * K * P);

@@ -118,14 +118,18 @@ void binary_backward(Tape<T>& tape, Node<T>& n) {
   const T* y = n.value.data();
   if (a.shape() == b.shape()) {
     const Index N = a.size();
-    const T* pa = a.data();
-    const T* pb = b.data();
-    T* pga = ga ? ga->data() : nullptr;
-    T* pgb = gb ? gb->data() : nullptr;
-#pragma omp parallel for if (N > kParallelGrain)
-    for (Index i = 0; i < N; ++i) {
-      if (pga) pga[i] += g[i] * Op::da(pa[i], pb[i], y[i]);
-      if (pgb) pgb[i] += g[i] * Op::db(pa[i], pb[i], y[i]);
+    const T* __restrict pa = a.data();
+    const T* __restrict pb = b.data();
+    // One loop per gradient (restrict, simd): ga and gb may be the same buffer (x·x).
+    if (ga) {
+      T* __restrict pga = ga->data();
+#pragma omp parallel for simd if (N > kParallelGrain)
+      for (Index i = 0; i < N; ++i) pga[i] += g[i] * Op::da(pa[i], pb[i], y[i]);
+    }
+    if (gb) {
+      T* __restrict pgb = gb->data();
+#pragma omp parallel for simd if (N > kParallelGrain)
+      for (Index i = 0; i < N; ++i) pgb[i] += g[i] * Op::db(pa[i], pb[i], y[i]);
     }
     return;
   }
@@ -152,7 +156,7 @@ Var<T> binary(const Var<T>& a, const Var<T>& b) {
   T* py = n.value.data();
   if (bc.same) {
     const Index N = n.value.size();
-#pragma omp parallel for if (N > kParallelGrain)
+#pragma omp parallel for simd if (N > kParallelGrain)
     for (Index i = 0; i < N; ++i) py[i] = Op::f(pa[i], pb[i]);
   } else {
     for_each_broadcast(bc, [&](Index o, Index ia, Index ib) { py[o] = Op::f(pa[ia], pb[ib]); });
@@ -169,12 +173,20 @@ using ArrMap = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
 template <typename T>
 using CArrMap = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
 
+// The plain loops are `omp simd` over restrict pointers: without it GCC keeps ops with a select
+// (ELU's and ReLU's derivatives) as scalar code with a data-dependent branch (~15 ns per element
+// on random signs instead of memory speed). Each element is independent, so the bits are those of
+// the scalar loop.
 template <typename Op>
 struct Loop {
-  template <typename T> static void fwd(const T* x, T* y, Index n, double a) {
+  template <typename T> static void fwd(const T* __restrict x, T* __restrict y, Index n, double a) {
+#pragma omp simd
     for (Index i = 0; i < n; ++i) y[i] = Op::f(x[i], a);
   }
-  template <typename T> static void bwd(const T* x, const T* y, const T* g, T* gx, Index n, double a) {
+  template <typename T>
+  static void bwd(const T* __restrict x, const T* __restrict y, const T* __restrict g,
+                  T* __restrict gx, Index n, double a) {
+#pragma omp simd
     for (Index i = 0; i < n; ++i) gx[i] += g[i] * Op::d(x[i], y[i], a);
   }
 };
@@ -212,7 +224,12 @@ struct ReluOp : Loop<ReluOp> {
 struct EluOp : Loop<EluOp> {
   static constexpr const char* name = "elu";
   template <typename T> static T f(T x, double a) { return x > T(0) ? x : T(a) * std::expm1(x); }
-  template <typename T> static T d(T x, T y, double a) { return x > T(0) ? T(1) : y + T(a); }
+  // m + (1 − m)·(y + a) with m = [x > 0]: exactly 1 or y + a, written without a select of loads
+  // so that the backward loop vectorises (GCC keeps `x > 0 ? 1 : y + a` as a branch).
+  template <typename T> static T d(T x, T y, double a) {
+    const T m = x > T(0) ? T(1) : T(0);
+    return m + (T(1) - m) * (y + T(a));
+  }
   template <typename T> static void fwd(const T* x, T* y, Index n, double a) {
     // max(x, 0) + a·expm1(min(x, 0)): no select (Eigen 3.4 does not vectorise it), no overflow.
     CArrMap<T> X(x, n);

@@ -8,16 +8,71 @@
 
 #include "core/ops_linalg.h"
 
+#include <omp.h>
+
+#include <algorithm>
+
 #include "core/op_util.h"
 
 namespace voxgrasp {
 namespace {
+
+// Products below this many multiply-adds run on the calling thread only. Eigen's OpenMP GEMM
+// otherwise splits any product above ~50k multiply-adds; on a loaded machine waking (and then
+// waiting for) a second thread costs far more than a 64×128×100 product itself.
+constexpr double kSerialGemmMacs = double(1 << 22);
+
+// RAII: limits Eigen's GEMM to the calling thread (Eigen reads omp_get_max_threads(), a per-thread
+// setting) for a product of m×k by k×n when it is small.
+class GemmThreads {
+ public:
+  GemmThreads(Index m, Index n, Index k) {
+    if (static_cast<double>(m) * static_cast<double>(n) * static_cast<double>(k) < kSerialGemmMacs &&
+        omp_get_max_threads() > 1) {
+      old_ = omp_get_max_threads();
+      omp_set_num_threads(1);
+    }
+  }
+  ~GemmThreads() {
+    if (old_ > 0) omp_set_num_threads(old_);
+  }
+  GemmThreads(const GemmThreads&) = delete;
+  GemmThreads& operator=(const GemmThreads&) = delete;
+
+ private:
+  int old_ = 0;
+};
+
+// Y[N, out] = X[N, in] · W[out, in]ᵀ. Eigen never threads a matrix-vector product, so for a few
+// rows and a large weight (the encoder's 21952 → 343 at batch 1 streams 30 MB of weights) the
+// output columns are split into fixed blocks of weight rows, one GEMV each, in parallel. The block
+// size does not depend on the thread count, so neither do the bits.
+template <typename T>
+void linear_forward_product(typename Tensor<T>::MatrixMap Y, typename Tensor<T>::ConstMatrixMap X,
+                            typename Tensor<T>::ConstMatrixMap W) {
+  const Index N = X.rows(), in = X.cols(), out = W.rows();
+  constexpr Index kGemvRows = 64;          // weight rows per block
+  constexpr Index kParallelGemvMacs = Index(1) << 20;
+  if (N <= 4 && out > kGemvRows && N * in * out >= kParallelGemvMacs && omp_get_max_threads() > 1 &&
+      !omp_in_parallel()) {
+    const Index blocks = (out + kGemvRows - 1) / kGemvRows;
+#pragma omp parallel for schedule(static)
+    for (Index blk = 0; blk < blocks; ++blk) {
+      const Index j0 = blk * kGemvRows, len = std::min(kGemvRows, out - j0);
+      Y.middleCols(j0, len).noalias() = X * W.middleRows(j0, len).transpose();
+    }
+    return;
+  }
+  GemmThreads gt(N, out, in);
+  Y.noalias() = X * W.transpose();
+}
 
 template <typename T>
 void matmul_backward(Tape<T>& tape, Node<T>& n) {
   const Tensor<T>& a = tape.node(n.in[0]).val();
   const Tensor<T>& b = tape.node(n.in[1]).val();
   auto G = n.grad.matrix();
+  GemmThreads gt(a.dim(0), b.dim(1), a.dim(1));  // each gradient is a product of the same size
   if (Tensor<T>* ga = detail::grad_if_needed(tape, n, 0)) ga->matrix().noalias() += G * b.matrix().transpose();
   if (Tensor<T>* gb = detail::grad_if_needed(tape, n, 1)) gb->matrix().noalias() += a.matrix().transpose() * G;
 }
@@ -28,6 +83,7 @@ void linear_backward(Tape<T>& tape, Node<T>& n) {
   const Tensor<T>& x = tape.node(n.in[0]).val();
   const Tensor<T>& w = tape.node(n.in[1]).val();
   auto G = n.grad.matrix();
+  GemmThreads gt(x.dim(0), w.dim(0), x.dim(1));  // each gradient is a product of the same size
   if (Tensor<T>* gx = detail::grad_if_needed(tape, n, 0)) gx->matrix().noalias() += G * w.matrix();
   if (Tensor<T>* gw = detail::grad_if_needed(tape, n, 1)) gw->matrix().noalias() += G.transpose() * x.matrix();
   if (Tensor<T>* gb = detail::grad_if_needed(tape, n, 2)) gb->matrix() += G.colwise().sum();
@@ -50,7 +106,7 @@ Var<T> linear_impl(const Var<T>& x, const Var<T>& w, const Var<T>* b) {
   Node<T>& n = tape.node(out);
   n.value.resize(Shape{x.dim(0), w.dim(0)});
   auto Y = n.value.matrix();
-  Y.noalias() = x.value().matrix() * w.value().matrix().transpose();
+  linear_forward_product<T>(Y, x.value().matrix(), w.value().matrix());
   if (b) Y.rowwise() += Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(b->value().data(), w.dim(0));
   return out;
 }
@@ -65,6 +121,7 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
   Var<T> out = tape.record("matmul", &matmul_backward<T>, {a, b});
   Node<T>& n = tape.node(out);
   n.value.resize(Shape{a.dim(0), b.dim(1)});
+  GemmThreads gt(a.dim(0), b.dim(1), a.dim(1));
   n.value.matrix().noalias() = a.value().matrix() * b.value().matrix();
   return out;
 }

@@ -1,5 +1,7 @@
 #include "core/tensor.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <ostream>
 #include <sstream>
@@ -80,7 +82,7 @@ Tensor<T>::Tensor(const Shape& shape, T fill) : shape_(shape) {
 }
 
 template <typename T>
-Tensor<T>::Tensor(const Shape& shape, const std::vector<T>& values) : shape_(shape), data_(values) {
+Tensor<T>::Tensor(const Shape& shape, const std::vector<T>& values) : shape_(shape), data_(values.begin(), values.end()) {
   check_dims(shape);
   VG_CHECK(static_cast<Index>(values.size()) == shape.numel(),
            "Tensor: " << values.size() << " values for shape " << shape << " (" << shape.numel()
@@ -156,14 +158,30 @@ void Tensor<T>::reshape(const Shape& shape) {
   shape_ = s;
 }
 
+namespace {
+// Fills large buffers with OpenMP threads (the backward sweep zeroes every activation gradient;
+// single-threaded, those memsets were the largest serial part of a 2-thread training step).
+template <typename T>
+void fill_buffer(T* p, Index n, T v) {
+  constexpr Index kChunk = Index(1) << 16;  // 64 Ki elements: a multiple of the 64-byte alignment
+  if (n < 4 * kChunk || omp_get_max_threads() < 2 || omp_in_parallel()) {
+    std::fill(p, p + n, v);
+    return;
+  }
+  const Index chunks = (n + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(static)
+  for (Index c = 0; c < chunks; ++c) std::fill(p + c * kChunk, p + std::min(n, (c + 1) * kChunk), v);
+}
+}  // namespace
+
 template <typename T>
 void Tensor<T>::set_zero() {
-  std::fill(data_.begin(), data_.end(), T(0));
+  fill_buffer(data(), size(), T(0));
 }
 
 template <typename T>
 void Tensor<T>::fill(T v) {
-  std::fill(data_.begin(), data_.end(), v);
+  fill_buffer(data(), size(), v);
 }
 
 template <typename T>

@@ -2,7 +2,8 @@
 // [N, F] for feature matrices, [] for a scalar). The scalar type is a template parameter; float
 // (training, planning) and double (gradient checks) are instantiated in tensor.cpp.
 //
-// A tensor owns its buffer (a std::vector); resize() keeps the capacity, so a tensor reused step
+// A tensor owns its buffer (a std::vector with a 64-byte aligned allocator, so vectorised ops give
+// the same bits wherever the buffer lives); resize() keeps the capacity, so a tensor reused step
 // after step (the tape's node values, workspaces) stops allocating once it has seen its largest size.
 #pragma once
 
@@ -13,6 +14,8 @@
 #include <initializer_list>
 #include <string>
 #include <vector>
+
+#include "core/aligned_allocator.h"
 
 namespace voxgrasp {
 
@@ -117,12 +120,14 @@ class Tensor {
     return out;
   }
 
-  std::vector<T>& storage() { return data_; }
-  const std::vector<T>& storage() const { return data_; }
+  // The buffer: a std::vector with a 64-byte aligned allocator (data() is 64-byte aligned).
+  using Storage = std::vector<T, AlignedAllocator<T>>;
+  Storage& storage() { return data_; }
+  const Storage& storage() const { return data_; }
 
  private:
   Shape shape_;
-  std::vector<T> data_;
+  Storage data_;
 };
 
 extern template class Tensor<float>;

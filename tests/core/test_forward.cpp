@@ -111,6 +111,11 @@ TEST(Conv3dForward, MatchesNaiveLoops) {
       {{2, 1, 5, 6, 7}, {3, 1, 3, 3, 3}, {1, PadMode::Explicit, 1}},
       {{1, 2, 6, 6, 6}, {2, 2, 3, 3, 3}, {1, PadMode::Same, 0}},
       {{2, 2, 13, 13, 13}, {3, 2, 3, 3, 3}, {2, PadMode::Same, 0}},
+      // stride 1 with one output channel: the direct kernels (core/conv_direct.h); one input
+      // channel: the GEMM path
+      {{2, 1, 8, 7, 9}, {3, 1, 3, 3, 3}, {1, PadMode::Valid, 0}},
+      {{2, 3, 6, 7, 5}, {1, 3, 3, 3, 3}, {1, PadMode::Same, 0}},
+      {{1, 2, 5, 6, 7}, {1, 2, 2, 3, 4}, {1, PadMode::Explicit, 2}},
   };
   std::uint64_t seed = 1;
   for (const ConvCase& c : cases) {

@@ -151,6 +151,14 @@ TEST(Gradcheck, Conv3dExplicitPad) {
   check_conv("conv3d_k3s2_pad1", {2, 1, 7, 5, 5}, {2, 1, 3, 3, 3}, {2, PadMode::Explicit, 1}, 58);
 }
 
+// Stride 1 with one output channel runs the direct kernels (core/conv_direct.h); one input
+// channel (enc1 of the encoder) the GEMM path.
+TEST(Gradcheck, Conv3dDirectOneChannel) {
+  check_conv("conv3d_cin1_s1_valid", {2, 1, 6, 5, 7}, {3, 1, 3, 3, 3}, {1, PadMode::Valid, 0}, 61);
+  check_conv("conv3d_direct_cout1_same", {2, 3, 5, 6, 5}, {1, 3, 3, 3, 3}, {1, PadMode::Same, 0}, 64);
+  check_conv("conv3d_direct_cout1_pad2", {1, 2, 4, 5, 6}, {1, 2, 2, 3, 4}, {1, PadMode::Explicit, 2}, 67);
+}
+
 // ---- conv_transpose3d ----
 void check_convt(const char* name, const Shape& xs, const Shape& ws,
                  const ConvTranspose3dOptions& opt, std::uint64_t seed) {

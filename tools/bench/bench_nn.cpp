@@ -1,7 +1,8 @@
 // Benchmarks of nn/: a full-size autoencoder training step, an encoder forward pass, a classifier
-// training step on cached encoder features, and a GMM fit. Each reports samples/s.
+// training step on cached encoder features, and a GMM fit. Each reports samples/s. The timed loops
+// start after warm-up steps (a tape's first use allocates and first-touches its buffers).
 //
-//   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter='Autoencoder|Encoder|Classifier|Gmm'
+//   OMP_WAIT_POLICY=passive OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter='Autoencoder|Encoder|Classifier|Gmm'
 #include <benchmark/benchmark.h>
 
 #include "core/random.h"
@@ -30,14 +31,16 @@ void BM_AutoencoderTrainStep(benchmark::State& state) {
   Sgd<float> opt(ae.parameters(), so);
   const TensorF partial = bench_voxels(b, 32, 1), full = bench_voxels(b, 32, 2);
   TapeF tape;
-  for (auto _ : state) {
+  auto run = [&] {
     tape.clear();
     opt.zero_grad();
     auto loss = ae.loss(tape.constant(partial), tape.constant(full));
     tape.backward(loss);
     opt.step();
     benchmark::DoNotOptimize(loss.item());
-  }
+  };
+  run();  // warm-up: the tape's first use allocates and first-touches every buffer (~2x slower)
+  for (auto _ : state) run();
   state.SetItemsProcessed(state.iterations() * b);
 }
 BENCHMARK(BM_AutoencoderTrainStep)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -50,11 +53,13 @@ void BM_EncoderForward(benchmark::State& state) {
   const TensorF x = bench_voxels(b, 32, 3);
   TapeF tape;
   NoGradGuard<float> ng(tape);
-  for (auto _ : state) {
+  auto run = [&] {
     tape.clear();
     auto z = enc.forward(tape.constant(x));
     benchmark::DoNotOptimize(z.value().data());
-  }
+  };
+  for (int i = 0; i < 2; ++i) run();  // warm-up: first touch of the tape's buffers
+  for (auto _ : state) run();
   state.SetItemsProcessed(state.iterations() * b);
 }
 BENCHMARK(BM_EncoderForward)->Arg(1)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -72,7 +77,7 @@ void BM_ClassifierTrainStepCached(benchmark::State& state) {
   for (Index i = 0; i < theta.size(); ++i) theta[i] = static_cast<float>(rng.uniform(-1, 1));
   for (Index i = 0; i < b; ++i) labels[i] = rng.bernoulli(0.5) ? 1.0f : 0.0f;
   TapeF tape;
-  for (auto _ : state) {
+  auto run = [&] {
     tape.clear();
     opt.zero_grad();
     auto loss = net.loss(net.forward_features(tape.constant(feat), tape.constant(size),
@@ -81,7 +86,9 @@ void BM_ClassifierTrainStepCached(benchmark::State& state) {
     tape.backward(loss);
     opt.step();
     benchmark::DoNotOptimize(loss.item());
-  }
+  };
+  for (int i = 0; i < 2; ++i) run();  // warm-up
+  for (auto _ : state) run();
   state.SetItemsProcessed(state.iterations() * b);
 }
 BENCHMARK(BM_ClassifierTrainStepCached)->Arg(64)->Unit(benchmark::kMicrosecond)->UseRealTime();
