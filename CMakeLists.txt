@@ -29,6 +29,11 @@ endif()
 add_library(voxgrasp_warnings INTERFACE)
 target_compile_options(voxgrasp_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
 add_library(voxgrasp_arch INTERFACE)
+# Debian's PCL and Ceres are built for baseline x86-64, where Eigen aligns to 16 bytes. Our code
+# must agree, or structs with Eigen members change layout across the library boundary and
+# Eigen's inline aligned_malloc in our binaries is interposed into libpcl (heap corruption in
+# RANSAC was seen). -march=native still vectorises; loads are just not assumed 64-byte aligned.
+target_compile_definitions(voxgrasp_arch INTERFACE EIGEN_MAX_ALIGN_BYTES=16)
 if(VOXGRASP_NATIVE)
   target_compile_options(voxgrasp_arch INTERFACE -march=native)
 endif()

@@ -25,6 +25,8 @@ file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 if(tools_tests)
   add_executable(test_tools ${tools_tests})
   target_link_libraries(test_tools PRIVATE voxgrasp::cli GTest::gtest GTest::gtest_main)
+  # test_cmd_train writes tiny HDF5 data sets with the data library's writers.
+  target_link_libraries(test_tools PRIVATE voxgrasp::data)
   target_compile_definitions(test_tools PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VOXGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(test_tools voxgrasp)

@@ -20,4 +20,5 @@ if(VOXGRASP_BUILD_BENCH)
   add_executable(voxgrasp_bench ${bench_sources})
   target_link_libraries(voxgrasp_bench PRIVATE voxgrasp::core voxgrasp::nn voxgrasp::data
                         voxgrasp::train voxgrasp::plan benchmark::benchmark_main voxgrasp_warnings)
+  target_compile_definitions(voxgrasp_bench PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -9,5 +9,11 @@ class App;
 namespace voxgrasp::tools {
 
 void setup_info(CLI::App& app);
+void setup_datagen(CLI::App& app);
+void setup_render(CLI::App& app);
+void setup_simulate(CLI::App& app);
+void setup_train(CLI::App& app);
+void setup_evaluate(CLI::App& app);
+void setup_plan(CLI::App& app);
 
 }  // namespace voxgrasp::tools

@@ -13,6 +13,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("voxgrasp ") + voxgrasp::version());
   app.require_subcommand(1);
   voxgrasp::tools::setup_info(app);
+  voxgrasp::tools::setup_datagen(app);
+  voxgrasp::tools::setup_render(app);
+  voxgrasp::tools::setup_simulate(app);
+  voxgrasp::tools::setup_train(app);
+  voxgrasp::tools::setup_evaluate(app);
+  voxgrasp::tools::setup_plan(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,250 @@
+// Embree 3 depth renderer: object BVH in the object frame, rays moved into it per pose; the table
+// plane z = 0 is intersected analytically.
+#include "data/renderer.h"
+
+#include <embree3/rtcore.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace voxgrasp {
+
+bool RenderOptions::IsValid(std::string* why) const {
+  if (!(max_depth > 0) || !std::isfinite(max_depth)) {
+    if (why) *why = "render: max_depth " + std::to_string(max_depth) + " must be finite and > 0";
+    return false;
+  }
+  if (!std::isfinite(table_half_extent)) {
+    if (why) *why = "render: table_half_extent must be finite (<= 0 means infinite)";
+    return false;
+  }
+  return true;
+}
+
+struct DepthRenderer::Impl {
+  RenderOptions options;
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  Eigen::AlignedBox3d bounds;  // object frame
+  std::string name;
+
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  void render(const Camera& camera, const Eigen::Isometry3d& world_from_object, DepthImage* depth,
+              std::vector<std::uint8_t>* labels, std::vector<Eigen::Vector3f>* normals) const;
+};
+
+namespace {
+
+void embree_error(void* user, RTCError code, const char* str) {
+  auto* msg = static_cast<std::string*>(user);
+  if (msg->empty()) *msg = std::string("embree error ") + std::to_string(int(code)) + ": " + (str ? str : "");
+}
+
+}  // namespace
+
+DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  std::string why;
+  VG_CHECK(options.IsValid(&why), why);
+  VG_CHECK(!mesh.triangles.empty(), "DepthRenderer: mesh '" << mesh.name << "' has no triangles");
+  const int nv = mesh.num_vertices();
+  for (const auto& t : mesh.triangles)
+    for (int c = 0; c < 3; ++c)
+      VG_CHECK(t[c] >= 0 && t[c] < nv, "DepthRenderer: mesh '" << mesh.name << "' has a triangle index " << t[c]
+                                                               << " outside [0, " << nv << ")");
+  impl_->options = options;
+  impl_->name = mesh.name;
+  impl_->bounds = mesh.bounds();
+  static thread_local std::string error_message;
+  error_message.clear();
+  impl_->device = rtcNewDevice("threads=1");  // BVH build is small; rendering threads are ours (OpenMP)
+  VG_CHECK(impl_->device != nullptr, "DepthRenderer: cannot create an Embree device");
+  rtcSetDeviceErrorFunction(impl_->device, embree_error, &error_message);
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                         3 * sizeof(float), size_t(nv)));
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                            3 * sizeof(unsigned), mesh.triangles.size()));
+  VG_CHECK(vb && ib, "DepthRenderer: Embree buffer allocation failed for '" << mesh.name << "': " << error_message);
+  for (int i = 0; i < nv; ++i)
+    for (int c = 0; c < 3; ++c) vb[3 * i + c] = static_cast<float>(mesh.vertices[i][c]);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c) ib[3 * t + c] = static_cast<unsigned>(mesh.triangles[t][c]);
+  rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(impl_->scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(impl_->scene);
+  VG_CHECK(error_message.empty(), "DepthRenderer: building the BVH of '" << mesh.name << "' failed: " << error_message);
+  rtcSetDeviceErrorFunction(impl_->device, nullptr, nullptr);
+}
+
+DepthRenderer::~DepthRenderer() = default;
+DepthRenderer::DepthRenderer(DepthRenderer&&) noexcept = default;
+DepthRenderer& DepthRenderer::operator=(DepthRenderer&&) noexcept = default;
+
+const RenderOptions& DepthRenderer::options() const { return impl_->options; }
+
+void DepthRenderer::Impl::render(const Camera& camera, const Eigen::Isometry3d& world_from_object,
+                                 DepthImage* depth, std::vector<std::uint8_t>* labels,
+                                 std::vector<Eigen::Vector3f>* normals) const {
+  const CameraIntrinsics& k = camera.intrinsics;
+  k.validate();
+  const int W = k.width, H = k.height;
+  *depth = DepthImage(W, H, 0.0f);
+  if (labels) labels->assign(size_t(W) * H, std::uint8_t(PixelLabel::kNone));
+  if (normals) normals->assign(size_t(W) * H, Eigen::Vector3f::Zero());
+
+  const Eigen::Matrix3d R_wc = camera.world_from_camera.rotation();
+  const Eigen::Vector3d o_w = camera.world_from_camera.translation();
+  const Eigen::Isometry3d object_from_camera = world_from_object.inverse() * camera.world_from_camera;
+  const Eigen::Matrix3d R_oc = object_from_camera.rotation();
+  const Eigen::Vector3d o_o = object_from_camera.translation();
+  const Eigen::Matrix3d R_co = R_oc.transpose();
+  const double max_depth = options.max_depth;
+  const bool table = options.table;
+  const double table_e = options.table_half_extent;
+  // Table normal in the camera frame (world +z), for normals of table pixels.
+  const Eigen::Vector3d table_n_c = R_wc.transpose() * Eigen::Vector3d::UnitZ();
+
+  // Pixel window that can see the object: projection of the object's bounding box corners.
+  int u0 = 0, u1 = W - 1, v0 = 0, v1 = H - 1;
+  {
+    const Eigen::Isometry3d camera_from_object = object_from_camera.inverse();
+    double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
+    bool behind = false, all_behind = true;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d p = camera_from_object * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+      if (p.z() <= 1e-6) {
+        behind = true;
+        continue;
+      }
+      all_behind = false;
+      const Eigen::Vector2d px = project(k, p);
+      umin = std::min(umin, px.x()), umax = std::max(umax, px.x());
+      vmin = std::min(vmin, px.y()), vmax = std::max(vmax, px.y());
+    }
+    if (all_behind) {
+      u0 = 1, u1 = 0;  // empty window: the object is behind the camera
+    } else if (!behind) {
+      u0 = std::max(0, int(std::floor(umin)) - 1), u1 = std::min(W - 1, int(std::ceil(umax)) + 1);
+      v0 = std::max(0, int(std::floor(vmin)) - 1), v1 = std::min(H - 1, int(std::ceil(vmax)) + 1);
+    }
+  }
+
+  float* out = depth->depth.data();
+  // Table: the world-frame ray direction of pixel (u, v) is affine in u along a row, so the plane
+  // hit t = -o_z / d_z costs one division per pixel.
+  const Eigen::Vector3d du_w = R_wc.col(0) / k.fx;
+  const bool table_finite = table_e > 0;
+  const bool object_window = u0 <= u1 && v0 <= v1;
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int v = 0; v < H; ++v) {
+    float* row = out + size_t(v) * W;
+    std::uint8_t* lrow = labels ? labels->data() + size_t(v) * W : nullptr;
+    Eigen::Vector3f* nrow = normals ? normals->data() + size_t(v) * W : nullptr;
+    const double yc = (v - k.cy) / k.fy;
+    if (table) {
+      const Eigen::Vector3d d0 = R_wc * Eigen::Vector3d(-k.cx / k.fx, yc, 1.0);  // u = 0
+      const Eigen::Vector3f n_table = table_n_c.cast<float>() * (o_w.z() < 0 ? -1.0f : 1.0f);  // faces the camera
+      for (int u = 0; u < W; ++u) {
+        const double dz = d0.z() + u * du_w.z();
+        const double t = -o_w.z() / dz;
+        if (!(t > 0 && t <= max_depth)) continue;
+        if (table_finite) {
+          const double x = o_w.x() + t * (d0.x() + u * du_w.x()), y = o_w.y() + t * (d0.y() + u * du_w.y());
+          if (std::abs(x) > table_e || std::abs(y) > table_e) continue;
+        }
+        row[u] = static_cast<float>(t);
+        if (lrow) lrow[u] = std::uint8_t(PixelLabel::kTable);
+        if (nrow) nrow[u] = n_table;
+      }
+    }
+    if (!object_window || v < v0 || v > v1) continue;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    auto store_hit = [&](int u, float t, float ngx, float ngy, float ngz) {
+      row[u] = t;
+      if (lrow) lrow[u] = std::uint8_t(PixelLabel::kObject);
+      if (nrow) {
+        const Eigen::Vector3d d_c((u - k.cx) / k.fx, yc, 1.0);
+        Eigen::Vector3d n = R_co * Eigen::Vector3d(ngx, ngy, ngz);
+        if (n.dot(d_c) > 0) n = -n;
+        const double len = n.norm();
+        nrow[u] = len > 0 ? Eigen::Vector3f((n / len).cast<float>()) : Eigen::Vector3f::Zero();
+      }
+    };
+    // Object-frame direction of pixel u on this row (camera-frame direction has z = 1, so the
+    // ray parameter is the z-depth): affine in u.
+    const Eigen::Vector3d dir0 = R_oc * Eigen::Vector3d(-k.cx / k.fx, yc, 1.0);
+    const Eigen::Vector3d dir_u = R_oc.col(0) / k.fx;
+    if (options.ray_packets) {
+      for (int ub = u0; ub <= u1; ub += 8) {
+        alignas(32) RTCRayHit8 rh;
+        alignas(32) int valid[8];
+        for (int l = 0; l < 8; ++l) {
+          const int u = ub + l;
+          valid[l] = u <= u1 ? -1 : 0;
+          const Eigen::Vector3d d = dir0 + double(std::min(u, u1)) * dir_u;
+          rh.ray.org_x[l] = float(o_o.x()), rh.ray.org_y[l] = float(o_o.y()), rh.ray.org_z[l] = float(o_o.z());
+          rh.ray.dir_x[l] = float(d.x()), rh.ray.dir_y[l] = float(d.y()), rh.ray.dir_z[l] = float(d.z());
+          rh.ray.tnear[l] = 0.0f;
+          const float t_table = u <= u1 ? row[u] : 0.0f;
+          rh.ray.tfar[l] = t_table > 0 ? t_table : float(max_depth);
+          rh.ray.mask[l] = 0xFFFFFFFFu;
+          rh.ray.flags[l] = 0;
+          rh.ray.time[l] = 0.0f;
+          rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect8(valid, scene, &context, &rh);
+        for (int l = 0; l < 8; ++l)
+          if (valid[l] && rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID)
+            store_hit(ub + l, rh.ray.tfar[l], rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]);
+      }
+    } else {
+      for (int u = u0; u <= u1; ++u) {
+        const Eigen::Vector3d d = dir0 + double(u) * dir_u;
+        RTCRayHit rh;
+        rh.ray.org_x = float(o_o.x()), rh.ray.org_y = float(o_o.y()), rh.ray.org_z = float(o_o.z());
+        rh.ray.dir_x = float(d.x()), rh.ray.dir_y = float(d.y()), rh.ray.dir_z = float(d.z());
+        rh.ray.tnear = 0.0f;
+        rh.ray.tfar = row[u] > 0 ? row[u] : float(max_depth);
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.flags = 0;
+        rh.ray.time = 0.0f;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &context, &rh);
+        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) store_hit(u, rh.ray.tfar, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+      }
+    }
+  }
+}
+
+DepthImage DepthRenderer::render(const Camera& camera, const Eigen::Isometry3d& world_from_object) const {
+  DepthImage depth;
+  impl_->render(camera, world_from_object, &depth, nullptr, nullptr);
+  return depth;
+}
+
+RenderOutput DepthRenderer::render_full(const Camera& camera, const Eigen::Isometry3d& world_from_object) const {
+  RenderOutput out;
+  impl_->render(camera, world_from_object, &out.depth, &out.labels, &out.normals);
+  return out;
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,116 @@
+// Depth image → perception → voxels → encoder → multi-start MAP planning.
+#include "plan/plan_from_depth.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "core/error.h"
+#include "nn/checkpoint.h"
+#include "nn/gmm.h"
+#include "nn/model_config.h"
+
+namespace voxgrasp {
+
+namespace {
+std::string need_file(const std::string& dir, const std::string& name, const std::string& why) {
+  const std::string path = (std::filesystem::path(dir) / name).string();
+  VG_CHECK(std::filesystem::is_regular_file(path), "models: " << path << " is missing (" << why << ")");
+  return path;
+}
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+PlanModels load_plan_models(const std::string& dir, PriorKind prior,
+                            std::shared_ptr<const HandModel> hand,
+                            const HeuristicPlannerOptions& heuristic,
+                            const UniformPriorOptions& uniform) {
+  VG_CHECK(std::filesystem::is_directory(dir), "models: folder " << dir << " does not exist");
+  PlanModels m;
+  const std::string cls = need_file(dir, "classifier.h5", "the grasp success classifier");
+  CheckpointInfo info = read_checkpoint_info(cls);
+  m.classifier = std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_yaml(info.config_yaml));
+  load_checkpoint(cls, GraspSuccessNet<float>::kKind, *m.classifier);
+  m.classifier->eval();
+  m.classifier->set_requires_grad(false);
+  VG_CHECK(m.classifier->config().theta_dim == hand->grasp_dims(),
+           "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '"
+                      << hand->name() << "' has " << hand->grasp_dims());
+  switch (prior) {
+    case PriorKind::kMdn: {
+      const std::string p = need_file(dir, "mdn.h5", "needed for --prior mdn");
+      CheckpointInfo mi = read_checkpoint_info(p);
+      m.mdn = std::make_unique<Mdn<float>>(mdn_config_from_yaml(mi.config_yaml));
+      load_checkpoint(p, Mdn<float>::kKind, *m.mdn);
+      VG_CHECK(m.mdn->config().theta_dim == hand->grasp_dims(),
+               "models: " << p << " is over " << m.mdn->config().theta_dim << "-D grasps, expected "
+                          << hand->grasp_dims());
+      m.prior = std::make_unique<MdnPrior<float>>(*m.mdn);
+      break;
+    }
+    case PriorKind::kGmm: {
+      const std::string p = need_file(dir, "gmm.h5", "needed for --prior gmm");
+      Gmm gmm = load_gmm(p);
+      VG_CHECK(gmm.dim() == hand->grasp_dims(),
+               "models: " << p << " is over " << gmm.dim() << "-D grasps, expected " << hand->grasp_dims());
+      m.prior = std::make_unique<GmmPrior<float>>(std::move(gmm));
+      break;
+    }
+    case PriorKind::kUniform:
+      m.prior = std::make_unique<UniformPrior<float>>(hand, heuristic, uniform);
+      break;
+  }
+  return m;
+}
+
+bool PlanFromDepthOptions::IsValid(std::string* why) const {
+  return perception.IsValid(why) && planner.IsValid(why);
+}
+
+DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
+                          PlanModels& models, const PlanFromDepthOptions& options) {
+  std::string why;
+  VG_CHECK(options.IsValid(&why), why);
+  VG_CHECK(models.classifier && models.prior, "plan: models are not loaded");
+  const auto t0 = std::chrono::steady_clock::now();
+  DepthPlan out;
+  out.voxels = perceive_and_voxelize(depth, camera, options.perception, &out.perception);
+  out.perception_seconds = seconds_since(t0);
+
+  // The encoder, once.
+  const auto t1 = std::chrono::steady_clock::now();
+  const int g = models.classifier->config().encoder.grid;
+  VG_CHECK(g == VoxelGrid::kSize, "plan: the classifier's encoder takes " << g << "³ grids, perception makes "
+                                                                          << VoxelGrid::kSize << "³");
+  TensorF vox(Shape{1, 1, g, g, g});
+  for (int i = 0; i < VoxelGrid::kCells; ++i) vox[i] = static_cast<float>(out.voxels.cells[static_cast<size_t>(i)]);
+  TensorF features;
+  {
+    TapeF tape;
+    features = models.classifier->encode(tape.constant(vox)).value();
+  }
+  out.encoder_seconds = seconds_since(t1);
+
+  // The table in the object frame, for the collision test against the perceived geometry.
+  const Eigen::Isometry3d object_from_camera = out.perception.camera_from_object.inverse();
+  TablePlane table;
+  table.normal = object_from_camera.linear() * out.perception.table.normal;
+  table.offset = out.perception.table.offset +
+                 out.perception.table.normal.dot(out.perception.camera_from_object.translation());
+  PerceivedScene scene(out.voxels, out.perception.size, table);
+
+  out.summary = plan_grasp(hand, *models.classifier, *models.prior, features, out.perception.size,
+                           &scene, options.planner);
+  if (out.summary.status != PlanStatus::kFailed) {
+    const GraspConfig grasp = grasp_from_vector(hand, out.summary.theta, options.planner.type);
+    out.object_from_palm = grasp.object_from_palm;
+    out.joints = grasp.joints;
+    out.camera_from_palm = out.perception.camera_from_object * grasp.object_from_palm;
+    out.world_from_palm = camera.world_from_camera * out.camera_from_palm;
+  }
+  out.total_seconds = seconds_since(t0);
+  return out;
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,66 @@
+// Planning from one depth image: perception (data/perception.h, the very code of training-data
+// generation) → partial 32³ voxels in the object frame → the frozen encoder (once) → multi-start
+// MAP planning (plan/planner.h) → the plan in the object, camera and world frames.
+//
+// Models folder (as the trainer writes it; checkpoints per nn/checkpoint.h):
+//   DIR/classifier.h5    kind "classifier": the grasp success net with its frozen encoder
+//   DIR/mdn.h5           kind "mdn" (needed for --prior mdn)
+//   DIR/gmm.h5           kind "gmm" (needed for --prior gmm)
+//   DIR/autoencoder.h5   kind "autoencoder" (not read here: the classifier carries the encoder)
+//
+//   PlanModels models = load_plan_models(dir, PriorKind::kMdn, hand);
+//   DepthPlan plan = plan_from_depth(depth, camera, hand, models, options);
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+
+#include "data/camera.h"
+#include "data/depth_image.h"
+#include "data/heuristic_planner.h"
+#include "data/perception.h"
+#include "nn/grasp_net.h"
+#include "nn/mdn.h"
+#include "plan/planner.h"
+#include "plan/priors.h"
+
+namespace voxgrasp {
+
+struct PlanModels {
+  std::unique_ptr<GraspSuccessNet<float>> classifier;
+  std::unique_ptr<Mdn<float>> mdn;            // with PriorKind::kMdn
+  std::unique_ptr<GraspPrior<float>> prior;   // the chosen prior (refers to mdn for kMdn)
+};
+
+// Loads classifier.h5 and the chosen prior's file from `dir`. Throws one line naming the missing
+// or mismatched file ("models: DIR/mdn.h5 is missing (needed for --prior mdn)"). The uniform
+// prior starts from the heuristic planner with `heuristic` options.
+PlanModels load_plan_models(const std::string& dir, PriorKind prior,
+                            std::shared_ptr<const HandModel> hand,
+                            const HeuristicPlannerOptions& heuristic = {},
+                            const UniformPriorOptions& uniform = {});
+
+struct PlanFromDepthOptions {
+  PerceptionOptions perception;
+  PlannerOptions planner;
+  bool IsValid(std::string* why) const;
+};
+
+struct DepthPlan {
+  PerceptionResult perception;
+  VoxelGrid voxels;
+  PlanSummary summary;
+  Eigen::Isometry3d object_from_palm = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d camera_from_palm = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d world_from_palm = Eigen::Isometry3d::Identity();  // valid with camera.has_pose
+  Eigen::VectorXd joints;                                            // [J] all joints, radians
+  double perception_seconds = 0.0, encoder_seconds = 0.0, total_seconds = 0.0;
+};
+
+// The whole pipeline. Throws voxgrasp::Error for bad input (from perception: image/camera size
+// mismatch, no table, no object above the table).
+DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
+                          PlanModels& models, const PlanFromDepthOptions& options = {});
+
+}  // namespace voxgrasp

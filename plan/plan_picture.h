@@ -1,0 +1,23 @@
+// The planned hand drawn over the depth image from the camera's view (PNG). OpenCV stays in the .cpp.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "data/camera.h"
+#include "data/depth_image.h"
+#include "data/hand_model.h"
+
+namespace voxgrasp {
+
+// Writes an 8-bit colour PNG: the depth image as a grey ramp (black = no reading), the object's
+// points (camera frame, metres) in green, and every hand collision shape at camera_from_palm with
+// joints [J] (boxes as filled projected hulls, spheres as discs), outlined, with `title` in the
+// corner. Throws naming the path if it cannot be written.
+void write_plan_png(const std::string& path, const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                    const HandModel& hand, const Eigen::Isometry3d& camera_from_palm,
+                    const Eigen::VectorXd& joints, const std::vector<Eigen::Vector3d>& object_points,
+                    const std::string& title = "");
+
+}  // namespace voxgrasp

@@ -1,0 +1,276 @@
+// Multi-start MAP grasp planning.
+#include "plan/planner.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/random.h"
+#include "data/mesh.h"
+
+namespace voxgrasp {
+
+bool PlannerOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (starts < 1) os << "planner: starts is " << starts << ", expected >= 1";
+  else if (max_replacements < 0) os << "planner: max_replacements is " << max_replacements << ", expected >= 0";
+  else if (!(collision_tolerance >= 0.0)) os << "planner: collision_tolerance is " << collision_tolerance << ", expected >= 0";
+  else if (threads < 0) os << "planner: threads is " << threads << ", expected >= 0";
+  std::string sub;
+  if (os.str().empty() && !objective.IsValid(&sub)) os << sub;
+  if (os.str().empty() && !bounds.IsValid(&sub)) os << sub;
+  if (os.str().empty() && !lbfgsb.IsValid(&sub)) os << "planner: " << sub;
+  if (why) *why = os.str();
+  return os.str().empty();
+}
+
+void PlannerOptions::validate() const {
+  std::string why;
+  VG_CHECK(IsValid(&why), why);
+}
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSuccess: return "success";
+    case PlanStatus::kCollision: return "collision";
+    case PlanStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::string PlanSummary::str() const {
+  std::ostringstream os;
+  os << "plan " << to_string(status) << " (" << grasp_type_name(type) << "): p " << initial_probability
+     << " -> " << success_probability << ", log prior " << prior_log_density << ", cost "
+     << initial_cost << " -> " << cost << ", " << iterations << " iterations (" << total_iterations
+     << " in all), " << evaluations << " evaluations, " << starts_run << " starts ("
+     << replacements << " replacements), " << seconds * 1e3 << " ms";
+  if (!message.empty()) os << "; " << message;
+  return os.str();
+}
+
+// ---- perceived scene ----
+
+namespace {
+
+// The exposed faces of the filled cells (object frame), two triangles each, outward winding.
+TriangleMesh voxel_surface(const VoxelGrid& grid, const VoxelMapping& map) {
+  TriangleMesh mesh;
+  mesh.name = "perceived voxels";
+  const double s = map.voxel_size;
+  const int n = VoxelGrid::kSize;
+  auto filled = [&](int i, int j, int k) {
+    return VoxelGrid::in_bounds(i, j, k) && grid.at(i, j, k) != 0;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        if (!grid.at(i, j, k)) continue;
+        const Eigen::Vector3d lo = map.origin + s * Eigen::Vector3d(i, j, k);
+        for (int axis = 0; axis < 3; ++axis)
+          for (int side = 0; side < 2; ++side) {
+            Eigen::Vector3i nb(i, j, k);
+            nb[axis] += side ? 1 : -1;
+            if (filled(nb[0], nb[1], nb[2])) continue;
+            const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+            Eigen::Vector3d base = lo;
+            base[axis] += side ? s : 0.0;
+            Eigen::Vector3d e1 = Eigen::Vector3d::Zero(), e2 = Eigen::Vector3d::Zero();
+            e1[a1] = s;
+            e2[a2] = s;
+            const int v0 = mesh.num_vertices();
+            mesh.vertices.push_back(base);
+            mesh.vertices.push_back(base + e1);
+            mesh.vertices.push_back(base + e1 + e2);
+            mesh.vertices.push_back(base + e2);
+            // e1 × e2 points along +axis: keep for the + side, flip for the − side.
+            if (side) {
+              mesh.triangles.emplace_back(v0, v0 + 1, v0 + 2);
+              mesh.triangles.emplace_back(v0, v0 + 2, v0 + 3);
+            } else {
+              mesh.triangles.emplace_back(v0, v0 + 2, v0 + 1);
+              mesh.triangles.emplace_back(v0, v0 + 3, v0 + 2);
+            }
+          }
+      }
+  return mesh;
+}
+
+TablePlane table_below(const Eigen::Vector3d& size) {
+  TablePlane t;
+  t.normal = Eigen::Vector3d::UnitZ();
+  t.offset = 0.5 * size.z();
+  return t;
+}
+
+}  // namespace
+
+PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size,
+                               const TablePlane& table)
+    : table_(table) {
+  VG_CHECK(std::abs(table.normal.norm() - 1.0) < 1e-6,
+           "perceived scene: table normal has norm " << table.normal.norm() << ", expected 1");
+  TriangleMesh mesh = voxel_surface(voxels, VoxelMapping::from_size(size));
+  if (mesh.num_triangles() > 0) mesh_ = std::make_shared<const CollisionMesh>(mesh);
+}
+
+PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size)
+    : PerceivedScene(voxels, size, table_below(size)) {}
+
+HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::VectorXd& theta,
+                                        double tolerance, HandWorkspace* ws) const {
+  const GraspConfig g = grasp_from_vector(hand, theta);
+  hand.forward_kinematics(g.object_from_palm, g.joints, ws);
+  if (mesh_) return find_hand_collision(hand, *ws, *mesh_, table_, tolerance);
+  HandCollision c;
+  for (size_t s = 0; s < hand.shapes().size(); ++s) {
+    if (shape_table_height(hand.shapes()[s], ws->shape_poses[s], table_) < -tolerance) {
+      c.link = hand.shapes()[s].link;
+      c.with_table = true;
+      return c;
+    }
+  }
+  return c;
+}
+
+// ---- planning ----
+
+namespace {
+
+PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& obj,
+                    const GraspPrior<float>& prior, const GraspBounds& bounds,
+                    const PerceivedScene* scene, const PlannerOptions& opt, HandWorkspace* ws) {
+  PlanStart r;
+  r.index = index;
+  Rng rng = Rng::stream(opt.seed, static_cast<std::uint64_t>(index));
+  Eigen::VectorXd theta0 = prior.sample(opt.type, rng);
+  GraspBounds box = bounds;
+  if (prior.kind() == PriorKind::kUniform) {
+    GraspBounds support;
+    prior.support(theta0, &support.lower, &support.upper);
+    box = intersect(bounds, support);
+  }
+  r.theta0 = box.clamp(theta0);
+  Eigen::VectorXd x = r.theta0;
+  const long evals_before = obj.evaluations();
+  r.initial_probability = obj.success_probability(r.theta0);
+  LbfgsbSummary s = lbfgsb_minimize(
+      [&](const Eigen::VectorXd& t, Eigen::VectorXd* g) { return obj.evaluate(t, g); }, box.lower,
+      box.upper, &x, opt.lbfgsb);
+  r.theta = x;
+  r.status = s.status;
+  r.iterations = s.iterations;
+  r.evaluations = static_cast<int>(obj.evaluations() - evals_before);
+  r.initial_cost = s.initial_cost;
+  r.cost = s.final_cost;
+  r.probability = obj.success_probability(x);
+  r.prior_log_density = prior.log_density(x);
+  r.inside_bounds = bounds.contains(x, 1e-12);
+  if (opt.check_collisions && scene) r.collision = scene->collision(hand, x, opt.collision_tolerance, ws);
+  return r;
+}
+
+}  // namespace
+
+PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, GraspPrior<float>& prior,
+                       const Tensor<float>& features, const Eigen::Vector3d& size,
+                       const PerceivedScene* scene, const PlannerOptions& options) {
+  options.validate();
+  VG_CHECK(!options.check_collisions || scene,
+           "planner: collision checks are on but no perceived scene was given");
+  VG_CHECK(net.config().theta_dim == hand.grasp_dims(),
+           "planner: classifier takes " << net.config().theta_dim << "-D grasps, hand '"
+                                        << hand.name() << "' has " << hand.grasp_dims());
+  const auto t_start = std::chrono::steady_clock::now();
+  PlanSummary sum;
+  sum.type = options.type;
+  sum.bounds = planning_bounds(hand, size, options.bounds);
+
+  Tensor<float> sz(Shape{1, 3});
+  for (int i = 0; i < 3; ++i) sz[i] = static_cast<float>(size[i]);
+  prior.set_object(features, sz);
+  // One objective per concurrent start, made serially (construction touches the shared net).
+  std::vector<std::unique_ptr<PlanningObjective<float>>> objectives;
+  for (int i = 0; i < options.starts; ++i) {
+    objectives.push_back(std::make_unique<PlanningObjective<float>>(net, prior, options.objective));
+    objectives.back()->set_object(features, sz);
+  }
+
+  std::vector<int> pending;
+  for (int i = 0; i < options.starts; ++i) pending.push_back(i);
+  int next_index = options.starts;
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  while (!pending.empty()) {
+    std::vector<PlanStart> round(pending.size());
+    std::vector<std::string> errors(pending.size());
+#pragma omp parallel num_threads(threads)
+    {
+      HandWorkspace ws;
+#pragma omp for schedule(dynamic, 1)
+      for (int j = 0; j < static_cast<int>(pending.size()); ++j) {
+        try {
+          round[static_cast<size_t>(j)] = run_start(pending[static_cast<size_t>(j)], hand,
+                                                    *objectives[static_cast<size_t>(j)], prior,
+                                                    sum.bounds, scene, options, &ws);
+        } catch (const std::exception& e) {
+          errors[static_cast<size_t>(j)] = e.what();
+        }
+      }
+    }
+    for (const std::string& e : errors) VG_CHECK(e.empty(), e);
+    int colliding = 0;
+    for (PlanStart& r : round) {
+      if (r.collision) ++colliding;
+      sum.starts.push_back(std::move(r));
+    }
+    pending.clear();
+    const int more = std::min(colliding, options.max_replacements - sum.replacements);
+    for (int i = 0; i < more; ++i) pending.push_back(next_index++);
+    sum.replacements += more;
+  }
+
+  // The best posterior: lowest cost among collision-free results, else among all.
+  int best = -1;
+  bool best_free = false;
+  for (size_t i = 0; i < sum.starts.size(); ++i) {
+    const PlanStart& r = sum.starts[i];
+    sum.total_iterations += r.iterations;
+    sum.evaluations += r.evaluations;
+    if (!std::isfinite(r.cost)) continue;
+    const bool is_free = !r.collision;
+    if (best < 0 || (is_free && !best_free) ||
+        (is_free == best_free && r.cost < sum.starts[static_cast<size_t>(best)].cost)) {
+      best = static_cast<int>(i);
+      best_free = is_free;
+    }
+  }
+  sum.starts_run = static_cast<int>(sum.starts.size());
+  if (best < 0) {
+    sum.status = PlanStatus::kFailed;
+    sum.message = "no start gave a finite cost";
+  } else {
+    const PlanStart& r = sum.starts[static_cast<size_t>(best)];
+    sum.status = best_free ? PlanStatus::kSuccess : PlanStatus::kCollision;
+    sum.theta = r.theta;
+    sum.initial_theta = r.theta0;
+    sum.initial_probability = r.initial_probability;
+    sum.success_probability = r.probability;
+    sum.prior_log_density = r.prior_log_density;
+    sum.initial_cost = r.initial_cost;
+    sum.cost = r.cost;
+    sum.iterations = r.iterations;
+    sum.message = std::string("start ") + std::to_string(r.index) + ", L-BFGS-B " + to_string(r.status);
+    if (!best_free) {
+      sum.message += ", every start's preshape collides (link " + std::to_string(r.collision.link) +
+                     (r.collision.with_table ? " with the table)" : " with the object)");
+    }
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return sum;
+}
+
+}  // namespace voxgrasp

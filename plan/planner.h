@@ -1,0 +1,130 @@
+// Multi-start MAP grasp planning (DESIGN.md "Inference"): each start draws θ0 from the prior's
+// side or overhead component (the uniform prior: from the heuristic planner, and its support
+// ±0.05 m / ±0.05π rad around θ0 narrows the bounds), minimises
+// −log σ(logit(θ, z)) − λ log p(θ | z) with L-BFGS-B inside the planning bounds (plan/bounds.h),
+// and the best posterior (lowest cost) is kept. A result whose preshape penetrates the perceived
+// object or the table (data/hand_collision against a PerceivedScene) is replaced by a fresh start,
+// at most max_replacements times in all. Starts run in parallel (OpenMP), one objective each;
+// results do not depend on the thread count (start i uses Rng::stream(seed, i)).
+//
+//   PlannerOptions opt;  opt.type = GraspType::kOverhead;
+//   PerceivedScene scene(voxels, size, table_in_object_frame);
+//   PlanSummary s = plan_grasp(*hand, net, prior, features, size, &scene, opt);
+//   if (s) use(s.theta);  else spdlog::warn("{}", s.str());
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "data/grasp_config.h"
+#include "data/hand_collision.h"
+#include "data/hand_model.h"
+#include "data/voxel_grid.h"
+#include "nn/grasp_net.h"
+#include "plan/bounds.h"
+#include "plan/lbfgsb.h"
+#include "plan/objective.h"
+#include "plan/priors.h"
+
+namespace voxgrasp {
+
+struct PlannerOptions {
+  int starts = 4;                 // parallel starts
+  int max_replacements = 5;       // colliding results replaced by new starts, in all
+  GraspType type = GraspType::kSide;
+  ObjectiveOptions objective;     // λ
+  BoundsOptions bounds;
+  LbfgsbOptions lbfgsb = default_lbfgsb();
+  bool check_collisions = true;   // needs a PerceivedScene
+  double collision_tolerance = 0.002;  // metres of penetration tolerated
+  std::uint64_t seed = 0;
+  int threads = 0;                // 0: OpenMP's default
+
+  static LbfgsbOptions default_lbfgsb() {
+    LbfgsbOptions o;
+    o.max_iterations = 100;
+    o.max_evaluations = 250;
+    o.pgtol = 1e-5;
+    o.ftol = 1e-9;
+    return o;
+  }
+  bool IsValid(std::string* why) const;
+  void validate() const;
+};
+
+// The perceived geometry a preshape must not penetrate, in the object frame (metres): the
+// exposed faces of the filled cells of the partial voxel grid as a closed triangle surface, and
+// the table plane. (The true mesh is unknown at planning time.)
+class PerceivedScene {
+ public:
+  // voxels: the object's partial grid; size: its extent (the grid mapping); table: the table plane
+  // in the object frame.
+  PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size, const TablePlane& table);
+  // The table at z = −size.z / 2 (an object resting on it, DESIGN.md object frame).
+  PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size);
+
+  // The first colliding link of the hand at preshape θ (palm pose in the object frame).
+  HandCollision collision(const HandModel& hand, const Eigen::VectorXd& theta, double tolerance,
+                          HandWorkspace* ws) const;
+  const TablePlane& table() const { return table_; }
+  int triangles() const { return mesh_ ? mesh_->num_triangles() : 0; }
+
+ private:
+  std::shared_ptr<const CollisionMesh> mesh_;  // null for an empty grid
+  TablePlane table_;
+};
+
+// One start.
+struct PlanStart {
+  int index = 0;                  // start number (Rng stream)
+  Eigen::VectorXd theta0, theta;  // initial (projected into the bounds) and optimised, [D]
+  double initial_probability = 0.0, probability = 0.0;
+  double initial_cost = 0.0, cost = 0.0;
+  double prior_log_density = 0.0;  // at theta
+  int iterations = 0, evaluations = 0;
+  LbfgsbStatus status = LbfgsbStatus::kInvalidInput;
+  HandCollision collision;         // of theta's preshape (none when not checked)
+  bool inside_bounds = true;
+};
+
+enum class PlanStatus {
+  kSuccess,     // a collision-free optimum
+  kCollision,   // every start (replacements included) collided; the best is returned anyway
+  kFailed,      // no start produced a finite cost
+};
+const char* to_string(PlanStatus status);
+
+struct PlanSummary {
+  PlanStatus status = PlanStatus::kFailed;
+  GraspType type = GraspType::kSide;
+  Eigen::VectorXd theta;           // the plan, [D], object frame
+  Eigen::VectorXd initial_theta;   // its start
+  double initial_probability = 0.0;  // p(y=1 | θ0, z) of the chosen start
+  double success_probability = 0.0;  // p(y=1 | θ, z)
+  double prior_log_density = 0.0;    // log p(θ | z)
+  double initial_cost = 0.0, cost = 0.0;
+  int iterations = 0;               // of the chosen start
+  int total_iterations = 0;         // all starts
+  int evaluations = 0;              // objective calls, all starts
+  int starts_run = 0;
+  int replacements = 0;
+  double seconds = 0.0;
+  GraspBounds bounds;               // the planning box (before the uniform prior's narrowing)
+  std::vector<PlanStart> starts;    // every start, in start order
+  std::string message;
+
+  explicit operator bool() const { return status == PlanStatus::kSuccess; }
+  std::string str() const;
+};
+
+// Plans for one object. `features` [1, latent] (encoder output) and `size` (metres) describe it;
+// prior.set_object() is called here. `scene` may be null when options.check_collisions is false.
+// The net is put in eval mode and frozen.
+PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, GraspPrior<float>& prior,
+                       const Tensor<float>& features, const Eigen::Vector3d& size,
+                       const PerceivedScene* scene, const PlannerOptions& options = {});
+
+}  // namespace voxgrasp

@@ -1,0 +1,245 @@
+// Uniform, GMM and MDN grasp priors.
+#include "plan/priors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "core/ops_elementwise.h"
+#include "core/ops_loss.h"
+#include "core/ops_reduce.h"
+#include "core/ops_shape.h"
+#include "nn/gmm_tape.h"
+
+namespace voxgrasp {
+
+const char* prior_kind_name(PriorKind kind) {
+  switch (kind) {
+    case PriorKind::kUniform: return "uniform";
+    case PriorKind::kGmm: return "gmm";
+    case PriorKind::kMdn: return "mdn";
+  }
+  return "?";
+}
+
+PriorKind prior_kind_from_string(const std::string& name) {
+  if (name == "uniform") return PriorKind::kUniform;
+  if (name == "gmm") return PriorKind::kGmm;
+  if (name == "mdn") return PriorKind::kMdn;
+  VG_FAIL("prior: unknown kind '" << name << "', expected one of mdn, gmm, uniform");
+}
+
+template <typename T>
+void GraspPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
+                            Eigen::VectorXd* upper) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  *lower = Eigen::VectorXd::Constant(theta0.size(), -inf);
+  *upper = Eigen::VectorXd::Constant(theta0.size(), inf);
+}
+
+// ---- uniform ----
+
+bool UniformPriorOptions::IsValid(std::string* why) const {
+  if (!(position_delta > 0.0) || !(angle_delta > 0.0)) {
+    if (why) {
+      *why = "uniform prior: position_delta " + std::to_string(position_delta) + " and angle_delta " +
+             std::to_string(angle_delta) + " must be positive";
+    }
+    return false;
+  }
+  return true;
+}
+
+template <typename T>
+UniformPrior<T>::UniformPrior(std::shared_ptr<const HandModel> hand,
+                              const HeuristicPlannerOptions& heuristic,
+                              const UniformPriorOptions& options)
+    : planner_(hand, heuristic), options_(options), dims_(hand->grasp_dims()) {
+  std::string why;
+  VG_CHECK(options.IsValid(&why), why);
+  log_constant_ = -3.0 * std::log(2.0 * options.position_delta) -
+                  static_cast<double>(dims_ - 3) * std::log(2.0 * options.angle_delta);
+  constant_ = Tensor<T>(Shape{1}, static_cast<T>(log_constant_));
+}
+
+template <typename T>
+void UniformPrior<T>::set_object(const Tensor<T>& /*features*/, const Tensor<T>& size) {
+  VG_CHECK(size.size() == 3, "uniform prior: size has " << size.size() << " values, expected 3");
+  for (int i = 0; i < 3; ++i) size_[i] = static_cast<double>(size[i]);
+  VG_CHECK(size_.minCoeff() > 0.0,
+           "uniform prior: object size [" << size_.transpose() << "] m, expected positive");
+}
+
+template <typename T>
+Var<T> UniformPrior<T>::log_density(const Var<T>& theta) const {
+  VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == dims_,
+           "uniform prior: theta " << theta.shape() << ", expected [1," << dims_ << "]");
+  return theta.tape().constant(constant_);
+}
+
+template <typename T>
+Eigen::VectorXd UniformPrior<T>::sample(GraspType type, Rng& rng) const {
+  VG_CHECK(size_.minCoeff() > 0.0, "uniform prior: set_object() was not called");
+  return planner_.sample(size_, rng, static_cast<int>(type)).theta;
+}
+
+template <typename T>
+void UniformPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
+                              Eigen::VectorXd* upper) const {
+  *lower = theta0;
+  *upper = theta0;
+  for (Eigen::Index i = 0; i < theta0.size(); ++i) {
+    const double d = i < 3 ? options_.position_delta : options_.angle_delta;
+    (*lower)[i] -= d;
+    (*upper)[i] += d;
+  }
+}
+
+// ---- GMM ----
+
+template <typename T>
+GmmPrior<T>::GmmPrior(Gmm gmm) : gmm_(std::move(gmm)) {
+  VG_CHECK(!gmm_.empty(), "gmm prior: empty mixture");
+  const int k_count = gmm_.components(), d = gmm_.dim();
+  log_norm_.resize(k_count);
+  for (int k = 0; k < k_count; ++k) {
+    const Eigen::MatrixXd& l = gmm_.cholesky_factors()[static_cast<size_t>(k)];
+    Eigen::MatrixXd linv = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(d, d));
+    precisions_.push_back(linv.transpose() * linv);
+    log_norm_[k] = std::log(gmm_.weights()[k]) - l.diagonal().array().log().sum() -
+                   0.5 * d * std::log(2.0 * M_PI);
+  }
+}
+
+template <typename T>
+double GmmPrior<T>::log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const {
+  const int k_count = gmm_.components(), d = gmm_.dim();
+  VG_CHECK(theta.size() == d, "gmm prior: theta has " << theta.size() << " values, expected " << d);
+  // log p = logsumexp_k (log_norm_k − ½ δ_kᵀ P_k δ_k); d/dθ = −Σ_k r_k P_k δ_k.
+  constexpr int kMax = 8;
+  VG_CHECK(k_count <= kMax, "gmm prior: " << k_count << " components, at most " << kMax);
+  double lp[kMax];
+  Eigen::VectorXd pd[kMax];
+  double m = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < k_count; ++k) {
+    Eigen::VectorXd delta = theta - gmm_.means().row(k).transpose();
+    pd[k] = precisions_[static_cast<size_t>(k)] * delta;
+    lp[k] = log_norm_[k] - 0.5 * delta.dot(pd[k]);
+    m = std::max(m, lp[k]);
+  }
+  double s = 0.0;
+  for (int k = 0; k < k_count; ++k) s += std::exp(lp[k] - m);
+  const double out = m + std::log(s);
+  grad->setZero(d);
+  for (int k = 0; k < k_count; ++k) *grad -= std::exp(lp[k] - out) * pd[k];
+  return out;
+}
+
+template <typename T>
+Var<T> GmmPrior<T>::log_density(const Var<T>& theta) const {
+  VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == gmm_.dim(),
+           "gmm prior: theta " << theta.shape() << ", expected [1," << gmm_.dim() << "]");
+  return gmm_log_density(gmm_, theta);
+}
+
+template <typename T>
+Eigen::VectorXd GmmPrior<T>::sample(GraspType type, Rng& rng) const {
+  const int k = type == GraspType::kOverhead ? gmm_.overhead_component() : gmm_.side_component();
+  return gmm_.sample(k, rng);
+}
+
+// ---- MDN ----
+
+template <typename T>
+MdnPrior<T>::MdnPrior(Mdn<T>& mdn) : mdn_(&mdn) {
+  mdn_->eval();
+  mdn_->set_requires_grad(false);
+}
+
+template <typename T>
+void MdnPrior<T>::set_object(const Tensor<T>& features, const Tensor<T>& size) {
+  VG_CHECK(features.ndim() == 2 && features.dim(0) == 1,
+           "mdn prior: features " << features.shape() << ", expected [1, latent]");
+  Tensor<T> sz = size;
+  sz.reshape(Shape{1, size.size()});
+  Tape<T> tape;
+  {
+    NoGradGuard<T> guard(tape);
+    MdnOutput<T> out = mdn_->forward_features(tape.constant(features), tape.constant(sz));
+    logits_ = out.logits.value();
+    means_ = out.means.value();
+    log_scales_ = out.log_scales.value();
+  }
+  mixture_ = mdn_->mixtures(tape, features, sz).at(0);
+  ready_ = true;
+}
+
+template <typename T>
+Var<T> MdnPrior<T>::log_density(const Var<T>& theta) const {
+  VG_CHECK(ready_, "mdn prior: set_object() was not called");
+  Tape<T>& tape = theta.tape();
+  MdnOutput<T> out{tape.constant(logits_), tape.constant(means_), tape.constant(log_scales_)};
+  return mdn_->log_density(out, theta);
+}
+
+template <typename T>
+double MdnPrior<T>::log_density(const Eigen::VectorXd& theta) const {
+  VG_CHECK(ready_, "mdn prior: set_object() was not called");
+  return mixture_.log_density(theta);
+}
+
+template <typename T>
+double MdnPrior<T>::log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const {
+  VG_CHECK(ready_, "mdn prior: set_object() was not called");
+  const DiagonalMixture& mx = mixture_;
+  const int k_count = mx.components();
+  const Eigen::Index d = mx.means.cols();
+  VG_CHECK(theta.size() == d, "mdn prior: theta has " << theta.size() << " values, expected " << d);
+  constexpr int kMax = 16;
+  VG_CHECK(k_count <= kMax, "mdn prior: " << k_count << " components, at most " << kMax);
+  double lp[kMax];
+  double m = -std::numeric_limits<double>::infinity();
+  const double c = 0.5 * std::log(2.0 * M_PI) * static_cast<double>(d);
+  for (int k = 0; k < k_count; ++k) {
+    double q = 0.0, ls = 0.0;
+    for (Eigen::Index i = 0; i < d; ++i) {
+      const double z = (theta[i] - mx.means(k, i)) / mx.scales(k, i);
+      q += z * z;
+      ls += std::log(mx.scales(k, i));
+    }
+    lp[k] = std::log(mx.weights[k]) - 0.5 * q - ls - c;
+    m = std::max(m, lp[k]);
+  }
+  double s = 0.0;
+  for (int k = 0; k < k_count; ++k) s += std::exp(lp[k] - m);
+  const double out = m + std::log(s);
+  grad->setZero(d);
+  for (int k = 0; k < k_count; ++k) {
+    const double r = std::exp(lp[k] - out);
+    for (Eigen::Index i = 0; i < d; ++i) {
+      const double sc = mx.scales(k, i);
+      (*grad)[i] -= r * (theta[i] - mx.means(k, i)) / (sc * sc);
+    }
+  }
+  return out;
+}
+
+template <typename T>
+Eigen::VectorXd MdnPrior<T>::sample(GraspType type, Rng& rng) const {
+  VG_CHECK(ready_, "mdn prior: set_object() was not called");
+  const int k = type == GraspType::kOverhead ? mixture_.overhead_component()
+                                             : mixture_.side_component();
+  return mixture_.sample(k, rng);
+}
+
+template class GraspPrior<float>;
+template class GraspPrior<double>;
+template class UniformPrior<float>;
+template class UniformPrior<double>;
+template class GmmPrior<float>;
+template class GmmPrior<double>;
+template class MdnPrior<float>;
+template class MdnPrior<double>;
+
+}  // namespace voxgrasp

@@ -1,0 +1,142 @@
+// Grasp priors p(θ | z) for MAP inference (DESIGN.md "Inference"): uniform, GMM and MDN.
+//
+// Each prior gives, for the current object,
+//   * log p(θ | z) on the tape for θ [1, D] (a one-element Var, differentiable in θ), and in
+//     plain double;
+//   * an initial θ drawn from its side or overhead component;
+//   * the box its support imposes around a start (the uniform prior only; others: unbounded).
+//
+//   MdnPrior<float> prior(mdn);                  // mdn: trained Mdn<float>, eval mode
+//   prior.set_object(features, size);            // features [1, latent], size [1, 3] metres
+//   Eigen::VectorXd theta0 = prior.sample(GraspType::kSide, rng);
+//   Var<float> lp = prior.log_density(tape.input(theta));   // [1]
+//
+// Uniform prior: the start comes from the heuristic planner (data/heuristic_planner.h) and the
+// support is start ± position_delta (metres, palm x, y, z) and ± angle_delta (radians, palm
+// orientation and preshape joints); log p = −Σ log(2·delta_i), constant inside (zero gradient).
+//
+// Thread safety: after set_object(), log_density / sample / support may be called from several
+// threads at once, each with its own tape and Rng.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/random.h"
+#include "core/tape.h"
+#include "data/grasp_config.h"
+#include "data/heuristic_planner.h"
+#include "nn/gmm.h"
+#include "nn/mdn.h"
+
+namespace voxgrasp {
+
+enum class PriorKind { kUniform, kGmm, kMdn };
+const char* prior_kind_name(PriorKind kind);                // "uniform", "gmm", "mdn"
+PriorKind prior_kind_from_string(const std::string& name);  // throws listing the names
+
+template <typename T>
+class GraspPrior {
+ public:
+  virtual ~GraspPrior() = default;
+  virtual PriorKind kind() const = 0;
+  // The object: encoder features [1, latent] and size [1, 3] (metres). Call before anything else.
+  virtual void set_object(const Tensor<T>& features, const Tensor<T>& size) = 0;
+  // log p(θ | z) for theta [1, D] on theta's tape -> [1].
+  virtual Var<T> log_density(const Var<T>& theta) const = 0;
+  virtual double log_density(const Eigen::VectorXd& theta) const = 0;
+  // log p(θ | z) and its gradient d/dθ into *grad (resized to D), analytically in double.
+  virtual double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const = 0;
+  // One initial θ [D] from the component of `type`.
+  virtual Eigen::VectorXd sample(GraspType type, Rng& rng) const = 0;
+  // Box of the prior's support around the start θ0 (±infinity when unbounded).
+  virtual void support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
+                       Eigen::VectorXd* upper) const;
+};
+
+struct UniformPriorOptions {
+  double position_delta = 0.05;         // metres
+  double angle_delta = 0.05 * M_PI;     // radians
+  bool IsValid(std::string* why) const;
+};
+
+template <typename T>
+class UniformPrior : public GraspPrior<T> {
+ public:
+  UniformPrior(std::shared_ptr<const HandModel> hand, const HeuristicPlannerOptions& heuristic = {},
+               const UniformPriorOptions& options = {});
+  PriorKind kind() const override { return PriorKind::kUniform; }
+  void set_object(const Tensor<T>& features, const Tensor<T>& size) override;
+  Var<T> log_density(const Var<T>& theta) const override;
+  double log_density(const Eigen::VectorXd& theta) const override { return log_constant_; }
+  double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const override {
+    grad->setZero(theta.size());
+    return log_constant_;
+  }
+  Eigen::VectorXd sample(GraspType type, Rng& rng) const override;
+  void support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
+               Eigen::VectorXd* upper) const override;
+
+ private:
+  HeuristicPlanner planner_;
+  UniformPriorOptions options_;
+  int dims_;
+  double log_constant_;
+  Eigen::Vector3d size_ = Eigen::Vector3d::Zero();
+  Tensor<T> constant_;
+};
+
+// The GMM prior (object-independent): component overhead_component() for overhead starts,
+// side_component() for side ones.
+template <typename T>
+class GmmPrior : public GraspPrior<T> {
+ public:
+  explicit GmmPrior(Gmm gmm);
+  PriorKind kind() const override { return PriorKind::kGmm; }
+  void set_object(const Tensor<T>&, const Tensor<T>&) override {}
+  Var<T> log_density(const Var<T>& theta) const override;
+  double log_density(const Eigen::VectorXd& theta) const override { return gmm_.log_density(theta); }
+  double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const override;
+  Eigen::VectorXd sample(GraspType type, Rng& rng) const override;
+  const Gmm& gmm() const { return gmm_; }
+
+ private:
+  Gmm gmm_;
+  std::vector<Eigen::MatrixXd> precisions_;  // Σ_k⁻¹
+  Eigen::VectorXd log_norm_;                 // log w_k − ½ log det(2π Σ_k)
+};
+
+// The MDN prior: the mixture is computed once per object in set_object() and enters the tape as
+// constants (only θ gets a gradient).
+template <typename T>
+class MdnPrior : public GraspPrior<T> {
+ public:
+  // `mdn` must outlive the prior; it is put in eval mode and frozen.
+  explicit MdnPrior(Mdn<T>& mdn);
+  PriorKind kind() const override { return PriorKind::kMdn; }
+  void set_object(const Tensor<T>& features, const Tensor<T>& size) override;
+  Var<T> log_density(const Var<T>& theta) const override;
+  double log_density(const Eigen::VectorXd& theta) const override;
+  double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const override;
+  Eigen::VectorXd sample(GraspType type, Rng& rng) const override;
+  const DiagonalMixture& mixture() const { return mixture_; }
+
+ private:
+  Mdn<T>* mdn_;
+  Tensor<T> logits_, means_, log_scales_;  // [1, K], [1, K·D], [1, K·D]
+  DiagonalMixture mixture_;
+  bool ready_ = false;
+};
+
+extern template class GraspPrior<float>;
+extern template class GraspPrior<double>;
+extern template class UniformPrior<float>;
+extern template class UniformPrior<double>;
+extern template class GmmPrior<float>;
+extern template class GmmPrior<double>;
+extern template class MdnPrior<float>;
+extern template class MdnPrior<double>;
+
+}  // namespace voxgrasp

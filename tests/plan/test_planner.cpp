@@ -1,0 +1,397 @@
+// Multi-start planning on a small classifier trained in the test on synthetic data in which the
+// success probability depends smoothly on θ (CI stand-in for a trained model): planning raises the
+// probability from its initialisation, stays inside its bounds, and replaces colliding results.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "core/ops_reduce.h"
+#include "data/hand_model.h"
+#include "data/heuristic_planner.h"
+#include "nn/gmm.h"
+#include "nn/optim.h"
+#include "plan/planner.h"
+
+using namespace voxgrasp;
+
+namespace {
+
+std::shared_ptr<const HandModel> allegro() {
+  return HandModel::load(std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro.yaml");
+}
+
+const Eigen::Vector3d kSize(0.08, 0.06, 0.16);
+
+// Synthetic truth: log-odds 3.5 − ¼ Σ ((θ_i − c_i) / w_i)², c the mean heuristic side grasp and w
+// the per-entry spread (so the log-odds of the heuristic samples spread around 0).
+struct Truth {
+  Eigen::VectorXd c, w;
+  double logit(const Eigen::VectorXd& t) const {
+    return 3.5 - 0.25 * ((t - c).array() / w.array()).square().sum();
+  }
+};
+
+struct Trained {
+  std::shared_ptr<const HandModel> hand = allegro();
+  GraspNetConfig cfg;
+  std::unique_ptr<GraspSuccessNet<float>> net;
+  TensorF features;
+  Truth truth;
+  Eigen::MatrixXd data;   // [N, 14] training θ
+  Eigen::VectorXd labels; // [N]
+
+  Trained() {
+    cfg = GraspNetConfig::small();
+    cfg.norm = NormKind::None;
+    cfg.config_widths = {24, 16};
+    cfg.head_widths = {24, 12};
+    net = std::make_unique<GraspSuccessNet<float>>(cfg);
+    Rng rng(101);
+    features = TensorF(Shape{1, cfg.encoder.latent});
+    for (Index i = 0; i < features.size(); ++i) features[i] = static_cast<float>(rng.normal());
+    HeuristicPlanner heur(hand);
+    const int n = 4096;
+    data.resize(n, 14);
+    for (int i = 0; i < n; ++i) data.row(i) = heur.sample(kSize, rng, 0).theta.transpose();
+    truth.c = data.colwise().mean().transpose();
+    truth.w = (data.rowwise() - truth.c.transpose()).array().square().colwise().mean().sqrt().transpose();
+    labels.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double p = 1.0 / (1.0 + std::exp(-truth.logit(data.row(i).transpose())));
+      labels[i] = rng.bernoulli(p) ? 1.0 : 0.0;
+    }
+    train(rng);
+    net->eval();
+  }
+
+  void train(Rng& rng) {
+    AdamOptions ao;
+    ao.lr = 3e-3;
+    Adam<float> opt(net->trainable_parameters(), ao);
+    const int n = static_cast<int>(data.rows()), b = 128;
+    TapeF tape;
+    TensorF feat(Shape{b, cfg.encoder.latent}), size(Shape{b, 3}), theta(Shape{b, 14}), y(Shape{b, 1});
+    for (int r = 0; r < b; ++r) {
+      for (int j = 0; j < cfg.encoder.latent; ++j) feat[r * cfg.encoder.latent + j] = features[j];
+      for (int j = 0; j < 3; ++j) size[r * 3 + j] = static_cast<float>(kSize[j]);
+    }
+    net->train();
+    for (int step = 0; step < 2500; ++step) {
+      for (int r = 0; r < b; ++r) {
+        const int i = static_cast<int>(rng.integer(0, n - 1));
+        for (int j = 0; j < 14; ++j) theta[r * 14 + j] = static_cast<float>(data(i, j));
+        y[r] = static_cast<float>(labels[i]);
+      }
+      tape.clear();
+      opt.zero_grad();
+      Var<float> loss = net->loss(
+          net->forward_features(tape.constant(feat), tape.constant(size), tape.constant(theta)),
+          tape.constant(y));
+      tape.backward(loss);
+      opt.step();
+    }
+  }
+};
+
+Trained& trained() {
+  static Trained t;
+  return t;
+}
+
+}  // namespace
+
+// The toy model learned something: its probability correlates with the truth on held-out θ.
+TEST(PlanPlanner, ToyClassifierLearnsTheTruth) {
+  Trained& t = trained();
+  GmmPrior<float> dummy(Gmm(Eigen::VectorXd::Ones(1), t.truth.c.transpose(),
+                            {Eigen::MatrixXd::Identity(14, 14)}));
+  PlanningObjective<float> obj(*t.net, dummy);
+  TensorF sz(Shape{1, 3}, std::vector<float>{0.08f, 0.06f, 0.16f});
+  obj.set_object(t.features, sz);
+  EXPECT_TRUE(obj.fused());
+  Rng rng(5);
+  HeuristicPlanner heur(t.hand);
+  double good = 0, bad = 0;
+  int ng = 0, nb = 0;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::VectorXd th = heur.sample(kSize, rng, 0).theta;
+    const double p = obj.success_probability(th);
+    if (t.truth.logit(th) > 0.5) { good += p; ++ng; }
+    if (t.truth.logit(th) < -1.5) { bad += p; ++nb; }
+  }
+  ASSERT_GT(ng, 10);
+  ASSERT_GT(nb, 10);
+  EXPECT_GT(good / ng, bad / nb + 0.2) << "mean p on good " << good / ng << ", on bad " << bad / nb;
+}
+
+// Acceptance 3 with the uniform prior (starts from the heuristic planner, box ±0.05 m / ±0.05π).
+TEST(PlanPlanner, UniformPriorRaisesProbabilityInsideBounds) {
+  Trained& t = trained();
+  UniformPrior<float> prior(t.hand);
+  PlannerOptions opt;
+  opt.check_collisions = false;
+  opt.starts = 4;
+  int raised = 0, total = 0;
+  for (int run = 0; run < 10; ++run) {
+    opt.seed = 1000 + run;
+    PlanSummary s = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, nullptr, opt);
+    ASSERT_TRUE(s) << s.str();
+    EXPECT_EQ(s.starts_run, 4);
+    EXPECT_TRUE(s.bounds.contains(s.theta, 1e-12));
+    for (const PlanStart& r : s.starts) {
+      ++total;
+      EXPECT_TRUE(r.inside_bounds);
+      // The uniform prior's support: within ±0.05 m / ±0.05π of the (unclamped) start.
+      Eigen::VectorXd lo, hi;
+      prior.support(r.theta0, &lo, &hi);
+      EXPECT_TRUE(((r.theta.array() >= lo.array() - 1e-9) && (r.theta.array() <= hi.array() + 1e-9)).all());
+      EXPECT_GE(r.probability, r.initial_probability - 1e-6);  // constant prior: descent on −log p
+      if (r.probability > r.initial_probability + 1e-4) ++raised;
+    }
+    EXPECT_GE(s.success_probability, s.initial_probability);
+  }
+  EXPECT_GE(raised, 0.9 * total) << raised << " of " << total << " starts raised p";
+}
+
+// Acceptance 3 with a GMM prior fitted to the grasps the truth deems good.
+TEST(PlanPlanner, GmmPriorRaisesProbabilityInsideBounds) {
+  Trained& t = trained();
+  std::vector<int> rows;
+  for (int i = 0; i < t.data.rows(); ++i)
+    if (t.labels[i] > 0.5) rows.push_back(i);
+  Eigen::MatrixXd good(rows.size(), 14);
+  for (size_t i = 0; i < rows.size(); ++i) good.row(static_cast<Index>(i)) = t.data.row(rows[i]);
+  GmmOptions go;
+  go.restarts = 2;
+  GmmPrior<float> prior(Gmm::fit(good, go));
+  PlannerOptions opt;
+  opt.check_collisions = false;
+  int raised = 0, total = 0;
+  for (int run = 0; run < 8; ++run) {
+    opt.seed = 2000 + run;
+    PlanSummary s = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, nullptr, opt);
+    ASSERT_TRUE(s) << s.str();
+    for (const PlanStart& r : s.starts) {
+      ++total;
+      EXPECT_TRUE(r.inside_bounds);
+      EXPECT_TRUE(s.bounds.contains(r.theta, 1e-12));
+      EXPECT_LE(r.cost, r.initial_cost + 1e-9);
+      if (r.probability > r.initial_probability + 1e-4) ++raised;
+    }
+  }
+  EXPECT_GE(raised, 0.9 * total) << raised << " of " << total << " starts raised p";
+}
+
+TEST(PlanPlanner, DeterministicForASeedWhateverTheThreads) {
+  Trained& t = trained();
+  UniformPrior<float> prior(t.hand);
+  PlannerOptions opt;
+  opt.check_collisions = false;
+  opt.seed = 77;
+  opt.threads = 1;
+  PlanSummary a = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, nullptr, opt);
+  opt.threads = 2;
+  PlanSummary b = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, nullptr, opt);
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+}
+
+namespace {
+// A solid box of cells filling the central part of the grid.
+VoxelGrid box_grid() {
+  VoxelGrid g;
+  for (int i = 8; i < 24; ++i)
+    for (int j = 10; j < 22; ++j)
+      for (int k = 3; k < 29; ++k) g.at(i, j, k) = 1;
+  return g;
+}
+}  // namespace
+
+TEST(PlanPlanner, PerceivedSceneCollisions) {
+  auto hand = allegro();
+  TablePlane low;
+  low.offset = 5.0;  // z = −5 m: out of the way
+  PerceivedScene scene(box_grid(), kSize, low);
+  EXPECT_GT(scene.triangles(), 0);
+  HandWorkspace ws;
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
+  for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+  // Palm at the object's centre: collides with the object.
+  HandCollision c = scene.collision(*hand, theta, 0.002, &ws);
+  EXPECT_TRUE(c);
+  EXPECT_FALSE(c.with_table);
+  // Far above the object: free.
+  theta[2] = 0.6;
+  EXPECT_FALSE(scene.collision(*hand, theta, 0.002, &ws));
+  // Far beside the object but below the table: collides with the table.
+  theta[0] = 0.5;
+  theta[2] = -0.3;
+  PerceivedScene resting(box_grid(), kSize);  // table at z = −size.z / 2
+  c = resting.collision(*hand, theta, 0.002, &ws);
+  EXPECT_TRUE(c);
+  EXPECT_TRUE(c.with_table);
+  // An empty grid keeps the table.
+  PerceivedScene empty(VoxelGrid{}, kSize);
+  EXPECT_EQ(empty.triangles(), 0);
+  EXPECT_TRUE(empty.collision(*hand, theta, 0.002, &ws));
+}
+
+// Every start collides (a table above everything): 5 replacements, status kCollision.
+TEST(PlanPlanner, CollidingResultsAreReplacedAtMostFiveTimes) {
+  Trained& t = trained();
+  UniformPrior<float> prior(t.hand);
+  TablePlane high;
+  high.normal = Eigen::Vector3d::UnitZ();
+  high.offset = -5.0;  // the plane z = 5 m: every link is below it
+  PerceivedScene scene(box_grid(), kSize, high);
+  PlannerOptions opt;
+  opt.seed = 3;
+  PlanSummary s = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &scene, opt);
+  EXPECT_EQ(s.status, PlanStatus::kCollision) << s.str();
+  EXPECT_FALSE(s);
+  EXPECT_EQ(s.replacements, 5);
+  EXPECT_EQ(s.starts_run, 9);
+  // A realistic scene: the chosen result is collision-free when the status says so.
+  PerceivedScene real(box_grid(), kSize);
+  PlanSummary r = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &real, opt);
+  EXPECT_LE(r.replacements, 5);
+  EXPECT_EQ(r.starts_run, 4 + r.replacements);
+  if (r) {
+    HandWorkspace ws;
+    EXPECT_FALSE(real.collision(*t.hand, r.theta, opt.collision_tolerance, &ws));
+  }
+}
+
+TEST(PlanPlanner, RejectsBadOptions) {
+  Trained& t = trained();
+  UniformPrior<float> prior(t.hand);
+  PlannerOptions opt;
+  opt.starts = 0;
+  EXPECT_THROW(plan_grasp(*t.hand, *t.net, prior, t.features, kSize, nullptr, opt), Error);
+  opt.starts = 2;
+  EXPECT_THROW(plan_grasp(*t.hand, *t.net, prior, t.features, kSize, nullptr, opt), Error);  // no scene
+}
+
+// ---- the depth-image pipeline ----
+
+#include <filesystem>
+
+#include "data/perception.h"
+#include "data/primitives.h"
+#include "data/renderer.h"
+#include "nn/checkpoint.h"
+#include "plan/plan_from_depth.h"
+#include "plan/plan_picture.h"
+
+namespace {
+
+// A 12 x 8 x 14 cm box on the table seen from 0.7 m at 50° elevation (noise-free); with
+// `visible` false the box is placed far outside the view (table only).
+struct DepthScene {
+  Camera camera;
+  DepthImage depth;
+  explicit DepthScene(bool visible = true) {
+    const Eigen::Vector3d size(0.12, 0.08, 0.14);
+    DepthRenderer renderer(make_box(size));
+    const double e = 50 * M_PI / 180;
+    const Eigen::Vector3d target(0, 0, 0.07);
+    camera.world_from_camera = look_at(target + 0.7 * Eigen::Vector3d(std::cos(e), 0.0, std::sin(e)), target);
+    camera.has_pose = true;
+    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+    world_from_object.translation() = visible ? Eigen::Vector3d(0, 0, 0.07) : Eigen::Vector3d(50, 50, 0.07);
+    depth = renderer.render_full(camera, world_from_object).depth;
+  }
+};
+
+// Our RANSAC table fit: the PCL one (PerceptionOptions' current default) crashes in this build
+// (heap corruption inside pcl::RandomSampleConsensus, reported to the integrator).
+PlanFromDepthOptions ransac_options() {
+  PlanFromDepthOptions o;
+  o.perception.plane_method = PlaneMethod::kRansac;
+  return o;
+}
+
+// Small random-weight models for a 32³ grid, saved as the models folder layout.
+std::string write_small_models(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("voxgrasp_plan_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  GraspNetConfig gc = GraspNetConfig::small();
+  gc.encoder.grid = 32;
+  GraspSuccessNet<float> net(gc);
+  save_checkpoint((dir / "classifier.h5").string(), GraspSuccessNet<float>::kKind, net.config_yaml(), net);
+  MdnConfig mc = MdnConfig::small();
+  mc.encoder.grid = 32;
+  Mdn<float> mdn(mc);
+  save_checkpoint((dir / "mdn.h5").string(), Mdn<float>::kKind, mdn.config_yaml(), mdn);
+  return dir.string();
+}
+
+}  // namespace
+
+TEST(PlanFromDepth, PlansFromARenderedImage) {
+  auto hand = allegro();
+  const DepthScene scene;
+  const std::string dir = write_small_models("ok");
+  PlanModels models = load_plan_models(dir, PriorKind::kMdn, hand);
+  const PlanFromDepthOptions opt = ransac_options();
+  DepthPlan plan = plan_from_depth(scene.depth, scene.camera, *hand, models, opt);
+  ASSERT_NE(plan.summary.status, PlanStatus::kFailed) << plan.summary.str();
+  EXPECT_NEAR(plan.perception.size.z(), 0.14, 0.02);
+  EXPECT_GT(plan.voxels.count(), 50);
+  EXPECT_TRUE(plan.summary.bounds.contains(plan.summary.theta, 1e-12));
+  // The palm poses in the three frames agree.
+  const Eigen::Isometry3d w = scene.camera.world_from_camera * plan.perception.camera_from_object *
+                              plan.object_from_palm;
+  EXPECT_LT((w.matrix() - plan.world_from_palm.matrix()).norm(), 1e-9);
+  EXPECT_EQ(plan.joints.size(), hand->num_joints());
+  const std::string png = dir + "/plan.png";
+  write_plan_png(png, scene.depth, scene.camera.intrinsics, *hand, plan.camera_from_palm, plan.joints,
+                 plan.perception.object_points, "test");
+  EXPECT_TRUE(std::filesystem::file_size(png) > 1000);
+}
+
+TEST(PlanFromDepth, BadInputGivesOneClearError) {
+  auto hand = allegro();
+  const std::string dir = write_small_models("bad");
+  // Models missing from the folder.
+  const std::string empty = dir + "/empty";
+  std::filesystem::create_directories(empty);
+  try {
+    load_plan_models(empty, PriorKind::kMdn, hand);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("classifier.h5 is missing"), std::string::npos) << e.what();
+  }
+  try {
+    load_plan_models(dir, PriorKind::kGmm, hand);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("gmm.h5 is missing"), std::string::npos) << e.what();
+  }
+  PlanModels models = load_plan_models(dir, PriorKind::kMdn, hand);
+  const PlanFromDepthOptions opt = ransac_options();
+  // No object above the table.
+  const DepthScene table_only(false);
+  try {
+    plan_from_depth(table_only.depth, table_only.camera, *hand, models, opt);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no object"), std::string::npos) << e.what();
+  }
+  // A camera that does not match the image.
+  const DepthScene scene;
+  Camera wrong = scene.camera;
+  wrong.intrinsics.width = 640;
+  wrong.intrinsics.height = 480;
+  wrong.intrinsics.cx = 320;
+  wrong.intrinsics.cy = 240;
+  try {
+    plan_from_depth(scene.depth, wrong, *hand, models, opt);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("640x480"), std::string::npos) << e.what();
+  }
+}

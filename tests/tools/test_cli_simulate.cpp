@@ -1,0 +1,73 @@
+// CLI smoke tests of `voxgrasp simulate`: a rendered primitive scene, a grasp JSON, the verdict
+// and the picture; a 13-value grasp JSON fails with one clear line.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string output;
+};
+
+CliRun run(const std::string& args) {
+  std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + std::string(VOXGRASP_BIN_DIR) +
+                    "/voxgrasp " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  CliRun r{-1, ""};
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(CliSimulate, SimulatesAGraspOnARenderedScene) {
+  fs::path dir = fs::path(::testing::TempDir()) / "vg_cli_simulate";
+  fs::remove_all(dir);
+  CliRun render = run("render --primitive cylinder --seed 1 --no-noise --out " + dir.string());
+  ASSERT_EQ(render.exit_code, 0) << render.output;
+  // Overhead grasp above the object frame's origin (palm normal down: pitch = pi/2).
+  fs::path grasp = dir / "grasp.json";
+  std::ofstream(grasp) << R"({"hand": "allegro_right", "type": 1,
+      "config": [-0.03, 0, 0.3, 0, 1.5707963, 0, 0, 0, 0, 0, 0, 0, 1.2, 0.2]})";
+  CliRun sim = run("simulate --grasp " + grasp.string() + " --scene " + dir.string() + " --frame mesh");
+  EXPECT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_NE(sim.output.find("outcome: "), std::string::npos) << sim.output;
+  EXPECT_TRUE(fs::exists(dir / "simulate.png")) << sim.output;
+
+  std::ofstream(dir / "bad.json") << R"({"config": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]})";
+  CliRun bad = run("simulate --grasp " + (dir / "bad.json").string() + " --scene " + dir.string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("config has 13 values, expected 14"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliDatagenGrasps, WritesAGraspSet) {
+  fs::path dir = fs::path(::testing::TempDir()) / "vg_cli_datagen_grasps";
+  fs::remove_all(dir);
+  CliRun r = run("datagen grasps --out " + (dir / "grasps.h5").string() +
+                 " --set views_per_object=1 --set grasps_per_view=4 --set objects.primitives=2");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("datagen grasps: 8 grasps"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "grasps.h5"));
+  CliRun bad = run("datagen grasps --out " + (dir / "g2.h5").string() + " --set grasps_per_vew=4");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("grasps_per_vew"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace

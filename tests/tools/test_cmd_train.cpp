@@ -1,0 +1,176 @@
+// End to end at toy size with the real binary: `voxgrasp train` for the autoencoder, classifier,
+// MDN and GMM (configs/train/small/*.yaml with the data and output replaced), `voxgrasp evaluate`
+// printing its tables, SIGINT + --resume, and bad input giving one clear error line each.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "../train/toy_data.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;
+};
+
+Result voxgrasp(const std::string& args) {
+  const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + std::string(VOXGRASP_BIN_DIR) +
+                          "/voxgrasp " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  Result r{-1, ""};
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+class TrainCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("vg_cli_train_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    voxgrasp::test::write_toy_reconstruction(path("rec.h5"), 8, 3, 1);
+    voxgrasp::test::write_toy_grasps(path("grasps.h5"), 8, 30, 2);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  // `voxgrasp train` on a small config with this test's data and output folder.
+  std::string train_args(const std::string& model, const std::string& extra = "") const {
+    std::string data = model == "autoencoder" ? path("rec.h5") : path("grasps.h5");
+    std::string a = "train -q --config configs/train/small/" + model + ".yaml --set data=" + data +
+                    " --out " + path("models") + " --set epochs=2";
+    if (model == "gmm") a = "train -q --config configs/train/small/gmm.yaml --set data=" + data + " --out " + path("models");
+    if (model == "classifier" || model == "mdn") a += " --set encoder=" + path("models/autoencoder.h5");
+    return a + " " + extra;
+  }
+  std::string eval_args(const std::string& model) const {
+    std::string data = model == "autoencoder" ? path("rec.h5") : path("grasps.h5");
+    return "evaluate --config configs/train/small/" + model + ".yaml --set data=" + data + " --set out=" +
+           path("models") + (model == "classifier" || model == "mdn" ? " --set encoder=" + path("models/autoencoder.h5") : "");
+  }
+  fs::path dir_;
+};
+
+TEST_F(TrainCli, TrainsAllFourModelsAndEvaluates) {
+  for (const char* model : {"autoencoder", "classifier", "mdn", "gmm"}) {
+    Result r = voxgrasp(train_args(model));
+    ASSERT_EQ(r.exit_code, 0) << model << ":\n" << r.output;
+    EXPECT_TRUE(fs::exists(path("models/" + std::string(model) + ".h5"))) << model;
+    EXPECT_TRUE(fs::exists(path("models/" + std::string(model) + "/config.yaml"))) << model;
+  }
+  EXPECT_TRUE(fs::exists(path("models/classifier/curves.png")));
+
+  Result r = voxgrasp(eval_args("classifier"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* row : {"Both", "Side", "Overhead", "accuracy", "precision", "recall", "F1",
+                          "expected calibration error"})
+    EXPECT_TRUE(contains(r.output, row)) << row << " missing in:\n" << r.output;
+  EXPECT_TRUE(contains(r.output, "test objects")) << r.output;
+  EXPECT_TRUE(fs::exists(path("models/classifier/reliability.png")));
+  std::printf("%s", r.output.c_str());  // the table, for whoever reads the test log
+
+  r = voxgrasp(eval_args("classifier") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "\"table\": {\"Both\": {\"count\": ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "\"ece\": ")) << r.output;
+
+  r = voxgrasp(eval_args("autoencoder"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "voxels: accuracy")) << r.output;
+  EXPECT_TRUE(contains(r.output, "F1")) << r.output;
+  for (const char* model : {"mdn", "gmm"}) {
+    r = voxgrasp(eval_args(model) + " --json");
+    ASSERT_EQ(r.exit_code, 0) << model << ":\n" << r.output;
+    EXPECT_TRUE(contains(r.output, "\"mean_nll\": ")) << r.output;
+  }
+  // --model / --data form, every row.
+  r = voxgrasp("evaluate --model " + path("models/gmm.h5") + " --data " + path("grasps.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "mean negative log-likelihood")) << r.output;
+  EXPECT_TRUE(contains(r.output, "all rows")) << r.output;
+}
+
+TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
+  ASSERT_EQ(voxgrasp(train_args("autoencoder")).exit_code, 0);
+  // A long classifier run: interrupt it once its first checkpoint exists.
+  const std::string log = path("int.log");
+  const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && exec " + std::string(VOXGRASP_BIN_DIR) +
+                          "/voxgrasp " + train_args("classifier", "--set epochs=100000 --set batch_size=4") + " > " + log +
+                          " 2>&1";
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path last = path("models/classifier/checkpoints/last.h5");
+  for (int i = 0; i < 600 && !fs::exists(last); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(fs::exists(last)) << "no checkpoint after 60 s";
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::ifstream in(log);
+  std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << out;
+  EXPECT_TRUE(contains(out, "interrupted; resume with --resume")) << out;
+  EXPECT_FALSE(fs::exists(path("models/classifier.h5")));
+  // Resume with a shorter run so it finishes: the loop position is kept, the epoch count is the config's.
+  Result r = voxgrasp(train_args("classifier", "--set epochs=3 --set batch_size=4 --resume"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(path("models/classifier.h5"))) << r.output;
+}
+
+TEST_F(TrainCli, BadInputGivesOneErrorLine) {
+  Result r = voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("none.h5") + " --out " + path("m"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "voxgrasp: error: ") && contains(r.output, "none.h5") && contains(r.output, "no such file"))
+      << r.output;
+
+  r = voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("rec.h5") + " --out " + path("m"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "has no dataset 'voxels'")) << r.output;
+
+  r = voxgrasp("train --config configs/train/small/gmm.yaml --set model=resnet --out " + path("m"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "key 'model' is 'resnet'")) << r.output;
+
+  r = voxgrasp("train --config configs/train/small/classifier.yaml --set optimizer.betta1=0.8 --out " + path("m"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "optimizer.betta1")) << r.output;
+
+  r = voxgrasp("train --config configs/train/small/classifier.yaml --set epochs=many --out " + path("m"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "'epochs'") && contains(r.output, "integer")) << r.output;
+
+  ASSERT_EQ(voxgrasp(train_args("gmm")).exit_code, 0);
+  r = voxgrasp(train_args("classifier", "--set encoder=" + path("models/gmm.h5")));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "is a 'gmm' checkpoint, expected 'autoencoder'")) << r.output;
+
+  r = voxgrasp("evaluate --model " + path("models/gmm.h5") + " --data " + path("rec.h5"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "has no dataset 'voxels'")) << r.output;
+}
+
+}  // namespace

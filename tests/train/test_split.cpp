@@ -1,0 +1,93 @@
+// Splits by object: no object in two parts, deterministic per seed, recorded and read back.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "core/error.h"
+#include "train/dataset_split.h"
+
+namespace voxgrasp {
+namespace {
+
+std::vector<std::int32_t> objects_of_rows(int objects, int per) {
+  std::vector<std::int32_t> v;
+  for (int r = 0; r < per; ++r)
+    for (int o = 0; o < objects; ++o) v.push_back(o * 3 + 1);  // non-contiguous ids, interleaved rows
+  return v;
+}
+
+TEST(Split, NoObjectInTwoPartsAndEveryRowOnce) {
+  const auto obj = objects_of_rows(20, 5);
+  SplitOptions opt;
+  opt.test_fraction = 0.2;
+  opt.val_fraction = 0.1;
+  opt.seed = 3;
+  DatasetSplit s = split_by_object(obj, opt);
+  EXPECT_EQ(s.test_objects.size(), 4u);
+  EXPECT_EQ(s.val_objects.size(), 2u);
+  EXPECT_EQ(s.train_objects.size(), 14u);
+  std::set<std::int64_t> rows;
+  for (SplitPart p : {SplitPart::kTrain, SplitPart::kVal, SplitPart::kTest}) {
+    for (auto r : s.rows(obj, p)) {
+      EXPECT_TRUE(rows.insert(r).second) << "row " << r << " in two parts";
+      const auto objs = s.objects(p);
+      EXPECT_TRUE(std::binary_search(objs.begin(), objs.end(), obj[static_cast<size_t>(r)]));
+    }
+  }
+  EXPECT_EQ(rows.size(), obj.size());
+  std::set<std::int32_t> train(s.train_objects.begin(), s.train_objects.end());
+  for (auto o : s.test_objects) EXPECT_FALSE(train.count(o)) << "object " << o << " in train and test";
+}
+
+TEST(Split, DeterministicPerSeedAndDifferentAcrossSeeds) {
+  const auto obj = objects_of_rows(30, 2);
+  SplitOptions a;
+  a.seed = 1;
+  SplitOptions b = a;
+  b.seed = 2;
+  EXPECT_EQ(split_by_object(obj, a).test_objects, split_by_object(obj, a).test_objects);
+  EXPECT_NE(split_by_object(obj, a).test_objects, split_by_object(obj, b).test_objects);
+}
+
+TEST(Split, YamlRoundTrip) {
+  const auto obj = objects_of_rows(10, 3);
+  DatasetSplit s = split_by_object(obj, SplitOptions{});
+  const std::string path = (std::filesystem::temp_directory_path() / ("vg_split_" + std::to_string(::getpid()) + ".yaml")).string();
+  write_split_yaml(path, s);
+  DatasetSplit r = read_split_yaml(path);
+  EXPECT_EQ(r.train_objects, s.train_objects);
+  EXPECT_EQ(r.val_objects, s.val_objects);
+  EXPECT_EQ(r.test_objects, s.test_objects);
+  EXPECT_EQ(r.rows(obj, SplitPart::kTest), s.rows(obj, SplitPart::kTest));
+  std::filesystem::remove(path);
+}
+
+TEST(Split, Errors) {
+  EXPECT_THROW(split_by_object({0, 0, 1}, SplitOptions{}), Error);  // 2 objects: 1 test + 1 val + 0 train
+  SplitOptions bad;
+  bad.test_fraction = 0.7;
+  bad.val_fraction = 0.4;
+  EXPECT_THROW(split_by_object({0, 1, 2, 3}, bad), Error);
+  try {
+    read_split_yaml("/nonexistent/split.yaml");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+  }
+  const std::string path = (std::filesystem::temp_directory_path() / ("vg_split_bad_" + std::to_string(::getpid()) + ".yaml")).string();
+  std::ofstream(path) << "train_objects: [1, 2]\nval_objects: []\ntest_objects: [2]\n";
+  try {
+    read_split_yaml(path);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("object 2 is listed in two parts"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace voxgrasp

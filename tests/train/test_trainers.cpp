@@ -1,0 +1,143 @@
+// The trainers learn on tiny generated data, write their run folders and model files, and reject
+// bad input with one clear error each.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "core/error.h"
+#include "data/hdf5_io.h"
+#include "nn/checkpoint.h"
+#include "nn/gmm.h"
+#include "train/csv_log.h"
+#include "train/train_job.h"
+#include "train_test_util.h"
+
+namespace voxgrasp {
+namespace {
+
+using test::TempDir;
+namespace fs = std::filesystem;
+
+class Trainers : public TempDir {};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(Trainers, AutoencoderLossFallsAndRunFolderIsComplete) {
+  test::write_toy_reconstruction(path("rec.h5"), 8, 3, 1);
+  TrainJob j = job("autoencoder", path("rec.h5"), path("models"), 5);
+  j.optimizer.lr = 0.5;
+  j.optimizer.milestones = {10};
+  TrainJobSummary s = run_train_job(j, false, nullptr);
+  ASSERT_TRUE(s.completed) << s.message;
+  for (const char* f : {"models/autoencoder.h5", "models/autoencoder/config.yaml", "models/autoencoder/log.txt",
+                        "models/autoencoder/metrics.csv", "models/autoencoder/curves.png",
+                        "models/autoencoder/split.yaml", "models/autoencoder/checkpoints/last.h5",
+                        "models/autoencoder/checkpoints/best.h5"})
+    EXPECT_TRUE(fs::exists(path(f))) << f;
+  CsvTable t = read_csv(path("models/autoencoder/metrics.csv"));
+  ASSERT_EQ(t.rows.size(), 5u);
+  auto loss = t.numbers("train_loss");
+  EXPECT_LT(loss.back(), 0.85 * loss.front()) << "autoencoder training loss did not fall";
+  EXPECT_TRUE(t.has("val_voxel_f1"));
+  EXPECT_EQ(read_checkpoint_info(path("models/autoencoder.h5")).kind, "autoencoder");
+}
+
+TEST_F(Trainers, ClassifierLearnsToyLabels) {
+  test::write_toy_grasps(path("grasps.h5"), 8, 40, 2);
+  TrainJob j = job("classifier", path("grasps.h5"), path("models"), 30);
+  j.optimizer.step_size = 10;
+  j.split.val_fraction = 0.25;
+  j.encoder = write_tiny_autoencoder();
+  TrainJobSummary s = run_train_job(j, false, nullptr);
+  ASSERT_TRUE(s.completed) << s.message;
+  CsvTable t = read_csv(path("models/classifier/metrics.csv"));
+  auto acc = t.numbers("val_accuracy");
+  EXPECT_GT(acc.back(), 0.75) << "validation accuracy after 30 epochs";
+  auto loss = t.numbers("train_loss");
+  EXPECT_LT(loss.back(), loss.front());
+  EXPECT_TRUE(fs::exists(path("models/classifier/features.h5")));
+  EXPECT_EQ(read_checkpoint_info(path("models/classifier.h5")).kind, "classifier");
+}
+
+TEST_F(Trainers, MdnNllFalls) {
+  test::write_toy_grasps(path("grasps.h5"), 8, 40, 3);
+  TrainJob j = job("mdn", path("grasps.h5"), path("models"), 8);
+  j.encoder = write_tiny_autoencoder();
+  TrainJobSummary s = run_train_job(j, false, nullptr);
+  ASSERT_TRUE(s.completed) << s.message;
+  CsvTable t = read_csv(path("models/mdn/metrics.csv"));
+  auto nll = t.numbers("val_nll");
+  EXPECT_LT(nll.back(), nll.front() - 1.0) << "validation NLL should fall by more than a nat";
+}
+
+TEST_F(Trainers, GmmFitsTwoComponents) {
+  test::write_toy_grasps(path("grasps.h5"), 8, 40, 4);
+  TrainJob j = job("gmm", path("grasps.h5"), path("models"), 1);
+  TrainJobSummary s = run_train_job(j, false, nullptr);
+  ASSERT_TRUE(s.completed) << s.message;
+  Gmm g = load_gmm(path("models/gmm.h5"));
+  EXPECT_EQ(g.components(), 2);
+  EXPECT_EQ(g.dim(), 14);
+  // The toy data puts overhead palms 1.6 higher than side ones (θ[2]).
+  EXPECT_GT(g.means()(g.overhead_component(), 2) - g.means()(g.side_component(), 2), 1.0);
+  CsvTable t = read_csv(path("models/gmm/metrics.csv"));
+  EXPECT_TRUE(std::isfinite(t.numbers("val_nll").at(0)));
+}
+
+TEST_F(Trainers, BadInputGivesOneClearError) {
+  // Missing data file.
+  TrainJob j = job("classifier", path("missing.h5"), path("models"), 1);
+  j.encoder = write_tiny_autoencoder();
+  std::string e = error_of([&] { run_train_job(j, false, nullptr); });
+  EXPECT_NE(e.find("missing.h5"), std::string::npos) << e;
+  EXPECT_NE(e.find("no such file"), std::string::npos) << e;
+
+  // An HDF5 file without the grasp datasets.
+  {
+    h5::File f = h5::File::create(path("other.h5"));
+    f.create_dataset("label", h5::DType::kUInt8, {});
+  }
+  j.data = path("other.h5");
+  e = error_of([&] { run_train_job(j, false, nullptr); });
+  EXPECT_NE(e.find("has no dataset 'voxels'"), std::string::npos) << e;
+
+  // Unknown model.
+  TrainJob u = job("resnet", path("grasps.h5"), path("models"), 1);
+  e = error_of([&] { run_train_job(u, false, nullptr); });
+  EXPECT_NE(e.find("model is 'resnet'"), std::string::npos) << e;
+
+  // A checkpoint of another kind as the encoder.
+  test::write_toy_grasps(path("grasps.h5"), 6, 10, 1);
+  TrainJob g = job("gmm", path("grasps.h5"), path("gm"), 1);
+  run_train_job(g, false, nullptr);
+  j.data = path("grasps.h5");
+  j.encoder = path("gm/gmm.h5");
+  e = error_of([&] { run_train_job(j, false, nullptr); });
+  EXPECT_NE(e.find("is a 'gmm' checkpoint, expected 'autoencoder'"), std::string::npos) << e;
+
+  // Resuming a run folder whose checkpoint belongs to another model kind.
+  j.encoder = write_tiny_autoencoder();
+  j.out = path("m2");
+  ASSERT_TRUE(run_train_job(j, false, nullptr).completed);
+  TrainJob m = job("mdn", path("grasps.h5"), path("m2"), 1);
+  m.encoder = j.encoder;
+  fs::create_directories(path("m2/mdn/checkpoints"));
+  fs::copy_file(path("m2/classifier/checkpoints/last.h5"), path("m2/mdn/checkpoints/last.h5"));
+  e = error_of([&] { run_train_job(m, true, nullptr); });
+  EXPECT_NE(e.find("kind is 'train/classifier', expected 'train/mdn'"), std::string::npos) << e;
+
+  // Starting over an existing run without --resume.
+  e = error_of([&] { run_train_job(j, false, nullptr); });
+  EXPECT_NE(e.find("pass --resume"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace voxgrasp

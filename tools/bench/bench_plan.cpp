@@ -1,0 +1,129 @@
+// Planning benchmarks: one evaluation of the MAP objective with its gradient (full-size networks,
+// random weights, features cached), and the whole depth-image-to-plan pipeline with 4 starts.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+
+#include "data/camera.h"
+#include "data/hand_model.h"
+#include "nn/gmm.h"
+#include "plan/objective.h"
+#include "plan/plan_from_depth.h"
+#include "plan/priors.h"
+#include "data/perception.h"
+#include "data/primitives.h"
+#include "data/renderer.h"
+#include "data/sensor_noise.h"
+
+using namespace voxgrasp;
+
+namespace {
+
+// The repository root: $VOXGRASP_SOURCE_DIR, else derived from this file's path.
+std::string source_dir() {
+  if (const char* env = std::getenv("VOXGRASP_SOURCE_DIR")) return env;
+  std::string f = __FILE__;
+  const std::string tail = "tools/bench/bench_plan.cpp";
+  return f.size() > tail.size() ? f.substr(0, f.size() - tail.size()) : std::string(".");
+}
+
+Gmm bench_gmm() {
+  Rng rng(1);
+  const int d = 14;
+  Eigen::MatrixXd means = Eigen::MatrixXd::Zero(2, d);
+  means(0, 0) = -0.12;
+  means(1, 2) = 0.15;
+  std::vector<Eigen::MatrixXd> covs(2, 0.01 * Eigen::MatrixXd::Identity(d, d));
+  return Gmm(Eigen::Vector2d(0.5, 0.5), means, covs);
+}
+
+// state.range(0): 0 = uniform, 1 = gmm, 2 = mdn.
+void BM_PlanObjectiveGrad(benchmark::State& state) {
+  GraspSuccessNet<float> net{GraspNetConfig{}};
+  Mdn<float> mdn{MdnConfig{}};
+  auto hand = HandModel::load(source_dir() + "/configs/hands/allegro.yaml");
+  std::unique_ptr<GraspPrior<float>> prior;
+  const int kind = static_cast<int>(state.range(0));
+  if (kind == 0) prior = std::make_unique<UniformPrior<float>>(hand);
+  if (kind == 1) prior = std::make_unique<GmmPrior<float>>(bench_gmm());
+  if (kind == 2) prior = std::make_unique<MdnPrior<float>>(mdn);
+  Rng rng(2);
+  TensorF features(Shape{1, 100});
+  for (Index i = 0; i < features.size(); ++i) features[i] = static_cast<float>(rng.normal());
+  TensorF size(Shape{1, 3}, std::vector<float>{0.08f, 0.06f, 0.15f});
+  prior->set_object(features, size);
+  PlanningObjective<float> obj(net, *prior);
+  obj.set_object(features, size);
+  Eigen::VectorXd theta = prior->sample(GraspType::kSide, rng), g(14);
+  for (auto _ : state) {
+    theta[0] += 1e-9;
+    benchmark::DoNotOptimize(obj.evaluate(theta, &g));
+    benchmark::DoNotOptimize(g.data());
+  }
+  state.SetLabel(prior_kind_name(prior->kind()));
+}
+BENCHMARK(BM_PlanObjectiveGrad)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// A 16 x 10 x 12 cm box at yaw 30° seen from 0.7 m at 45° elevation, Kinect-style noise (the
+// scene of BM_PerceiveAndVoxelize).
+struct PlanScene {
+  Camera camera;
+  DepthImage depth;
+  PlanScene() {
+    const Eigen::Vector3d size(0.16, 0.10, 0.12);
+    DepthRenderer renderer(make_box(size));
+    const double e = 45 * M_PI / 180, a = 30 * M_PI / 180;
+    const Eigen::Vector3d target(0, 0, 0.06);
+    camera.world_from_camera = look_at(
+        target + 0.7 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)), target);
+    camera.has_pose = true;
+    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+    world_from_object.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    world_from_object.translation() = Eigen::Vector3d(0, 0, size.z() / 2);
+    RenderOutput out = renderer.render_full(camera, world_from_object);
+    Rng rng(1);
+    apply_sensor_noise(out.depth, camera.intrinsics, SensorNoiseOptions{}, rng, &out.normals);
+    depth = std::move(out.depth);
+  }
+};
+
+// Depth image → perception → voxels → full-size encoder (random weights) → 4-start planning with
+// the MDN prior and collision checks against the perceived voxels. Arg: 0 mdn, 1 uniform.
+void BM_PlanFromDepth(benchmark::State& state) {
+  static const PlanScene scene;
+  auto hand = HandModel::load(source_dir() + "/configs/hands/allegro.yaml");
+  PlanModels models;
+  models.classifier = std::make_unique<GraspSuccessNet<float>>(GraspNetConfig{});
+  models.classifier->eval();
+  models.classifier->set_requires_grad(false);
+  if (state.range(0) == 0) {
+    models.mdn = std::make_unique<Mdn<float>>(MdnConfig{});
+    models.prior = std::make_unique<MdnPrior<float>>(*models.mdn);
+  } else {
+    models.prior = std::make_unique<UniformPrior<float>>(hand);
+  }
+  PlanFromDepthOptions opt;
+  opt.planner.starts = 4;
+  opt.perception.plane_method = PlaneMethod::kRansac;  // PCL's crashes in this build (see report)
+  DepthPlan plan;
+  double perception = 0, encoder = 0, planning = 0, evals = 0;
+  for (auto _ : state) {
+    plan = plan_from_depth(scene.depth, scene.camera, *hand, models, opt);
+    perception += plan.perception_seconds;
+    encoder += plan.encoder_seconds;
+    planning += plan.summary.seconds;
+    evals += plan.summary.evaluations;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["perception_ms"] = 1e3 * perception / n;
+  state.counters["encoder_ms"] = 1e3 * encoder / n;
+  state.counters["planning_ms"] = 1e3 * planning / n;
+  state.counters["evaluations"] = evals / n;
+  state.counters["starts_run"] = plan.summary.starts_run;
+  state.SetLabel(prior_kind_name(models.prior->kind()));
+}
+BENCHMARK(BM_PlanFromDepth)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,87 @@
+// Benchmark of the grasp simulator: labelled grasp attempts per second, the data-collection
+// loop's inner cost. Heuristic-planner preshapes (side and overhead, the hand YAML's tuning) on 8
+// built-in primitives resting on the table, simulated in parallel over OpenMP threads (the whole
+// attempt: placement check, closing, contacts, lift test, Ferrari–Canny ε). Items = attempts.
+//
+//   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter=SimulateGrasp
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "core/random.h"
+#include "data/grasp_simulator.h"
+#include "data/heuristic_planner.h"
+#include "data/object_frame.h"
+#include "data/primitives.h"
+#include "data/scene.h"
+
+namespace {
+
+using namespace voxgrasp;
+
+// The repository root: $VOXGRASP_SOURCE_DIR, else derived from this file's path.
+std::string source_dir() {
+  if (const char* env = std::getenv("VOXGRASP_SOURCE_DIR")) return env;
+  std::string f = __FILE__;
+  const std::string tail = "tools/bench/bench_simulate.cpp";
+  return f.size() > tail.size() ? f.substr(0, f.size() - tail.size()) : std::string(".");
+}
+
+struct Attempt {
+  int object;
+  Eigen::Isometry3d world_from_palm;
+  Eigen::VectorXd joints;
+};
+
+struct Fixture {
+  std::shared_ptr<const HandModel> hand;
+  std::vector<SimObject> objects;
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<Attempt> attempts;
+
+  Fixture() {
+    const std::string yaml = source_dir() + "/configs/hands/allegro.yaml";
+    hand = HandModel::load(yaml);
+    HeuristicPlanner planner(hand, load_heuristic_planner_options(yaml, *hand));
+    std::vector<TriangleMesh> meshes = generate_primitives(8, 5);
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      objects.push_back(make_sim_object(meshes[m]));
+      Eigen::Isometry3d pose = compute_resting_poses(meshes[m]).front().table_from_object;
+      poses.push_back(pose);
+      std::vector<Eigen::Vector3d> pts;
+      for (const auto& v : meshes[m].vertices) pts.push_back(pose * v);
+      ObjectFrame frame = compute_object_frame(pts, TablePlane());
+      for (int k = 0; k < 32; ++k) {
+        Rng rng = Rng::stream(99, m * 100 + k);
+        GraspConfig g = planner.to_config(planner.sample(frame.size, rng, k % 2));
+        attempts.push_back({static_cast<int>(m), frame.camera_from_object * g.object_from_palm, g.joints});
+      }
+    }
+  }
+};
+
+void BM_SimulateGrasp(benchmark::State& state) {
+  static Fixture f;
+  GraspSimulator sim(f.hand, SimulatorOptions());
+  const int n = static_cast<int>(f.attempts.size());
+  std::vector<int> held(n);
+  for (auto _ : state) {
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int i = 0; i < n; ++i) {
+      const Attempt& a = f.attempts[i];
+      held[i] = static_cast<bool>(sim.simulate(f.objects[a.object], f.poses[a.object], a.world_from_palm, a.joints));
+    }
+    benchmark::DoNotOptimize(held.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  int h = 0;
+  for (int v : held) h += v;
+  state.counters["held_fraction"] = double(h) / n;
+  state.counters["threads"] = omp_get_max_threads();
+}
+BENCHMARK(BM_SimulateGrasp)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,166 @@
+// `voxgrasp datagen <kind>`: training-data generation. One function per kind adds its
+// sub-subcommand (add_reconstruction below; the grasp dataset adds add_grasps the same way).
+//
+//   voxgrasp datagen reconstruction --config configs/datagen/reconstruction.yaml [--set k=v]
+//                                   [--out FILE] [--meshes DIR] [--max-items N] [--fresh]
+//   voxgrasp datagen grasps --config configs/datagen/grasps.yaml [--set k=v] [--out FILE] [--meshes DIR]
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "data/datagen_grasps.h"
+#include "data/datagen_reconstruction.h"
+#include "data/primitives.h"
+#include "tools/commands.h"
+#include "tools/config.h"
+#include "tools/data_config.h"
+#include "tools/sim_config.h"
+
+namespace voxgrasp::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The objects of a data job: the meshes of `folder`, or (folder empty) `count` generated
+// primitives written as OBJ to `<run_dir>/primitives`.
+std::vector<std::string> job_meshes(const std::string& folder, int count, std::uint64_t seed,
+                                    const PrimitiveOptions& primitive, const fs::path& run_dir) {
+  if (!folder.empty()) return list_mesh_files(folder);
+  VG_CHECK(count >= 1, "datagen: objects.primitives must be >= 1 when no mesh folder is given (got " << count << ")");
+  return write_primitive_set((run_dir / "primitives").string(), count, seed, primitive);
+}
+
+// ---- reconstruction ---------------------------------------------------------------------------
+
+struct ReconstructionArgs {
+  ConfigArgs config;
+  std::string out;      // overrides config `out`
+  std::string meshes;   // overrides config `objects.meshes`
+  long long max_items = -1;
+  bool fresh = false;   // overwrite instead of resuming
+};
+
+void run_reconstruction(const ReconstructionArgs& args) {
+  Config cfg = load_config(args.config);
+  ReconstructionJobOptions o;
+  const long long seed = cfg.get<long long>("seed", 1);
+  VG_CHECK(seed >= 0, cfg.source() << ": seed must be >= 0 (got " << seed << ")");
+  o.seed = static_cast<std::uint64_t>(seed);
+  const std::string out_cfg = cfg.get<std::string>("out", "runs/datagen/reconstruction.h5");
+  const std::string meshes_cfg = cfg.get<std::string>("objects.meshes", "");
+  o.mesh_scale = cfg.get<double>("objects.scale", 1.0);
+  const int primitives = cfg.get<int>("objects.primitives", 20);
+  const PrimitiveOptions primitive = read_primitive_options(cfg, "objects.primitive");
+  o.views_per_object = cfg.get<int>("views_per_object", 10);
+  o.scene = read_scene_options(cfg, "scene", o.scene);
+  o.noise = read_noise_options(cfg, "noise");
+  o.render = read_render_options(cfg, "render");
+  o.perception = read_perception_options(cfg, "perception");
+  o.resume = cfg.get<bool>("job.resume", true) && !args.fresh;
+  o.max_items = cfg.get<long long>("job.max_items", -1);
+  if (args.max_items >= 0) o.max_items = args.max_items;
+  o.batch_size = cfg.get<int>("job.batch_size", 0);
+  o.threads = cfg.get<int>("job.threads", 0);
+  if (finish_config(args.config, cfg)) return;
+  o.config_yaml = cfg.dump_effective();
+
+  o.out_path = args.out.empty() ? out_cfg : args.out;
+  const fs::path run_dir = fs::absolute(o.out_path).parent_path();
+  fs::create_directories(run_dir);
+  o.mesh_paths = job_meshes(args.meshes.empty() ? meshes_cfg : args.meshes, primitives, o.seed, primitive, run_dir);
+  o.validate();
+  std::printf("datagen reconstruction: %zu objects x %d views -> %s\n", o.mesh_paths.size(), o.views_per_object,
+              o.out_path.c_str());
+  std::fflush(stdout);
+  const ReconstructionJobSummary s = run_reconstruction_job(o);
+  std::printf("%s\n", s.str().c_str());
+  if (s.skipped > 0) std::printf("first skipped view: %s\n", s.first_skip_reason.c_str());
+}
+
+void add_reconstruction(CLI::App* datagen) {
+  auto args = std::make_shared<ReconstructionArgs>();
+  auto* cmd = datagen->add_subcommand(
+      "reconstruction", "Partial-view / full-mesh voxel pairs for the autoencoder (reconstruction.h5)");
+  add_config_options(cmd, &args->config, "configs/datagen/reconstruction.yaml");
+  cmd->add_option("--out,-o", args->out, "Output HDF5 file (overrides config 'out')");
+  cmd->add_option("--meshes", args->meshes,
+                  "Folder of meshes (overrides config 'objects.meshes'; default: generated primitives)");
+  cmd->add_option("--max-items", args->max_items, "Stop after writing this many new rows (resume later)");
+  cmd->add_flag("--fresh", args->fresh, "Start the output afresh instead of resuming it");
+  cmd->callback([args] { run_reconstruction(*args); });
+}
+
+// ---- grasps (data/datagen_grasps.h) -------------------------------------------------------------
+
+struct GraspsArgs {
+  ConfigArgs config;
+  std::string out;
+  std::string meshes;
+};
+
+void run_grasps(const GraspsArgs& args) {
+  Config cfg = load_config(args.config);
+  GraspJobOptions o;
+  const long long seed = cfg.get<long long>("seed", 1);
+  VG_CHECK(seed >= 0, cfg.source() << ": seed must be >= 0 (got " << seed << ")");
+  o.seed = static_cast<std::uint64_t>(seed);
+  const std::string out_cfg = cfg.get<std::string>("out", "runs/datagen/grasps.h5");
+  const std::string meshes_cfg = cfg.get<std::string>("objects.meshes", "");
+  o.mesh_scale = cfg.get<double>("objects.scale", 1.0);
+  const int primitives = cfg.get<int>("objects.primitives", 20);
+  const PrimitiveOptions primitive = read_primitive_options(cfg, "objects.primitive");
+  o.views_per_object = cfg.get<int>("views_per_object", 5);
+  o.grasps_per_view = cfg.get<int>("grasps_per_view", 20);
+  o.overhead_fraction = cfg.get<double>("overhead_fraction", -1.0);
+  o.hand_yaml = cfg.get<std::string>("hand", "configs/hands/allegro.yaml");
+  const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
+  o.scene = read_scene_options(cfg, "scene", o.scene);
+  o.noise = read_noise_options(cfg, "noise");
+  o.render = read_render_options(cfg, "render");
+  o.perception = read_perception_options(cfg, "perception");
+  o.threads = cfg.get<int>("job.threads", 0);
+  if (finish_config(args.config, cfg)) return;
+  Config sim_cfg = Config::load(sim_yaml);
+  o.simulator = read_simulator_options(sim_cfg, "");
+  sim_cfg.check_all_used();
+  auto hand = HandModel::load(o.hand_yaml);
+  o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
+
+  o.out_path = args.out.empty() ? out_cfg : args.out;
+  const fs::path run_dir = fs::absolute(o.out_path).parent_path();
+  fs::create_directories(run_dir);
+  o.mesh_paths = job_meshes(args.meshes.empty() ? meshes_cfg : args.meshes, primitives, o.seed, primitive, run_dir);
+  o.validate();
+  std::printf("datagen grasps: %zu objects x %d views x %d grasps -> %s\n", o.mesh_paths.size(), o.views_per_object,
+              o.grasps_per_view, o.out_path.c_str());
+  std::fflush(stdout);
+  const GraspJobSummary s = run_grasp_job(o);
+  std::printf("%s\n", s.str().c_str());
+  if (s.skipped_views > 0) std::printf("first skipped view: %s\n", s.first_skip_reason.c_str());
+}
+
+void add_grasps(CLI::App* datagen) {
+  auto args = std::make_shared<GraspsArgs>();
+  auto* cmd = datagen->add_subcommand("grasps", "Heuristic grasps labelled by the simulator (grasps.h5)");
+  add_config_options(cmd, &args->config, "configs/datagen/grasps.yaml");
+  cmd->add_option("--out,-o", args->out, "Output HDF5 file (overrides config 'out')");
+  cmd->add_option("--meshes", args->meshes,
+                  "Folder of meshes (overrides config 'objects.meshes'; default: generated primitives)");
+  cmd->callback([args] { run_grasps(*args); });
+}
+
+}  // namespace
+
+void setup_datagen(CLI::App& app) {
+  auto* cmd = app.add_subcommand("datagen", "Generate training data (reconstruction, ...)");
+  cmd->require_subcommand(1);
+  add_reconstruction(cmd);
+  add_grasps(cmd);
+}
+
+}  // namespace voxgrasp::tools

@@ -1,0 +1,189 @@
+// `voxgrasp evaluate`: scores a trained model on held-out data.
+//
+//   voxgrasp evaluate --config configs/train/small/classifier.yaml      # the job's final model,
+//                                                                        # its test objects
+//   voxgrasp evaluate --model models/classifier.h5 --data grasps.h5 [--split split.yaml]
+//                     [--part test|val|train|all] [--reliability FILE.png] [--json]
+//
+// classifier: Table 2 of the paper (rows Both, Side, Overhead; accuracy, precision, recall, F1 at
+// 0.5), expected calibration error and a reliability diagram PNG; autoencoder: voxel metrics;
+// mdn, gmm: mean negative log-likelihood of the successful grasps.
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+#include "nn/checkpoint.h"
+#include "nn/model_config.h"
+#include "tools/commands.h"
+#include "tools/config.h"
+#include "tools/train_settings.h"
+#include "train/dataset_split.h"
+#include "train/evaluate.h"
+#include "train/feature_cache.h"
+#include "train/plots.h"
+
+namespace voxgrasp::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvaluateArgs {
+  ConfigArgs config;
+  std::string model, data, split, part = "test", reliability;
+  bool json = false;
+  int batch = 64;
+};
+
+std::string jnum(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+std::string jstr(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string metrics_json(const BinaryMetrics& m, std::int64_t count) {
+  std::ostringstream os;
+  os << "{\"count\": " << count;
+  if (count > 0)
+    os << ", \"accuracy\": " << jnum(m.accuracy) << ", \"precision\": " << jnum(m.precision)
+       << ", \"recall\": " << jnum(m.recall) << ", \"f1\": " << jnum(m.f1) << ", \"iou\": " << jnum(m.iou)
+       << ", \"positives\": " << m.positives;
+  os << "}";
+  return os.str();
+}
+
+SplitPart parse_part(const std::string& p) {
+  if (p == "test") return SplitPart::kTest;
+  if (p == "val") return SplitPart::kVal;
+  if (p == "train") return SplitPart::kTrain;
+  if (p == "all") return SplitPart::kAll;
+  VG_FAIL("evaluate: --part is '" << p << "', expected test, val, train or all");
+}
+
+std::vector<std::int64_t> eval_rows(const std::string& split_path, SplitPart part,
+                                    const std::vector<std::int32_t>& objects, std::string* what) {
+  if (split_path.empty()) {
+    *what = "all rows (no split given)";
+    return DatasetSplit{}.rows(objects, SplitPart::kAll);
+  }
+  DatasetSplit split = read_split_yaml(split_path);
+  *what = std::string(split_part_name(part)) + " objects of " + split_path;
+  auto rows = split.rows(objects, part);
+  VG_CHECK(!rows.empty(), "evaluate: no rows of the data belong to the " << split_part_name(part) << " objects of "
+                                                                         << split_path);
+  return rows;
+}
+
+void run_evaluate(EvaluateArgs args) {
+  if (!args.config.path.empty() || !args.config.overrides.empty()) {
+    VG_CHECK(args.model.empty() && args.data.empty(), "evaluate: give either --config or --model/--data, not both");
+    Config cfg = load_config(args.config);
+    TrainJob job = read_train_job(cfg);
+    const int threads = cfg.get<int>("threads", 0);
+    if (finish_config(args.config, cfg)) return;
+    if (threads > 0) omp_set_num_threads(threads);
+    args.model = job.out + "/" + job.model + ".h5";
+    args.data = job.data;
+    if (args.split.empty()) args.split = job.out + "/" + job.model + "/split.yaml";
+    if (args.reliability.empty() && job.model == "classifier")
+      args.reliability = job.out + "/" + job.model + "/reliability.png";
+  }
+  VG_CHECK(!args.model.empty() && !args.data.empty(), "evaluate: give --config, or --model and --data");
+  const SplitPart part = parse_part(args.part);
+  CheckpointInfo info = read_checkpoint_info(args.model);
+  std::string what;
+  std::ostringstream text, json;
+  json << "{\"model\": " << jstr(args.model) << ", \"kind\": " << jstr(info.kind) << ", \"data\": " << jstr(args.data);
+
+  if (info.kind == "autoencoder") {
+    VoxelAutoencoder<float> ae(autoencoder_config_from_yaml(info.config_yaml));
+    load_checkpoint(args.model, "autoencoder", ae);
+    ReconstructionSet set = read_reconstruction_set(args.data);
+    auto rows = eval_rows(args.split, part, set.object, &what);
+    AutoencoderEvaluation e = evaluate_autoencoder(ae, set, rows, args.batch);
+    text << "autoencoder " << args.model << " on " << rows.size() << " grids (" << what << ")\n" << e.str();
+    json << ", \"rows\": " << rows.size() << ", \"loss\": " << jnum(e.mean_loss)
+         << ", \"voxels\": " << metrics_json(e.voxels.pooled, e.voxels.pooled.count)
+         << ", \"mean_grid_iou\": " << jnum(e.voxels.mean_iou) << ", \"mean_grid_f1\": " << jnum(e.voxels.mean_f1);
+  } else if (info.kind == "classifier" || info.kind == "mdn") {
+    GraspSet set = read_grasp_set(args.data);
+    auto rows = eval_rows(args.split, part, set.object, &what);
+    if (info.kind == "classifier") {
+      GraspSuccessNet<float> net(grasp_net_config_from_yaml(info.config_yaml));
+      load_checkpoint(args.model, "classifier", net);
+      Tensor<float> f = encoder_features(net.encoder(), set.voxels.data(), set.rows, set.grid, args.batch);
+      ClassifierEvaluation e = summarize_classifier(classifier_scores(net, set, f, rows));
+      text << "classifier " << args.model << " on " << rows.size() << " grasps (" << what << "), threshold 0.5\n"
+           << e.table_str();
+      json << ", \"rows\": " << rows.size() << ", \"threshold\": 0.5, \"table\": {";
+      for (size_t i = 0; i < e.table.size(); ++i)
+        json << (i ? ", " : "") << jstr(e.table[i].name) << ": " << metrics_json(e.table[i].metrics, e.table[i].count);
+      json << "}, \"ece\": " << jnum(e.calibration.ece) << ", \"mce\": " << jnum(e.calibration.mce)
+           << ", \"loss\": " << jnum(e.mean_loss);
+      if (!args.reliability.empty()) {
+        write_reliability_png(args.reliability, e.calibration, "Grasp classifier (" + what + ")");
+        text << "reliability diagram: " << args.reliability << "\n";
+        json << ", \"reliability_png\": " << jstr(args.reliability);
+      }
+    } else {
+      Mdn<float> mdn(mdn_config_from_yaml(info.config_yaml));
+      load_checkpoint(args.model, "mdn", mdn);
+      auto pos = positive_rows(set, rows);
+      Tensor<float> f = encoder_features(mdn.encoder(), set.voxels.data(), set.rows, set.grid, args.batch);
+      const double nll = mdn_mean_nll(mdn, set, f, pos);
+      text << "mdn " << args.model << ": mean negative log-likelihood " << nll << " nats over " << pos.size()
+           << " successful grasps (" << what << ")\n";
+      json << ", \"rows\": " << pos.size() << ", \"mean_nll\": " << jnum(nll);
+    }
+  } else if (info.kind == "gmm") {
+    Gmm gmm = load_gmm(args.model);
+    GraspSet set = read_grasp_set(args.data);
+    auto pos = positive_rows(set, eval_rows(args.split, part, set.object, &what));
+    const double nll = gmm_mean_nll(gmm, set, pos);
+    text << "gmm " << args.model << ": mean negative log-likelihood " << nll << " nats over " << pos.size()
+         << " successful grasps (" << what << ")\n";
+    json << ", \"rows\": " << pos.size() << ", \"mean_nll\": " << jnum(nll);
+  } else {
+    VG_FAIL("evaluate: " << args.model << " is a '" << info.kind
+                         << "' checkpoint; expected a model file of kind autoencoder, classifier, mdn or gmm "
+                            "(out/<model>.h5, not checkpoints/last.h5)");
+  }
+  json << ", \"rows_from\": " << jstr(what) << "}";
+  if (args.json) std::printf("%s\n", json.str().c_str());
+  else std::fputs(text.str().c_str(), stdout);
+}
+
+}  // namespace
+
+void setup_evaluate(CLI::App& app) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand("evaluate", "Evaluate a trained model on held-out objects");
+  add_config_options(cmd, &args->config);
+  cmd->add_option("--model", args->model, "Model file (autoencoder.h5, classifier.h5, mdn.h5, gmm.h5)");
+  cmd->add_option("--data", args->data, "reconstruction.h5 (autoencoder) or grasps.h5");
+  cmd->add_option("--split", args->split, "split.yaml of the training run (default with --config: the run's)");
+  cmd->add_option("--part", args->part, "Which objects of the split: test, val, train or all")->capture_default_str();
+  cmd->add_option("--reliability", args->reliability, "Reliability diagram PNG (classifier)");
+  cmd->add_option("--batch", args->batch, "Batch size")->capture_default_str();
+  cmd->add_flag("--json", args->json, "Machine-readable output");
+  cmd->callback([args]() { run_evaluate(*args); });
+}
+
+}  // namespace voxgrasp::tools

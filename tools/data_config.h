@@ -1,0 +1,31 @@
+// Fills the data/ Options structs (perception, sensor noise, scenes, rendering, primitives) from
+// a Config, one key per field under a prefix, with the struct's in-class defaults as fallbacks.
+// Shared by every subcommand that renders or perceives (datagen, plan, ...) so a key means the
+// same thing everywhere; configs/datagen/reconstruction.yaml lists and explains the keys.
+#pragma once
+
+#include <string>
+
+#include "data/perception.h"
+#include "data/primitives.h"
+#include "data/renderer.h"
+#include "data/scene.h"
+#include "data/sensor_noise.h"
+#include "tools/config.h"
+
+namespace voxgrasp::tools {
+
+// `defaults` gives the fallback for every key that is absent.
+PerceptionOptions read_perception_options(Config& config, const std::string& prefix = "perception",
+                                          const PerceptionOptions& defaults = {});
+SensorNoiseOptions read_noise_options(Config& config, const std::string& prefix = "noise",
+                                      const SensorNoiseOptions& defaults = {});
+// Includes the camera intrinsics under `<prefix>.camera` (width, height, fx, fy, cx, cy).
+SceneSamplerOptions read_scene_options(Config& config, const std::string& prefix = "scene",
+                                       const SceneSamplerOptions& defaults = {});
+RenderOptions read_render_options(Config& config, const std::string& prefix = "render",
+                                  const RenderOptions& defaults = {});
+PrimitiveOptions read_primitive_options(Config& config, const std::string& prefix,
+                                        const PrimitiveOptions& defaults = {});
+
+}  // namespace voxgrasp::tools

@@ -1,0 +1,17 @@
+// Fills SimulatorOptions from a Config (configs/sim/simulator.yaml keys, optionally under a
+// prefix), with the struct's in-class defaults as fallbacks. Shared by `simulate` and the grasp
+// data job so that a key means the same thing everywhere.
+#pragma once
+
+#include <string>
+
+#include "data/grasp_simulator.h"
+#include "tools/config.h"
+
+namespace voxgrasp::tools {
+
+// prefix "" reads top-level keys (friction, disturbance.lateral, ...); "sim" reads sim.friction...
+SimulatorOptions read_simulator_options(Config& config, const std::string& prefix = "",
+                                        const SimulatorOptions& defaults = {});
+
+}  // namespace voxgrasp::tools

@@ -1,0 +1,154 @@
+#include "train/dataset_split.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/random.h"
+
+namespace voxgrasp {
+
+bool SplitOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(test_fraction >= 0 && test_fraction < 1)) return fail("split: test_fraction must be in [0, 1)");
+  if (!(val_fraction >= 0 && val_fraction < 1)) return fail("split: val_fraction must be in [0, 1)");
+  if (!(test_fraction + val_fraction < 1)) return fail("split: test_fraction + val_fraction must be < 1");
+  return true;
+}
+
+void SplitOptions::validate() const {
+  std::string why;
+  VG_CHECK(IsValid(&why), why << " (test_fraction " << test_fraction << ", val_fraction " << val_fraction << ")");
+}
+
+const char* split_part_name(SplitPart part) {
+  switch (part) {
+    case SplitPart::kTrain: return "train";
+    case SplitPart::kVal: return "val";
+    case SplitPart::kTest: return "test";
+    case SplitPart::kAll: return "all";
+  }
+  return "?";
+}
+
+std::vector<std::int32_t> DatasetSplit::objects(SplitPart part) const {
+  switch (part) {
+    case SplitPart::kTrain: return train_objects;
+    case SplitPart::kVal: return val_objects;
+    case SplitPart::kTest: return test_objects;
+    case SplitPart::kAll: break;
+  }
+  std::vector<std::int32_t> all = train_objects;
+  all.insert(all.end(), val_objects.begin(), val_objects.end());
+  all.insert(all.end(), test_objects.begin(), test_objects.end());
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+std::vector<std::int64_t> DatasetSplit::rows(const std::vector<std::int32_t>& object_of_row,
+                                             SplitPart part) const {
+  std::vector<std::int64_t> out;
+  if (part == SplitPart::kAll) {
+    out.resize(object_of_row.size());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = static_cast<std::int64_t>(i);
+    return out;
+  }
+  const std::vector<std::int32_t> objs = objects(part);
+  const std::set<std::int32_t> keep(objs.begin(), objs.end());
+  for (size_t i = 0; i < object_of_row.size(); ++i)
+    if (keep.count(object_of_row[i])) out.push_back(static_cast<std::int64_t>(i));
+  return out;
+}
+
+std::string DatasetSplit::str() const {
+  std::ostringstream os;
+  os << train_objects.size() << " train, " << val_objects.size() << " val, " << test_objects.size()
+     << " test objects";
+  return os.str();
+}
+
+DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options) {
+  options.validate();
+  std::set<std::int32_t> distinct(object_of_row.begin(), object_of_row.end());
+  std::vector<std::int32_t> objs(distinct.begin(), distinct.end());
+  const int n = static_cast<int>(objs.size());
+  auto count_for = [n](double f) {
+    if (f <= 0) return 0;
+    return std::max(1, static_cast<int>(std::lround(f * n)));
+  };
+  const int n_test = count_for(options.test_fraction), n_val = count_for(options.val_fraction);
+  VG_CHECK(n - n_test - n_val >= 1,
+           "split: " << n << " distinct objects cannot give " << n_test << " test, " << n_val
+                     << " validation and at least 1 training object (lower split.test_fraction / "
+                        "split.val_fraction or add objects)");
+  Rng rng = Rng::stream(options.seed, 0);
+  for (int i = n - 1; i > 0; --i) std::swap(objs[i], objs[static_cast<size_t>(rng.integer(0, i))]);
+  DatasetSplit s;
+  s.options = options;
+  s.test_objects.assign(objs.begin(), objs.begin() + n_test);
+  s.val_objects.assign(objs.begin() + n_test, objs.begin() + n_test + n_val);
+  s.train_objects.assign(objs.begin() + n_test + n_val, objs.end());
+  for (auto* v : {&s.train_objects, &s.val_objects, &s.test_objects}) std::sort(v->begin(), v->end());
+  return s;
+}
+
+void write_split_yaml(const std::string& path, const DatasetSplit& split) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "seed" << YAML::Value << split.options.seed;
+  e << YAML::Key << "test_fraction" << YAML::Value << split.options.test_fraction;
+  e << YAML::Key << "val_fraction" << YAML::Value << split.options.val_fraction;
+  for (auto [key, v] : {std::pair<const char*, const std::vector<std::int32_t>*>{"train_objects", &split.train_objects},
+                        {"val_objects", &split.val_objects},
+                        {"test_objects", &split.test_objects}}) {
+    e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (auto o : *v) e << o;
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  std::ofstream out(path);
+  VG_CHECK(out, "split: cannot write " << path);
+  out << e.c_str() << "\n";
+  VG_CHECK(out.good(), "split: write to " << path << " failed");
+}
+
+DatasetSplit read_split_yaml(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    VG_FAIL("split " << path << ": no such file");
+  } catch (const YAML::Exception& e) {
+    VG_FAIL("split " << path << ": not valid YAML (" << e.what() << ")");
+  }
+  VG_CHECK(root.IsMap(), "split " << path << ": expected a map with train_objects, val_objects, test_objects");
+  DatasetSplit s;
+  try {
+    if (root["seed"]) s.options.seed = root["seed"].as<std::uint64_t>();
+    if (root["test_fraction"]) s.options.test_fraction = root["test_fraction"].as<double>();
+    if (root["val_fraction"]) s.options.val_fraction = root["val_fraction"].as<double>();
+    for (auto [key, v] : {std::pair<const char*, std::vector<std::int32_t>*>{"train_objects", &s.train_objects},
+                          {"val_objects", &s.val_objects},
+                          {"test_objects", &s.test_objects}}) {
+      VG_CHECK(root[key], "split " << path << ": missing key '" << key << "'");
+      *v = root[key].as<std::vector<std::int32_t>>();
+      std::sort(v->begin(), v->end());
+    }
+  } catch (const YAML::Exception& e) {
+    VG_FAIL("split " << path << ": wrong value type (" << e.what() << ")");
+  }
+  std::set<std::int32_t> seen;
+  for (auto o : s.objects(SplitPart::kAll))
+    VG_CHECK(seen.insert(o).second, "split " << path << ": object " << o << " is listed in two parts");
+  return s;
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,53 @@
+// Train / validation / test splits by object: every row of one object goes to the same part, so
+// no object is seen in training and then tested on. The split is recorded in the run folder as
+// split.yaml so that evaluation uses exactly the held-out objects:
+//
+//   seed: 7
+//   test_fraction: 0.2
+//   val_fraction: 0.1
+//   train_objects: [0, 3, 4, ...]
+//   val_objects: [2]
+//   test_objects: [1, 5]
+//
+//   DatasetSplit split = split_by_object(set.object, SplitOptions{});
+//   std::vector<std::int64_t> rows = split.rows(set.object, SplitPart::kTrain);
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace voxgrasp {
+
+struct SplitOptions {
+  double test_fraction = 0.2;  // of the objects (not the rows), rounded, at least 1 when > 0
+  double val_fraction = 0.1;   // likewise; 0 = no validation set
+  std::uint64_t seed = 0;      // object shuffle: Rng::stream(seed, 0)
+
+  bool IsValid(std::string* why) const;
+  void validate() const;
+};
+
+enum class SplitPart { kTrain, kVal, kTest, kAll };
+const char* split_part_name(SplitPart part);
+
+struct DatasetSplit {
+  SplitOptions options;
+  std::vector<std::int32_t> train_objects, val_objects, test_objects;  // sorted
+
+  // The rows whose object is in `part` (kAll: every row), in increasing row order.
+  std::vector<std::int64_t> rows(const std::vector<std::int32_t>& object_of_row, SplitPart part) const;
+  // Objects of `part` (kAll: the union).
+  std::vector<std::int32_t> objects(SplitPart part) const;
+  std::string str() const;  // "12 train, 1 val, 3 test objects"
+};
+
+// Splits the distinct objects of `object_of_row`. Throws when there are fewer objects than the
+// non-empty parts need (train always needs one).
+DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options);
+
+void write_split_yaml(const std::string& path, const DatasetSplit& split);
+// Throws naming the file on a missing file or key, or an object listed in two parts.
+DatasetSplit read_split_yaml(const std::string& path);
+
+}  // namespace voxgrasp

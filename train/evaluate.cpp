@@ -1,0 +1,178 @@
+#include "train/evaluate.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/ops_loss.h"
+#include "core/tape.h"
+#include "data/reconstruction_dataset.h"
+#include "train/batch.h"
+
+namespace voxgrasp {
+
+ReconstructionSet read_reconstruction_set(const std::string& path) {
+  ReconstructionReader reader(path);
+  ReconstructionSet s;
+  s.grid = 32;
+  s.rows = reader.size();
+  std::vector<float> size;
+  reader.read_batch(0, s.rows, &s.partial, &s.full, &size, &s.object);
+  return s;
+}
+
+std::vector<std::int64_t> positive_rows(const GraspSet& set, const std::vector<std::int64_t>& rows) {
+  std::vector<std::int64_t> out;
+  for (auto r : rows)
+    if (set.label[static_cast<size_t>(r)]) out.push_back(r);
+  return out;
+}
+
+Eigen::MatrixXd config_matrix(const GraspSet& set, const std::vector<std::int64_t>& rows) {
+  Eigen::MatrixXd x(static_cast<Index>(rows.size()), kGraspConfigDim);
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (int d = 0; d < kGraspConfigDim; ++d)
+      x(static_cast<Index>(i), d) = set.config[static_cast<size_t>(rows[i] * kGraspConfigDim + d)];
+  return x;
+}
+
+ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& set, const Tensor<float>& features,
+                                   const std::vector<std::int64_t>& rows, int batch) {
+  VG_CHECK(!rows.empty(), "evaluate classifier: no rows to score");
+  ClassifierScores s;
+  const bool was = net.is_training();
+  net.eval();
+  Tape<float> tape;
+  double loss_sum = 0.0;
+  for (size_t start = 0; start < rows.size(); start += static_cast<size_t>(batch)) {
+    const auto b = slice(rows, start, std::min(rows.size(), start + static_cast<size_t>(batch)));
+    tape.clear();
+    NoGradGuard<float> ng(tape);
+    Var<float> logits = net.forward_features(tape.constant(gather_rows(features, b)),
+                                             tape.constant(gather_rows(set.size, 3, b)),
+                                             tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
+    Var<float> loss = net.loss(logits, tape.constant(gather_labels(set.label, b)));
+    loss_sum += static_cast<double>(loss.item()) * static_cast<double>(b.size());
+    for (size_t i = 0; i < b.size(); ++i) {
+      const double z = logits.value()[static_cast<Index>(i)];
+      s.probability.push_back(1.0 / (1.0 + std::exp(-z)));
+      s.label.push_back(set.label[static_cast<size_t>(b[i])]);
+      s.type.push_back(set.type[static_cast<size_t>(b[i])]);
+    }
+  }
+  net.train(was);
+  s.mean_loss = loss_sum / static_cast<double>(rows.size());
+  return s;
+}
+
+ClassifierEvaluation summarize_classifier(const ClassifierScores& s, double threshold, int bins) {
+  ClassifierEvaluation e;
+  e.mean_loss = s.mean_loss;
+  const char* names[] = {"Both", "Side", "Overhead"};
+  for (int which = -1; which <= 1; ++which) {
+    BinaryCounts c;
+    for (size_t i = 0; i < s.probability.size(); ++i)
+      if (which < 0 || s.type[i] == which) c.add(s.probability[i] >= threshold, s.label[i] != 0);
+    ClassifierTableRow row;
+    row.name = names[which + 1];
+    row.count = c.total();
+    if (row.count > 0) row.metrics = binary_metrics(c);
+    e.table.push_back(row);
+  }
+  e.calibration = calibration(s.probability, s.label, bins, CalibrationMode::kConfidence);
+  return e;
+}
+
+std::string ClassifierEvaluation::table_str() const {
+  std::ostringstream os;
+  char line[160];
+  std::snprintf(line, sizeof line, "%-9s %8s %9s %10s %7s %7s\n", "", "count", "accuracy", "precision", "recall", "F1");
+  os << line;
+  for (const auto& r : table) {
+    if (r.count == 0) {
+      std::snprintf(line, sizeof line, "%-9s %8lld %9s %10s %7s %7s\n", r.name.c_str(), 0LL, "-", "-", "-", "-");
+    } else {
+      std::snprintf(line, sizeof line, "%-9s %8lld %9.3f %10.3f %7.3f %7.3f\n", r.name.c_str(),
+                    static_cast<long long>(r.count), r.metrics.accuracy, r.metrics.precision, r.metrics.recall,
+                    r.metrics.f1);
+    }
+    os << line;
+  }
+  std::snprintf(line, sizeof line, "expected calibration error (10 bins): %.4f   mean loss: %.4f\n", calibration.ece,
+                mean_loss);
+  os << line;
+  return os.str();
+}
+
+std::string AutoencoderEvaluation::str() const {
+  std::ostringstream os;
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "voxels: accuracy %.4f  precision %.4f  recall %.4f  F1 %.4f  IoU %.4f  (grids %lld, mean "
+                "grid IoU %.4f)  mean loss %.4f\n",
+                voxels.pooled.accuracy, voxels.pooled.precision, voxels.pooled.recall, voxels.pooled.f1,
+                voxels.pooled.iou, static_cast<long long>(voxels.grids), voxels.mean_iou, mean_loss);
+  os << line;
+  return os.str();
+}
+
+AutoencoderEvaluation evaluate_autoencoder(VoxelAutoencoder<float>& ae, const ReconstructionSet& set,
+                                           const std::vector<std::int64_t>& rows, int batch) {
+  VG_CHECK(!rows.empty(), "evaluate autoencoder: no rows to score");
+  const bool was = ae.is_training();
+  ae.eval();
+  Tape<float> tape;
+  const Index cells = static_cast<Index>(set.grid) * set.grid * set.grid;
+  std::vector<BinaryCounts> per_grid;
+  double loss_sum = 0.0;
+  for (size_t start = 0; start < rows.size(); start += static_cast<size_t>(batch)) {
+    const auto b = slice(rows, start, std::min(rows.size(), start + static_cast<size_t>(batch)));
+    tape.clear();
+    NoGradGuard<float> ng(tape);
+    Var<float> target = tape.constant(gather_grids(set.full, set.grid, b));
+    Var<float> logits = ae.forward(tape.constant(gather_grids(set.partial, set.grid, b)));
+    Var<float> loss = sigmoid_cross_entropy(logits, target, Reduction::Mean, ae.config().pos_weight);
+    loss_sum += static_cast<double>(loss.item()) * static_cast<double>(b.size());
+    const Tensor<float>& z = logits.value();
+    const Tensor<float>& t = target.value();
+    for (size_t i = 0; i < b.size(); ++i) {
+      BinaryCounts c;
+      for (Index k = static_cast<Index>(i) * cells; k < static_cast<Index>(i + 1) * cells; ++k)
+        c.add(z[k] >= 0.0f, t[k] > 0.5f);  // logit >= 0 <=> probability >= 0.5
+      per_grid.push_back(c);
+    }
+  }
+  ae.train(was);
+  AutoencoderEvaluation e;
+  e.mean_loss = loss_sum / static_cast<double>(rows.size());
+  e.voxels = metrics_detail::finish_voxel_metrics(per_grid);
+  return e;
+}
+
+double mdn_mean_nll(Mdn<float>& mdn, const GraspSet& set, const Tensor<float>& features,
+                    const std::vector<std::int64_t>& rows, int batch) {
+  VG_CHECK(!rows.empty(), "evaluate mdn: no (successful) grasps to score");
+  const bool was = mdn.is_training();
+  mdn.eval();
+  Tape<float> tape;
+  double sum = 0.0;
+  for (size_t start = 0; start < rows.size(); start += static_cast<size_t>(batch)) {
+    const auto b = slice(rows, start, std::min(rows.size(), start + static_cast<size_t>(batch)));
+    tape.clear();
+    NoGradGuard<float> ng(tape);
+    MdnOutput<float> out = mdn.forward_features(tape.constant(gather_rows(features, b)),
+                                                tape.constant(gather_rows(set.size, 3, b)));
+    Var<float> nll = mdn.nll(out, tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
+    sum += static_cast<double>(nll.item()) * static_cast<double>(b.size());
+  }
+  mdn.train(was);
+  return sum / static_cast<double>(rows.size());
+}
+
+double gmm_mean_nll(const Gmm& gmm, const GraspSet& set, const std::vector<std::int64_t>& rows) {
+  VG_CHECK(!rows.empty(), "evaluate gmm: no (successful) grasps to score");
+  return -gmm.mean_log_likelihood(config_matrix(set, rows));
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,100 @@
+#include "train/feature_cache.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/tape.h"
+#include "data/hdf5_io.h"
+
+namespace voxgrasp {
+
+Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t rows,
+                               int grid, int batch, bool progress) {
+  VG_CHECK(grid == encoder.config().grid,
+           "features: data grids are " << grid << "³, the encoder expects " << encoder.config().grid << "³");
+  VG_CHECK(batch >= 1, "features: batch " << batch << " must be >= 1");
+  const Index latent = encoder.config().latent;
+  const Index cells = static_cast<Index>(grid) * grid * grid;
+  Tensor<float> out(Shape{rows, latent});
+  const bool was_training = encoder.is_training();
+  encoder.eval();
+  Tape<float> tape;
+  std::unique_ptr<Progress> bar;
+  if (progress) bar = std::make_unique<Progress>("features", rows);
+  for (std::int64_t start = 0; start < rows; start += batch) {
+    const std::int64_t count = std::min<std::int64_t>(batch, rows - start);
+    Tensor<float> x(Shape{count, 1, grid, grid, grid});
+    const std::uint8_t* src = voxels + start * cells;
+    for (Index i = 0; i < count * cells; ++i) x[i] = src[i] ? 1.0f : 0.0f;
+    tape.clear();
+    NoGradGuard<float> ng(tape);
+    Var<float> f = encoder.forward(tape.constant(x));
+    std::copy(f.value().data(), f.value().data() + count * latent, out.data() + start * latent);
+    if (bar) bar->update(start + count);
+  }
+  if (bar) bar->finish();
+  encoder.train(was_training);
+  return out;
+}
+
+std::string module_hash(const Module<float>& module) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  for (const Parameter<float>* p : module.parameters()) {
+    mix(p->name.data(), p->name.size());
+    mix(p->value.data(), sizeof(float) * static_cast<size_t>(p->value.size()));
+  }
+  for (const Buffer<float>* b : module.buffers()) {
+    mix(b->name.data(), b->name.size());
+    mix(b->value.data(), sizeof(float) * static_cast<size_t>(b->value.size()));
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+Tensor<float> cached_encoder_features(const std::string& path, const std::string& key,
+                                      VoxelEncoder<float>& encoder, const std::uint8_t* voxels,
+                                      std::int64_t rows, int grid, int batch, bool* reused, bool progress) {
+  const Index latent = encoder.config().latent;
+  if (reused) *reused = false;
+  if (!path.empty() && std::filesystem::exists(path)) {
+    try {
+      h5::File f = h5::File::open(path);
+      if (f.has_attribute("key") && f.attribute_string("key") == key && f.has_dataset("features")) {
+        h5::Dataset d = f.dataset("features");
+        if (d.rows() == rows && d.row_shape() == std::vector<std::int64_t>{latent}) {
+          Tensor<float> out(Shape{rows, latent}, d.read_all<float>());
+          if (reused) *reused = true;
+          return out;
+        }
+      }
+    } catch (const Error&) {
+      // An unreadable cache (e.g. cut off by a kill) is recomputed below.
+    }
+  }
+  Tensor<float> out = encoder_features(encoder, voxels, rows, grid, batch, progress);
+  if (!path.empty()) {
+    const std::string tmp = path + ".tmp";
+    {
+      h5::File f = h5::File::create(tmp);
+      h5::Dataset d = f.create_dataset("features", h5::DType::kFloat32, {latent});
+      d.append(out.data(), rows);
+      f.set_attribute("key", key);
+      f.close();
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    VG_CHECK(!ec, "features: cannot rename " << tmp << " to " << path << " (" << ec.message() << ")");
+  }
+  return out;
+}
+
+}  // namespace voxgrasp

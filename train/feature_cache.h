@@ -1,0 +1,34 @@
+// Frozen-encoder features for every voxel grid of a data set, computed once: the classifier and
+// the MDN train only their fully connected layers on them, so an epoch costs no convolution.
+// Cached in memory (the returned tensor) and optionally on disk as HDF5 (dataset `features`
+// [N, latent] float32, attribute `key`) next to the run, reused when the key matches: the key
+// names the data file, its row count and a hash of the encoder's weights and buffers.
+//
+//   Tensor<float> f = encoder_features(encoder, set.voxels.data(), set.rows, set.grid, 64);
+//   Tensor<float> f = cached_encoder_features(run.features_path(), key, encoder, ...);
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/tensor.h"
+#include "nn/voxel_autoencoder.h"
+
+namespace voxgrasp {
+
+// Encoder outputs [rows, latent] for `rows` grids of grid³ uint8 occupancies (row-major), in eval
+// mode without gradients, `batch` grids at a time.
+Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t rows,
+                               int grid, int batch = 64, bool progress = false);
+
+// FNV-1a hash (hex) of every parameter and buffer of a module: identifies frozen weights.
+std::string module_hash(const Module<float>& module);
+
+// Loads `path` when it exists and its key equals `key` (and its shape matches), else computes
+// the features and writes them there (atomically; path "" = memory only). *reused tells which.
+Tensor<float> cached_encoder_features(const std::string& path, const std::string& key,
+                                      VoxelEncoder<float>& encoder, const std::uint8_t* voxels,
+                                      std::int64_t rows, int grid, int batch = 64, bool* reused = nullptr,
+                                      bool progress = false);
+
+}  // namespace voxgrasp

@@ -1,0 +1,175 @@
+#include "train/train_job.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.h"
+#include "data/grasp_dataset.h"
+#include "nn/checkpoint.h"
+#include "nn/model_config.h"
+#include "train/csv_log.h"
+#include "train/feature_cache.h"
+#include "train/fit_gmm.h"
+#include "train/run_folder.h"
+#include "train/trainer_autoencoder.h"
+#include "train/trainer_classifier.h"
+#include "train/trainer_mdn.h"
+
+namespace voxgrasp {
+
+namespace fs = std::filesystem;
+
+bool TrainJob::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (model != "autoencoder" && model != "classifier" && model != "mdn" && model != "gmm")
+    return fail("model is '" + model + "', expected autoencoder, classifier, mdn or gmm");
+  if (data.empty()) return fail("data is empty: give the path of the " +
+                                std::string(model == "autoencoder" ? "reconstruction.h5" : "grasps.h5"));
+  if ((model == "classifier" || model == "mdn") && encoder.empty())
+    return fail(model + " needs `encoder`: the path of a trained autoencoder.h5");
+  if (out.empty()) return fail("out is empty");
+  if (feature_batch < 1) return fail("feature_batch must be >= 1");
+  std::string w;
+  if (!split.IsValid(&w)) return fail(w);
+  if (model != "gmm" && !loop.IsValid(&w)) return fail(w);
+  if (model != "gmm" && !optimizer.IsValid(&w)) return fail(w);
+  if (model == "gmm" && !gmm.IsValid(&w)) return fail(w);
+  return true;
+}
+
+void TrainJob::validate() const {
+  std::string why;
+  VG_CHECK(IsValid(&why), "train: " << why);
+}
+
+namespace {
+
+std::string network_yaml_or_empty_map(const std::string& y) { return y.empty() ? "{}" : y; }
+
+DatasetSplit job_split(const TrainJob& job, const RunFolder& run, const std::vector<std::int32_t>& objects,
+                       bool resume) {
+  DatasetSplit s;
+  if (resume && fs::exists(run.split_path())) s = read_split_yaml(run.split_path());
+  else if (!job.split_file.empty()) s = read_split_yaml(job.split_file);
+  else s = split_by_object(objects, job.split);
+  write_split_yaml(run.split_path(), s);
+  return s;
+}
+
+struct Encoder {
+  std::unique_ptr<VoxelAutoencoder<float>> ae;
+};
+
+Encoder load_encoder(const std::string& path, const std::string& who) {
+  CheckpointInfo info = read_checkpoint_info(path);
+  VG_CHECK(info.kind == VoxelAutoencoder<float>::kKind,
+           "train " << who << ": encoder checkpoint " << path << " is a '" << info.kind
+                    << "' checkpoint, expected 'autoencoder'");
+  Encoder e;
+  e.ae = std::make_unique<VoxelAutoencoder<float>>(autoencoder_config_from_yaml(info.config_yaml));
+  load_checkpoint(path, VoxelAutoencoder<float>::kKind, *e.ae);
+  e.ae->eval();
+  return e;
+}
+
+Tensor<float> job_features(const TrainJob& job, RunFolder& run, VoxelEncoder<float>& encoder, const GraspSet& set) {
+  VG_CHECK(set.grid == encoder.config().grid, "train " << job.model << ": " << job.data << " has " << set.grid
+                                                       << "³ grids, the encoder of " << job.encoder << " expects "
+                                                       << encoder.config().grid << "³");
+  const std::string key = fs::absolute(job.data).string() + "|rows " + std::to_string(set.rows) + "|encoder " +
+                          module_hash(encoder);
+  bool reused = false;
+  Tensor<float> f = cached_encoder_features(job.cache_features_on_disk ? run.features_path() : "", key, encoder,
+                                            set.voxels.data(), set.rows, set.grid, job.feature_batch, &reused,
+                                            job.loop.progress);
+  run.log(std::string(reused ? "reused" : "computed") + " encoder features for " + std::to_string(set.rows) +
+              " grids" + (job.cache_features_on_disk ? " (" + run.features_path() + ")" : ""),
+          false);
+  return f;
+}
+
+TrainJobSummary finish(const TrainLoopSummary& s, const RunFolder& run) {
+  TrainJobSummary out;
+  out.completed = s.completed;
+  out.interrupted = s.interrupted;
+  out.run_dir = run.dir();
+  if (s.completed) out.model_path = run.model_path();
+  std::ostringstream os;
+  os << run.kind() << ": " << s.str();
+  if (s.completed) os << "; wrote " << run.model_path();
+  out.message = os.str();
+  return out;
+}
+
+}  // namespace
+
+TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomic<bool>* stop) {
+  job.validate();
+  RunFolder run(job.out, job.model);
+  VG_CHECK(resume || !run.has_checkpoint(),
+           "train: " << run.last_checkpoint()
+                     << " exists: pass --resume to continue that run, or choose another --out");
+  RunFolder::write_text_atomic(run.config_path(), job.config_yaml);
+  run.log(std::string(resume ? "resume" : "start") + " train " + job.model + ": data " + job.data + ", run folder " +
+              run.dir(),
+          false);
+
+  if (job.model == "autoencoder") {
+    ReconstructionSet set = read_reconstruction_set(job.data);
+    DatasetSplit split = job_split(job, run, set.object, resume);
+    run.log("split: " + split.str(), false);
+    AutoencoderTrainer task(autoencoder_config_from_yaml(network_yaml_or_empty_map(job.network_yaml)), job.optimizer,
+                            set, split.rows(set.object, SplitPart::kTrain), split.rows(set.object, SplitPart::kVal));
+    return finish(run_train_loop(task, job.loop, *job.optimizer.make_schedule(), run, resume, stop), run);
+  }
+
+  GraspSet set = read_grasp_set(job.data);
+  DatasetSplit split = job_split(job, run, set.object, resume);
+  run.log("split: " + split.str(), false);
+  std::vector<std::int64_t> train_rows = split.rows(set.object, SplitPart::kTrain);
+  std::vector<std::int64_t> val_rows = split.rows(set.object, SplitPart::kVal);
+  if (job.model != "classifier" && job.positives_only) {
+    train_rows = positive_rows(set, train_rows);
+    val_rows = positive_rows(set, val_rows);
+  }
+
+  if (job.model == "gmm") {
+    GmmOptions opt = job.gmm;
+    GraspGmmFit fit = fit_grasp_gmm(set, train_rows, val_rows, opt);
+    save_gmm(run.model_path(), fit.gmm, job.config_yaml);
+    std::remove(run.metrics_path().c_str());
+    CsvLog csv(run.metrics_path(), {"train_nll", "val_nll", "iterations", "converged", "train_grasps", "val_grasps"});
+    auto row = csv.row();
+    row.set("train_nll", fit.train_nll).set("iterations", fit.summary.iterations)
+        .set("converged", fit.summary.converged ? 1 : 0).set("train_grasps", fit.train_count)
+        .set("val_grasps", fit.val_count);
+    if (std::isfinite(fit.val_nll)) row.set("val_nll", fit.val_nll);
+    row.write();
+    run.log(fit.str(), false);
+    TrainJobSummary out;
+    out.completed = true;
+    out.run_dir = run.dir();
+    out.model_path = run.model_path();
+    out.message = fit.str() + "; wrote " + run.model_path();
+    return out;
+  }
+
+  Encoder enc = load_encoder(job.encoder, job.model);
+  Tensor<float> features = job_features(job, run, enc.ae->encoder(), set);
+  if (job.model == "classifier") {
+    GraspNetConfig cfg = grasp_net_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
+    cfg.encoder = enc.ae->config().encoder;
+    ClassifierTrainer task(cfg, job.optimizer, enc.ae->encoder(), set, features, train_rows, val_rows);
+    return finish(run_train_loop(task, job.loop, *job.optimizer.make_schedule(), run, resume, stop), run);
+  }
+  MdnConfig cfg = mdn_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
+  cfg.encoder = enc.ae->config().encoder;
+  MdnTrainer task(cfg, job.optimizer, enc.ae->encoder(), set, features, train_rows, val_rows);
+  return finish(run_train_loop(task, job.loop, *job.optimizer.make_schedule(), run, resume, stop), run);
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,50 @@
+// One training job as `voxgrasp train` runs it: read the data, split it by object (or reuse a
+// split.yaml), load the frozen encoder and cache its features (classifier, MDN), then run the
+// epoch loop (autoencoder, classifier, MDN) or EM (GMM), writing the run folder
+// (train/run_folder.h) and the final model `out/<model>.h5`.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "nn/gmm.h"
+#include "train/dataset_split.h"
+#include "train/resumable_optimizer.h"
+#include "train/train_loop.h"
+
+namespace voxgrasp {
+
+struct TrainJob {
+  std::string model;          // "autoencoder", "classifier", "mdn" or "gmm"
+  std::string out = "models"; // models folder; the run folder is out/<model>/
+  std::string data;           // reconstruction.h5 (autoencoder) or grasps.h5
+  std::string encoder;        // the trained autoencoder.h5 (classifier, mdn)
+  std::string split_file;     // reuse this split.yaml instead of splitting (optional)
+  SplitOptions split;
+  TrainLoopOptions loop;
+  OptimizerSettings optimizer;
+  std::string network_yaml;   // the `network` section (nn/model_config.h keys for the model)
+  bool positives_only = true; // mdn, gmm: fit successful grasps only
+  bool cache_features_on_disk = true;
+  int feature_batch = 64;
+  GmmOptions gmm;
+  std::string config_yaml;    // the job's config as used, written to config.yaml
+
+  bool IsValid(std::string* why) const;
+  void validate() const;
+};
+
+struct TrainJobSummary {
+  bool completed = false;
+  bool interrupted = false;
+  std::string model_path;   // out/<model>.h5 when completed
+  std::string run_dir;
+  std::string message;      // one line for the console
+};
+
+// Runs the job. With `resume`, continues from the run folder's checkpoints/last.h5; without it,
+// a run folder that already has a checkpoint is an error (to protect it). `stop` may be null.
+TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomic<bool>* stop);
+
+}  // namespace voxgrasp
