@@ -33,6 +33,8 @@ BUILD_DIR=${BUILD_DIR:-build}
 NATIVE=${VOXGRASP_NATIVE:-ON}
 JOBS=${JOBS:-$(nproc)}
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+# Paths relative to the checkout, so a fresh clone elsewhere reuses the cache.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-5G}
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
   echo "setup: configuring $BUILD_DIR (Release, -march=native=$NATIVE)"

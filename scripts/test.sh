@@ -7,4 +7,7 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 BUILD_DIR=${BUILD_DIR:-build}
 cd "$BUILD_DIR"
+# ctest runs tests side by side; sleeping (not spinning) OpenMP waits keep them from stalling
+# each other on 2 cores.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" "$@"
