@@ -52,6 +52,9 @@ GraspBounds planning_bounds(const HandModel& hand, const Eigen::Vector3d& size,
     b.lower[i] = -0.5 * size[i] - options.position_margin;
     b.upper[i] = 0.5 * size[i] + options.position_margin;
   }
+  // The object frame's origin is the centre of the object's box, which stands on the table, so
+  // the table top is at z = −size_z/2: a palm origin below it is a collision for any hand.
+  if (options.palm_above_table) b.lower[2] = -0.5 * size[2];
   for (int i = 3; i < 6; ++i) {
     b.lower[i] = -M_PI;
     b.upper[i] = M_PI;

@@ -1,6 +1,7 @@
 // Box bounds of the grasp vector θ for MAP inference (DESIGN.md "Inference"): the preshape joints
 // within the hand YAML's preshape ranges, the palm's roll, pitch, yaw within [−π, π], and the palm
-// position (object frame, metres) within the object's box [−size/2, size/2] grown by a margin.
+// position (object frame, metres) within the object's box [−size/2, size/2] grown by a margin, and
+// not below the table top.
 //
 //   GraspBounds b = planning_bounds(hand, size, BoundsOptions{});
 //   GraspBounds u = intersect(b, box_around(theta0, 0.05, 0.05 * M_PI));   // uniform prior
@@ -18,6 +19,8 @@ struct BoundsOptions {
   // Metres added on each side of the object's half extent for the palm position (the palm link
   // origin sits behind the palm surface and stands off the object).
   double position_margin = 0.12;
+  // Keep the palm origin at or above the table top (z >= −size_z/2 in the object frame).
+  bool palm_above_table = true;
   bool IsValid(std::string* why) const;
 };
 

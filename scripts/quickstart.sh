@@ -68,10 +68,11 @@ step "fit gmm" "$MODELS/gmm.h5" \
 
 echo "== evaluate (held-out objects)"
 "$VG" evaluate --config "$TRAIN/autoencoder.yaml" --set data="$RUN/recon/reconstruction.h5" --set out="$MODELS"
-for model in classifier mdn gmm; do
+for model in classifier mdn; do
   "$VG" evaluate --config "$TRAIN/$model.yaml" --set data="$RUN/grasps/grasps.h5" \
     --set encoder="$MODELS/autoencoder.h5" --set out="$MODELS"
 done
+"$VG" evaluate --config "$TRAIN/gmm.yaml" --set data="$RUN/grasps/grasps.h5" --set out="$MODELS"
 
 # A demo object that no training set contains: a primitive from another seed.
 DEMO=$RUN/demo
@@ -80,6 +81,7 @@ step "render demo scene" "$DEMO/depth.png" \
 
 echo "== plan and simulate on $DEMO"
 SUMMARY=$RUN/summary.txt
+mkdir -p "$RUN/plans"
 : > "$SUMMARY"
 for prior in mdn gmm uniform; do
   out=$RUN/plans/$prior

@@ -9,7 +9,7 @@
 // palm pose in the object, camera and world frames as position + quaternion qx, qy, qz, qw, all
 // joints by URDF name, success probability, prior log-density, iterations, time) and
 // DIR/plan.png (the planned hand over the depth image). Config keys (all optional):
-// plan.prior_weight, plan.starts, plan.max_replacements, plan.position_margin,
+// plan.prior_weight, plan.starts, plan.max_replacements, plan.position_margin, plan.palm_above_table,
 // plan.collision_tolerance, plan.max_iterations, plan.seed, perception.plane_method (ransac).
 #include <CLI/CLI.hpp>
 
@@ -51,6 +51,7 @@ void run_plan(const PlanArgs& args) {
   po.starts = args.starts > 0 ? args.starts : cfg.get<int>("plan.starts", po.starts);
   po.max_replacements = cfg.get<int>("plan.max_replacements", po.max_replacements);
   po.bounds.position_margin = cfg.get<double>("plan.position_margin", po.bounds.position_margin);
+  po.bounds.palm_above_table = cfg.get<bool>("plan.palm_above_table", po.bounds.palm_above_table);
   po.collision_tolerance = cfg.get<double>("plan.collision_tolerance", po.collision_tolerance);
   po.lbfgsb.max_iterations = cfg.get<int>("plan.max_iterations", po.lbfgsb.max_iterations);
   // Our RANSAC by default: PCL's plane fit corrupts the heap in -march=native builds.

@@ -277,6 +277,10 @@ TEST(PlanBounds, FromHandAndSize) {
   ASSERT_EQ(b.dims(), 14);
   EXPECT_NEAR(b.lower[0], -0.15, 1e-12);
   EXPECT_NEAR(b.upper[2], 0.2, 1e-12);
+  EXPECT_NEAR(b.lower[2], -0.1, 1e-12);  // the table top: the palm stays above it
+  opt.palm_above_table = false;
+  EXPECT_NEAR(planning_bounds(*hand, size, opt).lower[2], -0.2, 1e-12);
+  opt.palm_above_table = true;
   EXPECT_NEAR(b.lower[3], -M_PI, 1e-12);
   EXPECT_NEAR(b.upper[5], M_PI, 1e-12);
   for (int k = 0; k < 8; ++k) {
