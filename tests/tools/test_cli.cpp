@@ -1,29 +1,16 @@
 // CLI smoke tests: run the real `voxgrasp` binary and check its output and exit codes.
 #include <gtest/gtest.h>
 
+#include "tests/tools/cli_runner.h"
+
 #include <array>
 #include <cstdio>
 #include <string>
 
 namespace {
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult run(const std::string& args) {
-  std::string cmd = std::string(VOXGRASP_BIN_DIR) + "/voxgrasp " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  RunResult r{-1, ""};
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using RunResult = voxgrasp::test::CliResult;
+RunResult run(const std::string& args) { return voxgrasp::test::run_voxgrasp(args); }
 
 TEST(Cli, VersionPrintsProjectVersion) {
   RunResult r = run("--version");

@@ -2,6 +2,8 @@
 // and the picture; a 13-value grasp JSON fails with one clear line.
 #include <gtest/gtest.h>
 
+#include "tests/tools/cli_runner.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -12,24 +14,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + std::string(VOXGRASP_BIN_DIR) +
-                    "/voxgrasp " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CliRun = voxgrasp::test::CliResult;
+CliRun run(const std::string& args) { return voxgrasp::test::run_voxgrasp(args); }
 
 TEST(CliSimulate, SimulatesAGraspOnARenderedScene) {
   fs::path dir = fs::path(::testing::TempDir()) / "vg_cli_simulate";

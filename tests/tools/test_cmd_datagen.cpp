@@ -2,6 +2,8 @@
 // giving one error line and a non-zero exit.
 #include <gtest/gtest.h>
 
+#include "tests/tools/cli_runner.h"
+
 #include <unistd.h>
 
 #include <array>
@@ -14,24 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-Result voxgrasp(const std::string& args) {
-  const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + std::string(VOXGRASP_BIN_DIR) +
-                          "/voxgrasp " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = voxgrasp::test::CliResult;
+using voxgrasp::test::run_voxgrasp;
 
 class DatagenCli : public ::testing::Test {
  protected:
@@ -50,18 +36,18 @@ const std::string kSmall = " --set objects.primitives=2 --set views_per_object=2
 }  // namespace
 
 TEST_F(DatagenCli, ReconstructionWritesAndResumes) {
-  Result r = voxgrasp("datagen reconstruction" + kSmall + " --max-items 1 --out " + out("r.h5"));
+  Result r = run_voxgrasp("datagen reconstruction" + kSmall + " --max-items 1 --out " + out("r.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("1 rows written"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("incomplete: run again to resume"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "primitives")) << "default objects are generated next to the output";
-  r = voxgrasp("datagen reconstruction" + kSmall + " --out " + out("r.h5"));
+  r = run_voxgrasp("datagen reconstruction" + kSmall + " --out " + out("r.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("items 4/4 (complete)"), std::string::npos) << r.output;
 }
 
 TEST_F(DatagenCli, PrintConfigShowsTheEffectiveKeys) {
-  const Result r = voxgrasp("datagen reconstruction --print-config --set perception.choice=nearest_center");
+  const Result r = run_voxgrasp("datagen reconstruction --print-config --set perception.choice=nearest_center");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("nearest_center"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("ransac_distance"), std::string::npos) << r.output;
@@ -73,13 +59,13 @@ TEST_F(DatagenCli, BadInputGivesOneErrorLine) {
     EXPECT_NE(r.output.find("voxgrasp: error: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
   };
-  expect_one_line_error(voxgrasp("datagen reconstruction --set perception.cluster_tolerance=-1 --out " + out("a.h5")),
+  expect_one_line_error(run_voxgrasp("datagen reconstruction --set perception.cluster_tolerance=-1 --out " + out("a.h5")),
                         "cluster_tolerance must be > 0");
-  expect_one_line_error(voxgrasp("datagen reconstruction --set perception.no_such_key=1 --out " + out("a.h5")),
+  expect_one_line_error(run_voxgrasp("datagen reconstruction --set perception.no_such_key=1 --out " + out("a.h5")),
                         "no_such_key");
-  expect_one_line_error(voxgrasp("datagen reconstruction --meshes " + out("nowhere") + " --out " + out("a.h5")),
+  expect_one_line_error(run_voxgrasp("datagen reconstruction --meshes " + out("nowhere") + " --out " + out("a.h5")),
                         "is not a folder");
   std::ofstream(out("bad.h5")) << "not hdf5";
-  expect_one_line_error(voxgrasp("datagen reconstruction" + kSmall + " --out " + out("bad.h5")), "not an HDF5 file");
-  EXPECT_NE(voxgrasp("datagen").exit_code, 0);  // a kind is required
+  expect_one_line_error(run_voxgrasp("datagen reconstruction" + kSmall + " --out " + out("bad.h5")), "not an HDF5 file");
+  EXPECT_NE(run_voxgrasp("datagen").exit_code, 0);  // a kind is required
 }

@@ -1,5 +1,7 @@
 // `voxgrasp render` smoke tests: the real binary writes a scene folder; bad input fails with one line.
 #include <gtest/gtest.h>
+
+#include "tests/tools/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,23 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result run_voxgrasp(const std::string& args) {
-  const std::string cmd = std::string(VOXGRASP_BIN_DIR) + "/voxgrasp " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = voxgrasp::test::CliResult;
+using voxgrasp::test::run_voxgrasp;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);

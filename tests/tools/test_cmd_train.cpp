@@ -3,6 +3,8 @@
 // printing its tables, SIGINT + --resume, and bad input giving one clear error line each.
 #include <gtest/gtest.h>
 
+#include "tests/tools/cli_runner.h"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,24 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result voxgrasp(const std::string& args) {
-  const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + std::string(VOXGRASP_BIN_DIR) +
-                          "/voxgrasp " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = voxgrasp::test::CliResult;
+using voxgrasp::test::run_voxgrasp;
 
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
@@ -73,14 +59,14 @@ class TrainCli : public ::testing::Test {
 
 TEST_F(TrainCli, TrainsAllFourModelsAndEvaluates) {
   for (const char* model : {"autoencoder", "classifier", "mdn", "gmm"}) {
-    Result r = voxgrasp(train_args(model));
+    Result r = run_voxgrasp(train_args(model));
     ASSERT_EQ(r.exit_code, 0) << model << ":\n" << r.output;
     EXPECT_TRUE(fs::exists(path("models/" + std::string(model) + ".h5"))) << model;
     EXPECT_TRUE(fs::exists(path("models/" + std::string(model) + "/config.yaml"))) << model;
   }
   EXPECT_TRUE(fs::exists(path("models/classifier/curves.png")));
 
-  Result r = voxgrasp(eval_args("classifier"));
+  Result r = run_voxgrasp(eval_args("classifier"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* row : {"Both", "Side", "Overhead", "accuracy", "precision", "recall", "F1",
                           "expected calibration error"})
@@ -89,29 +75,29 @@ TEST_F(TrainCli, TrainsAllFourModelsAndEvaluates) {
   EXPECT_TRUE(fs::exists(path("models/classifier/reliability.png")));
   std::printf("%s", r.output.c_str());  // the table, for whoever reads the test log
 
-  r = voxgrasp(eval_args("classifier") + " --json");
+  r = run_voxgrasp(eval_args("classifier") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "\"table\": {\"Both\": {\"count\": ")) << r.output;
   EXPECT_TRUE(contains(r.output, "\"ece\": ")) << r.output;
 
-  r = voxgrasp(eval_args("autoencoder"));
+  r = run_voxgrasp(eval_args("autoencoder"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "voxels: accuracy")) << r.output;
   EXPECT_TRUE(contains(r.output, "F1")) << r.output;
   for (const char* model : {"mdn", "gmm"}) {
-    r = voxgrasp(eval_args(model) + " --json");
+    r = run_voxgrasp(eval_args(model) + " --json");
     ASSERT_EQ(r.exit_code, 0) << model << ":\n" << r.output;
     EXPECT_TRUE(contains(r.output, "\"mean_nll\": ")) << r.output;
   }
   // --model / --data form, every row.
-  r = voxgrasp("evaluate --model " + path("models/gmm.h5") + " --data " + path("grasps.h5"));
+  r = run_voxgrasp("evaluate --model " + path("models/gmm.h5") + " --data " + path("grasps.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "mean negative log-likelihood")) << r.output;
   EXPECT_TRUE(contains(r.output, "all rows")) << r.output;
 }
 
 TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
-  ASSERT_EQ(voxgrasp(train_args("autoencoder")).exit_code, 0);
+  ASSERT_EQ(run_voxgrasp(train_args("autoencoder")).exit_code, 0);
   // A long classifier run: interrupt it once its first checkpoint exists.
   const std::string log = path("int.log");
   const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && exec " + std::string(VOXGRASP_BIN_DIR) +
@@ -136,39 +122,39 @@ TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
   EXPECT_TRUE(contains(out, "interrupted; resume with --resume")) << out;
   EXPECT_FALSE(fs::exists(path("models/classifier.h5")));
   // Resume with a shorter run so it finishes: the loop position is kept, the epoch count is the config's.
-  Result r = voxgrasp(train_args("classifier", "--set epochs=3 --set batch_size=4 --resume"));
+  Result r = run_voxgrasp(train_args("classifier", "--set epochs=3 --set batch_size=4 --resume"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(path("models/classifier.h5"))) << r.output;
 }
 
 TEST_F(TrainCli, BadInputGivesOneErrorLine) {
-  Result r = voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("none.h5") + " --out " + path("m"));
+  Result r = run_voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("none.h5") + " --out " + path("m"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "voxgrasp: error: ") && contains(r.output, "none.h5") && contains(r.output, "no such file"))
       << r.output;
 
-  r = voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("rec.h5") + " --out " + path("m"));
+  r = run_voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("rec.h5") + " --out " + path("m"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "has no dataset 'voxels'")) << r.output;
 
-  r = voxgrasp("train --config configs/train/small/gmm.yaml --set model=resnet --out " + path("m"));
+  r = run_voxgrasp("train --config configs/train/small/gmm.yaml --set model=resnet --out " + path("m"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "key 'model' is 'resnet'")) << r.output;
 
-  r = voxgrasp("train --config configs/train/small/classifier.yaml --set optimizer.betta1=0.8 --out " + path("m"));
+  r = run_voxgrasp("train --config configs/train/small/classifier.yaml --set optimizer.betta1=0.8 --out " + path("m"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "optimizer.betta1")) << r.output;
 
-  r = voxgrasp("train --config configs/train/small/classifier.yaml --set epochs=many --out " + path("m"));
+  r = run_voxgrasp("train --config configs/train/small/classifier.yaml --set epochs=many --out " + path("m"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "'epochs'") && contains(r.output, "integer")) << r.output;
 
-  ASSERT_EQ(voxgrasp(train_args("gmm")).exit_code, 0);
-  r = voxgrasp(train_args("classifier", "--set encoder=" + path("models/gmm.h5")));
+  ASSERT_EQ(run_voxgrasp(train_args("gmm")).exit_code, 0);
+  r = run_voxgrasp(train_args("classifier", "--set encoder=" + path("models/gmm.h5")));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "is a 'gmm' checkpoint, expected 'autoencoder'")) << r.output;
 
-  r = voxgrasp("evaluate --model " + path("models/gmm.h5") + " --data " + path("rec.h5"));
+  r = run_voxgrasp("evaluate --model " + path("models/gmm.h5") + " --data " + path("rec.h5"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "has no dataset 'voxels'")) << r.output;
 }
