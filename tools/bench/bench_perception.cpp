@@ -12,40 +12,18 @@
 #include "data/perception.h"
 #include "data/primitives.h"
 #include "data/renderer.h"
+#include "tools/bench/bench_scenes.h"
 #include "data/sensor_noise.h"
 
 namespace {
 
 using namespace voxgrasp;
 
-// A 16 x 10 x 12 cm box at yaw 30° seen from 0.7 m at 45° elevation, Kinect-style noise.
-struct Scene1 {
-  Camera camera;
-  DepthImage depth;
-  Scene1() {
-    const Eigen::Vector3d size(0.16, 0.10, 0.12);
-    DepthRenderer renderer(make_box(size));
-    const double e = 45 * M_PI / 180, a = 30 * M_PI / 180;
-    const Eigen::Vector3d target(0, 0, 0.06);
-    camera.world_from_camera = look_at(target + 0.7 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)), target);
-    camera.has_pose = true;
-    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
-    world_from_object.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    world_from_object.translation() = Eigen::Vector3d(0, 0, size.z() / 2);
-    RenderOutput out = renderer.render_full(camera, world_from_object);
-    Rng rng(1);
-    apply_sensor_noise(out.depth, camera.intrinsics, SensorNoiseOptions{}, rng, &out.normals);
-    depth = std::move(out.depth);
-  }
-};
-
-const Scene1& scene() {
-  static const Scene1 s;
-  return s;
-}
+using bench::box_scene;
+using bench::BoxScene;
 
 void BM_PerceiveAndVoxelize(benchmark::State& state) {
-  const Scene1& s = scene();
+  const BoxScene& s = box_scene();
   PerceptionOptions opts;
   PerceptionResult r;
   for (auto _ : state) {
@@ -59,7 +37,7 @@ void BM_PerceiveAndVoxelize(benchmark::State& state) {
 BENCHMARK(BM_PerceiveAndVoxelize)->Unit(benchmark::kMillisecond);
 
 void BM_PerceiveNoPose(benchmark::State& state) {
-  const Scene1& s = scene();
+  const BoxScene& s = box_scene();
   Camera cam = s.camera;
   cam.has_pose = false;  // plain SACMODEL_PLANE, as for a user's image without a camera pose
   for (auto _ : state) {

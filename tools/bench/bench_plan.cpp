@@ -2,6 +2,8 @@
 // random weights, features cached), and the whole depth-image-to-plan pipeline with 4 starts.
 #include <benchmark/benchmark.h>
 
+#include "tools/bench/bench_scenes.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -21,13 +23,7 @@ using namespace voxgrasp;
 
 namespace {
 
-// The repository root: $VOXGRASP_SOURCE_DIR, else derived from this file's path.
-std::string source_dir() {
-  if (const char* env = std::getenv("VOXGRASP_SOURCE_DIR")) return env;
-  std::string f = __FILE__;
-  const std::string tail = "tools/bench/bench_plan.cpp";
-  return f.size() > tail.size() ? f.substr(0, f.size() - tail.size()) : std::string(".");
-}
+using bench::source_dir;
 
 Gmm bench_gmm() {
   Rng rng(1);
@@ -66,33 +62,10 @@ void BM_PlanObjectiveGrad(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanObjectiveGrad)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
-// A 16 x 10 x 12 cm box at yaw 30° seen from 0.7 m at 45° elevation, Kinect-style noise (the
-// scene of BM_PerceiveAndVoxelize).
-struct PlanScene {
-  Camera camera;
-  DepthImage depth;
-  PlanScene() {
-    const Eigen::Vector3d size(0.16, 0.10, 0.12);
-    DepthRenderer renderer(make_box(size));
-    const double e = 45 * M_PI / 180, a = 30 * M_PI / 180;
-    const Eigen::Vector3d target(0, 0, 0.06);
-    camera.world_from_camera = look_at(
-        target + 0.7 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)), target);
-    camera.has_pose = true;
-    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
-    world_from_object.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    world_from_object.translation() = Eigen::Vector3d(0, 0, size.z() / 2);
-    RenderOutput out = renderer.render_full(camera, world_from_object);
-    Rng rng(1);
-    apply_sensor_noise(out.depth, camera.intrinsics, SensorNoiseOptions{}, rng, &out.normals);
-    depth = std::move(out.depth);
-  }
-};
-
 // Depth image → perception → voxels → full-size encoder (random weights) → 4-start planning with
 // the MDN prior and collision checks against the perceived voxels. Arg: 0 mdn, 1 uniform.
 void BM_PlanFromDepth(benchmark::State& state) {
-  static const PlanScene scene;
+  const bench::BoxScene& scene = bench::box_scene();
   auto hand = HandModel::load(source_dir() + "/configs/hands/allegro.yaml");
   PlanModels models;
   models.classifier = std::make_unique<GraspSuccessNet<float>>(GraspNetConfig{});

@@ -5,6 +5,8 @@
 //
 //   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter=SimulateGrasp
 #include <benchmark/benchmark.h>
+
+#include "tools/bench/bench_scenes.h"
 #include <omp.h>
 
 #include <cstdlib>
@@ -22,13 +24,7 @@ namespace {
 
 using namespace voxgrasp;
 
-// The repository root: $VOXGRASP_SOURCE_DIR, else derived from this file's path.
-std::string source_dir() {
-  if (const char* env = std::getenv("VOXGRASP_SOURCE_DIR")) return env;
-  std::string f = __FILE__;
-  const std::string tail = "tools/bench/bench_simulate.cpp";
-  return f.size() > tail.size() ? f.substr(0, f.size() - tail.size()) : std::string(".");
-}
+using bench::source_dir;
 
 struct Attempt {
   int object;
