@@ -89,8 +89,9 @@ for prior in mdn gmm uniform; do
       --prior "$prior" --type side --out "$out" > "$out.log" 2>&1; then
     sim=$("$VG" simulate --grasp "$out/plan.json" --scene "$DEMO" --out "$out/simulated.png" 2>&1 |
           grep -m1 '^outcome:' || echo "outcome: simulate failed")
-    p=$(grep -m1 -o '"success_probability": *[0-9.eE+-]*' "$out/plan.json" | sed 's/.*: *//')
-    t=$(grep -m1 -o '"time_s": *[0-9.eE+-]*' "$out/plan.json" | sed 's/.*: *//')
+    p=$(grep -m1 -o '"success_probability": *[0-9.eE+-]*' "$out/plan.json" | sed 's/.*: *//' |
+        awk '{printf "%.3f", $1}')
+    t=$(grep -m1 -o '"time_s": *[0-9.eE+-]*' "$out/plan.json" | sed 's/.*: *//' | awk '{printf "%.3f", $1}')
     echo "$prior: plan $out/plan.json, picture $out/plan.png, p(success) ${p:-?}, planning ${t:-?} s, simulated $sim" |
       tee -a "$SUMMARY"
   else
