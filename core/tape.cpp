@@ -51,34 +51,31 @@ Var<T> Tape<T>::param(Parameter<T>& p) {
   return Var<T>(this, count_ - 1);
 }
 
-template <typename T>
-Var<T> Tape<T>::record(const char* op, BackwardFn<T> backward, std::initializer_list<Var<T>> inputs) {
-  Node<T>& n = new_node(op);
+// Fills a freshly appended node (the tape's last) with its backward and inputs; shared by both
+// record() overloads, for any range of Vars.
+template <typename T, typename Inputs>
+Var<T> link_inputs(Tape<T>& tape, Node<T>& n, BackwardFn<T> backward, const Inputs& inputs) {
+  const int id = tape.size() - 1;
   n.backward = backward;
   bool rg = false;
   for (const Var<T>& v : inputs) {
-    VG_CHECK(v.valid() && v.tape_ptr() == this && v.id() < count_ - 1,
-             op << ": input is not a value of this tape (invalid, cleared or from another tape)");
+    VG_CHECK(v.valid() && v.tape_ptr() == &tape && v.id() < id,
+             n.op << ": input is not a value of this tape (invalid, cleared or from another tape)");
     n.in.push_back(v.id());
-    rg = rg || node(v.id()).requires_grad;
+    rg = rg || tape.node(v.id()).requires_grad;
   }
-  n.requires_grad = rg && grad_enabled_ && backward != nullptr;
-  return Var<T>(this, count_ - 1);
+  n.requires_grad = rg && tape.grad_enabled() && backward != nullptr;
+  return Var<T>(&tape, id);
+}
+
+template <typename T>
+Var<T> Tape<T>::record(const char* op, BackwardFn<T> backward, std::initializer_list<Var<T>> inputs) {
+  return link_inputs(*this, new_node(op), backward, inputs);
 }
 
 template <typename T>
 Var<T> Tape<T>::record(const char* op, BackwardFn<T> backward, const std::vector<Var<T>>& inputs) {
-  Node<T>& n = new_node(op);
-  n.backward = backward;
-  bool rg = false;
-  for (const Var<T>& v : inputs) {
-    VG_CHECK(v.valid() && v.tape_ptr() == this && v.id() < count_ - 1,
-             op << ": input is not a value of this tape (invalid, cleared or from another tape)");
-    n.in.push_back(v.id());
-    rg = rg || node(v.id()).requires_grad;
-  }
-  n.requires_grad = rg && grad_enabled_ && backward != nullptr;
-  return Var<T>(this, count_ - 1);
+  return link_inputs(*this, new_node(op), backward, inputs);
 }
 
 template <typename T>
