@@ -3,8 +3,11 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
@@ -24,6 +27,8 @@ bool GraspJobOptions::IsValid(std::string* why) const {
   else if (views_per_object < 1) os << "views_per_object must be >= 1 (got " << views_per_object << ")";
   else if (grasps_per_view < 1) os << "grasps_per_view must be >= 1 (got " << grasps_per_view << ")";
   else if (overhead_fraction > 1.0) os << "overhead_fraction must be <= 1 (got " << overhead_fraction << ")";
+  else if (max_items < -1) os << "max_items must be -1 (all) or >= 0 (got " << max_items << ")";
+  else if (batch_size < 0) os << "batch_size must be >= 0 (got " << batch_size << ")";
   else if (threads < 0) os << "threads must be >= 0 (got " << threads << ")";
   else if (!scene.IsValid(&sub)) os << "scene: " << sub;
   else if (!noise.IsValid(&sub)) os << "noise: " << sub;
@@ -42,15 +47,36 @@ void GraspJobOptions::validate() const {
 
 std::string GraspJobSummary::str() const {
   std::ostringstream os;
-  os.precision(3);
-  os << "datagen grasps: " << rows << " grasps (" << held << " held = "
-     << (rows > 0 ? 100.0 * held / rows : 0.0) << "%; collision " << outcomes[1] << ", no_contact "
-     << outcomes[2] << ", slipped " << outcomes[3] << ") from " << views - skipped_views << " views ("
-     << skipped_views << " skipped) in " << format_duration(seconds);
+  const bool partial = start_item > 0 || !complete;  // this run made only part of the file
+  os << "datagen grasps: " << rows() << " grasps from " << file.scenes << " views (" << file_skipped() << " skipped)";
+  if (!partial) os << " in " << format_duration(seconds);
+  os << " -> " << out_path;
+  if (partial)
+    os << "\n  this run: " << written_rows << " grasps from " << written << " views (" << skipped << " skipped) in "
+       << format_duration(seconds) << ", views [" << start_item << ", " << start_item + attempted << ") of "
+       << total_items << (complete ? " (complete)" : " (incomplete: run again to resume)");
+  std::string t = file.table("  ");
+  if (!t.empty() && t.back() == '\n') t.pop_back();
+  os << "\n" << t;
   return os.str();
 }
 
 namespace {
+
+// SimulatorOptions as YAML, in the keys of configs/sim/simulator.yaml (tools/sim_config.cpp).
+std::string simulator_yaml(const SimulatorOptions& o) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "friction: " << o.friction << "\ncone_edges: " << o.cone_edges << "\nmass: " << o.mass
+     << "\ndensity: " << o.density << "\ngravity: " << o.gravity << "\nforce_limit: " << o.force_limit
+     << "\ndisturbance:\n  lateral: " << o.lateral_disturbance << "\n  torsional: " << o.torsional_disturbance
+     << "\nresidual_tolerance: " << o.residual_tolerance << "\ncontact_distance: " << o.contact_distance
+     << "\npenetration_tolerance: " << o.penetration_tolerance << "\nclosing_step: " << o.closing_step
+     << "\nmax_closing_steps: " << o.max_closing_steps << "\nbisection_steps: " << o.bisection_steps
+     << "\nlift_solver: " << (o.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set")
+     << "\nsolver_iterations: " << o.solver_iterations << "\nquality_directions: " << o.quality_directions << "\n";
+  return os.str();
+}
 
 struct ObjectData {
   TriangleMesh mesh;
@@ -63,7 +89,6 @@ struct ItemRows {
   GraspSet set;
   bool skipped = false;
   std::string reason;
-  std::int64_t outcomes[4] = {0, 0, 0, 0};
 };
 
 ItemRows make_item(const GraspJobOptions& o, const ObjectData& obj, const HeuristicPlanner& planner,
@@ -98,8 +123,8 @@ ItemRows make_item(const GraspJobOptions& o, const ObjectData& obj, const Heuris
     s.type.push_back(static_cast<std::int32_t>(p.type));
     s.quality.push_back(r ? static_cast<float>(r.epsilon) : 0.0f);
     s.object.push_back(static_cast<std::int32_t>(g / o.views_per_object));
+    s.outcome.push_back(static_cast<std::uint8_t>(r.outcome));
     s.scene.push_back(g);
-    ++out.outcomes[static_cast<int>(r.outcome)];
   }
   return out;
 }
@@ -116,53 +141,107 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   HeuristicPlanner planner(hand, o.planner);
   GraspSimulator sim(hand, o.simulator);
   GraspJobSummary summary;
+  summary.out_path = o.out_path;
   const std::int64_t num_objects = static_cast<std::int64_t>(o.mesh_paths.size());
-  summary.views = num_objects * o.views_per_object;
-  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  summary.total_items = num_objects * o.views_per_object;
 
-  std::vector<ObjectData> objects(static_cast<size_t>(num_objects));
-  std::vector<std::string> errors(objects.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t m = 0; m < num_objects; ++m) {
-    try {
-      ObjectData& d = objects[static_cast<size_t>(m)];
-      d.mesh = load_mesh(o.mesh_paths[static_cast<size_t>(m)], o.mesh_scale);
-      d.renderer = std::make_unique<DepthRenderer>(d.mesh, o.render);
-      d.sampler = std::make_unique<SceneSampler>(d.mesh, o.scene);
-      d.sim = make_sim_object(d.mesh);
-    } catch (const std::exception& e) {
-      errors[static_cast<size_t>(m)] = e.what();
-    }
+  GraspSetMeta meta;
+  meta.object_names = o.mesh_paths;
+  meta.seed = o.seed;
+  meta.views_per_object = o.views_per_object;
+  meta.grasps_per_view = o.grasps_per_view;
+  meta.hand = hand->name();
+  meta.hand_yaml = o.hand_yaml;
+  meta.simulator_yaml = simulator_yaml(o.simulator);
+  meta.config_yaml = o.config_yaml;
+  meta.grid = VoxelGrid::kSize;
+  meta.with_outcome = true;
+  std::optional<GraspSetWriter> writer;
+  if (o.resume && std::filesystem::exists(o.out_path)) {
+    writer.emplace(GraspSetWriter::open_for_append(o.out_path, meta));
+  } else {
+    writer.emplace(GraspSetWriter::create(o.out_path, meta));
   }
-  for (const auto& e : errors) VG_CHECK(e.empty(), "datagen grasps: " << e);
+  summary.start_item = writer->last_scene() + 1;
 
-  GraspSetWriter writer(o.out_path);
+  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  const int batch = o.batch_size > 0 ? o.batch_size : 4 * threads;
   std::unique_ptr<Progress> progress;
-  if (o.progress) progress = std::make_unique<Progress>("datagen grasps", summary.views, o.progress);
-  const std::int64_t batch = 4 * threads;
-  for (std::int64_t start = 0; start < summary.views; start += batch) {
-    const std::int64_t end = std::min(summary.views, start + batch);
-    std::vector<ItemRows> items(static_cast<size_t>(end - start));
+  if (o.progress) {
+    progress = std::make_unique<Progress>("datagen grasps", summary.total_items, o.progress);
+    progress->resume_from(summary.start_item);
+  }
+
+  // Meshes, renderers, samplers and collision meshes of the objects still to do (in parallel, once).
+  std::vector<ObjectData> objects(static_cast<size_t>(num_objects));
+  const std::int64_t first_object = summary.total_items > 0 ? summary.start_item / o.views_per_object : 0;
+  {
+    std::vector<std::string> errors(objects.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t g = start; g < end; ++g)
-      items[static_cast<size_t>(g - start)] =
-          make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], planner, sim, g);
-    for (const ItemRows& it : items) {
+    for (std::int64_t m = first_object; m < num_objects; ++m) {
+      try {
+        ObjectData& d = objects[static_cast<size_t>(m)];
+        d.mesh = load_mesh(o.mesh_paths[static_cast<size_t>(m)], o.mesh_scale);
+        d.renderer = std::make_unique<DepthRenderer>(d.mesh, o.render);
+        d.sampler = std::make_unique<SceneSampler>(d.mesh, o.scene);
+        d.sim = make_sim_object(d.mesh);
+      } catch (const std::exception& e) {
+        errors[static_cast<size_t>(m)] = e.what();
+      }
+    }
+    for (const auto& e : errors) VG_CHECK(e.empty(), "datagen grasps: " << e);
+  }
+
+  auto status = [&] {
+    std::ostringstream os;
+    os << summary.written_rows << " grasps, " << summary.skipped << " skipped";
+    return os.str();
+  };
+  bool stop = false;
+  for (std::int64_t begin = summary.start_item, end = begin; begin < summary.total_items && !stop; begin = end) {
+    // No more views than max_items still allows (more would be computed and thrown away).
+    end = std::min<std::int64_t>(summary.total_items, begin + batch);
+    if (o.max_items >= 0) end = std::min<std::int64_t>(end, begin + std::max<std::int64_t>(0, o.max_items - summary.written));
+    std::vector<ItemRows> items(static_cast<size_t>(end - begin));
+    std::vector<std::string> errors(items.size());
+    int team = 1;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::int64_t g = begin; g < end; ++g) {
+      if (g == begin) team = omp_get_num_threads();
+      const size_t k = static_cast<size_t>(g - begin);
+      try {
+        items[k] = make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], planner, sim, g);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();  // not a perception failure: fatal, reported after the loop
+      }
+    }
+    if (!items.empty()) summary.threads_used = std::max(summary.threads_used, team);
+    for (size_t k = 0; k < items.size(); ++k) {
+      VG_CHECK(errors[k].empty(), "datagen grasps: view " << begin + static_cast<std::int64_t>(k) << ": " << errors[k]);
+      ++summary.attempted;
+      const ItemRows& it = items[k];
       if (it.skipped) {
-        ++summary.skipped_views;
+        ++summary.skipped;
         if (summary.first_skip_reason.empty()) summary.first_skip_reason = it.reason;
         continue;
       }
-      writer.append(it.set);
-      summary.rows += it.set.rows;
-      for (auto l : it.set.label) summary.held += l;
-      for (int k = 0; k < 4; ++k) summary.outcomes[k] += it.outcomes[k];
+      writer->append(it.set);
+      ++summary.written;
+      summary.written_rows += it.set.rows;
     }
-    if (progress) progress->update(end);
+    if (o.max_items >= 0 && summary.written >= o.max_items) stop = true;
+    if (progress && !stop && summary.start_item + summary.attempted < summary.total_items)
+      progress->update(summary.start_item + summary.attempted, status());  // finish() draws the last line
   }
-  writer.close();
-  if (progress) progress->finish();
+  writer->close();
+  summary.complete = summary.start_item + summary.attempted == summary.total_items;
+  // The whole file, read back: earlier runs' rows count too.
+  summary.file = summarize_grasp_set(read_grasp_labels(o.out_path));
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (progress) {
+    progress->update(summary.start_item + summary.attempted, status());
+    progress->finish();
+  }
   return summary;
 }
 

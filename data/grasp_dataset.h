@@ -6,11 +6,22 @@
 //   label   [N] uint8            1 = the lift test succeeded
 //   type    [N] int32            0 = side, 1 = overhead
 //   quality [N] float32          Ferrari–Canny ε (0 for failures)
-//   object  [N] int32            object index (splits are made by object)
-//   scene   [N] int64            scene (view) index
+//   object  [N] int32            object index into `object_names` (splits are made by object)
+//   outcome [N] uint8            GraspOutcome: 0 held, 1 collision, 2 no_contact, 3 slipped
+//                                (optional: older and hand-made files have none)
+//   scene   [N] int64            scene (view) item index, object * views_per_object + view; rows
+//                                come in non-decreasing scene order (skipped views leave gaps), all
+//                                rows of one scene together, so a resumed job continues after the
+//                                last one
+//   object_names [M] strings     mesh paths or names, in object-index order
+// Attributes: format ("voxgrasp.grasps/1"), version (code version), seed, views_per_object,
+// grasps_per_view, hand (the hand's name), hand_yaml (its YAML path), simulator (the simulator
+// settings as YAML), config (the job's YAML).
+//
 // The reader accepts any numeric storage type per dataset (HDF5 converts on read) and the grid
 // size G found in the file; it throws naming the file and the first missing or misshaped dataset.
-// The writer (used by tests and small tools) appends rows and flushes after each append.
+// The writer appends rows and flushes after each append; `scene` is appended last, so the number
+// of complete rows is the shortest dataset and open_for_append() drops any partial row.
 #pragma once
 
 #include <cstdint>
@@ -20,42 +31,85 @@
 
 namespace voxgrasp {
 
+constexpr int kGraspConfigDim = 14;
+
 // A whole grasp set in memory (rows in file order).
 struct GraspSet {
   int grid = 32;
   std::int64_t rows = 0;
-  std::vector<std::uint8_t> voxels;  // [rows * grid³]
-  std::vector<float> size;           // [rows * 3]
-  std::vector<float> config;         // [rows * 14]
-  std::vector<std::uint8_t> label;   // [rows]
-  std::vector<std::int32_t> type;    // [rows]
-  std::vector<float> quality;        // [rows]
-  std::vector<std::int32_t> object;  // [rows]
-  std::vector<std::int64_t> scene;   // [rows]
+  std::vector<std::uint8_t> voxels;   // [rows * grid³]
+  std::vector<float> size;            // [rows * 3]
+  std::vector<float> config;          // [rows * 14]
+  std::vector<std::uint8_t> label;    // [rows]
+  std::vector<std::int32_t> type;     // [rows]
+  std::vector<float> quality;         // [rows]
+  std::vector<std::int32_t> object;   // [rows]
+  std::vector<std::uint8_t> outcome;  // [rows] GraspOutcome values, or empty (not recorded)
+  std::vector<std::int64_t> scene;    // [rows]
 
   std::int64_t grid_cells() const { return std::int64_t{grid} * grid * grid; }
 };
 
-constexpr int kGraspConfigDim = 14;
+// The attributes (and layout) of a grasp file.
+struct GraspSetMeta {
+  std::vector<std::string> object_names;  // mesh paths or names, object-index order
+  std::uint64_t seed = 0;
+  std::int64_t views_per_object = 0;
+  std::int64_t grasps_per_view = 0;       // rows per written scene; 0: not fixed (hand-made sets)
+  std::string hand;                       // HandModel::name()
+  std::string hand_yaml;                  // path of the hand YAML
+  std::string simulator_yaml;             // the simulator settings (YAML)
+  std::string config_yaml;                // the job's YAML
+  std::string version;                    // filled on create from core/version.h; read back on open
+  int grid = 32;                          // voxels are [N, grid, grid, grid]
+  bool with_outcome = true;               // rows carry `outcome` (read back from the file)
+};
 
-// Reads every dataset of grasps.h5. Throws "F: no such file", "F has no dataset 'label'",
-// "F: dataset 'config' has row shape [13], expected [14]", ...
+// Reads every dataset of grasps.h5 (`outcome` when present). Throws "F: no such file",
+// "F has no dataset 'label'", "F: dataset 'config' has row shape [13], expected [14]",
+// "F: outcome[7] is 2 but label[7] is 1", ...
 GraspSet read_grasp_set(const std::string& path);
+// label, type, object, outcome (when present) and scene only; voxels, size, config and quality
+// stay empty: for summaries of large files.
+GraspSet read_grasp_labels(const std::string& path);
+// The attributes of a grasp file; absent ones keep GraspSetMeta's defaults (format is not checked).
+GraspSetMeta read_grasp_set_meta(const std::string& path);
 
-// Appends rows to a new grasps.h5 (replacing any file at `path`).
+// Appends rows to grasps.h5 and flushes after each append, so an interrupted run keeps every
+// complete row. Not thread-safe: one writer thread.
 class GraspSetWriter {
  public:
-  GraspSetWriter(const std::string& path, int grid = 32);
+  // A new file (replacing any at `path`) with `meta`'s attributes and layout.
+  static GraspSetWriter create(const std::string& path, const GraspSetMeta& meta);
+  // An existing file to continue: its seed, views_per_object, grasps_per_view, object_names, hand,
+  // grid and `outcome` layout must equal `meta`'s (throws naming the first difference). Rows beyond
+  // the shortest dataset are dropped, and so is a last scene with fewer than grasps_per_view rows.
+  static GraspSetWriter open_for_append(const std::string& path, const GraspSetMeta& meta);
+
   ~GraspSetWriter();
   GraspSetWriter(GraspSetWriter&&) noexcept;
   GraspSetWriter& operator=(GraspSetWriter&&) noexcept;
-  // Appends all rows of `set` (whose grid must equal the writer's) and flushes.
+
+  // Appends all rows of `set` and flushes. Its grid must be the file's, `outcome` must be filled
+  // exactly when the file has it, and its scenes must not go back before last_scene().
   void append(const GraspSet& set);
-  void close();
+  void close();  // closes the file; rows(), last_scene() and path() stay readable
+  std::int64_t rows() const { return rows_; }
+  // `scene` of the last row, -1 when empty: the job resumes at last_scene() + 1.
+  std::int64_t last_scene() const { return last_scene_; }
+  const std::string& path() const { return path_; }
 
  private:
   struct Impl;
+  explicit GraspSetWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
+  std::string path_;
+  std::int64_t rows_ = 0;
+  std::int64_t last_scene_ = -1;
 };
+
+// Writes `set` as a new file (the simple way for tests and small tools). `outcome` is stored when
+// the set has it; meta.grid and meta.with_outcome are taken from the set.
+void write_grasp_set(const std::string& path, const GraspSet& set, GraspSetMeta meta = {});
 
 }  // namespace voxgrasp

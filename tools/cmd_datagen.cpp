@@ -4,6 +4,7 @@
 //   voxgrasp datagen reconstruction --config configs/datagen/reconstruction.yaml [--set k=v]
 //                                   [--out FILE] [--meshes DIR] [--max-items N] [--fresh]
 //   voxgrasp datagen grasps --config configs/datagen/grasps.yaml [--set k=v] [--out FILE] [--meshes DIR]
+//                           [--max-items N] [--fresh]
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -99,8 +100,10 @@ void add_reconstruction(CLI::App* datagen) {
 
 struct GraspsArgs {
   ConfigArgs config;
-  std::string out;
-  std::string meshes;
+  std::string out;      // overrides config `out`
+  std::string meshes;   // overrides config `objects.meshes`
+  long long max_items = -1;
+  bool fresh = false;   // overwrite instead of resuming
 };
 
 void run_grasps(const GraspsArgs& args) {
@@ -123,8 +126,13 @@ void run_grasps(const GraspsArgs& args) {
   o.noise = read_noise_options(cfg, "noise");
   o.render = read_render_options(cfg, "render");
   o.perception = read_perception_options(cfg, "perception");
+  o.resume = cfg.get<bool>("job.resume", true) && !args.fresh;
+  o.max_items = cfg.get<long long>("job.max_items", -1);
+  if (args.max_items >= 0) o.max_items = args.max_items;
+  o.batch_size = cfg.get<int>("job.batch_size", 0);
   o.threads = cfg.get<int>("job.threads", 0);
   if (finish_config(args.config, cfg)) return;
+  o.config_yaml = cfg.dump_effective();
   Config sim_cfg = Config::load(sim_yaml);
   o.simulator = read_simulator_options(sim_cfg, "");
   sim_cfg.check_all_used();
@@ -141,7 +149,7 @@ void run_grasps(const GraspsArgs& args) {
   std::fflush(stdout);
   const GraspJobSummary s = run_grasp_job(o);
   std::printf("%s\n", s.str().c_str());
-  if (s.skipped_views > 0) std::printf("first skipped view: %s\n", s.first_skip_reason.c_str());
+  if (s.skipped > 0) std::printf("first skipped view: %s\n", s.first_skip_reason.c_str());
 }
 
 void add_grasps(CLI::App* datagen) {
@@ -151,6 +159,8 @@ void add_grasps(CLI::App* datagen) {
   cmd->add_option("--out,-o", args->out, "Output HDF5 file (overrides config 'out')");
   cmd->add_option("--meshes", args->meshes,
                   "Folder of meshes (overrides config 'objects.meshes'; default: generated primitives)");
+  cmd->add_option("--max-items", args->max_items, "Stop after writing this many new views (resume later)");
+  cmd->add_flag("--fresh", args->fresh, "Start the output afresh instead of resuming it");
   cmd->callback([args] { run_grasps(*args); });
 }
 

@@ -1,10 +1,22 @@
-// The grasp-data job end to end on two small primitives: rows, fields, and thread-count invariance.
+// The grasp-data job and grasps.h5: labelled rows with their attributes, determinism whatever the
+// threads and batches, resumption after an interruption (and after a half-written row or view)
+// equal to an uninterrupted run dataset by dataset, refused resumes with clear messages, and the
+// closing summary by type and outcome over the whole file.
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <unistd.h>
 
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
 #include "data/datagen_grasps.h"
 #include "data/grasp_dataset.h"
+#include "data/grasp_set_summary.h"
+#include "data/hdf5_io.h"
 #include "data/primitives.h"
 
 namespace voxgrasp {
@@ -12,56 +24,456 @@ namespace {
 
 namespace fs = std::filesystem;
 
-GraspJobOptions small_job(const fs::path& dir) {
-  GraspJobOptions o;
-  PrimitiveOptions prim;
-  prim.max_extent = 0.12;
-  o.mesh_paths = write_primitive_set((dir / "meshes").string(), 2, 3, prim);
-  o.hand_yaml = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro.yaml";
-  auto hand = HandModel::load(o.hand_yaml);
-  o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
-  o.views_per_object = 2;
-  o.grasps_per_view = 6;
-  o.seed = 4;
-  o.progress = nullptr;
-  return o;
+template <typename Fn>
+void expect_error(Fn fn, const std::string& needle) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected an error containing '" << needle << "'";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
+  }
 }
 
-TEST(DatagenGrasps, WritesLabelledRowsIndependentOfThreads) {
-  fs::path dir = fs::path(::testing::TempDir()) / "vg_datagen_grasps";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  GraspJobOptions o = small_job(dir);
-  o.out_path = (dir / "a.h5").string();
-  o.threads = 1;
-  GraspJobSummary s1 = run_grasp_job(o);
-  EXPECT_EQ(s1.views, 4);
-  EXPECT_EQ(s1.rows, (s1.views - s1.skipped_views) * 6) << s1.str();
-  EXPECT_GT(s1.rows, 0) << s1.first_skip_reason;
-  GraspSet a = read_grasp_set(o.out_path);
-  ASSERT_EQ(a.rows, s1.rows);
-  ASSERT_EQ(static_cast<std::int64_t>(a.config.size()), a.rows * 14);
-  std::int64_t held = 0;
+template <typename T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// Two files with the same datasets, bit for bit, and the same job attributes.
+void expect_same_file(const std::string& a, const std::string& b) {
+  {
+    h5::File fa = h5::File::open(a), fb = h5::File::open(b);
+    EXPECT_EQ(fa.dataset_names(), fb.dataset_names());
+  }
+  const GraspSet x = read_grasp_set(a), y = read_grasp_set(b);
+  ASSERT_EQ(x.rows, y.rows);
+  EXPECT_EQ(x.grid, y.grid);
+  EXPECT_TRUE(same_bits(x.voxels, y.voxels)) << "voxels differ";
+  EXPECT_TRUE(same_bits(x.size, y.size)) << "size differs";
+  EXPECT_TRUE(same_bits(x.config, y.config)) << "config differs";
+  EXPECT_TRUE(same_bits(x.label, y.label)) << "label differs";
+  EXPECT_TRUE(same_bits(x.type, y.type)) << "type differs";
+  EXPECT_TRUE(same_bits(x.quality, y.quality)) << "quality differs";
+  EXPECT_TRUE(same_bits(x.object, y.object)) << "object differs";
+  EXPECT_TRUE(same_bits(x.outcome, y.outcome)) << "outcome differs";
+  EXPECT_TRUE(same_bits(x.scene, y.scene)) << "scene differs";
+  const GraspSetMeta ma = read_grasp_set_meta(a), mb = read_grasp_set_meta(b);
+  EXPECT_EQ(ma.object_names, mb.object_names);
+  EXPECT_EQ(ma.seed, mb.seed);
+  EXPECT_EQ(ma.views_per_object, mb.views_per_object);
+  EXPECT_EQ(ma.grasps_per_view, mb.grasps_per_view);
+  EXPECT_EQ(ma.simulator_yaml, mb.simulator_yaml);
+}
+
+void expect_same_counts(const GraspSetSummary& a, const GraspSetSummary& b) {
+  for (int t = 0; t < GraspSetSummary::kTypes; ++t)
+    for (int o = 0; o < GraspSetSummary::kOutcomes; ++o) EXPECT_EQ(a.count[t][o], b.count[t][o]) << t << " " << o;
+  EXPECT_EQ(a.scenes, b.scenes);
+}
+
+class DatagenGrasps : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::path(::testing::TempDir()) / ("vg_datagen_grasps_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    PrimitiveOptions prim;
+    prim.max_extent = 0.12;
+    meshes_ = write_primitive_set((dir_ / "meshes").string(), 2, 3, prim);
+    reference_ = run_grasp_job(options("reference.h5"));  // uninterrupted, two threads
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static GraspJobOptions options(const std::string& name) {
+    GraspJobOptions o;
+    o.out_path = path(name);
+    o.mesh_paths = meshes_;
+    o.hand_yaml = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro.yaml";
+    auto hand = HandModel::load(o.hand_yaml);
+    o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
+    o.views_per_object = 3;
+    o.grasps_per_view = 4;
+    o.seed = 4;
+    o.threads = 2;
+    o.batch_size = 4;
+    o.config_yaml = "seed: 4\n";
+    o.progress = nullptr;
+    return o;
+  }
+  static std::string path(const std::string& name) { return (dir_ / name).string(); }
+
+  static inline fs::path dir_;
+  static inline std::vector<std::string> meshes_;
+  static inline GraspJobSummary reference_;
+};
+
+TEST_F(DatagenGrasps, WritesLabelledRowsWithTheirAttributes) {
+  const GraspJobSummary& s = reference_;
+  EXPECT_TRUE(s.complete) << s.str();
+  EXPECT_EQ(s.total_items, 6);
+  EXPECT_EQ(s.start_item, 0);
+  EXPECT_EQ(s.attempted, 6);
+  EXPECT_EQ(s.written + s.skipped, 6);
+  EXPECT_GE(s.written, 4) << s.str() << "\nfirst skip: " << s.first_skip_reason;
+  EXPECT_EQ(s.written_rows, s.written * 4);
+  EXPECT_EQ(s.rows(), s.written_rows);
+  EXPECT_EQ(s.file.scenes, s.written);
+  EXPECT_EQ(s.file_skipped(), s.skipped);
+  EXPECT_EQ(s.threads_used, 2);
+
+  const GraspSet a = read_grasp_set(path("reference.h5"));
+  ASSERT_EQ(a.rows, s.rows());
+  ASSERT_EQ(static_cast<std::int64_t>(a.config.size()), a.rows * kGraspConfigDim);
+  ASSERT_EQ(static_cast<std::int64_t>(a.outcome.size()), a.rows);
+  std::int64_t last_scene = -1;
   for (std::int64_t r = 0; r < a.rows; ++r) {
-    EXPECT_LE(a.label[r], 1);
+    SCOPED_TRACE("row " + std::to_string(r));
     EXPECT_TRUE(a.type[r] == 0 || a.type[r] == 1);
-    EXPECT_TRUE(a.object[r] == 0 || a.object[r] == 1);
-    if (a.label[r] == 0) EXPECT_EQ(a.quality[r], 0.0f);
-    held += a.label[r];
+    EXPECT_EQ(a.object[r], a.scene[r] / 3);
+    EXPECT_GE(a.scene[r], last_scene);
+    last_scene = a.scene[r];
+    EXPECT_EQ(a.label[r] == 1, a.outcome[r] == static_cast<std::uint8_t>(GraspOutcome::kHeld));
+    if (a.label[r] == 0) {
+      EXPECT_EQ(a.quality[r], 0.0f);
+    }
     for (int c = 0; c < 3; ++c) EXPECT_GT(a.size[r * 3 + c], 0.0f);
   }
-  EXPECT_EQ(held, s1.held);
-  EXPECT_EQ(s1.outcomes[0] + s1.outcomes[1] + s1.outcomes[2] + s1.outcomes[3], s1.rows);
 
-  o.out_path = (dir / "b.h5").string();
-  o.threads = 2;
+  const GraspSetMeta m = read_grasp_set_meta(path("reference.h5"));
+  EXPECT_EQ(m.object_names, meshes_);
+  EXPECT_EQ(m.seed, 4u);
+  EXPECT_EQ(m.views_per_object, 3);
+  EXPECT_EQ(m.grasps_per_view, 4);
+  EXPECT_EQ(m.hand, HandModel::load(options("x").hand_yaml)->name());
+  EXPECT_EQ(m.hand_yaml, options("x").hand_yaml);
+  EXPECT_NE(m.simulator_yaml.find("friction: 0.5\n"), std::string::npos) << m.simulator_yaml;
+  EXPECT_NE(m.simulator_yaml.find("lift_solver: active_set\n"), std::string::npos) << m.simulator_yaml;
+  EXPECT_EQ(m.config_yaml, "seed: 4\n");
+  EXPECT_FALSE(m.version.empty());
+  EXPECT_TRUE(m.with_outcome);
+  h5::File f = h5::File::open(path("reference.h5"));
+  EXPECT_EQ(f.attribute_string("format"), "voxgrasp.grasps/1");
+}
+
+TEST_F(DatagenGrasps, SummaryCountsAddUpToRowsAndMatchTheLabels) {
+  const GraspSet a = read_grasp_set(path("reference.h5"));
+  std::int64_t count[2][4] = {};
+  std::int64_t held = 0;
+  for (std::int64_t r = 0; r < a.rows; ++r) {
+    ++count[a.type[r]][a.outcome[r]];
+    held += a.label[r];
+  }
+  const GraspSetSummary& s = reference_.file;
+  for (int t = 0; t < 2; ++t)
+    for (int o = 0; o < 4; ++o) EXPECT_EQ(s.count[t][o], count[t][o]) << "type " << t << " outcome " << o;
+  EXPECT_EQ(s.rows(), a.rows);
+  EXPECT_EQ(s.rows(0) + s.rows(1), a.rows);
+  EXPECT_EQ(s.held(), held);
+  EXPECT_EQ(s.held(0) + s.held(1), held);
+  std::int64_t sum = 0;
+  for (GraspOutcome o : {GraspOutcome::kHeld, GraspOutcome::kCollision, GraspOutcome::kNoContact, GraspOutcome::kSlipped})
+    sum += s.outcome(o);
+  EXPECT_EQ(sum, a.rows);
+  EXPECT_GT(s.rows(0), 0) << "no side grasps in the sample";
+  EXPECT_GT(s.rows(1), 0) << "no overhead grasps in the sample";
+
+  // The printed summary: the closing line and one table line per type.
+  const std::string text = reference_.str();
+  EXPECT_NE(text.find("datagen grasps: " + std::to_string(a.rows) + " grasps from " + std::to_string(s.scenes) +
+                      " views (" + std::to_string(reference_.skipped) + " skipped)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("grasps     held  collision  no_contact  slipped"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n  side "), std::string::npos) << text;
+  EXPECT_NE(text.find("\n  overhead "), std::string::npos) << text;
+  EXPECT_NE(text.find("\n  all "), std::string::npos) << text;
+}
+
+TEST_F(DatagenGrasps, DeterministicWhateverTheThreadsAndBatches) {
+  GraspJobOptions o = options("one_thread.h5");
+  o.threads = 1;
+  o.batch_size = 5;
   run_grasp_job(o);
-  GraspSet b = read_grasp_set(o.out_path);
-  EXPECT_EQ(a.rows, b.rows);
-  EXPECT_EQ(a.config, b.config);
-  EXPECT_EQ(a.label, b.label);
-  EXPECT_EQ(a.voxels, b.voxels);
+  expect_same_file(path("reference.h5"), path("one_thread.h5"));
+}
+
+TEST_F(DatagenGrasps, ResumesAfterAnInterruptionIdentically) {
+  GraspJobOptions o = options("resumed.h5");
+  o.max_items = 2;
+  const GraspJobSummary first = run_grasp_job(o);
+  EXPECT_EQ(first.written, 2);
+  EXPECT_FALSE(first.complete) << first.str();
+  EXPECT_NE(first.str().find("incomplete: run again to resume"), std::string::npos) << first.str();
+  EXPECT_EQ(read_grasp_labels(path("resumed.h5")).rows, 8);
+
+  // A crash in the middle of a row: every dataset got the row except `scene` (appended last).
+  {
+    const GraspSet done = read_grasp_set(path("resumed.h5"));
+    h5::File f = h5::File::open(path("resumed.h5"), h5::File::Mode::kReadWrite);
+    f.dataset("voxels").append(done.voxels.data(), 1);
+    f.dataset("size").append(done.size.data(), 1);
+    f.dataset("config").append(done.config.data(), 1);
+    f.dataset("label").append(done.label.data(), 1);
+    f.dataset("type").append(done.type.data(), 1);
+    f.dataset("quality").append(done.quality.data(), 1);
+    f.dataset("object").append(done.object.data(), 1);
+    f.dataset("outcome").append(done.outcome.data(), 1);
+    f.flush();
+  }
+  // Resumed with a progress stream: it starts at the count already done.
+  o.max_items = 1;
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  o.progress = log;
+  const GraspJobSummary second = run_grasp_job(o);
+  o.progress = nullptr;
+  std::rewind(log);
+  std::string lines;
+  for (int c; (c = std::fgetc(log)) != EOF;) lines += static_cast<char>(c);
+  std::fclose(log);
+  EXPECT_EQ(second.written, 1);
+  EXPECT_EQ(second.start_item, first.start_item + first.attempted);
+  EXPECT_NE(lines.find(std::to_string(second.start_item + second.attempted) + "/6"), std::string::npos) << lines;
+  EXPECT_EQ(second.rows(), 12) << "the half-written row was not dropped";
+
+  // A crash that left the last view short of one row in `label` (so in the complete rows):
+  // the whole view is dropped and made again.
+  {
+    h5::File f = h5::File::open(path("resumed.h5"), h5::File::Mode::kReadWrite);
+    h5::Dataset label = f.dataset("label");
+    label.resize(label.rows() - 1);
+    f.flush();
+  }
+  o.max_items = -1;
+  const GraspJobSummary third = run_grasp_job(o);
+  EXPECT_TRUE(third.complete) << third.str();
+  EXPECT_LT(third.start_item, second.start_item + second.attempted) << "the short view should be made again";
+  EXPECT_EQ(first.written + second.written + third.written - 1, reference_.written);
+  EXPECT_EQ(third.rows(), reference_.rows());
+  EXPECT_EQ(third.file_skipped(), reference_.skipped);
+  expect_same_counts(third.file, reference_.file);
+  expect_same_file(path("reference.h5"), path("resumed.h5"));
+
+  // Nothing left: a further run writes nothing, keeps the file and still summarises all of it.
+  const GraspJobSummary done = run_grasp_job(o);
+  EXPECT_EQ(done.attempted, 0);
+  EXPECT_TRUE(done.complete);
+  EXPECT_EQ(done.rows(), reference_.rows());
+  expect_same_counts(done.file, reference_.file);
+  expect_same_file(path("reference.h5"), path("resumed.h5"));
+}
+
+TEST_F(DatagenGrasps, RefusesAResumeWithOtherSettings) {
+  GraspJobOptions o = options("reference.h5");
+  o.seed = 5;
+  expect_error([&] { run_grasp_job(o); }, "was written with seed 4, this run has seed 5");
+  expect_error([&] { run_grasp_job(o); }, "--fresh");
+  o = options("reference.h5");
+  o.mesh_paths.pop_back();
+  expect_error([&] { run_grasp_job(o); }, "was written for 2 objects, this run has 1");
+  o = options("reference.h5");
+  std::swap(o.mesh_paths[0], o.mesh_paths[1]);
+  expect_error([&] { run_grasp_job(o); }, "object 0 was '" + meshes_[0] + "', this run has '" + meshes_[1] + "'");
+  o = options("reference.h5");
+  o.grasps_per_view = 5;
+  expect_error([&] { run_grasp_job(o); }, "was written with 4 grasps per view, this run has 5");
+  o = options("reference.h5");
+  o.views_per_object = 2;
+  expect_error([&] { run_grasp_job(o); }, "was written with 3 views per object, this run has 2");
+  EXPECT_EQ(read_grasp_labels(path("reference.h5")).rows, reference_.rows()) << "a refused resume changed the file";
+
+  // A grasp file of an older voxgrasp (format but no job attributes) is not resumed either.
+  {
+    h5::File f = h5::File::create(path("older.h5"));
+    f.create_dataset("voxels", h5::DType::kUInt8, {32, 32, 32});
+    f.set_attribute("format", "voxgrasp.grasps/1");
+  }
+  o = options("older.h5");
+  expect_error([&] { run_grasp_job(o); }, "no seed / views_per_object / grasps_per_view");
+
+  // --fresh (resume = false) starts the file afresh with the new settings.
+  fs::copy_file(path("reference.h5"), path("fresh.h5"));
+  o = options("fresh.h5");
+  o.seed = 5;
+  o.resume = false;
+  o.max_items = 0;
+  const GraspJobSummary fresh = run_grasp_job(o);
+  EXPECT_EQ(fresh.rows(), 0);
+  EXPECT_EQ(read_grasp_set_meta(path("fresh.h5")).seed, 5u);
+}
+
+TEST_F(DatagenGrasps, FailedPerceptionIsSkippedAndCounted) {
+  GraspJobOptions o = options("skipped.h5");
+  o.perception.min_cluster_size = 900000;  // no cluster can be this large: every view fails
+  o.perception.max_cluster_size = 1000000;
+  const GraspJobSummary s = run_grasp_job(o);
+  EXPECT_EQ(s.attempted, 6);
+  EXPECT_EQ(s.skipped, 6);
+  EXPECT_EQ(s.written, 0);
+  EXPECT_EQ(s.rows(), 0);
+  EXPECT_EQ(s.file_skipped(), 6);
+  EXPECT_TRUE(s.complete);
+  EXPECT_FALSE(s.first_skip_reason.empty());
+  EXPECT_NE(s.str().find("0 grasps from 0 views (6 skipped)"), std::string::npos) << s.str();
+}
+
+// ---- grasps.h5 without the job ------------------------------------------------------------------
+
+GraspSet rows_for_scenes(const std::vector<std::int64_t>& scenes, int per_scene) {
+  GraspSet s;
+  s.grid = 4;
+  for (std::int64_t sc : scenes)
+    for (int k = 0; k < per_scene; ++k) {
+      const std::uint8_t outcome = static_cast<std::uint8_t>((sc + k) % 4);
+      s.voxels.insert(s.voxels.end(), 64, static_cast<std::uint8_t>(k));
+      s.size.insert(s.size.end(), {0.1f, 0.05f, 0.02f});
+      for (int d = 0; d < kGraspConfigDim; ++d) s.config.push_back(0.01f * static_cast<float>(d + k));
+      s.label.push_back(outcome == 0 ? 1 : 0);
+      s.type.push_back(k % 2);
+      s.quality.push_back(outcome == 0 ? 0.1f : 0.0f);
+      s.object.push_back(static_cast<std::int32_t>(sc / 2));
+      s.outcome.push_back(outcome);
+      s.scene.push_back(sc);
+      ++s.rows;
+    }
+  return s;
+}
+
+GraspSetMeta small_meta() {
+  GraspSetMeta m;
+  m.object_names = {"a.obj", "b.obj"};
+  m.seed = 9;
+  m.views_per_object = 2;
+  m.grasps_per_view = 3;
+  m.hand = "allegro_right";
+  m.grid = 4;
+  return m;
+}
+
+TEST(GraspSetFile, OpenForAppendDropsPartialRowsAndShortScenes) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("vg_grasp_set_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string file = (dir / "g.h5").string();
+  {
+    GraspSetWriter w = GraspSetWriter::create(file, small_meta());
+    w.append(rows_for_scenes({0}, 3));
+    w.append(rows_for_scenes({2}, 3));
+    EXPECT_EQ(w.rows(), 6);
+    EXPECT_EQ(w.last_scene(), 2);
+    expect_error([&] { w.append(rows_for_scenes({1}, 3)); }, "scene 1 after scene 2");
+    GraspSet no_outcome = rows_for_scenes({3}, 3);
+    no_outcome.outcome.clear();
+    expect_error([&] { w.append(no_outcome); }, "set has 0 outcomes for 3 rows");
+  }
+  // A row of scene 3 in every dataset but `scene`: dropped on open.
+  {
+    h5::File f = h5::File::open(file, h5::File::Mode::kReadWrite);
+    const GraspSet r = rows_for_scenes({3}, 1);
+    f.dataset("voxels").append(r.voxels.data(), 1);
+    f.dataset("label").append(r.label.data(), 1);
+    f.dataset("outcome").append(r.outcome.data(), 1);
+    f.flush();
+  }
+  {
+    GraspSetWriter w = GraspSetWriter::open_for_append(file, small_meta());
+    EXPECT_EQ(w.rows(), 6);
+    EXPECT_EQ(w.last_scene(), 2);
+  }
+  EXPECT_EQ(read_grasp_set(file).rows, 6);
+  // `type` one row short: scene 2 has 2 complete rows of 3 and is dropped as a whole.
+  {
+    h5::File f = h5::File::open(file, h5::File::Mode::kReadWrite);
+    h5::Dataset type = f.dataset("type");
+    type.resize(type.rows() - 1);
+    f.flush();
+  }
+  {
+    GraspSetWriter w = GraspSetWriter::open_for_append(file, small_meta());
+    EXPECT_EQ(w.rows(), 3);
+    EXPECT_EQ(w.last_scene(), 0);
+    w.append(rows_for_scenes({2, 3}, 3));
+  }
+  const GraspSet back = read_grasp_set(file);
+  const GraspSet want = rows_for_scenes({0, 2, 3}, 3);
+  EXPECT_EQ(back.rows, 9);
+  EXPECT_EQ(back.scene, want.scene);
+  EXPECT_EQ(back.outcome, want.outcome);
+  EXPECT_EQ(back.type, want.type);
+  EXPECT_EQ(back.voxels, want.voxels);
+  EXPECT_EQ(back.config, want.config);
+  {
+    h5::File f = h5::File::open(file);
+    for (const std::string& name : f.dataset_names()) {
+      if (name == "object_names") continue;
+      EXPECT_EQ(f.dataset(name).rows(), 9) << name;
+    }
+  }
+
+  GraspSetMeta other = small_meta();
+  other.hand = "allegro_left";
+  expect_error([&] { GraspSetWriter::open_for_append(file, other); }, "written for hand 'allegro_right'");
+  other = small_meta();
+  other.with_outcome = false;
+  expect_error([&] { GraspSetWriter::open_for_append(file, other); }, "has 'outcome' dataset");
   fs::remove_all(dir);
+}
+
+TEST(GraspSetFile, OutcomeIsOptionalAndChecked) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("vg_grasp_outcome_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  GraspSet s = rows_for_scenes({0, 1}, 4);
+  s.outcome.clear();
+  const std::string old_style = (dir / "old.h5").string();
+  write_grasp_set(old_style, s);
+  const GraspSet back = read_grasp_set(old_style);
+  EXPECT_EQ(back.rows, 8);
+  EXPECT_TRUE(back.outcome.empty());
+  EXPECT_EQ(back.label, s.label);
+  EXPECT_FALSE(read_grasp_set_meta(old_style).with_outcome);
+  // Without outcomes the summary still counts held vs failed.
+  const GraspSetSummary sum = summarize_grasp_set(back);
+  EXPECT_EQ(sum.rows(), 8);
+  EXPECT_EQ(sum.scenes, 2);
+  std::int64_t held = 0;
+  for (auto l : s.label) held += l;
+  EXPECT_EQ(sum.held(), held);
+  EXPECT_EQ(sum.failed_unknown[0] + sum.failed_unknown[1], 8 - held);
+  EXPECT_NE(sum.table().find("failed (?)"), std::string::npos) << sum.table();
+
+  // An outcome that contradicts its label is refused on read, naming the row.
+  GraspSet bad = rows_for_scenes({0}, 2);
+  bad.outcome[1] = 0;  // held, but label 0
+  const std::string bad_file = (dir / "bad.h5").string();
+  write_grasp_set(bad_file, bad);
+  expect_error([&] { read_grasp_set(bad_file); }, "outcome[1] is 0 but label[1] is 0");
+  // Required datasets keep their errors.
+  {
+    h5::File f = h5::File::create((dir / "nolabel.h5").string());
+    f.create_dataset("voxels", h5::DType::kUInt8, {4, 4, 4});
+  }
+  expect_error([&] { read_grasp_set((dir / "nolabel.h5").string()); }, "has no dataset 'size'");
+  fs::remove_all(dir);
+}
+
+TEST(GraspSetSummaryTest, CountsByTypeAndOutcome) {
+  const GraspSet s = rows_for_scenes({0, 1, 5}, 4);
+  const GraspSetSummary sum = summarize_grasp_set(s);
+  std::int64_t want[2][4] = {};
+  for (std::int64_t r = 0; r < s.rows; ++r) ++want[s.type[r]][s.outcome[r]];
+  for (int t = 0; t < 2; ++t)
+    for (int o = 0; o < 4; ++o) EXPECT_EQ(sum.count[t][o], want[t][o]);
+  EXPECT_EQ(sum.rows(), 12);
+  EXPECT_EQ(sum.rows(0), 6);
+  EXPECT_EQ(sum.rows(1), 6);
+  EXPECT_EQ(sum.scenes, 3);
+  // Scene 0: outcomes 0 1 2 3, scene 1: 1 2 3 0, scene 5: 1 2 3 0 → 3 held of 12.
+  EXPECT_EQ(sum.held(), 3);
+  const std::string table = sum.table();
+  EXPECT_NE(table.find("all              12    25.0%"), std::string::npos) << table;
+  EXPECT_EQ(table.find("failed (?)"), std::string::npos) << table;
+  GraspSet broken = s;
+  broken.type.pop_back();
+  expect_error([&] { summarize_grasp_set(broken); }, "12 rows but 12 labels, 11 types");
 }
 
 }  // namespace

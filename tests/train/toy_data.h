@@ -56,9 +56,7 @@ inline GraspSet make_toy_grasps(int objects, int per_object, std::uint64_t seed)
 }
 
 inline void write_toy_grasps(const std::string& path, int objects, int per_object, std::uint64_t seed) {
-  GraspSetWriter w(path);
-  w.append(make_toy_grasps(objects, per_object, seed));
-  w.close();
+  write_grasp_set(path, make_toy_grasps(objects, per_object, seed));
 }
 
 inline void write_toy_reconstruction(const std::string& path, int objects, int views, std::uint64_t seed) {
