@@ -1,16 +1,7 @@
-// Perception: RANSAC table (ours, or PCL's SACSegmentation where the build allows it), hash-grid
-// clustering and outlier removal (data/point_clusters.h) above it, the object frame. The only
-// file of the project that includes PCL headers. See perception.h for the steps.
+// Perception: the table plane (our RANSAC or PCL's SACSegmentation), Euclidean clusters and
+// statistical outlier removal above it (our hash grid, data/point_clusters.h, or PCL's, through
+// data/pcl_backend.h), the object frame. See perception.h for the steps.
 #include "data/perception.h"
-
-#include <pcl/ModelCoefficients.h>
-#include <pcl/PointIndices.h>
-#include <pcl/console/print.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -22,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "data/pcl_backend.h"
 #include "data/point_clusters.h"
 #include "data/voxelize.h"
 
@@ -36,6 +28,14 @@ const char* cluster_choice_name(ClusterChoice c) {
 }
 
 const char* plane_method_name(PlaneMethod m) { return m == PlaneMethod::kPcl ? "pcl" : "ransac"; }
+
+const char* cluster_method_name(ClusterMethod m) { return m == ClusterMethod::kPcl ? "pcl" : "grid"; }
+
+ClusterMethod cluster_method_from_string(const std::string& name) {
+  if (name == "grid") return ClusterMethod::kGrid;
+  if (name == "pcl") return ClusterMethod::kPcl;
+  VG_FAIL("perception: unknown cluster method '" << name << "' (expected grid or pcl)");
+}
 
 PlaneMethod plane_method_from_string(const std::string& name) {
   if (name == "ransac") return PlaneMethod::kRansac;
@@ -182,54 +182,6 @@ int ransac_plane(const std::vector<Eigen::Vector3d>& pts, const PerceptionOption
   return best;
 }
 
-// PCL's SACSegmentation (SACMODEL_PLANE, or SACMODEL_PERPENDICULAR_PLANE with a known up axis).
-// Only safe when this build's Eigen alignment matches the one Debian's PCL was built with (16
-// bytes): with -march=native (AVX/AVX-512, 32/64-byte alignment) the executable interposes
-// Eigen::internal::aligned_malloc into PCL, whose inline frees then corrupt the heap ("double
-// free or corruption" inside RandomSampleConsensus::computeModel).
-int pcl_plane(const std::vector<Eigen::Vector3d>& pts, const PerceptionOptions& o, const Eigen::Vector3d* up,
-              Eigen::Vector3d* best_n, double* best_d) {
-#if EIGEN_MAX_ALIGN_BYTES > 16
-  VG_FAIL("perception: plane_method 'pcl' is disabled in this build: Eigen aligns to " << EIGEN_MAX_ALIGN_BYTES
-          << " bytes (-march=native) but Debian's PCL to 16, which corrupts the heap; use plane_method "
-             "'ransac' or build with -DVOXGRASP_NATIVE=OFF or -DEIGEN_MAX_ALIGN_BYTES=16 everywhere");
-#else
-  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-  static const bool quiet = [] {
-    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-    return true;
-  }();
-  (void)quiet;
-  const auto to_pcl = [](const Eigen::Vector3d& p) {
-    return pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-  };
-  Cloud::Ptr samples(new Cloud);
-  samples->reserve(pts.size());
-  for (const auto& p : pts) samples->push_back(to_pcl(p));
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(o.ransac_distance);
-  seg.setMaxIterations(o.ransac_iterations);
-  if (up) {
-    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-    seg.setAxis(up->cast<float>());
-    seg.setEpsAngle(o.table_max_tilt_deg * M_PI / 180.0);
-  } else {
-    seg.setModelType(pcl::SACMODEL_PLANE);
-  }
-  seg.setInputCloud(samples);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coeffs;
-  seg.segment(inliers, coeffs);
-  if (coeffs.values.size() != 4) return 0;
-  const Eigen::Vector3d nn(coeffs.values[0], coeffs.values[1], coeffs.values[2]);
-  *best_n = nn.normalized();
-  *best_d = coeffs.values[3] / nn.norm();
-  return static_cast<int>(inliers.indices.size());
-#endif
-}
-
 // Table plane on the strided pixels; normal towards the camera.
 TablePlane fit_table(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& pixels,
                      int width, const Camera& camera, const PerceptionOptions& o, PerceptionResult& r) {
@@ -246,7 +198,9 @@ TablePlane fit_table(const std::vector<Eigen::Vector3d>& points, const std::vect
   const Eigen::Vector3d up_camera = camera.world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
   TablePlane t;
   r.table_inliers = o.plane_method == PlaneMethod::kPcl
-                        ? pcl_plane(samples, o, constrained ? &up_camera : nullptr, &t.normal, &t.offset)
+                        ? pcl_backend::fit_plane(samples, o.ransac_distance, o.ransac_iterations,
+                                                 constrained ? &up_camera : nullptr,
+                                                 o.table_max_tilt_deg * M_PI / 180.0, &t.normal, &t.offset)
                         : ransac_plane(samples, o, constrained ? &up_camera : nullptr, &t.normal, &t.offset);
   const int needed = std::max(3, static_cast<int>(std::ceil(o.min_table_fraction * samples.size())));
   VG_CHECK(r.table_inliers >= needed,
@@ -351,8 +305,10 @@ PerceptionResult perceive(const DepthImage& depth, const Camera& camera, const P
   std::vector<int> leaf_of;
   downsample(above, o.voxel_leaf, cloud, leaf_of);
   r.downsampled = static_cast<int>(cloud.size());
+  const bool pcl_clusters = o.cluster_method == ClusterMethod::kPcl;
   const std::vector<std::vector<int>> clusters =
-      euclidean_clusters(cloud, o.cluster_tolerance, o.min_cluster_size, o.max_cluster_size);
+      pcl_clusters ? pcl_backend::euclidean_clusters(cloud, o.cluster_tolerance, o.min_cluster_size, o.max_cluster_size)
+                   : euclidean_clusters(cloud, o.cluster_tolerance, o.min_cluster_size, o.max_cluster_size);
   r.clusters = static_cast<int>(clusters.size());
   if (clusters.empty()) nothing_above();
   size_t best = 0;
@@ -387,7 +343,9 @@ PerceptionResult perceive(const DepthImage& depth, const Camera& camera, const P
     // more candidates).
     const double spacing = o.voxel_leaf > 0.0 ? o.voxel_leaf : 0.003;
     const double cell = 0.9 * spacing * std::sqrt(std::max(1.0, o.outlier_mean_k / M_PI));
-    const std::vector<int> kept = statistical_inliers(sub, o.outlier_mean_k, o.outlier_stddev, cell);
+    const std::vector<int> kept = pcl_clusters
+                                      ? pcl_backend::statistical_inliers(sub, o.outlier_mean_k, o.outlier_stddev)
+                                      : statistical_inliers(sub, o.outlier_mean_k, o.outlier_stddev, cell);
     for (int k : kept) keep_leaf[static_cast<size_t>(chosen[static_cast<size_t>(k)])] = 1;
     r.outliers_removed = static_cast<int>(chosen.size() - kept.size());
   } else {

@@ -1,8 +1,18 @@
 // Perception of one object on a table from one depth image: back-projection, RANSAC table plane,
 // points above it, Euclidean clusters, statistical outlier removal, the object cluster, its frame
 // (data/object_frame.h) and its 32³ partial voxel grid. The very same code serves training-data
-// generation (datagen) and planning from a user's real depth image. PCL lives in perception.cpp
-// only.
+// generation (datagen) and planning from a user's real depth image. PCL is called through
+// data/pcl_backend.h (the only .cpp with PCL headers).
+//
+// Which code runs by default, and why (docs/perception.md has the numbers and commands):
+//   - table plane: PCL's SACSegmentation (plane_method kPcl). It passed the perception tests and
+//     an ASan+UBSan run with 300 parallel calls on 2 threads and 200 on 4 threads on varied noisy
+//     renders (clean), gives bitwise the same results serial and parallel, and costs what our
+//     RANSAC costs (BM_PerceiveMethods: 6.1-8.3 vs 5.8-8.0 ms CPU per image, shared machine);
+//   - clusters and outlier removal: ours (cluster_method kGrid, data/point_clusters.h, a hash
+//     grid with PCL's semantics). PCL's EuclideanClusterExtraction + StatisticalOutlierRemoval
+//     (exactly kGrid's points on every test scene) pass ASan too, but their FLANN kd-tree makes a
+//     call take 26-33 ms instead of 6-9 ms (target 10 ms).
 //
 // Steps of perceive():
 //   1. validate: depth size = camera size, no NaN/inf/negative values, at least one reading;
@@ -11,19 +21,18 @@
 //      refinement on the inliers. When the camera pose is known (camera.has_pose) and
 //      use_camera_pose is set, the normal is constrained to within table_max_tilt_deg of world z
 //      (PCL's SACMODEL_PERPENDICULAR_PLANE). The normal is flipped to point up, towards the camera.
-//      plane_method kRansac (default) is our implementation of PCL's model (fixed seed, adaptive
-//      99% stopping); kPcl calls PCL's SACSegmentation. PCL needs our Eigen alignment to match
-//      Debian's PCL (16 bytes; the build sets EIGEN_MAX_ALIGN_BYTES=16, see CMakeLists.txt — a
-//      build that does not refuses kPcl). kPcl passes the perception tests, but one planning
-//      test run still died with a double free inside pcl::RandomSampleConsensus, so it is not
-//      the default until that is understood;
+//      plane_method kPcl (default) calls PCL's SACSegmentation (fixed seed 12345, one
+//      least-squares refinement); kRansac is our implementation of PCL's model (fixed seed,
+//      adaptive 99% stopping, two refinements). PCL needs our Eigen alignment to match Debian's
+//      PCL (16 bytes; the build sets EIGEN_MAX_ALIGN_BYTES=16, see CMakeLists.txt — a build that
+//      does not refuses every 'pcl' method with an Error);
 //   4. the points higher than above_table_margin and lower than max_object_height above it,
 //      optionally within workspace_radius (horizontally) of where the optical axis meets the table;
 //   5. voxel-grid downsampling (voxel_leaf) of those, exact Euclidean clustering (cluster_tolerance,
-//      min/max_cluster_size, counted in downsampled points; data/point_clusters.h, PCL's semantics
-//      on a hash grid because PCL's kd-tree alone took 25 ms here), choice of the object cluster:
+//      min/max_cluster_size, counted in downsampled points), choice of the object cluster:
 //      kLargest = most points, kNearestCenter = centroid projecting nearest the image centre;
-//   6. statistical outlier removal (outlier_mean_k neighbours, outlier_stddev; PCL's rule) on that cluster;
+//   6. statistical outlier removal (outlier_mean_k neighbours, outlier_stddev; PCL's rule) on that
+//      cluster; steps 5 and 6 by cluster_method (kGrid default, kPcl);
 //   7. the object's points: every full-resolution point above the table whose downsampling leaf is
 //      in the cleaned cluster (so the partial grid keeps the sensor's full density); its frame.
 #pragma once
@@ -45,6 +54,12 @@ enum class PlaneMethod { kRansac, kPcl };
 const char* plane_method_name(PlaneMethod m);                // "ransac", "pcl"
 PlaneMethod plane_method_from_string(const std::string& name);  // throws listing the names
 
+// Who clusters and removes outliers (steps 5 and 6): kGrid = ours (data/point_clusters.h, hash
+// grid), kPcl = pcl::EuclideanClusterExtraction + pcl::StatisticalOutlierRemoval (kd-tree).
+enum class ClusterMethod { kGrid, kPcl };
+const char* cluster_method_name(ClusterMethod m);                  // "grid", "pcl"
+ClusterMethod cluster_method_from_string(const std::string& name);  // throws listing the names
+
 enum class ClusterChoice { kLargest, kNearestCenter };
 const char* cluster_choice_name(ClusterChoice c);          // "largest", "nearest_center"
 ClusterChoice cluster_choice_from_string(const std::string& name);  // throws listing the names
@@ -53,7 +68,7 @@ struct PerceptionOptions {
   double min_depth = 0.2;              // metres: nearer readings are ignored
   double max_depth = 3.0;              // metres: farther readings are ignored
   // Table plane (RANSAC).
-  PlaneMethod plane_method = PlaneMethod::kRansac;
+  PlaneMethod plane_method = PlaneMethod::kPcl;  // PCL's SACSegmentation (see the top comment)
   int plane_stride = 4;                // every n-th pixel in u and v feeds the plane fit
   double ransac_distance = 0.006;      // metres: inlier distance to the plane
   int ransac_iterations = 500;         // at most (RANSAC stops earlier at 99% confidence)
@@ -69,6 +84,7 @@ struct PerceptionOptions {
   double cluster_tolerance = 0.015;    // metres: Euclidean clustering distance
   int min_cluster_size = 30;           // downsampled points
   int max_cluster_size = 1000000;      // downsampled points
+  ClusterMethod cluster_method = ClusterMethod::kGrid;  // and outlier removal; PCL's: ~20 ms slower
   ClusterChoice choice = ClusterChoice::kLargest;
   // Statistical outlier removal on the chosen cluster; outlier_mean_k = 0 switches it off.
   int outlier_mean_k = 16;

@@ -1,8 +1,8 @@
 // Neighbourhood operations on small point clouds (a few thousand points) over a hash grid, Eigen
-// only: exact Euclidean clustering and statistical outlier removal with PCL's semantics. They
-// replace pcl::EuclideanClusterExtraction and pcl::StatisticalOutlierRemoval in perception: the
-// same results, but about 10x faster on our clouds (PCL's FLANN kd-tree costs ~4-6 µs per query,
-// which alone broke the 10 ms perception budget).
+// only: exact Euclidean clustering and statistical outlier removal with PCL's semantics. They are
+// perception's default (cluster_method: grid); data/pcl_backend.h has PCL's own
+// (cluster_method: pcl), tested to return exactly these indices. On the benchmark scene (2.75k
+// downsampled points, BM_ClusterStep) ours take 1.2 ms + 5.3 ms, PCL's (FLANN kd-tree) 16 + 11 ms.
 #pragma once
 
 #include <Eigen/Core>

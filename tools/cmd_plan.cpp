@@ -10,7 +10,7 @@
 // joints by URDF name, success probability, prior log-density, iterations, time) and
 // DIR/plan.png (the planned hand over the depth image). Config keys (all optional):
 // plan.prior_weight, plan.starts, plan.max_replacements, plan.position_margin, plan.palm_above_table,
-// plan.collision_tolerance, plan.max_iterations, plan.seed, perception.plane_method (ransac).
+// plan.collision_tolerance, plan.max_iterations, plan.seed, perception.* (as datagen: tools/data_config.h).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -28,6 +28,7 @@
 #include "plan/plan_picture.h"
 #include "tools/commands.h"
 #include "tools/config.h"
+#include "tools/data_config.h"
 
 namespace voxgrasp::tools {
 
@@ -54,9 +55,8 @@ void run_plan(const PlanArgs& args) {
   po.bounds.palm_above_table = cfg.get<bool>("plan.palm_above_table", po.bounds.palm_above_table);
   po.collision_tolerance = cfg.get<double>("plan.collision_tolerance", po.collision_tolerance);
   po.lbfgsb.max_iterations = cfg.get<int>("plan.max_iterations", po.lbfgsb.max_iterations);
-  // Our RANSAC by default: PCL's plane fit corrupts the heap in -march=native builds.
-  opt.perception.plane_method =
-      plane_method_from_string(cfg.get<std::string>("perception.plane_method", "ransac"));
+  // The same perception settings (section `perception`) and defaults as datagen.
+  opt.perception = read_perception_options(cfg);
   const long long seed = args.seed >= 0 ? args.seed : cfg.get<long long>("plan.seed", 0);
   po.seed = static_cast<std::uint64_t>(seed);
   if (finish_config(args.config, cfg)) return;

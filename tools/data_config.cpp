@@ -29,6 +29,8 @@ PerceptionOptions read_perception_options(Config& c, const std::string& p, const
   read(c, p, "cluster_tolerance", o.cluster_tolerance);
   read(c, p, "min_cluster_size", o.min_cluster_size);
   read(c, p, "max_cluster_size", o.max_cluster_size);
+  o.cluster_method =
+      cluster_method_from_string(c.get<std::string>(p + ".cluster_method", cluster_method_name(o.cluster_method)));
   o.choice = cluster_choice_from_string(c.get<std::string>(p + ".choice", cluster_choice_name(o.choice)));
   read(c, p, "outlier_mean_k", o.outlier_mean_k);
   read(c, p, "outlier_stddev", o.outlier_stddev);

@@ -70,7 +70,7 @@ noise:                       # Kinect-style sensor noise (data/sensor_noise.h)
 perception:                  # the same code (and keys) as planning from a real depth image
   min_depth: 0.2             # readings outside [min_depth, max_depth] are ignored
   max_depth: 3.0
-  plane_method: ransac       # ransac (ours, PCL's model) | pcl (PCL SACSegmentation; see data/perception.h)
+  plane_method: pcl          # pcl (PCL's SACSegmentation, the default) | ransac (ours, PCL's model); docs/perception.md
   plane_stride: 4            # RANSAC sees every 4th pixel in u and v
   ransac_distance: 0.006     # inlier distance to the table plane
   ransac_iterations: 500
@@ -84,6 +84,7 @@ perception:                  # the same code (and keys) as planning from a real 
   cluster_tolerance: 0.015   # Euclidean clustering distance
   min_cluster_size: 30       # in downsampled points; smaller clusters are noise
   max_cluster_size: 1000000
+  cluster_method: grid       # grid (ours, PCL's semantics, the default) | pcl (PCL's; same points, ~20 ms slower)
   choice: largest            # largest | nearest_center (centroid nearest the image centre)
   outlier_mean_k: 16         # statistical outlier removal (0 = off)
   outlier_stddev: 2.5

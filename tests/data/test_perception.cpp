@@ -1,8 +1,10 @@
 // data/object_frame and data/perception: the table plane from noisy renders, the object frame of
 // boxes at known yaws, cluster choice, partial/full grids lining up, and clear errors.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -10,6 +12,7 @@
 #include "core/random.h"
 #include "data/camera.h"
 #include "data/object_frame.h"
+#include "data/pcl_backend.h"
 #include "data/perception.h"
 #include "data/point_clusters.h"
 #include "data/primitives.h"
@@ -212,6 +215,29 @@ TEST(PointClusters, StatisticalInliersEqualBruteForce) {
   }
 }
 
+#if EIGEN_MAX_ALIGN_BYTES <= 16
+TEST(PointClusters, PclClustersAndInliersEqualTheHashGrid) {
+  // pcl::EuclideanClusterExtraction / StatisticalOutlierRemoval against ours on the same clouds.
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const auto pts = blobs(seed, 1500);
+    const double tol = 0.008 + 0.004 * static_cast<double>(seed);
+    const auto ours = euclidean_clusters(pts, tol, 5, 400);
+    ASSERT_GE(ours.size(), 2u) << "seed " << seed;
+    EXPECT_EQ(pcl_backend::euclidean_clusters(pts, tol, 5, 400), ours) << "seed " << seed;
+  }
+  for (int k : {4, 16}) {
+    const auto pts = blobs(20 + static_cast<std::uint64_t>(k), 1100);
+    const auto ours = statistical_inliers(pts, k, 1.5, 0.01);
+    EXPECT_LT(ours.size(), pts.size());
+    EXPECT_EQ(pcl_backend::statistical_inliers(pts, k, 1.5), ours) << "k " << k;
+  }
+  // Fewer than k + 1 points: all kept by both.
+  const std::vector<Eigen::Vector3d> few(5, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(pcl_backend::statistical_inliers(few, 16, 1.0), statistical_inliers(few, 16, 1.0, 0.01));
+  EXPECT_TRUE(pcl_backend::euclidean_clusters({}, 0.01, 1, 10).empty());
+}
+#endif
+
 // ---------------------------------------------------------------------------------------------
 // Perception on renders.
 
@@ -248,23 +274,122 @@ TEST(Perception, BoxFrameMatchesItsAxesAtKnownYaws) {
     const Camera cam = camera_at(Eigen::Vector3d(xy.x(), xy.y(), 0.03), 0.7, 40 + 6 * t, 20 + 50 * t);
     const Eigen::Isometry3d world_from_box = box_on_table(box_size, yaws[t], xy);
     const DepthImage depth = noisy_render(renderer, cam, world_from_box, 7 + t);
-    const PerceptionResult r = perceive(depth, cam);
-    const Eigen::Isometry3d world_from_object = r.world_from_object(cam);
-    const Eigen::Matrix3d A = world_from_object.linear();
-    const Eigen::Matrix3d B = world_from_box.linear();
-    SCOPED_TRACE("yaw " + std::to_string(yaws[t]) + ", " + r.str());
-    EXPECT_LT(angle_deg(A.col(2), Eigen::Vector3d::UnitZ()), 1.0);
-    // The box is symmetric under 180° about each axis: compare up to sign.
-    EXPECT_LT(std::min(angle_deg(A.col(0), B.col(0)), angle_deg(A.col(0), -B.col(0))), 3.0);
-    EXPECT_LT(std::min(angle_deg(A.col(1), B.col(1)), angle_deg(A.col(1), -B.col(1))), 3.0);
-    // Size and centre: the visible sides bound x and y (within noise), z runs from the table.
-    EXPECT_NEAR(r.size.x(), box_size.x(), 0.012);
-    EXPECT_NEAR(r.size.y(), box_size.y(), 0.012);
-    EXPECT_NEAR(r.size.z(), box_size.z(), 0.006);
-    EXPECT_LT((world_from_object.translation() - world_from_box.translation()).norm(), 0.012);
-    EXPECT_TRUE(r.frame.resting);
-    EXPECT_GT(r.object_points.size(), 1000u);
+    for (const char* variant : {"default", "own", "pcl"}) {
+      PerceptionOptions opts;  // "default": what datagen and planning run
+      if (std::string(variant) != "default") {
+        const bool pcl = std::string(variant) == "pcl";
+        opts.plane_method = pcl ? PlaneMethod::kPcl : PlaneMethod::kRansac;
+        opts.cluster_method = pcl ? ClusterMethod::kPcl : ClusterMethod::kGrid;
+      }
+      const PerceptionResult r = perceive(depth, cam, opts);
+      const Eigen::Isometry3d world_from_object = r.world_from_object(cam);
+      const Eigen::Matrix3d A = world_from_object.linear();
+      const Eigen::Matrix3d B = world_from_box.linear();
+      SCOPED_TRACE(std::string(variant) + ", yaw " + std::to_string(yaws[t]) + ", " + r.str());
+      // Acceptance 2: the table within 1° and 5 mm as well.
+      const TablePlane truth = true_table(cam);
+      EXPECT_LT(angle_deg(r.table.normal, truth.normal), 1.0);
+      EXPECT_NEAR(r.table.offset, truth.offset, 0.005);
+      EXPECT_LT(angle_deg(A.col(2), Eigen::Vector3d::UnitZ()), 1.0);
+      // The box is symmetric under 180° about each axis: compare up to sign.
+      EXPECT_LT(std::min(angle_deg(A.col(0), B.col(0)), angle_deg(A.col(0), -B.col(0))), 3.0);
+      EXPECT_LT(std::min(angle_deg(A.col(1), B.col(1)), angle_deg(A.col(1), -B.col(1))), 3.0);
+      // Size and centre: the visible sides bound x and y (within noise), z runs from the table.
+      EXPECT_NEAR(r.size.x(), box_size.x(), 0.012);
+      EXPECT_NEAR(r.size.y(), box_size.y(), 0.012);
+      EXPECT_NEAR(r.size.z(), box_size.z(), 0.006);
+      EXPECT_LT((world_from_object.translation() - world_from_box.translation()).norm(), 0.012);
+      EXPECT_TRUE(r.frame.resting);
+      EXPECT_GT(r.object_points.size(), 1000u);
+    }
   }
+}
+
+namespace {
+
+// A random box on the table seen from a random viewpoint, with sensor noise (scene `index`).
+struct StressScene {
+  Camera camera;
+  DepthImage depth;
+};
+
+StressScene stress_scene(std::uint64_t index) {
+  Rng rng = Rng::stream(77, index);
+  const Eigen::Vector3d size(rng.uniform(0.05, 0.22), rng.uniform(0.05, 0.15), rng.uniform(0.04, 0.2));
+  DepthRenderer renderer(make_box(size));
+  const Eigen::Vector2d xy(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
+  StressScene s;
+  s.camera = camera_at(Eigen::Vector3d(xy.x(), xy.y(), size.z() / 2), rng.uniform(0.55, 0.95), rng.uniform(30, 70),
+                       rng.uniform(-180, 180));
+  s.depth = noisy_render(renderer, s.camera, box_on_table(size, rng.uniform(-90, 90), xy), rng.next());
+  return s;
+}
+
+}  // namespace
+
+TEST(Perception, ParallelCallsMatchSerialAndPclMatchesTheGrid) {
+  // Every plane x cluster method on varied noisy renders, first one by one, then all at once on
+  // >= 2 OpenMP threads: the same results (thread safety), and PCL's clusters and outlier removal
+  // keep exactly our points. VOXGRASP_PERCEPTION_STRESS=N sets the scene count (4 calls each;
+  // the ASan run in docs/perception.md used 75, i.e. 300 parallel calls).
+  int scenes = 12;
+  if (const char* env = std::getenv("VOXGRASP_PERCEPTION_STRESS")) scenes = std::max(1, std::atoi(env));
+  std::vector<StressScene> input;
+  for (int s = 0; s < scenes; ++s) input.push_back(stress_scene(static_cast<std::uint64_t>(s)));
+  const int combos = 4;  // bit 0: PCL plane, bit 1: PCL clusters
+  const auto options = [](int combo) {
+    PerceptionOptions o;
+    o.plane_method = (combo & 1) ? PlaneMethod::kPcl : PlaneMethod::kRansac;
+    o.cluster_method = (combo & 2) ? ClusterMethod::kPcl : ClusterMethod::kGrid;
+    return o;
+  };
+  struct Outcome {
+    std::string error;
+    PerceptionResult r;
+  };
+  const auto run = [&](int item) {
+    Outcome out;
+    const StressScene& sc = input[static_cast<size_t>(item / combos)];
+    try {
+      out.r = perceive(sc.depth, sc.camera, options(item % combos));
+    } catch (const Error& e) {
+      out.error = e.what();
+    }
+    return out;
+  };
+  const int items = scenes * combos;
+  std::vector<Outcome> serial(static_cast<size_t>(items)), parallel(static_cast<size_t>(items));
+  for (int i = 0; i < items; ++i) serial[static_cast<size_t>(i)] = run(i);
+  int threads_seen = 0;
+#pragma omp parallel for schedule(dynamic) num_threads(std::max(2, omp_get_max_threads()))
+  for (int i = 0; i < items; ++i) {
+    parallel[static_cast<size_t>(i)] = run(i);
+#pragma omp critical
+    threads_seen = std::max(threads_seen, omp_get_num_threads());
+  }
+  EXPECT_GE(threads_seen, 2);
+  int perceived = 0;
+  for (int i = 0; i < items; ++i) {
+    const Outcome& a = serial[static_cast<size_t>(i)];
+    const Outcome& b = parallel[static_cast<size_t>(i)];
+    SCOPED_TRACE("scene " + std::to_string(i / combos) + " combo " + std::to_string(i % combos));
+    EXPECT_EQ(a.error, b.error);
+    if (!a.error.empty() || !b.error.empty()) continue;
+    ++perceived;
+    EXPECT_EQ(a.r.table.normal, b.r.table.normal);
+    EXPECT_EQ(a.r.table.offset, b.r.table.offset);
+    EXPECT_EQ(a.r.object_points, b.r.object_points);
+    EXPECT_EQ(a.r.size, b.r.size);
+    if (i % combos >= 2) {  // PCL clusters: the same as the grid's with the same plane
+      const Outcome& grid = serial[static_cast<size_t>(i - 2)];
+      ASSERT_TRUE(grid.error.empty()) << grid.error;
+      EXPECT_EQ(a.r.clusters, grid.r.clusters);
+      EXPECT_EQ(a.r.cluster_points, grid.r.cluster_points);
+      EXPECT_EQ(a.r.outliers_removed, grid.r.outliers_removed);
+      EXPECT_EQ(a.r.object_points, grid.r.object_points);
+    }
+  }
+  EXPECT_GE(perceived, items * 9 / 10) << "most random box scenes should be perceived";
 }
 
 TEST(Perception, PartialGridLiesInsideTheFullGridOfTheSameFrame) {
@@ -368,4 +493,7 @@ TEST(Perception, PclPlaneMethodAgreesOrIsRefusedInNativeBuilds) {
   EXPECT_NEAR(pcl.table.offset, ours.table.offset, 0.002);
 #endif
   expect_error([] { plane_method_from_string("lmeds"); }, "unknown plane method 'lmeds'");
+  EXPECT_EQ(cluster_method_from_string("pcl"), ClusterMethod::kPcl);
+  EXPECT_STREQ(cluster_method_name(ClusterMethod::kGrid), "grid");
+  expect_error([] { cluster_method_from_string("flann"); }, "unknown cluster method 'flann'");
 }

@@ -304,13 +304,8 @@ struct DepthScene {
   }
 };
 
-// Our RANSAC table fit: the PCL one (PerceptionOptions' current default) crashes in this build
-// (heap corruption inside pcl::RandomSampleConsensus, reported to the integrator).
-PlanFromDepthOptions ransac_options() {
-  PlanFromDepthOptions o;
-  o.perception.plane_method = PlaneMethod::kRansac;
-  return o;
-}
+// The default perception (PCL's table fit, our clustering), as datagen uses it.
+PlanFromDepthOptions default_options() { return PlanFromDepthOptions{}; }
 
 // Small random-weight models for a 32³ grid, saved as the models folder layout.
 std::string write_small_models(const std::string& name) {
@@ -336,7 +331,7 @@ TEST(PlanFromDepth, PlansFromARenderedImage) {
   const DepthScene scene;
   const std::string dir = write_small_models("ok");
   PlanModels models = load_plan_models(dir, PriorKind::kMdn, hand);
-  const PlanFromDepthOptions opt = ransac_options();
+  const PlanFromDepthOptions opt = default_options();
   DepthPlan plan = plan_from_depth(scene.depth, scene.camera, *hand, models, opt);
   ASSERT_NE(plan.summary.status, PlanStatus::kFailed) << plan.summary.str();
   EXPECT_NEAR(plan.perception.size.z(), 0.14, 0.02);
@@ -372,7 +367,7 @@ TEST(PlanFromDepth, BadInputGivesOneClearError) {
     EXPECT_NE(std::string(e.what()).find("gmm.h5 is missing"), std::string::npos) << e.what();
   }
   PlanModels models = load_plan_models(dir, PriorKind::kMdn, hand);
-  const PlanFromDepthOptions opt = ransac_options();
+  const PlanFromDepthOptions opt = default_options();
   // No object above the table.
   const DepthScene table_only(false);
   try {

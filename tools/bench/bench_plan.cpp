@@ -79,7 +79,6 @@ void BM_PlanFromDepth(benchmark::State& state) {
   }
   PlanFromDepthOptions opt;
   opt.planner.starts = 4;
-  opt.perception.plane_method = PlaneMethod::kRansac;  // PCL's crashes in this build (see report)
   DepthPlan plan;
   double perception = 0, encoder = 0, planning = 0, evals = 0;
   for (auto _ : state) {
