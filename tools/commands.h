@@ -15,5 +15,6 @@ void setup_simulate(CLI::App& app);
 void setup_train(CLI::App& app);
 void setup_evaluate(CLI::App& app);
 void setup_plan(CLI::App& app);
+void setup_benchmark(CLI::App& app);
 
 }  // namespace voxgrasp::tools

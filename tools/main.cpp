@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   voxgrasp::tools::setup_train(app);
   voxgrasp::tools::setup_evaluate(app);
   voxgrasp::tools::setup_plan(app);
+  voxgrasp::tools::setup_benchmark(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,590 @@
+// The simulated planning benchmark; see benchmark.h.
+#include "plan/benchmark.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/random.h"
+#include "data/mesh.h"
+#include "plan/objective.h"
+#include "plan/plan_from_depth.h"
+
+namespace voxgrasp {
+
+const char* benchmark_planner_name(BenchmarkPlanner p) {
+  switch (p) {
+    case BenchmarkPlanner::kHeuristic: return "heuristic";
+    case BenchmarkPlanner::kUniform: return "uniform";
+    case BenchmarkPlanner::kGmm: return "gmm";
+    case BenchmarkPlanner::kMdn: return "mdn";
+  }
+  return "?";
+}
+
+BenchmarkPlanner benchmark_planner_from_string(const std::string& name) {
+  for (int k = 0; k < kNumBenchmarkPlanners; ++k)
+    if (name == benchmark_planner_name(static_cast<BenchmarkPlanner>(k))) return static_cast<BenchmarkPlanner>(k);
+  VG_FAIL("benchmark: unknown planner '" << name << "', expected heuristic, uniform, gmm or mdn");
+}
+
+const char* benchmark_parallel_name(BenchmarkParallel p) {
+  return p == BenchmarkParallel::kTrials ? "trials" : "starts";
+}
+
+BenchmarkParallel benchmark_parallel_from_string(const std::string& name) {
+  if (name == "trials") return BenchmarkParallel::kTrials;
+  if (name == "starts") return BenchmarkParallel::kStarts;
+  VG_FAIL("benchmark: unknown parallel level '" << name << "', expected trials or starts");
+}
+
+bool BenchmarkOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  std::string sub;
+  if (mesh_paths.empty()) os << "no meshes";
+  else if (models_dir.empty()) os << "no models folder";
+  else if (!(mesh_scale > 0.0)) os << "mesh_scale must be > 0 (got " << mesh_scale << ")";
+  else if (poses_per_object < 1) os << "poses_per_object must be >= 1 (got " << poses_per_object << ")";
+  else if (types.empty()) os << "no grasp types";
+  else if (planners.empty()) os << "no planners";
+  else if (threads < 0) os << "threads must be >= 0 (got " << threads << ")";
+  else if (!scene.IsValid(&sub)) os << "scene: " << sub;
+  else if (!noise.IsValid(&sub)) os << "noise: " << sub;
+  else if (!render.IsValid(&sub)) os << "render: " << sub;
+  else if (!perception.IsValid(&sub)) os << "perception: " << sub;
+  else if (!heuristic.IsValid(&sub)) os << sub;
+  else if (!uniform.IsValid(&sub)) os << sub;
+  else if (!simulator.IsValid(&sub)) os << sub;
+  else if (!planner.IsValid(&sub)) os << sub;
+  if (os.str().empty()) {
+    for (size_t i = 0; i < planners.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (planners[i] == planners[j]) os << "planner '" << benchmark_planner_name(planners[i]) << "' is listed twice";
+    for (size_t i = 0; i < types.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (types[i] == types[j]) os << "grasp type '" << grasp_type_name(types[i]) << "' is listed twice";
+  }
+  if (why) *why = os.str();
+  return os.str().empty();
+}
+
+void BenchmarkOptions::validate() const {
+  std::string why;
+  VG_CHECK(IsValid(&why), "benchmark: " << why);
+}
+
+void BenchmarkCell::add(const BenchmarkTrial& t) {
+  ++trials;
+  if (t.held()) ++held;
+  predicted_sum += t.predicted;
+  ++status[static_cast<int>(t.status)];
+  if (t.simulated) ++outcomes[static_cast<int>(t.outcome)];
+  if (t.status == PlanStatus::kSuccess && t.held()) ++held_when_plan_free;
+  if (t.simulated && t.initial_outcome == GraspOutcome::kHeld) ++held_at_start;
+}
+
+int BenchmarkResult::skipped_scenes() const {
+  int n = 0;
+  for (const auto& s : scenes) n += s.perceived ? 0 : 1;
+  return n;
+}
+
+BenchmarkCell BenchmarkResult::cell(int object, BenchmarkPlanner planner, GraspType type) const {
+  BenchmarkCell c;
+  const bool all = object >= static_cast<int>(objects.size());
+  for (const auto& t : trials)
+    if ((all || t.object == object) && t.planner == planner && t.type == type) c.add(t);
+  return c;
+}
+
+BenchmarkCell BenchmarkResult::planner_cell(BenchmarkPlanner planner) const {
+  BenchmarkCell c;
+  for (const auto& t : trials)
+    if (t.planner == planner) c.add(t);
+  return c;
+}
+
+BenchmarkTiming BenchmarkResult::timing(BenchmarkPlanner planner) const {
+  std::vector<double> v;
+  for (const auto& t : trials)
+    if (t.planner == planner) v.push_back(t.seconds);
+  BenchmarkTiming out;
+  out.count = static_cast<int>(v.size());
+  if (v.empty()) return out;
+  std::sort(v.begin(), v.end());
+  // Linear interpolation between order statistics.
+  auto quantile = [&](double q) {
+    const double pos = q * static_cast<double>(v.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(pos));
+    const size_t hi = std::min(v.size() - 1, lo + 1);
+    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  };
+  out.median = quantile(0.5);
+  out.p95 = quantile(0.95);
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  out.mean = sum / static_cast<double>(v.size());
+  return out;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string jnum(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream os;
+  os.precision(8);
+  os << v;
+  return os.str();
+}
+
+std::string jstr(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (c == '\n') { o += "\\n"; continue; }
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"') o += '"';
+    o += c == '\n' ? ' ' : c;
+  }
+  return o + "\"";
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Median perception and encoder seconds over the perceived scenes.
+void scene_medians(const std::vector<BenchmarkScene>& scenes, double* perception, double* encoder) {
+  std::vector<double> p, e;
+  for (const auto& s : scenes)
+    if (s.perceived) {
+      p.push_back(s.perception_seconds);
+      e.push_back(s.encoder_seconds);
+    }
+  *perception = median_of(p);
+  *encoder = median_of(e);
+}
+
+std::string cell_json(const BenchmarkCell& c) {
+  std::ostringstream os;
+  os << "{\"trials\": " << c.trials << ", \"held\": " << c.held << ", \"rate\": " << jnum(c.rate())
+     << ", \"mean_predicted\": " << jnum(c.mean_predicted()) << ", \"status\": {\"success\": " << c.status[0]
+     << ", \"collision\": " << c.status[1] << ", \"failed\": " << c.status[2] << "}, \"outcomes\": {";
+  for (int k = 0; k < 4; ++k)
+    os << (k ? ", " : "") << jstr(grasp_outcome_name(static_cast<GraspOutcome>(k))) << ": " << c.outcomes[k];
+  os << "}, \"held_when_plan_collision_free\": " << c.held_when_plan_free
+     << ", \"held_at_start\": " << c.held_at_start << "}";
+  return os.str();
+}
+
+// Per-thread models: the classifier (with its encoder) and each planner's prior.
+struct ThreadModels {
+  PlanModels by_prior[3];  // indexed by PriorKind (uniform, gmm, mdn); uniform always loaded
+  GraspSuccessNet<float>& classifier() { return *by_prior[0].classifier; }
+};
+
+int prior_index(PriorKind k) { return static_cast<int>(k); }
+
+PriorKind prior_of(BenchmarkPlanner p) {
+  switch (p) {
+    case BenchmarkPlanner::kUniform: return PriorKind::kUniform;
+    case BenchmarkPlanner::kGmm: return PriorKind::kGmm;
+    case BenchmarkPlanner::kMdn: return PriorKind::kMdn;
+    case BenchmarkPlanner::kHeuristic: break;
+  }
+  VG_FAIL("benchmark: the heuristic planner has no prior");
+}
+
+struct ObjectData {
+  std::string name;
+  TriangleMesh mesh;
+  std::unique_ptr<DepthRenderer> renderer;
+  std::unique_ptr<SceneSampler> sampler;
+  SimObject sim;
+};
+
+// What a scene leaves for its trials.
+struct SceneData {
+  Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();       // true pose
+  Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();     // perceived frame
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  TensorF features;                                                        // [1, latent]
+  std::unique_ptr<PerceivedScene> perceived;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Sampling, rendering, noise and perception exactly as datagen grasps (data/datagen_grasps.cpp),
+// then the encoder once.
+void make_scene(const BenchmarkOptions& o, const ObjectData& obj, GraspSuccessNet<float>& classifier,
+                BenchmarkScene* info, SceneData* out) {
+  Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(info->index));
+  const Scene scene = obj.sampler->sample(rng);
+  RenderOutput render = obj.renderer->render_full(scene.camera, scene.world_from_object);
+  apply_sensor_noise(render.depth, scene.camera.intrinsics, o.noise, rng, &render.normals);
+  const auto t0 = std::chrono::steady_clock::now();
+  PerceptionResult perceived;
+  VoxelGrid grid;
+  try {
+    grid = perceive_and_voxelize(render.depth, scene.camera, o.perception, &perceived);
+  } catch (const Error& e) {
+    info->perceived = false;
+    info->skip_reason = e.what();
+    return;
+  }
+  info->perception_seconds = seconds_since(t0);
+  info->perceived = true;
+  info->size = perceived.size;
+  out->world_from_mesh = scene.world_from_object;
+  out->world_from_object = perceived.world_from_object(scene.camera);
+  out->size = perceived.size;
+
+  const auto t1 = std::chrono::steady_clock::now();
+  const int g = classifier.config().encoder.grid;
+  VG_CHECK(g == VoxelGrid::kSize, "benchmark: the classifier's encoder takes " << g << "³ grids, perception makes "
+                                                                               << VoxelGrid::kSize << "³");
+  TensorF vox(Shape{1, 1, g, g, g});
+  for (int i = 0; i < VoxelGrid::kCells; ++i) vox[i] = static_cast<float>(grid.cells[static_cast<size_t>(i)]);
+  {
+    TapeF tape;
+    out->features = classifier.encode(tape.constant(vox)).value();
+  }
+  info->encoder_seconds = seconds_since(t1);
+
+  // The table in the object frame (as plan_from_depth), for the perceived collision test.
+  const Eigen::Isometry3d object_from_camera = perceived.camera_from_object.inverse();
+  TablePlane table;
+  table.normal = object_from_camera.linear() * perceived.table.normal;
+  table.offset = perceived.table.offset + perceived.table.normal.dot(perceived.camera_from_object.translation());
+  out->perceived = std::make_unique<PerceivedScene>(grid, perceived.size, table);
+}
+
+struct TrialKey {
+  int scene, type, planner;  // indices into scenes, options.types, options.planners
+};
+
+constexpr std::uint64_t kHeuristicStream = 0x6865757269737469ULL;  // "heuristi"
+constexpr std::uint64_t kPlannerStream = 0x706c616e6e657273ULL;    // "planners"
+
+BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const HandModel& hand,
+                         const HeuristicPlanner& heuristic, const GraspSimulator& sim, const ObjectData& obj,
+                         const SceneData& sd, const BenchmarkScene& info, ThreadModels& models, int plan_threads,
+                         HandWorkspace* ws) {
+  BenchmarkTrial t;
+  t.object = info.object;
+  t.scene = info.index;
+  t.pose = info.pose;
+  t.type = o.types[static_cast<size_t>(key.type)];
+  t.planner = o.planners[static_cast<size_t>(key.planner)];
+  // Common random numbers: every planner of one scene and type gets the same seeds.
+  const std::uint64_t group = static_cast<std::uint64_t>(info.index) * 2 + static_cast<std::uint64_t>(t.type);
+  Tensor<float> sz(Shape{1, 3});
+  for (int i = 0; i < 3; ++i) sz[i] = static_cast<float>(sd.size[i]);
+
+  Eigen::VectorXd theta, theta0;  // the plan and its start (empty for the heuristic: same)
+  if (t.planner == BenchmarkPlanner::kHeuristic) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Rng rng = Rng::stream(o.seed ^ kHeuristicStream, group);
+    const PlannedGrasp p = heuristic.sample(sd.size, rng, static_cast<int>(t.type));
+    t.seconds = seconds_since(t0);
+    theta = p.theta;
+    // The classifier's opinion of the sample (for calibration), and the perceived collision test.
+    PlanModels& m = models.by_prior[prior_index(PriorKind::kUniform)];
+    m.prior->set_object(sd.features, sz);
+    PlanningObjective<float> objective(*m.classifier, *m.prior, o.planner.objective);
+    objective.set_object(sd.features, sz);
+    t.predicted = t.initial_predicted = objective.success_probability(theta);
+    const HandCollision c = sd.perceived->collision(hand, theta, o.planner.collision_tolerance, ws);
+    t.status = c ? PlanStatus::kCollision : PlanStatus::kSuccess;
+    t.starts_run = 1;
+    t.colliding_starts = t.colliding_initial = c ? 1 : 0;
+  } else {
+    PlanModels& m = models.by_prior[prior_index(prior_of(t.planner))];
+    PlannerOptions po = o.planner;
+    po.type = t.type;
+    po.seed = Rng::stream(o.seed ^ kPlannerStream, group).next();
+    po.threads = plan_threads;
+    const PlanSummary s = plan_grasp(hand, *m.classifier, *m.prior, sd.features, sd.size, sd.perceived.get(), po);
+    t.seconds = s.seconds;
+    t.status = s.status;
+    t.predicted = s.success_probability;
+    t.initial_predicted = s.initial_probability;
+    t.iterations = s.iterations;
+    t.starts_run = s.starts_run;
+    for (const PlanStart& st : s.starts) {
+      if (st.collision) ++t.colliding_starts;
+      if (st.theta0.size() > 0 && sd.perceived->collision(hand, st.theta0, po.collision_tolerance, ws))
+        ++t.colliding_initial;
+    }
+    if (s.status == PlanStatus::kFailed) {
+      t.reason = "plan failed: " + s.message;
+      return t;
+    }
+    theta = s.theta;
+    theta0 = s.initial_theta;
+  }
+  const SimulationResult r =
+      sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object, grasp_from_vector(hand, theta, t.type));
+  t.simulated = true;
+  t.outcome = r.outcome;
+  t.reason = r.detail;
+  t.initial_outcome =
+      theta0.size() == 0
+          ? r.outcome
+          : sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object, grasp_from_vector(hand, theta0, t.type))
+                .outcome;
+  return t;
+}
+
+}  // namespace
+
+BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
+  o.validate();
+  const auto t_start = std::chrono::steady_clock::now();
+  auto hand = HandModel::load(o.hand_yaml);
+  HeuristicPlanner heuristic(hand, o.heuristic);
+  GraspSimulator sim(hand, o.simulator);
+  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  const int copies = o.parallel == BenchmarkParallel::kTrials ? threads : 1;
+
+  // Models: one copy per thread that plans (HDF5 reads stay on this thread).
+  std::vector<ThreadModels> models(static_cast<size_t>(copies));
+  for (ThreadModels& tm : models) {
+    tm.by_prior[prior_index(PriorKind::kUniform)] =
+        load_plan_models(o.models_dir, PriorKind::kUniform, hand, o.heuristic, o.uniform);
+    for (BenchmarkPlanner p : o.planners)
+      if (p == BenchmarkPlanner::kGmm || p == BenchmarkPlanner::kMdn)
+        tm.by_prior[prior_index(prior_of(p))] = load_plan_models(o.models_dir, prior_of(p), hand, o.heuristic, o.uniform);
+  }
+
+  BenchmarkResult res;
+  res.planners = o.planners;
+  res.types = o.types;
+  res.threads = threads;
+  res.parallel = o.parallel;
+  const int num_objects = static_cast<int>(o.mesh_paths.size());
+  std::vector<ObjectData> objects(static_cast<size_t>(num_objects));
+  std::vector<std::string> errors(objects.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int m = 0; m < num_objects; ++m) {
+    try {
+      ObjectData& d = objects[static_cast<size_t>(m)];
+      const std::string& path = o.mesh_paths[static_cast<size_t>(m)];
+      d.name = fs::path(path).stem().string();
+      d.mesh = load_mesh(path, o.mesh_scale);
+      d.renderer = std::make_unique<DepthRenderer>(d.mesh, o.render);
+      d.sampler = std::make_unique<SceneSampler>(d.mesh, o.scene);
+      d.sim = make_sim_object(d.mesh);
+    } catch (const std::exception& e) {
+      errors[static_cast<size_t>(m)] = e.what();
+    }
+  }
+  for (const auto& e : errors) VG_CHECK(e.empty(), "benchmark: " << e);
+  for (const auto& d : objects) res.objects.push_back(d.name);
+
+  // Scenes (parallel; each thread encodes with its own classifier copy in kTrials mode).
+  const int num_scenes = num_objects * o.poses_per_object;
+  res.scenes.resize(static_cast<size_t>(num_scenes));
+  std::vector<SceneData> scene_data(static_cast<size_t>(num_scenes));
+  errors.assign(static_cast<size_t>(num_scenes), "");
+#pragma omp parallel for schedule(dynamic, 1) num_threads(copies)
+  for (int g = 0; g < num_scenes; ++g) {
+    try {
+      BenchmarkScene& info = res.scenes[static_cast<size_t>(g)];
+      info.index = g;
+      info.object = g / o.poses_per_object;
+      info.pose = g % o.poses_per_object;
+      make_scene(o, objects[static_cast<size_t>(info.object)],
+                 models[static_cast<size_t>(omp_get_thread_num())].classifier(), &info,
+                 &scene_data[static_cast<size_t>(g)]);
+    } catch (const std::exception& e) {
+      errors[static_cast<size_t>(g)] = e.what();
+    }
+  }
+  for (const auto& e : errors) VG_CHECK(e.empty(), "benchmark: " << e);
+
+  // Trials in (scene, type, planner) order.
+  std::vector<TrialKey> keys;
+  for (int g = 0; g < num_scenes; ++g) {
+    if (!res.scenes[static_cast<size_t>(g)].perceived) continue;
+    for (int ti = 0; ti < static_cast<int>(o.types.size()); ++ti)
+      for (int pi = 0; pi < static_cast<int>(o.planners.size()); ++pi) keys.push_back({g, ti, pi});
+  }
+  const int num_trials = static_cast<int>(keys.size());
+  res.trials.resize(static_cast<size_t>(num_trials));
+  errors.assign(static_cast<size_t>(num_trials), "");
+  std::unique_ptr<Progress> progress;
+  if (o.progress) progress = std::make_unique<Progress>("benchmark", num_trials, o.progress);
+  const int outer = o.parallel == BenchmarkParallel::kTrials ? threads : 1;
+  const int plan_threads = o.parallel == BenchmarkParallel::kTrials ? 1 : threads;
+#pragma omp parallel num_threads(outer)
+  {
+    HandWorkspace ws;
+    ThreadModels& tm = models[static_cast<size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 1)
+    for (int k = 0; k < num_trials; ++k) {
+      const TrialKey& key = keys[static_cast<size_t>(k)];
+      try {
+        const BenchmarkScene& info = res.scenes[static_cast<size_t>(key.scene)];
+        res.trials[static_cast<size_t>(k)] =
+            run_trial(o, key, *hand, heuristic, sim, objects[static_cast<size_t>(info.object)],
+                      scene_data[static_cast<size_t>(key.scene)], info, tm, plan_threads, &ws);
+      } catch (const std::exception& e) {
+        const BenchmarkScene& info = res.scenes[static_cast<size_t>(key.scene)];
+        errors[static_cast<size_t>(k)] =
+            std::string(benchmark_planner_name(o.planners[static_cast<size_t>(key.planner)])) + " planner, " +
+            grasp_type_name(o.types[static_cast<size_t>(key.type)]) + " grasp, object " +
+            objects[static_cast<size_t>(info.object)].name + " pose " + std::to_string(info.pose) + ": " + e.what();
+      }
+      if (progress) progress->advance();
+    }
+  }
+  for (const auto& e : errors) VG_CHECK(e.empty(), "benchmark: " << e);
+  if (progress) progress->finish();
+  res.seconds = seconds_since(t_start);
+  return res;
+}
+
+// ---- output ----
+
+std::string BenchmarkResult::table_text() const {
+  std::ostringstream os;
+  size_t name_w = 6;
+  for (const auto& n : objects) name_w = std::max(name_w, n.size());
+  const int col_w = 14;
+  const int all = static_cast<int>(objects.size());
+  int perceived = 0;
+  for (const auto& s : scenes) perceived += s.perceived ? 1 : 0;
+  os << "benchmark: " << objects.size() << " objects, " << scenes.size() << " scenes (" << skipped_scenes()
+     << " skipped: perception failed), " << trials.size() << " trials in " << format_duration(seconds) << " ("
+     << threads << " threads over " << benchmark_parallel_name(parallel) << ")\n";
+  for (GraspType type : types) {
+    os << "\n" << grasp_type_name(type) << " grasps: simulated success rate [mean predicted p], "
+       << perceived << " scenes\n";
+    os << std::left << std::setw(static_cast<int>(name_w) + 2) << "object";
+    for (BenchmarkPlanner p : planners) os << std::left << std::setw(col_w) << benchmark_planner_name(p);
+    os << "\n";
+    for (int o = 0; o <= all; ++o) {
+      os << std::left << std::setw(static_cast<int>(name_w) + 2) << (o == all ? std::string("all") : objects[static_cast<size_t>(o)]);
+      for (BenchmarkPlanner p : planners) {
+        const BenchmarkCell c = cell(o, p, type);
+        char buf[64];
+        if (c.trials == 0) std::snprintf(buf, sizeof buf, "-");
+        else std::snprintf(buf, sizeof buf, "%.2f [%.2f]", c.rate(), c.mean_predicted());
+        os << std::left << std::setw(col_w) << buf;
+      }
+      os << "\n";
+    }
+  }
+  os << "\nper planner (both types): planning time (perception and encoder excluded), plan status, "
+        "simulated outcome\n";
+  os << std::left << std::setw(11) << "planner" << std::right << std::setw(7) << "trials" << std::setw(11)
+     << "median ms" << std::setw(9) << "p95 ms" << std::setw(9) << "success" << std::setw(10) << "collision"
+     << std::setw(7) << "failed" << std::setw(7) << "held" << std::setw(10) << "collided" << std::setw(11)
+     << "no_contact" << std::setw(8) << "slipped" << std::setw(16) << "held|plan free"
+     << std::setw(15) << "held at start" << "\n";
+  for (BenchmarkPlanner p : planners) {
+    const BenchmarkCell c = planner_cell(p);
+    const BenchmarkTiming tm = timing(p);
+    char med[32], p95[32], free_rate[32];
+    std::snprintf(med, sizeof med, "%.2f", tm.median * 1e3);
+    std::snprintf(p95, sizeof p95, "%.2f", tm.p95 * 1e3);
+    if (c.status[0] > 0) std::snprintf(free_rate, sizeof free_rate, "%d/%d", c.held_when_plan_free, c.status[0]);
+    else std::snprintf(free_rate, sizeof free_rate, "-");
+    os << std::left << std::setw(11) << benchmark_planner_name(p) << std::right << std::setw(7) << c.trials
+       << std::setw(11) << med << std::setw(9) << p95 << std::setw(9) << c.status[0] << std::setw(10) << c.status[1]
+       << std::setw(7) << c.status[2] << std::setw(7) << c.outcomes[0] << std::setw(10) << c.outcomes[1]
+       << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(16) << free_rate
+       << std::setw(15) << c.held_at_start << "\n";
+  }
+  double perception_s = 0.0, encoder_s = 0.0;
+  scene_medians(scenes, &perception_s, &encoder_s);
+  char once[128];
+  std::snprintf(once, sizeof once, "per scene (median): perception %.2f ms, encoder %.2f ms\n", perception_s * 1e3,
+                encoder_s * 1e3);
+  os << once;
+  for (const auto& s : scenes)
+    if (!s.perceived) {
+      os << "first skipped scene (" << objects[static_cast<size_t>(s.object)] << " pose " << s.pose
+         << "): " << s.skip_reason << "\n";
+      break;
+    }
+  return os.str();
+}
+
+std::string BenchmarkResult::to_json() const {
+  std::ostringstream os;
+  const int all = static_cast<int>(objects.size());
+  os << "{\"objects\": [";
+  for (size_t i = 0; i < objects.size(); ++i) os << (i ? ", " : "") << jstr(objects[i]);
+  os << "], \"scenes\": " << scenes.size() << ", \"skipped_scenes\": " << skipped_scenes()
+     << ", \"trials\": " << trials.size() << ", \"seconds\": " << jnum(seconds) << ", \"threads\": " << threads
+     << ", \"parallel\": " << jstr(benchmark_parallel_name(parallel));
+  double perception_s = 0.0, encoder_s = 0.0;
+  scene_medians(scenes, &perception_s, &encoder_s);
+  os << ", \"scene_time_s\": {\"perception_median\": " << jnum(perception_s) << ", \"encoder_median\": "
+     << jnum(encoder_s) << "}, \"table\": {";
+  for (size_t ti = 0; ti < types.size(); ++ti) {
+    os << (ti ? ", " : "") << jstr(grasp_type_name(types[ti])) << ": {";
+    for (int o = 0; o <= all; ++o) {
+      os << (o ? ", " : "") << jstr(o == all ? std::string("all") : objects[static_cast<size_t>(o)]) << ": {";
+      for (size_t pi = 0; pi < planners.size(); ++pi)
+        os << (pi ? ", " : "") << jstr(benchmark_planner_name(planners[pi])) << ": "
+           << cell_json(cell(o, planners[pi], types[ti]));
+      os << "}";
+    }
+    os << "}";
+  }
+  os << "}, \"planners\": {";
+  for (size_t pi = 0; pi < planners.size(); ++pi) {
+    const BenchmarkTiming tm = timing(planners[pi]);
+    os << (pi ? ", " : "") << jstr(benchmark_planner_name(planners[pi])) << ": {\"time_s\": {\"median\": "
+       << jnum(tm.median) << ", \"p95\": " << jnum(tm.p95) << ", \"mean\": " << jnum(tm.mean)
+       << "}, \"all\": " << cell_json(planner_cell(planners[pi])) << "}";
+  }
+  os << "}}";
+  return os.str();
+}
+
+void BenchmarkResult::write_csv(const std::string& path) const {
+  std::ofstream f(path);
+  VG_CHECK(f.good(), "benchmark: cannot write " << path);
+  f << "object,scene,pose,type,planner,predicted,initial_predicted,outcome,held,reason,status,iterations,"
+       "starts,colliding_starts,colliding_initial,seconds,initial_outcome\n";
+  for (const auto& t : trials) {
+    f << csv_field(objects[static_cast<size_t>(t.object)]) << ',' << t.scene << ',' << t.pose << ','
+      << grasp_type_name(t.type) << ',' << benchmark_planner_name(t.planner) << ',' << jnum(t.predicted) << ','
+      << jnum(t.initial_predicted) << ',' << (t.simulated ? grasp_outcome_name(t.outcome) : "not_simulated")
+      << ',' << (t.held() && t.simulated ? 1 : 0) << ',' << csv_field(t.reason) << ',' << to_string(t.status)
+      << ',' << t.iterations << ',' << t.starts_run << ',' << t.colliding_starts << ',' << t.colliding_initial
+      << ',' << jnum(t.seconds) << ',' << (t.simulated ? grasp_outcome_name(t.initial_outcome) : "not_simulated")
+      << '\n';
+  }
+  VG_CHECK(f.good(), "benchmark: error writing " << path);
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,226 @@
+// The simulated planning benchmark at toy size: 2 generated primitives × 1 pose × both grasp
+// types × the 4 planners with small random-weight models (and a GMM fitted to heuristic samples):
+// every trial is accounted for in the tables, rates and probabilities are in [0, 1], the CSV has
+// one row per trial, the result does not depend on the parallel level or thread count, and bad
+// input gives one clear error.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "core/error.h"
+#include "data/hand_model.h"
+#include "data/heuristic_planner.h"
+#include "data/primitives.h"
+#include "nn/checkpoint.h"
+#include "nn/gmm.h"
+#include "nn/grasp_net.h"
+#include "nn/mdn.h"
+#include "plan/benchmark.h"
+
+using namespace voxgrasp;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kHandYaml = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro.yaml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("voxgrasp_benchmark_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// classifier.h5 and mdn.h5 with random weights (32³ encoder), gmm.h5 fitted to heuristic side and
+// overhead samples for a 8 × 6 × 12 cm box: the models folder layout of `voxgrasp plan`.
+std::string write_models(const fs::path& dir, bool with_gmm = true) {
+  fs::create_directories(dir);
+  GraspNetConfig gc = GraspNetConfig::small();
+  gc.encoder.grid = 32;
+  GraspSuccessNet<float> net(gc);
+  save_checkpoint((dir / "classifier.h5").string(), GraspSuccessNet<float>::kKind, net.config_yaml(), net);
+  MdnConfig mc = MdnConfig::small();
+  mc.encoder.grid = 32;
+  Mdn<float> mdn(mc);
+  save_checkpoint((dir / "mdn.h5").string(), Mdn<float>::kKind, mdn.config_yaml(), mdn);
+  if (with_gmm) {
+    auto hand = HandModel::load(kHandYaml);
+    HeuristicPlanner heur(hand, load_heuristic_planner_options(kHandYaml, *hand));
+    Rng rng(5);
+    Eigen::MatrixXd x(400, hand->grasp_dims());
+    for (int i = 0; i < x.rows(); ++i)
+      x.row(i) = heur.sample(Eigen::Vector3d(0.08, 0.06, 0.12), rng, i % 2).theta.transpose();
+    save_gmm((dir / "gmm.h5").string(), Gmm::fit(x));
+  }
+  return dir.string();
+}
+
+BenchmarkOptions toy_options(const fs::path& dir) {
+  BenchmarkOptions o;
+  PrimitiveOptions prim;
+  prim.max_extent = 0.15;
+  o.mesh_paths = write_primitive_set((dir / "objects").string(), 2, 9001, prim);
+  o.models_dir = write_models(dir / "models");
+  o.hand_yaml = kHandYaml;
+  auto hand = HandModel::load(kHandYaml);
+  o.heuristic = load_heuristic_planner_options(kHandYaml, *hand);
+  o.poses_per_object = 1;
+  o.planner.starts = 2;
+  o.planner.max_replacements = 1;
+  o.progress = nullptr;
+  return o;
+}
+
+void expect_error(const std::function<void()>& f, const std::string& what) {
+  try {
+    f();
+    ADD_FAILURE() << "no throw, expected an error containing '" << what << "'";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
+  const fs::path dir = scratch("counts");
+  BenchmarkOptions o = toy_options(dir);
+  o.threads = 2;
+  const BenchmarkResult r = run_benchmark(o);
+  ASSERT_EQ(r.objects.size(), 2u);
+  ASSERT_EQ(r.scenes.size(), 2u);
+  EXPECT_EQ(r.skipped_scenes(), 0) << r.table_text();
+  const int per_scene = 2 * kNumBenchmarkPlanners;
+  ASSERT_EQ(static_cast<int>(r.trials.size()), per_scene * (2 - r.skipped_scenes()));
+
+  int simulated = 0;
+  for (const BenchmarkTrial& t : r.trials) {
+    EXPECT_GE(t.predicted, 0.0);
+    EXPECT_LE(t.predicted, 1.0);
+    EXPECT_GE(t.starts_run, 1);
+    EXPECT_LE(t.colliding_starts, t.starts_run);
+    EXPECT_LE(t.colliding_initial, t.starts_run);
+    EXPECT_GE(t.seconds, 0.0);
+    if (t.planner == BenchmarkPlanner::kHeuristic) {
+      EXPECT_EQ(t.starts_run, 1);
+    } else {
+      EXPECT_LE(t.starts_run, o.planner.starts + o.planner.max_replacements);
+    }
+    // A plan is simulated unless the planner failed; a collision-free plan is never "failed".
+    EXPECT_EQ(t.simulated, t.status != PlanStatus::kFailed);
+    if (t.status == PlanStatus::kCollision) {
+      EXPECT_GE(t.colliding_starts, 1);
+    }
+    simulated += t.simulated ? 1 : 0;
+  }
+
+  const int all = static_cast<int>(r.objects.size());
+  int total = 0, outcome_total = 0;
+  for (BenchmarkPlanner p : r.planners) {
+    const BenchmarkCell pc = r.planner_cell(p);
+    EXPECT_EQ(pc.trials, 2 * (2 - r.skipped_scenes()));
+    EXPECT_EQ(pc.status[0] + pc.status[1] + pc.status[2], pc.trials);
+    EXPECT_LE(pc.held_when_plan_free, pc.status[0]);
+    total += pc.trials;
+    for (int k = 0; k < 4; ++k) outcome_total += pc.outcomes[k];
+    for (GraspType type : r.types) {
+      const BenchmarkCell a = r.cell(all, p, type);
+      int sum = 0, held = 0;
+      for (int obj = 0; obj < all; ++obj) {
+        const BenchmarkCell c = r.cell(obj, p, type);
+        EXPECT_GE(c.rate(), 0.0);
+        EXPECT_LE(c.rate(), 1.0);
+        EXPECT_GE(c.mean_predicted(), 0.0);
+        EXPECT_LE(c.mean_predicted(), 1.0);
+        sum += c.trials;
+        held += c.held;
+      }
+      EXPECT_EQ(a.trials, sum);
+      EXPECT_EQ(a.held, held);
+      EXPECT_EQ(a.outcomes[0], a.held);
+    }
+    const BenchmarkTiming tm = r.timing(p);
+    EXPECT_EQ(tm.count, pc.trials);
+    EXPECT_LE(tm.median, tm.p95 + 1e-15);
+  }
+  EXPECT_EQ(total, static_cast<int>(r.trials.size()));
+  EXPECT_EQ(outcome_total, simulated);
+
+  // CSV: a header and one row per trial, 17 fields each (no reason has a bare comma).
+  const std::string csv = (dir / "benchmark.csv").string();
+  r.write_csv(csv);
+  std::ifstream f(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(f, line));
+  EXPECT_EQ(line.rfind("object,scene,pose,type,planner,predicted,", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(f, line)) {
+    ++rows;
+    EXPECT_TRUE(line.find(",side,") != std::string::npos || line.find(",overhead,") != std::string::npos) << line;
+  }
+  EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
+
+  // JSON and text carry both tables, every planner and the "all" row.
+  const std::string json = r.to_json();
+  for (const char* key : {"\"table\": {\"side\": {", "\"overhead\": {", "\"all\": {", "\"heuristic\": {",
+                          "\"uniform\": {", "\"gmm\": {", "\"mdn\": {", "\"median\": ", "\"p95\": ",
+                          "\"mean_predicted\": ", "\"collision\": "})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
+  const std::string text = r.table_text();
+  for (const char* key : {"side grasps", "overhead grasps", "all", "median ms", "p95 ms", "heuristic", "mdn"})
+    EXPECT_NE(text.find(key), std::string::npos) << key << " missing in\n" << text;
+  std::printf("%s", text.c_str());
+  fs::remove_all(dir);
+}
+
+TEST(Benchmark, ResultDoesNotDependOnTheParallelLevel) {
+  const fs::path dir = scratch("determinism");
+  BenchmarkOptions o = toy_options(dir);
+  o.planners = {BenchmarkPlanner::kHeuristic, BenchmarkPlanner::kMdn};
+  o.types = {GraspType::kSide};
+  o.threads = 2;
+  o.parallel = BenchmarkParallel::kTrials;
+  const BenchmarkResult a = run_benchmark(o);
+  o.parallel = BenchmarkParallel::kStarts;  // trials in order, each plan's starts on 2 threads
+  const BenchmarkResult b = run_benchmark(o);
+  ASSERT_EQ(a.trials.size(), b.trials.size());
+  ASSERT_FALSE(a.trials.empty());
+  for (size_t i = 0; i < a.trials.size(); ++i) {
+    const BenchmarkTrial &x = a.trials[i], &y = b.trials[i];
+    EXPECT_EQ(x.scene, y.scene);
+    EXPECT_EQ(x.planner, y.planner);
+    EXPECT_DOUBLE_EQ(x.predicted, y.predicted) << i;
+    EXPECT_EQ(x.outcome, y.outcome) << i;
+    EXPECT_EQ(x.status, y.status) << i;
+    EXPECT_EQ(x.iterations, y.iterations) << i;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Benchmark, BadInputGivesOneClearError) {
+  const fs::path dir = scratch("errors");
+  BenchmarkOptions o = toy_options(dir);
+  expect_error([] { benchmark_planner_from_string("random"); }, "unknown planner 'random'");
+  expect_error([] { benchmark_parallel_from_string("objects"); }, "unknown parallel level 'objects'");
+  BenchmarkOptions none = o;
+  none.mesh_paths.clear();
+  expect_error([&] { run_benchmark(none); }, "benchmark: no meshes");
+  BenchmarkOptions twice = o;
+  twice.planners = {BenchmarkPlanner::kMdn, BenchmarkPlanner::kMdn};
+  expect_error([&] { run_benchmark(twice); }, "planner 'mdn' is listed twice");
+  // gmm.h5 missing from the models folder, a gmm planner asked for.
+  BenchmarkOptions no_gmm = o;
+  no_gmm.models_dir = write_models(dir / "models_without_gmm", false);
+  expect_error([&] { run_benchmark(no_gmm); }, "gmm.h5 is missing");
+  // ... but without the gmm planner the folder is enough.
+  no_gmm.planners = {BenchmarkPlanner::kHeuristic, BenchmarkPlanner::kMdn};
+  no_gmm.types = {GraspType::kOverhead};
+  EXPECT_EQ(run_benchmark(no_gmm).trials.size(), 2u * 2u);
+  BenchmarkOptions bad_mesh = o;
+  bad_mesh.mesh_paths.push_back((dir / "missing.obj").string());
+  expect_error([&] { run_benchmark(bad_mesh); }, "missing.obj");
+  fs::remove_all(dir);
+}

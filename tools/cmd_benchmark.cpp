@@ -1,0 +1,236 @@
+// `voxgrasp benchmark`: the simulated planning benchmark (plan/benchmark.h; the paper's Figures 4
+// and 5 in simulation).
+//
+//   voxgrasp benchmark --config configs/benchmark.yaml [--set k=v] [--print-config]
+//                      [--models DIR] [--meshes DIR] [--out DIR] [--json]
+//
+// Objects: the meshes of --meshes / objects.meshes, or (empty) objects.primitives generated
+// primitives with objects.seed (written to OUT/primitives), which must differ from the grasp
+// data's seed. Scenes, rendering, sensor noise, perception and the primitives' shape ranges: the
+// sections of datagen_config (the grasp-data YAML the models were trained on), each key
+// overridable in this file's own scene / noise / render / perception / objects.primitive sections. Before
+// running, the training meshes recorded in the models' run folders (DIR/<model>/config.yaml
+// `data:` → its folder's `primitives/`, where `datagen` writes generated objects) are compared
+// with the benchmark's: the same folder or a byte-identical mesh is an error.
+// Writes OUT/benchmark.csv (one row per trial), OUT/benchmark.json (the tables) and
+// OUT/config.yaml (the effective config); prints the tables (or, with --json, the JSON).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "data/datagen_reconstruction.h"
+#include "data/hand_model.h"
+#include "data/heuristic_planner.h"
+#include "data/primitives.h"
+#include "plan/benchmark.h"
+#include "tools/commands.h"
+#include "tools/config.h"
+#include "tools/data_config.h"
+#include "tools/sim_config.h"
+
+namespace voxgrasp::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchmarkArgs {
+  ConfigArgs config;
+  std::string models, meshes, out;
+  bool json = false;
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+// The folders of generated training meshes recorded by the models' run folders (DIR/<model>/
+// config.yaml `data:` → that file's folder / primitives), where they exist.
+std::vector<fs::path> training_mesh_folders(const std::string& models_dir) {
+  std::vector<fs::path> out;
+  for (const char* model : {"autoencoder", "classifier", "mdn", "gmm"}) {
+    const fs::path cfg = fs::path(models_dir) / model / "config.yaml";
+    if (!fs::is_regular_file(cfg)) continue;
+    std::string data;
+    try {
+      YAML::Node n = YAML::LoadFile(cfg.string());
+      if (n["data"] && n["data"].IsScalar()) data = n["data"].as<std::string>();
+    } catch (const YAML::Exception&) {
+      continue;
+    }
+    if (data.empty()) continue;
+    const fs::path folder = fs::path(data).parent_path() / "primitives";
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) continue;
+    const fs::path canon = fs::canonical(folder, ec);
+    if (ec) continue;
+    bool seen = false;
+    for (const auto& f : out) seen = seen || f == canon;
+    if (!seen) out.push_back(canon);
+  }
+  return out;
+}
+
+// Throws if the benchmark's objects are training objects: the same folder, or a byte-identical file.
+void check_not_training_meshes(const std::vector<std::string>& meshes, const std::string& models_dir) {
+  const std::vector<fs::path> folders = training_mesh_folders(models_dir);
+  if (folders.empty()) {
+    std::fprintf(stderr, "benchmark: note: the models' run folders record no generated training meshes; "
+                         "make sure the benchmark objects were not used in training\n");
+    return;
+  }
+  std::error_code ec;
+  for (const fs::path& folder : folders) {
+    std::vector<std::string> train;
+    try {
+      train = list_mesh_files(folder.string());
+    } catch (const Error&) {
+      continue;
+    }
+    for (const std::string& m : meshes) {
+      const fs::path mc = fs::canonical(fs::path(m).parent_path(), ec);
+      VG_CHECK(ec || mc != folder, "benchmark: the objects folder " << fs::path(m).parent_path().string()
+                                        << " is a training meshes folder of the models (" << folder.string()
+                                        << "); benchmark on objects never used in training");
+      const auto size = fs::file_size(m, ec);
+      for (const std::string& t : train) {
+        if (ec || fs::file_size(t, ec) != size || ec) continue;
+        VG_CHECK(read_file(m) != read_file(t), "benchmark: object " << m << " is identical to training mesh " << t
+                                                   << "; benchmark on objects never used in training");
+      }
+    }
+  }
+}
+
+void run_benchmark_cmd(const BenchmarkArgs& args) {
+  Config cfg = load_config(args.config);
+  BenchmarkOptions o;
+  const long long seed = cfg.get<long long>("seed", 7);
+  VG_CHECK(seed >= 0, cfg.source() << ": seed must be >= 0 (got " << seed << ")");
+  o.seed = static_cast<std::uint64_t>(seed);
+  const std::string models_cfg = cfg.get<std::string>("models", "runs/quickstart/models");
+  const std::string out_cfg = cfg.get<std::string>("out", "runs/benchmark");
+  o.hand_yaml = cfg.get<std::string>("hand", o.hand_yaml);
+  const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
+  o.poses_per_object = cfg.get<int>("poses_per_object", o.poses_per_object);
+  o.types.clear();
+  for (const std::string& t : cfg.get<std::vector<std::string>>("types", {"side", "overhead"})) {
+    VG_CHECK(t == "side" || t == "overhead",
+             cfg.source() << ": types lists '" << t << "', expected side or overhead");
+    o.types.push_back(t == "side" ? GraspType::kSide : GraspType::kOverhead);
+  }
+  o.planners.clear();
+  for (const std::string& p : cfg.get<std::vector<std::string>>("planners", {"heuristic", "uniform", "gmm", "mdn"}))
+    o.planners.push_back(benchmark_planner_from_string(p));
+
+  // Scenes, noise, rendering, perception and the primitives' shape ranges: the grasp-data config's
+  // sections, then ours on top.
+  const std::string datagen_yaml = cfg.get<std::string>("datagen_config", "configs/datagen/grasps.yaml");
+  Config dcfg = Config::load(datagen_yaml);
+  const long long training_seed = dcfg.get<long long>("seed", 1);
+  const std::string meshes_cfg = cfg.get<std::string>("objects.meshes", "");
+  o.mesh_scale = cfg.get<double>("objects.scale", 1.0);
+  const int primitives = cfg.get<int>("objects.primitives", 10);
+  const long long object_seed = cfg.get<long long>("objects.seed", 9001);
+  VG_CHECK(object_seed >= 0, cfg.source() << ": objects.seed must be >= 0 (got " << object_seed << ")");
+  const PrimitiveOptions primitive =
+      read_primitive_options(cfg, "objects.primitive", read_primitive_options(dcfg, "objects.primitive"));
+  o.scene = read_scene_options(cfg, "scene", read_scene_options(dcfg, "scene", o.scene));
+  o.noise = read_noise_options(cfg, "noise", read_noise_options(dcfg, "noise"));
+  o.render = read_render_options(cfg, "render", read_render_options(dcfg, "render"));
+  o.perception = read_perception_options(cfg, "perception", read_perception_options(dcfg, "perception"));
+
+  PlannerOptions& po = o.planner;
+  po.objective.prior_weight = cfg.get<double>("plan.prior_weight", po.objective.prior_weight);
+  po.starts = cfg.get<int>("plan.starts", po.starts);
+  po.max_replacements = cfg.get<int>("plan.max_replacements", po.max_replacements);
+  po.bounds.position_margin = cfg.get<double>("plan.position_margin", po.bounds.position_margin);
+  po.bounds.palm_above_table = cfg.get<bool>("plan.palm_above_table", po.bounds.palm_above_table);
+  po.collision_tolerance = cfg.get<double>("plan.collision_tolerance", po.collision_tolerance);
+  po.lbfgsb.max_iterations = cfg.get<int>("plan.max_iterations", po.lbfgsb.max_iterations);
+  o.uniform.position_delta = cfg.get<double>("plan.uniform.position_delta", o.uniform.position_delta);
+  o.uniform.angle_delta = cfg.get<double>("plan.uniform.angle_delta", o.uniform.angle_delta);
+  o.threads = cfg.get<int>("job.threads", 0);
+  o.parallel = benchmark_parallel_from_string(cfg.get<std::string>("job.parallel", "trials"));
+  if (finish_config(args.config, cfg)) return;
+
+  Config sim_cfg = Config::load(sim_yaml);
+  o.simulator = read_simulator_options(sim_cfg, "");
+  sim_cfg.check_all_used();
+  auto hand = HandModel::load(o.hand_yaml);
+  o.heuristic = load_heuristic_planner_options(o.hand_yaml, *hand);
+
+  o.models_dir = args.models.empty() ? models_cfg : args.models;
+  VG_CHECK(fs::is_directory(o.models_dir), "benchmark: models folder " << o.models_dir << " does not exist");
+  const std::string out = args.out.empty() ? out_cfg : args.out;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  VG_CHECK(fs::is_directory(out), "benchmark: cannot create output folder '" << out << "'");
+  const std::string meshes = args.meshes.empty() ? meshes_cfg : args.meshes;
+  if (!meshes.empty()) {
+    VG_CHECK(fs::is_directory(meshes), "benchmark: objects folder " << meshes << " does not exist");
+    o.mesh_paths = list_mesh_files(meshes);
+  } else {
+    VG_CHECK(object_seed != training_seed,
+             cfg.source() << ": objects.seed is " << object_seed << ", the seed of " << datagen_yaml
+                          << ": the generated objects would be the training objects; choose another seed");
+    VG_CHECK(primitives >= 1, cfg.source() << ": objects.primitives must be >= 1 when no mesh folder is given (got "
+                                           << primitives << ")");
+    o.mesh_paths = write_primitive_set((fs::path(out) / "primitives").string(), primitives,
+                                       static_cast<std::uint64_t>(object_seed), primitive);
+  }
+  check_not_training_meshes(o.mesh_paths, o.models_dir);
+  {
+    std::ofstream f(fs::path(out) / "config.yaml");
+    f << cfg.dump_effective() << "\n";
+  }
+  o.validate();
+  if (!args.json) {
+    std::printf("benchmark: %zu objects x %d pose(s) x %zu grasp type(s) x %zu planner(s), models %s -> %s\n",
+                o.mesh_paths.size(), o.poses_per_object, o.types.size(), o.planners.size(), o.models_dir.c_str(),
+                out.c_str());
+    std::fflush(stdout);
+  }
+  const BenchmarkResult r = run_benchmark(o);
+  const std::string csv = (fs::path(out) / "benchmark.csv").string();
+  const std::string json_path = (fs::path(out) / "benchmark.json").string();
+  r.write_csv(csv);
+  const std::string json = r.to_json();
+  {
+    std::ofstream f(json_path);
+    f << json << "\n";
+    VG_CHECK(f.good(), "benchmark: cannot write " << json_path);
+  }
+  if (args.json) {
+    std::printf("%s\n", json.c_str());
+  } else {
+    std::printf("%s", r.table_text().c_str());
+    std::printf("wrote %s, %s\n", csv.c_str(), json_path.c_str());
+  }
+}
+
+}  // namespace
+
+void setup_benchmark(CLI::App& app) {
+  auto args = std::make_shared<BenchmarkArgs>();
+  auto* cmd = app.add_subcommand(
+      "benchmark", "Simulated planning benchmark: held-out objects x poses x grasp types x planners");
+  add_config_options(cmd, &args->config, "configs/benchmark.yaml");
+  cmd->add_option("--models", args->models, "Models folder: classifier.h5, gmm.h5, mdn.h5 (overrides config 'models')");
+  cmd->add_option("--meshes", args->meshes,
+                  "Folder of meshes never used in training (overrides config 'objects.meshes'; default: "
+                  "generated primitives)");
+  cmd->add_option("--out,-o", args->out, "Output folder (overrides config 'out')");
+  cmd->add_flag("--json", args->json, "Print the JSON instead of the tables");
+  cmd->callback([args] { run_benchmark_cmd(*args); });
+}
+
+}  // namespace voxgrasp::tools
