@@ -69,7 +69,7 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
     }
   };
   std::set<std::string> known = {"overhead_probability", "standoff", "overhead_standoff",
-                                 "grasp_point_offset", "table_clearance", "thumb_down_probability",
+                                 "grasp_point_offset", "overhead_grasp_point_offset", "table_clearance", "thumb_down_probability",
                                  "prefer_narrow_probability", "position_noise", "orientation_noise",
                                  "joints"};
   for (const auto& kv : n) {
@@ -81,6 +81,7 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
   if (n["overhead_standoff"])
     range(n["overhead_standoff"], "overhead_standoff", &o.overhead_standoff_min, &o.overhead_standoff_max);
   num("grasp_point_offset", &o.grasp_point_offset);
+  num("overhead_grasp_point_offset", &o.overhead_grasp_point_offset);
   num("table_clearance", &o.table_clearance);
   num("thumb_down_probability", &o.thumb_down_probability);
   num("prefer_narrow_probability", &o.prefer_narrow_probability);
@@ -177,7 +178,9 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
   Eigen::Matrix3d obj_basis;
   obj_basis << n, t, f;
   Eigen::Matrix3d R = obj_basis * palm_basis.transpose();  // object_from_palm rotation
-  const Eigen::Vector3d g_palm = palm.center + o.grasp_point_offset * f_p;
+  const double offset =
+      overhead && o.overhead_grasp_point_offset >= 0.0 ? o.overhead_grasp_point_offset : o.grasp_point_offset;
+  const Eigen::Vector3d g_palm = palm.center + offset * f_p;
 
   // Perturb: rotate about the grasp point, then shift.
   Eigen::Vector3d rv(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
@@ -191,7 +194,7 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
 
   PlannedGrasp out;
   out.type = overhead ? GraspType::kOverhead : GraspType::kSide;
-  out.theta.resize(hand_->grasp_dims());
+  out.theta = Eigen::VectorXd::Zero(hand_->grasp_dims());  // pose entries are set below
   for (int k = 0; k < hand_->num_preshape(); ++k) out.theta[6 + k] = rng.uniform(lower_[k], upper_[k]);
 
   // Keep the whole preshaped hand `table_clearance` above the table (z = -half.z): lift it.

@@ -6,6 +6,7 @@
 // Palm directions come from the hand YAML (PalmFrame): n = palm normal, f = finger direction,
 // t = thumb side; the palm's "grasp point" is palm.center + grasp_point_offset · f (the spot in
 // front of the palm that thumb and fingers close on).
+// (grasp_point_offset for side grasps, overhead_grasp_point_offset for overhead ones)
 //   side:     n = -(outward normal of one of the 4 vertical faces: with probability
 //             prefer_narrow_probability one whose tangent horizontal extent is the smaller), t = up (thumb up) or down
 //             with probability thumb_down_probability, f = t × n completes the frame; the grasp
@@ -38,7 +39,8 @@ struct HeuristicPlannerOptions {
   double standoff_max = 0.04;
   double overhead_standoff_min = 0.0;  // m, gap above the top face
   double overhead_standoff_max = 0.04;
-  double grasp_point_offset = 0.03;    // m along the finger direction from palm.center
+  double grasp_point_offset = 0.03;    // m along the finger direction from palm.center (side)
+  double overhead_grasp_point_offset = -1.0;  // the same for overhead grasps; < 0: grasp_point_offset
   double table_clearance = 0.01;       // m the palm keeps above the table (side grasps)
   double thumb_down_probability = 0.0; // side grasps with the thumb down
   // Chance of choosing the approach so that the finger direction runs along the smaller

@@ -1,13 +1,16 @@
 # voxgrasp datagen grasps: heuristic grasps labelled by the grasp simulator (grasps.h5).
 #
 #   voxgrasp datagen grasps --config configs/datagen/grasps.yaml [--set grasps_per_view=50]
-#       [--out runs/grasps/grasps.h5] [--meshes DIR]
+#       [--out runs/grasps/grasps.h5] [--meshes DIR] [--max-items N] [--fresh]
 #
 # For every object and view: a random scene (object in a stable resting pose on the table), a
 # noisy depth render, perception (object frame, size, partial 32^3 grid), then grasps_per_view
 # side / overhead preshapes from the heuristic planner in the perceived frame (tuning: the hand
 # YAML's heuristic_planner section), each simulated on the true mesh (configs/sim/simulator.yaml).
-# One row per grasp. The file is written afresh (no resume yet).
+# One row per grasp, with its outcome (held, collision, no_contact, slipped). Rows are appended and
+# flushed view by view; running the same command again resumes an interrupted file (a different
+# seed, view or grasp count, object list or hand is refused: use --fresh). The closing summary
+# counts the whole file by grasp type and outcome.
 
 seed: 1
 out: runs/datagen/grasps.h5
@@ -22,8 +25,8 @@ objects:
   scale: 1.0
   primitives: 20
   primitive:
-    min_extent: 0.04
-    max_extent: 0.15         # hand-sized: most larger primitives cannot be enclosed by the hand
+    min_extent: 0.05         # hand-sized: every extent 5–14 cm (the full primitive range is 4–25 cm)
+    max_extent: 0.14         # (flat or long objects beyond it defeat most side grasps, docs/training.md)
     segments: 48
     rings: 24
 
@@ -31,4 +34,7 @@ scene:
   random_orientation: false  # grasp data: stable resting poses
 
 job:
+  resume: true               # continue an existing output file (--fresh overrides)
+  max_items: -1              # stop after this many new views (-1 = all; --max-items overrides)
+  batch_size: 0              # views per parallel batch (0 = 4 per thread)
   threads: 0                 # 0 = OpenMP default

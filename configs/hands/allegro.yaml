@@ -47,11 +47,15 @@ fingers:
 # load_heuristic_planner_options). Ranges are intersected with the preshape ranges above.
 heuristic_planner:
   overhead_probability: 0.5
-  standoff: [0.0, 0.02]             # m, palm surface to the approached face (side)
+  standoff: [0.0, 0.04]             # m, palm surface to the approached face (side)
   overhead_standoff: [-0.015, 0.015]  # m, palm surface above the top face (overhead)
-  grasp_point_offset: 0.075         # m along the fingers from palm.center: where the box centre goes
-  table_clearance: 0.01             # m, the preshaped hand is lifted to clear the table by this
-  thumb_down_probability: 0.5       # side grasps: thumb up or down
+  grasp_point_offset: 0.06          # m along the fingers from palm.center to the face centre (side)
+  overhead_grasp_point_offset: 0.045  # the same above the top face centre (overhead)
+  table_clearance: 0.005            # m, the preshaped hand is lifted to clear the table by this
+  # Side grasps with the thumb up put the thumb on the top face of most hand-sized objects once
+  # the hand clears the table, and held in 3% of 3,600 simulated attempts (docs/training.md);
+  # thumb down, it closes under the fingers and opposes them.
+  thumb_down_probability: 1.0
   prefer_narrow_probability: 0.9    # close across the box's narrower horizontal extent
   position_noise: 0.01              # m, uniform per axis
   orientation_noise: 0.2            # rad, uniform per rotation-vector component
@@ -62,5 +66,5 @@ heuristic_planner:
     middle1: [-0.296, 0.71]
     ring0:   [-0.2, 0.2]
     ring1:   [-0.296, 0.71]
-    thumb0:  [1.0, 1.55]
-    thumb1:  [-0.205, 0.4]
+    thumb0:  [1.2, 1.55]
+    thumb1:  [-0.205, 0.2]
