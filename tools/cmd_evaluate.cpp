@@ -91,6 +91,20 @@ std::vector<std::int64_t> eval_rows(const std::string& split_path, SplitPart par
   return rows;
 }
 
+// Encoder features of the grids of `rows`: from the training run's cache next to the model
+// (out/<kind>/features.h5, when its key matches this data file and encoder), else computed for
+// those rows only.
+Tensor<float> eval_features(VoxelEncoder<float>& encoder, const std::string& model_path, const std::string& kind,
+                            const std::string& data_path, const GraspSet& set, const std::vector<std::int64_t>& rows,
+                            int batch) {
+  const std::string cache = (fs::path(model_path).parent_path() / kind / "features.h5").string();
+  Tensor<float> f;
+  if (load_cached_features(cache, encoder_features_key(data_path, set.rows, encoder), set.rows,
+                           encoder.config().latent, &f))
+    return f;
+  return encoder_features_of_rows(encoder, set.voxels.data(), set.rows, set.grid, rows, batch);
+}
+
 void run_evaluate(EvaluateArgs args) {
   if (!args.config.path.empty() || !args.config.overrides.empty()) {
     VG_CHECK(args.model.empty() && args.data.empty(), "evaluate: give either --config or --model/--data, not both");
@@ -128,7 +142,7 @@ void run_evaluate(EvaluateArgs args) {
     if (info.kind == "classifier") {
       GraspSuccessNet<float> net(grasp_net_config_from_yaml(info.config_yaml));
       load_checkpoint(args.model, "classifier", net);
-      Tensor<float> f = encoder_features(net.encoder(), set.voxels.data(), set.rows, set.grid, args.batch);
+      Tensor<float> f = eval_features(net.encoder(), args.model, info.kind, args.data, set, rows, args.batch);
       ClassifierEvaluation e = summarize_classifier(classifier_scores(net, set, f, rows));
       text << "classifier " << args.model << " on " << rows.size() << " grasps (" << what << "), threshold 0.5\n"
            << e.table_str();
@@ -146,7 +160,7 @@ void run_evaluate(EvaluateArgs args) {
       Mdn<float> mdn(mdn_config_from_yaml(info.config_yaml));
       load_checkpoint(args.model, "mdn", mdn);
       auto pos = positive_rows(set, rows);
-      Tensor<float> f = encoder_features(mdn.encoder(), set.voxels.data(), set.rows, set.grid, args.batch);
+      Tensor<float> f = eval_features(mdn.encoder(), args.model, info.kind, args.data, set, pos, args.batch);
       const double nll = mdn_mean_nll(mdn, set, f, pos);
       text << "mdn " << args.model << ": mean negative log-likelihood " << nll << " nats over " << pos.size()
            << " successful grasps (" << what << ")\n";

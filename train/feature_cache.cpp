@@ -60,24 +60,53 @@ std::string module_hash(const Module<float>& module) {
   return buf;
 }
 
+std::string encoder_features_key(const std::string& data_path, std::int64_t rows, const Module<float>& encoder) {
+  return std::filesystem::absolute(data_path).string() + "|rows " + std::to_string(rows) + "|encoder " +
+         module_hash(encoder);
+}
+
+bool load_cached_features(const std::string& path, const std::string& key, std::int64_t rows, Index latent,
+                          Tensor<float>* out) {
+  if (path.empty() || !std::filesystem::exists(path)) return false;
+  try {
+    h5::File f = h5::File::open(path);
+    if (!f.has_attribute("key") || f.attribute_string("key") != key || !f.has_dataset("features")) return false;
+    h5::Dataset d = f.dataset("features");
+    if (d.rows() != rows || d.row_shape() != std::vector<std::int64_t>{latent}) return false;
+    *out = Tensor<float>(Shape{rows, latent}, d.read_all<float>());
+    return true;
+  } catch (const Error&) {
+    return false;  // an unreadable cache (e.g. cut off by a kill)
+  }
+}
+
+Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t n,
+                                       int grid, const std::vector<std::int64_t>& rows, int batch) {
+  const std::int64_t cells = std::int64_t{grid} * grid * grid;
+  std::vector<std::uint8_t> picked(rows.size() * static_cast<size_t>(cells));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    VG_CHECK(rows[i] >= 0 && rows[i] < n, "features: row " << rows[i] << " outside [0, " << n << ")");
+    std::copy(voxels + rows[i] * cells, voxels + (rows[i] + 1) * cells, picked.begin() + i * cells);
+  }
+  const Tensor<float> some =
+      encoder_features(encoder, picked.data(), static_cast<std::int64_t>(rows.size()), grid, batch);
+  const Index latent = encoder.config().latent;
+  Tensor<float> out = Tensor<float>::zeros(Shape{n, latent});
+  for (size_t i = 0; i < rows.size(); ++i)
+    std::copy(some.data() + i * latent, some.data() + (i + 1) * latent, out.data() + rows[i] * latent);
+  return out;
+}
+
 Tensor<float> cached_encoder_features(const std::string& path, const std::string& key,
                                       VoxelEncoder<float>& encoder, const std::uint8_t* voxels,
                                       std::int64_t rows, int grid, int batch, bool* reused, bool progress) {
   const Index latent = encoder.config().latent;
   if (reused) *reused = false;
-  if (!path.empty() && std::filesystem::exists(path)) {
-    try {
-      h5::File f = h5::File::open(path);
-      if (f.has_attribute("key") && f.attribute_string("key") == key && f.has_dataset("features")) {
-        h5::Dataset d = f.dataset("features");
-        if (d.rows() == rows && d.row_shape() == std::vector<std::int64_t>{latent}) {
-          Tensor<float> out(Shape{rows, latent}, d.read_all<float>());
-          if (reused) *reused = true;
-          return out;
-        }
-      }
-    } catch (const Error&) {
-      // An unreadable cache (e.g. cut off by a kill) is recomputed below.
+  {
+    Tensor<float> cached;
+    if (load_cached_features(path, key, rows, latent, &cached)) {
+      if (reused) *reused = true;
+      return cached;
     }
   }
   Tensor<float> out = encoder_features(encoder, voxels, rows, grid, batch, progress);

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/tensor.h"
 #include "nn/voxel_autoencoder.h"
@@ -23,6 +24,20 @@ Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const std::uint8_t*
 
 // FNV-1a hash (hex) of every parameter and buffer of a module: identifies frozen weights.
 std::string module_hash(const Module<float>& module);
+
+// The cache key of the features of `rows` grids of the data file `data_path` under `encoder`:
+// absolute path, row count and module_hash(encoder).
+std::string encoder_features_key(const std::string& data_path, std::int64_t rows, const Module<float>& encoder);
+
+// Reads the cached features [rows, latent] of `path` into *out when the file exists and its key
+// and shape match; false otherwise (also for an unreadable file). Never writes.
+bool load_cached_features(const std::string& path, const std::string& key, std::int64_t rows, Index latent,
+                          Tensor<float>* out);
+
+// Features [N, latent] where only `rows` (indices into the N grids) are computed; the other rows
+// are zero. For evaluating a split without encoding the training objects.
+Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t n,
+                                       int grid, const std::vector<std::int64_t>& rows, int batch = 64);
 
 // Loads `path` when it exists and its key equals `key` (and its shape matches), else computes
 // the features and writes them there (atomically; path "" = memory only). *reused tells which.

@@ -80,8 +80,7 @@ Tensor<float> job_features(const TrainJob& job, RunFolder& run, VoxelEncoder<flo
   VG_CHECK(set.grid == encoder.config().grid, "train " << job.model << ": " << job.data << " has " << set.grid
                                                        << "³ grids, the encoder of " << job.encoder << " expects "
                                                        << encoder.config().grid << "³");
-  const std::string key = fs::absolute(job.data).string() + "|rows " + std::to_string(set.rows) + "|encoder " +
-                          module_hash(encoder);
+  const std::string key = encoder_features_key(job.data, set.rows, encoder);
   bool reused = false;
   Tensor<float> f = cached_encoder_features(job.cache_features_on_disk ? run.features_path() : "", key, encoder,
                                             set.voxels.data(), set.rows, set.grid, job.feature_batch, &reused,
