@@ -39,6 +39,10 @@ plan:                          # as `voxgrasp plan` (plan/planner.h)
   max_replacements: 5          # colliding results replaced by new starts (the paper's protocol)
   position_margin: 0.12        # metres around the object's box for the palm position
   palm_above_table: true
+  collision_barrier: true      # +inf cost where the preshape penetrates the perceived object or table
+  start_draws: 20              # starts drawn until collision-free, at most this often
+  collision_geometry: box      # box (the perceived box, covers the unseen side) | voxels (partial grid)
+  table_clearance: 0.005       # metres every hand shape keeps above the perceived table
   collision_tolerance: 0.002   # metres of penetration of the perceived geometry tolerated
   max_iterations: 100          # L-BFGS-B
   uniform:

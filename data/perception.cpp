@@ -81,6 +81,14 @@ void PerceptionOptions::validate() const {
   VG_CHECK(IsValid(&why), "perception options: " << why);
 }
 
+TablePlane PerceptionResult::table_in_object_frame() const {
+  // n·p + d = 0 in the camera; p = T x with T = camera_from_object: (Rᵀn)·x + (n·t + d) = 0.
+  TablePlane t;
+  t.normal = camera_from_object.linear().transpose() * table.normal;
+  t.offset = table.offset + table.normal.dot(camera_from_object.translation());
+  return t;
+}
+
 std::string PerceptionResult::str() const {
   std::ostringstream os;
   os.precision(3);

@@ -117,6 +117,8 @@ struct PerceptionResult {
   Eigen::Isometry3d world_from_object(const Camera& camera) const {
     return camera.world_from_camera * camera_from_object;
   }
+  // The table plane in the object frame (normal up).
+  TablePlane table_in_object_frame() const;
   std::string str() const;     // one line for logs
 };
 

@@ -2,6 +2,7 @@
 #include "nn/mdn.h"
 
 #include <cmath>
+#include <vector>
 
 #include "core/error.h"
 #include "core/ops_elementwise.h"
@@ -49,6 +50,28 @@ int DiagonalMixture::side_component(int index) const {
   Eigen::Index k;
   means.col(index).minCoeff(&k);
   return static_cast<int>(k);
+}
+
+int DiagonalMixture::draw_component(bool upper, Rng& rng, int index) const {
+  VG_CHECK(index >= 0 && index < means.cols(),
+           "mdn mixture: index " << index << " out of range [0, " << means.cols() << ")");
+  const double mid = 0.5 * (means.col(index).minCoeff() + means.col(index).maxCoeff());
+  std::vector<int> group;
+  double total = 0.0;
+  for (int k = 0; k < components(); ++k) {
+    const bool is_upper = means(k, index) > mid;
+    if (is_upper == upper) {
+      group.push_back(k);
+      total += weights[k];
+    }
+  }
+  if (group.empty()) return upper ? overhead_component(index) : side_component(index);  // all means equal
+  double u = rng.uniform(0.0, total);
+  for (int k : group) {
+    u -= weights[k];
+    if (u <= 0.0) return k;
+  }
+  return group.back();
 }
 
 template <typename T>

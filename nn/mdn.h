@@ -42,6 +42,10 @@ struct DiagonalMixture {
   // The component whose mean at `index` (palm z by default) is largest / smallest.
   int overhead_component(int index = 2) const;
   int side_component(int index = 2) const;
+  // A component of the upper (overhead) or lower (side) group, drawn by weight within the group:
+  // the groups split the components at the midpoint of the smallest and largest mean at `index`
+  // (with K = 2: overhead_component() / side_component()).
+  int draw_component(bool upper, Rng& rng, int index = 2) const;
 };
 
 template <typename T>

@@ -275,12 +275,9 @@ void make_scene(const BenchmarkOptions& o, const ObjectData& obj, GraspSuccessNe
   }
   info->encoder_seconds = seconds_since(t1);
 
-  // The table in the object frame (as plan_from_depth), for the perceived collision test.
-  const Eigen::Isometry3d object_from_camera = perceived.camera_from_object.inverse();
-  TablePlane table;
-  table.normal = object_from_camera.linear() * perceived.table.normal;
-  table.offset = perceived.table.offset + perceived.table.normal.dot(perceived.camera_from_object.translation());
-  out->perceived = std::make_unique<PerceivedScene>(grid, perceived.size, table);
+  // The perceived geometry and table in the object frame (as plan_from_depth), for collisions.
+  out->perceived = std::make_unique<PerceivedScene>(grid, perceived.size, perceived.table_in_object_frame(),
+                                                    o.planner.scene);
 }
 
 struct TrialKey {

@@ -46,7 +46,7 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior,
       VG_CHECK(m.mdn->config().theta_dim == hand->grasp_dims(),
                "models: " << p << " is over " << m.mdn->config().theta_dim << "-D grasps, expected "
                           << hand->grasp_dims());
-      m.prior = std::make_unique<MdnPrior<float>>(*m.mdn);
+      m.prior = std::make_unique<MdnPrior<float>>(*m.mdn, hand->palm().normal);
       break;
     }
     case PriorKind::kGmm: {
@@ -93,12 +93,8 @@ DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const H
   out.encoder_seconds = seconds_since(t1);
 
   // The table in the object frame, for the collision test against the perceived geometry.
-  const Eigen::Isometry3d object_from_camera = out.perception.camera_from_object.inverse();
-  TablePlane table;
-  table.normal = object_from_camera.linear() * out.perception.table.normal;
-  table.offset = out.perception.table.offset +
-                 out.perception.table.normal.dot(out.perception.camera_from_object.translation());
-  PerceivedScene scene(out.voxels, out.perception.size, table);
+  PerceivedScene scene(out.voxels, out.perception.size, out.perception.table_in_object_frame(),
+                       options.planner.scene);
 
   out.summary = plan_grasp(hand, *models.classifier, *models.prior, features, out.perception.size,
                            &scene, options.planner);

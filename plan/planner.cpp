@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "data/mesh.h"
+#include "data/primitives.h"
 
 namespace voxgrasp {
 
@@ -18,9 +19,11 @@ bool PlannerOptions::IsValid(std::string* why) const {
   std::ostringstream os;
   if (starts < 1) os << "planner: starts is " << starts << ", expected >= 1";
   else if (max_replacements < 0) os << "planner: max_replacements is " << max_replacements << ", expected >= 0";
+  else if (start_draws < 1) os << "planner: start_draws is " << start_draws << ", expected >= 1";
   else if (!(collision_tolerance >= 0.0)) os << "planner: collision_tolerance is " << collision_tolerance << ", expected >= 0";
   else if (threads < 0) os << "planner: threads is " << threads << ", expected >= 0";
   std::string sub;
+  if (os.str().empty() && !scene.IsValid(&sub)) os << sub;
   if (os.str().empty() && !objective.IsValid(&sub)) os << sub;
   if (os.str().empty() && !bounds.IsValid(&sub)) os << sub;
   if (os.str().empty() && !lbfgsb.IsValid(&sub)) os << "planner: " << sub;
@@ -109,26 +112,53 @@ TablePlane table_below(const Eigen::Vector3d& size) {
 
 }  // namespace
 
+const char* perceived_geometry_name(PerceivedGeometry g) {
+  return g == PerceivedGeometry::kBox ? "box" : "voxels";
+}
+
+PerceivedGeometry perceived_geometry_from_string(const std::string& s) {
+  if (s == "box") return PerceivedGeometry::kBox;
+  if (s == "voxels") return PerceivedGeometry::kVoxels;
+  VG_FAIL("collision geometry '" << s << "': expected box or voxels");
+}
+
+bool PerceivedSceneOptions::IsValid(std::string* why) const {
+  if (!(table_clearance >= 0.0)) {
+    if (why) *why = "planner: table_clearance is " + std::to_string(table_clearance) + ", expected >= 0";
+    return false;
+  }
+  return true;
+}
+
 PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size,
-                               const TablePlane& table)
-    : table_(table) {
+                               const TablePlane& table, const PerceivedSceneOptions& options)
+    : table_(table), keep_above_(table) {
+  std::string why;
+  VG_CHECK(options.IsValid(&why), why);
+  keep_above_.offset -= options.table_clearance;  // height' = height − clearance
   VG_CHECK(std::abs(table.normal.norm() - 1.0) < 1e-6,
            "perceived scene: table normal has norm " << table.normal.norm() << ", expected 1");
-  TriangleMesh mesh = voxel_surface(voxels, VoxelMapping::from_size(size));
+  VG_CHECK(size.allFinite() && (size.array() > 0).all(),
+           "perceived scene: object size " << size.transpose() << " must be positive");
+  TriangleMesh mesh = options.geometry == PerceivedGeometry::kBox ? make_box(size, 1)
+                                                          : voxel_surface(voxels, VoxelMapping::from_size(size));
   if (mesh.num_triangles() > 0) mesh_ = std::make_shared<const CollisionMesh>(mesh);
 }
 
-PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size)
-    : PerceivedScene(voxels, size, table_below(size)) {}
+PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size,
+                               const PerceivedSceneOptions& options)
+    : PerceivedScene(voxels, size, table_below(size), options) {}
 
 HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::VectorXd& theta,
                                         double tolerance, HandWorkspace* ws) const {
   const GraspConfig g = grasp_from_vector(hand, theta);
-  hand.forward_kinematics(g.object_from_palm, g.joints, ws);
-  if (mesh_) return find_hand_collision(hand, *ws, *mesh_, table_, tolerance);
+  // As the simulator places the hand: joints clamped to the URDF limits (the preshape ranges of
+  // the hand YAML may be wider).
+  hand.forward_kinematics(g.object_from_palm, hand.clamp_to_limits(g.joints), ws);
+  if (mesh_) return find_hand_collision(hand, *ws, *mesh_, keep_above_, tolerance);
   HandCollision c;
   for (size_t s = 0; s < hand.shapes().size(); ++s) {
-    if (shape_table_height(hand.shapes()[s], ws->shape_poses[s], table_) < -tolerance) {
+    if (shape_table_height(hand.shapes()[s], ws->shape_poses[s], keep_above_) < -tolerance) {
       c.link = hand.shapes()[s].link;
       c.with_table = true;
       return c;
@@ -147,20 +177,42 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   PlanStart r;
   r.index = index;
   Rng rng = Rng::stream(opt.seed, static_cast<std::uint64_t>(index));
-  Eigen::VectorXd theta0 = prior.sample(opt.type, rng);
+  const bool barrier = opt.check_collisions && opt.collision_barrier && scene != nullptr;
+  auto collides = [&](const Eigen::VectorXd& t) {
+    return static_cast<bool>(scene->collision(hand, t, opt.collision_tolerance, ws));
+  };
   GraspBounds box = bounds;
-  if (prior.kind() == PriorKind::kUniform) {
-    GraspBounds support;
-    prior.support(theta0, &support.lower, &support.upper);
-    box = intersect(bounds, support);
+  const int draws = barrier ? opt.start_draws : 1;
+  for (int d = 0; d < draws; ++d) {
+    const Eigen::VectorXd theta0 = prior.sample(opt.type, rng);
+    box = bounds;
+    if (prior.kind() == PriorKind::kUniform) {
+      GraspBounds support;
+      prior.support(theta0, &support.lower, &support.upper);
+      box = intersect(bounds, support);
+    }
+    r.theta0 = box.clamp(theta0);
+    if (!barrier || !collides(r.theta0)) break;
   }
-  r.theta0 = box.clamp(theta0);
   Eigen::VectorXd x = r.theta0;
   const long evals_before = obj.evaluations();
   r.initial_probability = obj.success_probability(r.theta0);
-  LbfgsbSummary s = lbfgsb_minimize(
-      [&](const Eigen::VectorXd& t, Eigen::VectorXd* g) { return obj.evaluate(t, g); }, box.lower,
-      box.upper, &x, opt.lbfgsb);
+  LbfgsbSummary s;
+  if (barrier && collides(r.theta0)) {
+    // No collision-free start in start_draws draws: keep θ0 (reported as colliding below).
+    s.status = LbfgsbStatus::kInvalidInput;
+    s.initial_cost = s.final_cost = obj.evaluate(r.theta0, nullptr);
+  } else {
+    s = lbfgsb_minimize(
+        [&](const Eigen::VectorXd& t, Eigen::VectorXd* g) {
+          if (barrier && collides(t)) {
+            if (g) g->setZero(t.size());
+            return std::numeric_limits<double>::infinity();
+          }
+          return obj.evaluate(t, g);
+        },
+        box.lower, box.upper, &x, opt.lbfgsb);
+  }
   r.theta = x;
   r.status = s.status;
   r.iterations = s.iterations;

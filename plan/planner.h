@@ -4,7 +4,8 @@
 // −log σ(logit(θ, z)) − λ log p(θ | z) with L-BFGS-B inside the planning bounds (plan/bounds.h),
 // and the best posterior (lowest cost) is kept. A result whose preshape penetrates the perceived
 // object or the table (data/hand_collision against a PerceivedScene) is replaced by a fresh start,
-// at most max_replacements times in all. Starts run in parallel (OpenMP), one objective each;
+// at most max_replacements times in all (with collision_barrier, below, starts are drawn
+// collision-free and stay so, and replacements are rare). Starts run in parallel (OpenMP), one objective each;
 // results do not depend on the thread count (start i uses Rng::stream(seed, i)).
 //
 //   PlannerOptions opt;  opt.type = GraspType::kOverhead;
@@ -31,6 +32,26 @@
 
 namespace voxgrasp {
 
+// What stands for the object in the planner's collision test (the true mesh is unknown).
+//   kBox:    the solid perceived box [-size/2, size/2] (object frame). It covers the side of the
+//            object the camera did not see; measured in `voxgrasp benchmark` (docs/
+//            planning_benchmark.md), plans checked against the partial grid alone penetrated
+//            the hidden side of the true object in most trials.
+//   kVoxels: the exposed faces of the filled cells of the partial voxel grid (the visible side).
+enum class PerceivedGeometry { kBox, kVoxels };
+const char* perceived_geometry_name(PerceivedGeometry g);                // "box", "voxels"
+PerceivedGeometry perceived_geometry_from_string(const std::string& s);  // throws listing the names
+
+struct PerceivedSceneOptions {
+  PerceivedGeometry geometry = PerceivedGeometry::kBox;
+  // Metres every hand shape must stay above the perceived table. The simulator tolerates 1 mm of
+  // penetration of the true table and the fitted plane is off by a few millimetres; without a
+  // margin the optimiser settles the thumb on the perceived plane, below the true one
+  // (docs/planning_benchmark.md).
+  double table_clearance = 0.005;
+  bool IsValid(std::string* why) const;
+};
+
 struct PlannerOptions {
   int starts = 4;                 // parallel starts
   int max_replacements = 5;       // colliding results replaced by new starts, in all
@@ -39,6 +60,13 @@ struct PlannerOptions {
   BoundsOptions bounds;
   LbfgsbOptions lbfgsb = default_lbfgsb();
   bool check_collisions = true;   // needs a PerceivedScene
+  // With collision checks: every start is drawn again (up to start_draws times) until its preshape
+  // is collision-free, and the optimiser sees +inf cost wherever the preshape penetrates the
+  // perceived geometry, so its line search backs off and every iterate stays collision-free
+  // (a barrier). Off: only the final result is checked (the paper's protocol of replacements).
+  bool collision_barrier = true;
+  int start_draws = 20;
+  PerceivedSceneOptions scene;    // for callers that build the PerceivedScene
   double collision_tolerance = 0.002;  // metres of penetration tolerated
   std::uint64_t seed = 0;
   int threads = 0;                // 0: OpenMP's default
@@ -55,26 +83,28 @@ struct PlannerOptions {
   void validate() const;
 };
 
-// The perceived geometry a preshape must not penetrate, in the object frame (metres): the
-// exposed faces of the filled cells of the partial voxel grid as a closed triangle surface, and
-// the table plane. (The true mesh is unknown at planning time.)
+
+// The perceived geometry a preshape must not penetrate, in the object frame (metres): the object
+// as `geometry` says, and the table plane.
 class PerceivedScene {
  public:
   // voxels: the object's partial grid; size: its extent (the grid mapping); table: the table plane
   // in the object frame.
-  PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size, const TablePlane& table);
+  PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size, const TablePlane& table,
+                 const PerceivedSceneOptions& options = {});
   // The table at z = −size.z / 2 (an object resting on it, DESIGN.md object frame).
-  PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size);
+  PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size, const PerceivedSceneOptions& options = {});
 
   // The first colliding link of the hand at preshape θ (palm pose in the object frame).
   HandCollision collision(const HandModel& hand, const Eigen::VectorXd& theta, double tolerance,
                           HandWorkspace* ws) const;
-  const TablePlane& table() const { return table_; }
+  const TablePlane& table() const { return table_; }  // as given (without the clearance)
   int triangles() const { return mesh_ ? mesh_->num_triangles() : 0; }
 
  private:
   std::shared_ptr<const CollisionMesh> mesh_;  // null for an empty grid
   TablePlane table_;
+  TablePlane keep_above_;  // the table raised by options.table_clearance: the collision test's plane
 };
 
 // One start.

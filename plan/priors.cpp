@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "core/error.h"
 #include "core/ops_elementwise.h"
@@ -152,7 +153,7 @@ Eigen::VectorXd GmmPrior<T>::sample(GraspType type, Rng& rng) const {
 // ---- MDN ----
 
 template <typename T>
-MdnPrior<T>::MdnPrior(Mdn<T>& mdn) : mdn_(&mdn) {
+MdnPrior<T>::MdnPrior(Mdn<T>& mdn, const Eigen::Vector3d& palm_normal) : mdn_(&mdn), palm_normal_(palm_normal) {
   mdn_->eval();
   mdn_->set_requires_grad(false);
 }
@@ -228,9 +229,34 @@ double MdnPrior<T>::log_density_gradient(const Eigen::VectorXd& theta, Eigen::Ve
 template <typename T>
 Eigen::VectorXd MdnPrior<T>::sample(GraspType type, Rng& rng) const {
   VG_CHECK(ready_, "mdn prior: set_object() was not called");
-  const int k = type == GraspType::kOverhead ? mixture_.overhead_component()
-                                             : mixture_.side_component();
-  return mixture_.sample(k, rng);
+  const bool overhead = type == GraspType::kOverhead;
+  if (palm_normal_.squaredNorm() > 0.0) {
+    // Components grouped by where their mean turns the palm; one drawn by weight in the group.
+    const Eigen::Vector3d n = palm_normal_.normalized();
+    std::vector<int> group;
+    double total = 0.0;
+    for (int k = 0; k < mixture_.components(); ++k) {
+      const Eigen::VectorXd m = mixture_.means.row(k).transpose();
+      const double down = (rotation_from_rpy(m[3], m[4], m[5]) * n).z();
+      if ((down < -std::sqrt(0.5)) == overhead) {
+        group.push_back(k);
+        total += mixture_.weights[k];
+      }
+    }
+    if (!group.empty() && total > 0.0) {
+      double u = rng.uniform(0.0, total);
+      int pick = group.back();
+      for (int k : group) {
+        u -= mixture_.weights[k];
+        if (u <= 0.0) {
+          pick = k;
+          break;
+        }
+      }
+      return mixture_.sample(pick, rng);
+    }
+  }
+  return mixture_.sample(mixture_.draw_component(overhead, rng), rng);
 }
 
 template class GraspPrior<float>;

@@ -3,7 +3,8 @@
 // Each prior gives, for the current object,
 //   * log p(θ | z) on the tape for θ [1, D] (a one-element Var, differentiable in θ), and in
 //     plain double;
-//   * an initial θ drawn from its side or overhead component;
+//   * an initial θ drawn from its side or overhead component (the MDN: a component of the side
+//     or overhead group, by weight, nn/mdn.h DiagonalMixture::draw_component);
 //   * the box its support imposes around a start (the uniform prior only; others: unbounded).
 //
 //   MdnPrior<float> prior(mdn);                  // mdn: trained Mdn<float>, eval mode
@@ -113,8 +114,12 @@ class GmmPrior : public GraspPrior<T> {
 template <typename T>
 class MdnPrior : public GraspPrior<T> {
  public:
-  // `mdn` must outlive the prior; it is put in eval mode and frozen.
-  explicit MdnPrior(Mdn<T>& mdn);
+  // `mdn` must outlive the prior; it is put in eval mode and frozen. `palm_normal`: the hand's
+  // palm normal in the palm frame (HandModel::palm().normal). With it, a component is overhead
+  // when its mean orientation turns the palm normal downwards (object-frame z below −cos 45°) and
+  // side otherwise, and sample(type) draws a component of that group by weight. Without it (zero),
+  // or when a group is empty, the groups split at the mean palm z (DiagonalMixture::draw_component).
+  explicit MdnPrior(Mdn<T>& mdn, const Eigen::Vector3d& palm_normal = Eigen::Vector3d::Zero());
   PriorKind kind() const override { return PriorKind::kMdn; }
   void set_object(const Tensor<T>& features, const Tensor<T>& size) override;
   Var<T> log_density(const Var<T>& theta) const override;
@@ -125,6 +130,7 @@ class MdnPrior : public GraspPrior<T> {
 
  private:
   Mdn<T>* mdn_;
+  Eigen::Vector3d palm_normal_;
   Tensor<T> logits_, means_, log_scales_;  // [1, K], [1, K·D], [1, K·D]
   DiagonalMixture mixture_;
   bool ready_ = false;

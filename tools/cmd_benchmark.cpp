@@ -33,6 +33,7 @@
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/data_config.h"
+#include "tools/plan_config.h"
 #include "tools/sim_config.h"
 
 namespace voxgrasp::tools {
@@ -148,14 +149,7 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   o.render = read_render_options(cfg, "render", read_render_options(dcfg, "render"));
   o.perception = read_perception_options(cfg, "perception", read_perception_options(dcfg, "perception"));
 
-  PlannerOptions& po = o.planner;
-  po.objective.prior_weight = cfg.get<double>("plan.prior_weight", po.objective.prior_weight);
-  po.starts = cfg.get<int>("plan.starts", po.starts);
-  po.max_replacements = cfg.get<int>("plan.max_replacements", po.max_replacements);
-  po.bounds.position_margin = cfg.get<double>("plan.position_margin", po.bounds.position_margin);
-  po.bounds.palm_above_table = cfg.get<bool>("plan.palm_above_table", po.bounds.palm_above_table);
-  po.collision_tolerance = cfg.get<double>("plan.collision_tolerance", po.collision_tolerance);
-  po.lbfgsb.max_iterations = cfg.get<int>("plan.max_iterations", po.lbfgsb.max_iterations);
+  o.planner = read_planner_options(cfg);
   o.uniform.position_delta = cfg.get<double>("plan.uniform.position_delta", o.uniform.position_delta);
   o.uniform.angle_delta = cfg.get<double>("plan.uniform.angle_delta", o.uniform.angle_delta);
   o.threads = cfg.get<int>("job.threads", 0);

@@ -9,8 +9,7 @@
 // palm pose in the object, camera and world frames as position + quaternion qx, qy, qz, qw, all
 // joints by URDF name, success probability, prior log-density, iterations, time) and
 // DIR/plan.png (the planned hand over the depth image). Config keys (all optional):
-// plan.prior_weight, plan.starts, plan.max_replacements, plan.position_margin, plan.palm_above_table,
-// plan.collision_tolerance, plan.max_iterations, plan.seed, perception.* (as datagen: tools/data_config.h).
+// plan.* (tools/plan_config.h) and plan.seed, perception.* (as datagen: tools/data_config.h).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -29,6 +28,7 @@
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/data_config.h"
+#include "tools/plan_config.h"
 
 namespace voxgrasp::tools {
 
@@ -47,14 +47,9 @@ struct PlanArgs {
 void run_plan(const PlanArgs& args) {
   Config cfg = load_config(args.config);
   PlanFromDepthOptions opt;
+  opt.planner = read_planner_options(cfg);
   PlannerOptions& po = opt.planner;
-  po.objective.prior_weight = cfg.get<double>("plan.prior_weight", po.objective.prior_weight);
-  po.starts = args.starts > 0 ? args.starts : cfg.get<int>("plan.starts", po.starts);
-  po.max_replacements = cfg.get<int>("plan.max_replacements", po.max_replacements);
-  po.bounds.position_margin = cfg.get<double>("plan.position_margin", po.bounds.position_margin);
-  po.bounds.palm_above_table = cfg.get<bool>("plan.palm_above_table", po.bounds.palm_above_table);
-  po.collision_tolerance = cfg.get<double>("plan.collision_tolerance", po.collision_tolerance);
-  po.lbfgsb.max_iterations = cfg.get<int>("plan.max_iterations", po.lbfgsb.max_iterations);
+  if (args.starts > 0) po.starts = args.starts;
   // The same perception settings (section `perception`) and defaults as datagen.
   opt.perception = read_perception_options(cfg);
   const long long seed = args.seed >= 0 ? args.seed : cfg.get<long long>("plan.seed", 0);

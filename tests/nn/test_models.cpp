@@ -253,6 +253,28 @@ TEST(Mdn, LogDensityMatchesMixtureAndSampling) {
     EXPECT_NEAR(mean[j], m.means(over, j), 5 * m.scales(over, j) / std::sqrt(n)) << j;
 }
 
+// draw_component picks, by weight, among the components on its side of the mid palm z.
+TEST(MdnMixture, DrawComponentStaysInItsGroupByWeight) {
+  DiagonalMixture m;
+  m.weights = Eigen::Vector4d(0.1, 0.3, 0.2, 0.4);
+  m.means = Eigen::MatrixXd::Zero(4, 14);
+  m.means(0, 2) = 0.00;  // lower group: 0 and 1
+  m.means(1, 2) = 0.02;
+  m.means(2, 2) = 0.20;  // upper group: 2 and 3
+  m.means(3, 2) = 0.15;
+  m.scales = Eigen::MatrixXd::Ones(4, 14);
+  Rng rng(5);
+  int counts[4] = {0, 0, 0, 0};
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) ++counts[m.draw_component(true, rng)];
+  EXPECT_EQ(counts[0] + counts[1], 0);
+  EXPECT_NEAR(counts[3] / double(n), 0.4 / 0.6, 0.02);
+  for (int& c : counts) c = 0;
+  for (int i = 0; i < n; ++i) ++counts[m.draw_component(false, rng)];
+  EXPECT_EQ(counts[2] + counts[3], 0);
+  EXPECT_NEAR(counts[1] / double(n), 0.3 / 0.4, 0.02);
+}
+
 TEST(Gradcheck, GmmLogDensityOnTape) {
   Rng rng(19);
   const int d = 14;

@@ -231,10 +231,85 @@ TEST(PlanPlanner, PerceivedSceneCollisions) {
   c = resting.collision(*hand, theta, 0.002, &ws);
   EXPECT_TRUE(c);
   EXPECT_TRUE(c.with_table);
-  // An empty grid keeps the table.
-  PerceivedScene empty(VoxelGrid{}, kSize);
+  // An empty grid keeps the table (voxel geometry); the box geometry is the box whatever the grid.
+  PerceivedSceneOptions voxels;
+  voxels.geometry = PerceivedGeometry::kVoxels;
+  PerceivedScene empty(VoxelGrid{}, kSize, voxels);
   EXPECT_EQ(empty.triangles(), 0);
   EXPECT_TRUE(empty.collision(*hand, theta, 0.002, &ws));
+  EXPECT_EQ(PerceivedScene(VoxelGrid{}, kSize).triangles(), 12);
+}
+
+// The box stands for the side the camera did not see; the partial grid does not.
+TEST(PlanPlanner, BoxGeometryCoversTheUnseenSide) {
+  auto hand = allegro();
+  VoxelGrid front;  // only the cells with i < 10 (object x below about -size.x/4) were seen
+  for (int i = 3; i < 10; ++i)
+    for (int j = 3; j < 29; ++j)
+      for (int k = 3; k < 29; ++k) front.at(i, j, k) = 1;
+  TablePlane low;
+  low.offset = 5.0;
+  PerceivedSceneOptions voxels;
+  voxels.geometry = PerceivedGeometry::kVoxels;
+  const PerceivedScene seen(front, kSize, low, voxels), box(front, kSize, low);
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
+  for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+  HandWorkspace ws;
+  // Move the hand along +x from the centre: some position is inside the box but clear of the seen cells.
+  bool voxel_free_box_hit = false;
+  for (double x = 0.0; x <= 0.5 * kSize.x() && !voxel_free_box_hit; x += 0.005) {
+    theta[0] = x;
+    voxel_free_box_hit = !seen.collision(*hand, theta, 0.0, &ws) && box.collision(*hand, theta, 0.0, &ws);
+  }
+  EXPECT_TRUE(voxel_free_box_hit) << "no palm position inside the box but outside the seen cells";
+}
+
+// table_clearance keeps every shape that far above the table.
+TEST(PlanPlanner, TableClearanceIsKept) {
+  auto hand = allegro();
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
+  for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+  theta[0] = 0.5;  // far beside the object
+  theta[2] = 0.3;
+  HandWorkspace ws;
+  PerceivedSceneOptions none;
+  none.table_clearance = 0.0;
+  const PerceivedScene without(box_grid(), kSize, none);
+  // Lower the hand until it touches the table (z = -size.z/2) without the clearance.
+  ASSERT_FALSE(without.collision(*hand, theta, 0.0, &ws));
+  while (!without.collision(*hand, theta, 0.0, &ws) && theta[2] > -0.5) theta[2] -= 0.0005;
+  theta[2] += 0.003;  // 2.5-3 mm above the table
+  EXPECT_FALSE(without.collision(*hand, theta, 0.0, &ws));
+  PerceivedSceneOptions five;
+  five.table_clearance = 0.005;
+  const PerceivedScene with(box_grid(), kSize, five);
+  HandCollision c = with.collision(*hand, theta, 0.0, &ws);
+  EXPECT_TRUE(c);
+  EXPECT_TRUE(c.with_table);
+  theta[2] += 0.005;
+  EXPECT_FALSE(with.collision(*hand, theta, 0.0, &ws));
+  five.table_clearance = -0.001;
+  EXPECT_THROW(PerceivedScene(box_grid(), kSize, five), Error);
+}
+
+// With the barrier every start that begins collision-free ends collision-free.
+TEST(PlanPlanner, CollisionBarrierKeepsStartsFree) {
+  Trained& t = trained();
+  UniformPrior<float> prior(t.hand);
+  PerceivedScene scene(box_grid(), kSize);
+  PlannerOptions opt;
+  opt.seed = 5;
+  opt.starts = 6;
+  PlanSummary s = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &scene, opt);
+  HandWorkspace ws;
+  int free_starts = 0;
+  for (const PlanStart& r : s.starts) {
+    if (scene.collision(*t.hand, r.theta0, opt.collision_tolerance, &ws)) continue;
+    ++free_starts;
+    EXPECT_FALSE(scene.collision(*t.hand, r.theta, opt.collision_tolerance, &ws)) << "start " << r.index;
+    EXPECT_FALSE(r.collision);
+  }
+  EXPECT_GT(free_starts, 0);
 }
 
 // Every start collides (a table above everything): 5 replacements, status kCollision.

@@ -73,7 +73,7 @@ void BM_PlanFromDepth(benchmark::State& state) {
   models.classifier->set_requires_grad(false);
   if (state.range(0) == 0) {
     models.mdn = std::make_unique<Mdn<float>>(MdnConfig{});
-    models.prior = std::make_unique<MdnPrior<float>>(*models.mdn);
+    models.prior = std::make_unique<MdnPrior<float>>(*models.mdn, hand->palm().normal);
   } else {
     models.prior = std::make_unique<UniformPrior<float>>(hand);
   }
