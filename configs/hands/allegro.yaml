@@ -53,8 +53,8 @@ heuristic_planner:
   overhead_grasp_point_offset: 0.045  # the same above the top face centre (overhead)
   table_clearance: 0.005            # m, the preshaped hand is lifted to clear the table by this
   # Side grasps with the thumb up put the thumb on the top face of most hand-sized objects once
-  # the hand clears the table, and held in 3% of 3,600 simulated attempts (docs/training.md);
-  # thumb down, it closes under the fingers and opposes them.
+  # the hand clears the table: 2.9% of 1,000 such attempts held, against 17.5% with the thumb
+  # down (docs/hand_and_simulator.md, "Heuristic planner").
   thumb_down_probability: 1.0
   prefer_narrow_probability: 0.9    # close across the box's narrower horizontal extent
   position_noise: 0.01              # m, uniform per axis

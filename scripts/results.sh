@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The measured results of docs/training.md ("Table 2") and docs/planning_benchmark.md, end to end
+# on built-in data (about 20 minutes on 2 cores): 2,400 reconstruction grids of 300 primitives, the
+# small autoencoder, 96,000 grasp attempts over 600 other primitives, the classifier, MDN and GMM
+# (small configs), their evaluation on held-out objects, and the planning benchmark on 30 further
+# primitives never used in training. Steps whose output exists are skipped (rerun to resume).
+#
+#   scripts/results.sh              # run folder runs/results
+#   RUN=DIR scripts/results.sh      # another run folder
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+V=build/bin/voxgrasp
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+R=${RUN:-runs/results}
+M=$R/models
+mkdir -p "$R" "$M"
+step() { echo; echo "== $*"; }
+
+# Hand-sized primitives (5-14 cm) in stable resting poses, as the grasp data's objects; another
+# seed, so the autoencoder never sees a grasp-data object.
+step "reconstruction data"
+[ -f "$R/recon/done" ] || {
+  $V datagen reconstruction --config configs/datagen/reconstruction.yaml --out "$R/recon/reconstruction.h5" \
+    --set seed=12 --set objects.primitives=300 --set views_per_object=8 \
+    --set objects.primitive.min_extent=0.05 --set objects.primitive.max_extent=0.14 \
+    --set scene.random_orientation=false
+  touch "$R/recon/done"; }
+
+step "autoencoder"
+[ -f "$M/autoencoder.h5" ] || $V train -q --config configs/train/small/autoencoder.yaml \
+  --set data="$R/recon/reconstruction.h5" --out "$M" --set epochs=12 --set 'optimizer.milestones=[8, 11]'
+
+step "grasp data"
+[ -f "$R/grasps/done" ] || {
+  $V datagen grasps --config configs/datagen/grasps.yaml --out "$R/grasps/grasps.h5" \
+    --set seed=11 --set objects.primitives=600 --set views_per_object=8 --set grasps_per_view=20
+  touch "$R/grasps/done"; }
+
+D=$R/grasps/grasps.h5
+step "classifier, MDN, GMM"
+[ -f "$M/classifier.h5" ] || $V train -q --config configs/train/small/classifier.yaml --set data="$D" \
+  --set encoder="$M/autoencoder.h5" --out "$M"
+if [ ! -f "$M/mdn.h5" ]; then
+  mkdir -p "$M/mdn"
+  # Same data and encoder as the classifier: its cached features are valid for the MDN too.
+  [ -f "$M/mdn/features.h5" ] || cp "$M/classifier/features.h5" "$M/mdn/features.h5"
+  $V train -q --config configs/train/small/mdn.yaml --set data="$D" --set encoder="$M/autoencoder.h5" --out "$M"
+fi
+[ -f "$M/gmm.h5" ] || $V train -q --config configs/train/small/gmm.yaml --set data="$D" --out "$M"
+
+step "evaluation on held-out objects"
+$V evaluate --config configs/train/small/autoencoder.yaml --set data="$R/recon/reconstruction.h5" --set out="$M"
+$V evaluate --config configs/train/small/classifier.yaml --set data="$D" --set encoder="$M/autoencoder.h5" --set out="$M"
+$V evaluate --config configs/train/small/mdn.yaml --set data="$D" --set encoder="$M/autoencoder.h5" --set out="$M"
+$V evaluate --config configs/train/small/gmm.yaml --set data="$D" --set out="$M"
+
+step "planning benchmark (30 held-out primitives x 4 poses x 2 types)"
+$V benchmark --config configs/benchmark.yaml --models "$M" --out "$R/benchmark" \
+  --set objects.primitives=30 --set poses_per_object=4
