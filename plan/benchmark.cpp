@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/progress.h"
 #include "core/random.h"
 #include "data/mesh.h"
@@ -140,23 +141,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string jnum(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream os;
-  os.precision(8);
-  os << v;
-  return os.str();
-}
-
-std::string jstr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (c == '\n') { o += "\\n"; continue; }
-    o += c;
-  }
-  return o + "\"";
-}
+std::string jnum(double v) { return json_number(v, 8); }
+std::string jstr(const std::string& s) { return json_string(s); }
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;

@@ -19,7 +19,8 @@ for arg in "$@"; do
   esac
 done
 
-scripts/setup.sh
+# The pipeline needs the command line only; scripts/test.sh builds the tests and benchmarks.
+TARGETS=${TARGETS:-voxgrasp} scripts/setup.sh
 VG=build/bin/voxgrasp
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 

@@ -9,7 +9,7 @@
 #   RUN=DIR scripts/results.sh      # another run folder
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+TARGETS=${TARGETS:-voxgrasp} scripts/setup.sh
 V=build/bin/voxgrasp
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 R=${RUN:-runs/results}

@@ -4,6 +4,7 @@
 #   scripts/setup.sh            # install + configure + build everything
 #   BUILD_DIR=out scripts/setup.sh  # another build folder
 #   VOXGRASP_NATIVE=OFF scripts/setup.sh  # portable binaries (no -march=native)
+#   TARGETS=voxgrasp scripts/setup.sh     # build only these targets (quickstart: the CLI alone)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -40,6 +41,10 @@ if [ ! -f "$BUILD_DIR/build.ninja" ]; then
   echo "setup: configuring $BUILD_DIR (Release, -march=native=$NATIVE)"
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVOXGRASP_NATIVE="$NATIVE"
 fi
-echo "setup: building $BUILD_DIR with $JOBS jobs"
-cmake --build "$BUILD_DIR" -j "$JOBS"
-echo "setup: done; binaries in $BUILD_DIR/bin (voxgrasp, voxgrasp_bench)"
+TARGET_ARGS=()
+if [ -n "${TARGETS:-}" ]; then
+  for t in $TARGETS; do TARGET_ARGS+=(--target "$t"); done
+fi
+echo "setup: building $BUILD_DIR with $JOBS jobs${TARGETS:+ (targets: $TARGETS)}"
+cmake --build "$BUILD_DIR" -j "$JOBS" "${TARGET_ARGS[@]}"
+echo "setup: done; binaries in $BUILD_DIR/bin"

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/json_text.h"
 #include "nn/checkpoint.h"
 #include "nn/model_config.h"
 #include "tools/commands.h"
@@ -41,22 +42,8 @@ struct EvaluateArgs {
   int batch = 64;
 };
 
-std::string jnum(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
-std::string jstr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
+std::string jnum(double v) { return json_number(v, 10); }
+std::string jstr(const std::string& s) { return json_string(s); }
 
 std::string metrics_json(const BinaryMetrics& m, std::int64_t count) {
   std::ostringstream os;
