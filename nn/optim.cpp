@@ -83,20 +83,20 @@ void Sgd<T>::step() {
       continue;
     }
     T* v = velocity_[i].data();
-    if (opt_.nesterov) {
-      for (Index j = 0; j < n; ++j) {
-        const T gj = g[j] + wd * w[j];
-        v[j] = mu * v[j] + gj;
-        w[j] -= lr * (gj + mu * v[j]);
-      }
-    } else {
-      for (Index j = 0; j < n; ++j) {
-        v[j] = mu * v[j] + g[j] + wd * w[j];
-        w[j] -= lr * v[j];
-      }
+    for (Index j = 0; j < n; ++j) {
+      const T gj = g[j] + wd * w[j];
+      v[j] = mu * v[j] + gj;
+      w[j] -= lr * (opt_.nesterov ? gj + mu * v[j] : v[j]);
     }
   }
   ++this->steps_;
+}
+
+template <typename T>
+std::vector<Tensor<T>*> Sgd<T>::state() {
+  std::vector<Tensor<T>*> s;
+  for (auto& v : velocity_) s.push_back(&v);
+  return s;
 }
 
 bool AdamOptions::IsValid(std::string* why) const {
@@ -151,6 +151,14 @@ void Adam<T>::step() {
       w[j] -= step * m[j] / (std::sqrt(v[j]) * inv_sqrt_bc2 + eps);
     }
   }
+}
+
+template <typename T>
+std::vector<Tensor<T>*> Adam<T>::state() {
+  std::vector<Tensor<T>*> s;
+  for (auto& m : m_) s.push_back(&m);
+  for (auto& v : v_) s.push_back(&v);
+  return s;
 }
 
 template <typename T>

@@ -1,5 +1,6 @@
 // Optimizers over a list of parameters, one class each on a common step() / zero_grad():
-// SGD with momentum (optionally Nesterov) and Adam, each with L2 weight decay.
+// SGD with momentum (optionally Nesterov) and Adam, each with L2 weight decay. Their state
+// (state(), steps()) can be saved and restored (train/ checkpoints).
 //
 //   Sgd<float> opt(model.parameters(), SgdOptions{.lr = 1e-3, .momentum = 0.9});
 //   for (each batch) { opt.zero_grad(); ...; tape.backward(loss); opt.step(); }
@@ -31,6 +32,11 @@ class Optimizer {
   void set_lr(double lr);
   const std::vector<Parameter<T>*>& parameters() const { return params_; }
   long steps() const { return steps_; }
+  // The optimizer's state tensors in a fixed order (SGD: one velocity per parameter when
+  // momentum > 0; Adam: every first moment, then every second moment) and the step count:
+  // what a training checkpoint saves so that a resumed run continues bitwise.
+  virtual std::vector<Tensor<T>*> state() { return {}; }
+  void set_steps(long steps) { steps_ = steps; }
 
  protected:
   std::vector<Parameter<T>*> params_;
@@ -53,6 +59,7 @@ class Sgd : public Optimizer<T> {
  public:
   Sgd(std::vector<Parameter<T>*> params, const SgdOptions& options);
   void step() override;
+  std::vector<Tensor<T>*> state() override;
 
  private:
   SgdOptions opt_;
@@ -75,6 +82,7 @@ class Adam : public Optimizer<T> {
  public:
   Adam(std::vector<Parameter<T>*> params, const AdamOptions& options);
   void step() override;
+  std::vector<Tensor<T>*> state() override;
 
  private:
   AdamOptions opt_;

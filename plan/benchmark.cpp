@@ -91,6 +91,8 @@ void BenchmarkCell::add(const BenchmarkTrial& t) {
   if (t.simulated) ++outcomes[static_cast<int>(t.outcome)];
   if (t.status == PlanStatus::kSuccess && t.held()) ++held_when_plan_free;
   if (t.simulated && t.initial_outcome == GraspOutcome::kHeld) ++held_at_start;
+  starts += t.starts_run;
+  raised_starts += t.raised_starts;
 }
 
 int BenchmarkResult::skipped_scenes() const {
@@ -181,7 +183,8 @@ std::string cell_json(const BenchmarkCell& c) {
   for (int k = 0; k < 4; ++k)
     os << (k ? ", " : "") << jstr(grasp_outcome_name(static_cast<GraspOutcome>(k))) << ": " << c.outcomes[k];
   os << "}, \"held_when_plan_collision_free\": " << c.held_when_plan_free
-     << ", \"held_at_start\": " << c.held_at_start << "}";
+     << ", \"held_at_start\": " << c.held_at_start << ", \"starts\": " << c.starts
+     << ", \"raised_starts\": " << c.raised_starts << "}";
   return os.str();
 }
 
@@ -320,6 +323,7 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     t.starts_run = s.starts_run;
     for (const PlanStart& st : s.starts) {
       if (st.collision) ++t.colliding_starts;
+      if (st.probability > st.initial_probability) ++t.raised_starts;
       if (st.theta0.size() > 0 && sd.perceived->collision(hand, st.theta0, po.collision_tolerance, ws))
         ++t.colliding_initial;
     }
@@ -489,20 +493,23 @@ std::string BenchmarkResult::table_text() const {
      << "median ms" << std::setw(9) << "p95 ms" << std::setw(9) << "success" << std::setw(10) << "collision"
      << std::setw(7) << "failed" << std::setw(7) << "held" << std::setw(10) << "collided" << std::setw(11)
      << "no_contact" << std::setw(8) << "slipped" << std::setw(16) << "held|plan free"
-     << std::setw(15) << "held at start" << "\n";
+     << std::setw(15) << "held at start" << std::setw(14) << "p raised" << "\n";
   for (BenchmarkPlanner p : planners) {
     const BenchmarkCell c = planner_cell(p);
     const BenchmarkTiming tm = timing(p);
-    char med[32], p95[32], free_rate[32];
+    char med[32], p95[32], free_rate[32], raised[32];
     std::snprintf(med, sizeof med, "%.2f", tm.median * 1e3);
     std::snprintf(p95, sizeof p95, "%.2f", tm.p95 * 1e3);
     if (c.status[0] > 0) std::snprintf(free_rate, sizeof free_rate, "%d/%d", c.held_when_plan_free, c.status[0]);
     else std::snprintf(free_rate, sizeof free_rate, "-");
+    // Starts whose optimised p(y=1 | θ, z) is above their θ0's (issue 7: at least 90%).
+    if (p != BenchmarkPlanner::kHeuristic) std::snprintf(raised, sizeof raised, "%d/%d", c.raised_starts, c.starts);
+    else std::snprintf(raised, sizeof raised, "-");
     os << std::left << std::setw(11) << benchmark_planner_name(p) << std::right << std::setw(7) << c.trials
        << std::setw(11) << med << std::setw(9) << p95 << std::setw(9) << c.status[0] << std::setw(10) << c.status[1]
        << std::setw(7) << c.status[2] << std::setw(7) << c.outcomes[0] << std::setw(10) << c.outcomes[1]
        << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(16) << free_rate
-       << std::setw(15) << c.held_at_start << "\n";
+       << std::setw(15) << c.held_at_start << std::setw(14) << raised << "\n";
   }
   double perception_s = 0.0, encoder_s = 0.0;
   scene_medians(scenes, &perception_s, &encoder_s);
@@ -557,7 +564,7 @@ void BenchmarkResult::write_csv(const std::string& path) const {
   std::ofstream f(path);
   VG_CHECK(f.good(), "benchmark: cannot write " << path);
   f << "object,scene,pose,type,planner,predicted,initial_predicted,outcome,held,reason,status,iterations,"
-       "starts,colliding_starts,colliding_initial,seconds,initial_outcome\n";
+       "starts,colliding_starts,colliding_initial,seconds,initial_outcome,raised_starts\n";
   for (const auto& t : trials) {
     f << csv_field(objects[static_cast<size_t>(t.object)]) << ',' << t.scene << ',' << t.pose << ','
       << grasp_type_name(t.type) << ',' << benchmark_planner_name(t.planner) << ',' << jnum(t.predicted) << ','
@@ -565,7 +572,7 @@ void BenchmarkResult::write_csv(const std::string& path) const {
       << ',' << (t.held() && t.simulated ? 1 : 0) << ',' << csv_field(t.reason) << ',' << to_string(t.status)
       << ',' << t.iterations << ',' << t.starts_run << ',' << t.colliding_starts << ',' << t.colliding_initial
       << ',' << jnum(t.seconds) << ',' << (t.simulated ? grasp_outcome_name(t.initial_outcome) : "not_simulated")
-      << '\n';
+      << ',' << t.raised_starts << '\n';
   }
   VG_CHECK(f.good(), "benchmark: error writing " << path);
 }

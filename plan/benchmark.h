@@ -96,6 +96,7 @@ struct BenchmarkTrial {
   int starts_run = 0;             // starts incl. replacements (heuristic: 1)
   int colliding_starts = 0;       // starts whose optimised preshape collides with the perceived scene
   int colliding_initial = 0;      // starts whose initial θ0 already collides
+  int raised_starts = 0;          // starts whose optimised θ has a higher classifier p than their θ0
   double seconds = 0.0;           // planning time (plan_grasp, or the heuristic sample); excludes
                                   // perception and the encoder (once per scene, in BenchmarkScene)
   bool held() const { return outcome == GraspOutcome::kHeld; }
@@ -118,6 +119,7 @@ struct BenchmarkCell {
   int outcomes[4] = {0, 0, 0, 0}; // by GraspOutcome: held, collision, no_contact, slipped
   int held_when_plan_free = 0;    // held among status success
   int held_at_start = 0;          // simulated trials whose chosen start θ0 was held
+  int starts = 0, raised_starts = 0;  // all starts of the trials, and those whose p rose
   double rate() const { return trials > 0 ? static_cast<double>(held) / trials : 0.0; }
   double mean_predicted() const { return trials > 0 ? predicted_sum / trials : 0.0; }
   void add(const BenchmarkTrial& t);
@@ -152,7 +154,7 @@ struct BenchmarkResult {
   std::string to_json() const;
   // One row per trial: object, scene, pose, type, planner, predicted, initial_predicted, outcome,
   // held, reason, status, iterations, starts, colliding_starts, colliding_initial, seconds,
-  // initial_outcome.
+  // initial_outcome, raised_starts.
   void write_csv(const std::string& path) const;
 };
 

@@ -10,7 +10,7 @@
 
 #include "nn/gmm.h"
 #include "train/dataset_split.h"
-#include "train/resumable_optimizer.h"
+#include "train/optimizer_settings.h"
 #include "train/train_loop.h"
 
 namespace voxgrasp {

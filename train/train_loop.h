@@ -18,7 +18,7 @@
 
 #include "nn/module.h"
 #include "nn/schedule.h"
-#include "train/resumable_optimizer.h"
+#include "train/optimizer_settings.h"
 #include "train/run_folder.h"
 
 namespace voxgrasp {
@@ -42,7 +42,7 @@ class TrainTask {
   virtual std::string kind() const = 0;              // "autoencoder", "classifier", "mdn"
   virtual std::int64_t train_rows() const = 0;       // training examples
   virtual Module<float>& model() = 0;
-  virtual ResumableOptimizer& optimizer() = 0;
+  virtual Optimizer<float>& optimizer() = 0;
   virtual std::string model_config_yaml() const = 0;
   // One optimizer step on training examples `batch` (indices in [0, train_rows())), model in
   // training mode; returns the batch's mean loss.

@@ -13,7 +13,7 @@ AutoencoderTrainer::AutoencoderTrainer(const AutoencoderConfig& config, const Op
   VG_CHECK(config.encoder.grid == set.grid, "train autoencoder: data grids are " << set.grid
                                                 << "³, network.encoder.grid is " << config.encoder.grid);
   ae_ = std::make_unique<VoxelAutoencoder<float>>(config);
-  opt_ = make_resumable_optimizer(optimizer, ae_->parameters());
+  opt_ = make_training_optimizer(optimizer, ae_->parameters());
 }
 
 double AutoencoderTrainer::train_batch(const std::vector<std::int64_t>& batch) {

@@ -24,7 +24,7 @@ class AutoencoderTrainer : public TrainTask {
   std::string kind() const override { return VoxelAutoencoder<float>::kKind; }
   std::int64_t train_rows() const override { return static_cast<std::int64_t>(train_.size()); }
   Module<float>& model() override { return *ae_; }
-  ResumableOptimizer& optimizer() override { return *opt_; }
+  Optimizer<float>& optimizer() override { return *opt_; }
   std::string model_config_yaml() const override { return ae_->config_yaml(); }
   double train_batch(const std::vector<std::int64_t>& batch) override;
   std::vector<std::string> val_columns() const override;
@@ -36,7 +36,7 @@ class AutoencoderTrainer : public TrainTask {
   const ReconstructionSet& set_;
   std::vector<std::int64_t> train_, val_;
   std::unique_ptr<VoxelAutoencoder<float>> ae_;
-  std::unique_ptr<ResumableOptimizer> opt_;
+  std::unique_ptr<Optimizer<float>> opt_;
   Tape<float> tape_;
 };
 

@@ -16,7 +16,7 @@ ClassifierTrainer::ClassifierTrainer(const GraspNetConfig& config, const Optimiz
                                                     << config.encoder.latent << "]");
   net_ = std::make_unique<GraspSuccessNet<float>>(config);
   net_->encoder().copy_state_from(encoder);
-  opt_ = make_resumable_optimizer(optimizer, net_->trainable_parameters());
+  opt_ = make_training_optimizer(optimizer, net_->trainable_parameters());
 }
 
 double ClassifierTrainer::train_batch(const std::vector<std::int64_t>& batch) {

@@ -23,7 +23,7 @@ class ClassifierTrainer : public TrainTask {
   std::string kind() const override { return GraspSuccessNet<float>::kKind; }
   std::int64_t train_rows() const override { return static_cast<std::int64_t>(train_.size()); }
   Module<float>& model() override { return *net_; }
-  ResumableOptimizer& optimizer() override { return *opt_; }
+  Optimizer<float>& optimizer() override { return *opt_; }
   std::string model_config_yaml() const override { return net_->config_yaml(); }
   double train_batch(const std::vector<std::int64_t>& batch) override;
   std::vector<std::string> val_columns() const override;
@@ -36,7 +36,7 @@ class ClassifierTrainer : public TrainTask {
   const Tensor<float>& features_;
   std::vector<std::int64_t> train_, val_;
   std::unique_ptr<GraspSuccessNet<float>> net_;
-  std::unique_ptr<ResumableOptimizer> opt_;
+  std::unique_ptr<Optimizer<float>> opt_;
   Tape<float> tape_;
 };
 

@@ -15,7 +15,7 @@ MdnTrainer::MdnTrainer(const MdnConfig& config, const OptimizerSettings& optimiz
                                              << config.encoder.latent << "]");
   mdn_ = std::make_unique<Mdn<float>>(config);
   mdn_->encoder().copy_state_from(encoder);
-  opt_ = make_resumable_optimizer(optimizer, mdn_->trainable_parameters());
+  opt_ = make_training_optimizer(optimizer, mdn_->trainable_parameters());
 }
 
 double MdnTrainer::train_batch(const std::vector<std::int64_t>& batch) {

@@ -21,7 +21,7 @@ class MdnTrainer : public TrainTask {
   std::string kind() const override { return Mdn<float>::kKind; }
   std::int64_t train_rows() const override { return static_cast<std::int64_t>(train_.size()); }
   Module<float>& model() override { return *mdn_; }
-  ResumableOptimizer& optimizer() override { return *opt_; }
+  Optimizer<float>& optimizer() override { return *opt_; }
   std::string model_config_yaml() const override { return mdn_->config_yaml(); }
   double train_batch(const std::vector<std::int64_t>& batch) override;
   std::vector<std::string> val_columns() const override;
@@ -34,7 +34,7 @@ class MdnTrainer : public TrainTask {
   const Tensor<float>& features_;
   std::vector<std::int64_t> train_, val_;
   std::unique_ptr<Mdn<float>> mdn_;
-  std::unique_ptr<ResumableOptimizer> opt_;
+  std::unique_ptr<Optimizer<float>> opt_;
   Tape<float> tape_;
 };
 

@@ -149,7 +149,7 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   EXPECT_EQ(total, static_cast<int>(r.trials.size()));
   EXPECT_EQ(outcome_total, simulated);
 
-  // CSV: a header and one row per trial, 17 fields each (no reason has a bare comma).
+  // CSV: a header and one row per trial, 18 fields each (no reason has a bare comma).
   const std::string csv = (dir / "benchmark.csv").string();
   r.write_csv(csv);
   std::ifstream f(csv);
