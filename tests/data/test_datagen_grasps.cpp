@@ -4,6 +4,8 @@
 // closing summary by type and outcome over the whole file.
 #include <gtest/gtest.h>
 
+#include "tests/expect_error.h"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -24,15 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <typename Fn>
-void expect_error(Fn fn, const std::string& needle) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected an error containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
-  }
-}
+using test::expect_error;
 
 template <typename T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {

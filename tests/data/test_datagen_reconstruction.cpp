@@ -3,6 +3,8 @@
 // skipped views, and clear errors for mismatched or corrupt files.
 #include <gtest/gtest.h>
 
+#include "tests/expect_error.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -20,15 +22,7 @@ using namespace voxgrasp;
 
 namespace {
 
-template <typename Fn>
-void expect_error(Fn fn, const std::string& needle) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected an error containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
-  }
-}
+using test::expect_error;
 
 class DatagenReconstruction : public ::testing::Test {
  protected:

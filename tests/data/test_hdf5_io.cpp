@@ -2,6 +2,8 @@
 // errors for missing, non-HDF5, truncated files and missing datasets.
 #include <gtest/gtest.h>
 
+#include "tests/expect_error.h"
+
 #include <unistd.h>
 
 #include <cstdint>
@@ -25,16 +27,7 @@ fs::path temp_dir(const std::string& name) {
   return p;
 }
 
-// Expects `fn` to throw voxgrasp::Error whose message contains `needle`.
-template <typename Fn>
-void expect_error(Fn fn, const std::string& needle) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected an error containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
-  }
-}
+using test::expect_error;
 
 // A small file with a [N, 2, 3] float dataset of 5 rows and a [N] uint8 label.
 std::string write_sample(const fs::path& dir) {

@@ -1,6 +1,8 @@
 // data/object_frame and data/perception: the table plane from noisy renders, the object frame of
 // boxes at known yaws, cluster choice, partial/full grids lining up, and clear errors.
 #include <gtest/gtest.h>
+
+#include "tests/expect_error.h"
 #include <omp.h>
 
 #include <cmath>
@@ -26,15 +28,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-template <typename Fn>
-void expect_error(Fn fn, const std::string& needle) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected an error containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
-  }
-}
+using test::expect_error;
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) / kDeg;
