@@ -110,9 +110,9 @@ void run_plan(const PlanArgs& args) {
 void setup_plan(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   auto* cmd = app.add_subcommand("plan", "Plan a grasp from one depth image (MAP inference in the trained networks)");
-  cmd->add_option("--depth", args->depth, "Depth image: 16-bit PNG (mm) or float TIFF/EXR (m)")->required();
-  cmd->add_option("--camera", args->camera, "Camera YAML (ROS camera_info layout)")->required();
-  cmd->add_option("--models", args->models, "Models folder: classifier.h5, mdn.h5, gmm.h5")->required();
+  cmd->add_option("--depth", args->depth, "Depth image: 16-bit PNG (mm) or float TIFF/EXR (m); required");
+  cmd->add_option("--camera", args->camera, "Camera YAML (ROS camera_info layout); required");
+  cmd->add_option("--models", args->models, "Models folder: classifier.h5, mdn.h5, gmm.h5; required");
   cmd->add_option("--prior", args->prior, "Prior: mdn, gmm or uniform")->capture_default_str();
   cmd->add_option("--type", args->type, "Grasp type: side or overhead")->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (plan.json, plan.png)")->capture_default_str();
