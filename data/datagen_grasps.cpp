@@ -15,6 +15,7 @@
 #include "core/random.h"
 #include "data/grasp_dataset.h"
 #include "data/mesh.h"
+#include "data/scene_objects.h"
 
 namespace voxgrasp {
 
@@ -78,20 +79,13 @@ std::string simulator_yaml(const SimulatorOptions& o) {
   return os.str();
 }
 
-struct ObjectData {
-  TriangleMesh mesh;
-  std::unique_ptr<DepthRenderer> renderer;
-  std::unique_ptr<SceneSampler> sampler;
-  SimObject sim;
-};
-
 struct ItemRows {
   GraspSet set;
   bool skipped = false;
   std::string reason;
 };
 
-ItemRows make_item(const GraspJobOptions& o, const ObjectData& obj, const HeuristicPlanner& planner,
+ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, const HeuristicPlanner& planner,
                    const GraspSimulator& sim, std::int64_t g) {
   ItemRows out;
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
@@ -173,24 +167,10 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   }
 
   // Meshes, renderers, samplers and collision meshes of the objects still to do (in parallel, once).
-  std::vector<ObjectData> objects(static_cast<size_t>(num_objects));
   const std::int64_t first_object = summary.total_items > 0 ? summary.start_item / o.views_per_object : 0;
-  {
-    std::vector<std::string> errors(objects.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t m = first_object; m < num_objects; ++m) {
-      try {
-        ObjectData& d = objects[static_cast<size_t>(m)];
-        d.mesh = load_mesh(o.mesh_paths[static_cast<size_t>(m)], o.mesh_scale);
-        d.renderer = std::make_unique<DepthRenderer>(d.mesh, o.render);
-        d.sampler = std::make_unique<SceneSampler>(d.mesh, o.scene);
-        d.sim = make_sim_object(d.mesh);
-      } catch (const std::exception& e) {
-        errors[static_cast<size_t>(m)] = e.what();
-      }
-    }
-    for (const auto& e : errors) VG_CHECK(e.empty(), "datagen grasps: " << e);
-  }
+  const std::vector<SceneObject> objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene,
+                                                              /*with_sim=*/true, first_object, threads,
+                                                              "datagen grasps");
 
   auto status = [&] {
     std::ostringstream os;

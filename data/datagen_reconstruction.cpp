@@ -16,6 +16,7 @@
 #include "core/random.h"
 #include "data/mesh.h"
 #include "data/reconstruction_dataset.h"
+#include "data/scene_objects.h"
 #include "data/voxelize.h"
 
 namespace voxgrasp {
@@ -72,14 +73,8 @@ std::vector<std::string> list_mesh_files(const std::string& folder) {
 namespace {
 
 // Everything needed to make the items of one object; immutable after construction, shared by threads.
-struct ObjectData {
-  TriangleMesh mesh;
-  std::unique_ptr<DepthRenderer> renderer;
-  std::unique_ptr<SceneSampler> sampler;
-};
-
 // Item g, or nothing when perception failed (reason in *skip_reason).
-std::optional<ReconstructionItem> make_item(const ReconstructionJobOptions& o, const ObjectData& obj,
+std::optional<ReconstructionItem> make_item(const ReconstructionJobOptions& o, const SceneObject& obj,
                                             std::int64_t g, std::string* skip_reason) {
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
   const Scene scene = obj.sampler->sample(rng);
@@ -135,23 +130,10 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   }
 
   // Meshes, renderers and samplers of the objects still to do (loaded in parallel, once).
-  std::vector<ObjectData> objects(static_cast<size_t>(num_objects));
   const std::int64_t first_object = summary.total_items > 0 ? summary.start_item / o.views_per_object : 0;
-  {
-    std::vector<std::string> errors(objects.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t m = first_object; m < num_objects; ++m) {
-      try {
-        ObjectData& d = objects[static_cast<size_t>(m)];
-        d.mesh = load_mesh(o.mesh_paths[static_cast<size_t>(m)], o.mesh_scale);
-        d.renderer = std::make_unique<DepthRenderer>(d.mesh, o.render);
-        d.sampler = std::make_unique<SceneSampler>(d.mesh, o.scene);
-      } catch (const std::exception& e) {
-        errors[static_cast<size_t>(m)] = e.what();
-      }
-    }
-    for (const auto& e : errors) VG_CHECK(e.empty(), "datagen reconstruction: " << e);
-  }
+  const std::vector<SceneObject> objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene,
+                                                              /*with_sim=*/false, first_object, threads,
+                                                              "datagen reconstruction");
 
   bool stop = false;
   for (std::int64_t begin = summary.start_item; begin < summary.total_items && !stop; begin += batch) {

@@ -17,6 +17,7 @@
 #include "core/progress.h"
 #include "core/random.h"
 #include "data/mesh.h"
+#include "data/scene_objects.h"
 #include "plan/objective.h"
 #include "plan/plan_from_depth.h"
 
@@ -206,14 +207,6 @@ PriorKind prior_of(BenchmarkPlanner p) {
   VG_FAIL("benchmark: the heuristic planner has no prior");
 }
 
-struct ObjectData {
-  std::string name;
-  TriangleMesh mesh;
-  std::unique_ptr<DepthRenderer> renderer;
-  std::unique_ptr<SceneSampler> sampler;
-  SimObject sim;
-};
-
 // What a scene leaves for its trials.
 struct SceneData {
   Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();       // true pose
@@ -229,7 +222,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Sampling, rendering, noise and perception exactly as datagen grasps (data/datagen_grasps.cpp),
 // then the encoder once.
-void make_scene(const BenchmarkOptions& o, const ObjectData& obj, GraspSuccessNet<float>& classifier,
+void make_scene(const BenchmarkOptions& o, const SceneObject& obj, GraspSuccessNet<float>& classifier,
                 BenchmarkScene* info, SceneData* out) {
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(info->index));
   const Scene scene = obj.sampler->sample(rng);
@@ -277,7 +270,7 @@ constexpr std::uint64_t kHeuristicStream = 0x6865757269737469ULL;  // "heuristi"
 constexpr std::uint64_t kPlannerStream = 0x706c616e6e657273ULL;    // "planners"
 
 BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const HandModel& hand,
-                         const HeuristicPlanner& heuristic, const GraspSimulator& sim, const ObjectData& obj,
+                         const HeuristicPlanner& heuristic, const GraspSimulator& sim, const SceneObject& obj,
                          const SceneData& sd, const BenchmarkScene& info, ThreadModels& models, int plan_threads,
                          HandWorkspace* ws) {
   BenchmarkTrial t;
@@ -374,24 +367,10 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
   res.threads = threads;
   res.parallel = o.parallel;
   const int num_objects = static_cast<int>(o.mesh_paths.size());
-  std::vector<ObjectData> objects(static_cast<size_t>(num_objects));
-  std::vector<std::string> errors(objects.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int m = 0; m < num_objects; ++m) {
-    try {
-      ObjectData& d = objects[static_cast<size_t>(m)];
-      const std::string& path = o.mesh_paths[static_cast<size_t>(m)];
-      d.name = fs::path(path).stem().string();
-      d.mesh = load_mesh(path, o.mesh_scale);
-      d.renderer = std::make_unique<DepthRenderer>(d.mesh, o.render);
-      d.sampler = std::make_unique<SceneSampler>(d.mesh, o.scene);
-      d.sim = make_sim_object(d.mesh);
-    } catch (const std::exception& e) {
-      errors[static_cast<size_t>(m)] = e.what();
-    }
-  }
-  for (const auto& e : errors) VG_CHECK(e.empty(), "benchmark: " << e);
-  for (const auto& d : objects) res.objects.push_back(d.name);
+  const std::vector<SceneObject> objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene,
+                                                              /*with_sim=*/true, 0, threads, "benchmark");
+  for (const std::string& path : o.mesh_paths) res.objects.push_back(fs::path(path).stem().string());
+  std::vector<std::string> errors;
 
   // Scenes (parallel; each thread encodes with its own classifier copy in kTrials mode).
   const int num_scenes = num_objects * o.poses_per_object;
@@ -445,7 +424,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
         errors[static_cast<size_t>(k)] =
             std::string(benchmark_planner_name(o.planners[static_cast<size_t>(key.planner)])) + " planner, " +
             grasp_type_name(o.types[static_cast<size_t>(key.type)]) + " grasp, object " +
-            objects[static_cast<size_t>(info.object)].name + " pose " + std::to_string(info.pose) + ": " + e.what();
+            res.objects[static_cast<size_t>(info.object)] + " pose " + std::to_string(info.pose) + ": " + e.what();
       }
       if (progress) progress->advance();
     }
