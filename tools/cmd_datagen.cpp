@@ -36,9 +36,9 @@ std::vector<std::string> job_meshes(const std::string& folder, int count, std::u
   return write_primitive_set((run_dir / "primitives").string(), count, seed, primitive);
 }
 
-// ---- reconstruction ---------------------------------------------------------------------------
+// ---- what both jobs share ----------------------------------------------------------------------
 
-struct ReconstructionArgs {
+struct DataJobArgs {
   ConfigArgs config;
   std::string out;      // overrides config `out`
   std::string meshes;   // overrides config `objects.meshes`
@@ -46,35 +46,76 @@ struct ReconstructionArgs {
   bool fresh = false;   // overwrite instead of resuming
 };
 
-void run_reconstruction(const ReconstructionArgs& args) {
-  Config cfg = load_config(args.config);
-  ReconstructionJobOptions o;
+// The config keys that name a job's objects, read before the job's own keys.
+struct JobObjects {
+  std::string out, meshes;
+  int primitives = 20;
+  PrimitiveOptions primitive;
+};
+
+// seed, out, objects.* (Options: ReconstructionJobOptions or GraspJobOptions).
+template <typename Options>
+JobObjects read_job_objects(Config& cfg, const std::string& default_out, Options* o) {
   const long long seed = cfg.get<long long>("seed", 1);
   VG_CHECK(seed >= 0, cfg.source() << ": seed must be >= 0 (got " << seed << ")");
-  o.seed = static_cast<std::uint64_t>(seed);
-  const std::string out_cfg = cfg.get<std::string>("out", "runs/datagen/reconstruction.h5");
-  const std::string meshes_cfg = cfg.get<std::string>("objects.meshes", "");
-  o.mesh_scale = cfg.get<double>("objects.scale", 1.0);
-  const int primitives = cfg.get<int>("objects.primitives", 20);
-  const PrimitiveOptions primitive = read_primitive_options(cfg, "objects.primitive");
+  o->seed = static_cast<std::uint64_t>(seed);
+  JobObjects j;
+  j.out = cfg.get<std::string>("out", default_out);
+  j.meshes = cfg.get<std::string>("objects.meshes", "");
+  o->mesh_scale = cfg.get<double>("objects.scale", 1.0);
+  j.primitives = cfg.get<int>("objects.primitives", 20);
+  j.primitive = read_primitive_options(cfg, "objects.primitive");
+  return j;
+}
+
+// scene, noise, render, perception and job.* (resume, max_items, batch_size, threads).
+template <typename Options>
+void read_job_pipeline(Config& cfg, const DataJobArgs& args, Options* o) {
+  o->scene = read_scene_options(cfg, "scene", o->scene);
+  o->noise = read_noise_options(cfg, "noise");
+  o->render = read_render_options(cfg, "render");
+  o->perception = read_perception_options(cfg, "perception");
+  o->resume = cfg.get<bool>("job.resume", true) && !args.fresh;
+  o->max_items = cfg.get<long long>("job.max_items", -1);
+  if (args.max_items >= 0) o->max_items = args.max_items;
+  o->batch_size = cfg.get<int>("job.batch_size", 0);
+  o->threads = cfg.get<int>("job.threads", 0);
+}
+
+// The output path (its folder is created) and the mesh list, once the config is complete.
+template <typename Options>
+void resolve_job_output(const JobObjects& j, const DataJobArgs& args, Options* o) {
+  o->out_path = args.out.empty() ? j.out : args.out;
+  const fs::path run_dir = fs::absolute(o->out_path).parent_path();
+  fs::create_directories(run_dir);
+  o->mesh_paths = job_meshes(args.meshes.empty() ? j.meshes : args.meshes, j.primitives, o->seed, j.primitive, run_dir);
+  o->validate();
+}
+
+CLI::App* add_job_subcommand(CLI::App* datagen, const std::string& name, const std::string& help,
+                             const std::string& default_config, const std::string& max_items_help,
+                             DataJobArgs* args) {
+  auto* cmd = datagen->add_subcommand(name, help);
+  add_config_options(cmd, &args->config, default_config);
+  cmd->add_option("--out,-o", args->out, "Output HDF5 file (overrides config 'out')");
+  cmd->add_option("--meshes", args->meshes,
+                  "Folder of meshes (overrides config 'objects.meshes'; default: generated primitives)");
+  cmd->add_option("--max-items", args->max_items, max_items_help);
+  cmd->add_flag("--fresh", args->fresh, "Start the output afresh instead of resuming it");
+  return cmd;
+}
+
+// ---- reconstruction ---------------------------------------------------------------------------
+
+void run_reconstruction(const DataJobArgs& args) {
+  Config cfg = load_config(args.config);
+  ReconstructionJobOptions o;
+  const JobObjects objects = read_job_objects(cfg, "runs/datagen/reconstruction.h5", &o);
   o.views_per_object = cfg.get<int>("views_per_object", 10);
-  o.scene = read_scene_options(cfg, "scene", o.scene);
-  o.noise = read_noise_options(cfg, "noise");
-  o.render = read_render_options(cfg, "render");
-  o.perception = read_perception_options(cfg, "perception");
-  o.resume = cfg.get<bool>("job.resume", true) && !args.fresh;
-  o.max_items = cfg.get<long long>("job.max_items", -1);
-  if (args.max_items >= 0) o.max_items = args.max_items;
-  o.batch_size = cfg.get<int>("job.batch_size", 0);
-  o.threads = cfg.get<int>("job.threads", 0);
+  read_job_pipeline(cfg, args, &o);
   if (finish_config(args.config, cfg)) return;
   o.config_yaml = cfg.dump_effective();
-
-  o.out_path = args.out.empty() ? out_cfg : args.out;
-  const fs::path run_dir = fs::absolute(o.out_path).parent_path();
-  fs::create_directories(run_dir);
-  o.mesh_paths = job_meshes(args.meshes.empty() ? meshes_cfg : args.meshes, primitives, o.seed, primitive, run_dir);
-  o.validate();
+  resolve_job_output(objects, args, &o);
   std::printf("datagen reconstruction: %zu objects x %d views -> %s\n", o.mesh_paths.size(), o.views_per_object,
               o.out_path.c_str());
   std::fflush(stdout);
@@ -84,53 +125,26 @@ void run_reconstruction(const ReconstructionArgs& args) {
 }
 
 void add_reconstruction(CLI::App* datagen) {
-  auto args = std::make_shared<ReconstructionArgs>();
-  auto* cmd = datagen->add_subcommand(
-      "reconstruction", "Partial-view / full-mesh voxel pairs for the autoencoder (reconstruction.h5)");
-  add_config_options(cmd, &args->config, "configs/datagen/reconstruction.yaml");
-  cmd->add_option("--out,-o", args->out, "Output HDF5 file (overrides config 'out')");
-  cmd->add_option("--meshes", args->meshes,
-                  "Folder of meshes (overrides config 'objects.meshes'; default: generated primitives)");
-  cmd->add_option("--max-items", args->max_items, "Stop after writing this many new rows (resume later)");
-  cmd->add_flag("--fresh", args->fresh, "Start the output afresh instead of resuming it");
+  auto args = std::make_shared<DataJobArgs>();
+  auto* cmd = add_job_subcommand(datagen, "reconstruction",
+                                 "Partial-view / full-mesh voxel pairs for the autoencoder (reconstruction.h5)",
+                                 "configs/datagen/reconstruction.yaml",
+                                 "Stop after writing this many new rows (resume later)", args.get());
   cmd->callback([args] { run_reconstruction(*args); });
 }
 
 // ---- grasps (data/datagen_grasps.h) -------------------------------------------------------------
 
-struct GraspsArgs {
-  ConfigArgs config;
-  std::string out;      // overrides config `out`
-  std::string meshes;   // overrides config `objects.meshes`
-  long long max_items = -1;
-  bool fresh = false;   // overwrite instead of resuming
-};
-
-void run_grasps(const GraspsArgs& args) {
+void run_grasps(const DataJobArgs& args) {
   Config cfg = load_config(args.config);
   GraspJobOptions o;
-  const long long seed = cfg.get<long long>("seed", 1);
-  VG_CHECK(seed >= 0, cfg.source() << ": seed must be >= 0 (got " << seed << ")");
-  o.seed = static_cast<std::uint64_t>(seed);
-  const std::string out_cfg = cfg.get<std::string>("out", "runs/datagen/grasps.h5");
-  const std::string meshes_cfg = cfg.get<std::string>("objects.meshes", "");
-  o.mesh_scale = cfg.get<double>("objects.scale", 1.0);
-  const int primitives = cfg.get<int>("objects.primitives", 20);
-  const PrimitiveOptions primitive = read_primitive_options(cfg, "objects.primitive");
+  const JobObjects objects = read_job_objects(cfg, "runs/datagen/grasps.h5", &o);
   o.views_per_object = cfg.get<int>("views_per_object", 5);
   o.grasps_per_view = cfg.get<int>("grasps_per_view", 20);
   o.overhead_fraction = cfg.get<double>("overhead_fraction", -1.0);
   o.hand_yaml = cfg.get<std::string>("hand", "configs/hands/allegro.yaml");
   const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
-  o.scene = read_scene_options(cfg, "scene", o.scene);
-  o.noise = read_noise_options(cfg, "noise");
-  o.render = read_render_options(cfg, "render");
-  o.perception = read_perception_options(cfg, "perception");
-  o.resume = cfg.get<bool>("job.resume", true) && !args.fresh;
-  o.max_items = cfg.get<long long>("job.max_items", -1);
-  if (args.max_items >= 0) o.max_items = args.max_items;
-  o.batch_size = cfg.get<int>("job.batch_size", 0);
-  o.threads = cfg.get<int>("job.threads", 0);
+  read_job_pipeline(cfg, args, &o);
   if (finish_config(args.config, cfg)) return;
   o.config_yaml = cfg.dump_effective();
   Config sim_cfg = Config::load(sim_yaml);
@@ -138,12 +152,7 @@ void run_grasps(const GraspsArgs& args) {
   sim_cfg.check_all_used();
   auto hand = HandModel::load(o.hand_yaml);
   o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
-
-  o.out_path = args.out.empty() ? out_cfg : args.out;
-  const fs::path run_dir = fs::absolute(o.out_path).parent_path();
-  fs::create_directories(run_dir);
-  o.mesh_paths = job_meshes(args.meshes.empty() ? meshes_cfg : args.meshes, primitives, o.seed, primitive, run_dir);
-  o.validate();
+  resolve_job_output(objects, args, &o);
   std::printf("datagen grasps: %zu objects x %d views x %d grasps -> %s\n", o.mesh_paths.size(), o.views_per_object,
               o.grasps_per_view, o.out_path.c_str());
   std::fflush(stdout);
@@ -153,14 +162,10 @@ void run_grasps(const GraspsArgs& args) {
 }
 
 void add_grasps(CLI::App* datagen) {
-  auto args = std::make_shared<GraspsArgs>();
-  auto* cmd = datagen->add_subcommand("grasps", "Heuristic grasps labelled by the simulator (grasps.h5)");
-  add_config_options(cmd, &args->config, "configs/datagen/grasps.yaml");
-  cmd->add_option("--out,-o", args->out, "Output HDF5 file (overrides config 'out')");
-  cmd->add_option("--meshes", args->meshes,
-                  "Folder of meshes (overrides config 'objects.meshes'; default: generated primitives)");
-  cmd->add_option("--max-items", args->max_items, "Stop after writing this many new views (resume later)");
-  cmd->add_flag("--fresh", args->fresh, "Start the output afresh instead of resuming it");
+  auto args = std::make_shared<DataJobArgs>();
+  auto* cmd = add_job_subcommand(datagen, "grasps", "Heuristic grasps labelled by the simulator (grasps.h5)",
+                                 "configs/datagen/grasps.yaml",
+                                 "Stop after writing this many new views (resume later)", args.get());
   cmd->callback([args] { run_grasps(*args); });
 }
 
