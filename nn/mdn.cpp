@@ -57,15 +57,17 @@ int DiagonalMixture::draw_component(bool upper, Rng& rng, int index) const {
            "mdn mixture: index " << index << " out of range [0, " << means.cols() << ")");
   const double mid = 0.5 * (means.col(index).minCoeff() + means.col(index).maxCoeff());
   std::vector<int> group;
+  for (int k = 0; k < components(); ++k)
+    if ((means(k, index) > mid) == upper) group.push_back(k);
+  const int k = draw_weighted(group, rng);
+  if (k < 0) return upper ? overhead_component(index) : side_component(index);  // all means equal
+  return k;
+}
+
+int DiagonalMixture::draw_weighted(const std::vector<int>& group, Rng& rng) const {
   double total = 0.0;
-  for (int k = 0; k < components(); ++k) {
-    const bool is_upper = means(k, index) > mid;
-    if (is_upper == upper) {
-      group.push_back(k);
-      total += weights[k];
-    }
-  }
-  if (group.empty()) return upper ? overhead_component(index) : side_component(index);  // all means equal
+  for (int k : group) total += weights[k];
+  if (group.empty() || !(total > 0.0)) return -1;
   double u = rng.uniform(0.0, total);
   for (int k : group) {
     u -= weights[k];

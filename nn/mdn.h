@@ -46,6 +46,8 @@ struct DiagonalMixture {
   // the groups split the components at the midpoint of the smallest and largest mean at `index`
   // (with K = 2: overhead_component() / side_component()).
   int draw_component(bool upper, Rng& rng, int index = 2) const;
+  // One of `group` (component indices) drawn by weight; -1 when the group is empty or weighs 0.
+  int draw_weighted(const std::vector<int>& group, Rng& rng) const;
 };
 
 template <typename T>

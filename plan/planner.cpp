@@ -183,6 +183,7 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   };
   GraspBounds box = bounds;
   const int draws = barrier ? opt.start_draws : 1;
+  bool start_collides = false;
   for (int d = 0; d < draws; ++d) {
     const Eigen::VectorXd theta0 = prior.sample(opt.type, rng);
     box = bounds;
@@ -192,13 +193,14 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
       box = intersect(bounds, support);
     }
     r.theta0 = box.clamp(theta0);
-    if (!barrier || !collides(r.theta0)) break;
+    start_collides = barrier && collides(r.theta0);
+    if (!start_collides) break;
   }
   Eigen::VectorXd x = r.theta0;
   const long evals_before = obj.evaluations();
   r.initial_probability = obj.success_probability(r.theta0);
   LbfgsbSummary s;
-  if (barrier && collides(r.theta0)) {
+  if (start_collides) {
     // No collision-free start in start_draws draws: keep θ0 (reported as colliding below).
     s.status = LbfgsbStatus::kInvalidInput;
     s.initial_cost = s.final_cost = obj.evaluate(r.theta0, nullptr);

@@ -173,6 +173,17 @@ void MdnPrior<T>::set_object(const Tensor<T>& features, const Tensor<T>& size) {
     log_scales_ = out.log_scales.value();
   }
   mixture_ = mdn_->mixtures(tape, features, sz).at(0);
+  // Components grouped by where their mean turns the palm normal (overhead: downwards).
+  side_group_.clear();
+  overhead_group_.clear();
+  if (palm_normal_.squaredNorm() > 0.0) {
+    const Eigen::Vector3d n = palm_normal_.normalized();
+    for (int k = 0; k < mixture_.components(); ++k) {
+      const Eigen::VectorXd m = mixture_.means.row(k).transpose();
+      const double down = (rotation_from_rpy(m[3], m[4], m[5]) * n).z();
+      (down < -std::sqrt(0.5) ? overhead_group_ : side_group_).push_back(k);
+    }
+  }
   ready_ = true;
 }
 
@@ -230,32 +241,8 @@ template <typename T>
 Eigen::VectorXd MdnPrior<T>::sample(GraspType type, Rng& rng) const {
   VG_CHECK(ready_, "mdn prior: set_object() was not called");
   const bool overhead = type == GraspType::kOverhead;
-  if (palm_normal_.squaredNorm() > 0.0) {
-    // Components grouped by where their mean turns the palm; one drawn by weight in the group.
-    const Eigen::Vector3d n = palm_normal_.normalized();
-    std::vector<int> group;
-    double total = 0.0;
-    for (int k = 0; k < mixture_.components(); ++k) {
-      const Eigen::VectorXd m = mixture_.means.row(k).transpose();
-      const double down = (rotation_from_rpy(m[3], m[4], m[5]) * n).z();
-      if ((down < -std::sqrt(0.5)) == overhead) {
-        group.push_back(k);
-        total += mixture_.weights[k];
-      }
-    }
-    if (!group.empty() && total > 0.0) {
-      double u = rng.uniform(0.0, total);
-      int pick = group.back();
-      for (int k : group) {
-        u -= mixture_.weights[k];
-        if (u <= 0.0) {
-          pick = k;
-          break;
-        }
-      }
-      return mixture_.sample(pick, rng);
-    }
-  }
+  const int k = mixture_.draw_weighted(overhead ? overhead_group_ : side_group_, rng);
+  if (k >= 0) return mixture_.sample(k, rng);
   return mixture_.sample(mixture_.draw_component(overhead, rng), rng);
 }
 

@@ -131,6 +131,7 @@ class MdnPrior : public GraspPrior<T> {
  private:
   Mdn<T>* mdn_;
   Eigen::Vector3d palm_normal_;
+  std::vector<int> side_group_, overhead_group_;  // by mean palm orientation (set_object)
   Tensor<T> logits_, means_, log_scales_;  // [1, K], [1, K·D], [1, K·D]
   DiagonalMixture mixture_;
   bool ready_ = false;
