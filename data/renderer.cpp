@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 
 #include "core/error.h"
@@ -35,7 +36,7 @@ struct DepthRenderer::Impl {
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
+    if (device) rtcReleaseDevice(device);  // the reference this renderer took on the shared device
   }
 
   void render(const Camera& camera, const Eigen::Isometry3d& world_from_object, DepthImage* depth,
@@ -44,9 +45,32 @@ struct DepthRenderer::Impl {
 
 namespace {
 
-void embree_error(void* user, RTCError code, const char* str) {
-  auto* msg = static_cast<std::string*>(user);
-  if (msg->empty()) *msg = std::string("embree error ") + std::to_string(int(code)) + ": " + (str ? str : "");
+// The first Embree error raised on this thread since the last clear (Embree calls the device's
+// error function on the thread whose API call failed).
+thread_local std::string embree_error_message;
+
+void embree_error(void*, RTCError code, const char* str) {
+  if (embree_error_message.empty())
+    embree_error_message = std::string("embree error ") + std::to_string(int(code)) + ": " + (str ? str : "");
+}
+
+// One Embree device for the process (Embree: "an application typically creates a single device"):
+// a device per renderer exhausted Embree after about a thousand objects in one job. BVH builds use
+// one thread (rendering threads are ours, OpenMP). The device lives until exit; each renderer
+// holds a reference.
+RTCDevice shared_device() {
+  static RTCDevice device = [] {
+    RTCDevice d = rtcNewDevice("threads=1");
+    if (d) rtcSetDeviceErrorFunction(d, embree_error, nullptr);
+    return d;
+  }();
+  return device;
+}
+
+// Serialises BVH builds: the shared device has one build thread, and builds are short.
+std::mutex& build_mutex() {
+  static std::mutex m;
+  return m;
 }
 
 }  // namespace
@@ -64,11 +88,13 @@ DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& opti
   impl_->options = options;
   impl_->name = mesh.name;
   impl_->bounds = mesh.bounds();
-  static thread_local std::string error_message;
-  error_message.clear();
-  impl_->device = rtcNewDevice("threads=1");  // BVH build is small; rendering threads are ours (OpenMP)
-  VG_CHECK(impl_->device != nullptr, "DepthRenderer: cannot create an Embree device");
-  rtcSetDeviceErrorFunction(impl_->device, embree_error, &error_message);
+  embree_error_message.clear();
+  RTCDevice device = shared_device();
+  VG_CHECK(device != nullptr, "DepthRenderer: cannot create an Embree device (error "
+                                  << int(rtcGetDeviceError(nullptr)) << ")");
+  rtcRetainDevice(device);
+  impl_->device = device;
+  std::lock_guard<std::mutex> lock(build_mutex());
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
@@ -77,7 +103,7 @@ DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& opti
                                                          3 * sizeof(float), size_t(nv)));
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                             3 * sizeof(unsigned), mesh.triangles.size()));
-  VG_CHECK(vb && ib, "DepthRenderer: Embree buffer allocation failed for '" << mesh.name << "': " << error_message);
+  VG_CHECK(vb && ib, "DepthRenderer: Embree buffer allocation failed for '" << mesh.name << "': " << embree_error_message);
   for (int i = 0; i < nv; ++i)
     for (int c = 0; c < 3; ++c) vb[3 * i + c] = static_cast<float>(mesh.vertices[i][c]);
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
@@ -87,8 +113,8 @@ DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& opti
   rtcAttachGeometry(impl_->scene, geom);
   rtcReleaseGeometry(geom);
   rtcCommitScene(impl_->scene);
-  VG_CHECK(error_message.empty(), "DepthRenderer: building the BVH of '" << mesh.name << "' failed: " << error_message);
-  rtcSetDeviceErrorFunction(impl_->device, nullptr, nullptr);
+  VG_CHECK(embree_error_message.empty(),
+           "DepthRenderer: building the BVH of '" << mesh.name << "' failed: " << embree_error_message);
 }
 
 DepthRenderer::~DepthRenderer() = default;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include "core/error.h"
 #include "data/camera.h"
@@ -298,4 +300,27 @@ TEST(Renderer, PacketsAndSingleRaysAgree) {
   for (size_t i = 0; i < ra.depth.depth.size(); ++i) diff += std::abs(ra.depth.depth[i] - rb.depth.depth[i]) > 1e-6f;
   EXPECT_EQ(diff, 0);
   EXPECT_EQ(ra.labels, rb.labels);
+}
+
+// A job keeps one renderer per object alive (data/scene_objects.h). With an Embree device per
+// renderer, about a thousand objects exhausted Embree ("cannot create an Embree device"); the
+// renderers now share one device. 3,000 renderers built on 2 threads, all alive, each still draws
+// its own box.
+TEST(Renderer, ThousandsOfRenderersBuiltInParallelShareOneDevice) {
+  const int n = 3000;
+  std::vector<std::unique_ptr<DepthRenderer>> renderers(n);
+#pragma omp parallel for num_threads(2) schedule(dynamic, 16)
+  for (int i = 0; i < n; ++i) {
+    const double side = 0.04 + 0.00002 * i;  // 4 cm .. 10 cm
+    renderers[static_cast<size_t>(i)] =
+        std::make_unique<DepthRenderer>(make_box(Eigen::Vector3d(side, side, side), 1));
+  }
+  const Camera cam = make_camera(Eigen::Vector3d(0, 0.001, 1.0), Eigen::Vector3d::Zero());
+  for (int i : {0, 1234, n - 1}) {
+    const double side = 0.04 + 0.00002 * i;
+    Eigen::Isometry3d w = Eigen::Isometry3d::Identity();
+    w.translation() = Eigen::Vector3d(0, 0, side / 2);
+    const DepthImage d = renderers[static_cast<size_t>(i)]->render(cam, w);
+    EXPECT_NEAR(d.at(256, 212), 1.0 - side, 1e-4) << "renderer " << i;
+  }
 }
