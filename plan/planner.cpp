@@ -199,6 +199,7 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   Eigen::VectorXd x = r.theta0;
   const long evals_before = obj.evaluations();
   r.initial_probability = obj.success_probability(r.theta0);
+  r.initial_prior_log_density = prior.log_density(r.theta0);
   LbfgsbSummary s;
   if (start_collides) {
     // No collision-free start in start_draws draws: keep θ0 (reported as colliding below).
@@ -308,6 +309,7 @@ PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, Grasp
     sum.message = "no start gave a finite cost";
   } else {
     const PlanStart& r = sum.starts[static_cast<size_t>(best)];
+    sum.chosen = best;
     sum.status = best_free ? PlanStatus::kSuccess : PlanStatus::kCollision;
     sum.theta = r.theta;
     sum.initial_theta = r.theta0;

@@ -113,7 +113,7 @@ struct PlanStart {
   Eigen::VectorXd theta0, theta;  // initial (projected into the bounds) and optimised, [D]
   double initial_probability = 0.0, probability = 0.0;
   double initial_cost = 0.0, cost = 0.0;
-  double prior_log_density = 0.0;  // at theta
+  double initial_prior_log_density = 0.0, prior_log_density = 0.0;  // log p(θ | z) at theta0, theta
   int iterations = 0, evaluations = 0;
   LbfgsbStatus status = LbfgsbStatus::kInvalidInput;
   HandCollision collision;         // of theta's preshape (none when not checked)
@@ -144,6 +144,7 @@ struct PlanSummary {
   double seconds = 0.0;
   GraspBounds bounds;               // the planning box (before the uniform prior's narrowing)
   std::vector<PlanStart> starts;    // every start, in start order
+  int chosen = -1;                  // index into starts of the kept start (-1: failed)
   std::string message;
 
   explicit operator bool() const { return status == PlanStatus::kSuccess; }

@@ -12,7 +12,8 @@
 // running, the training meshes recorded in the models' run folders (DIR/<model>/config.yaml
 // `data:` → its folder's `primitives/`, where `datagen` writes generated objects) are compared
 // with the benchmark's: the same folder or a byte-identical mesh is an error.
-// Writes OUT/benchmark.csv (one row per trial), OUT/benchmark.json (the tables) and
+// Writes OUT/benchmark.csv (one row per trial), OUT/starts.csv (one row per planner start: p and
+// log prior before and after L-BFGS-B, θ0 and θ), OUT/benchmark.json (the tables) and
 // OUT/config.yaml (the effective config); prints the tables (or, with --json, the JSON).
 #include <CLI/CLI.hpp>
 
@@ -196,7 +197,9 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   const BenchmarkResult r = run_benchmark(o);
   const std::string csv = (fs::path(out) / "benchmark.csv").string();
   const std::string json_path = (fs::path(out) / "benchmark.json").string();
+  const std::string starts_csv = (fs::path(out) / "starts.csv").string();
   r.write_csv(csv);
+  r.write_starts_csv(starts_csv);
   const std::string json = r.to_json();
   {
     std::ofstream f(json_path);
@@ -207,7 +210,7 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
     std::printf("%s\n", json.c_str());
   } else {
     std::printf("%s", r.table_text().c_str());
-    std::printf("wrote %s, %s\n", csv.c_str(), json_path.c_str());
+    std::printf("wrote %s, %s, %s\n", csv.c_str(), starts_csv.c_str(), json_path.c_str());
   }
 }
 

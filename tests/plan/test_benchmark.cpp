@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
@@ -162,6 +163,44 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
     EXPECT_TRUE(line.find(",side,") != std::string::npos || line.find(",overhead,") != std::string::npos) << line;
   }
   EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
+
+  // Starts CSV: one row per start of every planned trial; its raised column sums to the trials'
+  // raised_starts, each successful plan has exactly one chosen start, and that start's p is the plan's.
+  const std::string starts_csv = (dir / "starts.csv").string();
+  r.write_starts_csv(starts_csv);
+  std::ifstream sf(starts_csv);
+  ASSERT_TRUE(std::getline(sf, line));
+  EXPECT_EQ(line.rfind("object,scene,pose,type,planner,start,initial_predicted,predicted,raised,", 0), 0u) << line;
+  EXPECT_NE(line.find(",theta0_0,"), std::string::npos) << line;
+  EXPECT_NE(line.find(",theta_13"), std::string::npos) << line;
+  int start_rows = 0, raised_rows = 0, chosen_rows = 0;
+  while (std::getline(sf, line)) {
+    std::vector<std::string> v;
+    std::stringstream ls(line);
+    for (std::string field; std::getline(ls, field, ',');) v.push_back(field);
+    ASSERT_EQ(v.size(), 17u + 28u) << line;
+    ++start_rows;
+    raised_rows += std::stoi(v[8]);
+    chosen_rows += std::stoi(v[16]);
+    EXPECT_EQ(v[8] == "1", std::stod(v[7]) > std::stod(v[6])) << line;
+  }
+  int expected_starts = 0, expected_raised = 0, planned = 0;
+  for (const BenchmarkTrial& t : r.trials) {
+    expected_starts += static_cast<int>(t.starts.size());
+    expected_raised += t.raised_starts;
+    if (t.planner != BenchmarkPlanner::kHeuristic) {
+      EXPECT_EQ(static_cast<int>(t.starts.size()), t.starts_run);
+      if (t.status != PlanStatus::kFailed) ++planned;
+      for (const BenchmarkStart& st : t.starts)
+        if (st.chosen) EXPECT_DOUBLE_EQ(st.predicted, t.predicted);
+    } else {
+      EXPECT_TRUE(t.starts.empty());
+    }
+  }
+  EXPECT_GT(expected_starts, 0);
+  EXPECT_EQ(start_rows, expected_starts);
+  EXPECT_EQ(raised_rows, expected_raised);
+  EXPECT_EQ(chosen_rows, planned);
 
   // JSON and text carry both tables, every planner and the "all" row.
   const std::string json = r.to_json();
