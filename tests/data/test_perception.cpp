@@ -5,6 +5,7 @@
 #include "tests/expect_error.h"
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -320,6 +321,37 @@ StressScene stress_scene(std::uint64_t index) {
 }
 
 }  // namespace
+
+// A round object meets the table where the camera cannot see: the lowest visible point of a sphere
+// seen from 35-59° above the table is centimetres up. With the default resting tolerance (1 cm)
+// its box floats above the table; with frame.resting_tolerance 0.1 the box starts at the table and
+// holds the whole sphere (docs/perception.md, "Object frame").
+TEST(Perception, RoundObjectsBoxFloatsByDefaultAndReachesTheTableWithAWiderTolerance) {
+  const double r = 0.05;
+  DepthRenderer renderer(make_sphere(r, 96, 48));
+  for (int t = 0; t < 3; ++t) {
+    const Camera cam = camera_at(Eigen::Vector3d(0, 0, r), 0.6, 35 + 12 * t, 30 + 100 * t);
+    Eigen::Isometry3d world_from_sphere = Eigen::Isometry3d::Identity();
+    world_from_sphere.translation() = Eigen::Vector3d(0, 0, r);
+    const DepthImage depth = noisy_render(renderer, cam, world_from_sphere, 40 + t);
+    const PerceptionResult floating = perceive(depth, cam, {});
+    EXPECT_FALSE(floating.frame.resting);
+    EXPECT_LT(floating.size.z(), 2 * r - 0.01);
+    PerceptionOptions wide;
+    wide.frame.resting_tolerance = 0.1;
+    const PerceptionResult p = perceive(depth, cam, wide);
+    SCOPED_TRACE("elevation " + std::to_string(35 + 12 * t) + "°, " + p.str());
+    const Eigen::Isometry3d world_from_object = p.world_from_object(cam);
+    double lowest_visible = 1e9;
+    for (const Eigen::Vector3d& q : p.object_points) lowest_visible = std::min(lowest_visible, p.table.height(q));
+    EXPECT_GT(lowest_visible, 0.01) << "the camera sees the contact: the case is not exercised";
+    EXPECT_TRUE(p.frame.resting);
+    EXPECT_NEAR(p.size.z(), 2 * r, 0.006);
+    // The box bottom lies on the table, and the true sphere's bottom is inside the box.
+    const Eigen::Vector3d bottom = world_from_object * Eigen::Vector3d(0, 0, -0.5 * p.size.z());
+    EXPECT_NEAR(bottom.z(), 0.0, 0.004);
+  }
+}
 
 TEST(Perception, ParallelCallsMatchSerialAndPclMatchesTheGrid) {
   // Every plane x cluster method on varied noisy renders, first one by one, then all at once on
