@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -96,6 +97,17 @@ void BenchmarkCell::add(const BenchmarkTrial& t) {
   raised_starts += t.raised_starts;
 }
 
+void BenchmarkCell::rate_interval(double* lo, double* hi) const {
+  *lo = *hi = 0.0;
+  if (trials <= 0) return;
+  const double z = 1.959963984540054, n = trials, p = rate();
+  const double denom = 1.0 + z * z / n;
+  const double centre = (p + z * z / (2.0 * n)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denom;
+  *lo = std::max(0.0, centre - half);
+  *hi = std::min(1.0, centre + half);
+}
+
 int BenchmarkResult::skipped_scenes() const {
   int n = 0;
   for (const auto& s : scenes) n += s.perceived ? 0 : 1;
@@ -115,6 +127,53 @@ BenchmarkCell BenchmarkResult::planner_cell(BenchmarkPlanner planner) const {
   for (const auto& t : trials)
     if (t.planner == planner) c.add(t);
   return c;
+}
+
+BenchmarkRatio BenchmarkResult::success_ratio(BenchmarkPlanner planner, BenchmarkPlanner baseline, GraspType type,
+                                              int resamples, std::uint64_t seed) const {
+  VG_CHECK(resamples >= 0, "benchmark: resamples is " << resamples << ", expected >= 0");
+  // Per scene: held by planner, held by baseline (-1: no trial).
+  std::vector<std::array<int, 2>> per_scene(scenes.size(), {-1, -1});
+  for (const auto& t : trials) {
+    if (t.type != type || t.scene < 0 || t.scene >= static_cast<int>(scenes.size())) continue;
+    if (t.planner == planner) per_scene[static_cast<size_t>(t.scene)][0] = t.held() ? 1 : 0;
+    if (t.planner == baseline) per_scene[static_cast<size_t>(t.scene)][1] = t.held() ? 1 : 0;
+  }
+  std::vector<std::array<int, 2>> paired;
+  for (const auto& s : per_scene)
+    if (s[0] >= 0 && s[1] >= 0) paired.push_back(s);
+  BenchmarkRatio r;
+  r.scenes = static_cast<int>(paired.size());
+  int a = 0, b = 0;
+  for (const auto& s : paired) {
+    a += s[0];
+    b += s[1];
+  }
+  if (b == 0) return r;
+  r.defined = true;
+  r.ratio = static_cast<double>(a) / b;
+  Rng rng(seed);
+  std::vector<double> ratios;
+  ratios.reserve(static_cast<size_t>(resamples));
+  const auto n = static_cast<std::int64_t>(paired.size());
+  for (int k = 0; k < resamples; ++k) {
+    int ra = 0, rb = 0;
+    for (std::int64_t i = 0; i < n; ++i) {
+      const auto& s = paired[static_cast<size_t>(rng.integer(0, n - 1))];
+      ra += s[0];
+      rb += s[1];
+    }
+    if (rb > 0) ratios.push_back(static_cast<double>(ra) / rb);
+  }
+  r.resamples = static_cast<int>(ratios.size());
+  r.lo = r.hi = r.ratio;
+  if (!ratios.empty()) {
+    std::sort(ratios.begin(), ratios.end());
+    auto at = [&](double q) { return ratios[static_cast<size_t>(std::floor(q * static_cast<double>(ratios.size() - 1)))]; };
+    r.lo = at(0.025);
+    r.hi = at(0.975);
+  }
+  return r;
 }
 
 BenchmarkTiming BenchmarkResult::timing(BenchmarkPlanner planner) const {
@@ -178,7 +237,10 @@ void scene_medians(const std::vector<BenchmarkScene>& scenes, double* perception
 
 std::string cell_json(const BenchmarkCell& c) {
   std::ostringstream os;
+  double lo = 0.0, hi = 0.0;
+  c.rate_interval(&lo, &hi);
   os << "{\"trials\": " << c.trials << ", \"held\": " << c.held << ", \"rate\": " << jnum(c.rate())
+     << ", \"rate_ci95\": [" << jnum(lo) << ", " << jnum(hi) << "]"
      << ", \"mean_predicted\": " << jnum(c.mean_predicted()) << ", \"status\": {\"success\": " << c.status[0]
      << ", \"collision\": " << c.status[1] << ", \"failed\": " << c.status[2] << "}, \"outcomes\": {";
   for (int k = 0; k < 4; ++k)
@@ -481,6 +543,27 @@ std::string BenchmarkResult::table_text() const {
       }
       os << "\n";
     }
+    os << std::left << std::setw(static_cast<int>(name_w) + 2) << "  95% (Wilson)";
+    for (BenchmarkPlanner p : planners) {
+      double lo = 0.0, hi = 0.0;
+      cell(all, p, type).rate_interval(&lo, &hi);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f-%.2f", lo, hi);
+      os << std::left << std::setw(col_w) << buf;
+    }
+    os << "\n";
+    if (std::find(planners.begin(), planners.end(), BenchmarkPlanner::kHeuristic) != planners.end()) {
+      os << "success ratio to the heuristic (paired bootstrap over scenes, 95%):";
+      for (BenchmarkPlanner p : planners) {
+        if (p == BenchmarkPlanner::kHeuristic) continue;
+        const BenchmarkRatio r = success_ratio(p, BenchmarkPlanner::kHeuristic, type);
+        char buf[96];
+        if (r.defined) std::snprintf(buf, sizeof buf, " %s %.2f (%.2f-%.2f)", benchmark_planner_name(p), r.ratio, r.lo, r.hi);
+        else std::snprintf(buf, sizeof buf, " %s - (the heuristic never held)", benchmark_planner_name(p));
+        os << buf;
+      }
+      os << "\n";
+    }
   }
   os << "\nper planner (both types): planning time (perception and encoder excluded), plan status, "
         "simulated outcome\n";
@@ -544,7 +627,29 @@ std::string BenchmarkResult::to_json() const {
     }
     os << "}";
   }
-  os << "}, \"planners\": {";
+  os << "}";
+  // Success ratios to the heuristic (paired bootstrap), when it ran.
+  if (std::find(planners.begin(), planners.end(), BenchmarkPlanner::kHeuristic) != planners.end()) {
+    os << ", \"ratio_to_heuristic\": {";
+    for (size_t ti = 0; ti < types.size(); ++ti) {
+      os << (ti ? ", " : "") << jstr(grasp_type_name(types[ti])) << ": {";
+      bool first = true;
+      for (BenchmarkPlanner p : planners) {
+        if (p == BenchmarkPlanner::kHeuristic) continue;
+        const BenchmarkRatio r = success_ratio(p, BenchmarkPlanner::kHeuristic, types[ti]);
+        os << (first ? "" : ", ") << jstr(benchmark_planner_name(p)) << ": ";
+        first = false;
+        if (r.defined)
+          os << "{\"ratio\": " << jnum(r.ratio) << ", \"ci95\": [" << jnum(r.lo) << ", " << jnum(r.hi)
+             << "], \"scenes\": " << r.scenes << ", \"resamples\": " << r.resamples << "}";
+        else
+          os << "null";
+      }
+      os << "}";
+    }
+    os << "}";
+  }
+  os << ", \"planners\": {";
   for (size_t pi = 0; pi < planners.size(); ++pi) {
     const BenchmarkTiming tm = timing(planners[pi]);
     os << (pi ? ", " : "") << jstr(benchmark_planner_name(planners[pi])) << ": {\"time_s\": {\"median\": "

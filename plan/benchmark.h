@@ -135,8 +135,21 @@ struct BenchmarkCell {
   int held_at_start = 0;          // simulated trials whose chosen start θ0 was held
   int starts = 0, raised_starts = 0;  // all starts of the trials, and those whose p rose
   double rate() const { return trials > 0 ? static_cast<double>(held) / trials : 0.0; }
+  // 95% Wilson score interval of the success rate (both 0 without trials).
+  void rate_interval(double* lo, double* hi) const;
   double mean_predicted() const { return trials > 0 ? predicted_sum / trials : 0.0; }
   void add(const BenchmarkTrial& t);
+};
+
+// How many times as often `planner` held as `baseline` on the same scenes of one grasp type,
+// with a 95% percentile interval from a paired bootstrap over scenes (each resample draws scenes
+// with replacement and keeps both planners' trials of a drawn scene together).
+struct BenchmarkRatio {
+  bool defined = false;   // false when the baseline never held (no ratio)
+  double ratio = 0.0;     // held(planner) / held(baseline) over all the scenes
+  double lo = 0.0, hi = 0.0;
+  int scenes = 0;         // scenes with a trial of both
+  int resamples = 0;      // bootstrap resamples with a defined ratio
 };
 
 struct BenchmarkTiming {
@@ -160,9 +173,14 @@ struct BenchmarkResult {
   // Every trial of one planner (both types).
   BenchmarkCell planner_cell(BenchmarkPlanner planner) const;
   BenchmarkTiming timing(BenchmarkPlanner planner) const;
+  // Paired bootstrap (`resamples` draws, Rng(seed): deterministic) of held(planner) / held(baseline).
+  BenchmarkRatio success_ratio(BenchmarkPlanner planner, BenchmarkPlanner baseline, GraspType type,
+                               int resamples = 2000, std::uint64_t seed = 1) const;
 
   // The tables as text: per grasp type, rows objects + "all", columns planners, each cell
-  // "rate [mean predicted p]"; then time and plan status / outcome counts per planner.
+  // "rate [mean predicted p]", then the all row's 95% intervals and, when the heuristic is among the
+  // planners, each planner's success ratio to it; then time and plan status / outcome counts per
+  // planner.
   std::string table_text() const;
   // The same as one JSON object.
   std::string to_json() const;

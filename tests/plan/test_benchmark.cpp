@@ -263,3 +263,71 @@ TEST(Benchmark, BadInputGivesOneClearError) {
   expect_error([&] { run_benchmark(bad_mesh); }, "missing.obj");
   fs::remove_all(dir);
 }
+
+// The all row's 95% Wilson intervals and the paired bootstrap of success ratios, on a result built
+// by hand: 40 scenes, the heuristic holds in scenes 0..9, the MDN in scenes 0..19 (twice as often,
+// always in the scenes where the heuristic held too).
+TEST(Benchmark, WilsonIntervalsAndPairedBootstrapRatios) {
+  BenchmarkCell c;
+  c.trials = 10;
+  c.held = 5;
+  double lo = 0, hi = 0;
+  c.rate_interval(&lo, &hi);
+  EXPECT_NEAR(lo, 0.2366, 1e-4);  // Wilson 95% for 5 of 10
+  EXPECT_NEAR(hi, 0.7634, 1e-4);
+  c.held = 0;
+  c.rate_interval(&lo, &hi);
+  EXPECT_DOUBLE_EQ(lo, 0.0);
+  EXPECT_NEAR(hi, 0.2775, 1e-4);
+  c.held = 10;
+  c.rate_interval(&lo, &hi);
+  EXPECT_NEAR(lo, 0.7225, 1e-4);
+  EXPECT_DOUBLE_EQ(hi, 1.0);
+  BenchmarkCell empty;
+  empty.rate_interval(&lo, &hi);
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 0.0);
+
+  BenchmarkResult r;
+  r.objects = {"a"};
+  r.planners = {BenchmarkPlanner::kHeuristic, BenchmarkPlanner::kMdn};
+  r.types = {GraspType::kSide};
+  const int n = 40;
+  r.scenes.resize(n);
+  for (int g = 0; g < n; ++g) {
+    r.scenes[static_cast<size_t>(g)].index = g;
+    r.scenes[static_cast<size_t>(g)].perceived = true;
+    for (BenchmarkPlanner p : r.planners) {
+      BenchmarkTrial t;
+      t.scene = g;
+      t.planner = p;
+      t.simulated = true;
+      t.outcome = (p == BenchmarkPlanner::kHeuristic ? g < 10 : g < 20) ? GraspOutcome::kHeld : GraspOutcome::kSlipped;
+      r.trials.push_back(t);
+    }
+  }
+  const BenchmarkRatio q = r.success_ratio(BenchmarkPlanner::kMdn, BenchmarkPlanner::kHeuristic, GraspType::kSide);
+  ASSERT_TRUE(q.defined);
+  EXPECT_EQ(q.scenes, n);
+  EXPECT_DOUBLE_EQ(q.ratio, 2.0);
+  // Paired: a drawn scene where the heuristic held, the MDN held too, so every resample's ratio is
+  // at least 1; the interval holds the point estimate and is the same for the same seed.
+  EXPECT_GE(q.lo, 1.0);
+  EXPECT_LE(q.lo, 2.0);
+  EXPECT_GE(q.hi, 2.0);
+  EXPECT_GT(q.hi, q.lo);
+  EXPECT_GT(q.resamples, 1900);
+  const BenchmarkRatio again = r.success_ratio(BenchmarkPlanner::kMdn, BenchmarkPlanner::kHeuristic, GraspType::kSide);
+  EXPECT_EQ(again.lo, q.lo);
+  EXPECT_EQ(again.hi, q.hi);
+  // The other way round, and a baseline that never held.
+  EXPECT_DOUBLE_EQ(r.success_ratio(BenchmarkPlanner::kHeuristic, BenchmarkPlanner::kMdn, GraspType::kSide).ratio, 0.5);
+  for (auto& t : r.trials)
+    if (t.planner == BenchmarkPlanner::kHeuristic) t.outcome = GraspOutcome::kSlipped;
+  EXPECT_FALSE(r.success_ratio(BenchmarkPlanner::kMdn, BenchmarkPlanner::kHeuristic, GraspType::kSide).defined);
+  // Text and JSON carry both.
+  const std::string text = r.table_text();
+  EXPECT_NE(text.find("95% (Wilson)"), std::string::npos) << text;
+  EXPECT_NE(text.find("the heuristic never held"), std::string::npos) << text;
+  EXPECT_NE(r.to_json().find("\"ratio_to_heuristic\": {\"side\": {\"mdn\": null}}"), std::string::npos) << r.to_json();
+}
