@@ -376,23 +376,9 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     t.initial_predicted = s.initial_probability;
     t.iterations = s.iterations;
     t.starts_run = s.starts_run;
-    for (size_t i = 0; i < s.starts.size(); ++i) {
-      const PlanStart& st = s.starts[i];
-      BenchmarkStart b;
-      b.index = st.index;
-      b.initial_predicted = st.initial_probability;
-      b.predicted = st.probability;
-      b.initial_log_prior = st.initial_prior_log_density;
-      b.log_prior = st.prior_log_density;
-      b.initial_cost = st.initial_cost;
-      b.cost = st.cost;
-      b.iterations = st.iterations;
-      b.status = st.status;
-      b.collides = static_cast<bool>(st.collision);
-      b.chosen = static_cast<int>(i) == s.chosen;
-      b.theta0 = st.theta0;
-      b.theta = st.theta;
-      t.starts.push_back(std::move(b));
+    t.starts = s.starts;
+    t.chosen_start = s.chosen;
+    for (const PlanStart& st : s.starts) {
       if (st.collision) ++t.colliding_starts;
       if (st.probability > st.initial_probability) ++t.raised_starts;
       if (st.theta0.size() > 0 && sd.perceived->collision(hand, st.theta0, po.collision_tolerance, ws))
@@ -682,7 +668,7 @@ void BenchmarkResult::write_starts_csv(const std::string& path) const {
   VG_CHECK(f.good(), "benchmark: cannot write " << path);
   long dims = 0;
   for (const auto& t : trials)
-    for (const auto& st : t.starts) dims = std::max(dims, static_cast<long>(st.theta.size()));
+    for (const PlanStart& st : t.starts) dims = std::max(dims, static_cast<long>(st.theta.size()));
   f << "object,scene,pose,type,planner,start,initial_predicted,predicted,raised,initial_log_prior,log_prior,"
        "initial_cost,cost,iterations,lbfgsb_status,collides,chosen";
   for (const char* name : {"theta0_", "theta_"})
@@ -692,13 +678,15 @@ void BenchmarkResult::write_starts_csv(const std::string& path) const {
     for (long d = 0; d < dims; ++d) f << ',' << (d < v.size() ? jnum(v[d]) : std::string());
   };
   for (const auto& t : trials)
-    for (const auto& st : t.starts) {
+    for (size_t i = 0; i < t.starts.size(); ++i) {
+      const PlanStart& st = t.starts[i];
       f << csv_field(objects[static_cast<size_t>(t.object)]) << ',' << t.scene << ',' << t.pose << ','
         << grasp_type_name(t.type) << ',' << benchmark_planner_name(t.planner) << ',' << st.index << ','
-        << jnum(st.initial_predicted) << ',' << jnum(st.predicted) << ','
-        << (st.predicted > st.initial_predicted ? 1 : 0) << ',' << jnum(st.initial_log_prior) << ','
-        << jnum(st.log_prior) << ',' << jnum(st.initial_cost) << ',' << jnum(st.cost) << ',' << st.iterations
-        << ',' << to_string(st.status) << ',' << (st.collides ? 1 : 0) << ',' << (st.chosen ? 1 : 0);
+        << jnum(st.initial_probability) << ',' << jnum(st.probability) << ','
+        << (st.probability > st.initial_probability ? 1 : 0) << ',' << jnum(st.initial_prior_log_density) << ','
+        << jnum(st.prior_log_density) << ',' << jnum(st.initial_cost) << ',' << jnum(st.cost) << ','
+        << st.iterations << ',' << to_string(st.status) << ',' << (st.collision ? 1 : 0) << ','
+        << (static_cast<int>(i) == t.chosen_start ? 1 : 0);
       put_vector(st.theta0);
       put_vector(st.theta);
       f << '\n';

@@ -76,19 +76,6 @@ struct BenchmarkOptions {
   void validate() const;  // throws "benchmark: ..."
 };
 
-// One start of a plan (plan/planner.h PlanStart, reduced): where it began and where L-BFGS-B left it.
-struct BenchmarkStart {
-  int index = 0;                             // start number (replacements follow the first starts)
-  double initial_predicted = 0.0, predicted = 0.0;        // classifier p at θ0 and θ
-  double initial_log_prior = 0.0, log_prior = 0.0;        // log p(θ | z) at θ0 and θ
-  double initial_cost = 0.0, cost = 0.0;                  // −log p − λ log prior
-  int iterations = 0;
-  LbfgsbStatus status = LbfgsbStatus::kInvalidInput;
-  bool collides = false;                     // θ's preshape penetrates the perceived scene
-  bool chosen = false;                       // the start the plan kept
-  Eigen::VectorXd theta0, theta;             // [D], object frame
-};
-
 // One planned and simulated grasp.
 struct BenchmarkTrial {
   int object = 0;                 // index into BenchmarkResult::objects
@@ -110,7 +97,8 @@ struct BenchmarkTrial {
   int colliding_starts = 0;       // starts whose optimised preshape collides with the perceived scene
   int colliding_initial = 0;      // starts whose initial θ0 already collides
   int raised_starts = 0;          // starts whose optimised θ has a higher classifier p than their θ0
-  std::vector<BenchmarkStart> starts;  // every start of the plan, in start order (heuristic: none)
+  std::vector<PlanStart> starts;  // every start of the plan, in start order (heuristic: none)
+  int chosen_start = -1;          // index into starts of the one the plan kept (-1: none)
   double seconds = 0.0;           // planning time (plan_grasp, or the heuristic sample); excludes
                                   // perception and the encoder (once per scene, in BenchmarkScene)
   bool held() const { return outcome == GraspOutcome::kHeld; }

@@ -191,8 +191,8 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
     if (t.planner != BenchmarkPlanner::kHeuristic) {
       EXPECT_EQ(static_cast<int>(t.starts.size()), t.starts_run);
       if (t.status != PlanStatus::kFailed) ++planned;
-      for (const BenchmarkStart& st : t.starts)
-        if (st.chosen) EXPECT_DOUBLE_EQ(st.predicted, t.predicted);
+      if (t.chosen_start >= 0)
+        EXPECT_DOUBLE_EQ(t.starts[static_cast<size_t>(t.chosen_start)].probability, t.predicted);
     } else {
       EXPECT_TRUE(t.starts.empty());
     }
