@@ -43,6 +43,7 @@ plan:                          # as `voxgrasp plan` (plan/planner.h)
   start_draws: 20              # starts drawn until collision-free, at most this often
   collision_geometry: box      # box (the perceived box, covers the unseen side) | voxels (partial grid)
   table_clearance: 0.005       # metres every hand shape keeps above the perceived table
+  box_margin: 0.0              # metres the perceived box grows on its sides and top (docs/planning_benchmark.md)
   collision_tolerance: 0.002   # metres of penetration of the perceived geometry tolerated
   max_iterations: 100          # L-BFGS-B
   uniform:

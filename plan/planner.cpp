@@ -127,6 +127,10 @@ bool PerceivedSceneOptions::IsValid(std::string* why) const {
     if (why) *why = "planner: table_clearance is " + std::to_string(table_clearance) + ", expected >= 0";
     return false;
   }
+  if (!(box_margin >= 0.0)) {
+    if (why) *why = "planner: box_margin is " + std::to_string(box_margin) + ", expected >= 0";
+    return false;
+  }
   return true;
 }
 
@@ -140,8 +144,15 @@ PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& s
            "perceived scene: table normal has norm " << table.normal.norm() << ", expected 1");
   VG_CHECK(size.allFinite() && (size.array() > 0).all(),
            "perceived scene: object size " << size.transpose() << " must be positive");
-  TriangleMesh mesh = options.geometry == PerceivedGeometry::kBox ? make_box(size, 1)
-                                                          : voxel_surface(voxels, VoxelMapping::from_size(size));
+  TriangleMesh mesh;
+  if (options.geometry == PerceivedGeometry::kBox) {
+    const double m = options.box_margin;
+    Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+    up.translation().z() = 0.5 * m;  // bottom face stays at −size.z / 2
+    mesh = transform_mesh(make_box(size + Eigen::Vector3d(2 * m, 2 * m, m), 1), up);
+  } else {
+    mesh = voxel_surface(voxels, VoxelMapping::from_size(size));
+  }
   if (mesh.num_triangles() > 0) mesh_ = std::make_shared<const CollisionMesh>(mesh);
 }
 

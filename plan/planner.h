@@ -49,6 +49,11 @@ struct PerceivedSceneOptions {
   // margin the optimiser settles the thumb on the perceived plane, below the true one
   // (docs/planning_benchmark.md).
   double table_clearance = 0.005;
+  // kBox: metres the box grows on its four sides and its top (the bottom stays on the table). The
+  // true object passes the perceived box's hidden face by a median 4.6 mm and its sides by up to
+  // 2.6 cm (90th percentile, docs/perception.md); measured effect on planning in
+  // docs/planning_benchmark.md ("Box margin"). 0 by default.
+  double box_margin = 0.0;
   bool IsValid(std::string* why) const;
 };
 

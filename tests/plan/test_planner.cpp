@@ -240,6 +240,42 @@ TEST(PlanPlanner, PerceivedSceneCollisions) {
   EXPECT_EQ(PerceivedScene(VoxelGrid{}, kSize).triangles(), 12);
 }
 
+// box_margin grows the box's sides and top: a palm a few millimetres beside the plain box is free,
+// and collides once the box has grown by a centimetre; a negative margin is refused.
+TEST(PlanPlanner, BoxMarginGrowsTheSidesAndTop) {
+  auto hand = allegro();
+  TablePlane low;
+  low.offset = 5.0;
+  PerceivedScene plain(VoxelGrid{}, kSize, low);
+  PerceivedSceneOptions grown_options;
+  grown_options.box_margin = 0.01;
+  PerceivedScene grown(VoxelGrid{}, kSize, low, grown_options);
+  HandWorkspace ws;
+  for (int axis : {0, 2}) {  // approach along +x (a side) and +z (the top)
+    Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
+    for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+    double first_hit = -1.0;
+    for (double d = 0.4; d > 0.0; d -= 0.001) {
+      theta[axis] = d;
+      if (plain.collision(*hand, theta, 0.0, &ws)) {
+        first_hit = d;
+        break;
+      }
+    }
+    ASSERT_GT(first_hit, 0.0) << "axis " << axis;
+    theta[axis] = first_hit + 0.004;
+    EXPECT_FALSE(plain.collision(*hand, theta, 0.0, &ws)) << "axis " << axis;
+    EXPECT_TRUE(grown.collision(*hand, theta, 0.0, &ws)) << "axis " << axis;
+    theta[axis] = first_hit + 0.02;
+    EXPECT_FALSE(grown.collision(*hand, theta, 0.0, &ws)) << "axis " << axis;
+  }
+  PerceivedSceneOptions bad;
+  bad.box_margin = -0.001;
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("box_margin"), std::string::npos) << why;
+}
+
 // The box stands for the side the camera did not see; the partial grid does not.
 TEST(PlanPlanner, BoxGeometryCoversTheUnseenSide) {
   auto hand = allegro();
