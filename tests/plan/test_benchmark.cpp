@@ -191,8 +191,9 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
     if (t.planner != BenchmarkPlanner::kHeuristic) {
       EXPECT_EQ(static_cast<int>(t.starts.size()), t.starts_run);
       if (t.status != PlanStatus::kFailed) ++planned;
-      if (t.chosen_start >= 0)
+      if (t.chosen_start >= 0) {
         EXPECT_DOUBLE_EQ(t.starts[static_cast<size_t>(t.chosen_start)].probability, t.predicted);
+      }
     } else {
       EXPECT_TRUE(t.starts.empty());
     }
