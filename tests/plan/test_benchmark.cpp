@@ -15,11 +15,9 @@
 #include "data/hand_model.h"
 #include "data/heuristic_planner.h"
 #include "data/primitives.h"
-#include "nn/checkpoint.h"
 #include "nn/gmm.h"
-#include "nn/grasp_net.h"
-#include "nn/mdn.h"
 #include "plan/benchmark.h"
+#include "tests/plan/random_models.h"
 
 using namespace voxgrasp;
 namespace fs = std::filesystem;
@@ -38,15 +36,7 @@ fs::path scratch(const std::string& name) {
 // classifier.h5 and mdn.h5 with random weights (32³ encoder), gmm.h5 fitted to heuristic side and
 // overhead samples for a 8 × 6 × 12 cm box: the models folder layout of `voxgrasp plan`.
 std::string write_models(const fs::path& dir, bool with_gmm = true) {
-  fs::create_directories(dir);
-  GraspNetConfig gc = GraspNetConfig::small();
-  gc.encoder.grid = 32;
-  GraspSuccessNet<float> net(gc);
-  save_checkpoint((dir / "classifier.h5").string(), GraspSuccessNet<float>::kKind, net.config_yaml(), net);
-  MdnConfig mc = MdnConfig::small();
-  mc.encoder.grid = 32;
-  Mdn<float> mdn(mc);
-  save_checkpoint((dir / "mdn.h5").string(), Mdn<float>::kKind, mdn.config_yaml(), mdn);
+  test::write_random_plan_models(dir);
   if (with_gmm) {
     auto hand = HandModel::load(kHandYaml);
     HeuristicPlanner heur(hand, load_heuristic_planner_options(kHandYaml, *hand));

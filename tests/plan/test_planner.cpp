@@ -391,9 +391,9 @@ TEST(PlanPlanner, RejectsBadOptions) {
 #include "data/perception.h"
 #include "data/primitives.h"
 #include "data/renderer.h"
-#include "nn/checkpoint.h"
 #include "plan/plan_from_depth.h"
 #include "plan/plan_picture.h"
+#include "tests/plan/random_models.h"
 
 namespace {
 
@@ -423,15 +423,7 @@ std::string write_small_models(const std::string& name) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("voxgrasp_plan_test_" + name);
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  GraspNetConfig gc = GraspNetConfig::small();
-  gc.encoder.grid = 32;
-  GraspSuccessNet<float> net(gc);
-  save_checkpoint((dir / "classifier.h5").string(), GraspSuccessNet<float>::kKind, net.config_yaml(), net);
-  MdnConfig mc = MdnConfig::small();
-  mc.encoder.grid = 32;
-  Mdn<float> mdn(mc);
-  save_checkpoint((dir / "mdn.h5").string(), Mdn<float>::kKind, mdn.config_yaml(), mdn);
+  test::write_random_plan_models(dir);
   return dir.string();
 }
 
