@@ -11,12 +11,21 @@
 #include <limits>
 #include <sstream>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 
 namespace voxgrasp {
 
-const char* grasp_type_name(GraspType type) {
-  return type == GraspType::kOverhead ? "overhead" : "side";
+namespace {
+
+constexpr EnumName<GraspType> kGraspTypeNames[] = {{GraspType::kSide, "side"}, {GraspType::kOverhead, "overhead"}};
+
+}  // namespace
+
+const char* grasp_type_name(GraspType type) { return enum_name(type, kGraspTypeNames); }
+
+GraspType grasp_type_from_string(const std::string& name, const char* what) {
+  return enum_from_name(name, kGraspTypeNames, what);
 }
 
 Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw) {

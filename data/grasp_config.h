@@ -17,6 +17,8 @@ namespace voxgrasp {
 
 enum class GraspType { kSide = 0, kOverhead = 1 };
 const char* grasp_type_name(GraspType type);  // "side", "overhead"
+// "side" or "overhead"; otherwise throws "<what> '<name>' (expected side or overhead)".
+GraspType grasp_type_from_string(const std::string& name, const char* what);
 
 // R = Rz(yaw)·Ry(pitch)·Rx(roll).
 Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw);

@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/enum_names.h"
 #include "core/random.h"
 #include "data/pcl_backend.h"
 #include "data/point_clusters.h"
@@ -19,34 +20,30 @@
 
 namespace voxgrasp {
 
-const char* cluster_choice_name(ClusterChoice c) {
-  switch (c) {
-    case ClusterChoice::kLargest: return "largest";
-    case ClusterChoice::kNearestCenter: return "nearest_center";
-  }
-  return "?";
-}
+namespace {
 
-const char* plane_method_name(PlaneMethod m) { return m == PlaneMethod::kPcl ? "pcl" : "ransac"; }
+constexpr EnumName<PlaneMethod> kPlaneMethodNames[] = {{PlaneMethod::kRansac, "ransac"}, {PlaneMethod::kPcl, "pcl"}};
+constexpr EnumName<ClusterMethod> kClusterMethodNames[] = {{ClusterMethod::kGrid, "grid"},
+                                                           {ClusterMethod::kPcl, "pcl"}};
+constexpr EnumName<ClusterChoice> kClusterChoiceNames[] = {{ClusterChoice::kLargest, "largest"},
+                                                           {ClusterChoice::kNearestCenter, "nearest_center"}};
 
-const char* cluster_method_name(ClusterMethod m) { return m == ClusterMethod::kPcl ? "pcl" : "grid"; }
+}  // namespace
 
-ClusterMethod cluster_method_from_string(const std::string& name) {
-  if (name == "grid") return ClusterMethod::kGrid;
-  if (name == "pcl") return ClusterMethod::kPcl;
-  VG_FAIL("perception: unknown cluster method '" << name << "' (expected grid or pcl)");
-}
+const char* plane_method_name(PlaneMethod m) { return enum_name(m, kPlaneMethodNames); }
+const char* cluster_method_name(ClusterMethod m) { return enum_name(m, kClusterMethodNames); }
+const char* cluster_choice_name(ClusterChoice c) { return enum_name(c, kClusterChoiceNames); }
 
 PlaneMethod plane_method_from_string(const std::string& name) {
-  if (name == "ransac") return PlaneMethod::kRansac;
-  if (name == "pcl") return PlaneMethod::kPcl;
-  VG_FAIL("perception: unknown plane method '" << name << "' (expected ransac or pcl)");
+  return enum_from_name(name, kPlaneMethodNames, "perception: unknown plane method");
+}
+
+ClusterMethod cluster_method_from_string(const std::string& name) {
+  return enum_from_name(name, kClusterMethodNames, "perception: unknown cluster method");
 }
 
 ClusterChoice cluster_choice_from_string(const std::string& name) {
-  if (name == "largest") return ClusterChoice::kLargest;
-  if (name == "nearest_center") return ClusterChoice::kNearestCenter;
-  VG_FAIL("perception: unknown cluster choice '" << name << "' (expected largest or nearest_center)");
+  return enum_from_name(name, kClusterChoiceNames, "perception: unknown cluster choice");
 }
 
 bool PerceptionOptions::IsValid(std::string* why) const {

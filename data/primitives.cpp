@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <tuple>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 
 namespace voxgrasp {
@@ -46,21 +48,21 @@ double signed_pow(double x, double e) { return (x < 0 ? -1.0 : 1.0) * std::pow(s
 
 }  // namespace
 
-const char* primitive_kind_name(PrimitiveKind kind) {
-  switch (kind) {
-    case PrimitiveKind::kBox: return "box";
-    case PrimitiveKind::kCylinder: return "cylinder";
-    case PrimitiveKind::kSphere: return "sphere";
-    case PrimitiveKind::kEllipsoid: return "ellipsoid";
-    case PrimitiveKind::kSuperquadric: return "superquadric";
-  }
-  return "unknown";
-}
+namespace {
+
+constexpr EnumName<PrimitiveKind> kPrimitiveKindNames[] = {{PrimitiveKind::kBox, "box"},
+                                                           {PrimitiveKind::kCylinder, "cylinder"},
+                                                           {PrimitiveKind::kSphere, "sphere"},
+                                                           {PrimitiveKind::kEllipsoid, "ellipsoid"},
+                                                           {PrimitiveKind::kSuperquadric, "superquadric"}};
+static_assert(std::size(kPrimitiveKindNames) == kNumPrimitiveKinds, "a name for every primitive kind");
+
+}  // namespace
+
+const char* primitive_kind_name(PrimitiveKind kind) { return enum_name(kind, kPrimitiveKindNames); }
 
 PrimitiveKind primitive_kind_from_string(const std::string& name) {
-  for (int i = 0; i < kNumPrimitiveKinds; ++i)
-    if (name == primitive_kind_name(PrimitiveKind(i))) return PrimitiveKind(i);
-  VG_FAIL("unknown primitive kind '" << name << "' (expected box, cylinder, sphere, ellipsoid or superquadric)");
+  return enum_from_name(name, kPrimitiveKindNames, "unknown primitive kind");
 }
 
 TriangleMesh make_box(const Eigen::Vector3d& size, int n) {

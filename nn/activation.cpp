@@ -1,49 +1,34 @@
 // Activation / norm names and the activation dispatch.
 #include "nn/activation.h"
 
+#include "core/enum_names.h"
 #include "core/error.h"
 #include "core/ops_elementwise.h"
 
 namespace voxgrasp {
 
+namespace {
+
+// "identity" first: the name written back into configs.
+constexpr EnumName<ActivationKind> kActivationNames[] = {
+    {ActivationKind::Elu, "elu"},           {ActivationKind::Relu, "relu"},
+    {ActivationKind::Sigmoid, "sigmoid"},   {ActivationKind::Tanh, "tanh"},
+    {ActivationKind::Softplus, "softplus"}, {ActivationKind::Identity, "identity"},
+    {ActivationKind::Identity, "none"},     {ActivationKind::Identity, "linear"}};
+constexpr EnumName<NormKind> kNormNames[] = {
+    {NormKind::Batch, "batch"}, {NormKind::Layer, "layer"}, {NormKind::None, "none"}};
+
+}  // namespace
+
 ActivationKind parse_activation(const std::string& name) {
-  if (name == "elu") return ActivationKind::Elu;
-  if (name == "relu") return ActivationKind::Relu;
-  if (name == "sigmoid") return ActivationKind::Sigmoid;
-  if (name == "tanh") return ActivationKind::Tanh;
-  if (name == "softplus") return ActivationKind::Softplus;
-  if (name == "identity" || name == "none" || name == "linear") return ActivationKind::Identity;
-  VG_FAIL("activation '" << name
-                         << "' is unknown, expected elu, relu, sigmoid, tanh, softplus or identity");
+  return enum_from_name(name, kActivationNames, "unknown activation");
 }
 
-const char* activation_name(ActivationKind kind) {
-  switch (kind) {
-    case ActivationKind::Elu: return "elu";
-    case ActivationKind::Relu: return "relu";
-    case ActivationKind::Sigmoid: return "sigmoid";
-    case ActivationKind::Tanh: return "tanh";
-    case ActivationKind::Softplus: return "softplus";
-    case ActivationKind::Identity: return "identity";
-  }
-  return "?";
-}
+const char* activation_name(ActivationKind kind) { return enum_name(kind, kActivationNames); }
 
-NormKind parse_norm(const std::string& name) {
-  if (name == "batch") return NormKind::Batch;
-  if (name == "layer") return NormKind::Layer;
-  if (name == "none") return NormKind::None;
-  VG_FAIL("norm '" << name << "' is unknown, expected batch, layer or none");
-}
+NormKind parse_norm(const std::string& name) { return enum_from_name(name, kNormNames, "unknown norm"); }
 
-const char* norm_name(NormKind kind) {
-  switch (kind) {
-    case NormKind::None: return "none";
-    case NormKind::Batch: return "batch";
-    case NormKind::Layer: return "layer";
-  }
-  return "?";
-}
+const char* norm_name(NormKind kind) { return enum_name(kind, kNormNames); }
 
 template <typename T>
 Var<T> apply_activation(const Var<T>& x, ActivationKind kind) {

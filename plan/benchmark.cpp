@@ -10,9 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <memory>
 #include <sstream>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/progress.h"
@@ -24,30 +26,28 @@
 
 namespace voxgrasp {
 
-const char* benchmark_planner_name(BenchmarkPlanner p) {
-  switch (p) {
-    case BenchmarkPlanner::kHeuristic: return "heuristic";
-    case BenchmarkPlanner::kUniform: return "uniform";
-    case BenchmarkPlanner::kGmm: return "gmm";
-    case BenchmarkPlanner::kMdn: return "mdn";
-  }
-  return "?";
-}
+namespace {
+
+constexpr EnumName<BenchmarkPlanner> kBenchmarkPlannerNames[] = {{BenchmarkPlanner::kHeuristic, "heuristic"},
+                                                                 {BenchmarkPlanner::kUniform, "uniform"},
+                                                                 {BenchmarkPlanner::kGmm, "gmm"},
+                                                                 {BenchmarkPlanner::kMdn, "mdn"}};
+static_assert(std::size(kBenchmarkPlannerNames) == kNumBenchmarkPlanners, "a name for every planner");
+constexpr EnumName<BenchmarkParallel> kBenchmarkParallelNames[] = {{BenchmarkParallel::kTrials, "trials"},
+                                                                   {BenchmarkParallel::kStarts, "starts"}};
+
+}  // namespace
+
+const char* benchmark_planner_name(BenchmarkPlanner p) { return enum_name(p, kBenchmarkPlannerNames); }
 
 BenchmarkPlanner benchmark_planner_from_string(const std::string& name) {
-  for (int k = 0; k < kNumBenchmarkPlanners; ++k)
-    if (name == benchmark_planner_name(static_cast<BenchmarkPlanner>(k))) return static_cast<BenchmarkPlanner>(k);
-  VG_FAIL("benchmark: unknown planner '" << name << "', expected heuristic, uniform, gmm or mdn");
+  return enum_from_name(name, kBenchmarkPlannerNames, "benchmark: unknown planner");
 }
 
-const char* benchmark_parallel_name(BenchmarkParallel p) {
-  return p == BenchmarkParallel::kTrials ? "trials" : "starts";
-}
+const char* benchmark_parallel_name(BenchmarkParallel p) { return enum_name(p, kBenchmarkParallelNames); }
 
 BenchmarkParallel benchmark_parallel_from_string(const std::string& name) {
-  if (name == "trials") return BenchmarkParallel::kTrials;
-  if (name == "starts") return BenchmarkParallel::kStarts;
-  VG_FAIL("benchmark: unknown parallel level '" << name << "', expected trials or starts");
+  return enum_from_name(name, kBenchmarkParallelNames, "benchmark: unknown parallel level");
 }
 
 bool BenchmarkOptions::IsValid(std::string* why) const {

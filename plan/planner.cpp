@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 #include "core/random.h"
 #include "data/mesh.h"
@@ -112,14 +113,17 @@ TablePlane table_below(const Eigen::Vector3d& size) {
 
 }  // namespace
 
-const char* perceived_geometry_name(PerceivedGeometry g) {
-  return g == PerceivedGeometry::kBox ? "box" : "voxels";
-}
+namespace {
+
+constexpr EnumName<PerceivedGeometry> kPerceivedGeometryNames[] = {{PerceivedGeometry::kBox, "box"},
+                                                                   {PerceivedGeometry::kVoxels, "voxels"}};
+
+}  // namespace
+
+const char* perceived_geometry_name(PerceivedGeometry g) { return enum_name(g, kPerceivedGeometryNames); }
 
 PerceivedGeometry perceived_geometry_from_string(const std::string& s) {
-  if (s == "box") return PerceivedGeometry::kBox;
-  if (s == "voxels") return PerceivedGeometry::kVoxels;
-  VG_FAIL("collision geometry '" << s << "': expected box or voxels");
+  return enum_from_name(s, kPerceivedGeometryNames, "planner: unknown collision geometry");
 }
 
 bool PerceivedSceneOptions::IsValid(std::string* why) const {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 #include "core/ops_elementwise.h"
 #include "core/ops_loss.h"
@@ -15,20 +16,17 @@
 
 namespace voxgrasp {
 
-const char* prior_kind_name(PriorKind kind) {
-  switch (kind) {
-    case PriorKind::kUniform: return "uniform";
-    case PriorKind::kGmm: return "gmm";
-    case PriorKind::kMdn: return "mdn";
-  }
-  return "?";
-}
+namespace {
+
+constexpr EnumName<PriorKind> kPriorKindNames[] = {
+    {PriorKind::kUniform, "uniform"}, {PriorKind::kGmm, "gmm"}, {PriorKind::kMdn, "mdn"}};
+
+}  // namespace
+
+const char* prior_kind_name(PriorKind kind) { return enum_name(kind, kPriorKindNames); }
 
 PriorKind prior_kind_from_string(const std::string& name) {
-  if (name == "uniform") return PriorKind::kUniform;
-  if (name == "gmm") return PriorKind::kGmm;
-  if (name == "mdn") return PriorKind::kMdn;
-  VG_FAIL("prior: unknown kind '" << name << "', expected one of mdn, gmm, uniform");
+  return enum_from_name(name, kPriorKindNames, "prior: unknown kind");
 }
 
 template <typename T>

@@ -1,4 +1,4 @@
-// Shared test helper: expects `fn` to throw voxgrasp::Error whose message contains `needle`.
+// Shared test helpers for bad-input tests: the message of the voxgrasp::Error that `fn` throws.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -9,6 +9,18 @@
 
 namespace voxgrasp::test {
 
+// The message of the voxgrasp::Error `fn` throws, or "(no error)" when it returns normally.
+template <typename Fn>
+std::string error_message_of(Fn fn) {
+  try {
+    fn();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Expects `fn` to throw voxgrasp::Error whose message contains `needle`.
 template <typename Fn>
 void expect_error(Fn fn, const std::string& needle) {
   try {

@@ -124,11 +124,9 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
   o.poses_per_object = cfg.get<int>("poses_per_object", o.poses_per_object);
   o.types.clear();
-  for (const std::string& t : cfg.get<std::vector<std::string>>("types", {"side", "overhead"})) {
-    VG_CHECK(t == "side" || t == "overhead",
-             cfg.source() << ": types lists '" << t << "', expected side or overhead");
-    o.types.push_back(t == "side" ? GraspType::kSide : GraspType::kOverhead);
-  }
+  const std::string types_what = cfg.source() + ": types lists";
+  for (const std::string& t : cfg.get<std::vector<std::string>>("types", {"side", "overhead"}))
+    o.types.push_back(grasp_type_from_string(t, types_what.c_str()));
   o.planners.clear();
   for (const std::string& p : cfg.get<std::vector<std::string>>("planners", {"heuristic", "uniform", "gmm", "mdn"}))
     o.planners.push_back(benchmark_planner_from_string(p));

@@ -56,9 +56,7 @@ void run_plan(const PlanArgs& args) {
   po.seed = static_cast<std::uint64_t>(seed);
   if (finish_config(args.config, cfg)) return;
 
-  VG_CHECK(args.type == "side" || args.type == "overhead",
-           "plan: --type is '" << args.type << "', expected side or overhead");
-  po.type = args.type == "side" ? GraspType::kSide : GraspType::kOverhead;
+  po.type = grasp_type_from_string(args.type, "plan: --type is");
   const PriorKind prior = prior_kind_from_string(args.prior);
   VG_CHECK(!args.depth.empty() && !args.camera.empty() && !args.models.empty(),
            "plan: --depth, --camera and --models are required");

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "tests/expect_error.h"
 #include "data/grasp_config.h"
 #include "data/hand_model.h"
 
@@ -187,31 +188,23 @@ TEST_F(HandModelTest, GraspJsonRoundTrip) {
 
 // ---- bad input: one clear error each ----
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST_F(HandModelTest, GraspJsonWith13ValuesFails) {
   std::string json = R"({"hand": "allegro_right", "type": 0,
       "config": [0, 0, 0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.5]})";
-  std::string msg = error_of([&] { grasp_record_from_json(json, *hand, "F.json"); });
+  std::string msg = test::error_message_of([&] { grasp_record_from_json(json, *hand, "F.json"); });
   EXPECT_EQ(msg, "grasp JSON F.json: config has 13 values, expected 14");
   std::string bad_joint = R"({"config": [0, 0, 0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.5, 0],
       "joints": {"joint_99.0": 0.1}})";
-  msg = error_of([&] { grasp_record_from_json(bad_joint, *hand, "G.json"); });
+  msg = test::error_message_of([&] { grasp_record_from_json(bad_joint, *hand, "G.json"); });
   EXPECT_NE(msg.find("joint 'joint_99.0'"), std::string::npos) << msg;
-  msg = error_of([&] { read_grasp_json("/nonexistent/plan.json", *hand); });
+  msg = test::error_message_of([&] { read_grasp_json("/nonexistent/plan.json", *hand); });
   EXPECT_NE(msg.find("/nonexistent/plan.json"), std::string::npos) << msg;
 }
 
 TEST(HandModelErrors, UrdfThatDoesNotParse) {
   std::string yaml = slurp(kHandYaml);
-  std::string msg = error_of([&] { HandModel::from_strings("<robot name='x'><link", yaml, "bad.urdf"); });
+  std::string msg = test::error_message_of([&] { HandModel::from_strings("<robot name='x'><link", yaml, "bad.urdf"); });
   EXPECT_NE(msg.find("does not parse"), std::string::npos) << msg;
   EXPECT_NE(msg.find("bad.urdf"), std::string::npos) << msg;
 }
@@ -221,13 +214,13 @@ TEST(HandModelErrors, YamlNamingAJointTheUrdfLacks) {
   std::string::size_type at = yaml.find("joint: joint_13.0");
   ASSERT_NE(at, std::string::npos);
   yaml.replace(at, std::string("joint: joint_13.0").size(), "joint: joint_42.0");
-  std::string msg = error_of([&] { HandModel::from_strings(slurp(kUrdf), yaml, "hand.yaml"); });
+  std::string msg = test::error_message_of([&] { HandModel::from_strings(slurp(kUrdf), yaml, "hand.yaml"); });
   EXPECT_NE(msg.find("joint_42.0"), std::string::npos) << msg;
   EXPECT_NE(msg.find("URDF lacks"), std::string::npos) << msg;
 }
 
 TEST(HandModelErrors, MissingFiles) {
-  std::string msg = error_of([] { HandModel::load("/nonexistent/hand.yaml"); });
+  std::string msg = test::error_message_of([] { HandModel::load("/nonexistent/hand.yaml"); });
   EXPECT_NE(msg.find("/nonexistent/hand.yaml"), std::string::npos) << msg;
 }
 

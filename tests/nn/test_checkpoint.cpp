@@ -6,11 +6,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include <unistd.h>
 
 #include "core/error.h"
+#include "tests/expect_error.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
 #include "nn/grasp_net.h"
@@ -98,14 +98,6 @@ void expect_same_state(Module<float>& a, Module<float>& b) {
     EXPECT_TRUE(bitwise_equal(ba[i]->value, bb[i]->value)) << ba[i]->name;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(Checkpoint, AutoencoderRoundTripIsBitExact) {
   auto ae = trained_autoencoder();
@@ -176,7 +168,7 @@ TEST(Checkpoint, WrongKindIsOneClearError) {
   Mdn<float> mdn(MdnConfig::small());
   const std::string path = temp_path("kind.h5");
   save_checkpoint(path, "mdn", mdn.config_yaml(), mdn);
-  EXPECT_EQ(error_of([&] { load_checkpoint(path, "classifier", net); }),
+  EXPECT_EQ(test::error_message_of([&] { load_checkpoint(path, "classifier", net); }),
             "checkpoint " + path + ": kind is 'mdn', expected 'classifier'");
 }
 
@@ -196,19 +188,19 @@ TEST(Checkpoint, MissingReshapedAndExtraTensorsAreNamed) {
   auto missing = tensors_of(net);
   ASSERT_EQ(missing.erase("head.fc1.weight"), 1u);
   save_tensors(path, "classifier", net.config_yaml(), missing);
-  EXPECT_EQ(error_of([&] { load_checkpoint(path, "classifier", net); }),
+  EXPECT_EQ(test::error_message_of([&] { load_checkpoint(path, "classifier", net); }),
             "checkpoint " + path + ": missing tensor 'head.fc1.weight'");
 
   auto reshaped = tensors_of(net);
   reshaped["head.fc1.weight"] = TensorF::zeros(Shape{5, 9});  // expected [5, 8]
   save_tensors(path, "classifier", net.config_yaml(), reshaped);
-  EXPECT_EQ(error_of([&] { load_checkpoint(path, "classifier", net); }),
+  EXPECT_EQ(test::error_message_of([&] { load_checkpoint(path, "classifier", net); }),
             "checkpoint " + path + ": tensor 'head.fc1.weight' has shape [5,9], expected [5,8]");
 
   auto extra = tensors_of(net);
   extra["head.fc9.weight"] = TensorF::zeros(Shape{2, 2});
   save_tensors(path, "classifier", net.config_yaml(), extra);
-  EXPECT_NE(error_of([&] { load_checkpoint(path, "classifier", net); })
+  EXPECT_NE(test::error_message_of([&] { load_checkpoint(path, "classifier", net); })
                 .find("unexpected tensor 'head.fc9.weight'"),
             std::string::npos);
   // Failed loads left the module untouched.
@@ -225,16 +217,16 @@ TEST(Checkpoint, TruncatedOrForeignFilesGiveOneError) {
     fs::copy_file(path, cut, fs::copy_options::overwrite_existing);
     fs::resize_file(cut, static_cast<std::uintmax_t>(full_size * frac));
     VoxelAutoencoder<float> target(AutoencoderConfig::small());
-    const std::string err = error_of([&] { load_checkpoint(cut, "autoencoder", target); });
+    const std::string err = test::error_message_of([&] { load_checkpoint(cut, "autoencoder", target); });
     EXPECT_EQ(err.rfind("checkpoint " + cut + ": ", 0), 0u) << err;
     EXPECT_TRUE(err.find("truncated") != std::string::npos) << err;
   }
   const std::string text = temp_path("not_hdf5.h5");
   std::ofstream(text) << "encoder: {grid: 32}\n";
   VoxelAutoencoder<float> target(AutoencoderConfig::small());
-  EXPECT_EQ(error_of([&] { load_checkpoint(text, "autoencoder", target); }),
+  EXPECT_EQ(test::error_message_of([&] { load_checkpoint(text, "autoencoder", target); }),
             "checkpoint " + text + ": not a readable HDF5 file (missing, truncated or corrupt)");
-  EXPECT_NE(error_of([&] { read_checkpoint_info(temp_path("does_not_exist.h5")); }).find("not a readable"),
+  EXPECT_NE(test::error_message_of([&] { read_checkpoint_info(temp_path("does_not_exist.h5")); }).find("not a readable"),
             std::string::npos);
 }
 
@@ -253,7 +245,7 @@ TEST(Checkpoint, GmmRoundTrip) {
   EXPECT_EQ(back.log_density(x), g.log_density(x));
   EXPECT_EQ(back.overhead_component(1), g.overhead_component(1));
   Mdn<float> mdn(MdnConfig::small());
-  EXPECT_NE(error_of([&] { load_checkpoint(path, "mdn", mdn); }).find("kind is 'gmm', expected 'mdn'"),
+  EXPECT_NE(test::error_message_of([&] { load_checkpoint(path, "mdn", mdn); }).find("kind is 'gmm', expected 'mdn'"),
             std::string::npos);
 }
 

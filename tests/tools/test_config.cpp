@@ -2,20 +2,13 @@
 #include <gtest/gtest.h>
 
 #include "tools/config.h"
+#include "tests/expect_error.h"
 
 using voxgrasp::Error;
 using voxgrasp::tools::Config;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(Config, ReadsValuesAndDefaults) {
   Config c = Config::from_yaml_text("a: 3\nb:\n  c: 0.5\n  d: [1, 2]\nname: box\n");
@@ -33,14 +26,14 @@ TEST(Config, OverridesReplaceAndCreateKeys) {
   c.apply_override("optimizer.momentum=0.9");
   EXPECT_DOUBLE_EQ(c.get<double>("optimizer.lr", 0), 1e-4);
   EXPECT_DOUBLE_EQ(c.get<double>("optimizer.momentum", 0), 0.9);
-  EXPECT_NE(error_of([&] { c.apply_override("no-equals-sign"); }).find("KEY=VALUE"),
+  EXPECT_NE(voxgrasp::test::error_message_of([&] { c.apply_override("no-equals-sign"); }).find("KEY=VALUE"),
             std::string::npos);
 }
 
 TEST(Config, UnknownKeyIsNamed) {
   Config c = Config::from_yaml_text("optimizer:\n  lr: 0.001\n  lrr: 0.1\n", "config x.yaml");
   c.get<double>("optimizer.lr", 0);
-  std::string msg = error_of([&] { c.check_all_used(); });
+  std::string msg = voxgrasp::test::error_message_of([&] { c.check_all_used(); });
   EXPECT_NE(msg.find("'optimizer.lrr'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("x.yaml"), std::string::npos) << msg;
   EXPECT_NE(msg.find("lr"), std::string::npos) << msg;
@@ -48,16 +41,16 @@ TEST(Config, UnknownKeyIsNamed) {
 
 TEST(Config, WrongTypeIsNamed) {
   Config c = Config::from_yaml_text("epochs: ten\n");
-  std::string msg = error_of([&] { c.get<int>("epochs", 1); });
+  std::string msg = voxgrasp::test::error_message_of([&] { c.get<int>("epochs", 1); });
   EXPECT_NE(msg.find("'epochs'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("integer"), std::string::npos) << msg;
 }
 
 TEST(Config, MissingRequiredKeyAndFile) {
   Config c = Config::from_yaml_text("a: 1\n");
-  EXPECT_NE(error_of([&] { c.require<std::string>("data.path"); }).find("'data.path'"),
+  EXPECT_NE(voxgrasp::test::error_message_of([&] { c.require<std::string>("data.path"); }).find("'data.path'"),
             std::string::npos);
-  EXPECT_NE(error_of([] { Config::load("/no/such/file.yaml"); }).find("/no/such/file.yaml"),
+  EXPECT_NE(voxgrasp::test::error_message_of([] { Config::load("/no/such/file.yaml"); }).find("/no/such/file.yaml"),
             std::string::npos);
 }
 

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 
 #include "core/error.h"
+#include "tests/expect_error.h"
 #include "data/hdf5_io.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
@@ -21,14 +21,6 @@ namespace fs = std::filesystem;
 
 class Trainers : public TempDir {};
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST_F(Trainers, AutoencoderLossFallsAndRunFolderIsComplete) {
   test::write_toy_reconstruction(path("rec.h5"), 8, 3, 1);
@@ -96,7 +88,7 @@ TEST_F(Trainers, BadInputGivesOneClearError) {
   // Missing data file.
   TrainJob j = job("classifier", path("missing.h5"), path("models"), 1);
   j.encoder = write_tiny_autoencoder();
-  std::string e = error_of([&] { run_train_job(j, false, nullptr); });
+  std::string e = test::error_message_of([&] { run_train_job(j, false, nullptr); });
   EXPECT_NE(e.find("missing.h5"), std::string::npos) << e;
   EXPECT_NE(e.find("no such file"), std::string::npos) << e;
 
@@ -106,12 +98,12 @@ TEST_F(Trainers, BadInputGivesOneClearError) {
     f.create_dataset("label", h5::DType::kUInt8, {});
   }
   j.data = path("other.h5");
-  e = error_of([&] { run_train_job(j, false, nullptr); });
+  e = test::error_message_of([&] { run_train_job(j, false, nullptr); });
   EXPECT_NE(e.find("has no dataset 'voxels'"), std::string::npos) << e;
 
   // Unknown model.
   TrainJob u = job("resnet", path("grasps.h5"), path("models"), 1);
-  e = error_of([&] { run_train_job(u, false, nullptr); });
+  e = test::error_message_of([&] { run_train_job(u, false, nullptr); });
   EXPECT_NE(e.find("model is 'resnet'"), std::string::npos) << e;
 
   // A checkpoint of another kind as the encoder.
@@ -120,7 +112,7 @@ TEST_F(Trainers, BadInputGivesOneClearError) {
   run_train_job(g, false, nullptr);
   j.data = path("grasps.h5");
   j.encoder = path("gm/gmm.h5");
-  e = error_of([&] { run_train_job(j, false, nullptr); });
+  e = test::error_message_of([&] { run_train_job(j, false, nullptr); });
   EXPECT_NE(e.find("is a 'gmm' checkpoint, expected 'autoencoder'"), std::string::npos) << e;
 
   // Resuming a run folder whose checkpoint belongs to another model kind.
@@ -131,11 +123,11 @@ TEST_F(Trainers, BadInputGivesOneClearError) {
   m.encoder = j.encoder;
   fs::create_directories(path("m2/mdn/checkpoints"));
   fs::copy_file(path("m2/classifier/checkpoints/last.h5"), path("m2/mdn/checkpoints/last.h5"));
-  e = error_of([&] { run_train_job(m, true, nullptr); });
+  e = test::error_message_of([&] { run_train_job(m, true, nullptr); });
   EXPECT_NE(e.find("kind is 'train/classifier', expected 'train/mdn'"), std::string::npos) << e;
 
   // Starting over an existing run without --resume.
-  e = error_of([&] { run_train_job(j, false, nullptr); });
+  e = test::error_message_of([&] { run_train_job(j, false, nullptr); });
   EXPECT_NE(e.find("pass --resume"), std::string::npos) << e;
 }
 
