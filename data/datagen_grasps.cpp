@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/random.h"
+#include "data/datagen_batches.h"
 #include "data/grasp_dataset.h"
 #include "data/mesh.h"
 #include "data/scene_objects.h"
@@ -177,42 +178,30 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
     os << summary.written_rows << " grasps, " << summary.skipped << " skipped";
     return os.str();
   };
-  bool stop = false;
-  for (std::int64_t begin = summary.start_item, end = begin; begin < summary.total_items && !stop; begin = end) {
-    // No more views than max_items still allows (more would be computed and thrown away).
-    end = std::min<std::int64_t>(summary.total_items, begin + batch);
-    if (o.max_items >= 0) end = std::min<std::int64_t>(end, begin + std::max<std::int64_t>(0, o.max_items - summary.written));
-    std::vector<ItemRows> items(static_cast<size_t>(end - begin));
-    std::vector<std::string> errors(items.size());
-    int team = 1;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t g = begin; g < end; ++g) {
-      if (g == begin) team = omp_get_num_threads();
-      const size_t k = static_cast<size_t>(g - begin);
-      try {
-        items[k] = make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], planner, sim, g);
-      } catch (const std::exception& e) {
-        errors[k] = e.what();  // not a perception failure: fatal, reported after the loop
-      }
-    }
-    if (!items.empty()) summary.threads_used = std::max(summary.threads_used, team);
-    for (size_t k = 0; k < items.size(); ++k) {
-      VG_CHECK(errors[k].empty(), "datagen grasps: view " << begin + static_cast<std::int64_t>(k) << ": " << errors[k]);
-      ++summary.attempted;
-      const ItemRows& it = items[k];
-      if (it.skipped) {
-        ++summary.skipped;
-        if (summary.first_skip_reason.empty()) summary.first_skip_reason = it.reason;
-        continue;
-      }
+  // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
+  const auto make = [&](std::int64_t g) {
+    return make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], planner, sim, g);
+  };
+  const auto limit = [&](std::int64_t begin) {
+    return end_within_max_items(begin, o.max_items, summary.written, summary.total_items);
+  };
+  const auto take = [&](std::int64_t, const ItemRows& it) {
+    ++summary.attempted;
+    if (it.skipped) {
+      ++summary.skipped;
+      if (summary.first_skip_reason.empty()) summary.first_skip_reason = it.reason;
+    } else {
       writer->append(it.set);
       ++summary.written;
       summary.written_rows += it.set.rows;
     }
-    if (o.max_items >= 0 && summary.written >= o.max_items) stop = true;
-    if (progress && !stop && summary.start_item + summary.attempted < summary.total_items)
-      progress->update(summary.start_item + summary.attempted, status());  // finish() draws the last line
-  }
+    return o.max_items < 0 || summary.written < o.max_items;
+  };
+  const auto after_batch = [&](std::int64_t end) {
+    if (progress && end < summary.total_items) progress->update(end, status());  // finish() draws the last line
+  };
+  const ItemBatches batches{"datagen grasps", summary.start_item, summary.total_items, batch, threads};
+  summary.threads_used = run_item_batches<ItemRows>(batches, make, limit, take, after_batch);
   writer->close();
   summary.complete = summary.start_item + summary.attempted == summary.total_items;
   // The whole file, read back: earlier runs' rows count too.

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/random.h"
+#include "data/datagen_batches.h"
 #include "data/mesh.h"
 #include "data/reconstruction_dataset.h"
 #include "data/scene_objects.h"
@@ -135,52 +136,46 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
                                                               /*with_sim=*/false, first_object, threads,
                                                               "datagen reconstruction");
 
-  bool stop = false;
-  for (std::int64_t begin = summary.start_item; begin < summary.total_items && !stop; begin += batch) {
-    const std::int64_t end = std::min<std::int64_t>(summary.total_items, begin + batch);
-    std::vector<std::optional<ReconstructionItem>> items(static_cast<size_t>(end - begin));
-    std::vector<std::string> reasons(items.size());
-    std::vector<std::string> errors(items.size());
-    int team = 1;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t g = begin; g < end; ++g) {
-      if (g == begin) team = omp_get_num_threads();
-      const size_t k = static_cast<size_t>(g - begin);
-      try {
-        items[k] = make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], g, &reasons[k]);
-      } catch (const std::exception& e) {
-        errors[k] = e.what();  // not a perception failure: fatal, reported after the loop
-      }
+  auto status = [&] {
+    std::ostringstream os;
+    os << summary.skipped << " skipped";
+    return os.str();
+  };
+  // A view whose perception fails is skipped (no item, its reason kept); any other error is fatal
+  // (run_item_batches).
+  struct Made {
+    std::optional<ReconstructionItem> item;
+    std::string skip_reason;
+  };
+  const auto make = [&](std::int64_t g) {
+    Made m;
+    m.item = make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], g, &m.skip_reason);
+    return m;
+  };
+  const auto limit = [&](std::int64_t begin) {
+    return end_within_max_items(begin, o.max_items, summary.written, summary.total_items);
+  };
+  const auto take = [&](std::int64_t, const Made& m) {
+    ++summary.attempted;
+    if (m.item) {
+      writer->append(*m.item);
+      ++summary.written;
+    } else {
+      ++summary.skipped;
+      if (summary.first_skip_reason.empty()) summary.first_skip_reason = m.skip_reason;
     }
-    summary.threads_used = std::max(summary.threads_used, team);
-    for (size_t k = 0; k < items.size(); ++k) {
-      VG_CHECK(errors[k].empty(), "datagen reconstruction: item " << begin + static_cast<std::int64_t>(k) << ": " << errors[k]);
-      if (o.max_items >= 0 && summary.written >= o.max_items) {
-        stop = true;
-        break;
-      }
-      ++summary.attempted;
-      if (items[k]) {
-        writer->append(*items[k]);
-        ++summary.written;
-      } else {
-        ++summary.skipped;
-        if (summary.first_skip_reason.empty()) summary.first_skip_reason = reasons[k];
-      }
-    }
-    if (progress && end < summary.total_items && !stop) {  // finish() draws the last line
-      std::ostringstream status;
-      status << summary.skipped << " skipped";
-      progress->update(summary.start_item + summary.attempted, status.str());
-    }
-  }
+    return o.max_items < 0 || summary.written < o.max_items;
+  };
+  const auto after_batch = [&](std::int64_t end) {
+    if (progress && end < summary.total_items) progress->update(end, status());  // finish() draws the last line
+  };
+  const ItemBatches batches{"datagen reconstruction", summary.start_item, summary.total_items, batch, threads};
+  summary.threads_used = run_item_batches<Made>(batches, make, limit, take, after_batch);
   summary.rows = writer->rows();
   summary.complete = summary.start_item + summary.attempted == summary.total_items;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) {
-    std::ostringstream status;
-    status << summary.skipped << " skipped";
-    progress->update(summary.start_item + summary.attempted, status.str());
+    progress->update(summary.start_item + summary.attempted, status());
     progress->finish();
   }
   return summary;
