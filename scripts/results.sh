@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The measured results of docs/training.md ("Table 2") and docs/planning_benchmark.md, end to end
-# on built-in data (about 20 minutes on 2 cores): 2,400 reconstruction grids of 300 primitives, the
-# small autoencoder, 96,000 grasp attempts over 600 other primitives, the classifier, MDN and GMM
+# on built-in data (27 minutes on 2 cores, 9.6 GB of memory at the peak): 2,400 reconstruction grids of 300 primitives, the
+# small autoencoder, 288,000 grasp attempts over 1,800 other primitives, the classifier, MDN and GMM
 # (small configs), their evaluation on held-out objects, and the planning benchmark on 30 further
 # primitives never used in training. Steps whose output exists are skipped (rerun to resume).
 #
@@ -34,7 +34,7 @@ step "autoencoder"
 step "grasp data"
 [ -f "$R/grasps/done" ] || {
   $V datagen grasps --config configs/datagen/grasps.yaml --out "$R/grasps/grasps.h5" \
-    --set seed=11 --set objects.primitives=600 --set views_per_object=8 --set grasps_per_view=20
+    --set seed=11 --set objects.primitives=1800 --set views_per_object=8 --set grasps_per_view=20
   touch "$R/grasps/done"; }
 
 D=$R/grasps/grasps.h5

@@ -1,5 +1,7 @@
-// Planning benchmarks: one evaluation of the MAP objective with its gradient (full-size networks,
-// random weights, features cached), and the whole depth-image-to-plan pipeline with 4 starts.
+// Planning benchmarks: one evaluation of the MAP objective with its gradient (random weights,
+// features cached), and the whole depth-image-to-plan pipeline with 4 starts. The classifier has
+// either the paper's widths (nn/model_config.h defaults) or those of the shipped small config
+// (configs/train/small/classifier.yaml), on the full-size encoder's 100-D latent.
 #include <benchmark/benchmark.h>
 
 #include "tools/bench/bench_scenes.h"
@@ -7,10 +9,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
 
 #include "data/camera.h"
 #include "data/hand_model.h"
 #include "nn/gmm.h"
+#include "nn/model_config.h"
 #include "plan/objective.h"
 #include "plan/plan_from_depth.h"
 #include "plan/priors.h"
@@ -25,6 +31,19 @@ namespace {
 
 using bench::source_dir;
 
+// Arg 0: the paper's classifier widths; 1: those of configs/train/small/classifier.yaml.
+GraspNetConfig bench_classifier_config(int widths) {
+  GraspNetConfig c;
+  if (widths == 1) {
+    const YAML::Node cfg = YAML::LoadFile(source_dir() + "/configs/train/small/classifier.yaml");
+    c = grasp_net_config_from_yaml(cfg["network"]);
+    c.encoder = EncoderConfig{};
+  }
+  return c;
+}
+
+const char* widths_label(int widths) { return widths == 1 ? "small-config widths" : "paper widths"; }
+
 Gmm bench_gmm() {
   Rng rng(1);
   const int d = 14;
@@ -35,9 +54,10 @@ Gmm bench_gmm() {
   return Gmm(Eigen::Vector2d(0.5, 0.5), means, covs);
 }
 
-// state.range(0): 0 = uniform, 1 = gmm, 2 = mdn.
+// state.range(0): 0 = uniform, 1 = gmm, 2 = mdn; state.range(1): classifier widths (see above).
 void BM_PlanObjectiveGrad(benchmark::State& state) {
-  GraspSuccessNet<float> net{GraspNetConfig{}};
+  const int widths = static_cast<int>(state.range(1));
+  GraspSuccessNet<float> net{bench_classifier_config(widths)};
   Mdn<float> mdn{MdnConfig{}};
   auto hand = HandModel::load(source_dir() + "/configs/hands/allegro.yaml");
   std::unique_ptr<GraspPrior<float>> prior;
@@ -58,17 +78,19 @@ void BM_PlanObjectiveGrad(benchmark::State& state) {
     benchmark::DoNotOptimize(obj.evaluate(theta, &g));
     benchmark::DoNotOptimize(g.data());
   }
-  state.SetLabel(prior_kind_name(prior->kind()));
+  state.SetLabel(std::string(prior_kind_name(prior->kind())) + ", " + widths_label(widths));
 }
-BENCHMARK(BM_PlanObjectiveGrad)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanObjectiveGrad)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // Depth image → perception → voxels → full-size encoder (random weights) → 4-start planning with
-// the MDN prior and collision checks against the perceived voxels. Arg: 0 mdn, 1 uniform.
+// the MDN prior and collision checks against the perceived geometry. Args: prior 0 mdn, 1 uniform;
+// classifier widths (see above).
 void BM_PlanFromDepth(benchmark::State& state) {
+  const int widths = static_cast<int>(state.range(1));
   const bench::BoxScene& scene = bench::box_scene();
   auto hand = HandModel::load(source_dir() + "/configs/hands/allegro.yaml");
   PlanModels models;
-  models.classifier = std::make_unique<GraspSuccessNet<float>>(GraspNetConfig{});
+  models.classifier = std::make_unique<GraspSuccessNet<float>>(bench_classifier_config(widths));
   models.classifier->eval();
   models.classifier->set_requires_grad(false);
   if (state.range(0) == 0) {
@@ -94,8 +116,8 @@ void BM_PlanFromDepth(benchmark::State& state) {
   state.counters["planning_ms"] = 1e3 * planning / n;
   state.counters["evaluations"] = evals / n;
   state.counters["starts_run"] = plan.summary.starts_run;
-  state.SetLabel(prior_kind_name(models.prior->kind()));
+  state.SetLabel(std::string(prior_kind_name(models.prior->kind())) + ", " + widths_label(widths));
 }
-BENCHMARK(BM_PlanFromDepth)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanFromDepth)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

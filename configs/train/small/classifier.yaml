@@ -5,12 +5,14 @@ encoder: models/small/autoencoder.h5
 out: models/small
 seed: 0
 threads: 2
-epochs: 60
+epochs: 90
 batch_size: 64
 split: {test_fraction: 0.2, val_fraction: 0.1, seed: 0}
 feature_cache: {disk: true, batch: 64}
-optimizer: {type: adam, lr: 1.0e-3, schedule: step, step_size: 20, gamma: 0.1}
-# The paper's widths. pos_weight 2 weighs the ~25% successes up in the loss (docs/training.md:
-# without it the classifier predicts too few successes; F1 0.47 vs 0.62 on held-out objects).
-network: {object_widths: [128, 64], config_widths: [14, 8], head_widths: [64, 32], norm: batch, activation: elu,
-          seed: 3, pos_weight: 2.0}
+optimizer: {type: adam, lr: 1.0e-3, schedule: step, step_size: 30, gamma: 0.1}
+# Wider than the paper's 128-64 / 14-8 / 64-32, which underfit this data (train loss 0.45, val
+# 0.47) and whose logit the planner exploits: docs/training.md, "Classifier widths". pos_weight 2
+# weighs the ~25% successes up in the loss (without it the classifier predicts too few
+# successes; F1 0.47 vs 0.62 on held-out objects).
+network: {object_widths: [256, 128], config_widths: [128, 64], head_widths: [256, 128], norm: batch,
+          activation: elu, seed: 3, pos_weight: 2.0}
