@@ -77,14 +77,17 @@ struct Columns {
   }
 };
 
-// Reads the per-row columns of `c` (grids and floats only when `grids`) and checks their values.
-GraspSet read_columns(const h5::File& f, Columns& c, bool grids) {
+// Which columns read_columns reads besides label, type, object, outcome and scene.
+enum class Read { kAll, kAllButGrids, kLabelsOnly };
+
+// Reads the per-row columns of `c` that `what` names and checks their values.
+GraspSet read_columns(const h5::File& f, Columns& c, Read what) {
   GraspSet s;
   s.grid = c.grid;
   const std::int64_t n = c.complete_rows();
   s.rows = n;
-  if (grids) {
-    s.voxels = c.voxels.read<std::uint8_t>(0, n);
+  if (what == Read::kAll) s.voxels = c.voxels.read<std::uint8_t>(0, n);
+  if (what != Read::kLabelsOnly) {
     s.size = c.size.read<float>(0, n);
     s.config = c.config.read<float>(0, n);
     s.quality = c.quality.read<float>(0, n);
@@ -130,13 +133,49 @@ GraspSetMeta read_meta(const h5::File& f) {
 GraspSet read_grasp_set(const std::string& path) {
   h5::File f = h5::File::open(path, h5::File::Mode::kRead);
   Columns c(f);
-  return read_columns(f, c, true);
+  return read_columns(f, c, Read::kAll);
+}
+
+GraspSet read_grasp_set_without_grids(const std::string& path) {
+  h5::File f = h5::File::open(path, h5::File::Mode::kRead);
+  Columns c(f);
+  return read_columns(f, c, Read::kAllButGrids);
 }
 
 GraspSet read_grasp_labels(const std::string& path) {
   h5::File f = h5::File::open(path, h5::File::Mode::kRead);
   Columns c(f);
-  return read_columns(f, c, false);
+  return read_columns(f, c, Read::kLabelsOnly);
+}
+
+struct GraspGridReader::Impl {
+  h5::File file;
+  h5::Dataset voxels;
+  int grid = 32;
+  std::int64_t rows = 0;
+};
+
+GraspGridReader::GraspGridReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->file = h5::File::open(path, h5::File::Mode::kRead);
+  Columns c(impl_->file);
+  impl_->grid = c.grid;
+  impl_->rows = c.complete_rows();
+  impl_->voxels = std::move(c.voxels);
+}
+
+GraspGridReader::~GraspGridReader() = default;
+GraspGridReader::GraspGridReader(GraspGridReader&&) noexcept = default;
+GraspGridReader& GraspGridReader::operator=(GraspGridReader&&) noexcept = default;
+
+int GraspGridReader::grid() const { return impl_->grid; }
+std::int64_t GraspGridReader::rows() const { return impl_->rows; }
+
+void GraspGridReader::read(std::int64_t start, std::int64_t count, std::uint8_t* out) const {
+  VG_CHECK(start >= 0 && count >= 0 && start + count <= impl_->rows,
+           impl_->file.path() << ": grids [" << start << ", " << start + count << ") outside the " << impl_->rows
+                              << " complete rows");
+  const std::vector<std::uint8_t> v = impl_->voxels.read<std::uint8_t>(start, count);
+  std::copy(v.begin(), v.end(), out);
 }
 
 GraspSetMeta read_grasp_set_meta(const std::string& path) {

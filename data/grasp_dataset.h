@@ -69,9 +69,33 @@ struct GraspSetMeta {
 // "F has no dataset 'label'", "F: dataset 'config' has row shape [13], expected [14]",
 // "F: outcome[7] is 2 but label[7] is 1", ...
 GraspSet read_grasp_set(const std::string& path);
+// Every column but the grids: voxels stays empty (grid is set). For jobs that need the grids only
+// to compute encoder features, and read them a batch at a time with GraspGridReader: 288,000
+// grids take 9.4 GB in memory.
+GraspSet read_grasp_set_without_grids(const std::string& path);
 // label, type, object, outcome (when present) and scene only; voxels, size, config and quality
 // stay empty: for summaries of large files.
 GraspSet read_grasp_labels(const std::string& path);
+
+// The voxel grids of grasps.h5, read a few rows at a time from one open file. rows() counts the
+// complete rows, as read_grasp_set does.
+class GraspGridReader {
+ public:
+  explicit GraspGridReader(const std::string& path);  // throws as read_grasp_set does
+  ~GraspGridReader();
+  GraspGridReader(GraspGridReader&&) noexcept;
+  GraspGridReader& operator=(GraspGridReader&&) noexcept;
+
+  int grid() const;
+  std::int64_t rows() const;
+  // Rows [start, start + count) into out: count · grid³ occupancies, row-major. Throws when the
+  // range is outside [0, rows()).
+  void read(std::int64_t start, std::int64_t count, std::uint8_t* out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 // The attributes of a grasp file; absent ones keep GraspSetMeta's defaults (format is not checked).
 GraspSetMeta read_grasp_set_meta(const std::string& path);
 

@@ -89,7 +89,8 @@ Tensor<float> eval_features(VoxelEncoder<float>& encoder, const std::string& mod
   if (load_cached_features(cache, encoder_features_key(data_path, set.rows, encoder), set.rows,
                            encoder.config().latent, &f))
     return f;
-  return encoder_features_of_rows(encoder, set.voxels.data(), set.rows, set.grid, rows, batch);
+  const GraspGridReader grids(data_path);
+  return encoder_features_of_rows(encoder, grid_rows(grids), set.rows, set.grid, rows, batch);
 }
 
 void run_evaluate(EvaluateArgs args) {
@@ -124,7 +125,7 @@ void run_evaluate(EvaluateArgs args) {
          << ", \"voxels\": " << metrics_json(e.voxels.pooled, e.voxels.pooled.count)
          << ", \"mean_grid_iou\": " << jnum(e.voxels.mean_iou) << ", \"mean_grid_f1\": " << jnum(e.voxels.mean_f1);
   } else if (info.kind == "classifier" || info.kind == "mdn") {
-    GraspSet set = read_grasp_set(args.data);
+    GraspSet set = read_grasp_set_without_grids(args.data);
     auto rows = eval_rows(args.split, part, set.object, &what);
     if (info.kind == "classifier") {
       GraspSuccessNet<float> net(grasp_net_config_from_yaml(info.config_yaml));
@@ -155,7 +156,7 @@ void run_evaluate(EvaluateArgs args) {
     }
   } else if (info.kind == "gmm") {
     Gmm gmm = load_gmm(args.model);
-    GraspSet set = read_grasp_set(args.data);
+    GraspSet set = read_grasp_set_without_grids(args.data);
     auto pos = positive_rows(set, eval_rows(args.split, part, set.object, &what));
     const double nll = gmm_mean_nll(gmm, set, pos);
     text << "gmm " << args.model << ": mean negative log-likelihood " << nll << " nats over " << pos.size()

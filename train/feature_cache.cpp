@@ -1,5 +1,6 @@
 #include "train/feature_cache.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -8,12 +9,24 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/tape.h"
+#include "data/grasp_dataset.h"
 #include "data/hdf5_io.h"
 
 namespace voxgrasp {
 
-Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t rows,
-                               int grid, int batch, bool progress) {
+GridRows grid_rows(const std::uint8_t* voxels, int grid) {
+  const std::int64_t cells = std::int64_t{grid} * grid * grid;
+  return [voxels, cells](std::int64_t start, std::int64_t count, std::uint8_t* out) {
+    std::copy(voxels + start * cells, voxels + (start + count) * cells, out);
+  };
+}
+
+GridRows grid_rows(const GraspGridReader& reader) {
+  return [&reader](std::int64_t start, std::int64_t count, std::uint8_t* out) { reader.read(start, count, out); };
+}
+
+Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t rows, int grid,
+                               int batch, bool progress) {
   VG_CHECK(grid == encoder.config().grid,
            "features: data grids are " << grid << "³, the encoder expects " << encoder.config().grid << "³");
   VG_CHECK(batch >= 1, "features: batch " << batch << " must be >= 1");
@@ -25,10 +38,11 @@ Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const std::uint8_t*
   Tape<float> tape;
   std::unique_ptr<Progress> bar;
   if (progress) bar = std::make_unique<Progress>("features", rows);
+  std::vector<std::uint8_t> src(static_cast<size_t>(std::min<std::int64_t>(batch, rows) * cells));
   for (std::int64_t start = 0; start < rows; start += batch) {
     const std::int64_t count = std::min<std::int64_t>(batch, rows - start);
     Tensor<float> x(Shape{count, 1, grid, grid, grid});
-    const std::uint8_t* src = voxels + start * cells;
+    grids(start, count, src.data());
     for (Index i = 0; i < count * cells; ++i) x[i] = src[i] ? 1.0f : 0.0f;
     tape.clear();
     NoGradGuard<float> ng(tape);
@@ -80,16 +94,20 @@ bool load_cached_features(const std::string& path, const std::string& key, std::
   }
 }
 
-Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t n,
+Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t n,
                                        int grid, const std::vector<std::int64_t>& rows, int batch) {
+  for (std::int64_t r : rows) VG_CHECK(r >= 0 && r < n, "features: row " << r << " outside [0, " << n << ")");
   const std::int64_t cells = std::int64_t{grid} * grid * grid;
-  std::vector<std::uint8_t> picked(rows.size() * static_cast<size_t>(cells));
-  for (size_t i = 0; i < rows.size(); ++i) {
-    VG_CHECK(rows[i] >= 0 && rows[i] < n, "features: row " << rows[i] << " outside [0, " << n << ")");
-    std::copy(voxels + rows[i] * cells, voxels + (rows[i] + 1) * cells, picked.begin() + i * cells);
-  }
-  const Tensor<float> some =
-      encoder_features(encoder, picked.data(), static_cast<std::int64_t>(rows.size()), grid, batch);
+  // The picked grids as one sequence; each run of consecutive row indices is one read.
+  const GridRows picked = [&](std::int64_t start, std::int64_t count, std::uint8_t* out) {
+    for (std::int64_t i = start; i < start + count;) {
+      std::int64_t j = i + 1;
+      while (j < start + count && rows[static_cast<size_t>(j)] == rows[static_cast<size_t>(j - 1)] + 1) ++j;
+      grids(rows[static_cast<size_t>(i)], j - i, out + (i - start) * cells);
+      i = j;
+    }
+  };
+  const Tensor<float> some = encoder_features(encoder, picked, static_cast<std::int64_t>(rows.size()), grid, batch);
   const Index latent = encoder.config().latent;
   Tensor<float> out = Tensor<float>::zeros(Shape{n, latent});
   for (size_t i = 0; i < rows.size(); ++i)
@@ -98,8 +116,8 @@ Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const std::
 }
 
 Tensor<float> cached_encoder_features(const std::string& path, const std::string& key,
-                                      VoxelEncoder<float>& encoder, const std::uint8_t* voxels,
-                                      std::int64_t rows, int grid, int batch, bool* reused, bool progress) {
+                                      VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t rows,
+                                      int grid, int batch, bool* reused, bool progress) {
   const Index latent = encoder.config().latent;
   if (reused) *reused = false;
   {
@@ -109,7 +127,7 @@ Tensor<float> cached_encoder_features(const std::string& path, const std::string
       return cached;
     }
   }
-  Tensor<float> out = encoder_features(encoder, voxels, rows, grid, batch, progress);
+  Tensor<float> out = encoder_features(encoder, grids, rows, grid, batch, progress);
   if (!path.empty()) {
     const std::string tmp = path + ".tmp";
     {

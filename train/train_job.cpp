@@ -82,8 +82,12 @@ Tensor<float> job_features(const TrainJob& job, RunFolder& run, VoxelEncoder<flo
                                                        << encoder.config().grid << "³");
   const std::string key = encoder_features_key(job.data, set.rows, encoder);
   bool reused = false;
+  // The grids are read a batch at a time, and only when the cache misses.
+  const GraspGridReader grids(job.data);
+  VG_CHECK(grids.rows() == set.rows, "train " << job.model << ": " << job.data << " changed while it was read ("
+                                              << set.rows << " rows, then " << grids.rows() << ")");
   Tensor<float> f = cached_encoder_features(job.cache_features_on_disk ? run.features_path() : "", key, encoder,
-                                            set.voxels.data(), set.rows, set.grid, job.feature_batch, &reused,
+                                            grid_rows(grids), set.rows, set.grid, job.feature_batch, &reused,
                                             job.loop.progress);
   run.log(std::string(reused ? "reused" : "computed") + " encoder features for " + std::to_string(set.rows) +
               " grids" + (job.cache_features_on_disk ? " (" + run.features_path() + ")" : ""),
@@ -126,7 +130,8 @@ TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomi
     return finish(run_train_loop(task, job.loop, *job.optimizer.make_schedule(), run, resume, stop), run);
   }
 
-  GraspSet set = read_grasp_set(job.data);
+  // Without the grids: the models train on encoder features (job_features).
+  GraspSet set = read_grasp_set_without_grids(job.data);
   DatasetSplit split = job_split(job, run, set.object, resume);
   run.log("split: " + split.str(), false);
   std::vector<std::int64_t> train_rows = split.rows(set.object, SplitPart::kTrain);
