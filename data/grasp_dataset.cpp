@@ -174,8 +174,7 @@ void GraspGridReader::read(std::int64_t start, std::int64_t count, std::uint8_t*
   VG_CHECK(start >= 0 && count >= 0 && start + count <= impl_->rows,
            impl_->file.path() << ": grids [" << start << ", " << start + count << ") outside the " << impl_->rows
                               << " complete rows");
-  const std::vector<std::uint8_t> v = impl_->voxels.read<std::uint8_t>(start, count);
-  std::copy(v.begin(), v.end(), out);
+  impl_->voxels.read_into(start, count, out);
 }
 
 GraspSetMeta read_grasp_set_meta(const std::string& path) {

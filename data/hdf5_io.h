@@ -65,8 +65,13 @@ class Dataset {
   template <typename T>
   std::vector<T> read(std::int64_t start, std::int64_t count) const {
     std::vector<T> out(static_cast<size_t>(count * row_elements()));
-    read_raw(out.data(), DTypeOf<T>::value, start, count);
+    read_into(start, count, out.data());
     return out;
+  }
+  // The same into `out`, which holds count * row_elements() values.
+  template <typename T>
+  void read_into(std::int64_t start, std::int64_t count, T* out) const {
+    read_raw(out, DTypeOf<T>::value, start, count);
   }
   template <typename T>
   std::vector<T> read_all() const { return read<T>(0, rows()); }

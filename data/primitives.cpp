@@ -46,10 +46,6 @@ TriangleMesh lat_long_mesh(int segments, int rings, F f, const std::string& name
 
 double signed_pow(double x, double e) { return (x < 0 ? -1.0 : 1.0) * std::pow(std::abs(x), e); }
 
-}  // namespace
-
-namespace {
-
 constexpr EnumName<PrimitiveKind> kPrimitiveKindNames[] = {{PrimitiveKind::kBox, "box"},
                                                            {PrimitiveKind::kCylinder, "cylinder"},
                                                            {PrimitiveKind::kSphere, "sphere"},

@@ -111,10 +111,6 @@ TablePlane table_below(const Eigen::Vector3d& size) {
   return t;
 }
 
-}  // namespace
-
-namespace {
-
 constexpr EnumName<PerceivedGeometry> kPerceivedGeometryNames[] = {{PerceivedGeometry::kBox, "box"},
                                                                    {PerceivedGeometry::kVoxels, "voxels"}};
 
