@@ -17,6 +17,11 @@ GraspSuccessNet<T>::GraspSuccessNet(const GraspNetConfig& config) : config_(conf
   object_ = this->add_module("object", std::make_unique<Sequential<T>>());
   config_branch_ = this->add_module("config", std::make_unique<Sequential<T>>());
   head_ = this->add_module("head", std::make_unique<Sequential<T>>());
+  if (config.standardize_inputs) {
+    object_input_ = object_->add(
+        "input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
+    theta_input_ = config_branch_->add("input", std::make_unique<Standardize<T>>(config.theta_dim));
+  }
   const Index obj = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim,
                                       config.object_widths, config.norm, config.activation, rng);
   const Index cfg = add_mlp_blocks<T>(*config_branch_, "", config.theta_dim, config.config_widths,
@@ -45,6 +50,17 @@ Var<T> GraspSuccessNet<T>::forward_features(const Var<T>& features, const Var<T>
   Var<T> obj = object_->forward(obj_in);
   Var<T> cfg = config_branch_->forward(theta);
   return head_->forward(concat<T>({obj, cfg}, 1));
+}
+
+template <typename T>
+void GraspSuccessNet<T>::set_input_statistics(const Tensor<T>& object_mean,
+                                              const Tensor<T>& object_std,
+                                              const Tensor<T>& theta_mean,
+                                              const Tensor<T>& theta_std) {
+  VG_CHECK(object_input_ && theta_input_,
+           "classifier: set_input_statistics needs standardize_inputs: true");
+  object_input_->set_statistics(object_mean, object_std);
+  theta_input_->set_statistics(theta_mean, theta_std);
 }
 
 template <typename T>

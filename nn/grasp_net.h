@@ -1,5 +1,7 @@
 // Grasp success network p(y = 1 | θ, z): object branch [latent ‖ size] → 128 → 64, config
-// branch θ → 14 → 8, head concat(72) → 64 → 32 → 1 logit (DESIGN.md "The networks"). It holds a
+// branch θ → 14 → 8, head concat(72) → 64 → 32 → 1 logit (DESIGN.md "The networks"); with
+// standardize_inputs each branch first standardises its input by training-set statistics
+// (set_input_statistics, saved in the checkpoint). It holds a
 // frozen voxel encoder ("encoder.*", always in eval mode, never on the gradient path) whose weights
 // are copied from the trained autoencoder; training uses precomputed encoder features.
 //
@@ -44,6 +46,11 @@ class GraspSuccessNet : public Module<T> {
   Tensor<T> logit_gradient(Tape<T>& tape, const Tensor<T>& features, const Tensor<T>& size,
                            const Tensor<T>& theta, Tensor<T>* logits = nullptr);
 
+  // Training-set mean and std of the object input [latent + size_dim] and of θ [theta_dim];
+  // requires config().standardize_inputs.
+  void set_input_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
+                            const Tensor<T>& theta_mean, const Tensor<T>& theta_std);
+
   // Every parameter but the encoder's (what the optimizer trains).
   std::vector<Parameter<T>*> trainable_parameters();
   // Keeps the encoder in eval mode whatever `on` is.
@@ -59,6 +66,8 @@ class GraspSuccessNet : public Module<T> {
   Sequential<T>* object_;
   Sequential<T>* config_branch_;
   Sequential<T>* head_;
+  Standardize<T>* object_input_ = nullptr;  // null without standardize_inputs
+  Standardize<T>* theta_input_ = nullptr;
 };
 
 extern template class GraspSuccessNet<float>;

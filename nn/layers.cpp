@@ -1,7 +1,10 @@
 // Layers over core's ops.
 #include "nn/layers.h"
 
+#include <cmath>
+
 #include "core/error.h"
+#include "core/ops_elementwise.h"
 #include "core/ops_linalg.h"
 #include "core/ops_norm.h"
 #include "core/ops_shape.h"
@@ -118,6 +121,45 @@ Var<T> BatchNorm<T>::forward(const Var<T>& x) {
                     &running_var_->value, opt);
 }
 
+// ---- Standardize ----
+template <typename T>
+Standardize<T>::Standardize(Index features) : features_(features) {
+  VG_CHECK(features > 0, "standardize: " << features << " features, expected > 0");
+  mean_ = &this->add_buffer("mean", Tensor<T>::zeros(Shape{features}));
+  std_ = &this->add_buffer("std", Tensor<T>::ones(Shape{features}));
+}
+
+template <typename T>
+Var<T> Standardize<T>::forward(const Var<T>& x) {
+  VG_CHECK(x.ndim() == 2 && x.dim(1) == features_,
+           "standardize " << mean_->name << ": input " << x.shape() << ", expected [N," << features_
+                          << "]");
+  Tape<T>& tape = x.tape();
+  return (x - tape.constant(mean_->value)) / tape.constant(std_->value);
+}
+
+template <typename T>
+Var<T> Standardize<T>::inverse(const Var<T>& y) {
+  VG_CHECK(y.ndim() == 2 && y.dim(1) == features_,
+           "standardize " << mean_->name << ": inverse of " << y.shape() << ", expected [N,"
+                          << features_ << "]");
+  Tape<T>& tape = y.tape();
+  return y * tape.constant(std_->value) + tape.constant(mean_->value);
+}
+
+template <typename T>
+void Standardize<T>::set_statistics(const Tensor<T>& mean, const Tensor<T>& std, double min_std) {
+  VG_CHECK(mean.shape() == Shape{features_} && std.shape() == Shape{features_},
+           "standardize " << mean_->name << ": statistics " << mean.shape() << " and " << std.shape()
+                          << ", expected [" << features_ << "]");
+  for (Index i = 0; i < features_; ++i) {
+    VG_CHECK(std::isfinite(static_cast<double>(mean[i])) && std::isfinite(static_cast<double>(std[i])),
+             "standardize " << mean_->name << ": non-finite statistic for feature " << i);
+    mean_->value[i] = mean[i];
+    std_->value[i] = static_cast<double>(std[i]) < min_std ? T(1) : std[i];
+  }
+}
+
 // ---- LayerNorm ----
 template <typename T>
 LayerNorm<T>::LayerNorm(const Shape& sample_shape, double eps)
@@ -193,6 +235,7 @@ Index add_mlp_blocks(Sequential<T>& seq, const std::string& prefix, Index in,
   template class ConvTranspose3d<T>;                                                      \
   template class BatchNorm<T>;                                                            \
   template class LayerNorm<T>;                                                            \
+  template class Standardize<T>;                                                          \
   template class Flatten<T>;                                                              \
   template class Reshape<T>;                                                              \
   template class Sequential<T>;                                                           \

@@ -122,6 +122,27 @@ class Activation : public Layer<T> {
   ActivationKind kind_;
 };
 
+// Fixed per-feature standardisation of x [N, F]: (x − mean) / std, with buffers mean (0) and
+// std (1) of shape [F] set from training data (set_statistics) and saved in checkpoints. Gives
+// inputs of very different units (metres, radians) the same scale. Gradients flow to x only.
+template <typename T>
+class Standardize : public Layer<T> {
+ public:
+  explicit Standardize(Index features);
+  Var<T> forward(const Var<T>& x) override;
+  // y [N, F] -> y · std + mean (back to the data's units).
+  Var<T> inverse(const Var<T>& y);
+  // mean, std [F]; std entries below min_std (a constant feature) are stored as 1.
+  void set_statistics(const Tensor<T>& mean, const Tensor<T>& std, double min_std = 1e-8);
+  const Tensor<T>& mean() const { return mean_->value; }
+  const Tensor<T>& std() const { return std_->value; }
+
+ private:
+  Index features_;
+  Buffer<T>* mean_;
+  Buffer<T>* std_;
+};
+
 // [N, ...] -> [N, prod(...)].
 template <typename T>
 class Flatten : public Layer<T> {
@@ -181,6 +202,8 @@ extern template class BatchNorm<float>;
 extern template class BatchNorm<double>;
 extern template class LayerNorm<float>;
 extern template class LayerNorm<double>;
+extern template class Standardize<float>;
+extern template class Standardize<double>;
 extern template class Flatten<float>;
 extern template class Flatten<double>;
 extern template class Reshape<float>;

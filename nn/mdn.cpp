@@ -82,9 +82,14 @@ Mdn<T>::Mdn(const MdnConfig& config) : config_(config) {
   Rng rng(config.seed);
   encoder_ = this->add_module("encoder", std::make_unique<VoxelEncoder<T>>(config.encoder));
   object_ = this->add_module("object", std::make_unique<Sequential<T>>());
+  const Index k = config.components, d = config.theta_dim;
+  if (config.standardize) {
+    object_input_ = object_->add(
+        "input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
+    theta_ = this->add_module("theta", std::make_unique<Standardize<T>>(k * d));
+  }
   const Index w = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim,
                                     config.object_widths, config.norm, config.activation, rng);
-  const Index k = config.components, d = config.theta_dim;
   logits_ = this->add_module("logits", std::make_unique<Linear<T>>(w, k, rng, true,
                                                                    InitKind::Xavier));
   means_ = this->add_module("means", std::make_unique<Linear<T>>(w, k * d, rng, true,
@@ -105,7 +110,31 @@ MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size
                         << config_.size_dim << "]");
   Var<T> in = config_.size_dim > 0 ? concat<T>({features, size}, 1) : features;
   Var<T> h = object_->forward(in);
-  return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
+  if (!theta_) return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
+  // Standardised units back to θ's: μ = mean + std · m̂, log σ = log std + ŝ.
+  Tensor<T> log_std(theta_->std().shape());
+  for (Index i = 0; i < log_std.size(); ++i)
+    log_std[i] = static_cast<T>(std::log(static_cast<double>(theta_->std()[i])));
+  return MdnOutput<T>{logits_->forward(h), theta_->inverse(means_->forward(h)),
+                      log_scales_->forward(h) + h.tape().constant(log_std)};
+}
+
+template <typename T>
+void Mdn<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
+                            const Tensor<T>& theta_mean, const Tensor<T>& theta_std) {
+  VG_CHECK(object_input_ && theta_, "mdn: set_statistics needs standardize: true");
+  const Index k = config_.components, d = config_.theta_dim;
+  VG_CHECK(theta_mean.shape() == Shape{d} && theta_std.shape() == Shape{d},
+           "mdn: theta statistics " << theta_mean.shape() << " and " << theta_std.shape()
+                                    << ", expected [" << d << "]");
+  object_input_->set_statistics(object_mean, object_std);
+  Tensor<T> mean(Shape{k * d}), std(Shape{k * d});
+  for (Index c = 0; c < k; ++c)
+    for (Index j = 0; j < d; ++j) {
+      mean[c * d + j] = theta_mean[j];
+      std[c * d + j] = theta_std[j];
+    }
+  theta_->set_statistics(mean, std);
 }
 
 template <typename T>

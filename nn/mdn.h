@@ -1,6 +1,8 @@
 // Mixture density network prior p(θ | z): object branch [latent ‖ size] → 128 → 32 (ReLU), then
 // K logits, K×D means and K×D log-scales of diagonal Gaussians over the grasp configuration θ
-// (DESIGN.md "The networks"). Like the grasp success net it holds a frozen encoder ("encoder.*").
+// (DESIGN.md "The networks"); with standardize the input is standardised and the mixture predicted
+// in standardised θ units (set_statistics, saved in the checkpoint). Like the grasp success net it
+// holds a frozen encoder ("encoder.*").
 //
 //   Mdn<float> mdn(MdnConfig{});
 //   MdnOutput<float> out = mdn.forward_features(tape.constant(feat), tape.constant(size));
@@ -70,6 +72,11 @@ class Mdn : public Module<T> {
   std::vector<DiagonalMixture> mixtures(Tape<T>& tape, const Tensor<T>& features,
                                         const Tensor<T>& size);
 
+  // Training-set mean and std of the object input [latent + size_dim] and of θ [theta_dim];
+  // requires config().standardize.
+  void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
+                      const Tensor<T>& theta_mean, const Tensor<T>& theta_std);
+
   std::vector<Parameter<T>*> trainable_parameters();
   void train(bool on = true) override;
 
@@ -84,6 +91,8 @@ class Mdn : public Module<T> {
   Linear<T>* logits_;
   Linear<T>* means_;
   Linear<T>* log_scales_;
+  Standardize<T>* object_input_ = nullptr;  // null without standardize
+  Standardize<T>* theta_ = nullptr;         // θ statistics tiled over the K components [K·D]
 };
 
 extern template class Mdn<float>;

@@ -286,7 +286,7 @@ GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
   GraspNetConfig c;
   check_keys(n, "classifier",
              {"encoder", "object_widths", "config_widths", "head_widths", "norm", "activation",
-              "theta_dim", "size_dim", "pos_weight", "seed"});
+              "theta_dim", "size_dim", "pos_weight", "standardize_inputs", "seed"});
   if (n && n["encoder"]) c.encoder = encoder_config_from_yaml(n["encoder"]);
   read(n, "object_widths", "classifier", &c.object_widths);
   read(n, "config_widths", "classifier", &c.config_widths);
@@ -296,6 +296,7 @@ GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
   read(n, "theta_dim", "classifier", &c.theta_dim);
   read(n, "size_dim", "classifier", &c.size_dim);
   read(n, "pos_weight", "classifier", &c.pos_weight);
+  read(n, "standardize_inputs", "classifier", &c.standardize_inputs);
   read(n, "seed", "classifier", &c.seed);
   c.validate();
   return c;
@@ -304,7 +305,7 @@ GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
 MdnConfig mdn_config_from_yaml(const YAML::Node& n) {
   MdnConfig c;
   check_keys(n, "mdn", {"encoder", "object_widths", "components", "norm", "activation",
-                        "theta_dim", "size_dim", "seed"});
+                        "theta_dim", "size_dim", "standardize", "seed"});
   if (n && n["encoder"]) c.encoder = encoder_config_from_yaml(n["encoder"]);
   read(n, "object_widths", "mdn", &c.object_widths);
   read(n, "components", "mdn", &c.components);
@@ -312,6 +313,7 @@ MdnConfig mdn_config_from_yaml(const YAML::Node& n) {
   read_act(n, "mdn", &c.activation);
   read(n, "theta_dim", "mdn", &c.theta_dim);
   read(n, "size_dim", "mdn", &c.size_dim);
+  read(n, "standardize", "mdn", &c.standardize);
   read(n, "seed", "mdn", &c.seed);
   c.validate();
   return c;
@@ -325,6 +327,16 @@ GraspNetConfig grasp_net_config_from_yaml(const std::string& yaml) {
 }
 MdnConfig mdn_config_from_yaml(const std::string& yaml) {
   return mdn_config_from_yaml(parse_text(yaml, "mdn"));
+}
+GraspNetConfig grasp_net_config_from_checkpoint_yaml(const std::string& yaml) {
+  YAML::Node n = parse_text(yaml, "classifier");
+  if (n && n.IsMap() && !n["standardize_inputs"]) n["standardize_inputs"] = false;
+  return grasp_net_config_from_yaml(n);
+}
+MdnConfig mdn_config_from_checkpoint_yaml(const std::string& yaml) {
+  YAML::Node n = parse_text(yaml, "mdn");
+  if (n && n.IsMap() && !n["standardize"]) n["standardize"] = false;
+  return mdn_config_from_yaml(n);
 }
 
 // ---- to YAML ----
@@ -350,6 +362,7 @@ std::string to_yaml(const GraspNetConfig& c) {
   n["theta_dim"] = c.theta_dim;
   n["size_dim"] = c.size_dim;
   n["pos_weight"] = c.pos_weight;
+  n["standardize_inputs"] = c.standardize_inputs;
   n["seed"] = c.seed;
   return dump(n);
 }
@@ -363,6 +376,7 @@ std::string to_yaml(const MdnConfig& c) {
   n["activation"] = activation_name(c.activation);
   n["theta_dim"] = c.theta_dim;
   n["size_dim"] = c.size_dim;
+  n["standardize"] = c.standardize;
   n["seed"] = c.seed;
   return dump(n);
 }

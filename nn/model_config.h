@@ -88,6 +88,11 @@ struct GraspNetConfig {
   int theta_dim = 14;
   int size_dim = 3;
   double pos_weight = 1.0;
+  // Each branch starts with a Standardize layer ("object.input", "config.input") whose
+  // statistics the trainer sets from the training rows: palm positions (cm-scale, metres) and
+  // angles (radians) then reach the first layer at the same scale. Checkpoints written before
+  // this key existed have no such layers and load as false.
+  bool standardize_inputs = true;
   std::uint64_t seed = 3;
 
   bool IsValid(std::string* why) const;
@@ -106,6 +111,11 @@ struct MdnConfig {
   ActivationKind activation = ActivationKind::Relu;
   int theta_dim = 14;
   int size_dim = 3;
+  // The object input is standardised ("object.input") and the mixture is predicted in
+  // standardised θ units ("theta": means = mean + std · m̂, log-scales = log std + ŝ), all from
+  // the training rows' statistics (set_statistics). Checkpoints written before this key existed
+  // load as false.
+  bool standardize = true;
   std::uint64_t seed = 4;
 
   bool IsValid(std::string* why) const;
@@ -123,6 +133,10 @@ MdnConfig mdn_config_from_yaml(const YAML::Node& node);
 AutoencoderConfig autoencoder_config_from_yaml(const std::string& yaml);
 GraspNetConfig grasp_net_config_from_yaml(const std::string& yaml);
 MdnConfig mdn_config_from_yaml(const std::string& yaml);
+// The classifier config stored in a checkpoint: a key added since it was written takes the value
+// that rebuilds the stored model (standardize_inputs: false).
+GraspNetConfig grasp_net_config_from_checkpoint_yaml(const std::string& yaml);
+MdnConfig mdn_config_from_checkpoint_yaml(const std::string& yaml);  // standardize: false
 
 std::string to_yaml(const EncoderConfig& c);
 std::string to_yaml(const DecoderConfig& c);

@@ -109,16 +109,20 @@ inline double act_derivative(ActivationKind k, double z, double a) {
 }
 }  // namespace
 
-// Reads a Sequential of [Linear, (BatchNorm), (Activation)]* into fused layers; false when the
-// structure is anything else.
+// Reads a Sequential of [(Standardize)] [Linear, (BatchNorm), (Activation)]* into fused layers
+// (a leading Standardize folds into the first Linear); false when the structure is anything else.
 template <typename T>
 bool PlanningObjective<T>::build_fused() {
   fused_.clear();
   for (Layer<T>* seq : {config_branch_, head_}) {
     const size_t before = fused_.size();
+    const Standardize<T>* input = nullptr;
     for (auto& [name, child] : seq->children()) {
       Module<T>* m = child.get();
-      if (auto* lin = dynamic_cast<Linear<T>*>(m)) {
+      if (auto* st = dynamic_cast<Standardize<T>*>(m)) {
+        if (fused_.size() != before || input) return false;
+        input = st;
+      } else if (auto* lin = dynamic_cast<Linear<T>*>(m)) {
         FusedLayer f;
         const Tensor<T>& w = lin->weight().value;
         f.w.resize(lin->out_features(), lin->in_features());
@@ -129,6 +133,15 @@ bool PlanningObjective<T>::build_fused() {
         if (lin->bias())
           for (Index r = 0; r < lin->out_features(); ++r)
             f.b[r] = static_cast<double>(lin->bias()->value[r]);
+        if (input && fused_.size() == before) {
+          // W·((x − m) / s) + b = (W·diag(1/s))·x + (b − W·(m / s)).
+          if (input->mean().size() != lin->in_features()) return false;
+          for (Index c = 0; c < lin->in_features(); ++c) {
+            const double inv = 1.0 / static_cast<double>(input->std()[c]);
+            f.w.col(c) *= inv;
+            f.b -= f.w.col(c) * static_cast<double>(input->mean()[c]);
+          }
+        }
         fused_.push_back(std::move(f));
       } else if (dynamic_cast<BatchNorm<T>*>(m)) {
         if (fused_.size() == before) return false;

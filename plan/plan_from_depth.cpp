@@ -30,7 +30,8 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior,
   PlanModels m;
   const std::string cls = need_file(dir, "classifier.h5", "the grasp success classifier");
   CheckpointInfo info = read_checkpoint_info(cls);
-  m.classifier = std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_yaml(info.config_yaml));
+  m.classifier =
+      std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
   load_checkpoint(cls, GraspSuccessNet<float>::kKind, *m.classifier);
   m.classifier->eval();
   m.classifier->set_requires_grad(false);
@@ -41,7 +42,7 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior,
     case PriorKind::kMdn: {
       const std::string p = need_file(dir, "mdn.h5", "needed for --prior mdn");
       CheckpointInfo mi = read_checkpoint_info(p);
-      m.mdn = std::make_unique<Mdn<float>>(mdn_config_from_yaml(mi.config_yaml));
+      m.mdn = std::make_unique<Mdn<float>>(mdn_config_from_checkpoint_yaml(mi.config_yaml));
       load_checkpoint(p, Mdn<float>::kKind, *m.mdn);
       VG_CHECK(m.mdn->config().theta_dim == hand->grasp_dims(),
                "models: " << p << " is over " << m.mdn->config().theta_dim << "-D grasps, expected "

@@ -128,7 +128,7 @@ void run_evaluate(EvaluateArgs args) {
     GraspSet set = read_grasp_set_without_grids(args.data);
     auto rows = eval_rows(args.split, part, set.object, &what);
     if (info.kind == "classifier") {
-      GraspSuccessNet<float> net(grasp_net_config_from_yaml(info.config_yaml));
+      GraspSuccessNet<float> net(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
       load_checkpoint(args.model, "classifier", net);
       Tensor<float> f = eval_features(net.encoder(), args.model, info.kind, args.data, set, rows, args.batch);
       ClassifierEvaluation e = summarize_classifier(classifier_scores(net, set, f, rows));
@@ -145,7 +145,7 @@ void run_evaluate(EvaluateArgs args) {
         json << ", \"reliability_png\": " << jstr(args.reliability);
       }
     } else {
-      Mdn<float> mdn(mdn_config_from_yaml(info.config_yaml));
+      Mdn<float> mdn(mdn_config_from_checkpoint_yaml(info.config_yaml));
       load_checkpoint(args.model, "mdn", mdn);
       auto pos = positive_rows(set, rows);
       Tensor<float> f = eval_features(mdn.encoder(), args.model, info.kind, args.data, set, pos, args.batch);

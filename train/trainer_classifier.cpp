@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "train/batch.h"
+#include "train/input_statistics.h"
 
 namespace voxgrasp {
 
@@ -16,6 +17,11 @@ ClassifierTrainer::ClassifierTrainer(const GraspNetConfig& config, const Optimiz
                                                     << config.encoder.latent << "]");
   net_ = std::make_unique<GraspSuccessNet<float>>(config);
   net_->encoder().copy_state_from(encoder);
+  if (config.standardize_inputs) {
+    VG_CHECK(!train_.empty(), "train classifier: no training rows");
+    const GraspInputStatistics st = grasp_input_statistics(features, set, config.size_dim, train_);
+    net_->set_input_statistics(st.object.mean, st.object.std, st.theta.mean, st.theta.std);
+  }
   opt_ = make_training_optimizer(optimizer, net_->trainable_parameters());
 }
 

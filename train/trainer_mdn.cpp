@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "train/batch.h"
+#include "train/input_statistics.h"
 
 namespace voxgrasp {
 
@@ -15,6 +16,11 @@ MdnTrainer::MdnTrainer(const MdnConfig& config, const OptimizerSettings& optimiz
                                              << config.encoder.latent << "]");
   mdn_ = std::make_unique<Mdn<float>>(config);
   mdn_->encoder().copy_state_from(encoder);
+  if (config.standardize) {
+    VG_CHECK(!train_.empty(), "train mdn: no training rows");
+    const GraspInputStatistics st = grasp_input_statistics(features, set, config.size_dim, train_);
+    mdn_->set_statistics(st.object.mean, st.object.std, st.theta.mean, st.theta.std);
+  }
   opt_ = make_training_optimizer(optimizer, mdn_->trainable_parameters());
 }
 

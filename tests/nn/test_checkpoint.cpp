@@ -9,6 +9,8 @@
 
 #include <unistd.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include "core/error.h"
 #include "tests/expect_error.h"
 #include "nn/checkpoint.h"
@@ -30,10 +32,10 @@ std::string temp_path(const std::string& name) {
   return (dir / name).string();
 }
 
-TensorF random_tensor(const Shape& s, std::uint64_t seed) {
+TensorF random_tensor(const Shape& s, std::uint64_t seed, double lo = -1.0, double hi = 1.0) {
   Rng rng(seed);
   TensorF t(s);
-  for (Index i = 0; i < t.size(); ++i) t[i] = static_cast<float>(rng.uniform(-1, 1));
+  for (Index i = 0; i < t.size(); ++i) t[i] = static_cast<float>(rng.uniform(lo, hi));
   return t;
 }
 
@@ -127,7 +129,14 @@ TEST(Checkpoint, AutoencoderRoundTripIsBitExact) {
 
 TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   GraspSuccessNet<float> net(GraspNetConfig::small());
+  // Non-trivial input statistics, so that the round trip must carry them.
+  const Index object_dim = net.config().encoder.latent + net.config().size_dim;
+  net.set_input_statistics(random_tensor(Shape{object_dim}, 11), random_tensor(Shape{object_dim}, 12, 0.5, 2.0),
+                           random_tensor(Shape{14}, 13), random_tensor(Shape{14}, 14, 0.01, 2.0));
   Mdn<float> mdn(MdnConfig::small());
+  const Index mdn_obj = mdn.config().encoder.latent + mdn.config().size_dim;
+  mdn.set_statistics(random_tensor(Shape{mdn_obj}, 15), random_tensor(Shape{mdn_obj}, 16, 0.5, 2.0),
+                     random_tensor(Shape{14}, 17), random_tensor(Shape{14}, 18, 0.01, 2.0));
   const std::string pc = temp_path("clf.h5"), pm = temp_path("mdn.h5");
   save_checkpoint(pc, GraspSuccessNet<float>::kKind, net.config_yaml(), net);
   save_checkpoint(pm, Mdn<float>::kKind, mdn.config_yaml(), mdn);
@@ -161,6 +170,45 @@ TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   EXPECT_TRUE(bitwise_equal(ma, ob.means.value()));
   EXPECT_TRUE(bitwise_equal(la, ob.log_scales.value()));
   EXPECT_TRUE(bitwise_equal(ga, ob.logits.value()));
+}
+
+TEST(Checkpoint, ClassifierConfigWithoutStandardizeKeyLoadsAsBefore) {
+  GraspNetConfig old = GraspNetConfig::small();
+  old.standardize_inputs = false;
+  GraspSuccessNet<float> net(old);
+  EXPECT_EQ(net.find_buffer("config.input.mean"), nullptr);
+  // A checkpoint written before the key existed: its config YAML has no standardize_inputs.
+  YAML::Node n = YAML::Load(net.config_yaml());
+  n.remove("standardize_inputs");
+  const std::string yaml = YAML::Dump(n);
+  EXPECT_FALSE(grasp_net_config_from_checkpoint_yaml(yaml).standardize_inputs);
+  // A training config without the key gets the default: standardised inputs.
+  EXPECT_TRUE(grasp_net_config_from_yaml(yaml).standardize_inputs);
+  const std::string path = temp_path("old_clf.h5");
+  save_checkpoint(path, GraspSuccessNet<float>::kKind, yaml, net);
+  GraspSuccessNet<float> back(grasp_net_config_from_checkpoint_yaml(read_checkpoint_info(path).config_yaml));
+  load_checkpoint(path, "classifier", back);
+  expect_same_state(net, back);
+  EXPECT_THROW(back.set_input_statistics(TensorF(Shape{1}), TensorF(Shape{1}), TensorF(Shape{1}),
+                                         TensorF(Shape{1})),
+               Error);
+}
+
+TEST(Checkpoint, MdnConfigWithoutStandardizeKeyLoadsAsBefore) {
+  MdnConfig old = MdnConfig::small();
+  old.standardize = false;
+  Mdn<float> mdn(old);
+  EXPECT_EQ(mdn.find_buffer("theta.mean"), nullptr);
+  YAML::Node n = YAML::Load(mdn.config_yaml());
+  n.remove("standardize");
+  const std::string yaml = YAML::Dump(n);
+  EXPECT_FALSE(mdn_config_from_checkpoint_yaml(yaml).standardize);
+  EXPECT_TRUE(mdn_config_from_yaml(yaml).standardize);
+  const std::string path = temp_path("old_mdn.h5");
+  save_checkpoint(path, Mdn<float>::kKind, yaml, mdn);
+  Mdn<float> back(mdn_config_from_checkpoint_yaml(read_checkpoint_info(path).config_yaml));
+  load_checkpoint(path, "mdn", back);
+  expect_same_state(mdn, back);
 }
 
 TEST(Checkpoint, WrongKindIsOneClearError) {

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/gradcheck.h"
+#include "core/ops_elementwise.h"
 #include "core/ops_reduce.h"
 #include "nn/layers.h"
 
@@ -93,6 +94,36 @@ TEST(BatchNorm, TrainUpdatesRunningStatsEvalUsesThem) {
   auto z = bn.forward(tape.constant(TensorD(Shape{1, 2}, {2, 1})));
   EXPECT_NEAR(z.value()[0], (2 - 1.0) / std::sqrt(rv->value[0] + 1e-5), 1e-12);
   EXPECT_NEAR(z.value()[1], (1 - 1.0) / std::sqrt(rv->value[1] + 1e-5), 1e-12);
+}
+
+TEST(Standardize, SubtractsMeanDividesByStdAndSavesBothAsBuffers) {
+  Standardize<double> st(3);
+  EXPECT_NE(st.find_buffer("mean"), nullptr);
+  EXPECT_NE(st.find_buffer("std"), nullptr);
+  // Identity until statistics are set.
+  TapeD tape;
+  const TensorD x(Shape{2, 3}, {1, -2, 0.5, 0, 4, 3});
+  auto y0 = st.forward(tape.constant(x));
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(y0.value()[i], x[i]) << i;
+  // The third feature is constant in the data: its std is stored as 1.
+  st.set_statistics(TensorD(Shape{3}, {0.5, 1, 2}), TensorD(Shape{3}, {2, 0.01, 0}));
+  EXPECT_DOUBLE_EQ(st.std()[2], 1.0);
+  auto y = st.forward(tape.constant(x));
+  const std::vector<double> expected{0.25, -300, -1.5, -0.25, 300, 1};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(y.value()[i], expected[i], 1e-9) << i;
+  EXPECT_THROW(st.forward(tape.constant(TensorD(Shape{2, 4}))), Error);
+  EXPECT_THROW(st.set_statistics(TensorD(Shape{2}), TensorD(Shape{2})), Error);
+  EXPECT_THROW(st.set_statistics(TensorD(Shape{3}, {0, NAN, 0}), TensorD(Shape{3}, {1, 1, 1})),
+               Error);
+}
+
+TEST(Gradcheck, StandardizeLayer) {
+  Standardize<double> st(4);
+  st.set_statistics(TensorD(Shape{4}, {0.1, -0.2, 3, 0}), TensorD(Shape{4}, {0.02, 1.5, 0.3, 2}));
+  auto r = gradcheck("Standardize",
+                     [&](TapeD&, const std::vector<VarD>& in) { return square(st.forward(in[0])); },
+                     {{"x", random_tensor(Shape{3, 4}, 6)}}, {});
+  EXPECT_TRUE(r.ok) << r.str();
 }
 
 TEST(Gradcheck, LinearLayer) {

@@ -253,6 +253,33 @@ TEST(Mdn, LogDensityMatchesMixtureAndSampling) {
     EXPECT_NEAR(mean[j], m.means(over, j), 5 * m.scales(over, j) / std::sqrt(n)) << j;
 }
 
+// With standardize the mixture is predicted in standardised θ units: zero output layers give
+// every component the training θ's mean and std; the statistics are tiled over the components.
+TEST(Mdn, StandardisedOutputsAreInThetaUnits) {
+  Mdn<double> mdn(MdnConfig::small());
+  mdn.eval();
+  ASSERT_NE(mdn.find_buffer("theta.mean"), nullptr);
+  for (const char* layer : {"means", "log_scales"})
+    for (const char* what : {"weight", "bias"})
+      mdn.find_parameter(std::string(layer) + "." + what)->value.fill(0.0);
+  const Index obj = mdn.config().encoder.latent + mdn.config().size_dim;
+  const TensorD theta_mean = random_tensor(Shape{14}, 21), theta_std = random_tensor(Shape{14}, 22, 0.005, 2.0);
+  mdn.set_statistics(random_tensor(Shape{obj}, 23), random_tensor(Shape{obj}, 24, 0.5, 2.0), theta_mean,
+                     theta_std);
+  TapeD tape;
+  auto mixes = mdn.mixtures(tape, random_tensor(Shape{1, 6}, 25), random_tensor(Shape{1, 3}, 26, 0.05, 0.3));
+  const DiagonalMixture& m = mixes[0];
+  ASSERT_EQ(m.components(), mdn.config().components);
+  for (int k = 0; k < m.components(); ++k)
+    for (int j = 0; j < 14; ++j) {
+      EXPECT_NEAR(m.means(k, j), theta_mean[j], 1e-12) << k << "," << j;
+      EXPECT_NEAR(m.scales(k, j), theta_std[j], 1e-12) << k << "," << j;
+    }
+  EXPECT_THROW(mdn.set_statistics(TensorD(Shape{obj}), TensorD(Shape{obj}), TensorD(Shape{13}),
+                                  TensorD(Shape{13})),
+               Error);
+}
+
 // draw_component picks, by weight, among the components on its side of the mid palm z.
 TEST(MdnMixture, DrawComponentStaysInItsGroupByWeight) {
   DiagonalMixture m;

@@ -150,15 +150,16 @@ TEST(PlanObjective, MatchesFullNetworkAndPriorDensity) {
 }
 
 // The fused evaluation path (the optimiser's) equals the gradient-checked tape path, for every
-// prior, with batch norm statistics that are not the identity.
+// prior, with batch norm and input statistics that are not the identity.
 TEST(PlanObjective, FusedPathEqualsTape) {
   SmallModels m;
   Rng rng(21);
+  ASSERT_NE(m.net.find_buffer("config.input.std"), nullptr);
   for (auto* b : m.net.buffers()) {
-    for (Index i = 0; i < b->value.size(); ++i) {
-      b->value[i] = b->name.find("running_var") != std::string::npos ? rng.uniform(0.5, 2.0)
-                                                                      : rng.normal(0.0, 0.3);
-    }
+    const bool positive = b->name.find("running_var") != std::string::npos ||
+                          b->name.find("input.std") != std::string::npos;
+    for (Index i = 0; i < b->value.size(); ++i)
+      b->value[i] = positive ? rng.uniform(0.02, 2.0) : rng.normal(0.0, 0.3);
   }
   for (auto* p : m.net.parameters()) {
     if (p->name.find("gamma") != std::string::npos || p->name.find("beta") != std::string::npos)

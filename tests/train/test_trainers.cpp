@@ -67,7 +67,8 @@ TEST_F(Trainers, MdnNllFalls) {
   ASSERT_TRUE(s.completed) << s.message;
   CsvTable t = read_csv(path("models/mdn/metrics.csv"));
   auto nll = t.numbers("val_nll");
-  EXPECT_LT(nll.back(), nll.front() - 1.0) << "validation NLL should fall by more than a nat";
+  // Half a nat: with standardised outputs the first epoch already starts at the data's scale.
+  EXPECT_LT(nll.back(), nll.front() - 0.5) << "validation NLL should fall by more than half a nat";
 }
 
 TEST_F(Trainers, GmmFitsTwoComponents) {

@@ -1,0 +1,44 @@
+// Column statistics of training rows (the classifier's Standardize layers).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "train/input_statistics.h"
+
+namespace voxgrasp {
+namespace {
+
+TEST(InputStatistics, MeanAndStdOverTheChosenRowsOnly) {
+  // [4, 2] row-major; rows 0, 1 and 3 are used, row 2 would spoil both columns.
+  const std::vector<float> x{1, 1000, 2, 1000, 1e6f, -1e6f, 3, 1006};
+  const ColumnStatistics s = column_statistics(x.data(), 4, 2, {0, 1, 3});
+  ASSERT_EQ(s.mean.shape(), Shape({2}));
+  EXPECT_NEAR(s.mean[0], 2.0, 1e-6);
+  EXPECT_NEAR(s.std[0], std::sqrt(2.0 / 3.0), 1e-6);
+  EXPECT_NEAR(s.mean[1], 1002.0, 1e-3);
+  EXPECT_NEAR(s.std[1], std::sqrt(8.0), 1e-4);
+}
+
+TEST(InputStatistics, ConcatKeepsTheOrder) {
+  const std::vector<float> a{1, 3}, b{5, 5, 7, 9};
+  const ColumnStatistics s =
+      concat_statistics(column_statistics(a.data(), 2, 1, {0, 1}), column_statistics(b.data(), 2, 2, {0, 1}));
+  ASSERT_EQ(s.mean.shape(), Shape({3}));
+  EXPECT_FLOAT_EQ(s.mean[0], 2);
+  EXPECT_FLOAT_EQ(s.mean[1], 6);
+  EXPECT_FLOAT_EQ(s.mean[2], 7);
+  EXPECT_FLOAT_EQ(s.std[0], 1);
+  EXPECT_FLOAT_EQ(s.std[1], 1);
+  EXPECT_FLOAT_EQ(s.std[2], 2);
+}
+
+TEST(InputStatistics, NoRowsOrARowOutsideTheArrayIsAnError) {
+  const std::vector<float> x{1, 2};
+  EXPECT_THROW(column_statistics(x.data(), 2, 1, {}), Error);
+  EXPECT_THROW(column_statistics(x.data(), 2, 1, {0, 2}), Error);
+  EXPECT_THROW(column_statistics(x.data(), 2, 1, {-1}), Error);
+}
+
+}  // namespace
+}  // namespace voxgrasp
