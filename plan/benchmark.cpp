@@ -95,6 +95,7 @@ void BenchmarkCell::add(const BenchmarkTrial& t) {
   if (t.simulated && t.initial_outcome == GraspOutcome::kHeld) ++held_at_start;
   starts += t.starts_run;
   raised_starts += t.raised_starts;
+  outside_bounds += t.outside_bounds;
 }
 
 void BenchmarkCell::rate_interval(double* lo, double* hi) const {
@@ -247,7 +248,7 @@ std::string cell_json(const BenchmarkCell& c) {
     os << (k ? ", " : "") << jstr(grasp_outcome_name(static_cast<GraspOutcome>(k))) << ": " << c.outcomes[k];
   os << "}, \"held_when_plan_collision_free\": " << c.held_when_plan_free
      << ", \"held_at_start\": " << c.held_at_start << ", \"starts\": " << c.starts
-     << ", \"raised_starts\": " << c.raised_starts << "}";
+     << ", \"raised_starts\": " << c.raised_starts << ", \"outside_bounds\": " << c.outside_bounds << "}";
   return os.str();
 }
 
@@ -381,6 +382,7 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     for (const PlanStart& st : s.starts) {
       if (st.collision) ++t.colliding_starts;
       if (st.probability > st.initial_probability) ++t.raised_starts;
+      if (!st.inside_bounds) ++t.outside_bounds;
       if (st.theta0.size() > 0 && sd.perceived->collision(hand, st.theta0, po.collision_tolerance, ws))
         ++t.colliding_initial;
     }
@@ -575,6 +577,15 @@ std::string BenchmarkResult::table_text() const {
        << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(16) << free_rate
        << std::setw(15) << c.held_at_start << std::setw(14) << raised << "\n";
   }
+  // Issue 7: planning never returns a θ outside its bounds.
+  int outside = 0, planned = 0;
+  for (BenchmarkPlanner p : planners) {
+    if (p == BenchmarkPlanner::kHeuristic) continue;
+    const BenchmarkCell c = planner_cell(p);
+    outside += c.outside_bounds;
+    planned += c.starts;
+  }
+  if (planned > 0) os << "optimised starts outside their bounds: " << outside << " of " << planned << "\n";
   double perception_s = 0.0, encoder_s = 0.0;
   scene_medians(scenes, &perception_s, &encoder_s);
   char once[128];

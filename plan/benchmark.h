@@ -97,6 +97,7 @@ struct BenchmarkTrial {
   int colliding_starts = 0;       // starts whose optimised preshape collides with the perceived scene
   int colliding_initial = 0;      // starts whose initial θ0 already collides
   int raised_starts = 0;          // starts whose optimised θ has a higher classifier p than their θ0
+  int outside_bounds = 0;         // starts whose optimised θ lies outside the planning bounds
   std::vector<PlanStart> starts;  // every start of the plan, in start order (heuristic: none)
   int chosen_start = -1;          // index into starts of the one the plan kept (-1: none)
   double seconds = 0.0;           // planning time (plan_grasp, or the heuristic sample); excludes
@@ -122,6 +123,7 @@ struct BenchmarkCell {
   int held_when_plan_free = 0;    // held among status success
   int held_at_start = 0;          // simulated trials whose chosen start θ0 was held
   int starts = 0, raised_starts = 0;  // all starts of the trials, and those whose p rose
+  int outside_bounds = 0;             // starts whose optimised θ left the planning bounds
   double rate() const { return trials > 0 ? static_cast<double>(held) / trials : 0.0; }
   // 95% Wilson score interval of the success rate (both 0 without trials).
   void rate_interval(double* lo, double* hi) const;

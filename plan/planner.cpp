@@ -211,22 +211,19 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   const long evals_before = obj.evaluations();
   r.initial_probability = obj.success_probability(r.theta0);
   r.initial_prior_log_density = prior.log_density(r.theta0);
-  LbfgsbSummary s;
-  if (start_collides) {
-    // No collision-free start in start_draws draws: keep θ0 (reported as colliding below).
-    s.status = LbfgsbStatus::kInvalidInput;
-    s.initial_cost = s.final_cost = obj.evaluate(r.theta0, nullptr);
-  } else {
-    s = lbfgsb_minimize(
-        [&](const Eigen::VectorXd& t, Eigen::VectorXd* g) {
-          if (barrier && collides(t)) {
-            if (g) g->setZero(t.size());
-            return std::numeric_limits<double>::infinity();
-          }
-          return obj.evaluate(t, g);
-        },
-        box.lower, box.upper, &x, opt.lbfgsb);
-  }
+  // No collision-free start in start_draws draws: optimise from the last draw without the
+  // barrier (its cost would be +inf from the start), as the paper's protocol does; the result is
+  // checked below and replaced when it still collides.
+  const bool use_barrier = barrier && !start_collides;
+  const LbfgsbSummary s = lbfgsb_minimize(
+      [&](const Eigen::VectorXd& t, Eigen::VectorXd* g) {
+        if (use_barrier && collides(t)) {
+          if (g) g->setZero(t.size());
+          return std::numeric_limits<double>::infinity();
+        }
+        return obj.evaluate(t, g);
+      },
+      box.lower, box.upper, &x, opt.lbfgsb);
   r.theta = x;
   r.status = s.status;
   r.iterations = s.iterations;

@@ -68,7 +68,8 @@ struct PlannerOptions {
   // With collision checks: every start is drawn again (up to start_draws times) until its preshape
   // is collision-free, and the optimiser sees +inf cost wherever the preshape penetrates the
   // perceived geometry, so its line search backs off and every iterate stays collision-free
-  // (a barrier). Off: only the final result is checked (the paper's protocol of replacements).
+  // (a barrier). A start with no collision-free draw is optimised without the barrier. Off: only
+  // the final result is checked (the paper's protocol of replacements).
   bool collision_barrier = true;
   int start_draws = 20;
   PerceivedSceneOptions scene;    // for callers that build the PerceivedScene

@@ -202,6 +202,14 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   const std::string text = r.table_text();
   for (const char* key : {"side grasps", "overhead grasps", "all", "median ms", "p95 ms", "heuristic", "mdn"})
     EXPECT_NE(text.find(key), std::string::npos) << key << " missing in\n" << text;
+  // Issue 7: no optimised start leaves its bounds; every start is counted.
+  int outside = 0;
+  for (const BenchmarkTrial& t : r.trials) outside += t.outside_bounds;
+  EXPECT_EQ(outside, 0);
+  EXPECT_NE(text.find("optimised starts outside their bounds: 0 of " + std::to_string(expected_starts)),
+            std::string::npos)
+      << text;
+  EXPECT_NE(json.find("\"outside_bounds\": 0"), std::string::npos);
   std::printf("%s", text.c_str());
   fs::remove_all(dir);
 }

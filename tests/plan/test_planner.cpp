@@ -363,6 +363,14 @@ TEST(PlanPlanner, CollidingResultsAreReplacedAtMostFiveTimes) {
   EXPECT_FALSE(s);
   EXPECT_EQ(s.replacements, 5);
   EXPECT_EQ(s.starts_run, 9);
+  // No start had a collision-free draw, so each was optimised without the barrier (the barrier
+  // would make its cost +inf from the start): every start ran L-BFGS-B from a finite cost.
+  for (const PlanStart& r : s.starts) {
+    EXPECT_NE(r.status, LbfgsbStatus::kInvalidInput) << "start " << r.index;
+    EXPECT_TRUE(std::isfinite(r.initial_cost)) << "start " << r.index;
+    EXPECT_GT(r.evaluations, 0) << "start " << r.index;
+    EXPECT_TRUE(r.collision) << "start " << r.index;
+  }
   // A realistic scene: the chosen result is collision-free when the status says so.
   PerceivedScene real(box_grid(), kSize);
   PlanSummary r = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &real, opt);
