@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The measured results of docs/training.md ("Table 2") and docs/planning_benchmark.md, end to end
-# on built-in data (27 minutes on 2 cores): 2,400 reconstruction grids of 300 primitives, the
+# on built-in data (21 minutes on 2 cores): 2,400 reconstruction grids of 300 primitives, the
 # small autoencoder, 288,000 grasp attempts over 1,800 other primitives, the classifier, MDN and GMM
 # (small configs), their evaluation on held-out objects, and the planning benchmark on 30 further
 # primitives never used in training. Steps whose output exists are skipped (rerun to resume).
