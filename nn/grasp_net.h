@@ -1,7 +1,7 @@
 // Grasp success network p(y = 1 | θ, z): object branch [latent ‖ size] → 128 → 64, config
 // branch θ → 14 → 8, head concat(72) → 64 → 32 → 1 logit (DESIGN.md "The networks"); with
 // standardize_inputs each branch first standardises its input by training-set statistics
-// (set_input_statistics, saved in the checkpoint). It holds a
+// (set_statistics, saved in the checkpoint). It holds a
 // frozen voxel encoder ("encoder.*", always in eval mode, never on the gradient path) whose weights
 // are copied from the trained autoencoder; training uses precomputed encoder features.
 //
@@ -48,7 +48,7 @@ class GraspSuccessNet : public Module<T> {
 
   // Training-set mean and std of the object input [latent + size_dim] and of θ [theta_dim];
   // requires config().standardize_inputs.
-  void set_input_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
+  void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
                             const Tensor<T>& theta_mean, const Tensor<T>& theta_std);
 
   // Every parameter but the encoder's (what the optimizer trains).

@@ -130,10 +130,15 @@ Standardize<T>::Standardize(Index features) : features_(features) {
 }
 
 template <typename T>
+std::string Standardize<T>::layer_name() const {
+  const std::string& n = mean_->name;
+  return n.size() > 5 ? n.substr(0, n.size() - 5) : std::string("standardize");
+}
+
+template <typename T>
 Var<T> Standardize<T>::forward(const Var<T>& x) {
   VG_CHECK(x.ndim() == 2 && x.dim(1) == features_,
-           "standardize " << mean_->name << ": input " << x.shape() << ", expected [N," << features_
-                          << "]");
+           layer_name() << ": input " << x.shape() << ", expected [N," << features_ << "]");
   Tape<T>& tape = x.tape();
   return (x - tape.constant(mean_->value)) / tape.constant(std_->value);
 }
@@ -141,22 +146,22 @@ Var<T> Standardize<T>::forward(const Var<T>& x) {
 template <typename T>
 Var<T> Standardize<T>::inverse(const Var<T>& y) {
   VG_CHECK(y.ndim() == 2 && y.dim(1) == features_,
-           "standardize " << mean_->name << ": inverse of " << y.shape() << ", expected [N,"
-                          << features_ << "]");
+           layer_name() << ": inverse of " << y.shape() << ", expected [N," << features_ << "]");
   Tape<T>& tape = y.tape();
   return y * tape.constant(std_->value) + tape.constant(mean_->value);
 }
 
 template <typename T>
-void Standardize<T>::set_statistics(const Tensor<T>& mean, const Tensor<T>& std, double min_std) {
-  VG_CHECK(mean.shape() == Shape{features_} && std.shape() == Shape{features_},
-           "standardize " << mean_->name << ": statistics " << mean.shape() << " and " << std.shape()
-                          << ", expected [" << features_ << "]");
+void Standardize<T>::set_statistics(const Tensor<T>& mean, const Tensor<T>& stddev, double min_std) {
+  VG_CHECK(mean.shape() == Shape{features_} && stddev.shape() == Shape{features_},
+           layer_name() << ": statistics " << mean.shape() << " and " << stddev.shape() << ", expected ["
+                        << features_ << "]");
   for (Index i = 0; i < features_; ++i) {
-    VG_CHECK(std::isfinite(static_cast<double>(mean[i])) && std::isfinite(static_cast<double>(std[i])),
-             "standardize " << mean_->name << ": non-finite statistic for feature " << i);
+    const double m = static_cast<double>(mean[i]), s = static_cast<double>(stddev[i]);
+    VG_CHECK(std::isfinite(m) && std::isfinite(s),
+             layer_name() << ": non-finite statistic for feature " << i);
     mean_->value[i] = mean[i];
-    std_->value[i] = static_cast<double>(std[i]) < min_std ? T(1) : std[i];
+    std_->value[i] = s < min_std ? T(1) : stddev[i];
   }
 }
 

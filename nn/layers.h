@@ -125,6 +125,8 @@ class Activation : public Layer<T> {
 // Fixed per-feature standardisation of x [N, F]: (x − mean) / std, with buffers mean (0) and
 // std (1) of shape [F] set from training data (set_statistics) and saved in checkpoints. Gives
 // inputs of very different units (metres, radians) the same scale. Gradients flow to x only.
+// A feature whose training std is below min_std is only centred (its std is stored as 1), so a
+// feature that barely varied in training is not blown up where it varies.
 template <typename T>
 class Standardize : public Layer<T> {
  public:
@@ -132,12 +134,13 @@ class Standardize : public Layer<T> {
   Var<T> forward(const Var<T>& x) override;
   // y [N, F] -> y · std + mean (back to the data's units).
   Var<T> inverse(const Var<T>& y);
-  // mean, std [F]; std entries below min_std (a constant feature) are stored as 1.
-  void set_statistics(const Tensor<T>& mean, const Tensor<T>& std, double min_std = 1e-8);
+  // mean, stddev [F]; stddev entries below min_std are stored as 1.
+  void set_statistics(const Tensor<T>& mean, const Tensor<T>& stddev, double min_std = 1e-4);
   const Tensor<T>& mean() const { return mean_->value; }
   const Tensor<T>& std() const { return std_->value; }
 
  private:
+  std::string layer_name() const;  // "config.input" for buffers "config.input.mean" / ".std"
   Index features_;
   Buffer<T>* mean_;
   Buffer<T>* std_;

@@ -110,7 +110,8 @@ MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size
                         << config_.size_dim << "]");
   Var<T> in = config_.size_dim > 0 ? concat<T>({features, size}, 1) : features;
   Var<T> h = object_->forward(in);
-  if (!theta_) return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
+  if (!theta_)
+    return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
   // Standardised units back to θ's: μ = mean + std · m̂, log σ = log std + ŝ.
   Tensor<T> log_std(theta_->std().shape());
   for (Index i = 0; i < log_std.size(); ++i)
@@ -122,19 +123,20 @@ MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size
 template <typename T>
 void Mdn<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
                             const Tensor<T>& theta_mean, const Tensor<T>& theta_std) {
+  // The θ statistics, tiled over the K components.
   VG_CHECK(object_input_ && theta_, "mdn: set_statistics needs standardize: true");
   const Index k = config_.components, d = config_.theta_dim;
   VG_CHECK(theta_mean.shape() == Shape{d} && theta_std.shape() == Shape{d},
            "mdn: theta statistics " << theta_mean.shape() << " and " << theta_std.shape()
                                     << ", expected [" << d << "]");
   object_input_->set_statistics(object_mean, object_std);
-  Tensor<T> mean(Shape{k * d}), std(Shape{k * d});
+  Tensor<T> mean(Shape{k * d}), stddev(Shape{k * d});
   for (Index c = 0; c < k; ++c)
     for (Index j = 0; j < d; ++j) {
       mean[c * d + j] = theta_mean[j];
-      std[c * d + j] = theta_std[j];
+      stddev[c * d + j] = theta_std[j];
     }
-  theta_->set_statistics(mean, std);
+  theta_->set_statistics(mean, stddev);
 }
 
 template <typename T>

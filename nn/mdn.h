@@ -1,8 +1,9 @@
 // Mixture density network prior p(θ | z): object branch [latent ‖ size] → 128 → 32 (ReLU), then
 // K logits, K×D means and K×D log-scales of diagonal Gaussians over the grasp configuration θ
-// (DESIGN.md "The networks"); with standardize the input is standardised and the mixture predicted
-// in standardised θ units (set_statistics, saved in the checkpoint). Like the grasp success net it
-// holds a frozen encoder ("encoder.*").
+// (DESIGN.md "The networks"). With standardize the input is standardised and the output layers
+// predict standardised values, which forward_features turns back into θ units (statistics from
+// set_statistics, saved in the checkpoint). Like the grasp success net it holds a frozen encoder
+// ("encoder.*").
 //
 //   Mdn<float> mdn(MdnConfig{});
 //   MdnOutput<float> out = mdn.forward_features(tape.constant(feat), tape.constant(size));
@@ -23,7 +24,7 @@
 namespace voxgrasp {
 
 // The MDN's outputs for a batch: logits [B, K] (mixture weights = softmax), means [B, K·D] and
-// log_scales [B, K·D] (component k in columns [k·D, (k+1)·D)).
+// log_scales [B, K·D] (component k in columns [k·D, (k+1)·D)), in θ units (radians, metres).
 template <typename T>
 struct MdnOutput {
   Var<T> logits;

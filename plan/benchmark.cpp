@@ -661,7 +661,7 @@ void BenchmarkResult::write_csv(const std::string& path) const {
   std::ofstream f(path);
   VG_CHECK(f.good(), "benchmark: cannot write " << path);
   f << "object,scene,pose,type,planner,predicted,initial_predicted,outcome,held,reason,status,iterations,"
-       "starts,colliding_starts,colliding_initial,seconds,initial_outcome,raised_starts\n";
+       "starts,colliding_starts,colliding_initial,seconds,initial_outcome,raised_starts,outside_bounds\n";
   for (const auto& t : trials) {
     f << csv_field(objects[static_cast<size_t>(t.object)]) << ',' << t.scene << ',' << t.pose << ','
       << grasp_type_name(t.type) << ',' << benchmark_planner_name(t.planner) << ',' << jnum(t.predicted) << ','
@@ -669,7 +669,7 @@ void BenchmarkResult::write_csv(const std::string& path) const {
       << ',' << (t.held() && t.simulated ? 1 : 0) << ',' << csv_field(t.reason) << ',' << to_string(t.status)
       << ',' << t.iterations << ',' << t.starts_run << ',' << t.colliding_starts << ',' << t.colliding_initial
       << ',' << jnum(t.seconds) << ',' << (t.simulated ? grasp_outcome_name(t.initial_outcome) : "not_simulated")
-      << ',' << t.raised_starts << '\n';
+      << ',' << t.raised_starts << ',' << t.outside_bounds << '\n';
   }
   VG_CHECK(f.good(), "benchmark: error writing " << path);
 }

@@ -176,7 +176,7 @@ struct BenchmarkResult {
   std::string to_json() const;
   // One row per trial: object, scene, pose, type, planner, predicted, initial_predicted, outcome,
   // held, reason, status, iterations, starts, colliding_starts, colliding_initial, seconds,
-  // initial_outcome, raised_starts.
+  // initial_outcome, raised_starts, outside_bounds.
   void write_csv(const std::string& path) const;
   // One row per start of every planned trial (the heuristic has none): object, scene, pose, type,
   // planner, start, initial_predicted, predicted, raised, initial_log_prior, log_prior,

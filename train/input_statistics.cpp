@@ -1,5 +1,6 @@
 #include "train/input_statistics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"

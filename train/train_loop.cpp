@@ -110,7 +110,9 @@ TrainPosition load_train_checkpoint(const std::string& path, TrainTask& task) {
     const std::string cfg = y["model_config"].as<std::string>();
     VG_CHECK(cfg == task.model_config_yaml(),
              "checkpoint " << path << ": its network config differs from this job's (resume with the "
-                                      "config the run was started with)");
+                                      "config the run was started with; a run started before the "
+                                      "networks standardised their inputs needs network."
+                                      "standardize_inputs: false, or standardize: false for an MDN)");
   } catch (const YAML::Exception& ex) {
     VG_FAIL("checkpoint " << path << ": bad training state (" << ex.what() << ")");
   }

@@ -20,7 +20,7 @@ ClassifierTrainer::ClassifierTrainer(const GraspNetConfig& config, const Optimiz
   if (config.standardize_inputs) {
     VG_CHECK(!train_.empty(), "train classifier: no training rows");
     const GraspInputStatistics st = grasp_input_statistics(features, set, config.size_dim, train_);
-    net_->set_input_statistics(st.object.mean, st.object.std, st.theta.mean, st.theta.std);
+    net_->set_statistics(st.object.mean, st.object.std, st.theta.mean, st.theta.std);
   }
   opt_ = make_training_optimizer(optimizer, net_->trainable_parameters());
 }

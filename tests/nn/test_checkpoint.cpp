@@ -131,7 +131,7 @@ TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   GraspSuccessNet<float> net(GraspNetConfig::small());
   // Non-trivial input statistics, so that the round trip must carry them.
   const Index object_dim = net.config().encoder.latent + net.config().size_dim;
-  net.set_input_statistics(random_tensor(Shape{object_dim}, 11), random_tensor(Shape{object_dim}, 12, 0.5, 2.0),
+  net.set_statistics(random_tensor(Shape{object_dim}, 11), random_tensor(Shape{object_dim}, 12, 0.5, 2.0),
                            random_tensor(Shape{14}, 13), random_tensor(Shape{14}, 14, 0.01, 2.0));
   Mdn<float> mdn(MdnConfig::small());
   const Index mdn_obj = mdn.config().encoder.latent + mdn.config().size_dim;
@@ -140,11 +140,11 @@ TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   const std::string pc = temp_path("clf.h5"), pm = temp_path("mdn.h5");
   save_checkpoint(pc, GraspSuccessNet<float>::kKind, net.config_yaml(), net);
   save_checkpoint(pm, Mdn<float>::kKind, mdn.config_yaml(), mdn);
-  GraspNetConfig gc = grasp_net_config_from_yaml(read_checkpoint_info(pc).config_yaml);
+  GraspNetConfig gc = grasp_net_config_from_checkpoint_yaml(read_checkpoint_info(pc).config_yaml);
   gc.seed = 1234;
   GraspSuccessNet<float> net2(gc);
   load_checkpoint(pc, "classifier", net2);
-  MdnConfig mc = mdn_config_from_yaml(read_checkpoint_info(pm).config_yaml);
+  MdnConfig mc = mdn_config_from_checkpoint_yaml(read_checkpoint_info(pm).config_yaml);
   mc.seed = 4321;
   Mdn<float> mdn2(mc);
   load_checkpoint(pm, "mdn", mdn2);
@@ -189,9 +189,13 @@ TEST(Checkpoint, ClassifierConfigWithoutStandardizeKeyLoadsAsBefore) {
   GraspSuccessNet<float> back(grasp_net_config_from_checkpoint_yaml(read_checkpoint_info(path).config_yaml));
   load_checkpoint(path, "classifier", back);
   expect_same_state(net, back);
-  EXPECT_THROW(back.set_input_statistics(TensorF(Shape{1}), TensorF(Shape{1}), TensorF(Shape{1}),
-                                         TensorF(Shape{1})),
-               Error);
+  // Shapes that would fit a standardised classifier: the error is the missing layers.
+  const Index object_dim = old.encoder.latent + old.size_dim;
+  EXPECT_NE(test::error_message_of([&] {
+              back.set_statistics(TensorF(Shape{object_dim}), TensorF::ones(Shape{object_dim}),
+                                  TensorF(Shape{14}), TensorF::ones(Shape{14}));
+            }).find("needs standardize_inputs: true"),
+            std::string::npos);
 }
 
 TEST(Checkpoint, MdnConfigWithoutStandardizeKeyLoadsAsBefore) {

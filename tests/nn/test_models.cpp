@@ -253,15 +253,17 @@ TEST(Mdn, LogDensityMatchesMixtureAndSampling) {
     EXPECT_NEAR(mean[j], m.means(over, j), 5 * m.scales(over, j) / std::sqrt(n)) << j;
 }
 
-// With standardize the mixture is predicted in standardised θ units: zero output layers give
-// every component the training θ's mean and std; the statistics are tiled over the components.
+// With standardize the mixture is predicted in standardised θ units: output layers that predict
+// the constants m̂ = 1 and ŝ = 0.5 give every component mean + std and std · e^0.5; the
+// statistics are tiled over the components.
 TEST(Mdn, StandardisedOutputsAreInThetaUnits) {
   Mdn<double> mdn(MdnConfig::small());
   mdn.eval();
   ASSERT_NE(mdn.find_buffer("theta.mean"), nullptr);
   for (const char* layer : {"means", "log_scales"})
-    for (const char* what : {"weight", "bias"})
-      mdn.find_parameter(std::string(layer) + "." + what)->value.fill(0.0);
+    mdn.find_parameter(std::string(layer) + ".weight")->value.fill(0.0);
+  mdn.find_parameter("means.bias")->value.fill(1.0);
+  mdn.find_parameter("log_scales.bias")->value.fill(0.5);
   const Index obj = mdn.config().encoder.latent + mdn.config().size_dim;
   const TensorD theta_mean = random_tensor(Shape{14}, 21), theta_std = random_tensor(Shape{14}, 22, 0.005, 2.0);
   mdn.set_statistics(random_tensor(Shape{obj}, 23), random_tensor(Shape{obj}, 24, 0.5, 2.0), theta_mean,
@@ -272,8 +274,8 @@ TEST(Mdn, StandardisedOutputsAreInThetaUnits) {
   ASSERT_EQ(m.components(), mdn.config().components);
   for (int k = 0; k < m.components(); ++k)
     for (int j = 0; j < 14; ++j) {
-      EXPECT_NEAR(m.means(k, j), theta_mean[j], 1e-12) << k << "," << j;
-      EXPECT_NEAR(m.scales(k, j), theta_std[j], 1e-12) << k << "," << j;
+      EXPECT_NEAR(m.means(k, j), theta_mean[j] + theta_std[j], 1e-12) << k << "," << j;
+      EXPECT_NEAR(m.scales(k, j), theta_std[j] * std::exp(0.5), 1e-12) << k << "," << j;
     }
   EXPECT_THROW(mdn.set_statistics(TensorD(Shape{obj}), TensorD(Shape{obj}), TensorD(Shape{13}),
                                   TensorD(Shape{13})),

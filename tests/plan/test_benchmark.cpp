@@ -140,16 +140,18 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   EXPECT_EQ(total, static_cast<int>(r.trials.size()));
   EXPECT_EQ(outcome_total, simulated);
 
-  // CSV: a header and one row per trial, 18 fields each (no reason has a bare comma).
+  // CSV: a header and one row per trial, 19 fields each (no reason has a bare comma).
   const std::string csv = (dir / "benchmark.csv").string();
   r.write_csv(csv);
   std::ifstream f(csv);
   std::string line;
   ASSERT_TRUE(std::getline(f, line));
   EXPECT_EQ(line.rfind("object,scene,pose,type,planner,predicted,", 0), 0u) << line;
+  EXPECT_NE(line.find(",raised_starts,outside_bounds"), std::string::npos) << line;
   int rows = 0;
   while (std::getline(f, line)) {
     ++rows;
+    EXPECT_EQ(line.substr(line.rfind(',')), ",0") << "outside_bounds: " << line;
     EXPECT_TRUE(line.find(",side,") != std::string::npos || line.find(",overhead,") != std::string::npos) << line;
   }
   EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
@@ -209,7 +211,14 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   EXPECT_NE(text.find("optimised starts outside their bounds: 0 of " + std::to_string(expected_starts)),
             std::string::npos)
       << text;
-  EXPECT_NE(json.find("\"outside_bounds\": 0"), std::string::npos);
+  // Every planner cell of the JSON says 0.
+  int cells = 0;
+  for (size_t at = json.find("\"outside_bounds\": "); at != std::string::npos;
+       at = json.find("\"outside_bounds\": ", at + 1)) {
+    ++cells;
+    EXPECT_EQ(json.compare(at, 19, "\"outside_bounds\": 0"), 0) << json.substr(at, 24);
+  }
+  EXPECT_GT(cells, 0);
   std::printf("%s", text.c_str());
   fs::remove_all(dir);
 }

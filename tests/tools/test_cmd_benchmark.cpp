@@ -94,7 +94,7 @@ TEST_F(BenchmarkCli, WritesOneCsvRowPerTrialAndConsistentTables) {
   std::string line;
   ASSERT_TRUE(std::getline(f, line));
   const std::vector<std::string> header = split(line);
-  ASSERT_EQ(header.size(), 18u) << line;
+  ASSERT_EQ(header.size(), 19u) << line;
   EXPECT_EQ(header[4], "planner");
   EXPECT_EQ(header[5], "predicted");
   EXPECT_EQ(header[7], "outcome");
@@ -103,7 +103,7 @@ TEST_F(BenchmarkCli, WritesOneCsvRowPerTrialAndConsistentTables) {
   std::map<std::string, int> per_planner;
   while (std::getline(f, line)) {
     const auto v = split(line);
-    ASSERT_EQ(v.size(), 18u) << line;
+    ASSERT_EQ(v.size(), 19u) << line;
     ++rows;
     ++per_planner[v[4]];
     const double p = std::stod(v[5]);

@@ -9,6 +9,8 @@
 #include "data/hdf5_io.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
+#include "nn/grasp_net.h"
+#include "nn/mdn.h"
 #include "train/csv_log.h"
 #include "train/train_job.h"
 #include "train_test_util.h"
@@ -20,6 +22,24 @@ using test::TempDir;
 namespace fs = std::filesystem;
 
 class Trainers : public TempDir {};
+
+// The θ statistics a trainer stored: set from the data (not the identity), near the mean and std
+// of every row of the toy set (the training rows are most of them).
+void expect_theta_statistics_from(const GraspSet& set, const TensorF& mean, const TensorF& stddev) {
+  ASSERT_EQ(mean.size(), 14);
+  for (int j = 0; j < 14; ++j) {
+    double sum = 0.0, sum_sq = 0.0;
+    for (std::int64_t r = 0; r < set.rows; ++r) {
+      const double v = set.config[static_cast<size_t>(r * 14 + j)];
+      sum += v;
+      sum_sq += v * v;
+    }
+    const double m = sum / set.rows, s = std::sqrt(std::max(0.0, sum_sq / set.rows - m * m));
+    EXPECT_NE(stddev[j], 1.0f) << "theta " << j;
+    EXPECT_NEAR(mean[j], m, 0.5 * s) << "theta " << j;
+    EXPECT_NEAR(stddev[j], s, 0.5 * s) << "theta " << j;
+  }
+}
 
 
 TEST_F(Trainers, AutoencoderLossFallsAndRunFolderIsComplete) {
@@ -56,7 +76,14 @@ TEST_F(Trainers, ClassifierLearnsToyLabels) {
   auto loss = t.numbers("train_loss");
   EXPECT_LT(loss.back(), loss.front());
   EXPECT_TRUE(fs::exists(path("models/classifier/features.h5")));
-  EXPECT_EQ(read_checkpoint_info(path("models/classifier.h5")).kind, "classifier");
+  const CheckpointInfo info = read_checkpoint_info(path("models/classifier.h5"));
+  EXPECT_EQ(info.kind, "classifier");
+  // The trainer set the input statistics from its training rows.
+  GraspSuccessNet<float> net(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
+  load_checkpoint(path("models/classifier.h5"), "classifier", net);
+  const GraspSet set = test::make_toy_grasps(8, 40, 2);
+  expect_theta_statistics_from(set, net.find_buffer("config.input.mean")->value,
+                               net.find_buffer("config.input.std")->value);
 }
 
 TEST_F(Trainers, MdnNllFalls) {
@@ -69,6 +96,31 @@ TEST_F(Trainers, MdnNllFalls) {
   auto nll = t.numbers("val_nll");
   // Half a nat: with standardised outputs the first epoch already starts at the data's scale.
   EXPECT_LT(nll.back(), nll.front() - 0.5) << "validation NLL should fall by more than half a nat";
+  // The trainer set the θ statistics from its training rows (successful grasps only), tiled
+  // over the components.
+  const CheckpointInfo info = read_checkpoint_info(path("models/mdn.h5"));
+  Mdn<float> mdn(mdn_config_from_checkpoint_yaml(info.config_yaml));
+  load_checkpoint(path("models/mdn.h5"), "mdn", mdn);
+  GraspSet positives = test::make_toy_grasps(8, 40, 3);
+  std::vector<float> config;
+  for (std::int64_t r = 0; r < positives.rows; ++r)
+    if (positives.label[static_cast<size_t>(r)])
+      config.insert(config.end(), positives.config.begin() + r * 14, positives.config.begin() + (r + 1) * 14);
+  positives.config = config;
+  positives.rows = static_cast<std::int64_t>(config.size() / 14);
+  const TensorF& mean = mdn.find_buffer("theta.mean")->value;
+  const TensorF& stddev = mdn.find_buffer("theta.std")->value;
+  ASSERT_EQ(mean.size(), 14 * mdn.config().components);
+  TensorF first_mean(Shape{14}), first_std(Shape{14});
+  for (int j = 0; j < 14; ++j) {
+    first_mean[j] = mean[j];
+    first_std[j] = stddev[j];
+    for (int k = 1; k < mdn.config().components; ++k) {
+      EXPECT_EQ(mean[k * 14 + j], mean[j]);
+      EXPECT_EQ(stddev[k * 14 + j], stddev[j]);
+    }
+  }
+  expect_theta_statistics_from(positives, first_mean, first_std);
 }
 
 TEST_F(Trainers, GmmFitsTwoComponents) {
