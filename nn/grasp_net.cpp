@@ -53,10 +53,8 @@ Var<T> GraspSuccessNet<T>::forward_features(const Var<T>& features, const Var<T>
 }
 
 template <typename T>
-void GraspSuccessNet<T>::set_statistics(const Tensor<T>& object_mean,
-                                              const Tensor<T>& object_std,
-                                              const Tensor<T>& theta_mean,
-                                              const Tensor<T>& theta_std) {
+void GraspSuccessNet<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
+                                        const Tensor<T>& theta_mean, const Tensor<T>& theta_std) {
   VG_CHECK(object_input_ && theta_input_,
            "classifier: set_statistics needs standardize_inputs: true");
   object_input_->set_statistics(object_mean, object_std);

@@ -49,7 +49,7 @@ class GraspSuccessNet : public Module<T> {
   // Training-set mean and std of the object input [latent + size_dim] and of θ [theta_dim];
   // requires config().standardize_inputs.
   void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
-                            const Tensor<T>& theta_mean, const Tensor<T>& theta_std);
+                      const Tensor<T>& theta_mean, const Tensor<T>& theta_std);
 
   // Every parameter but the encoder's (what the optimizer trains).
   std::vector<Parameter<T>*> trainable_parameters();

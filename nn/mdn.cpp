@@ -123,13 +123,13 @@ MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size
 template <typename T>
 void Mdn<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
                             const Tensor<T>& theta_mean, const Tensor<T>& theta_std) {
-  // The θ statistics, tiled over the K components.
   VG_CHECK(object_input_ && theta_, "mdn: set_statistics needs standardize: true");
   const Index k = config_.components, d = config_.theta_dim;
   VG_CHECK(theta_mean.shape() == Shape{d} && theta_std.shape() == Shape{d},
            "mdn: theta statistics " << theta_mean.shape() << " and " << theta_std.shape()
                                     << ", expected [" << d << "]");
   object_input_->set_statistics(object_mean, object_std);
+  // The θ statistics, tiled over the K components.
   Tensor<T> mean(Shape{k * d}), stddev(Shape{k * d});
   for (Index c = 0; c < k; ++c)
     for (Index j = 0; j < d; ++j) {

@@ -103,6 +103,13 @@ YAML::Node parse_text(const std::string& yaml, const char* what) {
   }
 }
 
+// A checkpoint's config YAML with `key` set to false where it predates the key.
+YAML::Node checkpoint_node(const std::string& yaml, const char* what, const char* key) {
+  YAML::Node n = parse_text(yaml, what);
+  if (n && n.IsMap() && !n[key]) n[key] = false;
+  return n;
+}
+
 }  // namespace
 
 // ---- encoder ----
@@ -329,14 +336,10 @@ MdnConfig mdn_config_from_yaml(const std::string& yaml) {
   return mdn_config_from_yaml(parse_text(yaml, "mdn"));
 }
 GraspNetConfig grasp_net_config_from_checkpoint_yaml(const std::string& yaml) {
-  YAML::Node n = parse_text(yaml, "classifier");
-  if (n && n.IsMap() && !n["standardize_inputs"]) n["standardize_inputs"] = false;
-  return grasp_net_config_from_yaml(n);
+  return grasp_net_config_from_yaml(checkpoint_node(yaml, "classifier", "standardize_inputs"));
 }
 MdnConfig mdn_config_from_checkpoint_yaml(const std::string& yaml) {
-  YAML::Node n = parse_text(yaml, "mdn");
-  if (n && n.IsMap() && !n["standardize"]) n["standardize"] = false;
-  return mdn_config_from_yaml(n);
+  return mdn_config_from_yaml(checkpoint_node(yaml, "mdn", "standardize"));
 }
 
 // ---- to YAML ----

@@ -560,8 +560,13 @@ std::string BenchmarkResult::table_text() const {
      << std::setw(7) << "failed" << std::setw(7) << "held" << std::setw(10) << "collided" << std::setw(11)
      << "no_contact" << std::setw(8) << "slipped" << std::setw(16) << "held|plan free"
      << std::setw(15) << "held at start" << std::setw(14) << "p raised" << "\n";
+  int outside = 0, planned = 0;  // issue 7: planning never returns a θ outside its bounds
   for (BenchmarkPlanner p : planners) {
     const BenchmarkCell c = planner_cell(p);
+    if (p != BenchmarkPlanner::kHeuristic) {
+      outside += c.outside_bounds;
+      planned += c.starts;
+    }
     const BenchmarkTiming tm = timing(p);
     char med[32], p95[32], free_rate[32], raised[32];
     std::snprintf(med, sizeof med, "%.2f", tm.median * 1e3);
@@ -576,14 +581,6 @@ std::string BenchmarkResult::table_text() const {
        << std::setw(7) << c.status[2] << std::setw(7) << c.outcomes[0] << std::setw(10) << c.outcomes[1]
        << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(16) << free_rate
        << std::setw(15) << c.held_at_start << std::setw(14) << raised << "\n";
-  }
-  // Issue 7: planning never returns a θ outside its bounds.
-  int outside = 0, planned = 0;
-  for (BenchmarkPlanner p : planners) {
-    if (p == BenchmarkPlanner::kHeuristic) continue;
-    const BenchmarkCell c = planner_cell(p);
-    outside += c.outside_bounds;
-    planned += c.starts;
   }
   if (planned > 0) os << "optimised starts outside their bounds: " << outside << " of " << planned << "\n";
   double perception_s = 0.0, encoder_s = 0.0;

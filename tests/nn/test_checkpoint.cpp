@@ -172,15 +172,20 @@ TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   EXPECT_TRUE(bitwise_equal(ga, ob.logits.value()));
 }
 
+// A config YAML as a checkpoint written before `key` existed has it.
+std::string yaml_without(const std::string& yaml, const char* key) {
+  YAML::Node n = YAML::Load(yaml);
+  n.remove(key);
+  return YAML::Dump(n);
+}
+
 TEST(Checkpoint, ClassifierConfigWithoutStandardizeKeyLoadsAsBefore) {
   GraspNetConfig old = GraspNetConfig::small();
   old.standardize_inputs = false;
   GraspSuccessNet<float> net(old);
   EXPECT_EQ(net.find_buffer("config.input.mean"), nullptr);
   // A checkpoint written before the key existed: its config YAML has no standardize_inputs.
-  YAML::Node n = YAML::Load(net.config_yaml());
-  n.remove("standardize_inputs");
-  const std::string yaml = YAML::Dump(n);
+  const std::string yaml = yaml_without(net.config_yaml(), "standardize_inputs");
   EXPECT_FALSE(grasp_net_config_from_checkpoint_yaml(yaml).standardize_inputs);
   // A training config without the key gets the default: standardised inputs.
   EXPECT_TRUE(grasp_net_config_from_yaml(yaml).standardize_inputs);
@@ -203,9 +208,7 @@ TEST(Checkpoint, MdnConfigWithoutStandardizeKeyLoadsAsBefore) {
   old.standardize = false;
   Mdn<float> mdn(old);
   EXPECT_EQ(mdn.find_buffer("theta.mean"), nullptr);
-  YAML::Node n = YAML::Load(mdn.config_yaml());
-  n.remove("standardize");
-  const std::string yaml = YAML::Dump(n);
+  const std::string yaml = yaml_without(mdn.config_yaml(), "standardize");
   EXPECT_FALSE(mdn_config_from_checkpoint_yaml(yaml).standardize);
   EXPECT_TRUE(mdn_config_from_yaml(yaml).standardize);
   const std::string path = temp_path("old_mdn.h5");
