@@ -77,7 +77,8 @@ function(voxgrasp_library folder)
   add_library(voxgrasp::${folder} ALIAS ${target})
 endfunction()
 
-# Library dependency order: core <- nn <- (train, plan) <- tools; data <- (train, plan).
+# Library dependency order: core <- nn <- (train, plan) <- tools; data/* <- (train, plan), with
+# data/ split into seven modules (data/CMakeLists.txt, docs/architecture.md "Module arrows").
 add_subdirectory(core)
 add_subdirectory(nn)
 add_subdirectory(data)

@@ -83,6 +83,8 @@ void for_each_broadcast(const Broadcast& bc, F&& f) {
         }
 }
 
+// One op per block: f, ∂y/∂a, ∂y/∂b.
+// clang-format off
 struct AddOp {
   static constexpr const char* name = "add";
   template <typename T> static T f(T a, T b) { return a + b; }
@@ -107,6 +109,7 @@ struct DivOp {
   template <typename T> static T da(T, T b, T) { return T(1) / b; }
   template <typename T> static T db(T, T b, T y) { return -y / b; }
 };
+// clang-format on
 
 template <typename T, typename Op>
 void binary_backward(Tape<T>& tape, Node<T>& n) {
@@ -191,6 +194,8 @@ struct Loop {
   }
 };
 
+// One op per block: its scalar f and d, and its block forms where it has them.
+// clang-format off
 struct AddScalarOp : Loop<AddScalarOp> {
   static constexpr const char* name = "add_scalar";
   template <typename T> static T f(T x, double s) { return x + T(s); }
@@ -289,6 +294,7 @@ struct LogOp : Loop<LogOp> {
     ArrMap<T>(y, n) = CArrMap<T>(x, n).log();
   }
 };
+// clang-format on
 
 // Runs body(begin, count) over [0, N) in chunks, in parallel for large N.
 template <typename F>
@@ -328,6 +334,8 @@ Var<T> unary(const Var<T>& x, double attr) {
 
 }  // namespace
 
+// The ops, one line each.
+// clang-format off
 template <typename T> Var<T> add(const Var<T>& a, const Var<T>& b) { return binary<T, AddOp>(a, b); }
 template <typename T> Var<T> sub(const Var<T>& a, const Var<T>& b) { return binary<T, SubOp>(a, b); }
 template <typename T> Var<T> mul(const Var<T>& a, const Var<T>& b) { return binary<T, MulOp>(a, b); }
@@ -345,6 +353,7 @@ template <typename T> Var<T> tanh(const Var<T>& x) { return unary<T, TanhOp>(x, 
 template <typename T> Var<T> softplus(const Var<T>& x) { return unary<T, SoftplusOp>(x, 0.0); }
 template <typename T> Var<T> exp(const Var<T>& x) { return unary<T, ExpOp>(x, 0.0); }
 template <typename T> Var<T> log(const Var<T>& x) { return unary<T, LogOp>(x, 0.0); }
+// clang-format on
 
 #define VG_INSTANTIATE(T)                                               \
   template Var<T> add<T>(const Var<T>&, const Var<T>&);                 \

@@ -1,2 +1,2 @@
 # nn: modules, models (encoder/decoder, grasp success net, MDN), GMM with EM, optimizers, checkpoints.
-voxgrasp_library(nn PUBLIC voxgrasp::core yaml-cpp PRIVATE voxgrasp_hdf5)
+voxgrasp_library(nn PUBLIC voxgrasp::core yaml-cpp)

@@ -4,8 +4,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <set>
-#include <sstream>
 
+#include "core/config_keys.h"
 #include "core/error.h"
 
 namespace voxgrasp {
@@ -15,14 +15,9 @@ namespace {
 void check_keys(const YAML::Node& node, const char* what, const std::set<std::string>& known) {
   if (!node || node.IsNull()) return;
   VG_CHECK(node.IsMap(), what << " config: expected a map");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!known.count(key)) {
-      std::ostringstream os;
-      for (const auto& k : known) os << (os.tellp() > 0 ? ", " : "") << k;
-      VG_FAIL(what << " config: unknown key '" << key << "' (known: " << os.str() << ")");
-    }
-  }
+  std::vector<std::string> keys;
+  for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
+  check_known_keys(keys, known, std::string(what) + " config", "known");
 }
 
 template <typename V>

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/config_keys.h"
 #include "core/error.h"
 
 namespace voxgrasp {
@@ -172,11 +173,11 @@ std::unique_ptr<Optimizer<T>> make_optimizer(const YAML::Node& node,
     if (type == "sgd") known.insert({"momentum", "nesterov"});
     else if (type == "adam") known.insert({"beta1", "beta2", "eps", "decoupled"});
     else VG_FAIL("optimizer type '" << type << "' is unknown, expected sgd or adam");
-    if (node.IsMap())
-      for (const auto& kv : node) {
-        const std::string key = kv.first.as<std::string>();
-        VG_CHECK(known.count(key), "optimizer " << type << ": unknown key '" << key << "'");
-      }
+    if (node.IsMap()) {
+      std::vector<std::string> keys;
+      for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
+      check_known_keys(keys, known, "optimizer " + type);
+    }
     auto get = [&](const char* key, double def) {
       return node[key] ? node[key].as<double>() : def;
     };

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "data/hand_model.h"
+#include "data/hand/hand_model.h"
 
 namespace voxgrasp {
 

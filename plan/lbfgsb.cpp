@@ -536,9 +536,13 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
 // The driver
 // =============================================================================================
 
-LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower,
-                              const Eigen::VectorXd& upper, Eigen::VectorXd* x_inout,
-                              const LbfgsbOptions& options) {
+namespace {
+
+// Throws voxgrasp::Error unless the options are valid, x is given and NaN-free, and the bounds
+// have x's size with lower <= upper, lower < +inf and upper > -inf for every variable.
+void check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lower,
+                           const Eigen::VectorXd& upper, const Eigen::VectorXd* x_inout,
+                           const LbfgsbOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), "lbfgsb_minimize: invalid options: " << why);
   VG_CHECK(x_inout != nullptr, "lbfgsb_minimize: x is null");
@@ -556,157 +560,238 @@ LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& l
                                                     << "lower < +inf, upper > -inf");
     VG_CHECK(!std::isnan((*x_inout)[i]), "lbfgsb_minimize: x[" << i << "] is NaN");
   }
+}
 
-  LbfgsbSummary sum;
-  Eigen::VectorXd x = clamp_to_box(*x_inout, lower, upper);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-  auto evaluate = [&](const Eigen::VectorXd& at, Eigen::VectorXd* grad) {
-    grad->setZero(n);
-    const double value = f(at, grad);
-    ++sum.evaluations;
-    VG_CHECK(grad->size() == n, "lbfgsb_minimize: objective wrote a gradient of "
-                                    << grad->size() << " values, expected " << n);
-    return value;
-  };
+// "<what> <a> <rel> <b>", the summary's message for a met tolerance.
+std::string relation(const char* what, double a, const char* rel, double b) {
+  std::ostringstream os;
+  os << what << " " << a << " " << rel << " " << b;
+  return os.str();
+}
 
-  double fx = evaluate(x, &g);
-  sum.initial_cost = sum.final_cost = fx;
-  *x_inout = x;
-  if (!std::isfinite(fx) || !all_finite(g)) {
-    sum.status = LbfgsbStatus::kInvalidInput;
-    sum.projected_gradient_norm = kInf;
-    std::ostringstream os;
-    os << "non-finite " << (std::isfinite(fx) ? "gradient" : "cost") << " at the start (cost "
-       << fx << ")";
-    sum.message = os.str();
-    return sum;
+// Largest α >= 0 with x + α d inside the box along the bounded coordinates (+inf when none
+// bounds d).
+double step_to_box(const Eigen::VectorXd& x, const Eigen::VectorXd& d, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper) {
+  double alpha_max = kInf;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (d[i] > 0.0 && std::isfinite(upper[i])) alpha_max = std::min(alpha_max, (upper[i] - x[i]) / d[i]);
+    else if (d[i] < 0.0 && std::isfinite(lower[i]))
+      alpha_max = std::min(alpha_max, (lower[i] - x[i]) / d[i]);
   }
+  return alpha_max;
+}
 
-  bool boxed = true, constrained = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const bool lo = std::isfinite(lower[i]), hi = std::isfinite(upper[i]);
-    boxed = boxed && lo && hi;
-    constrained = constrained || lo || hi;
-  }
+// One lbfgsb_minimize call (inputs checked): the iterate x in the box with its cost and gradient
+// [n], the best point the current line search has seen, the limited memory B and the summary.
+class Minimizer {
+ public:
+  Minimizer(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+            Eigen::VectorXd* x_inout, const LbfgsbOptions& options)
+      : f_(f), lower_(lower), upper_(upper), x_inout_(x_inout), options_(options), n_(x_inout->size()),
+        B_(static_cast<int>(n_), options.memory) {}
 
-  lbfgsb::CompactBfgs B(static_cast<int>(n), options.memory);
-  auto finish = [&](LbfgsbStatus status, std::string message) {
-    sum.status = status;
-    sum.message = std::move(message);
-    sum.final_cost = fx;
-    sum.projected_gradient_norm = lbfgsb::projected_gradient_norm(x, g, lower, upper);
-    *x_inout = x;
-    return sum;
-  };
-  auto fmt = [](const char* what, double a, const char* rel, double b) {
-    std::ostringstream os;
-    os << what << " " << a << " " << rel << " " << b;
-    return os.str();
-  };
+  // Iterates from *x_inout (clamped into the box) until a stopping test; leaves the last
+  // accepted point in *x_inout.
+  LbfgsbSummary run() {
+    x_ = clamp_to_box(*x_inout_, lower_, upper_);
+    g_ = Eigen::VectorXd::Zero(n_);
+    fx_ = evaluate(x_, &g_);
+    sum_.initial_cost = sum_.final_cost = fx_;
+    *x_inout_ = x_;
+    if (!std::isfinite(fx_) || !all_finite(g_)) return invalid_start();
+    classify_bounds();
 
-  double pg = lbfgsb::projected_gradient_norm(x, g, lower, upper);
-  if (pg <= options.pgtol) return finish(LbfgsbStatus::kConverged, fmt("|pg|inf", pg, "<=", options.pgtol));
+    double pg = lbfgsb::projected_gradient_norm(x_, g_, lower_, upper_);
+    if (pg <= options_.pgtol) return finish(LbfgsbStatus::kConverged, relation("|pg|inf", pg, "<=", options_.pgtol));
 
-  Eigen::VectorXd xt(n), gt(n), best_x = x, best_g = g;
-  double best_f = fx;
-  double failed_model_decrease = kInf;  // of the last failed quasi-Newton step, see below
-  while (true) {
-    if (sum.iterations >= options.max_iterations)
-      return finish(LbfgsbStatus::kMaxIterations, "reached max_iterations");
-    if (sum.evaluations >= options.max_evaluations)
-      return finish(LbfgsbStatus::kMaxEvaluations, "reached max_evaluations");
+    xt_.resize(n_);
+    gt_.resize(n_);
+    best_x_ = x_;
+    best_g_ = g_;
+    best_f_ = fx_;
+    while (true) {
+      if (sum_.iterations >= options_.max_iterations)
+        return finish(LbfgsbStatus::kMaxIterations, "reached max_iterations");
+      if (sum_.evaluations >= options_.max_evaluations)
+        return finish(LbfgsbStatus::kMaxEvaluations, "reached max_evaluations");
 
-    // (1) generalised Cauchy point, (2) subspace minimisation: search direction d = x̄ − x.
-    const lbfgsb::CauchyPoint gcp = lbfgsb::cauchy_point(x, g, lower, upper, B);
-    const Eigen::VectorXd xbar =
-        B.pairs() > 0 ? lbfgsb::subspace_minimization(x, g, lower, upper, gcp, B) : gcp.xcp;
-    const Eigen::VectorXd d = xbar - x;
-    const double gd = g.dot(d);
+      const Eigen::VectorXd d = search_direction();
+      const double gd = g_.dot(d);
+      const lbfgsb::LineSearchResult ls = line_search(d, gd);
+      if (!ls.ok) {
+        const bool out_of_evaluations = sum_.evaluations >= options_.max_evaluations;
+        keep_best_point();
+        if (out_of_evaluations)
+          return finish(LbfgsbStatus::kMaxEvaluations, "reached max_evaluations in a line search");
+        if (B_.pairs() > 0) {  // retry from steepest descent with an empty memory
+          reset_memory(d, gd);
+          continue;
+        }
+        return steepest_descent_failed(ls);
+      }
 
-    // (3) line search, capped at the largest step that stays in the box.
-    double alpha_max = kInf;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (d[i] > 0.0 && std::isfinite(upper[i])) alpha_max = std::min(alpha_max, (upper[i] - x[i]) / d[i]);
-      else if (d[i] < 0.0 && std::isfinite(lower[i]))
-        alpha_max = std::min(alpha_max, (lower[i] - x[i]) / d[i]);
+      const double f_old = fx_;
+      accept_step(ls);
+      pg = lbfgsb::projected_gradient_norm(x_, g_, lower_, upper_);
+      if (pg <= options_.pgtol) return finish(LbfgsbStatus::kConverged, relation("|pg|inf", pg, "<=", options_.pgtol));
+      const double reduction = (f_old - fx_) / std::max({std::abs(f_old), std::abs(fx_), 1.0});
+      if (reduction <= options_.ftol)
+        return finish(LbfgsbStatus::kFunctionTolerance,
+                      relation("relative reduction", reduction, "<=", options_.ftol));
     }
+  }
+
+ private:
+  // f at `at` with its gradient [n] in *grad (zeroed first); counts the evaluation.
+  double evaluate(const Eigen::VectorXd& at, Eigen::VectorXd* grad) {
+    grad->setZero(n_);
+    const double value = f_(at, grad);
+    ++sum_.evaluations;
+    VG_CHECK(grad->size() == n_, "lbfgsb_minimize: objective wrote a gradient of "
+                                     << grad->size() << " values, expected " << n_);
+    return value;
+  }
+
+  // The summary for a non-finite cost or gradient at the start.
+  LbfgsbSummary invalid_start() {
+    sum_.status = LbfgsbStatus::kInvalidInput;
+    sum_.projected_gradient_norm = kInf;
+    std::ostringstream os;
+    os << "non-finite " << (std::isfinite(fx_) ? "gradient" : "cost") << " at the start (cost "
+       << fx_ << ")";
+    sum_.message = os.str();
+    return sum_;
+  }
+
+  // boxed_: every variable has both bounds; constrained_: some variable has one.
+  void classify_bounds() {
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      const bool lo = std::isfinite(lower_[i]), hi = std::isfinite(upper_[i]);
+      boxed_ = boxed_ && lo && hi;
+      constrained_ = constrained_ || lo || hi;
+    }
+  }
+
+  // The summary at the current x (also written to *x_inout).
+  LbfgsbSummary finish(LbfgsbStatus status, std::string message) {
+    sum_.status = status;
+    sum_.message = std::move(message);
+    sum_.final_cost = fx_;
+    sum_.projected_gradient_norm = lbfgsb::projected_gradient_norm(x_, g_, lower_, upper_);
+    *x_inout_ = x_;
+    return sum_;
+  }
+
+  // (1) generalised Cauchy point, (2) subspace minimisation: search direction d = x̄ − x [n].
+  Eigen::VectorXd search_direction() const {
+    const lbfgsb::CauchyPoint gcp = lbfgsb::cauchy_point(x_, g_, lower_, upper_, B_);
+    const Eigen::VectorXd xbar =
+        B_.pairs() > 0 ? lbfgsb::subspace_minimization(x_, g_, lower_, upper_, gcp, B_) : gcp.xcp;
+    return xbar - x_;
+  }
+
+  // (3) line search along d (gd = gᵀd), capped at the largest step that stays in the box. Leaves
+  // the last evaluated point in xt_, gt_ and the best one seen in best_x_, best_g_, best_f_.
+  lbfgsb::LineSearchResult line_search(const Eigen::VectorXd& d, double gd) {
+    double alpha_max = step_to_box(x_, d, lower_, upper_);
     alpha_max = std::min(alpha_max, kBigStep);
-    if (B.pairs() == 0 && constrained) alpha_max = std::min(alpha_max, 1.0);
+    if (B_.pairs() == 0 && constrained_) alpha_max = std::min(alpha_max, 1.0);
     const double dnorm = d.norm();
-    const double alpha0 = (B.pairs() == 0 && !boxed) ? std::min(1.0 / dnorm, alpha_max)
-                                                     : std::min(1.0, alpha_max);
+    const double alpha0 = (B_.pairs() == 0 && !boxed_) ? std::min(1.0 / dnorm, alpha_max)
+                                                       : std::min(1.0, alpha_max);
 
     lbfgsb::LineSearchResult ls;
-    const int budget = std::min(options.max_line_search_evaluations,
-                                options.max_evaluations - sum.evaluations);
+    const int budget = std::min(options_.max_line_search_evaluations,
+                                options_.max_evaluations - sum_.evaluations);
     if (gd < 0.0 && dnorm > 0.0) {
       auto phi = [&](double alpha, double* dphi) {
-        xt = clamp_to_box(x + alpha * d, lower, upper);
-        const double value = evaluate(xt, &gt);
-        *dphi = gt.dot(d);
-        if (std::isfinite(value) && gt.allFinite() && value < best_f) {
-          best_f = value;
-          best_x = xt;
-          best_g = gt;
+        xt_ = clamp_to_box(x_ + alpha * d, lower_, upper_);
+        const double value = evaluate(xt_, &gt_);
+        *dphi = gt_.dot(d);
+        if (std::isfinite(value) && gt_.allFinite() && value < best_f_) {
+          best_f_ = value;
+          best_x_ = xt_;
+          best_g_ = gt_;
         }
         return value;
       };
-      ls = lbfgsb::more_thuente(phi, fx, gd, alpha0, alpha_max, options.wolfe_c1, options.wolfe_c2,
+      ls = lbfgsb::more_thuente(phi, fx_, gd, alpha0, alpha_max, options_.wolfe_c1, options_.wolfe_c2,
                                 budget);
     } else {
       ls.message = "search direction is not a descent direction";
     }
-
-    if (!ls.ok) {
-      const bool out_of_evaluations = sum.evaluations >= options.max_evaluations;
-      if (best_f < fx) {  // keep the best feasible point seen
-        x = best_x;
-        g = best_g;
-        fx = best_f;
-      }
-      if (out_of_evaluations)
-        return finish(LbfgsbStatus::kMaxEvaluations, "reached max_evaluations in a line search");
-      if (B.pairs() > 0) {  // retry from steepest descent with an empty memory
-        // Decrease the model m(x̄) = gᵀd + ½ dᵀBd promised along the failed direction.
-        failed_model_decrease = std::max(0.0, -(gd + 0.5 * d.dot(B.times(d))));
-        B.reset();
-        ++sum.memory_resets;
-        continue;
-      }
-      // Steepest descent failed too. When the quasi-Newton model of the failed attempt predicted a
-      // decrease below the cost's own rounding error, x is as good as f's precision allows; a
-      // wrong gradient, in contrast, predicts decreases that the cost never shows.
-      if (failed_model_decrease <= 10.0 * kEps * std::max(std::abs(fx), 1.0)) {
-        std::ostringstream os;
-        os << "predicted decrease " << failed_model_decrease << " is below the rounding error of f ("
-           << ls.message << ")";
-        return finish(LbfgsbStatus::kFunctionTolerance, os.str());
-      }
-      return finish(LbfgsbStatus::kLineSearchFailed, ls.message);
-    }
-
-    // Accept the step (the last point the line search evaluated).
-    failed_model_decrease = kInf;
-    const Eigen::VectorXd s = xt - x;
-    const Eigen::VectorXd y = gt - g;
-    const double f_old = fx;
-    x = xt;
-    g = gt;
-    fx = ls.phi;
-    best_x = x;
-    best_g = g;
-    best_f = fx;
-    ++sum.iterations;
-
-    // (4) limited-memory update.
-    if (!B.add(s, y)) ++sum.skipped_updates;
-
-    pg = lbfgsb::projected_gradient_norm(x, g, lower, upper);
-    if (pg <= options.pgtol) return finish(LbfgsbStatus::kConverged, fmt("|pg|inf", pg, "<=", options.pgtol));
-    const double reduction = (f_old - fx) / std::max({std::abs(f_old), std::abs(fx), 1.0});
-    if (reduction <= options.ftol)
-      return finish(LbfgsbStatus::kFunctionTolerance, fmt("relative reduction", reduction, "<=", options.ftol));
+    return ls;
   }
+
+  // After a failed line search: moves to the best feasible point seen when it is lower.
+  void keep_best_point() {
+    if (best_f_ < fx_) {
+      x_ = best_x_;
+      g_ = best_g_;
+      fx_ = best_f_;
+    }
+  }
+
+  // Empties the memory after the quasi-Newton direction d (gd = gᵀd) failed, remembering the
+  // decrease m(x̄) = gᵀd + ½ dᵀBd its model promised.
+  void reset_memory(const Eigen::VectorXd& d, double gd) {
+    failed_model_decrease_ = std::max(0.0, -(gd + 0.5 * d.dot(B_.times(d))));
+    B_.reset();
+    ++sum_.memory_resets;
+  }
+
+  // The summary when steepest descent failed too. When the quasi-Newton model of the failed
+  // attempt predicted a decrease below the cost's own rounding error, x is as good as f's
+  // precision allows; a wrong gradient, in contrast, predicts decreases that the cost never shows.
+  LbfgsbSummary steepest_descent_failed(const lbfgsb::LineSearchResult& ls) {
+    if (failed_model_decrease_ <= 10.0 * kEps * std::max(std::abs(fx_), 1.0)) {
+      std::ostringstream os;
+      os << "predicted decrease " << failed_model_decrease_ << " is below the rounding error of f ("
+         << ls.message << ")";
+      return finish(LbfgsbStatus::kFunctionTolerance, os.str());
+    }
+    return finish(LbfgsbStatus::kLineSearchFailed, ls.message);
+  }
+
+  // Moves to the last point the line search evaluated and (4) updates the limited memory.
+  void accept_step(const lbfgsb::LineSearchResult& ls) {
+    failed_model_decrease_ = kInf;
+    const Eigen::VectorXd s = xt_ - x_;
+    const Eigen::VectorXd y = gt_ - g_;
+    x_ = xt_;
+    g_ = gt_;
+    fx_ = ls.phi;
+    best_x_ = x_;
+    best_g_ = g_;
+    best_f_ = fx_;
+    ++sum_.iterations;
+    if (!B_.add(s, y)) ++sum_.skipped_updates;
+  }
+
+  const LbfgsbObjective& f_;
+  const Eigen::VectorXd& lower_;
+  const Eigen::VectorXd& upper_;
+  Eigen::VectorXd* x_inout_;
+  const LbfgsbOptions& options_;
+  const Eigen::Index n_;
+  LbfgsbSummary sum_;
+  Eigen::VectorXd x_, g_;  // [n] the iterate and its gradient
+  double fx_ = 0.0;
+  bool boxed_ = true, constrained_ = false;
+  lbfgsb::CompactBfgs B_;
+  Eigen::VectorXd xt_, gt_, best_x_, best_g_;  // [n] line-search trial point, best point seen
+  double best_f_ = 0.0;
+  double failed_model_decrease_ = kInf;  // of the last failed quasi-Newton step, see reset_memory
+};
+
+}  // namespace
+
+LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower,
+                              const Eigen::VectorXd& upper, Eigen::VectorXd* x_inout,
+                              const LbfgsbOptions& options) {
+  check_minimize_inputs(f, lower, upper, x_inout, options);
+  return Minimizer(f, lower, upper, x_inout, options).run();
 }
 
 }  // namespace voxgrasp

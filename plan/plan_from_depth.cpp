@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <utility>
 
 #include "core/error.h"
 #include "nn/checkpoint.h"
@@ -65,6 +66,26 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior,
   return m;
 }
 
+EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid& voxels,
+                            const PerceptionResult& perception, const PerceivedSceneOptions& scene,
+                            const std::string& who) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int g = classifier.config().encoder.grid;
+  VG_CHECK(g == VoxelGrid::kSize, who << ": the classifier's encoder takes " << g << "³ grids, perception makes "
+                                      << VoxelGrid::kSize << "³");
+  TensorF vox(Shape{1, 1, g, g, g});
+  for (int i = 0; i < VoxelGrid::kCells; ++i) vox[i] = static_cast<float>(voxels.cells[static_cast<size_t>(i)]);
+  TensorF features;
+  {
+    TapeF tape;
+    features = classifier.encode(tape.constant(vox)).value();
+  }
+  const double seconds = seconds_since(t0);
+  // The table in the object frame, for the collision test against the perceived geometry.
+  return EncodedObject{std::move(features),
+                       PerceivedScene(voxels, perception.size, perception.table_in_object_frame(), scene), seconds};
+}
+
 bool PlanFromDepthOptions::IsValid(std::string* why) const {
   return perception.IsValid(why) && planner.IsValid(why);
 }
@@ -79,26 +100,13 @@ DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const H
   out.voxels = perceive_and_voxelize(depth, camera, options.perception, &out.perception);
   out.perception_seconds = seconds_since(t0);
 
-  // The encoder, once.
-  const auto t1 = std::chrono::steady_clock::now();
-  const int g = models.classifier->config().encoder.grid;
-  VG_CHECK(g == VoxelGrid::kSize, "plan: the classifier's encoder takes " << g << "³ grids, perception makes "
-                                                                          << VoxelGrid::kSize << "³");
-  TensorF vox(Shape{1, 1, g, g, g});
-  for (int i = 0; i < VoxelGrid::kCells; ++i) vox[i] = static_cast<float>(out.voxels.cells[static_cast<size_t>(i)]);
-  TensorF features;
-  {
-    TapeF tape;
-    features = models.classifier->encode(tape.constant(vox)).value();
-  }
-  out.encoder_seconds = seconds_since(t1);
+  // The encoder, once, and the perceived scene for the collision test.
+  const EncodedObject object =
+      encode_object(*models.classifier, out.voxels, out.perception, options.planner.scene, "plan");
+  out.encoder_seconds = object.encoder_seconds;
 
-  // The table in the object frame, for the collision test against the perceived geometry.
-  PerceivedScene scene(out.voxels, out.perception.size, out.perception.table_in_object_frame(),
-                       options.planner.scene);
-
-  out.summary = plan_grasp(hand, *models.classifier, *models.prior, features, out.perception.size,
-                           &scene, options.planner);
+  out.summary = plan_grasp(hand, *models.classifier, *models.prior, object.features, out.perception.size,
+                           &object.scene, options.planner);
   if (out.summary.status != PlanStatus::kFailed) {
     const GraspConfig grasp = grasp_from_vector(hand, out.summary.theta, options.planner.type);
     out.object_from_palm = grasp.object_from_palm;

@@ -1,4 +1,4 @@
-// Planning from one depth image: perception (data/perception.h, the very code of training-data
+// Planning from one depth image: perception (data/perception/perception.h, the very code of training-data
 // generation) → partial 32³ voxels in the object frame → the frozen encoder (once) → multi-start
 // MAP planning (plan/planner.h) → the plan in the object, camera and world frames.
 //
@@ -16,10 +16,10 @@
 #include <memory>
 #include <string>
 
-#include "data/camera.h"
-#include "data/depth_image.h"
-#include "data/heuristic_planner.h"
-#include "data/perception.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
+#include "data/hand/heuristic_planner.h"
+#include "data/perception/perception.h"
 #include "nn/grasp_net.h"
 #include "nn/mdn.h"
 #include "plan/planner.h"
@@ -40,6 +40,22 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior,
                             std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic = {},
                             const UniformPriorOptions& uniform = {});
+
+// The perceived object as the planner takes it, made once per depth image (or benchmark scene):
+// the frozen encoder's latent of the partial grid, and the perceived scene (the partial voxels
+// and the table, object frame) for the planner's collision barrier.
+struct EncodedObject {
+  TensorF features;              // [1, latent]: the classifier's encoder on the [1, 1, 32, 32, 32] grid
+  PerceivedScene scene;          // object frame, metres
+  double encoder_seconds = 0.0;  // wall time of the encoder alone
+};
+
+// Encodes `voxels` (the partial grid of `perception`, perceived object frame) with the
+// classifier's encoder, then builds the perceived scene with the table of `perception`. Throws
+// "<who>: the classifier's encoder takes G³ grids, perception makes 32³".
+EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid& voxels,
+                            const PerceptionResult& perception, const PerceivedSceneOptions& scene,
+                            const std::string& who);
 
 struct PlanFromDepthOptions {
   PerceptionOptions perception;

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "data/camera.h"
-#include "data/depth_image.h"
-#include "data/hand_model.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
+#include "data/hand/hand_model.h"
 
 namespace voxgrasp {
 

@@ -11,8 +11,8 @@
 #include "core/enum_names.h"
 #include "core/error.h"
 #include "core/random.h"
-#include "data/mesh.h"
-#include "data/primitives.h"
+#include "data/geometry/mesh.h"
+#include "data/geometry/primitives.h"
 
 namespace voxgrasp {
 

@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "data/grasp_config.h"
-#include "data/hand_collision.h"
-#include "data/hand_model.h"
-#include "data/voxel_grid.h"
+#include "data/hand/grasp_config.h"
+#include "data/hand/hand_collision.h"
+#include "data/hand/hand_model.h"
+#include "data/geometry/voxel_grid.h"
 #include "nn/grasp_net.h"
 #include "plan/bounds.h"
 #include "plan/lbfgsb.h"

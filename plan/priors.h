@@ -12,7 +12,7 @@
 //   Eigen::VectorXd theta0 = prior.sample(GraspType::kSide, rng);
 //   Var<float> lp = prior.log_density(tape.input(theta));   // [1]
 //
-// Uniform prior: the start comes from the heuristic planner (data/heuristic_planner.h) and the
+// Uniform prior: the start comes from the heuristic planner (data/hand/heuristic_planner.h) and the
 // support is start ± position_delta (metres, palm x, y, z) and ± angle_delta (radians, palm
 // orientation and preshape joints); log p = −Σ log(2·delta_i), constant inside (zero gradient).
 //
@@ -27,8 +27,8 @@
 
 #include "core/random.h"
 #include "core/tape.h"
-#include "data/grasp_config.h"
-#include "data/heuristic_planner.h"
+#include "data/hand/grasp_config.h"
+#include "data/hand/heuristic_planner.h"
 #include "nn/gmm.h"
 #include "nn/mdn.h"
 

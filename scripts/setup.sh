@@ -5,6 +5,7 @@
 #   BUILD_DIR=out scripts/setup.sh  # another build folder
 #   VOXGRASP_NATIVE=OFF scripts/setup.sh  # portable binaries (no -march=native)
 #   TARGETS=voxgrasp scripts/setup.sh     # build only these targets (quickstart: the CLI alone)
+#   EXTRA_PACKAGES="clang-format" scripts/setup.sh  # install these Debian packages too
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,6 +15,9 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libhdf5-dev liburdfdom-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# Callers add their own (scripts/test.sh: clang-format for the format check).
+read -r -a extra <<<"${EXTRA_PACKAGES:-}"
+PACKAGES+=("${extra[@]}")
 
 missing=()
 for p in "${PACKAGES[@]}"; do

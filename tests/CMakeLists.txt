@@ -15,10 +15,10 @@ function(voxgrasp_test_suite folder)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-voxgrasp_test_suite(core)
+voxgrasp_test_suite(core voxgrasp_hdf5)  # test_hdf5_io checks files with the C API too
 voxgrasp_test_suite(nn)
-voxgrasp_test_suite(data voxgrasp_hdf5)
-voxgrasp_test_suite(train)
+voxgrasp_test_suite(data ${OpenCV_LIBS})
+voxgrasp_test_suite(train ${OpenCV_LIBS})
 voxgrasp_test_suite(plan)
 # CLI smoke tests run the real binary.
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
@@ -32,3 +32,6 @@ if(tools_tests)
   add_dependencies(test_tools voxgrasp)
   gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+
+# The module arrows of docs/architecture.md, checked over every #include.
+add_test(NAME ModuleLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)

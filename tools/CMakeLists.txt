@@ -5,7 +5,9 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER cli_sources EXCLUDE REGEX "/(main|cmd_[^/]*)\\.cpp$")
 add_library(voxgrasp_cli STATIC ${cli_sources})
 target_include_directories(voxgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(voxgrasp_cli PUBLIC voxgrasp::core yaml-cpp CLI11::CLI11 PRIVATE voxgrasp_warnings)
+# The Options structs it fills come from render, perception, sim and plan.
+target_link_libraries(voxgrasp_cli PUBLIC voxgrasp::core yaml-cpp CLI11::CLI11 voxgrasp::render
+                      voxgrasp::perception voxgrasp::sim voxgrasp::plan PRIVATE voxgrasp_warnings)
 add_library(voxgrasp::cli ALIAS voxgrasp_cli)
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp

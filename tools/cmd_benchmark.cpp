@@ -26,10 +26,10 @@
 #include <vector>
 
 #include "core/error.h"
-#include "data/datagen_reconstruction.h"
-#include "data/hand_model.h"
-#include "data/heuristic_planner.h"
-#include "data/primitives.h"
+#include "data/datagen/datagen_reconstruction.h"
+#include "data/hand/hand_model.h"
+#include "data/hand/heuristic_planner.h"
+#include "data/geometry/primitives.h"
 #include "plan/benchmark.h"
 #include "tools/commands.h"
 #include "tools/config.h"

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "core/error.h"
-#include "data/datagen_grasps.h"
-#include "data/datagen_reconstruction.h"
-#include "data/primitives.h"
+#include "data/datagen/datagen_grasps.h"
+#include "data/datagen/datagen_reconstruction.h"
+#include "data/geometry/primitives.h"
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/data_config.h"
@@ -133,7 +133,7 @@ void add_reconstruction(CLI::App* datagen) {
   cmd->callback([args] { run_reconstruction(*args); });
 }
 
-// ---- grasps (data/datagen_grasps.h) -------------------------------------------------------------
+// ---- grasps (data/datagen/datagen_grasps.h) -------------------------------------------------------------
 
 void run_grasps(const DataJobArgs& args) {
   Config cfg = load_config(args.config);

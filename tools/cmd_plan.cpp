@@ -18,11 +18,11 @@
 #include <string>
 
 #include "core/error.h"
-#include "data/camera.h"
-#include "data/depth_image.h"
-#include "data/grasp_config.h"
-#include "data/hand_model.h"
-#include "data/heuristic_planner.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
+#include "data/hand/grasp_config.h"
+#include "data/hand/hand_model.h"
+#include "data/hand/heuristic_planner.h"
 #include "plan/plan_from_depth.h"
 #include "plan/plan_picture.h"
 #include "tools/commands.h"

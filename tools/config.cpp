@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/config_keys.h"
+
 namespace voxgrasp::tools {
 namespace {
 
@@ -142,9 +144,6 @@ void Config::check_all_used() const {
     if (!used) unknown.push_back(leaf);
   }
   if (unknown.empty()) return;
-  std::ostringstream os;
-  os << source_ << ": unknown key" << (unknown.size() > 1 ? "s" : "") << " ";
-  for (size_t i = 0; i < unknown.size(); ++i) os << (i ? ", " : "") << "'" << unknown[i] << "'";
   // Suggest the known keys at the first unknown key's level.
   const std::string& first = unknown.front();
   auto dot = first.rfind('.');
@@ -163,12 +162,8 @@ void Config::check_all_used() const {
     rest = rest.substr(0, rest.find('.'));
     if (siblings.empty() || siblings.back() != rest) siblings.push_back(rest);
   }
-  if (!siblings.empty()) {
-    os << " (known keys" << (parent.empty() ? "" : " under '" + parent + "'") << ": ";
-    for (size_t i = 0; i < siblings.size(); ++i) os << (i ? ", " : "") << siblings[i];
-    os << ")";
-  }
-  throw Error(os.str());
+  throw_unknown_keys(source_, unknown, parent.empty() ? "known keys" : "known keys under '" + parent + "'",
+                     siblings);
 }
 
 std::string Config::dump() const {

@@ -26,6 +26,7 @@ template <typename T>
 struct ConfigTypeName {
   static const char* name() { return "value of the right type"; }
 };
+// clang-format off
 template <> struct ConfigTypeName<bool> { static const char* name() { return "boolean (true/false)"; } };
 template <> struct ConfigTypeName<int> { static const char* name() { return "integer"; } };
 template <> struct ConfigTypeName<long> { static const char* name() { return "integer"; } };
@@ -37,6 +38,7 @@ template <> struct ConfigTypeName<std::string> { static const char* name() { ret
 template <> struct ConfigTypeName<std::vector<double>> { static const char* name() { return "list of numbers"; } };
 template <> struct ConfigTypeName<std::vector<int>> { static const char* name() { return "list of integers"; } };
 template <> struct ConfigTypeName<std::vector<std::string>> { static const char* name() { return "list of strings"; } };
+// clang-format on
 
 class Config {
  public:

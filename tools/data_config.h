@@ -6,11 +6,11 @@
 
 #include <string>
 
-#include "data/perception.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
-#include "data/scene.h"
-#include "data/sensor_noise.h"
+#include "data/perception/perception.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
+#include "data/render/scene.h"
+#include "data/render/sensor_noise.h"
 #include "tools/config.h"
 
 namespace voxgrasp::tools {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "data/grasp_simulator.h"
+#include "data/sim/grasp_simulator.h"
 #include "tools/config.h"
 
 namespace voxgrasp::tools {

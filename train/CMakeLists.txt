@@ -1,2 +1,3 @@
 # train: training loops, metrics, feature caching, progress, curves.
-voxgrasp_library(train PUBLIC voxgrasp::nn voxgrasp::data PRIVATE voxgrasp_hdf5)
+# It reads the data sets only (voxgrasp::io): no renderer, perception or simulator.
+voxgrasp_library(train PUBLIC voxgrasp::nn voxgrasp::io PRIVATE ${OpenCV_LIBS})

@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/ops_loss.h"
 #include "core/tape.h"
-#include "data/reconstruction_dataset.h"
+#include "data/io/reconstruction_dataset.h"
 #include "train/batch.h"
 
 namespace voxgrasp {

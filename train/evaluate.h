@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "data/grasp_dataset.h"
+#include "data/io/grasp_dataset.h"
 #include "nn/gmm.h"
 #include "nn/grasp_net.h"
 #include "nn/mdn.h"

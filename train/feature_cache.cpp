@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/hdf5_io.h"
 #include "core/progress.h"
 #include "core/tape.h"
-#include "data/grasp_dataset.h"
-#include "data/hdf5_io.h"
+#include "data/io/grasp_dataset.h"
 
 namespace voxgrasp {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "data/grasp_dataset.h"
+#include "data/io/grasp_dataset.h"
 #include "nn/gmm.h"
 
 namespace voxgrasp {

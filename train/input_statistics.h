@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "core/tensor.h"
-#include "data/grasp_dataset.h"
+#include "data/io/grasp_dataset.h"
 
 namespace voxgrasp {
 

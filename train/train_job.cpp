@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "data/grasp_dataset.h"
+#include "data/io/grasp_dataset.h"
 #include "nn/checkpoint.h"
 #include "nn/model_config.h"
 #include "train/csv_log.h"

@@ -149,16 +149,11 @@ TrainPosition load_train_checkpoint(const std::string& path, TrainTask& task) {
   return pos;
 }
 
-TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options, const LrSchedule& schedule,
-                                RunFolder& run, bool resume, const std::atomic<bool>* stop) {
-  options.validate();
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::int64_t n = task.train_rows();
-  VG_CHECK(n >= 2, "train " << task.kind() << ": " << n << " training examples, need at least 2");
-  const std::int64_t per_epoch = batches_per_epoch(n, options.batch_size);
-  const std::vector<std::string> val_cols = task.val_columns();
-  const bool has_val = !val_cols.empty();
+namespace {
 
+// The position to start from: with resume the last checkpoint's (logged to the run), else epoch 0
+// with no best validation loss (NaN).
+TrainPosition start_position(TrainTask& task, RunFolder& run, bool resume) {
   TrainPosition pos;
   pos.best_val_loss = std::numeric_limits<double>::quiet_NaN();
   if (resume) {
@@ -167,110 +162,190 @@ TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options
     run.log("resuming " + task.kind() + " at epoch " + std::to_string(pos.epoch) + ", batch " +
             std::to_string(pos.batch) + " from " + run.last_checkpoint());
   }
+  return pos;
+}
 
+// The metrics CSV's columns: epoch, lr, train_loss, val_<metric> per validation metric, seconds.
+std::vector<std::string> metrics_columns(const std::vector<std::string>& val_cols) {
   std::vector<std::string> columns{"epoch", "lr", "train_loss"};
   for (const auto& c : val_cols) columns.push_back("val_" + c);
   columns.push_back("seconds");
-  if (!resume) std::remove(run.metrics_path().c_str());
-  CsvLog csv(run.metrics_path(), columns);
-  csv.drop_rows_after("epoch", pos.epoch - 1);
+  return columns;
+}
 
-  TrainLoopSummary summary;
-  summary.epochs_done = pos.epoch;
-  summary.best_val_loss = pos.best_val_loss;
-  summary.best_epoch = pos.best_epoch;
-
+// Progress over every epoch's examples (batches per epoch × batch size), resumed at pos; null
+// when options.progress is off.
+std::unique_ptr<Progress> make_progress(const TrainTask& task, const TrainLoopOptions& options,
+                                        std::int64_t per_epoch, const TrainPosition& pos) {
   std::unique_ptr<Progress> progress;
   if (options.progress) {
     progress = std::make_unique<Progress>(
         task.kind(), static_cast<std::int64_t>(options.epochs) * per_epoch * options.batch_size);
     progress->resume_from((static_cast<std::int64_t>(pos.epoch) * per_epoch + pos.batch) * options.batch_size);
   }
-  std::int64_t batches_this_call = 0;
-  bool stopped = false;
+  return progress;
+}
 
+// What the steps of one run_train_loop call's epochs share.
+struct EpochLoop {
+  TrainTask& task;
+  const TrainLoopOptions& options;
+  RunFolder& run;
+  const std::atomic<bool>* stop;             // polled between batches; may be null
+  std::int64_t n;                            // training examples
+  std::int64_t per_epoch;                    // batches per epoch
+  const std::vector<std::string>& val_cols;  // validation metrics; empty without validation data
+  TrainPosition& pos;                        // where the loop is
+  CsvLog& csv;                               // the metrics, a row per epoch
+  Progress* progress;                        // null when options.progress is off
+  std::int64_t batches_this_call = 0;
+};
+
+// Whether to stop before the next batch: `stop` is set, or this call ran stop_after_batches.
+bool stop_requested(const EpochLoop& loop) {
+  return (loop.stop && loop.stop->load()) ||
+         (loop.options.stop_after_batches >= 0 && loop.batches_this_call >= loop.options.stop_after_batches);
+}
+
+// Trains `epoch`'s batches from pos.batch on, at lr, over the shuffle `order` [n], summing the
+// epoch's loss in pos. Returns false when asked to stop, after saving the position (batch b
+// next) to the last checkpoint.
+bool train_epoch(EpochLoop& loop, int epoch, double lr, const std::vector<std::int64_t>& order) {
+  TrainTask& task = loop.task;
+  const TrainLoopOptions& options = loop.options;
+  TrainPosition& pos = loop.pos;
+  for (std::int64_t b = pos.batch; b < loop.per_epoch; ++b) {
+    if (stop_requested(loop)) {
+      pos.epoch = epoch;
+      pos.batch = b;
+      pos.steps = task.optimizer().steps();
+      save_train_checkpoint(loop.run.last_checkpoint(), task, pos);
+      loop.run.log("interrupted at epoch " + std::to_string(epoch) + ", batch " + std::to_string(b) +
+                   "; saved " + loop.run.last_checkpoint());
+      return false;
+    }
+    const std::int64_t begin = b * options.batch_size;
+    const std::int64_t end = std::min<std::int64_t>(loop.n, begin + options.batch_size);
+    std::vector<std::int64_t> batch(order.begin() + begin, order.begin() + end);
+    const double loss = task.train_batch(batch);
+    VG_CHECK(std::isfinite(loss), "train " << task.kind() << ": loss is " << loss << " at epoch " << epoch
+                                           << ", batch " << b << " (lower optimizer.lr?)");
+    pos.loss_sum += loss * static_cast<double>(batch.size());
+    pos.loss_rows += static_cast<std::int64_t>(batch.size());
+    ++loop.batches_this_call;
+    if (options.progress) {
+      std::ostringstream st;
+      st << "epoch " << epoch + 1 << "/" << options.epochs << " loss " << pos.loss_sum / pos.loss_rows
+         << " lr " << lr;
+      loop.progress->update((static_cast<std::int64_t>(epoch) * loop.per_epoch + b + 1) * options.batch_size,
+                            st.str());
+    }
+  }
+  return true;
+}
+
+// The validation metrics [val_cols] of `epoch`, model in eval mode (empty without validation
+// data). A new best first metric (a loss) moves pos's best and writes best.h5.
+std::vector<double> validate_epoch(EpochLoop& loop, int epoch) {
+  std::vector<double> val;
+  if (loop.val_cols.empty()) return val;
+  TrainTask& task = loop.task;
+  task.model().train(false);
+  val = task.validate();
+  task.model().train(true);
+  VG_CHECK(val.size() == loop.val_cols.size(), "train: validate() gave " << val.size() << " values for "
+                                                                         << loop.val_cols.size() << " columns");
+  if (loop.pos.best_epoch < 0 || val[0] < loop.pos.best_val_loss) {
+    loop.pos.best_val_loss = val[0];
+    loop.pos.best_epoch = epoch;
+    save_checkpoint(loop.run.best_checkpoint(), task.kind(), task.model_config_yaml(), task.model());
+  }
+  return val;
+}
+
+// Appends `epoch`'s row to the metrics CSV and logs its line (to the console too without a
+// progress bar); secs is the epoch's time in seconds.
+void log_epoch(EpochLoop& loop, int epoch, double lr, double train_loss, const std::vector<double>& val,
+               double secs) {
+  auto row = loop.csv.row();
+  row.set("epoch", epoch).set("lr", lr).set("train_loss", train_loss).set("seconds", secs);
+  std::ostringstream line;
+  line << loop.task.kind() << " epoch " << epoch + 1 << "/" << loop.options.epochs << ": lr " << lr
+       << ", train loss " << train_loss;
+  for (size_t i = 0; i < val.size(); ++i) {
+    row.set("val_" + loop.val_cols[i], val[i]);
+    line << ", val " << loop.val_cols[i] << " " << val[i];
+  }
+  row.write();
+  loop.run.log(line.str(), !loop.options.progress);
+}
+
+// Moves pos to the start of the epoch after `epoch`, saves the last checkpoint and redraws the
+// loss curves from the metrics CSV.
+void end_epoch(EpochLoop& loop, int epoch) {
+  TrainPosition& pos = loop.pos;
+  pos.epoch = epoch + 1;
+  pos.batch = 0;
+  pos.loss_sum = 0.0;
+  pos.loss_rows = 0;
+  pos.steps = loop.task.optimizer().steps();
+  save_train_checkpoint(loop.run.last_checkpoint(), loop.task, pos);
+  std::vector<std::string> ys{"train_loss"};
+  if (!loop.val_cols.empty()) ys.push_back("val_" + loop.val_cols[0]);
+  write_csv_curves_png(loop.run.metrics_path(), loop.run.curves_path(), loop.task.kind() + " loss", "epoch", ys);
+}
+
+// Writes the trained model, in eval mode, to the run's model path.
+void write_final_model(TrainTask& task, RunFolder& run) {
+  task.model().train(false);
+  save_checkpoint(run.model_path(), task.kind(), task.model_config_yaml(), task.model());
+  run.log("wrote " + run.model_path(), false);
+}
+
+}  // namespace
+
+TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options, const LrSchedule& schedule,
+                                RunFolder& run, bool resume, const std::atomic<bool>* stop) {
+  options.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t n = task.train_rows();
+  VG_CHECK(n >= 2, "train " << task.kind() << ": " << n << " training examples, need at least 2");
+  const std::int64_t per_epoch = batches_per_epoch(n, options.batch_size);
+  const std::vector<std::string> val_cols = task.val_columns();
+
+  TrainPosition pos = start_position(task, run, resume);
+  std::vector<std::string> columns = metrics_columns(val_cols);
+  if (!resume) std::remove(run.metrics_path().c_str());
+  CsvLog csv(run.metrics_path(), columns);
+  csv.drop_rows_after("epoch", pos.epoch - 1);
+  const std::unique_ptr<Progress> progress = make_progress(task, options, per_epoch, pos);
+
+  TrainLoopSummary summary;
+  EpochLoop loop{task, options, run, stop, n, per_epoch, val_cols, pos, csv, progress.get()};
+  bool stopped = false;
   for (int epoch = pos.epoch; epoch < options.epochs && !stopped; ++epoch) {
     const double lr = schedule.lr(epoch);
     task.optimizer().set_lr(lr);
     task.model().train(true);
     const std::vector<std::int64_t> order = epoch_order(n, options.seed, epoch);
     const auto te = std::chrono::steady_clock::now();
-    for (std::int64_t b = pos.batch; b < per_epoch; ++b) {
-      if ((stop && stop->load()) ||
-          (options.stop_after_batches >= 0 && batches_this_call >= options.stop_after_batches)) {
-        pos.epoch = epoch;
-        pos.batch = b;
-        pos.steps = task.optimizer().steps();
-        save_train_checkpoint(run.last_checkpoint(), task, pos);
-        run.log("interrupted at epoch " + std::to_string(epoch) + ", batch " + std::to_string(b) +
-                "; saved " + run.last_checkpoint());
-        stopped = true;
-        break;
-      }
-      const std::int64_t begin = b * options.batch_size;
-      const std::int64_t end = std::min<std::int64_t>(n, begin + options.batch_size);
-      std::vector<std::int64_t> batch(order.begin() + begin, order.begin() + end);
-      const double loss = task.train_batch(batch);
-      VG_CHECK(std::isfinite(loss), "train " << task.kind() << ": loss is " << loss << " at epoch " << epoch
-                                             << ", batch " << b << " (lower optimizer.lr?)");
-      pos.loss_sum += loss * static_cast<double>(batch.size());
-      pos.loss_rows += static_cast<std::int64_t>(batch.size());
-      ++batches_this_call;
-      if (options.progress) {
-        std::ostringstream st;
-        st << "epoch " << epoch + 1 << "/" << options.epochs << " loss " << pos.loss_sum / pos.loss_rows
-           << " lr " << lr;
-        progress->update((static_cast<std::int64_t>(epoch) * per_epoch + b + 1) * options.batch_size, st.str());
-      }
+    if (!train_epoch(loop, epoch, lr, order)) {
+      stopped = true;
+      break;
     }
-    if (stopped) break;
     const double train_loss = pos.loss_rows > 0 ? pos.loss_sum / static_cast<double>(pos.loss_rows) : 0.0;
-    std::vector<double> val;
-    if (has_val) {
-      task.model().train(false);
-      val = task.validate();
-      task.model().train(true);
-      VG_CHECK(val.size() == val_cols.size(), "train: validate() gave " << val.size() << " values for "
-                                                                        << val_cols.size() << " columns");
-      if (pos.best_epoch < 0 || val[0] < pos.best_val_loss) {
-        pos.best_val_loss = val[0];
-        pos.best_epoch = epoch;
-        save_checkpoint(run.best_checkpoint(), task.kind(), task.model_config_yaml(), task.model());
-      }
-    }
+    const std::vector<double> val = validate_epoch(loop, epoch);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
-    auto row = csv.row();
-    row.set("epoch", epoch).set("lr", lr).set("train_loss", train_loss).set("seconds", secs);
-    std::ostringstream line;
-    line << task.kind() << " epoch " << epoch + 1 << "/" << options.epochs << ": lr " << lr << ", train loss "
-         << train_loss;
-    for (size_t i = 0; i < val.size(); ++i) {
-      row.set("val_" + val_cols[i], val[i]);
-      line << ", val " << val_cols[i] << " " << val[i];
-    }
-    row.write();
-    run.log(line.str(), !options.progress);
+    log_epoch(loop, epoch, lr, train_loss, val, secs);
     summary.last_train_loss = train_loss;
-    pos.epoch = epoch + 1;
-    pos.batch = 0;
-    pos.loss_sum = 0.0;
-    pos.loss_rows = 0;
-    pos.steps = task.optimizer().steps();
-    save_train_checkpoint(run.last_checkpoint(), task, pos);
-    std::vector<std::string> ys{"train_loss"};
-    if (has_val) ys.push_back("val_" + val_cols[0]);
-    write_csv_curves_png(run.metrics_path(), run.curves_path(), task.kind() + " loss", "epoch", ys);
+    end_epoch(loop, epoch);
   }
   summary.epochs_done = pos.epoch;
   summary.best_val_loss = pos.best_val_loss;
   summary.best_epoch = pos.best_epoch;
   summary.interrupted = stopped;
   summary.completed = !stopped && pos.epoch >= options.epochs;
-  if (summary.completed) {
-    task.model().train(false);
-    save_checkpoint(run.model_path(), task.kind(), task.model_config_yaml(), task.model());
-    run.log("wrote " + run.model_path(), false);
-  }
+  if (summary.completed) write_final_model(task, run);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) progress->finish(summary.str());
   return summary;

@@ -53,7 +53,7 @@ render:
   table_half_extent: 0.0     # <= 0: infinite plane
   max_depth: 10.0
 
-noise:                       # Kinect-style sensor noise (data/sensor_noise.h)
+noise:                       # Kinect-style sensor noise (data/render/sensor_noise.h)
   enabled: true
   axial_sigma_base: 0.0015
   axial_sigma_quadratic: 0.0019

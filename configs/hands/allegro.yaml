@@ -43,7 +43,7 @@ fingers:
     joints: [joint_12.0, joint_13.0, joint_14.0, joint_15.0]
     closing: {joint_13.0: 0.5, joint_14.0: 1.0, joint_15.0: 1.0}
 
-# Heuristic planner tuning for this hand (data/heuristic_planner.h; read by
+# Heuristic planner tuning for this hand (data/hand/heuristic_planner.h; read by
 # load_heuristic_planner_options). Ranges are intersected with the preshape ranges above.
 heuristic_planner:
   overhead_probability: 0.5

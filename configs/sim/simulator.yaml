@@ -1,4 +1,4 @@
-# Grasp simulator settings (data/grasp_simulator.h, SimulatorOptions); `voxgrasp simulate
+# Grasp simulator settings (data/sim/grasp_simulator.h, SimulatorOptions); `voxgrasp simulate
 # --sim-config` and the grasp data job read them. Units: metres, radians, kilograms, newtons.
 friction: 0.5                 # Coulomb μ
 cone_edges: 8                 # linearised friction cone edges

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "core/error.h"
-#include "data/datagen_grasps.h"
-#include "data/grasp_dataset.h"
-#include "data/grasp_set_summary.h"
-#include "data/hdf5_io.h"
-#include "data/primitives.h"
+#include "core/hdf5_io.h"
+#include "data/datagen/datagen_grasps.h"
+#include "data/io/grasp_dataset.h"
+#include "data/datagen/grasp_set_summary.h"
+#include "data/geometry/primitives.h"
 
 namespace voxgrasp {
 namespace {

@@ -12,10 +12,10 @@
 #include <string>
 
 #include "core/error.h"
-#include "data/datagen_reconstruction.h"
-#include "data/hdf5_io.h"
-#include "data/primitives.h"
-#include "data/reconstruction_dataset.h"
+#include "core/hdf5_io.h"
+#include "data/datagen/datagen_reconstruction.h"
+#include "data/geometry/primitives.h"
+#include "data/io/reconstruction_dataset.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;

@@ -8,8 +8,8 @@
 
 #include "core/error.h"
 #include "tests/expect_error.h"
-#include "data/grasp_config.h"
-#include "data/hand_model.h"
+#include "data/hand/grasp_config.h"
+#include "data/hand/hand_model.h"
 
 namespace voxgrasp {
 namespace {

@@ -8,11 +8,11 @@
 
 #include "core/error.h"
 #include "core/random.h"
-#include "data/grasp_simulator.h"
-#include "data/heuristic_planner.h"
-#include "data/object_frame.h"
-#include "data/primitives.h"
-#include "data/scene.h"
+#include "data/sim/grasp_simulator.h"
+#include "data/hand/heuristic_planner.h"
+#include "data/perception/object_frame.h"
+#include "data/geometry/primitives.h"
+#include "data/render/scene.h"
 
 namespace voxgrasp {
 namespace {
@@ -62,8 +62,8 @@ TEST(HeuristicPlanner, BadOptionsNameTheProblem) {
   EXPECT_NE(why.find("overhead_probability"), std::string::npos);
 }
 
-// The label balance of the heuristic planner (issue 5, acceptance 3) is tested through the grasp
-// data command itself: tests/tools/test_grasp_label_balance.cpp.
+// The label balance of the heuristic planner (15–45% held per grasp type) is tested through the
+// grasp data command itself: tests/tools/test_grasp_label_balance.cpp.
 
 }  // namespace
 }  // namespace voxgrasp

@@ -9,11 +9,12 @@
 #include <fstream>
 
 #include "core/error.h"
-#include "data/camera.h"
-#include "data/depth_image.h"
-#include "data/mesh.h"
-#include "data/primitives.h"
-#include "data/scene.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
+#include "data/geometry/mesh.h"
+#include "data/render/mesh_file.h"
+#include "data/geometry/primitives.h"
+#include "data/render/scene.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;

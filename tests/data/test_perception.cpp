@@ -13,15 +13,15 @@
 
 #include "core/error.h"
 #include "core/random.h"
-#include "data/camera.h"
-#include "data/object_frame.h"
-#include "data/pcl_backend.h"
-#include "data/perception.h"
-#include "data/point_clusters.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
-#include "data/sensor_noise.h"
-#include "data/voxelize.h"
+#include "data/render/camera.h"
+#include "data/perception/object_frame.h"
+#include "data/perception/pcl_backend.h"
+#include "data/perception/perception.h"
+#include "data/perception/point_clusters.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
+#include "data/render/sensor_noise.h"
+#include "data/geometry/voxelize.h"
 
 using namespace voxgrasp;
 
@@ -281,7 +281,7 @@ TEST(Perception, BoxFrameMatchesItsAxesAtKnownYaws) {
       const Eigen::Matrix3d A = world_from_object.linear();
       const Eigen::Matrix3d B = world_from_box.linear();
       SCOPED_TRACE(std::string(variant) + ", yaw " + std::to_string(yaws[t]) + ", " + r.str());
-      // Acceptance 2: the table within 1° and 5 mm as well.
+      // The table must be found within 1° and 5 mm as well.
       const TablePlane truth = true_table(cam);
       EXPECT_LT(angle_deg(r.table.normal, truth.normal), 1.0);
       EXPECT_NEAR(r.table.offset, truth.offset, 0.005);

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "core/error.h"
-#include "data/camera.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
-#include "data/sensor_noise.h"
+#include "data/render/camera.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
+#include "data/render/sensor_noise.h"
 
 using namespace voxgrasp;
 
@@ -302,7 +302,7 @@ TEST(Renderer, PacketsAndSingleRaysAgree) {
   EXPECT_EQ(ra.labels, rb.labels);
 }
 
-// A job keeps one renderer per object alive (data/scene_objects.h). With an Embree device per
+// A job keeps one renderer per object alive (data/datagen/scene_objects.h). With an Embree device per
 // renderer, about a thousand objects exhausted Embree ("cannot create an Embree device"); the
 // renderers now share one device. 3,000 renderers built on 2 threads, all alive, each still draws
 // its own box.

@@ -9,11 +9,11 @@
 
 #include "core/error.h"
 #include "core/random.h"
-#include "data/grasp_picture.h"
-#include "data/grasp_quality.h"
-#include "data/grasp_simulator.h"
-#include "data/hand_collision.h"
-#include "data/primitives.h"
+#include "data/sim/grasp_picture.h"
+#include "data/sim/grasp_quality.h"
+#include "data/sim/grasp_simulator.h"
+#include "data/hand/hand_collision.h"
+#include "data/geometry/primitives.h"
 
 namespace voxgrasp {
 namespace {

@@ -9,12 +9,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
-#include "data/camera.h"
-#include "data/depth_image.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
-#include "data/scene.h"
-#include "data/voxelize.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
+#include "data/render/mesh_file.h"
+#include "data/render/scene.h"
+#include "data/geometry/voxelize.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;

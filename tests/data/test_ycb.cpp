@@ -10,10 +10,11 @@
 #include <vector>
 #include <filesystem>
 
-#include "data/mesh.h"
-#include "data/renderer.h"
-#include "data/scene.h"
-#include "data/voxelize.h"
+#include "data/geometry/mesh.h"
+#include "data/render/mesh_file.h"
+#include "data/render/renderer.h"
+#include "data/render/scene.h"
+#include "data/geometry/voxelize.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;

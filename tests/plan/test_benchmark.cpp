@@ -12,9 +12,9 @@
 #include <string>
 
 #include "core/error.h"
-#include "data/hand_model.h"
-#include "data/heuristic_planner.h"
-#include "data/primitives.h"
+#include "data/hand/hand_model.h"
+#include "data/hand/heuristic_planner.h"
+#include "data/geometry/primitives.h"
 #include "nn/gmm.h"
 #include "plan/benchmark.h"
 #include "tests/plan/random_models.h"
@@ -204,7 +204,7 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   const std::string text = r.table_text();
   for (const char* key : {"side grasps", "overhead grasps", "all", "median ms", "p95 ms", "heuristic", "mdn"})
     EXPECT_NE(text.find(key), std::string::npos) << key << " missing in\n" << text;
-  // Issue 7: no optimised start leaves its bounds; every start is counted.
+  // No optimised start may leave its bounds; every start is counted.
   int outside = 0;
   for (const BenchmarkTrial& t : r.trials) outside += t.outside_bounds;
   EXPECT_EQ(outside, 0);

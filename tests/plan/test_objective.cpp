@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/gradcheck.h"
 #include "core/ops_elementwise.h"
-#include "data/hand_model.h"
+#include "data/hand/hand_model.h"
 #include "nn/gmm.h"
 #include "plan/bounds.h"
 #include "plan/objective.h"

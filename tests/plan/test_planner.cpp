@@ -7,8 +7,8 @@
 
 #include "core/error.h"
 #include "core/ops_reduce.h"
-#include "data/hand_model.h"
-#include "data/heuristic_planner.h"
+#include "data/hand/hand_model.h"
+#include "data/hand/heuristic_planner.h"
 #include "nn/gmm.h"
 #include "nn/optim.h"
 #include "plan/planner.h"
@@ -125,7 +125,8 @@ TEST(PlanPlanner, ToyClassifierLearnsTheTruth) {
   EXPECT_GT(good / ng, bad / nb + 0.2) << "mean p on good " << good / ng << ", on bad " << bad / nb;
 }
 
-// Acceptance 3 with the uniform prior (starts from the heuristic planner, box ±0.05 m / ±0.05π).
+// Planning raises p in at least 90% of the starts and keeps every start inside its bounds, with
+// the uniform prior (starts from the heuristic planner, box ±0.05 m / ±0.05π).
 TEST(PlanPlanner, UniformPriorRaisesProbabilityInsideBounds) {
   Trained& t = trained();
   UniformPrior<float> prior(t.hand);
@@ -154,7 +155,8 @@ TEST(PlanPlanner, UniformPriorRaisesProbabilityInsideBounds) {
   EXPECT_GE(raised, 0.9 * total) << raised << " of " << total << " starts raised p";
 }
 
-// Acceptance 3 with a GMM prior fitted to the grasps the truth deems good.
+// The same (p raised in at least 90% of the starts, every start inside its bounds) with a GMM
+// prior fitted to the grasps the truth deems good.
 TEST(PlanPlanner, GmmPriorRaisesProbabilityInsideBounds) {
   Trained& t = trained();
   std::vector<int> rows;
@@ -396,9 +398,9 @@ TEST(PlanPlanner, RejectsBadOptions) {
 
 #include <filesystem>
 
-#include "data/perception.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
+#include "data/perception/perception.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
 #include "plan/plan_from_depth.h"
 #include "plan/plan_picture.h"
 #include "tests/plan/random_models.h"

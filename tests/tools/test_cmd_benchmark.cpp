@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "../train/toy_data.h"
-#include "data/primitives.h"
+#include "data/geometry/primitives.h"
 
 namespace fs = std::filesystem;
 

@@ -1,8 +1,8 @@
-// Issue 5, acceptance 3: the heuristic planner on the built-in primitives, through the very
-// command that makes the grasp data (`voxgrasp datagen grasps --config
+// Label balance of the grasp data: the heuristic planner on the built-in primitives, through the
+// very command that makes the grasp data (`voxgrasp datagen grasps --config
 // configs/datagen/grasps.yaml`: generated hand-sized primitives, noisy renders, perception, the
-// simulator on the true mesh), holds in 15–45% of the attempts of each grasp type, and no failure
-// reason makes up more than 70% of a type's failures.
+// simulator on the true mesh), must hold in 15–45% of the attempts of each grasp type, and no
+// failure reason may make up more than 70% of a type's failures.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <string>
 
-#include "data/grasp_dataset.h"
-#include "data/grasp_set_summary.h"
+#include "data/io/grasp_dataset.h"
+#include "data/datagen/grasp_set_summary.h"
 #include "tests/tools/cli_runner.h"
 
 namespace fs = std::filesystem;

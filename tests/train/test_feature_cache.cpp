@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "data/grasp_dataset.h"
+#include "data/io/grasp_dataset.h"
 #include "nn/voxel_autoencoder.h"
 #include "tests/expect_error.h"
 #include "toy_data.h"

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/hdf5_io.h"
 #include "tests/expect_error.h"
-#include "data/hdf5_io.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
 #include "nn/grasp_net.h"

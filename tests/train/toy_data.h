@@ -7,8 +7,8 @@
 #include <string>
 
 #include "core/random.h"
-#include "data/grasp_dataset.h"
-#include "data/reconstruction_dataset.h"
+#include "data/io/grasp_dataset.h"
+#include "data/io/reconstruction_dataset.h"
 
 namespace voxgrasp::test {
 

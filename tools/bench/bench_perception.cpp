@@ -1,6 +1,6 @@
 // Benchmark of data/perception: one noisy 512x424 depth image of a box on the table → table,
-// clusters, object frame → 32³ partial grid (perceive_and_voxelize). Target ≤ 10 ms with 2 threads
-// (issue 4, acceptance 6).
+// clusters, object frame → 32³ partial grid (perceive_and_voxelize). Target ≤ 10 ms with 2
+// threads.
 //   BM_PerceiveAndVoxelize           the default options (what datagen and planning run);
 //   BM_PerceiveMethods/plane/cluster every implementation: plane 0 = our RANSAC, 1 = PCL's
 //                                    SACSegmentation; cluster 0 = our hash grid, 1 = PCL's
@@ -20,14 +20,14 @@
 #include <vector>
 
 #include "core/random.h"
-#include "data/camera.h"
-#include "data/pcl_backend.h"
-#include "data/perception.h"
-#include "data/point_clusters.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
+#include "data/render/camera.h"
+#include "data/perception/pcl_backend.h"
+#include "data/perception/perception.h"
+#include "data/perception/point_clusters.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
 #include "tools/bench/bench_scenes.h"
-#include "data/sensor_noise.h"
+#include "data/render/sensor_noise.h"
 
 namespace {
 

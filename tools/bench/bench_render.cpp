@@ -9,12 +9,13 @@
 #include <vector>
 
 #include "core/random.h"
-#include "data/mesh.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
-#include "data/scene.h"
-#include "data/sensor_noise.h"
-#include "data/voxelize.h"
+#include "data/geometry/mesh.h"
+#include "data/render/mesh_file.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
+#include "data/render/scene.h"
+#include "data/render/sensor_noise.h"
+#include "data/geometry/voxelize.h"
 
 namespace {
 

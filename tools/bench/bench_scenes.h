@@ -7,12 +7,12 @@
 #include <string>
 
 #include "core/random.h"
-#include "data/camera.h"
-#include "data/depth_image.h"
-#include "data/primitives.h"
-#include "data/renderer.h"
-#include "data/scene.h"
-#include "data/sensor_noise.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
+#include "data/geometry/primitives.h"
+#include "data/render/renderer.h"
+#include "data/render/scene.h"
+#include "data/render/sensor_noise.h"
 
 namespace voxgrasp::bench {
 

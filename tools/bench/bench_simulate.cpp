@@ -14,11 +14,11 @@
 #include <vector>
 
 #include "core/random.h"
-#include "data/grasp_simulator.h"
-#include "data/heuristic_planner.h"
-#include "data/object_frame.h"
-#include "data/primitives.h"
-#include "data/scene.h"
+#include "data/sim/grasp_simulator.h"
+#include "data/hand/heuristic_planner.h"
+#include "data/perception/object_frame.h"
+#include "data/geometry/primitives.h"
+#include "data/render/scene.h"
 
 namespace {
 

@@ -1,0 +1,142 @@
+// The batch loop of the datagen jobs: items (views) [first, total) are computed in parallel,
+// `batch` at a time, and handed on in item order on the calling thread, so the rows a job writes
+// come in item order whatever the thread count. run_view_job is the whole loop of one job (thread
+// and batch counts, progress, skipped views, max_items); run_item_batches is its parallel core.
+#pragma once
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "data/datagen/view_pipeline.h"
+
+namespace voxgrasp {
+
+struct ItemBatches {
+  const char* job = "";     // "datagen grasps": prefixes a fatal error
+  std::int64_t first = 0;   // first item to compute
+  std::int64_t total = 0;   // one past the last item
+  std::int64_t batch = 1;   // items per parallel batch
+  int threads = 1;          // OpenMP threads per batch
+};
+
+// A `limit` for run_item_batches: the end of the batch starting at `begin` when no more items than
+// max_items (−1: no limit) may be written and `written` already are (more would be computed and
+// thrown away).
+inline std::int64_t end_within_max_items(std::int64_t begin, std::int64_t max_items, std::int64_t written,
+                                         std::int64_t total) {
+  return max_items < 0 ? total : begin + std::max<std::int64_t>(0, max_items - written);
+}
+
+// make(g) → Item runs on the batch's threads. A std::exception it throws is fatal: rethrown after
+// its batch as "<job>: view <g>: <message>", before any later item is taken. limit(begin) caps the
+// end of the batch starting at `begin` (items past it would be thrown away; a batch capped to
+// nothing ends the loop). take(g, item) runs on the calling thread in item order and returns false
+// to stop the loop after item g. after_batch(end) runs after each batch that did not stop.
+// Returns the most threads a batch used (0 when none ran).
+template <typename Item, typename Make, typename Limit, typename Take, typename AfterBatch>
+int run_item_batches(const ItemBatches& b, Make make, Limit limit, Take take, AfterBatch after_batch) {
+  int threads_used = 0;
+  for (std::int64_t begin = b.first; begin < b.total;) {
+    const std::int64_t end = std::min({b.total, begin + b.batch, limit(begin)});
+    if (end <= begin) break;
+    std::vector<Item> items(static_cast<size_t>(end - begin));
+    ParallelErrors errors(items.size());
+    int team = 1;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(b.threads)
+    for (std::int64_t g = begin; g < end; ++g) {
+      if (g == begin) team = omp_get_num_threads();
+      const size_t k = static_cast<size_t>(g - begin);
+      errors.run(k, [&] { items[k] = make(g); });
+    }
+    threads_used = std::max(threads_used, team);
+    for (size_t k = 0; k < items.size(); ++k) {
+      const std::int64_t g = begin + static_cast<std::int64_t>(k);
+      VG_CHECK(!errors.failed(k), b.job << ": view " << g << ": " << errors.message(k));
+      if (!take(g, items[k])) return threads_used;
+    }
+    after_batch(end);
+    begin = end;
+  }
+  return threads_used;
+}
+
+// The first problem of the options both datagen jobs share ("" when there is none), in the order
+// they are reported: out_path, mesh_paths, mesh_scale, views_per_object, max_items, batch_size,
+// threads, then the view pipeline's scene, noise, render and perception options.
+template <typename JobOptions>
+std::string view_job_options_problem(const JobOptions& o) {
+  std::ostringstream os;
+  std::string sub;
+  if (o.out_path.empty()) os << "out_path is empty";
+  else if (o.mesh_paths.empty()) os << "no meshes";
+  else if (!(o.mesh_scale > 0.0)) os << "mesh_scale must be > 0 (got " << o.mesh_scale << ")";
+  else if (o.views_per_object < 1) os << "views_per_object must be >= 1 (got " << o.views_per_object << ")";
+  else if (o.max_items < -1) os << "max_items must be -1 (all) or >= 0 (got " << o.max_items << ")";
+  else if (o.batch_size < 0) os << "batch_size must be >= 0 (got " << o.batch_size << ")";
+  else if (o.threads < 0) os << "threads must be >= 0 (got " << o.threads << ")";
+  else if (!view_options_valid(o.scene, o.noise, o.render, o.perception, &sub)) os << sub;
+  return os.str();
+}
+
+// What a datagen job's options say about its loop.
+struct ViewJobSettings {
+  const char* job = "";               // "datagen grasps": the progress label and error prefix
+  int threads = 0;                    // OpenMP threads; 0 = OpenMP's default
+  int batch_size = 0;                 // views per batch; 0 = batch_per_thread · threads
+  int batch_per_thread = 4;
+  std::int64_t max_items = -1;        // views to write in this run; −1 = all
+  std::FILE* progress = stderr;       // nullptr: no progress
+};
+
+// One job's loop over views [summary->start_item, summary->total_items). `Summary` has the
+// counters both job summaries share (start_item, total_items, attempted, written, skipped,
+// first_skip_reason, threads_used); `Item` has `bool skipped` and `std::string reason`.
+//   load(threads) runs first, before any view (the job loads its objects there, in parallel);
+//   make(g) → Item computes view g on a batch's threads (an exception is fatal, see
+//   run_item_batches); write(item) stores a view that was not skipped, on the calling thread, in
+//   view order; status() is the progress line's text ("1200 grasps, 3 skipped").
+// Returns the progress bar (null without one) for the job to finish once its summary is complete.
+template <typename Item, typename Summary, typename Load, typename Make, typename Write, typename Status>
+std::unique_ptr<Progress> run_view_job(const ViewJobSettings& s, Summary* summary, Load load, Make make, Write write,
+                                       Status status) {
+  const int threads = s.threads > 0 ? s.threads : omp_get_max_threads();
+  const int batch = s.batch_size > 0 ? s.batch_size : s.batch_per_thread * threads;
+  std::unique_ptr<Progress> progress;
+  if (s.progress) {
+    progress = std::make_unique<Progress>(s.job, summary->total_items, s.progress);
+    progress->resume_from(summary->start_item);
+  }
+  load(threads);
+  const auto limit = [&](std::int64_t begin) {
+    return end_within_max_items(begin, s.max_items, summary->written, summary->total_items);
+  };
+  const auto take = [&](std::int64_t, const Item& item) {
+    ++summary->attempted;
+    if (item.skipped) {
+      ++summary->skipped;
+      if (summary->first_skip_reason.empty()) summary->first_skip_reason = item.reason;
+    } else {
+      write(item);
+      ++summary->written;
+    }
+    return s.max_items < 0 || summary->written < s.max_items;
+  };
+  const auto after_batch = [&](std::int64_t end) {
+    if (progress && end < summary->total_items) progress->update(end, status());  // finish() draws the last line
+  };
+  const ItemBatches batches{s.job, summary->start_item, summary->total_items, batch, threads};
+  summary->threads_used = run_item_batches<Item>(batches, make, limit, take, after_batch);
+  return progress;
+}
+
+}  // namespace voxgrasp

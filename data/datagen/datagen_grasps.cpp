@@ -1,0 +1,182 @@
+// The grasp-data job; see datagen_grasps.h.
+#include "data/datagen/datagen_grasps.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/random.h"
+#include "data/datagen/datagen_batches.h"
+#include "data/io/grasp_dataset.h"
+#include "data/geometry/mesh.h"
+#include "data/datagen/scene_objects.h"
+#include "data/datagen/view_pipeline.h"
+
+namespace voxgrasp {
+
+bool GraspJobOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  std::string sub;
+  const std::string common = view_job_options_problem(*this);
+  if (!common.empty()) os << common;
+  else if (grasps_per_view < 1) os << "grasps_per_view must be >= 1 (got " << grasps_per_view << ")";
+  else if (overhead_fraction > 1.0) os << "overhead_fraction must be <= 1 (got " << overhead_fraction << ")";
+  else if (!planner.IsValid(&sub)) os << sub;
+  else if (!simulator.IsValid(&sub)) os << sub;
+  if (why) *why = os.str();
+  return os.str().empty();
+}
+
+void GraspJobOptions::validate() const {
+  std::string why;
+  VG_CHECK(IsValid(&why), "datagen grasps: " << why);
+}
+
+std::string GraspJobSummary::str() const {
+  std::ostringstream os;
+  const bool partial = start_item > 0 || !complete;  // this run made only part of the file
+  os << "datagen grasps: " << rows() << " grasps from " << file.scenes << " views (" << file_skipped() << " skipped)";
+  if (!partial) os << " in " << format_duration(seconds);
+  os << " -> " << out_path;
+  if (partial)
+    os << "\n  this run: " << written_rows << " grasps from " << written << " views (" << skipped << " skipped) in "
+       << format_duration(seconds) << ", views [" << start_item << ", " << start_item + attempted << ") of "
+       << total_items << (complete ? " (complete)" : " (incomplete: run again to resume)");
+  std::string t = file.table("  ");
+  if (!t.empty() && t.back() == '\n') t.pop_back();
+  os << "\n" << t;
+  return os.str();
+}
+
+namespace {
+
+// SimulatorOptions as YAML, in the keys of configs/sim/simulator.yaml (tools/sim_config.cpp).
+std::string simulator_yaml(const SimulatorOptions& o) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "friction: " << o.friction << "\ncone_edges: " << o.cone_edges << "\nmass: " << o.mass
+     << "\ndensity: " << o.density << "\ngravity: " << o.gravity << "\nforce_limit: " << o.force_limit
+     << "\ndisturbance:\n  lateral: " << o.lateral_disturbance << "\n  torsional: " << o.torsional_disturbance
+     << "\nresidual_tolerance: " << o.residual_tolerance << "\ncontact_distance: " << o.contact_distance
+     << "\npenetration_tolerance: " << o.penetration_tolerance << "\nclosing_step: " << o.closing_step
+     << "\nmax_closing_steps: " << o.max_closing_steps << "\nbisection_steps: " << o.bisection_steps
+     << "\nlift_solver: " << (o.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set")
+     << "\nsolver_iterations: " << o.solver_iterations << "\nquality_directions: " << o.quality_directions << "\n";
+  return os.str();
+}
+
+struct ItemRows {
+  GraspSet set;
+  bool skipped = false;
+  std::string reason;
+};
+
+ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, const HeuristicPlanner& planner,
+                   const GraspSimulator& sim, std::int64_t g) {
+  ItemRows out;
+  Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
+  const View view = make_view(obj, o.noise, o.perception, rng);  // then the preshapes, same stream
+  if (!view) {
+    out.skipped = true;
+    out.reason = view.skip_reason;
+    return out;
+  }
+  const PerceptionResult& perceived = view.perception;
+  const VoxelGrid& grid = view.partial;
+  const Eigen::Isometry3d world_from_object = view.world_from_perceived();
+  const int n = o.grasps_per_view;
+  GraspSet& s = out.set;
+  s.rows = n;
+  s.voxels.reserve(static_cast<size_t>(n) * VoxelGrid::kCells);
+  for (int k = 0; k < n; ++k) {
+    int type = o.overhead_fraction < 0 ? -1 : (rng.bernoulli(o.overhead_fraction) ? 1 : 0);
+    PlannedGrasp p = planner.sample(perceived.size, rng, type);
+    SimulationResult r = sim.simulate(obj.sim, view.scene.world_from_object, world_from_object, planner.to_config(p));
+    s.voxels.insert(s.voxels.end(), grid.cells.begin(), grid.cells.end());
+    for (int c = 0; c < 3; ++c) s.size.push_back(static_cast<float>(perceived.size[c]));
+    for (int c = 0; c < p.theta.size(); ++c) s.config.push_back(static_cast<float>(p.theta[c]));
+    s.label.push_back(r ? 1 : 0);
+    s.type.push_back(static_cast<std::int32_t>(p.type));
+    s.quality.push_back(r ? static_cast<float>(r.epsilon) : 0.0f);
+    s.object.push_back(static_cast<std::int32_t>(g / o.views_per_object));
+    s.outcome.push_back(static_cast<std::uint8_t>(r.outcome));
+    s.scene.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace
+
+GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
+  o.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto hand = HandModel::load(o.hand_yaml);
+  VG_CHECK(hand->grasp_dims() == kGraspConfigDim, "datagen grasps: hand '" << hand->name() << "' has "
+                                                      << hand->grasp_dims() << "-D grasps, grasps.h5 stores "
+                                                      << kGraspConfigDim);
+  HeuristicPlanner planner(hand, o.planner);
+  GraspSimulator sim(hand, o.simulator);
+  GraspJobSummary summary;
+  summary.out_path = o.out_path;
+  const std::int64_t num_objects = static_cast<std::int64_t>(o.mesh_paths.size());
+  summary.total_items = num_objects * o.views_per_object;
+
+  GraspSetMeta meta;
+  meta.object_names = o.mesh_paths;
+  meta.seed = o.seed;
+  meta.views_per_object = o.views_per_object;
+  meta.grasps_per_view = o.grasps_per_view;
+  meta.hand = hand->name();
+  meta.hand_yaml = o.hand_yaml;
+  meta.simulator_yaml = simulator_yaml(o.simulator);
+  meta.config_yaml = o.config_yaml;
+  meta.grid = VoxelGrid::kSize;
+  meta.with_outcome = true;
+  std::optional<GraspSetWriter> writer;
+  if (o.resume && std::filesystem::exists(o.out_path)) {
+    writer.emplace(GraspSetWriter::open_for_append(o.out_path, meta));
+  } else {
+    writer.emplace(GraspSetWriter::create(o.out_path, meta));
+  }
+  summary.start_item = writer->last_scene() + 1;
+
+  // Meshes, renderers, samplers and collision meshes of the objects still to do (in parallel, once).
+  std::vector<SceneObject> objects;
+  const auto load = [&](int threads) {
+    const std::int64_t first_object = summary.total_items > 0 ? summary.start_item / o.views_per_object : 0;
+    objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene, /*with_sim=*/true, first_object,
+                                 threads, "datagen grasps");
+  };
+  // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
+  const auto make = [&](std::int64_t g) {
+    return make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], planner, sim, g);
+  };
+  const auto write = [&](const ItemRows& it) {
+    writer->append(it.set);
+    summary.written_rows += it.set.rows;
+  };
+  auto status = [&] {
+    std::ostringstream os;
+    os << summary.written_rows << " grasps, " << summary.skipped << " skipped";
+    return os.str();
+  };
+  const ViewJobSettings job{"datagen grasps", o.threads, o.batch_size, 4, o.max_items, o.progress};
+  const std::unique_ptr<Progress> progress = run_view_job<ItemRows>(job, &summary, load, make, write, status);
+  writer->close();
+  summary.complete = summary.start_item + summary.attempted == summary.total_items;
+  // The whole file, read back: earlier runs' rows count too.
+  summary.file = summarize_grasp_set(read_grasp_labels(o.out_path));
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (progress) {
+    progress->update(summary.start_item + summary.attempted, status());
+    progress->finish();
+  }
+  return summary;
+}
+
+}  // namespace voxgrasp

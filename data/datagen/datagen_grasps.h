@@ -1,0 +1,85 @@
+// The grasp-data job (`voxgrasp datagen grasps`): for every mesh and view, a random scene (object
+// in a stable resting pose on the table), a noisy depth render, perception (object frame, size,
+// partial 32³ grid), then `grasps_per_view` heuristic preshapes in the *perceived* object frame,
+// each labelled by the grasp simulator on the true mesh; one grasps.h5 row per grasp
+// (data/io/grasp_dataset.h: voxels, size, config, label, type, quality, object, outcome, scene, and
+// attributes naming the hand, the simulator settings, the job's config, seed and code version).
+//
+// Item g (view g % views of object g / views) draws all its randomness from Rng::stream(seed, g):
+// the output depends on the seed only, not on the thread count, the batch size or interruptions.
+// Items run in parallel batches (OpenMP) and are written in item order by one thread, one flushed
+// append of grasps_per_view rows per view. A view whose perception fails is skipped and counted.
+// With resume, an existing file is continued after its last written view (a partial last view is
+// dropped and made again): interrupted + resumed = uninterrupted, row for row. The closing
+// summary counts the whole file (read back), by grasp type and outcome.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "data/datagen/grasp_set_summary.h"
+#include "data/sim/grasp_simulator.h"
+#include "data/hand/heuristic_planner.h"
+#include "data/perception/perception.h"
+#include "data/render/renderer.h"
+#include "data/render/scene.h"
+#include "data/render/sensor_noise.h"
+
+namespace voxgrasp {
+
+struct GraspJobOptions {
+  std::string out_path;                 // grasps.h5 (its folder must exist)
+  std::vector<std::string> mesh_paths;  // one object per mesh, object index = position
+  double mesh_scale = 1.0;
+  std::string hand_yaml = "configs/hands/allegro.yaml";
+  int views_per_object = 5;
+  int grasps_per_view = 20;
+  double overhead_fraction = -1.0;      // < 0: the planner's overhead_probability
+  std::uint64_t seed = 1;
+  SceneSamplerOptions scene;
+  SensorNoiseOptions noise;
+  RenderOptions render;
+  PerceptionOptions perception;
+  HeuristicPlannerOptions planner;      // usually load_heuristic_planner_options(hand_yaml)
+  SimulatorOptions simulator;           // also recorded, as YAML, in the `simulator` attribute
+  bool resume = true;                   // continue an existing out_path; false: start it afresh
+  std::int64_t max_items = -1;          // stop after writing this many new views; -1: run to the end
+  int batch_size = 0;                   // views per parallel batch; 0: 4 per thread
+  int threads = 0;                      // OpenMP threads; 0: the OpenMP default
+  std::string config_yaml;              // recorded in the file's `config` attribute
+  std::FILE* progress = stderr;         // nullptr: none
+
+  bool IsValid(std::string* why) const;
+  void validate() const;  // throws "datagen grasps: ..."
+};
+
+struct GraspJobSummary {
+  // This run.
+  std::int64_t total_items = 0;    // views to make: objects × views_per_object
+  std::int64_t start_item = 0;     // first view of this run (> 0 when resumed)
+  std::int64_t attempted = 0;      // views processed in this run
+  std::int64_t written = 0;        // views written in this run (grasps_per_view rows each)
+  std::int64_t skipped = 0;        // views of this run whose perception failed
+  std::int64_t written_rows = 0;   // grasps written in this run
+  bool complete = false;           // every view has been processed
+  double seconds = 0.0;
+  int threads_used = 0;            // OpenMP threads that computed views (max over batches)
+  std::string first_skip_reason;   // the error of the first skipped view of this run
+  // The whole file at the end (read back from it, so a resumed file counts its earlier rows too).
+  std::string out_path;
+  GraspSetSummary file;            // rows by type × outcome, views with rows (file.scenes)
+  std::int64_t rows() const { return file.rows(); }
+  // Views processed so far but not in the file (perception failed), over all runs.
+  std::int64_t file_skipped() const { return start_item + attempted - file.scenes; }
+
+  // The closing lines: "datagen grasps: R grasps from V views (S skipped) in T -> F" for the whole
+  // file (the time moves to a "this run: ..." line when the run was resumed or is incomplete), then
+  // the table by type and outcome (GraspSetSummary::table).
+  std::string str() const;
+};
+
+GraspJobSummary run_grasp_job(const GraspJobOptions& options);
+
+}  // namespace voxgrasp

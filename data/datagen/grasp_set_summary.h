@@ -1,0 +1,41 @@
+// Counts of a grasp set by grasp type (side, overhead) and simulator outcome (held, collision,
+// no_contact, slipped), and the small table `datagen grasps` prints at its end:
+//
+//   type       grasps     held  collision  no_contact  slipped
+//   side         1000     6.1%      40.2%        5.1%    48.6%
+//   overhead     1000    18.2%      ...
+//   all          2000    12.2%      ...
+//
+// Sets without an `outcome` column (older or hand-made files) still count held vs failed: their
+// failures go to `failed_unknown` and the table gets a "failed (?)" column.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "data/io/grasp_dataset.h"
+#include "data/sim/grasp_simulator.h"
+
+namespace voxgrasp {
+
+struct GraspSetSummary {
+  static constexpr int kTypes = 2;     // 0 side, 1 overhead
+  static constexpr int kOutcomes = 4;  // GraspOutcome 0..3
+  std::int64_t count[kTypes][kOutcomes] = {};  // rows by type × outcome
+  std::int64_t failed_unknown[kTypes] = {};    // label-0 rows of a set without outcomes
+  std::int64_t scenes = 0;                     // distinct `scene` values (views with rows)
+
+  // type: 0 side, 1 overhead, -1 both.
+  std::int64_t rows(int type = -1) const;
+  std::int64_t outcome(GraspOutcome o, int type = -1) const;
+  std::int64_t held(int type = -1) const { return outcome(GraspOutcome::kHeld, type); }
+  // The table above: one line per type and "all", percentages of the line's rows; each line
+  // starts with `indent` and ends with '\n'.
+  std::string table(const std::string& indent = "  ") const;
+};
+
+// Counts every row of `set` (label, type, outcome and scene are used; voxels may be empty, as from
+// read_grasp_labels). Throws when the columns' lengths differ from set.rows.
+GraspSetSummary summarize_grasp_set(const GraspSet& set);
+
+}  // namespace voxgrasp

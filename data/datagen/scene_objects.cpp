@@ -1,0 +1,34 @@
+// Loading a job's objects once, in parallel; see scene_objects.h.
+#include "data/datagen/scene_objects.h"
+
+#include <exception>
+
+#include "core/error.h"
+#include "data/render/mesh_file.h"
+
+namespace voxgrasp {
+
+std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                            const RenderOptions& render, const SceneSamplerOptions& scene,
+                                            bool with_sim, std::int64_t first, int threads,
+                                            const std::string& who) {
+  const std::int64_t n = static_cast<std::int64_t>(mesh_paths.size());
+  std::vector<SceneObject> objects(static_cast<size_t>(n));
+  std::vector<std::string> errors(objects.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t m = first; m < n; ++m) {
+    try {
+      SceneObject& d = objects[static_cast<size_t>(m)];
+      d.mesh = load_mesh(mesh_paths[static_cast<size_t>(m)], scale);
+      d.renderer = std::make_unique<DepthRenderer>(d.mesh, render);
+      d.sampler = std::make_unique<SceneSampler>(d.mesh, scene);
+      if (with_sim) d.sim = make_sim_object(d.mesh);
+    } catch (const std::exception& e) {
+      errors[static_cast<size_t>(m)] = e.what();
+    }
+  }
+  for (const auto& e : errors) VG_CHECK(e.empty(), who << ": " << e);
+  return objects;
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,33 @@
+// The objects of a data-generation or benchmark job, prepared once and then shared read-only by
+// the worker threads: the mesh, its depth renderer, its scene sampler (resting poses) and, when
+// asked for, the simulator's view of it (collision mesh, mass properties).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "data/sim/grasp_simulator.h"
+#include "data/geometry/mesh.h"
+#include "data/render/renderer.h"
+#include "data/render/scene.h"
+
+namespace voxgrasp {
+
+struct SceneObject {
+  TriangleMesh mesh;
+  std::unique_ptr<DepthRenderer> renderer;
+  std::unique_ptr<SceneSampler> sampler;
+  SimObject sim;  // empty unless loaded with_sim
+};
+
+// One SceneObject per path (index = object index), loaded in parallel on `threads` threads;
+// objects before `first` are left empty (a resumed job does not need them). Meshes are scaled by
+// `scale`. Throws "<who>: <the first error>" when a mesh cannot be loaded or prepared.
+std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                            const RenderOptions& render, const SceneSamplerOptions& scene,
+                                            bool with_sim, std::int64_t first, int threads,
+                                            const std::string& who);
+
+}  // namespace voxgrasp

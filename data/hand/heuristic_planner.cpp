@@ -1,0 +1,221 @@
+// Heuristic side / overhead preshapes around the object's box.
+#include "data/hand/heuristic_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/config_keys.h"
+#include "core/error.h"
+#include "data/hand/hand_collision.h"
+
+namespace voxgrasp {
+
+bool HeuristicPlannerOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = "heuristic planner options: " + m;
+    return false;
+  };
+  if (!(overhead_probability >= 0.0 && overhead_probability <= 1.0))
+    return fail("overhead_probability must be in [0, 1]");
+  if (!(prefer_narrow_probability >= 0.0 && prefer_narrow_probability <= 1.0))
+    return fail("prefer_narrow_probability must be in [0, 1]");
+  if (!(thumb_down_probability >= 0.0 && thumb_down_probability <= 1.0))
+    return fail("thumb_down_probability must be in [0, 1]");
+  if (!(standoff_min <= standoff_max) || !(overhead_standoff_min <= overhead_standoff_max))
+    return fail("standoff ranges must have min <= max");
+  if (!(position_noise >= 0.0) || !(orientation_noise >= 0.0)) return fail("noise must be >= 0");
+  if (joint_lower.size() != joint_upper.size())
+    return fail("joint_lower has " + std::to_string(joint_lower.size()) + " values, joint_upper " +
+                std::to_string(joint_upper.size()));
+  for (size_t k = 0; k < joint_lower.size(); ++k)
+    if (!(joint_lower[k] <= joint_upper[k])) return fail("joint range " + std::to_string(k) + " has lower > upper");
+  return true;
+}
+
+void HeuristicPlannerOptions::validate() const {
+  std::string why;
+  VG_CHECK(IsValid(&why), why);
+}
+
+HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_yaml_path,
+                                                       const HandModel& hand) {
+  HeuristicPlannerOptions o;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(hand_yaml_path);
+  } catch (const YAML::Exception& e) {
+    VG_FAIL("hand YAML " << hand_yaml_path << ": cannot read: " << e.what());
+  }
+  YAML::Node n = root["heuristic_planner"];
+  if (!n) return o;
+  const std::string src = "hand YAML " + hand_yaml_path + ": heuristic_planner.";
+  auto num = [&](const char* key, double* out) {
+    if (!n[key]) return;
+    try {
+      *out = n[key].as<double>();
+    } catch (const YAML::Exception&) {
+      VG_FAIL(src << key << " must be a number");
+    }
+  };
+  auto range = [&](const YAML::Node& r, const std::string& key, double* lo, double* hi) {
+    VG_CHECK(r.IsSequence() && r.size() == 2, src << key << " must be [lower, upper]");
+    try {
+      *lo = r[0].as<double>();
+      *hi = r[1].as<double>();
+    } catch (const YAML::Exception&) {
+      VG_FAIL(src << key << " must be [lower, upper] numbers");
+    }
+  };
+  std::set<std::string> known = {"overhead_probability", "standoff", "overhead_standoff",
+                                 "grasp_point_offset", "overhead_grasp_point_offset", "table_clearance", "thumb_down_probability",
+                                 "prefer_narrow_probability", "position_noise", "orientation_noise",
+                                 "joints"};
+  std::vector<std::string> keys;
+  for (const auto& kv : n) keys.push_back(kv.first.as<std::string>());
+  check_known_keys(keys, known, src, "", KeyNaming::kPath);
+  num("overhead_probability", &o.overhead_probability);
+  if (n["standoff"]) range(n["standoff"], "standoff", &o.standoff_min, &o.standoff_max);
+  if (n["overhead_standoff"])
+    range(n["overhead_standoff"], "overhead_standoff", &o.overhead_standoff_min, &o.overhead_standoff_max);
+  num("grasp_point_offset", &o.grasp_point_offset);
+  num("overhead_grasp_point_offset", &o.overhead_grasp_point_offset);
+  num("table_clearance", &o.table_clearance);
+  num("thumb_down_probability", &o.thumb_down_probability);
+  num("prefer_narrow_probability", &o.prefer_narrow_probability);
+  num("position_noise", &o.position_noise);
+  num("orientation_noise", &o.orientation_noise);
+  if (YAML::Node j = n["joints"]) {
+    VG_CHECK(j.IsMap(), src << "joints must map preshape names to [lower, upper]");
+    for (const auto& p : hand.preshape()) {
+      o.joint_lower.push_back(p.lower);
+      o.joint_upper.push_back(p.upper);
+    }
+    for (const auto& kv : j) {
+      std::string name = kv.first.as<std::string>();
+      int k = -1;
+      for (int i = 0; i < hand.num_preshape(); ++i)
+        if (hand.preshape()[i].name == name) k = i;
+      VG_CHECK(k >= 0, src << "joints." << name << ": not a preshape joint of hand '" << hand.name() << "'");
+      range(kv.second, "joints." + name, &o.joint_lower[k], &o.joint_upper[k]);
+    }
+  }
+  o.validate();
+  return o;
+}
+
+HeuristicPlanner::HeuristicPlanner(std::shared_ptr<const HandModel> hand,
+                                   const HeuristicPlannerOptions& options)
+    : hand_(std::move(hand)), options_(options) {
+  VG_CHECK(hand_ != nullptr, "HeuristicPlanner: no hand model");
+  options_.validate();
+  const int P = hand_->num_preshape();
+  VG_CHECK(options_.joint_lower.empty() || static_cast<int>(options_.joint_lower.size()) == P,
+           "heuristic planner options: joint ranges have " << options_.joint_lower.size()
+                                                           << " values, expected " << P
+                                                           << " (the hand's preshape joints)");
+  lower_.resize(P);
+  upper_.resize(P);
+  for (int k = 0; k < P; ++k) {
+    const PreshapeJoint& pj = hand_->preshape()[k];
+    lower_[k] = pj.lower;
+    upper_[k] = pj.upper;
+    if (!options_.joint_lower.empty()) {
+      lower_[k] = std::max(lower_[k], options_.joint_lower[k]);
+      upper_[k] = std::min(upper_[k], options_.joint_upper[k]);
+      VG_CHECK(lower_[k] <= upper_[k], "heuristic planner options: range of '"
+                                           << pj.name << "' [" << options_.joint_lower[k] << ", "
+                                           << options_.joint_upper[k]
+                                           << "] misses the hand's preshape range [" << pj.lower
+                                           << ", " << pj.upper << "]");
+    }
+  }
+}
+
+PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int type) const {
+  VG_CHECK(size.allFinite() && (size.array() > 0).all(),
+           "heuristic planner: object size " << size.transpose() << " must be positive");
+  const HeuristicPlannerOptions& o = options_;
+  const PalmFrame& palm = hand_->palm();
+  const bool overhead = type < 0 ? rng.bernoulli(o.overhead_probability) : type == 1;
+  // Palm directions in the palm frame; sign so that fingers = s · normal × thumb.
+  const Eigen::Vector3d n_p = palm.normal, t_p = palm.thumb, f_p = palm.fingers;
+  const double s = f_p.dot(n_p.cross(t_p)) >= 0.0 ? 1.0 : -1.0;
+  Eigen::Matrix3d palm_basis;
+  palm_basis << n_p, t_p, f_p;
+  const Eigen::Vector3d half = 0.5 * size;
+
+  Eigen::Vector3d n, t, f, g;  // object-frame directions and grasp point
+  if (!overhead) {
+    int face = static_cast<int>(rng.integer(0, 3));
+    if (rng.bernoulli(o.prefer_narrow_probability)) {
+      // Fingers along the narrower horizontal axis: face normal along the wider one.
+      int wide = size.x() >= size.y() ? 0 : 1;
+      face = 2 * wide + face % 2;
+    }
+    int axis = face / 2;
+    double sign = face % 2 == 0 ? 1.0 : -1.0;
+    Eigen::Vector3d out = sign * Eigen::Vector3d::Unit(axis);
+    n = -out;
+    t = Eigen::Vector3d(0, 0, rng.bernoulli(o.thumb_down_probability) ? -1.0 : 1.0);
+    f = s * n.cross(t);
+    double standoff = rng.uniform(o.standoff_min, o.standoff_max);
+    g = out * (half[axis] + standoff);
+  } else {
+    int dir = static_cast<int>(rng.integer(0, 3));
+    if (rng.bernoulli(o.prefer_narrow_probability)) {
+      int narrow = size.x() <= size.y() ? 0 : 1;
+      dir = 2 * narrow + dir % 2;
+    }
+    n = -Eigen::Vector3d::UnitZ();
+    f = (dir % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(dir / 2);
+    t = s * f.cross(n);
+    double standoff = rng.uniform(o.overhead_standoff_min, o.overhead_standoff_max);
+    g = Eigen::Vector3d(0, 0, half.z() + standoff);
+  }
+  Eigen::Matrix3d obj_basis;
+  obj_basis << n, t, f;
+  Eigen::Matrix3d R = obj_basis * palm_basis.transpose();  // object_from_palm rotation
+  const double offset =
+      overhead && o.overhead_grasp_point_offset >= 0.0 ? o.overhead_grasp_point_offset : o.grasp_point_offset;
+  const Eigen::Vector3d g_palm = palm.center + offset * f_p;
+
+  // Perturb: rotate about the grasp point, then shift.
+  Eigen::Vector3d rv(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  rv *= o.orientation_noise;
+  Eigen::Matrix3d dR = rv.norm() > 0 ? Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix()
+                                     : Eigen::Matrix3d::Identity();
+  R = dR * R;
+  Eigen::Vector3d shift(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  g += o.position_noise * shift;
+  Eigen::Vector3d p = g - R * g_palm;
+
+  PlannedGrasp out;
+  out.type = overhead ? GraspType::kOverhead : GraspType::kSide;
+  out.theta = Eigen::VectorXd::Zero(hand_->grasp_dims());  // pose entries are set below
+  for (int k = 0; k < hand_->num_preshape(); ++k) out.theta[6 + k] = rng.uniform(lower_[k], upper_[k]);
+
+  // Keep the whole preshaped hand `table_clearance` above the table (z = -half.z): lift it.
+  {
+    TablePlane table;
+    table.normal = Eigen::Vector3d::UnitZ();
+    table.offset = half.z();
+    Eigen::Isometry3d object_from_palm = Eigen::Isometry3d::Identity();
+    object_from_palm.linear() = R;
+    object_from_palm.translation() = p;
+    GraspConfig cfg = grasp_from_vector(*hand_, out.theta, out.type);
+    HandWorkspace ws;
+    hand_->forward_kinematics(object_from_palm, hand_->clamp_to_limits(cfg.joints), &ws);
+    double low = 1e9;
+    for (size_t si = 0; si < hand_->shapes().size(); ++si)
+      low = std::min(low, shape_table_height(hand_->shapes()[si], ws.shape_poses[si], table));
+    if (low < o.table_clearance) p.z() += o.table_clearance - low;
+  }
+  out.theta.head<3>() = p;
+  out.theta.segment<3>(3) = rpy_from_rotation(R);
+  return out;
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,87 @@
+// The heuristic grasp planner used for data collection (after Lu et al. / Veres et al.): side and
+// overhead preshapes sampled around the segmented object's box (object frame + size).
+//
+// Object frame (data/perception/object_frame.h): origin at the box centre, z up (table normal), the box
+// [-size/2, size/2]; the table is the plane z = -size.z/2.
+// Palm directions come from the hand YAML (PalmFrame): n = palm normal, f = finger direction,
+// t = thumb side; the palm's "grasp point" is palm.center + grasp_point_offset · f (the spot in
+// front of the palm that thumb and fingers close on).
+// (grasp_point_offset for side grasps, overhead_grasp_point_offset for overhead ones)
+//   side:     n = -(outward normal of one of the 4 vertical faces: with probability
+//             prefer_narrow_probability one whose tangent horizontal extent is the smaller), t = up (thumb up) or down
+//             with probability thumb_down_probability, f = t × n completes the frame; the grasp
+//             point sits `standoff` in front of the face centre, at the face's centre height
+//             raised, if needed, so the palm clears the table by `table_clearance`.
+//   overhead: n = -z (palm facing down), f along ±x or ±y of the object (along the smaller
+//             horizontal extent with probability prefer_narrow_probability), the grasp point above
+//             the top face centre by `standoff`.
+// Then uniform perturbations of position (± position_noise per axis) and orientation (a random
+// rotation vector with components ± orientation_noise) and the 8 preshape joints sampled
+// uniformly in their ranges (intersected with the hand's preshape ranges).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/random.h"
+#include "data/hand/grasp_config.h"
+#include "data/hand/hand_model.h"
+
+namespace voxgrasp {
+
+struct HeuristicPlannerOptions {
+  double overhead_probability = 0.5;   // chance of an overhead grasp (else side)
+  double standoff_min = 0.0;           // m, palm-face gap before perturbation
+  double standoff_max = 0.04;
+  double overhead_standoff_min = 0.0;  // m, gap above the top face
+  double overhead_standoff_max = 0.04;
+  double grasp_point_offset = 0.03;    // m along the finger direction from palm.center (side)
+  double overhead_grasp_point_offset = -1.0;  // the same for overhead grasps; < 0: grasp_point_offset
+  double table_clearance = 0.01;       // m the palm keeps above the table (side grasps)
+  double thumb_down_probability = 0.0; // side grasps with the thumb down
+  // Chance of choosing the approach so that the finger direction runs along the smaller
+  // horizontal extent of the box (the width closed on between thumb and fingers); otherwise the
+  // face (side) or finger axis (overhead) is uniform.
+  double prefer_narrow_probability = 0.5;
+  double position_noise = 0.01;        // m, uniform per axis
+  double orientation_noise = 0.15;     // rad, uniform per rotation-vector component
+  // Joint sampling ranges per preshape joint (radians), in the hand's preshape order; empty:
+  // the hand's preshape ranges. Each range is intersected with the hand's preshape range.
+  std::vector<double> joint_lower;
+  std::vector<double> joint_upper;
+
+  bool IsValid(std::string* why) const;
+  void validate() const;
+};
+
+struct PlannedGrasp {
+  Eigen::VectorXd theta;  // [grasp_dims] grasp vector in the object frame
+  GraspType type = GraspType::kSide;
+};
+
+// The `heuristic_planner` section of a hand YAML (configs/hands/allegro.yaml) over the defaults
+// above; joint ranges are given by preshape name. Throws naming the file and key on bad input.
+HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_yaml_path,
+                                                       const HandModel& hand);
+
+class HeuristicPlanner {
+ public:
+  HeuristicPlanner(std::shared_ptr<const HandModel> hand, const HeuristicPlannerOptions& options = {});
+
+  // One grasp for the box `size` (metres, object frame as above). `type` < 0: random type.
+  PlannedGrasp sample(const Eigen::Vector3d& size, Rng& rng, int type = -1) const;
+  GraspConfig to_config(const PlannedGrasp& g) const { return grasp_from_vector(*hand_, g.theta, g.type); }
+
+  const HeuristicPlannerOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<const HandModel> hand_;
+  HeuristicPlannerOptions options_;
+  Eigen::VectorXd lower_, upper_;  // [P] sampling ranges
+};
+
+}  // namespace voxgrasp

@@ -1,0 +1,345 @@
+// grasps.h5 writer and reader over core/hdf5_io.h.
+#include "data/io/grasp_dataset.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/hdf5_io.h"
+#include "core/version.h"
+
+namespace voxgrasp {
+namespace {
+
+constexpr const char* kFormat = "voxgrasp.grasps/1";
+constexpr int kOutcomes = 4;  // GraspOutcome values 0..3 (data/sim/grasp_simulator.h)
+
+std::string shape_str(const std::vector<std::int64_t>& s) {
+  std::ostringstream os;
+  os << "[";
+  for (size_t i = 0; i < s.size(); ++i) os << (i ? "," : "") << s[i];
+  os << "]";
+  return os.str();
+}
+
+h5::Dataset open_checked(const h5::File& f, const std::string& name,
+                         const std::vector<std::int64_t>& row_shape) {
+  VG_CHECK(f.has_dataset(name), f.path() << " has no dataset '" << name
+                                         << "' (not a grasp set: expected voxels, size, config, "
+                                            "label, type, quality, object, scene)");
+  h5::Dataset d = f.dataset(name);
+  VG_CHECK(d.row_shape() == row_shape, f.path() << ": dataset '" << name << "' has row shape "
+                                                << shape_str(d.row_shape()) << ", expected "
+                                                << shape_str(row_shape));
+  return d;
+}
+
+// The grid size G of the file's voxels [N, G, G, G].
+h5::Dataset open_voxels(const h5::File& f) {
+  VG_CHECK(f.has_dataset("voxels"), f.path() << " has no dataset 'voxels' (not a grasp set: expected "
+                                                "voxels, size, config, label, type, quality, object, "
+                                                "scene)");
+  h5::Dataset vox = f.dataset("voxels");
+  const auto& vs = vox.row_shape();
+  VG_CHECK(vs.size() == 3 && vs[0] == vs[1] && vs[1] == vs[2] && vs[0] > 0,
+           f.path() << ": dataset 'voxels' has row shape " << shape_str(vs) << ", expected [G,G,G]");
+  return vox;
+}
+
+// Every dataset of a grasp file, checked; `outcome` left invalid when the file has none.
+struct Columns {
+  h5::Dataset voxels, size, config, label, type, quality, object, outcome, scene;
+  int grid = 32;
+
+  explicit Columns(const h5::File& f) {
+    voxels = open_voxels(f);
+    grid = static_cast<int>(voxels.row_shape()[0]);
+    size = open_checked(f, "size", {3});
+    config = open_checked(f, "config", {kGraspConfigDim});
+    label = open_checked(f, "label", {});
+    type = open_checked(f, "type", {});
+    quality = open_checked(f, "quality", {});
+    object = open_checked(f, "object", {});
+    if (f.has_dataset("outcome")) outcome = open_checked(f, "outcome", {});
+    scene = open_checked(f, "scene", {});
+  }
+  std::vector<h5::Dataset*> all() {
+    std::vector<h5::Dataset*> v{&voxels, &size, &config, &label, &type, &quality, &object};
+    if (outcome.valid()) v.push_back(&outcome);
+    v.push_back(&scene);
+    return v;
+  }
+  // Complete rows: the shortest dataset (rows appended last may be missing after an interruption).
+  std::int64_t complete_rows() {
+    std::int64_t n = voxels.rows();
+    for (const h5::Dataset* d : all()) n = std::min(n, d->rows());
+    return n;
+  }
+};
+
+// Which columns read_columns reads besides label, type, object, outcome and scene.
+enum class Read { kAll, kAllButGrids, kLabelsOnly };
+
+// Reads the per-row columns of `c` that `what` names and checks their values.
+GraspSet read_columns(const h5::File& f, Columns& c, Read what) {
+  GraspSet s;
+  s.grid = c.grid;
+  const std::int64_t n = c.complete_rows();
+  s.rows = n;
+  if (what == Read::kAll) s.voxels = c.voxels.read<std::uint8_t>(0, n);
+  if (what != Read::kLabelsOnly) {
+    s.size = c.size.read<float>(0, n);
+    s.config = c.config.read<float>(0, n);
+    s.quality = c.quality.read<float>(0, n);
+  }
+  s.label = c.label.read<std::uint8_t>(0, n);
+  s.type = c.type.read<std::int32_t>(0, n);
+  s.object = c.object.read<std::int32_t>(0, n);
+  if (c.outcome.valid()) s.outcome = c.outcome.read<std::uint8_t>(0, n);
+  s.scene = c.scene.read<std::int64_t>(0, n);
+  for (std::int64_t i = 0; i < n; ++i) {
+    VG_CHECK(s.label[i] <= 1, f.path() << ": label[" << i << "] is " << int(s.label[i]) << ", expected 0 or 1");
+    VG_CHECK(s.type[i] == 0 || s.type[i] == 1,
+             f.path() << ": type[" << i << "] is " << s.type[i] << ", expected 0 (side) or 1 (overhead)");
+    if (!s.outcome.empty()) {
+      VG_CHECK(s.outcome[i] < kOutcomes, f.path() << ": outcome[" << i << "] is " << int(s.outcome[i])
+                                                  << ", expected 0 (held) .. 3 (slipped)");
+      VG_CHECK((s.outcome[i] == 0) == (s.label[i] == 1), f.path() << ": outcome[" << i << "] is " << int(s.outcome[i])
+                                                                  << " but label[" << i << "] is " << int(s.label[i])
+                                                                  << " (label 1 is outcome 0, held)");
+    }
+  }
+  return s;
+}
+
+GraspSetMeta read_meta(const h5::File& f) {
+  GraspSetMeta m;
+  if (f.has_dataset("object_names")) m.object_names = f.read_strings("object_names");
+  if (f.has_attribute("seed")) m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
+  if (f.has_attribute("views_per_object")) m.views_per_object = f.attribute_int("views_per_object");
+  if (f.has_attribute("grasps_per_view")) m.grasps_per_view = f.attribute_int("grasps_per_view");
+  if (f.has_attribute("hand")) m.hand = f.attribute_string("hand");
+  if (f.has_attribute("hand_yaml")) m.hand_yaml = f.attribute_string("hand_yaml");
+  if (f.has_attribute("simulator")) m.simulator_yaml = f.attribute_string("simulator");
+  if (f.has_attribute("config")) m.config_yaml = f.attribute_string("config");
+  if (f.has_attribute("version")) m.version = f.attribute_string("version");
+  if (f.has_dataset("voxels")) m.grid = static_cast<int>(open_voxels(f).row_shape()[0]);
+  m.with_outcome = f.has_dataset("outcome");
+  return m;
+}
+
+}  // namespace
+
+GraspSet read_grasp_set(const std::string& path) {
+  h5::File f = h5::File::open(path, h5::File::Mode::kRead);
+  Columns c(f);
+  return read_columns(f, c, Read::kAll);
+}
+
+GraspSet read_grasp_set_without_grids(const std::string& path) {
+  h5::File f = h5::File::open(path, h5::File::Mode::kRead);
+  Columns c(f);
+  return read_columns(f, c, Read::kAllButGrids);
+}
+
+GraspSet read_grasp_labels(const std::string& path) {
+  h5::File f = h5::File::open(path, h5::File::Mode::kRead);
+  Columns c(f);
+  return read_columns(f, c, Read::kLabelsOnly);
+}
+
+struct GraspGridReader::Impl {
+  h5::File file;
+  h5::Dataset voxels;
+  int grid = 32;
+  std::int64_t rows = 0;
+};
+
+GraspGridReader::GraspGridReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->file = h5::File::open(path, h5::File::Mode::kRead);
+  Columns c(impl_->file);
+  impl_->grid = c.grid;
+  impl_->rows = c.complete_rows();
+  impl_->voxels = std::move(c.voxels);
+}
+
+GraspGridReader::~GraspGridReader() = default;
+GraspGridReader::GraspGridReader(GraspGridReader&&) noexcept = default;
+GraspGridReader& GraspGridReader::operator=(GraspGridReader&&) noexcept = default;
+
+int GraspGridReader::grid() const { return impl_->grid; }
+std::int64_t GraspGridReader::rows() const { return impl_->rows; }
+
+void GraspGridReader::read(std::int64_t start, std::int64_t count, std::uint8_t* out) const {
+  VG_CHECK(start >= 0 && count >= 0 && start + count <= impl_->rows,
+           impl_->file.path() << ": grids [" << start << ", " << start + count << ") outside the " << impl_->rows
+                              << " complete rows");
+  impl_->voxels.read_into(start, count, out);
+}
+
+GraspSetMeta read_grasp_set_meta(const std::string& path) {
+  h5::File f = h5::File::open(path, h5::File::Mode::kRead);
+  return read_meta(f);
+}
+
+struct GraspSetWriter::Impl {
+  h5::File file;
+  h5::Dataset voxels, size, config, label, type, quality, object, outcome, scene;
+  int grid = 32;
+};
+
+GraspSetWriter::GraspSetWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)), path_(impl_->file.path()) {}
+GraspSetWriter::~GraspSetWriter() = default;
+GraspSetWriter::GraspSetWriter(GraspSetWriter&&) noexcept = default;
+GraspSetWriter& GraspSetWriter::operator=(GraspSetWriter&&) noexcept = default;
+
+
+GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMeta& meta) {
+  VG_CHECK(meta.grid > 0, "grasp set writer: grid " << meta.grid << " must be positive");
+  VG_CHECK(meta.grasps_per_view >= 0, "grasp set writer: grasps_per_view " << meta.grasps_per_view << " must be >= 0");
+  auto impl = std::make_unique<Impl>();
+  impl->grid = meta.grid;
+  impl->file = h5::File::create(path);
+  h5::File& f = impl->file;
+  const std::int64_t g = meta.grid;
+  h5::DatasetOptions grid_opts;
+  grid_opts.chunk_rows = 16;
+  grid_opts.shuffle = false;
+  h5::DatasetOptions small;
+  small.chunk_rows = 1024;
+  impl->voxels = f.create_dataset("voxels", h5::DType::kUInt8, {g, g, g}, grid_opts);
+  impl->size = f.create_dataset("size", h5::DType::kFloat32, {3}, small);
+  impl->config = f.create_dataset("config", h5::DType::kFloat32, {kGraspConfigDim}, small);
+  impl->label = f.create_dataset("label", h5::DType::kUInt8, {}, small);
+  impl->type = f.create_dataset("type", h5::DType::kInt32, {}, small);
+  impl->quality = f.create_dataset("quality", h5::DType::kFloat32, {}, small);
+  impl->object = f.create_dataset("object", h5::DType::kInt32, {}, small);
+  if (meta.with_outcome) impl->outcome = f.create_dataset("outcome", h5::DType::kUInt8, {}, small);
+  impl->scene = f.create_dataset("scene", h5::DType::kInt64, {}, small);
+  f.write_strings("object_names", meta.object_names);
+  f.set_attribute("format", kFormat);
+  f.set_attribute("version", version());
+  f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));
+  f.set_attribute("views_per_object", meta.views_per_object);
+  f.set_attribute("grasps_per_view", meta.grasps_per_view);
+  f.set_attribute("hand", meta.hand);
+  f.set_attribute("hand_yaml", meta.hand_yaml);
+  f.set_attribute("simulator", meta.simulator_yaml);
+  f.set_attribute("config", meta.config_yaml);
+  f.flush();
+  return GraspSetWriter(std::move(impl));
+}
+
+GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const GraspSetMeta& meta) {
+  auto impl = std::make_unique<Impl>();
+  impl->file = h5::File::open(path, h5::File::Mode::kReadWrite);
+  h5::File& f = impl->file;
+  const char* fix = "; use the same config, another output file, or --fresh to start it afresh";
+  VG_CHECK(f.has_attribute("format") && f.attribute_string("format") == kFormat,
+           path << ": not a grasp set (attribute 'format' is not '" << kFormat << "')" << fix);
+  VG_CHECK(f.has_attribute("seed") && f.has_attribute("views_per_object") && f.has_attribute("grasps_per_view"),
+           path << " has no seed / views_per_object / grasps_per_view attributes (not written by datagen grasps)"
+                << fix);
+  const GraspSetMeta old = read_meta(f);
+  VG_CHECK(old.seed == meta.seed, path << " was written with seed " << old.seed << ", this run has seed " << meta.seed << fix);
+  VG_CHECK(old.views_per_object == meta.views_per_object,
+           path << " was written with " << old.views_per_object << " views per object, this run has "
+                << meta.views_per_object << fix);
+  VG_CHECK(old.grasps_per_view == meta.grasps_per_view,
+           path << " was written with " << old.grasps_per_view << " grasps per view, this run has "
+                << meta.grasps_per_view << fix);
+  VG_CHECK(old.object_names.size() == meta.object_names.size(),
+           path << " was written for " << old.object_names.size() << " objects, this run has "
+                << meta.object_names.size() << fix);
+  for (size_t i = 0; i < old.object_names.size(); ++i)
+    VG_CHECK(old.object_names[i] == meta.object_names[i],
+             path << ": object " << i << " was '" << old.object_names[i] << "', this run has '"
+                  << meta.object_names[i] << "'" << fix);
+  VG_CHECK(old.hand == meta.hand,
+           path << " was written for hand '" << old.hand << "', this run has hand '" << meta.hand << "'" << fix);
+  VG_CHECK(old.grid == meta.grid,
+           path << " has " << old.grid << "^3 voxel grids, this run makes " << meta.grid << "^3" << fix);
+  VG_CHECK(old.with_outcome == meta.with_outcome,
+           path << (old.with_outcome ? " has" : " has no") << " 'outcome' dataset, this run "
+                << (meta.with_outcome ? "records" : "does not record") << " outcomes" << fix);
+
+  Columns c(f);
+  impl->grid = c.grid;
+  std::int64_t n = c.complete_rows();
+  // A last scene with fewer than grasps_per_view complete rows is made again: drop it too.
+  if (n > 0 && meta.grasps_per_view > 0) {
+    const std::int64_t k = std::min<std::int64_t>(n, meta.grasps_per_view);
+    const std::vector<std::int64_t> tail = c.scene.read<std::int64_t>(n - k, k);
+    std::int64_t same = 0;
+    while (same < k && tail[static_cast<size_t>(k - 1 - same)] == tail.back()) ++same;
+    if (same < meta.grasps_per_view) n -= same;
+  }
+  for (h5::Dataset* d : c.all())
+    if (d->rows() != n) d->resize(n);
+  f.flush();
+  impl->voxels = std::move(c.voxels);
+  impl->size = std::move(c.size);
+  impl->config = std::move(c.config);
+  impl->label = std::move(c.label);
+  impl->type = std::move(c.type);
+  impl->quality = std::move(c.quality);
+  impl->object = std::move(c.object);
+  impl->outcome = std::move(c.outcome);
+  impl->scene = std::move(c.scene);
+  GraspSetWriter w(std::move(impl));
+  w.rows_ = n;
+  w.last_scene_ = n > 0 ? w.impl_->scene.read<std::int64_t>(n - 1, 1)[0] : -1;
+  return w;
+}
+
+void GraspSetWriter::append(const GraspSet& s) {
+  VG_CHECK(impl_ && impl_->file.valid(), "grasp set writer: append after close");
+  VG_CHECK(s.grid == impl_->grid, "grasp set writer: set has grid " << s.grid << ", file has " << impl_->grid);
+  const std::int64_t n = s.rows;
+  const bool with_outcome = impl_->outcome.valid();
+  VG_CHECK(static_cast<std::int64_t>(s.voxels.size()) == n * s.grid_cells() &&
+               static_cast<std::int64_t>(s.size.size()) == n * 3 &&
+               static_cast<std::int64_t>(s.config.size()) == n * kGraspConfigDim &&
+               static_cast<std::int64_t>(s.label.size()) == n &&
+               static_cast<std::int64_t>(s.type.size()) == n &&
+               static_cast<std::int64_t>(s.quality.size()) == n &&
+               static_cast<std::int64_t>(s.object.size()) == n &&
+               static_cast<std::int64_t>(s.scene.size()) == n,
+           "grasp set writer: array sizes do not match " << n << " rows");
+  VG_CHECK(static_cast<std::int64_t>(s.outcome.size()) == (with_outcome ? n : 0),
+           "grasp set writer: set has " << s.outcome.size() << " outcomes for " << n << " rows, "
+                                        << path_ << (with_outcome ? " records one per row" : " records none"));
+  std::int64_t prev = last_scene_;
+  for (std::int64_t i = 0; i < n; ++i) {
+    VG_CHECK(s.scene[i] >= prev, "grasp set writer: scene " << s.scene[i] << " after scene " << prev
+                                                            << ", rows must be written in non-decreasing scene order");
+    prev = s.scene[i];
+  }
+  if (n == 0) return;
+  impl_->voxels.append(s.voxels.data(), n);
+  impl_->size.append(s.size.data(), n);
+  impl_->config.append(s.config.data(), n);
+  impl_->label.append(s.label.data(), n);
+  impl_->type.append(s.type.data(), n);
+  impl_->quality.append(s.quality.data(), n);
+  impl_->object.append(s.object.data(), n);
+  if (with_outcome) impl_->outcome.append(s.outcome.data(), n);
+  impl_->scene.append(s.scene.data(), n);  // last: a row is complete once its scene is written
+  impl_->file.flush();
+  rows_ += n;
+  last_scene_ = prev;
+}
+
+void GraspSetWriter::close() {
+  impl_.reset();  // datasets first, then the file (Impl's member order)
+}
+
+void write_grasp_set(const std::string& path, const GraspSet& set, GraspSetMeta meta) {
+  meta.grid = set.grid;
+  meta.with_outcome = !set.outcome.empty();
+  GraspSetWriter w = GraspSetWriter::create(path, meta);
+  w.append(set);
+  w.close();
+}
+
+}  // namespace voxgrasp

@@ -1,0 +1,200 @@
+// core/hdf5_io: extendible chunked datasets appended row by row, attributes, strings, and clear
+// errors for missing, non-HDF5, truncated files and missing datasets; HDF5's error printing left
+// as the caller had it.
+#include <gtest/gtest.h>
+
+#include "tests/expect_error.h"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <string>
+
+#include "core/error.h"
+#include "core/hdf5_io.h"
+
+namespace fs = std::filesystem;
+using namespace voxgrasp;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("voxgrasp_test_hdf5_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+using test::expect_error;
+
+// A small file with a [N, 2, 3] float dataset of 5 rows and a [N] uint8 label.
+std::string write_sample(const fs::path& dir) {
+  const std::string path = (dir / "sample.h5").string();
+  h5::File f = h5::File::create(path);
+  h5::Dataset x = f.create_dataset("x", h5::DType::kFloat32, {2, 3});
+  h5::Dataset label = f.create_dataset("label", h5::DType::kUInt8, {});
+  for (int r = 0; r < 5; ++r) {
+    std::vector<float> row(6);
+    std::iota(row.begin(), row.end(), 10.0f * r);
+    x.append(row);
+    const std::uint8_t y = static_cast<std::uint8_t>(r % 2);
+    label.append(&y, 1);
+    f.flush();
+  }
+  return path;
+}
+
+}  // namespace
+
+TEST(Hdf5Io, AppendRowsAndReadRanges) {
+  const fs::path dir = temp_dir("append");
+  const std::string path = write_sample(dir);
+  h5::File f = h5::File::open(path);
+  h5::Dataset x = f.dataset("x");
+  EXPECT_EQ(x.rows(), 5);
+  EXPECT_EQ(x.dtype(), h5::DType::kFloat32);
+  EXPECT_EQ(x.row_shape(), (std::vector<std::int64_t>{2, 3}));
+  const std::vector<float> rows = x.read<float>(2, 2);
+  ASSERT_EQ(rows.size(), 12u);
+  EXPECT_EQ(rows[0], 20.0f);
+  EXPECT_EQ(rows[5], 25.0f);
+  EXPECT_EQ(rows[6], 30.0f);
+  EXPECT_EQ(rows[11], 35.0f);
+  const auto labels = f.dataset("label").read_all<std::uint8_t>();
+  EXPECT_EQ(labels, (std::vector<std::uint8_t>{0, 1, 0, 1, 0}));
+  // Reading converts between numeric types.
+  const auto labels_int = f.dataset("label").read_all<std::int32_t>();
+  EXPECT_EQ(labels_int[3], 1);
+  auto names = f.dataset_names();
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"label", "x"}));
+  fs::remove_all(dir);
+}
+
+TEST(Hdf5Io, ReopenAppendAndResize) {
+  const fs::path dir = temp_dir("reopen");
+  const std::string path = write_sample(dir);
+  {
+    h5::File f = h5::File::open(path, h5::File::Mode::kReadWrite);
+    h5::Dataset label = f.dataset("label");
+    const std::vector<std::uint8_t> more{7, 8, 9};
+    label.append(more);
+    EXPECT_EQ(label.rows(), 8);
+    label.resize(6);  // drop the last two rows
+    f.flush();
+  }
+  h5::File f = h5::File::open(path);
+  EXPECT_EQ(f.dataset("label").read_all<std::uint8_t>(), (std::vector<std::uint8_t>{0, 1, 0, 1, 0, 7}));
+  fs::remove_all(dir);
+}
+
+TEST(Hdf5Io, AttributesAndStrings) {
+  const fs::path dir = temp_dir("attrs");
+  const std::string path = (dir / "a.h5").string();
+  {
+    h5::File f = h5::File::create(path);
+    f.set_attribute("seed", std::int64_t{42});
+    f.set_attribute("mu", 0.5);
+    f.set_attribute("config", "a: 1\nb: [1, 2]\n");
+    f.set_attribute("config", "replaced: true\n");
+    f.write_strings("names", {"box.obj", "", "ünïcode/mesh.ply"});
+  }
+  h5::File f = h5::File::open(path);
+  EXPECT_EQ(f.attribute_int("seed"), 42);
+  EXPECT_DOUBLE_EQ(f.attribute_double("mu"), 0.5);
+  EXPECT_DOUBLE_EQ(f.attribute_double("seed"), 42.0);
+  EXPECT_EQ(f.attribute_string("config"), "replaced: true\n");
+  EXPECT_TRUE(f.has_attribute("mu"));
+  EXPECT_FALSE(f.has_attribute("nope"));
+  EXPECT_EQ(f.read_strings("names"), (std::vector<std::string>{"box.obj", "", "ünïcode/mesh.ply"}));
+  expect_error([&] { f.attribute_string("nope"); }, "has no attribute 'nope'");
+  expect_error([&] { f.attribute_int("mu"); }, "is not an integer");
+  fs::remove_all(dir);
+}
+
+TEST(Hdf5Io, GridsAreCompressed) {
+  const fs::path dir = temp_dir("compress");
+  const std::string path = (dir / "grids.h5").string();
+  {
+    h5::File f = h5::File::create(path);
+    h5::Dataset g = f.create_dataset("partial", h5::DType::kUInt8, {32, 32, 32});
+    std::vector<std::uint8_t> row(32 * 32 * 32, 0);
+    for (int r = 0; r < 64; ++r) {
+      row[static_cast<size_t>(r) * 100] = 1;
+      g.append(row.data(), 1);
+    }
+    f.flush();
+  }
+  // 64 rows of 32 KiB = 2 MiB raw; mostly zeros compress to a few KiB.
+  EXPECT_LT(fs::file_size(path), 200u * 1024u);
+  h5::File f = h5::File::open(path);
+  const auto back = f.dataset("partial").read<std::uint8_t>(63, 1);
+  EXPECT_EQ(back[6300], 1);
+  EXPECT_EQ(std::accumulate(back.begin(), back.end(), 0), 64);
+  fs::remove_all(dir);
+}
+
+TEST(Hdf5Io, ClearErrors) {
+  const fs::path dir = temp_dir("errors");
+  const std::string good = write_sample(dir);
+
+  expect_error([&] { h5::File::open((dir / "missing.h5").string()); }, "no such file");
+
+  const std::string text = (dir / "text.h5").string();
+  std::ofstream(text) << "this is not an HDF5 file\n";
+  expect_error([&] { h5::File::open(text); }, "not an HDF5 file");
+
+  // Truncated: the first half of a valid file.
+  const std::string truncated = (dir / "truncated.h5").string();
+  fs::copy_file(good, truncated);
+  fs::resize_file(truncated, fs::file_size(good) / 2);
+  bool threw = false;
+  try {
+    h5::File f = h5::File::open(truncated);
+    // Opening may succeed when the superblock survives; reading the data must then fail.
+    f.dataset("x").read_all<float>();
+  } catch (const Error& e) {
+    threw = true;
+    EXPECT_NE(std::string(e.what()).find(truncated), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(threw) << "a truncated file was read without an error";
+
+  h5::File f = h5::File::open(good, h5::File::Mode::kReadWrite);
+  expect_error([&] { f.dataset("quality"); }, "has no dataset 'quality'");
+  expect_error([&] { f.dataset("x").read<float>(4, 2); }, "has 5 rows");
+  const std::int32_t wrong = 1;
+  expect_error([&] { f.dataset("label").append(&wrong, 1); }, "holds uint8, cannot append int32");
+  expect_error([&] { f.dataset("x").append(std::vector<float>(5)); }, "not a whole number of rows");
+  expect_error([&] { f.create_dataset("x", h5::DType::kFloat32, {2, 3}); }, "already has a dataset 'x'");
+  expect_error([&] { h5::File::create((dir / "no_such_dir" / "a.h5").string()); }, "cannot create");
+  fs::remove_all(dir);
+}
+
+// The layer silences HDF5's error printing only while it runs: the handler a program installed
+// is in place again after each call, failed or not.
+TEST(Hdf5Io, RestoresTheCallersErrorPrinting) {
+  H5E_auto2_t before = nullptr;
+  void* before_data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &before, &before_data);
+  ASSERT_NE(before, nullptr);
+  const fs::path dir = temp_dir("printing");
+  const std::string path = write_sample(dir);
+  expect_error([&] { h5::File::open((dir / "none.h5").string()); }, "no such file");
+  EXPECT_FALSE(h5::File::try_open((dir / "none.h5").string()).valid());
+  {
+    h5::File f = h5::File::open(path);
+    expect_error([&] { f.set_attribute("x", 1.0); }, "cannot create attribute 'x'");
+    std::string value;
+    EXPECT_FALSE(f.try_get_attribute("x", &value));
+  }
+  H5E_auto2_t after = nullptr;
+  void* after_data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &after, &after_data);
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(after_data, before_data);
+  fs::remove_all(dir);
+}
