@@ -36,9 +36,13 @@ class AlignedAllocator {
   void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(Align)); }
 
   template <typename U>
-  bool operator==(const AlignedAllocator<U, Align>&) const noexcept { return true; }
+  bool operator==(const AlignedAllocator<U, Align>&) const noexcept {
+    return true;
+  }
   template <typename U>
-  bool operator!=(const AlignedAllocator<U, Align>&) const noexcept { return false; }
+  bool operator!=(const AlignedAllocator<U, Align>&) const noexcept {
+    return false;
+  }
 };
 
 }  // namespace voxgrasp

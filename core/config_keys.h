@@ -27,8 +27,7 @@ enum class KeyNaming {
 // Throws Error "<where>: unknown key 'a'" (for several: "<where>: unknown keys 'a', 'b'"),
 // followed by " (<known_label>: k1, k2)" when `known_label` and `known` are both non-empty.
 [[noreturn]] void throw_unknown_keys(const std::string& where, const std::vector<std::string>& unknown,
-                                     const std::string& known_label = "",
-                                     const std::vector<std::string>& known = {});
+                                     const std::string& known_label = "", const std::vector<std::string>& known = {});
 
 // Throws, as above, naming the first key of `given` (in its order) that `known` lacks; with a
 // `known_label` the message lists every known key in sorted order.

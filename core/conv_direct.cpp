@@ -16,13 +16,12 @@ inline void shifted_range(Index n_out, Index n_in, Index off, Index* lo, Index* 
 bool conv_direct_applies(const ConvGeometry& g, Index Cout) {
   // Only one output channel: for one *input* channel (enc1, 1 → 8) the GEMM over vol2col columns
   // measured 3.5× faster than this kernel (27 short row updates per output row do not pay).
-  return g.stride == 1 && Cout == 1 && g.W <= kConvDirectMaxW &&
-         g.Wo <= kConvDirectMaxW;
+  return g.stride == 1 && Cout == 1 && g.W <= kConvDirectMaxW && g.Wo <= kConvDirectMaxW;
 }
 
 template <typename T>
-void conv_direct_forward(const ConvGeometry& g, Index Cout, const T* w, const T* vol, T* y,
-                         Index co_begin, Index co_end) {
+void conv_direct_forward(const ConvGeometry& g, Index Cout, const T* w, const T* vol, T* y, Index co_begin,
+                         Index co_end) {
   const Index k3 = g.kd * g.kh * g.kw;
   alignas(64) T acc[kConvDirectMaxW];
   for (Index co = co_begin; co < co_end; ++co)
@@ -85,9 +84,8 @@ void conv_direct_input_grad(const ConvGeometry& g, Index Cout, const T* w, const
       }
 }
 
-#define VG_INSTANTIATE(T)                                                                        \
-  template void conv_direct_forward<T>(const ConvGeometry&, Index, const T*, const T*, T*, Index, \
-                                       Index);                                                   \
+#define VG_INSTANTIATE(T)                                                                                 \
+  template void conv_direct_forward<T>(const ConvGeometry&, Index, const T*, const T*, T*, Index, Index); \
   template void conv_direct_input_grad<T>(const ConvGeometry&, Index, const T*, const T*, T*);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)

@@ -20,8 +20,8 @@ bool conv_direct_applies(const ConvGeometry& g, Index Cout);
 // y[co, Do, Ho, Wo] = Σ_c w[co, c, ·] ⋆ vol[c] for co in [co_begin, co_end) (overwrites);
 // vol [C, D, H, W], w [Cout, C, kd, kh, kw], y [Cout, Do, Ho, Wo] (the whole sample's output).
 template <typename T>
-void conv_direct_forward(const ConvGeometry& g, Index Cout, const T* w, const T* vol, T* y,
-                         Index co_begin, Index co_end);
+void conv_direct_forward(const ConvGeometry& g, Index Cout, const T* w, const T* vol, T* y, Index co_begin,
+                         Index co_end);
 
 // gvol[C, D, H, W] += the adjoint of the forward applied to gout [Cout, Do, Ho, Wo] (one sample).
 template <typename T>

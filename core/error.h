@@ -17,18 +17,18 @@ class Error : public std::runtime_error {
 
 // VG_CHECK(cond, "conv3d: input has " << x.ndim() << " dims, expected 5 [B,C,D,H,W]");
 // Always evaluated (boundary checks); message is a stream expression.
-#define VG_CHECK(cond, msg)                 \
-  do {                                      \
-    if (!(cond)) {                          \
-      std::ostringstream vg_check_os_;      \
-      vg_check_os_ << msg;                  \
+#define VG_CHECK(cond, msg)                        \
+  do {                                             \
+    if (!(cond)) {                                 \
+      std::ostringstream vg_check_os_;             \
+      vg_check_os_ << msg;                         \
       throw ::voxgrasp::Error(vg_check_os_.str()); \
-    }                                       \
+    }                                              \
   } while (0)
 
-#define VG_FAIL(msg)                        \
-  do {                                      \
-    std::ostringstream vg_check_os_;        \
-    vg_check_os_ << msg;                    \
+#define VG_FAIL(msg)                             \
+  do {                                           \
+    std::ostringstream vg_check_os_;             \
+    vg_check_os_ << msg;                         \
     throw ::voxgrasp::Error(vg_check_os_.str()); \
   } while (0)

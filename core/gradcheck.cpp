@@ -25,8 +25,8 @@ std::string GradcheckReport::str() const {
   os << "gradcheck " << op << ": " << (ok ? "ok" : "FAIL") << ", " << failures << "/" << checked
      << " elements out of tolerance";
   if (element >= 0)
-    os << "; worst " << input << "[" << element << "]: analytic " << analytic << ", numeric "
-       << numeric << ", |diff| " << abs_error;
+    os << "; worst " << input << "[" << element << "]: analytic " << analytic << ", numeric " << numeric << ", |diff| "
+       << abs_error;
   return os.str();
 }
 
@@ -56,8 +56,7 @@ struct Evaluator {
       for (Index i = 0; i < R.size(); ++i) R[i] = rng.uniform(-1.0, 1.0);
       have_R = true;
     }
-    VG_CHECK(R.shape() == out.shape(), "gradcheck: output shape changed from " << R.shape()
-                                                                            << " to " << out.shape());
+    VG_CHECK(R.shape() == out.shape(), "gradcheck: output shape changed from " << R.shape() << " to " << out.shape());
     return sum(mul(out, tape.constant(R)));
   }
   double value() { return build(false).item(); }
@@ -65,10 +64,8 @@ struct Evaluator {
 
 }  // namespace
 
-GradcheckReport gradcheck(const std::string& op, const GradcheckFn& f,
-                          const std::vector<GradcheckInput>& inputs,
-                          const std::vector<Parameter<double>*>& params,
-                          const GradcheckOptions& options) {
+GradcheckReport gradcheck(const std::string& op, const GradcheckFn& f, const std::vector<GradcheckInput>& inputs,
+                          const std::vector<Parameter<double>*>& params, const GradcheckOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), "gradcheck: " << why);
   Evaluator ev{f, inputs, {}, {}, false, options.seed, {}};
@@ -80,7 +77,8 @@ GradcheckReport gradcheck(const std::string& op, const GradcheckFn& f,
   Var<double> loss = ev.build(true);
   ev.tape.backward(loss);
   std::vector<Tensor<double>> analytic;
-  for (size_t k = 0; k < inputs.size(); ++k) analytic.push_back(ev.tape.grad(Var<double>(&ev.tape, static_cast<int>(k))));
+  for (size_t k = 0; k < inputs.size(); ++k)
+    analytic.push_back(ev.tape.grad(Var<double>(&ev.tape, static_cast<int>(k))));
   std::vector<Tensor<double>> panalytic;
   for (Parameter<double>* p : params) panalytic.push_back(p->grad);
 

@@ -26,7 +26,7 @@
 namespace voxgrasp {
 
 struct GradcheckOptions {
-  double eps = 1e-6;   // central-difference step
+  double eps = 1e-6;  // central-difference step
   double atol = 1e-6;
   double rtol = 1e-5;
   std::uint64_t seed = 7;  // for the output weights R
@@ -43,13 +43,13 @@ struct GradcheckInput {
 struct GradcheckReport {
   bool ok = true;
   std::string op;
-  std::string input;     // name of the input or parameter holding the worst element
-  Index element = -1;    // flat index of the worst element in that input
+  std::string input;   // name of the input or parameter holding the worst element
+  Index element = -1;  // flat index of the worst element in that input
   double analytic = 0.0;
   double numeric = 0.0;
   double abs_error = 0.0;
-  Index checked = 0;     // number of elements compared
-  Index failures = 0;    // number of elements out of tolerance
+  Index checked = 0;   // number of elements compared
+  Index failures = 0;  // number of elements out of tolerance
   explicit operator bool() const { return ok; }
   // One line: "gradcheck conv3d: FAIL 3/250 elements; worst weight[17]: analytic 0.1 numeric 0.2 ..."
   std::string str() const;
@@ -57,9 +57,7 @@ struct GradcheckReport {
 
 using GradcheckFn = std::function<Var<double>(Tape<double>&, const std::vector<Var<double>>&)>;
 
-GradcheckReport gradcheck(const std::string& op, const GradcheckFn& f,
-                          const std::vector<GradcheckInput>& inputs,
-                          const std::vector<Parameter<double>*>& params = {},
-                          const GradcheckOptions& options = {});
+GradcheckReport gradcheck(const std::string& op, const GradcheckFn& f, const std::vector<GradcheckInput>& inputs,
+                          const std::vector<Parameter<double>*>& params = {}, const GradcheckOptions& options = {});
 
 }  // namespace voxgrasp

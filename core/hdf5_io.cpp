@@ -98,8 +98,8 @@ DType dtype_of(hid_t type, const std::string& what) {
     if (size == 4) return DType::kFloat32;
     if (size == 8) return DType::kFloat64;
   }
-  VG_FAIL(what << " has an unsupported element type (class " << static_cast<int>(cls) << ", "
-               << size << " bytes); expected uint8, int32, int64, float32 or float64");
+  VG_FAIL(what << " has an unsupported element type (class " << static_cast<int>(cls) << ", " << size
+               << " bytes); expected uint8, int32, int64, float32 or float64");
 }
 
 // Closes an HDF5 handle of any kind at scope exit.
@@ -146,8 +146,8 @@ std::string read_string_values(hid_t obj, bool is_attr, size_t n, std::vector<st
     H5Tset_size(mem, H5T_VARIABLE);
     H5Tset_cset(mem, H5Tget_cset(type));
     std::vector<char*> ptrs(n, nullptr);
-    herr_t st = is_attr ? H5Aread(obj, mem, ptrs.data())
-                        : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data());
+    herr_t st =
+        is_attr ? H5Aread(obj, mem, ptrs.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data());
     if (st < 0) return ": cannot read (" + reason() + ")";
     for (char* p : ptrs) out->emplace_back(p ? p : "");
     Handle space(is_attr ? H5Aget_space(obj) : H5Dget_space(obj));
@@ -160,8 +160,7 @@ std::string read_string_values(hid_t obj, bool is_attr, size_t n, std::vector<st
     const size_t len = H5Tget_size(type);
     std::vector<char> buf(len * n + 1, '\0');
     Handle mem(H5Tcopy(type));
-    herr_t st = is_attr ? H5Aread(obj, mem, buf.data())
-                        : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+    herr_t st = is_attr ? H5Aread(obj, mem, buf.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
     if (st < 0) return ": cannot read (" + reason() + ")";
     for (size_t i = 0; i < n; ++i) {
       const char* s = buf.data() + i * len;
@@ -192,8 +191,8 @@ AttributeWrite write_attr(hid_t obj, const std::string& name, hid_t type, hid_t 
 }
 
 // The same for a string stored as `string_type`.
-AttributeWrite write_string_attr(hid_t obj, const std::string& name, const std::string& value,
-                                 StringType string_type, std::string* why) {
+AttributeWrite write_string_attr(hid_t obj, const std::string& name, const std::string& value, StringType string_type,
+                                 std::string* why) {
   Handle type(H5Tcopy(H5T_C_S1));
   if (string_type == StringType::kVariableUtf8) {
     H5Tset_size(type, H5T_VARIABLE);
@@ -208,8 +207,7 @@ AttributeWrite write_string_attr(hid_t obj, const std::string& name, const std::
 }
 
 // Throws the datasets' message for a failed attribute write of file `path`.
-void check_attr_write(AttributeWrite w, const std::string& why, const std::string& path,
-                      const std::string& name) {
+void check_attr_write(AttributeWrite w, const std::string& why, const std::string& path, const std::string& name) {
   VG_CHECK(w != AttributeWrite::kNotCreated, path << ": cannot create attribute '" << name << "' (" << why << ")");
   VG_CHECK(w != AttributeWrite::kNotWritten, path << ": cannot write attribute '" << name << "' (" << why << ")");
 }
@@ -235,8 +233,7 @@ const char* dtype_name(DType t) {
 // ---------------------------------------------------------------------------------------------
 // Object
 
-AttributeWrite Object::try_set_attribute(const std::string& name, const std::string& value,
-                                         StringType type) {
+AttributeWrite Object::try_set_attribute(const std::string& name, const std::string& value, StringType type) {
   const QuietErrors quiet;
   std::string why;
   return write_string_attr(id_, name, value, type, &why);
@@ -279,8 +276,7 @@ Dataset::~Dataset() {
 }
 
 Dataset::Dataset(Dataset&& o) noexcept
-    : name_(std::move(o.name_)), file_(std::move(o.file_)), dtype_(o.dtype_),
-      row_shape_(std::move(o.row_shape_)) {
+    : name_(std::move(o.name_)), file_(std::move(o.file_)), dtype_(o.dtype_), row_shape_(std::move(o.row_shape_)) {
   id_ = o.id_;
   o.id_ = -1;
 }
@@ -320,16 +316,15 @@ std::int64_t Dataset::row_elements() const {
 std::int64_t Dataset::rows_of(size_t values) const {
   const std::int64_t per = row_elements();
   VG_CHECK(per > 0 && static_cast<std::int64_t>(values) % per == 0,
-           file_ << ": dataset '" << name_ << "': " << values << " values is not a whole number of rows of "
-                 << per);
+           file_ << ": dataset '" << name_ << "': " << values << " values is not a whole number of rows of " << per);
   return static_cast<std::int64_t>(values) / per;
 }
 
 void Dataset::append_raw(const void* data, DType type, std::int64_t count) {
   const QuietErrors quiet;
   VG_CHECK(id_ >= 0, "h5: append to a closed dataset");
-  VG_CHECK(type == dtype_, file_ << ": dataset '" << name_ << "' holds " << dtype_name(dtype_)
-                                 << ", cannot append " << dtype_name(type));
+  VG_CHECK(type == dtype_, file_ << ": dataset '" << name_ << "' holds " << dtype_name(dtype_) << ", cannot append "
+                                 << dtype_name(type));
   VG_CHECK(count >= 0, file_ << ": dataset '" << name_ << "': append of " << count << " rows");
   if (count == 0) return;
   const std::int64_t start = rows();
@@ -342,17 +337,17 @@ void Dataset::append_raw(const void* data, DType type, std::int64_t count) {
   H5Sselect_hyperslab(fspace, H5S_SELECT_SET, offset.data(), nullptr, extent.data(), nullptr);
   Handle mspace(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr));
   VG_CHECK(H5Dwrite(id_, native_type(type), mspace, fspace, H5P_DEFAULT, data) >= 0,
-           file_ << ": dataset '" << name_ << "': write of rows " << start << ".." << start + count - 1
-                 << " failed (" << reason() << ")");
+           file_ << ": dataset '" << name_ << "': write of rows " << start << ".." << start + count - 1 << " failed ("
+                 << reason() << ")");
 }
 
 void Dataset::read_raw(void* out, DType type, std::int64_t start, std::int64_t count) const {
   const QuietErrors quiet;
   VG_CHECK(id_ >= 0, "h5: read from a closed dataset");
   const std::int64_t n = rows();
-  VG_CHECK(start >= 0 && count >= 0 && start + count <= n,
-           file_ << ": dataset '" << name_ << "' has " << n << " rows, cannot read rows [" << start << ", "
-                 << start + count << ")");
+  VG_CHECK(start >= 0 && count >= 0 && start + count <= n, file_ << ": dataset '" << name_ << "' has " << n
+                                                                 << " rows, cannot read rows [" << start << ", "
+                                                                 << start + count << ")");
   if (count == 0) return;
   Handle fspace(H5Dget_space(id_));
   std::vector<hsize_t> offset(row_shape_.size() + 1, 0), extent = full_dims(count, row_shape_);
@@ -360,8 +355,8 @@ void Dataset::read_raw(void* out, DType type, std::int64_t start, std::int64_t c
   H5Sselect_hyperslab(fspace, H5S_SELECT_SET, offset.data(), nullptr, extent.data(), nullptr);
   Handle mspace(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr));
   VG_CHECK(H5Dread(id_, native_type(type), mspace, fspace, H5P_DEFAULT, out) >= 0,
-           file_ << ": dataset '" << name_ << "': read of rows [" << start << ", " << start + count
-                 << ") failed (" << reason() << ")");
+           file_ << ": dataset '" << name_ << "': read of rows [" << start << ", " << start + count << ") failed ("
+                 << reason() << ")");
 }
 
 void Dataset::resize(std::int64_t rows) {
@@ -549,12 +544,10 @@ std::vector<std::string> File::dataset_names() const {
   return names;
 }
 
-Dataset File::try_create_fixed_dataset(const std::string& name, DType type,
-                                       const std::vector<std::int64_t>& dims) {
+Dataset File::try_create_fixed_dataset(const std::string& name, DType type, const std::vector<std::int64_t>& dims) {
   const QuietErrors quiet;
   const std::vector<hsize_t> d(dims.begin(), dims.end());
-  Handle space(d.empty() ? H5Screate(H5S_SCALAR)
-                         : H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr));
+  Handle space(d.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr));
   Dataset ds;
   ds.name_ = name;
   ds.file_ = path_;
@@ -674,7 +667,8 @@ std::int64_t File::attribute_int(const std::string& name) const {
   Handle type(H5Aget_type(attr));
   VG_CHECK(H5Tget_class(type) == H5T_INTEGER, path_ << ": attribute '" << name << "' is not an integer");
   std::int64_t v = 0;
-  VG_CHECK(H5Aread(attr, H5T_NATIVE_INT64, &v) >= 0, path_ << ": cannot read attribute '" << name << "' (" << reason() << ")");
+  VG_CHECK(H5Aread(attr, H5T_NATIVE_INT64, &v) >= 0,
+           path_ << ": cannot read attribute '" << name << "' (" << reason() << ")");
   return v;
 }
 
@@ -686,7 +680,8 @@ double File::attribute_double(const std::string& name) const {
   const H5T_class_t cls = H5Tget_class(type);
   VG_CHECK(cls == H5T_FLOAT || cls == H5T_INTEGER, path_ << ": attribute '" << name << "' is not a number");
   double v = 0;
-  VG_CHECK(H5Aread(attr, H5T_NATIVE_DOUBLE, &v) >= 0, path_ << ": cannot read attribute '" << name << "' (" << reason() << ")");
+  VG_CHECK(H5Aread(attr, H5T_NATIVE_DOUBLE, &v) >= 0,
+           path_ << ": cannot read attribute '" << name << "' (" << reason() << ")");
   return v;
 }
 

@@ -30,12 +30,28 @@ namespace voxgrasp::h5 {
 enum class DType { kUInt8, kInt32, kInt64, kFloat32, kFloat64 };
 const char* dtype_name(DType t);
 
-template <typename T> struct DTypeOf;
-template <> struct DTypeOf<std::uint8_t> { static constexpr DType value = DType::kUInt8; };
-template <> struct DTypeOf<std::int32_t> { static constexpr DType value = DType::kInt32; };
-template <> struct DTypeOf<std::int64_t> { static constexpr DType value = DType::kInt64; };
-template <> struct DTypeOf<float> { static constexpr DType value = DType::kFloat32; };
-template <> struct DTypeOf<double> { static constexpr DType value = DType::kFloat64; };
+template <typename T>
+struct DTypeOf;
+template <>
+struct DTypeOf<std::uint8_t> {
+  static constexpr DType value = DType::kUInt8;
+};
+template <>
+struct DTypeOf<std::int32_t> {
+  static constexpr DType value = DType::kInt32;
+};
+template <>
+struct DTypeOf<std::int64_t> {
+  static constexpr DType value = DType::kInt64;
+};
+template <>
+struct DTypeOf<float> {
+  static constexpr DType value = DType::kFloat32;
+};
+template <>
+struct DTypeOf<double> {
+  static constexpr DType value = DType::kFloat64;
+};
 
 struct DatasetOptions {
   // Rows per chunk; 0 picks about 256 KiB per chunk (at least 1 row).
@@ -97,7 +113,9 @@ class Dataset : public Object {
 
   // Appends `count` rows (count * row_elements() values, row-major). Throws on a dtype mismatch.
   template <typename T>
-  void append(const T* data, std::int64_t count) { append_raw(data, DTypeOf<T>::value, count); }
+  void append(const T* data, std::int64_t count) {
+    append_raw(data, DTypeOf<T>::value, count);
+  }
   template <typename T>
   void append(const std::vector<T>& data) {
     append_raw(data.data(), DTypeOf<T>::value, rows_of(data.size()));
@@ -115,7 +133,9 @@ class Dataset : public Object {
     read_raw(out, DTypeOf<T>::value, start, count);
   }
   template <typename T>
-  std::vector<T> read_all() const { return read<T>(0, rows()); }
+  std::vector<T> read_all() const {
+    return read<T>(0, rows());
+  }
   // Shrinks (or grows, zero-filled) the first dimension: used on resume to drop a partial row.
   void resize(std::int64_t rows);
 
@@ -123,9 +143,13 @@ class Dataset : public Object {
   bool try_shape(std::vector<std::int64_t>* dims) const;
   // The whole dataset from / into `data` (as many values as the shape holds, converting).
   template <typename T>
-  bool try_write_all(const T* data) { return try_write_all_raw(data, DTypeOf<T>::value); }
+  bool try_write_all(const T* data) {
+    return try_write_all_raw(data, DTypeOf<T>::value);
+  }
   template <typename T>
-  bool try_read_all(T* out) const { return try_read_all_raw(out, DTypeOf<T>::value); }
+  bool try_read_all(T* out) const {
+    return try_read_all_raw(out, DTypeOf<T>::value);
+  }
 
  private:
   friend class File;

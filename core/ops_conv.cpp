@@ -66,15 +66,22 @@ inline Index slab_depth(Index rows, Index hw, Index depth) {
 
 // Geometry of the convolution whose *input* is the volume (C, D, H, W) and whose output has
 // spatial size (Do, Ho, Wo); iattr: [0] stride, [1..3] leading pads.
-ConvGeometry geometry(Index C, const Shape& vol, const Shape& w, const Shape& out,
-                      const std::array<Index, 16>& ia) {
+ConvGeometry geometry(Index C, const Shape& vol, const Shape& w, const Shape& out, const std::array<Index, 16>& ia) {
   ConvGeometry g;
   g.C = C;
-  g.D = vol[2]; g.H = vol[3]; g.W = vol[4];
-  g.kd = w[2]; g.kh = w[3]; g.kw = w[4];
+  g.D = vol[2];
+  g.H = vol[3];
+  g.W = vol[4];
+  g.kd = w[2];
+  g.kh = w[3];
+  g.kw = w[4];
   g.stride = ia[0];
-  g.pd = ia[1]; g.ph = ia[2]; g.pw = ia[3];
-  g.Do = out[2]; g.Ho = out[3]; g.Wo = out[4];
+  g.pd = ia[1];
+  g.ph = ia[2];
+  g.pw = ia[3];
+  g.Do = out[2];
+  g.Ho = out[3];
+  g.Wo = out[4];
   return g;
 }
 
@@ -151,8 +158,7 @@ void conv3d_backward(Tape<T>& tape, Node<T>& n) {
 #pragma omp for schedule(static)
     for (Index b = 0; b < B; ++b) {
       if (direct_gx)
-        detail::conv_direct_input_grad(g, Cout, w.data(), n.grad.data() + b * Cout * P,
-                                       gx->data() + b * V);
+        detail::conv_direct_input_grad(g, Cout, w.data(), n.grad.data() + b * Cout * P, gx->data() + b * V);
       if (!gw && direct_gx) continue;
       for (Index d0 = 0; d0 < g.Do; d0 += slab) {
         const Index d1 = std::min(g.Do, d0 + slab), Pc = (d1 - d0) * HW;
@@ -175,11 +181,11 @@ void conv3d_backward(Tape<T>& tape, Node<T>& n) {
 template <typename T>
 Var<T> conv3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const Conv3dOptions& opt) {
   Tape<T>& tape = detail::same_tape("conv3d", x, w);
-  VG_CHECK(x.ndim() == 5, "conv3d: input has shape " << x.shape() << " (" << x.ndim()
-                                                     << " dims), expected 5 [B,C,D,H,W]");
-  VG_CHECK(w.ndim() == 5 && w.dim(1) == x.dim(1),
-           "conv3d: weight has shape " << w.shape() << ", expected [Cout, " << x.dim(1)
-                                       << ", kd, kh, kw] for input " << x.shape());
+  VG_CHECK(x.ndim() == 5,
+           "conv3d: input has shape " << x.shape() << " (" << x.ndim() << " dims), expected 5 [B,C,D,H,W]");
+  VG_CHECK(w.ndim() == 5 && w.dim(1) == x.dim(1), "conv3d: weight has shape " << w.shape() << ", expected [Cout, "
+                                                                              << x.dim(1) << ", kd, kh, kw] for input "
+                                                                              << x.shape());
   VG_CHECK(opt.stride >= 1, "conv3d: stride " << opt.stride << " must be >= 1");
   if (bias) {
     detail::same_tape("conv3d", x, *bias);
@@ -212,8 +218,7 @@ Var<T> conv3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const C
 #pragma omp parallel for schedule(static) if (dpar)
     for (Index item = 0; item < items; ++item) {
       const Index b = item / Cout, co = item % Cout;
-      detail::conv_direct_forward(g, Cout, w.value().data(), px + b * V, py + b * Cout * P, co,
-                                  co + 1);
+      detail::conv_direct_forward(g, Cout, w.value().data(), px + b * V, py + b * Cout * P, co, co + 1);
     }
     if (bias) add_bias_forward(n.value, bias->value());
     return out;
@@ -268,13 +273,11 @@ void convt3d_backward(Tape<T>& tape, Node<T>& n) {
         detail::vol2col(g, n.grad.data() + b * V, col, d0, d1);
         CMapM<T> C(col, K, Pc);
         if (gx)
-          StridedMapM<T>(gx->data() + b * Cin * P + d0 * HW, Cin, Pc, Eigen::OuterStride<>(P))
-              .noalias() += Wm * C;
+          StridedMapM<T>(gx->data() + b * Cin * P + d0 * HW, Cin, Pc, Eigen::OuterStride<>(P)).noalias() += Wm * C;
         if (gw) {
           MapM<T> GW(part.slot(t), Cin, K);
           GW.noalias() +=
-              CStridedMapM<T>(x.data() + b * Cin * P + d0 * HW, Cin, Pc, Eigen::OuterStride<>(P)) *
-              C.transpose();
+              CStridedMapM<T>(x.data() + b * Cin * P + d0 * HW, Cin, Pc, Eigen::OuterStride<>(P)) * C.transpose();
         }
       }
     }
@@ -283,29 +286,26 @@ void convt3d_backward(Tape<T>& tape, Node<T>& n) {
 }
 
 template <typename T>
-Var<T> convt3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias,
-                    const ConvTranspose3dOptions& opt) {
+Var<T> convt3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const ConvTranspose3dOptions& opt) {
   Tape<T>& tape = detail::same_tape("conv_transpose3d", x, w);
-  VG_CHECK(x.ndim() == 5, "conv_transpose3d: input has shape " << x.shape() << " (" << x.ndim()
-                                                               << " dims), expected 5 [B,C,D,H,W]");
-  VG_CHECK(w.ndim() == 5 && w.dim(0) == x.dim(1),
-           "conv_transpose3d: weight has shape " << w.shape() << ", expected [" << x.dim(1)
-                                                 << ", Cout, kd, kh, kw] for input " << x.shape());
-  VG_CHECK(opt.stride >= 1 && opt.pad >= 0, "conv_transpose3d: stride " << opt.stride << " / pad "
-                                                                         << opt.pad << " invalid");
+  VG_CHECK(x.ndim() == 5,
+           "conv_transpose3d: input has shape " << x.shape() << " (" << x.ndim() << " dims), expected 5 [B,C,D,H,W]");
+  VG_CHECK(w.ndim() == 5 && w.dim(0) == x.dim(1), "conv_transpose3d: weight has shape "
+                                                      << w.shape() << ", expected [" << x.dim(1)
+                                                      << ", Cout, kd, kh, kw] for input " << x.shape());
+  VG_CHECK(opt.stride >= 1 && opt.pad >= 0,
+           "conv_transpose3d: stride " << opt.stride << " / pad " << opt.pad << " invalid");
   if (bias) {
     detail::same_tape("conv_transpose3d", x, *bias);
     VG_CHECK(bias->ndim() == 1 && bias->dim(0) == w.dim(1),
-             "conv_transpose3d: bias has shape " << bias->shape() << ", expected [" << w.dim(1)
-                                                 << "]");
+             "conv_transpose3d: bias has shape " << bias->shape() << ", expected [" << w.dim(1) << "]");
   }
   const Index B = x.dim(0), Cin = x.dim(1), Cout = w.dim(1);
   Index od[3];
   for (int i = 0; i < 3; ++i) {
     od[i] = (x.dim(2 + i) - 1) * opt.stride + w.dim(2 + i) - 2 * opt.pad;
-    VG_CHECK(od[i] > 0, "conv_transpose3d: input " << x.shape() << " with weight " << w.shape()
-                                                   << ", stride " << opt.stride << ", pad "
-                                                   << opt.pad << " gives an empty output");
+    VG_CHECK(od[i] > 0, "conv_transpose3d: input " << x.shape() << " with weight " << w.shape() << ", stride "
+                                                   << opt.stride << ", pad " << opt.pad << " gives an empty output");
   }
   Var<T> out = bias ? tape.record("conv_transpose3d", &convt3d_backward<T>, {x, w, *bias})
                     : tape.record("conv_transpose3d", &convt3d_backward<T>, {x, w});
@@ -329,8 +329,7 @@ Var<T> convt3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias,
       for (Index d0 = 0; d0 < g.Do; d0 += slab) {
         const Index d1 = std::min(g.Do, d0 + slab), Pc = (d1 - d0) * HW;
         MapM<T>(col, K, Pc).noalias() =
-            Wm.transpose() *
-            CStridedMapM<T>(px + b * Cin * P + d0 * HW, Cin, Pc, Eigen::OuterStride<>(P));
+            Wm.transpose() * CStridedMapM<T>(px + b * Cin * P + d0 * HW, Cin, Pc, Eigen::OuterStride<>(P));
         detail::col2vol(g, col, py + b * V, d0, d1);
       }
     }
@@ -378,18 +377,15 @@ Var<T> conv_transpose3d(const Var<T>& x, const Var<T>& weight, const ConvTranspo
   return convt3d_impl(x, weight, static_cast<const Var<T>*>(nullptr), opt);
 }
 template <typename T>
-Var<T> conv_transpose3d(const Var<T>& x, const Var<T>& weight, const Var<T>& bias,
-                        const ConvTranspose3dOptions& opt) {
+Var<T> conv_transpose3d(const Var<T>& x, const Var<T>& weight, const Var<T>& bias, const ConvTranspose3dOptions& opt) {
   return convt3d_impl(x, weight, &bias, opt);
 }
 
-#define VG_INSTANTIATE(T)                                                                     \
-  template Var<T> conv3d<T>(const Var<T>&, const Var<T>&, const Conv3dOptions&);              \
-  template Var<T> conv3d<T>(const Var<T>&, const Var<T>&, const Var<T>&, const Conv3dOptions&); \
-  template Var<T> conv_transpose3d<T>(const Var<T>&, const Var<T>&,                           \
-                                      const ConvTranspose3dOptions&);                         \
-  template Var<T> conv_transpose3d<T>(const Var<T>&, const Var<T>&, const Var<T>&,            \
-                                      const ConvTranspose3dOptions&);
+#define VG_INSTANTIATE(T)                                                                           \
+  template Var<T> conv3d<T>(const Var<T>&, const Var<T>&, const Conv3dOptions&);                    \
+  template Var<T> conv3d<T>(const Var<T>&, const Var<T>&, const Var<T>&, const Conv3dOptions&);     \
+  template Var<T> conv_transpose3d<T>(const Var<T>&, const Var<T>&, const ConvTranspose3dOptions&); \
+  template Var<T> conv_transpose3d<T>(const Var<T>&, const Var<T>&, const Var<T>&, const ConvTranspose3dOptions&);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)
 #undef VG_INSTANTIATE

@@ -34,8 +34,7 @@ template <typename T>
 Var<T> conv3d(const Var<T>& x, const Var<T>& weight, const Conv3dOptions& opt = {});
 // Same plus bias [Cout].
 template <typename T>
-Var<T> conv3d(const Var<T>& x, const Var<T>& weight, const Var<T>& bias,
-              const Conv3dOptions& opt = {});
+Var<T> conv3d(const Var<T>& x, const Var<T>& weight, const Var<T>& bias, const Conv3dOptions& opt = {});
 
 struct ConvTranspose3dOptions {
   int stride = 1;
@@ -45,8 +44,7 @@ struct ConvTranspose3dOptions {
 // The adjoint of conv3d: x [B, Cin, D, H, W], weight [Cin, Cout, kd, kh, kw] (PyTorch layout)
 // -> [B, Cout, (D−1)·stride + kd − 2·pad, ...]. Valid: 7³ → 15³ (k 3, s 2), 15³ → 32³ (k 4, s 2).
 template <typename T>
-Var<T> conv_transpose3d(const Var<T>& x, const Var<T>& weight,
-                        const ConvTranspose3dOptions& opt = {});
+Var<T> conv_transpose3d(const Var<T>& x, const Var<T>& weight, const ConvTranspose3dOptions& opt = {});
 // Same plus bias [Cout].
 template <typename T>
 Var<T> conv_transpose3d(const Var<T>& x, const Var<T>& weight, const Var<T>& bias,

@@ -53,8 +53,7 @@ Broadcast make_broadcast(const char* op, const Shape& a, const Shape& b) {
   int nd = std::max(a.ndim(), b.ndim());
   std::vector<Index> out;
   for (int i = 0; i < 5; ++i) {
-    VG_CHECK(da[i] == db[i] || da[i] == 1 || db[i] == 1,
-             op << ": shapes " << a << " and " << b << " do not broadcast");
+    VG_CHECK(da[i] == db[i] || da[i] == 1 || db[i] == 1, op << ": shapes " << a << " and " << b << " do not broadcast");
     bc.od[i] = std::max(da[i], db[i]);
     if (i >= 5 - nd) out.push_back(bc.od[i]);
   }
@@ -182,13 +181,14 @@ using CArrMap = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
 // the scalar loop.
 template <typename Op>
 struct Loop {
-  template <typename T> static void fwd(const T* __restrict x, T* __restrict y, Index n, double a) {
+  template <typename T>
+  static void fwd(const T* __restrict x, T* __restrict y, Index n, double a) {
 #pragma omp simd
     for (Index i = 0; i < n; ++i) y[i] = Op::f(x[i], a);
   }
   template <typename T>
-  static void bwd(const T* __restrict x, const T* __restrict y, const T* __restrict g,
-                  T* __restrict gx, Index n, double a) {
+  static void bwd(const T* __restrict x, const T* __restrict y, const T* __restrict g, T* __restrict gx, Index n,
+                  double a) {
 #pragma omp simd
     for (Index i = 0; i < n; ++i) gx[i] += g[i] * Op::d(x[i], y[i], a);
   }
@@ -314,9 +314,7 @@ void unary_backward(Tape<T>& tape, Node<T>& n) {
   const T* g = n.grad.data();
   T* px = gx->data();
   const double attr = n.dattr[0];
-  for_chunks(n.value.size(), [&](Index b, Index len) {
-    Op::template bwd<T>(x + b, y + b, g + b, px + b, len, attr);
-  });
+  for_chunks(n.value.size(), [&](Index b, Index len) { Op::template bwd<T>(x + b, y + b, g + b, px + b, len, attr); });
 }
 
 template <typename T, typename Op>
@@ -355,22 +353,22 @@ template <typename T> Var<T> exp(const Var<T>& x) { return unary<T, ExpOp>(x, 0.
 template <typename T> Var<T> log(const Var<T>& x) { return unary<T, LogOp>(x, 0.0); }
 // clang-format on
 
-#define VG_INSTANTIATE(T)                                               \
-  template Var<T> add<T>(const Var<T>&, const Var<T>&);                 \
-  template Var<T> sub<T>(const Var<T>&, const Var<T>&);                 \
-  template Var<T> mul<T>(const Var<T>&, const Var<T>&);                 \
-  template Var<T> div<T>(const Var<T>&, const Var<T>&);                 \
-  template Var<T> add_scalar<T>(const Var<T>&, double);                 \
-  template Var<T> mul_scalar<T>(const Var<T>&, double);                 \
-  template Var<T> pow_scalar<T>(const Var<T>&, double);                 \
-  template Var<T> neg<T>(const Var<T>&);                                \
-  template Var<T> square<T>(const Var<T>&);                             \
-  template Var<T> relu<T>(const Var<T>&);                               \
-  template Var<T> elu<T>(const Var<T>&, double);                        \
-  template Var<T> sigmoid<T>(const Var<T>&);                            \
-  template Var<T> tanh<T>(const Var<T>&);                               \
-  template Var<T> softplus<T>(const Var<T>&);                           \
-  template Var<T> exp<T>(const Var<T>&);                                \
+#define VG_INSTANTIATE(T)                               \
+  template Var<T> add<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> sub<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> mul<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> div<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> add_scalar<T>(const Var<T>&, double); \
+  template Var<T> mul_scalar<T>(const Var<T>&, double); \
+  template Var<T> pow_scalar<T>(const Var<T>&, double); \
+  template Var<T> neg<T>(const Var<T>&);                \
+  template Var<T> square<T>(const Var<T>&);             \
+  template Var<T> relu<T>(const Var<T>&);               \
+  template Var<T> elu<T>(const Var<T>&, double);        \
+  template Var<T> sigmoid<T>(const Var<T>&);            \
+  template Var<T> tanh<T>(const Var<T>&);               \
+  template Var<T> softplus<T>(const Var<T>&);           \
+  template Var<T> exp<T>(const Var<T>&);                \
   template Var<T> log<T>(const Var<T>&);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)

@@ -51,7 +51,7 @@ template <typename T>
 void linear_forward_product(typename Tensor<T>::MatrixMap Y, typename Tensor<T>::ConstMatrixMap X,
                             typename Tensor<T>::ConstMatrixMap W) {
   const Index N = X.rows(), in = X.cols(), out = W.rows();
-  constexpr Index kGemvRows = 64;          // weight rows per block
+  constexpr Index kGemvRows = 64;  // weight rows per block
   constexpr Index kParallelGemvMacs = Index(1) << 20;
   if (N <= 4 && out > kGemvRows && N * in * out >= kParallelGemvMacs && omp_get_max_threads() > 1 &&
       !omp_in_parallel()) {
@@ -94,15 +94,14 @@ Var<T> linear_impl(const Var<T>& x, const Var<T>& w, const Var<T>* b) {
   Tape<T>& tape = detail::same_tape("linear", x, w);
   VG_CHECK(x.ndim() == 2, "linear: input has shape " << x.shape() << ", expected [N, in]");
   VG_CHECK(w.ndim() == 2 && w.dim(1) == x.dim(1),
-           "linear: weight has shape " << w.shape() << ", expected [out, " << x.dim(1)
-                                       << "] for input " << x.shape());
+           "linear: weight has shape " << w.shape() << ", expected [out, " << x.dim(1) << "] for input " << x.shape());
   if (b) {
     detail::same_tape("linear", x, *b);
     VG_CHECK(b->ndim() == 1 && b->dim(0) == w.dim(0),
              "linear: bias has shape " << b->shape() << ", expected [" << w.dim(0) << "]");
   }
-  Var<T> out = b ? tape.record("linear", &linear_backward<T>, {x, w, *b})
-                 : tape.record("linear", &linear_backward<T>, {x, w});
+  Var<T> out =
+      b ? tape.record("linear", &linear_backward<T>, {x, w, *b}) : tape.record("linear", &linear_backward<T>, {x, w});
   Node<T>& n = tape.node(out);
   n.value.resize(Shape{x.dim(0), w.dim(0)});
   auto Y = n.value.matrix();
@@ -135,9 +134,9 @@ Var<T> linear(const Var<T>& x, const Var<T>& weight, const Var<T>& bias) {
   return linear_impl(x, weight, &bias);
 }
 
-#define VG_INSTANTIATE(T)                                                  \
-  template Var<T> matmul<T>(const Var<T>&, const Var<T>&);                 \
-  template Var<T> linear<T>(const Var<T>&, const Var<T>&);                 \
+#define VG_INSTANTIATE(T)                                  \
+  template Var<T> matmul<T>(const Var<T>&, const Var<T>&); \
+  template Var<T> linear<T>(const Var<T>&, const Var<T>&); \
   template Var<T> linear<T>(const Var<T>&, const Var<T>&, const Var<T>&);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)

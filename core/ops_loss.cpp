@@ -63,9 +63,9 @@ void sce_backward(Tape<T>& tape, Node<T>& n) {
   for (Index c = 0; c < chunks; ++c) {
     const Index b = c * kChunk, len = std::min(kChunk, N - b);
     CArrMap<T> X(x.data() + b, len), Z(z.data() + b, len);
-    Eigen::Array<T, Eigen::Dynamic, 1> G =
-        reduced ? Eigen::Array<T, Eigen::Dynamic, 1>::Constant(len, gs)
-                : Eigen::Array<T, Eigen::Dynamic, 1>(CArrMap<T>(n.grad.data() + b, len));
+    Eigen::Array<T, Eigen::Dynamic, 1> G = reduced
+                                               ? Eigen::Array<T, Eigen::Dynamic, 1>::Constant(len, gs)
+                                               : Eigen::Array<T, Eigen::Dynamic, 1>(CArrMap<T>(n.grad.data() + b, len));
     const auto e = (-X.abs()).exp();  // in (0, 1]
     if (gx) {
       // sigmoid(−x) = exp(min(−x, 0)) / (1 + exp(−|x|)), stable for either sign, no select
@@ -100,15 +100,15 @@ struct RowLayout {
 };
 
 template <typename T>
-RowLayout row_layout(const char* op, std::initializer_list<const Var<T>*> vs, std::initializer_list<const char*> names) {
+RowLayout row_layout(const char* op, std::initializer_list<const Var<T>*> vs,
+                     std::initializer_list<const char*> names) {
   RowLayout L;
   L.N = 1;
   bool have_rows = false;
   auto name = names.begin();
   for (const Var<T>* v : vs) {
     const Shape& s = v->shape();
-    VG_CHECK(s.ndim() == 1 || s.ndim() == 2,
-             op << ": " << *name << " has shape " << s << ", expected [N, D] or [D]");
+    VG_CHECK(s.ndim() == 1 || s.ndim() == 2, op << ": " << *name << " has shape " << s << ", expected [N, D] or [D]");
     const Index d = s[-1];
     if (L.D == 0) L.D = d;
     VG_CHECK(d == L.D, op << ": " << *name << " has shape " << s << ", expected last dim " << L.D);
@@ -161,7 +161,7 @@ void gfull_backward(Tape<T>& tape, Node<T>& n) {
   const Index N = n.value.size(), D = n.iattr[0];
   const Index sx = row_stride(x.shape(), D), sm = row_stride(mu.shape(), D);
   const Mat L = Lt.matrix(D, D);
-  const Mat Zt = n.saved[0].matrix(N, D).transpose();         // [D, N]
+  const Mat Zt = n.saved[0].matrix(N, D).transpose();                              // [D, N]
   const Mat Wt = L.template triangularView<Eigen::Lower>().transpose().solve(Zt);  // L⁻ᵀ z
   for (Index r = 0; r < N; ++r) {
     const T g = n.grad[r];
@@ -173,23 +173,20 @@ void gfull_backward(Tape<T>& tape, Node<T>& n) {
   if (gL) {
     Eigen::Matrix<T, Eigen::Dynamic, 1> gv(N);
     for (Index r = 0; r < N; ++r) gv[r] = n.grad[r];
-    const Mat G = Wt * gv.asDiagonal() * Zt.transpose();     // Σ_r g_r w_r z_rᵀ
+    const Mat G = Wt * gv.asDiagonal() * Zt.transpose();  // Σ_r g_r w_r z_rᵀ
     const T gs = gv.sum();
     for (Index i = 0; i < D; ++i)
-      for (Index j = 0; j <= i; ++j)
-        (*gL)[i * D + j] += G(i, j) - (i == j ? gs / L(i, i) : T(0));
+      for (Index j = 0; j <= i; ++j) (*gL)[i * D + j] += G(i, j) - (i == j ? gs / L(i, i) : T(0));
   }
 }
 
 }  // namespace
 
 template <typename T>
-Var<T> sigmoid_cross_entropy(const Var<T>& logits, const Var<T>& targets, Reduction reduction,
-                             double pos_weight) {
+Var<T> sigmoid_cross_entropy(const Var<T>& logits, const Var<T>& targets, Reduction reduction, double pos_weight) {
   Tape<T>& tape = detail::same_tape("sigmoid_cross_entropy", logits, targets);
-  VG_CHECK(logits.shape() == targets.shape(), "sigmoid_cross_entropy: logits have shape "
-                                                  << logits.shape() << ", targets have "
-                                                  << targets.shape());
+  VG_CHECK(logits.shape() == targets.shape(),
+           "sigmoid_cross_entropy: logits have shape " << logits.shape() << ", targets have " << targets.shape());
   VG_CHECK(pos_weight > 0, "sigmoid_cross_entropy: pos_weight " << pos_weight << " must be positive");
   Var<T> out = tape.record("sigmoid_cross_entropy", &sce_backward<T>, {logits, targets});
   Node<T>& n = tape.node(out);
@@ -219,8 +216,7 @@ Var<T> sigmoid_cross_entropy(const Var<T>& logits, const Var<T>& targets, Reduct
 template <typename T>
 Var<T> squared_error(const Var<T>& a, const Var<T>& b, Reduction reduction) {
   Tape<T>& tape = detail::same_tape("squared_error", a, b);
-  VG_CHECK(a.shape() == b.shape(),
-           "squared_error: shapes " << a.shape() << " and " << b.shape() << " differ");
+  VG_CHECK(a.shape() == b.shape(), "squared_error: shapes " << a.shape() << " and " << b.shape() << " differ");
   Var<T> out = tape.record("squared_error", &sqerr_backward<T>, {a, b});
   Node<T>& n = tape.node(out);
   setup_reduction(n, a.shape(), reduction);
@@ -249,8 +245,7 @@ Var<T> gaussian_diag_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>
   const Tensor<T>& px = x.value();
   const Tensor<T>& pm = mu.value();
   const Tensor<T>& pl = log_scale.value();
-  const Index sx = row_stride(px.shape(), L.D), sm = row_stride(pm.shape(), L.D),
-              sl = row_stride(pl.shape(), L.D);
+  const Index sx = row_stride(px.shape(), L.D), sm = row_stride(pm.shape(), L.D), sl = row_stride(pl.shape(), L.D);
   for (Index r = 0; r < L.N; ++r) {
     T s = 0;
     for (Index d = 0; d < L.D; ++d) {
@@ -272,13 +267,12 @@ Var<T> gaussian_full_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>
   const RowLayout R = row_layout<T>(op, {&x, &mu}, {"x", "mu"});
   const Index D = R.D, N = R.N;
   VG_CHECK(Lv.ndim() == 2 && Lv.dim(0) == D && Lv.dim(1) == D,
-           op << ": L has shape " << Lv.shape() << ", expected [" << D << "," << D << "] for x "
-              << x.shape());
+           op << ": L has shape " << Lv.shape() << ", expected [" << D << "," << D << "] for x " << x.shape());
   const Mat L = Lv.value().matrix(D, D);
   T logdet = 0;
   for (Index i = 0; i < D; ++i) {
-    VG_CHECK(L(i, i) > T(0), op << ": L[" << i << "," << i << "] = " << L(i, i)
-                                << ", the Cholesky factor needs a positive diagonal");
+    VG_CHECK(L(i, i) > T(0),
+             op << ": L[" << i << "," << i << "] = " << L(i, i) << ", the Cholesky factor needs a positive diagonal");
     logdet += std::log(L(i, i));
   }
   Var<T> out = tape.record(op, &gfull_backward<T>, {x, mu, Lv});

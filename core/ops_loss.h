@@ -12,8 +12,8 @@ enum class Reduction { None, Mean, Sum };
 //   l = (1 − z)·x + (1 + (w − 1)·z)·log(1 + exp(−x)),   w = pos_weight (1: unweighted).
 // Reduction::None returns the elementwise losses; Mean / Sum a scalar.
 template <typename T>
-Var<T> sigmoid_cross_entropy(const Var<T>& logits, const Var<T>& targets,
-                             Reduction reduction = Reduction::Mean, double pos_weight = 1.0);
+Var<T> sigmoid_cross_entropy(const Var<T>& logits, const Var<T>& targets, Reduction reduction = Reduction::Mean,
+                             double pos_weight = 1.0);
 
 // (a − b)² elementwise (same shape), then reduced.
 template <typename T>

@@ -125,26 +125,25 @@ void layer_norm_backward(Tape<T>& tape, Node<T>& n) {
 
 template <typename T>
 Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
-                  typename NonDeduced<Tensor<T>>::type* running_mean,
-                  typename NonDeduced<Tensor<T>>::type* running_var, const BatchNormOptions& opt) {
+                  typename NonDeduced<Tensor<T>>::type* running_mean, typename NonDeduced<Tensor<T>>::type* running_var,
+                  const BatchNormOptions& opt) {
   Tape<T>& tape = detail::tape_of("batch_norm", x);
-  VG_CHECK(x.ndim() >= 2, "batch_norm: input has shape " << x.shape()
-                                                         << ", expected [N,F] or [B,C,D,H,W]");
+  VG_CHECK(x.ndim() >= 2, "batch_norm: input has shape " << x.shape() << ", expected [N,F] or [B,C,D,H,W]");
   const Index outer = x.dim(0), C = x.dim(1), inner = x.shape().prod(2, x.ndim());
   const Index M = outer * inner;
   std::vector<Var<T>> ins{x};
   for (const Var<T>* p : {&gamma, &beta}) {
     if (!p->valid()) continue;
     detail::same_tape("batch_norm", x, *p);
-    VG_CHECK(p->ndim() == 1 && p->dim(0) == C, "batch_norm: " << (p == &gamma ? "gamma" : "beta")
-                                                               << " has shape " << p->shape()
-                                                               << ", expected [" << C
-                                                               << "] for input " << x.shape());
+    VG_CHECK(p->ndim() == 1 && p->dim(0) == C, "batch_norm: " << (p == &gamma ? "gamma" : "beta") << " has shape "
+                                                              << p->shape() << ", expected [" << C << "] for input "
+                                                              << x.shape());
     ins.push_back(*p);
   }
   for (Tensor<T>* r : {running_mean, running_var}) {
-    if (r) VG_CHECK(r->size() == C, "batch_norm: running statistics have shape " << r->shape()
-                                                                              << ", expected [" << C << "]");
+    if (r)
+      VG_CHECK(r->size() == C,
+               "batch_norm: running statistics have shape " << r->shape() << ", expected [" << C << "]");
   }
   if (opt.training) {
     VG_CHECK(M > 1, "batch_norm: training needs more than one value per channel, input " << x.shape());
@@ -173,8 +172,7 @@ Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
     T m, v;
     if (opt.training) {
       double s = 0;
-      for (Index o = 0; o < outer; ++o)
-        s += static_cast<double>(CArr<T>(px + (o * C + c) * inner, inner).sum());
+      for (Index o = 0; o < outer; ++o) s += static_cast<double>(CArr<T>(px + (o * C + c) * inner, inner).sum());
       m = static_cast<T>(s / static_cast<double>(M));
       double s2 = 0;  // two-pass variance
       for (Index o = 0; o < outer; ++o)
@@ -183,8 +181,7 @@ Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
       const T mom = static_cast<T>(opt.momentum);
       if (running_mean) (*running_mean)[c] = (T(1) - mom) * (*running_mean)[c] + mom * m;
       if (running_var)
-        (*running_var)[c] = (T(1) - mom) * (*running_var)[c] +
-                            mom * static_cast<T>(s2 / static_cast<double>(M - 1));
+        (*running_var)[c] = (T(1) - mom) * (*running_var)[c] + mom * static_cast<T>(s2 / static_cast<double>(M - 1));
     } else {
       m = (*running_mean)[c];
       v = (*running_var)[c];
@@ -212,9 +209,8 @@ Var<T> layer_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta, doub
   for (const Var<T>* p : {&gamma, &beta}) {
     if (!p->valid()) continue;
     detail::same_tape("layer_norm", x, *p);
-    VG_CHECK(p->size() == F, "layer_norm: " << (p == &gamma ? "gamma" : "beta") << " has shape "
-                                            << p->shape() << ", expected " << F
-                                            << " values for input " << x.shape());
+    VG_CHECK(p->size() == F, "layer_norm: " << (p == &gamma ? "gamma" : "beta") << " has shape " << p->shape()
+                                            << ", expected " << F << " values for input " << x.shape());
     ins.push_back(*p);
   }
   Var<T> out = tape.record("layer_norm", &layer_norm_backward<T>, ins);
@@ -239,15 +235,14 @@ Var<T> layer_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta, doub
     n.saved[0][r] = m;
     n.saved[1][r] = is;
     T* yr = py + r * F;
-    for (Index j = 0; j < F; ++j)
-      yr[j] = (pg ? pg[j] : T(1)) * (xr[j] - m) * is + (pb ? pb[j] : T(0));
+    for (Index j = 0; j < F; ++j) yr[j] = (pg ? pg[j] : T(1)) * (xr[j] - m) * is + (pb ? pb[j] : T(0));
   }
   return out;
 }
 
-#define VG_INSTANTIATE(T)                                                                     \
-  template Var<T> batch_norm<T>(const Var<T>&, const Var<T>&, const Var<T>&, Tensor<T>*,      \
-                                Tensor<T>*, const BatchNormOptions&);                         \
+#define VG_INSTANTIATE(T)                                                                            \
+  template Var<T> batch_norm<T>(const Var<T>&, const Var<T>&, const Var<T>&, Tensor<T>*, Tensor<T>*, \
+                                const BatchNormOptions&);                                            \
   template Var<T> layer_norm<T>(const Var<T>&, const Var<T>&, const Var<T>&, double);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)

@@ -25,8 +25,7 @@ struct BatchNormOptions {
 // the gradient. Eval: the running statistics are used (both required) and are constants.
 template <typename T>
 Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
-                  typename NonDeduced<Tensor<T>>::type* running_mean,
-                  typename NonDeduced<Tensor<T>>::type* running_var,
+                  typename NonDeduced<Tensor<T>>::type* running_mean, typename NonDeduced<Tensor<T>>::type* running_var,
                   const BatchNormOptions& opt = {});
 
 // Layer norm: each sample (index along axis 0) normalised over all its other elements, then

@@ -14,9 +14,7 @@ namespace {
 struct AxisView {
   Index outer, A, inner;
 };
-AxisView axis_view(const Shape& s, int axis) {
-  return {s.prod(0, axis), s[axis], s.prod(axis + 1, s.ndim())};
-}
+AxisView axis_view(const Shape& s, int axis) { return {s.prod(0, axis), s[axis], s.prod(axis + 1, s.ndim())}; }
 
 Shape reduced_shape(const Shape& s, int axis, bool keepdim) {
   std::vector<Index> d;
@@ -110,12 +108,20 @@ void logsumexp_backward(Tape<T>& tape, Node<T>& n) {
 
 }  // namespace
 
-template <typename T> Var<T> sum(const Var<T>& x) { return reduce_all(x, false); }
-template <typename T> Var<T> mean(const Var<T>& x) { return reduce_all(x, true); }
-template <typename T> Var<T> sum(const Var<T>& x, int axis, bool keepdim) {
+template <typename T>
+Var<T> sum(const Var<T>& x) {
+  return reduce_all(x, false);
+}
+template <typename T>
+Var<T> mean(const Var<T>& x) {
+  return reduce_all(x, true);
+}
+template <typename T>
+Var<T> sum(const Var<T>& x, int axis, bool keepdim) {
   return reduce_axis(x, axis, keepdim, false);
 }
-template <typename T> Var<T> mean(const Var<T>& x, int axis, bool keepdim) {
+template <typename T>
+Var<T> mean(const Var<T>& x, int axis, bool keepdim) {
   return reduce_axis(x, axis, keepdim, true);
 }
 
@@ -146,11 +152,11 @@ Var<T> logsumexp(const Var<T>& x, int axis, bool keepdim) {
   return out;
 }
 
-#define VG_INSTANTIATE(T)                                  \
-  template Var<T> sum<T>(const Var<T>&);                   \
-  template Var<T> mean<T>(const Var<T>&);                  \
-  template Var<T> sum<T>(const Var<T>&, int, bool);        \
-  template Var<T> mean<T>(const Var<T>&, int, bool);       \
+#define VG_INSTANTIATE(T)                            \
+  template Var<T> sum<T>(const Var<T>&);             \
+  template Var<T> mean<T>(const Var<T>&);            \
+  template Var<T> sum<T>(const Var<T>&, int, bool);  \
+  template Var<T> mean<T>(const Var<T>&, int, bool); \
   template Var<T> logsumexp<T>(const Var<T>&, int, bool);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)

@@ -26,8 +26,7 @@ void concat_backward(Tape<T>& tape, Node<T>& n) {
       T* px = gx->data();
       const T* g = n.grad.data();
       for (Index o = 0; o < outer; ++o)
-        for (Index j = 0; j < A * inner; ++j)
-          px[o * A * inner + j] += g[(o * total + offset) * inner + j];
+        for (Index j = 0; j < A * inner; ++j) px[o * A * inner + j] += g[(o * total + offset) * inner + j];
     }
     offset += A;
   }
@@ -67,12 +66,11 @@ Var<T> reshape(const Var<T>& x, const Shape& shape) {
       }
     }
     if (infer >= 0) {
-      VG_CHECK(known > 0 && x.size() % known == 0,
-               "reshape: cannot reshape " << x.shape() << " to " << shape);
+      VG_CHECK(known > 0 && x.size() % known == 0, "reshape: cannot reshape " << x.shape() << " to " << shape);
       s[infer] = x.size() / known;
     }
-    VG_CHECK(s.numel() == x.size(), "reshape: cannot reshape " << x.shape() << " (" << x.size()
-                                                               << " elements) to " << shape);
+    VG_CHECK(s.numel() == x.size(),
+             "reshape: cannot reshape " << x.shape() << " (" << x.size() << " elements) to " << shape);
   }
   Var<T> out = tape.record("reshape", &reshape_backward<T>, {x});
   Node<T>& n = tape.node(out);
@@ -127,8 +125,7 @@ Var<T> slice(const Var<T>& x, int axis, Index start, Index length) {
   const Shape& xs = x.shape();
   const int ax = detail::norm_axis("slice", axis, xs.ndim(), xs);
   VG_CHECK(start >= 0 && length >= 0 && start + length <= xs[ax],
-           "slice: [" << start << ", " << start + length << ") out of range for axis " << ax
-                      << " of shape " << xs);
+           "slice: [" << start << ", " << start + length << ") out of range for axis " << ax << " of shape " << xs);
   Shape os = xs;
   os[ax] = length;
   Var<T> out = tape.record("slice", &slice_backward<T>, {x});
@@ -140,15 +137,14 @@ Var<T> slice(const Var<T>& x, int axis, Index start, Index length) {
   const T* px = x.value().data();
   T* py = n.value.data();
   for (Index o = 0; o < outer; ++o)
-    std::copy(px + (o * A + start) * inner, px + (o * A + start + length) * inner,
-              py + o * length * inner);
+    std::copy(px + (o * A + start) * inner, px + (o * A + start + length) * inner, py + o * length * inner);
   return out;
 }
 
-#define VG_INSTANTIATE(T)                                               \
-  template Var<T> reshape<T>(const Var<T>&, const Shape&);              \
-  template Var<T> flatten<T>(const Var<T>&);                            \
-  template Var<T> concat<T>(const std::vector<Var<T>>&, int);           \
+#define VG_INSTANTIATE(T)                                     \
+  template Var<T> reshape<T>(const Var<T>&, const Shape&);    \
+  template Var<T> flatten<T>(const Var<T>&);                  \
+  template Var<T> concat<T>(const std::vector<Var<T>>&, int); \
   template Var<T> slice<T>(const Var<T>&, int, Index, Index);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)

@@ -14,7 +14,7 @@ template <typename T>
 struct Parameter {
   std::string name;  // hierarchical, e.g. "encoder.conv1.weight"
   Tensor<T> value;
-  Tensor<T> grad;    // same shape as value; accumulated by backward
+  Tensor<T> grad;  // same shape as value; accumulated by backward
 
   Parameter() = default;
   Parameter(std::string name_, Tensor<T> value_)

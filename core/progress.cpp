@@ -32,9 +32,7 @@ Progress::~Progress() {
   if (!finished_ && interactive_ && out_) std::fputc('\n', out_);
 }
 
-double Progress::elapsed_seconds() const {
-  return std::chrono::duration<double>(Clock::now() - start_).count();
-}
+double Progress::elapsed_seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
 void Progress::resume_from(std::int64_t already_done) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -71,8 +69,7 @@ std::string Progress::line() const {
       s += std::string(width - filled, '.');
       s += "]";
     }
-    std::snprintf(buf, sizeof buf, " %lld/%lld (%.0f%%)", (long long)done_, (long long)total_,
-                  100.0 * frac);
+    std::snprintf(buf, sizeof buf, " %lld/%lld (%.0f%%)", (long long)done_, (long long)total_, 100.0 * frac);
     s += buf;
   } else {
     std::snprintf(buf, sizeof buf, " %lld", (long long)done_);

@@ -97,8 +97,7 @@ Tensor<T>& Tape<T>::grad_buffer(int id) {
 template <typename T>
 void Tape<T>::backward(const Var<T>& loss) {
   VG_CHECK(loss.valid() && loss.tape_ptr() == this, "backward: loss is not a value of this tape");
-  VG_CHECK(loss.size() == 1, "backward: loss has shape " << loss.shape()
-                                                         << ", expected one element (or pass a seed)");
+  VG_CHECK(loss.size() == 1, "backward: loss has shape " << loss.shape() << ", expected one element (or pass a seed)");
   Tensor<T> seed(loss.shape(), T(1));
   backward(loss, seed);
 }
@@ -107,8 +106,7 @@ template <typename T>
 void Tape<T>::backward(const Var<T>& out, const Tensor<T>& seed) {
   VG_CHECK(out.valid() && out.tape_ptr() == this, "backward: output is not a value of this tape");
   VG_CHECK(grad_enabled_, "backward: the tape is in no-grad mode (nothing was recorded)");
-  VG_CHECK(seed.shape() == out.shape(),
-           "backward: seed has shape " << seed.shape() << ", output has " << out.shape());
+  VG_CHECK(seed.shape() == out.shape(), "backward: seed has shape " << seed.shape() << ", output has " << out.shape());
   for (int i = 0; i < count_; ++i) nodes_[static_cast<size_t>(i)]->grad_ready = false;
   backward_calls_ = 0;
   if (!needs_grad(out.id())) return;

@@ -52,18 +52,18 @@ using BackwardFn = void (*)(Tape<T>& tape, Node<T>& node);
 // their tensors keep their capacity.
 template <typename T>
 struct Node {
-  const char* op = "";                 // op name ("conv3d", "input", ...) for messages
-  BackwardFn<T> backward = nullptr;    // null for leaves
-  std::vector<int> in;                 // input node ids (all smaller than this node's id)
-  bool requires_grad = false;          // some input (transitively) needs a gradient
-  bool grad_ready = false;             // grad buffer initialised in the current backward sweep
-  Tensor<T> value;                     // the op's result (unused when ref is set)
-  const Tensor<T>* ref = nullptr;      // leaf whose value lives elsewhere (a parameter)
-  Parameter<T>* param = nullptr;       // parameter leaf: gradient goes into param->grad
-  Tensor<T> grad;                      // d(output)/d(this value), same shape as the value
-  std::array<Tensor<T>, 3> saved;      // tensors an op saves for its backward
-  std::array<Index, 16> iattr{};       // integer attributes (strides, pads, axes, ...)
-  std::array<double, 4> dattr{};       // real attributes (scalars, eps, weights, ...)
+  const char* op = "";               // op name ("conv3d", "input", ...) for messages
+  BackwardFn<T> backward = nullptr;  // null for leaves
+  std::vector<int> in;               // input node ids (all smaller than this node's id)
+  bool requires_grad = false;        // some input (transitively) needs a gradient
+  bool grad_ready = false;           // grad buffer initialised in the current backward sweep
+  Tensor<T> value;                   // the op's result (unused when ref is set)
+  const Tensor<T>* ref = nullptr;    // leaf whose value lives elsewhere (a parameter)
+  Parameter<T>* param = nullptr;     // parameter leaf: gradient goes into param->grad
+  Tensor<T> grad;                    // d(output)/d(this value), same shape as the value
+  std::array<Tensor<T>, 3> saved;    // tensors an op saves for its backward
+  std::array<Index, 16> iattr{};     // integer attributes (strides, pads, axes, ...)
+  std::array<double, 4> dattr{};     // real attributes (scalars, eps, weights, ...)
 
   const Tensor<T>& val() const { return ref ? *ref : value; }
 };
@@ -167,9 +167,7 @@ class Tape {
 template <typename T>
 class NoGradGuard {
  public:
-  explicit NoGradGuard(Tape<T>& tape) : tape_(tape), old_(tape.grad_enabled()) {
-    tape.set_grad_enabled(false);
-  }
+  explicit NoGradGuard(Tape<T>& tape) : tape_(tape), old_(tape.grad_enabled()) { tape.set_grad_enabled(false); }
   ~NoGradGuard() { tape_.set_grad_enabled(old_); }
   NoGradGuard(const NoGradGuard&) = delete;
   NoGradGuard& operator=(const NoGradGuard&) = delete;

@@ -61,8 +61,7 @@ std::ostream& operator<<(std::ostream& os, const Shape& s) { return os << s.str(
 
 namespace {
 void check_dims(const Shape& s) {
-  for (int i = 0; i < s.ndim(); ++i)
-    VG_CHECK(s[i] >= 0, "Tensor: negative dimension in shape " << s);
+  for (int i = 0; i < s.ndim(); ++i) VG_CHECK(s[i] >= 0, "Tensor: negative dimension in shape " << s);
 }
 }  // namespace
 
@@ -82,11 +81,11 @@ Tensor<T>::Tensor(const Shape& shape, T fill) : shape_(shape) {
 }
 
 template <typename T>
-Tensor<T>::Tensor(const Shape& shape, const std::vector<T>& values) : shape_(shape), data_(values.begin(), values.end()) {
+Tensor<T>::Tensor(const Shape& shape, const std::vector<T>& values)
+    : shape_(shape), data_(values.begin(), values.end()) {
   check_dims(shape);
   VG_CHECK(static_cast<Index>(values.size()) == shape.numel(),
-           "Tensor: " << values.size() << " values for shape " << shape << " (" << shape.numel()
-                      << " elements)");
+           "Tensor: " << values.size() << " values for shape " << shape << " (" << shape.numel() << " elements)");
 }
 
 template <typename T>
@@ -108,13 +107,11 @@ T& Tensor<T>::at(std::initializer_list<Index> idx) {
 
 template <typename T>
 const T& Tensor<T>::at(std::initializer_list<Index> idx) const {
-  VG_CHECK(static_cast<int>(idx.size()) == ndim(),
-           "Tensor::at: " << idx.size() << " indices for shape " << shape_);
+  VG_CHECK(static_cast<int>(idx.size()) == ndim(), "Tensor::at: " << idx.size() << " indices for shape " << shape_);
   Index flat = 0;
   int k = 0;
   for (Index i : idx) {
-    VG_CHECK(i >= 0 && i < shape_[k],
-             "Tensor::at: index " << i << " out of range for dim " << k << " of " << shape_);
+    VG_CHECK(i >= 0 && i < shape_[k], "Tensor::at: index " << i << " out of range for dim " << k << " of " << shape_);
     flat = flat * shape_[k] + i;
     ++k;
   }
@@ -148,13 +145,11 @@ void Tensor<T>::reshape(const Shape& shape) {
     }
   }
   if (infer >= 0) {
-    VG_CHECK(known > 0 && size() % known == 0,
-             "Tensor::reshape: cannot reshape " << shape_ << " to " << shape);
+    VG_CHECK(known > 0 && size() % known == 0, "Tensor::reshape: cannot reshape " << shape_ << " to " << shape);
     s[infer] = size() / known;
   }
-  VG_CHECK(s.numel() == size(), "Tensor::reshape: cannot reshape " << shape_ << " ("
-                                                                   << size() << " elements) to "
-                                                                   << shape);
+  VG_CHECK(s.numel() == size(),
+           "Tensor::reshape: cannot reshape " << shape_ << " (" << size() << " elements) to " << shape);
   shape_ = s;
 }
 
@@ -186,22 +181,19 @@ void Tensor<T>::fill(T v) {
 
 template <typename T>
 void Tensor<T>::add_(const Tensor& other) {
-  VG_CHECK(other.size() == size(),
-           "Tensor::add_: shapes " << shape_ << " and " << other.shape_ << " differ in size");
+  VG_CHECK(other.size() == size(), "Tensor::add_: shapes " << shape_ << " and " << other.shape_ << " differ in size");
   vec() += other.vec();
 }
 
 template <typename T>
 typename Tensor<T>::MatrixMap Tensor<T>::matrix(Index rows, Index cols) {
-  VG_CHECK(rows * cols == size(), "Tensor::matrix: [" << rows << "," << cols
-                                                      << "] view of shape " << shape_);
+  VG_CHECK(rows * cols == size(), "Tensor::matrix: [" << rows << "," << cols << "] view of shape " << shape_);
   return MatrixMap(data(), rows, cols);
 }
 
 template <typename T>
 typename Tensor<T>::ConstMatrixMap Tensor<T>::matrix(Index rows, Index cols) const {
-  VG_CHECK(rows * cols == size(), "Tensor::matrix: [" << rows << "," << cols
-                                                      << "] view of shape " << shape_);
+  VG_CHECK(rows * cols == size(), "Tensor::matrix: [" << rows << "," << cols << "] view of shape " << shape_);
   return ConstMatrixMap(data(), rows, cols);
 }
 

@@ -11,11 +11,11 @@
 namespace voxgrasp::detail {
 
 struct ConvGeometry {
-  Index C = 0, D = 0, H = 0, W = 0;     // volume
-  Index kd = 0, kh = 0, kw = 0;         // kernel
+  Index C = 0, D = 0, H = 0, W = 0;  // volume
+  Index kd = 0, kh = 0, kw = 0;      // kernel
   Index stride = 1;
-  Index pd = 0, ph = 0, pw = 0;         // leading pads
-  Index Do = 0, Ho = 0, Wo = 0;         // output
+  Index pd = 0, ph = 0, pw = 0;  // leading pads
+  Index Do = 0, Ho = 0, Wo = 0;  // output
   Index rows() const { return C * kd * kh * kw; }
   Index cols() const { return Do * Ho * Wo; }
   Index volume() const { return C * D * H * W; }
@@ -26,11 +26,15 @@ struct ConvGeometry {
 template <typename T>
 void vol2col(const ConvGeometry& g, const T* vol, T* col, Index od_begin, Index od_end);
 template <typename T>
-void vol2col(const ConvGeometry& g, const T* vol, T* col) { vol2col(g, vol, col, 0, g.Do); }
+void vol2col(const ConvGeometry& g, const T* vol, T* col) {
+  vol2col(g, vol, col, 0, g.Do);
+}
 // vol += col2vol(col): the adjoint of vol2col (accumulates), same slab convention.
 template <typename T>
 void col2vol(const ConvGeometry& g, const T* col, T* vol, Index od_begin, Index od_end);
 template <typename T>
-void col2vol(const ConvGeometry& g, const T* col, T* vol) { col2vol(g, col, vol, 0, g.Do); }
+void col2vol(const ConvGeometry& g, const T* col, T* vol) {
+  col2vol(g, col, vol, 0, g.Do);
+}
 
 }  // namespace voxgrasp::detail

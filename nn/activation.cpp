@@ -11,10 +11,9 @@ namespace {
 
 // "identity" first: the name written back into configs.
 constexpr EnumName<ActivationKind> kActivationNames[] = {
-    {ActivationKind::Elu, "elu"},           {ActivationKind::Relu, "relu"},
-    {ActivationKind::Sigmoid, "sigmoid"},   {ActivationKind::Tanh, "tanh"},
-    {ActivationKind::Softplus, "softplus"}, {ActivationKind::Identity, "identity"},
-    {ActivationKind::Identity, "none"},     {ActivationKind::Identity, "linear"}};
+    {ActivationKind::Elu, "elu"},       {ActivationKind::Relu, "relu"},         {ActivationKind::Sigmoid, "sigmoid"},
+    {ActivationKind::Tanh, "tanh"},     {ActivationKind::Softplus, "softplus"}, {ActivationKind::Identity, "identity"},
+    {ActivationKind::Identity, "none"}, {ActivationKind::Identity, "linear"}};
 constexpr EnumName<NormKind> kNormNames[] = {
     {NormKind::Batch, "batch"}, {NormKind::Layer, "layer"}, {NormKind::None, "none"}};
 

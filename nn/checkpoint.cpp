@@ -12,13 +12,10 @@
 namespace voxgrasp {
 namespace {
 
-void write_string_attr(h5::Object& obj, const char* name, const std::string& value,
-                       const std::string& path) {
+void write_string_attr(h5::Object& obj, const char* name, const std::string& value, const std::string& path) {
   const h5::AttributeWrite w = obj.try_set_attribute(name, value, h5::StringType::kFixedAscii);
-  VG_CHECK(w != h5::AttributeWrite::kNotCreated,
-           "checkpoint " << path << ": cannot create attribute '" << name << "'");
-  VG_CHECK(w == h5::AttributeWrite::kDone,
-           "checkpoint " << path << ": cannot write attribute '" << name << "'");
+  VG_CHECK(w != h5::AttributeWrite::kNotCreated, "checkpoint " << path << ": cannot create attribute '" << name << "'");
+  VG_CHECK(w == h5::AttributeWrite::kDone, "checkpoint " << path << ": cannot write attribute '" << name << "'");
 }
 
 // A tensor to write: name, role and a pointer to its values.
@@ -37,8 +34,7 @@ void write_file(const std::string& path, const std::string& kind, const std::str
   for (const auto& e : entries) {
     VG_CHECK(!e.name.empty() && e.name.find('/') == std::string::npos,
              "checkpoint " << path << ": tensor name '" << e.name << "' is empty or has '/'");
-    VG_CHECK(seen.insert(e.name).second,
-             "checkpoint " << path << ": tensor '" << e.name << "' appears twice");
+    VG_CHECK(seen.insert(e.name).second, "checkpoint " << path << ": tensor '" << e.name << "' appears twice");
   }
   const std::string tmp = path + ".tmp";
   {
@@ -68,8 +64,7 @@ void write_file(const std::string& path, const std::string& kind, const std::str
 
 h5::File open_file(const std::string& path) {
   h5::File file = h5::File::try_open(path);
-  VG_CHECK(file.valid(),
-           "checkpoint " << path << ": not a readable HDF5 file (missing, truncated or corrupt)");
+  VG_CHECK(file.valid(), "checkpoint " << path << ": not a readable HDF5 file (missing, truncated or corrupt)");
   return file;
 }
 
@@ -82,8 +77,8 @@ CheckpointInfo read_info(const h5::File& file, const std::string& path) {
   VG_CHECK(file.try_get_attribute("format_version", &info.format_version),
            "checkpoint " << path << ": no 'format_version' attribute");
   VG_CHECK(info.format_version >= 1 && info.format_version <= kCheckpointFormatVersion,
-           "checkpoint " << path << ": format_version is " << info.format_version
-                         << ", this build reads 1.." << kCheckpointFormatVersion);
+           "checkpoint " << path << ": format_version is " << info.format_version << ", this build reads 1.."
+                         << kCheckpointFormatVersion);
   const std::int64_t links = file.try_link_count();
   VG_CHECK(links >= 0, "checkpoint " << path << ": cannot list tensors (truncated or corrupt)");
   for (std::int64_t i = 0; i < links; ++i) {
@@ -107,19 +102,16 @@ CheckpointInfo read_info(const h5::File& file, const std::string& path) {
 
 void check_kind(const CheckpointInfo& info, const std::string& expected) {
   VG_CHECK(expected.empty() || info.kind == expected,
-           "checkpoint " << info.path << ": kind is '" << info.kind << "', expected '" << expected
-                         << "'");
+           "checkpoint " << info.path << ": kind is '" << info.kind << "', expected '" << expected << "'");
 }
 
 template <typename T>
-void read_dataset(const h5::File& file, const std::string& path, const std::string& name,
-                  Tensor<T>* out) {
+void read_dataset(const h5::File& file, const std::string& path, const std::string& name, Tensor<T>* out) {
   const h5::Dataset ds = file.try_open_dataset(name);
   VG_CHECK(ds.valid(), "checkpoint " << path << ": cannot open tensor '" << name << "'");
   if (out->size() == 0) return;
   VG_CHECK(ds.try_read_all(out->data()),
-           "checkpoint " << path << ": cannot read tensor '" << name
-                         << "' (truncated or corrupt file)");
+           "checkpoint " << path << ": cannot read tensor '" << name << "' (truncated or corrupt file)");
 }
 
 }  // namespace
@@ -130,8 +122,8 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
 }
 
 template <typename T>
-void save_checkpoint(const std::string& path, const std::string& kind,
-                     const std::string& config_yaml, const Module<T>& module) {
+void save_checkpoint(const std::string& path, const std::string& kind, const std::string& config_yaml,
+                     const Module<T>& module) {
   std::vector<Entry<T>> entries;
   for (const Parameter<T>* p : module.parameters()) entries.push_back({p->name, "parameter", &p->value});
   for (const Buffer<T>* b : module.buffers()) entries.push_back({b->name, "buffer", &b->value});
@@ -139,8 +131,7 @@ void save_checkpoint(const std::string& path, const std::string& kind,
 }
 
 template <typename T>
-CheckpointInfo load_checkpoint(const std::string& path, const std::string& expected_kind,
-                               Module<T>& module) {
+CheckpointInfo load_checkpoint(const std::string& path, const std::string& expected_kind, Module<T>& module) {
   const h5::File file = open_file(path);
   CheckpointInfo info = read_info(file, path);
   check_kind(info, expected_kind);
@@ -153,13 +144,12 @@ CheckpointInfo load_checkpoint(const std::string& path, const std::string& expec
   for (const auto& w : wanted) {
     auto it = have.find(w.first);
     VG_CHECK(it != have.end(), "checkpoint " << path << ": missing tensor '" << w.first << "'");
-    VG_CHECK(it->second == w.second->shape(),
-             "checkpoint " << path << ": tensor '" << w.first << "' has shape " << it->second
-                           << ", expected " << w.second->shape());
+    VG_CHECK(it->second == w.second->shape(), "checkpoint " << path << ": tensor '" << w.first << "' has shape "
+                                                            << it->second << ", expected " << w.second->shape());
   }
   for (const auto& h : have) {
-    VG_CHECK(wanted.count(h.first), "checkpoint " << path << ": unexpected tensor '" << h.first
-                                                  << "' (not in the " << info.kind << " model)");
+    VG_CHECK(wanted.count(h.first),
+             "checkpoint " << path << ": unexpected tensor '" << h.first << "' (not in the " << info.kind << " model)");
   }
   // Read everything into temporaries first so a failed read leaves the module untouched.
   std::map<std::string, Tensor<T>> values;
@@ -173,9 +163,8 @@ CheckpointInfo load_checkpoint(const std::string& path, const std::string& expec
 }
 
 template <typename T>
-void save_tensors(const std::string& path, const std::string& kind,
-                  const std::string& config_yaml, const std::map<std::string, Tensor<T>>& tensors,
-                  const std::vector<std::string>& buffers) {
+void save_tensors(const std::string& path, const std::string& kind, const std::string& config_yaml,
+                  const std::map<std::string, Tensor<T>>& tensors, const std::vector<std::string>& buffers) {
   std::set<std::string> buf(buffers.begin(), buffers.end());
   std::vector<Entry<T>> entries;
   for (const auto& kv : tensors)
@@ -184,8 +173,7 @@ void save_tensors(const std::string& path, const std::string& kind,
 }
 
 template <typename T>
-std::map<std::string, Tensor<T>> load_tensors(const std::string& path,
-                                              const std::string& expected_kind,
+std::map<std::string, Tensor<T>> load_tensors(const std::string& path, const std::string& expected_kind,
                                               CheckpointInfo* info_out) {
   const h5::File file = open_file(path);
   CheckpointInfo info = read_info(file, path);
@@ -225,16 +213,13 @@ Gmm load_gmm(const std::string& path) {
   const TensorD& w = t.at("weights");
   const TensorD& mu = t.at("means");
   const TensorD& cov = t.at("covariances");
-  VG_CHECK(w.ndim() == 1, "checkpoint " << path << ": tensor 'weights' has shape " << w.shape()
-                                        << ", expected [K]");
+  VG_CHECK(w.ndim() == 1, "checkpoint " << path << ": tensor 'weights' has shape " << w.shape() << ", expected [K]");
   const Index k = w.dim(0);
   VG_CHECK(mu.ndim() == 2 && mu.dim(0) == k,
-           "checkpoint " << path << ": tensor 'means' has shape " << mu.shape() << ", expected ["
-                         << k << ",D]");
+           "checkpoint " << path << ": tensor 'means' has shape " << mu.shape() << ", expected [" << k << ",D]");
   const Index d = mu.dim(1);
-  VG_CHECK(cov.shape() == Shape({k, d, d}),
-           "checkpoint " << path << ": tensor 'covariances' has shape " << cov.shape()
-                         << ", expected " << Shape({k, d, d}));
+  VG_CHECK(cov.shape() == Shape({k, d, d}), "checkpoint " << path << ": tensor 'covariances' has shape " << cov.shape()
+                                                          << ", expected " << Shape({k, d, d}));
   Eigen::VectorXd weights(k);
   Eigen::MatrixXd means(k, d);
   std::vector<Eigen::MatrixXd> covs(static_cast<size_t>(k), Eigen::MatrixXd(d, d));
@@ -248,16 +233,12 @@ Gmm load_gmm(const std::string& path) {
   return Gmm(weights, means, covs);
 }
 
-#define VG_NN_CHECKPOINT(T)                                                                    \
-  template void save_checkpoint<T>(const std::string&, const std::string&, const std::string&, \
-                                   const Module<T>&);                                          \
-  template CheckpointInfo load_checkpoint<T>(const std::string&, const std::string&,           \
-                                             Module<T>&);                                      \
-  template void save_tensors<T>(const std::string&, const std::string&, const std::string&,    \
-                                const std::map<std::string, Tensor<T>>&,                       \
-                                const std::vector<std::string>&);                              \
-  template std::map<std::string, Tensor<T>> load_tensors<T>(                                   \
-      const std::string&, const std::string&, CheckpointInfo*);
+#define VG_NN_CHECKPOINT(T)                                                                                       \
+  template void save_checkpoint<T>(const std::string&, const std::string&, const std::string&, const Module<T>&); \
+  template CheckpointInfo load_checkpoint<T>(const std::string&, const std::string&, Module<T>&);                 \
+  template void save_tensors<T>(const std::string&, const std::string&, const std::string&,                       \
+                                const std::map<std::string, Tensor<T>>&, const std::vector<std::string>&);        \
+  template std::map<std::string, Tensor<T>> load_tensors<T>(const std::string&, const std::string&, CheckpointInfo*);
 VG_NN_CHECKPOINT(float)
 VG_NN_CHECKPOINT(double)
 #undef VG_NN_CHECKPOINT

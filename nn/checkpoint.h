@@ -46,23 +46,20 @@ CheckpointInfo read_checkpoint_info(const std::string& path);
 
 // Saves every parameter and buffer of `module`.
 template <typename T>
-void save_checkpoint(const std::string& path, const std::string& kind,
-                     const std::string& config_yaml, const Module<T>& module);
+void save_checkpoint(const std::string& path, const std::string& kind, const std::string& config_yaml,
+                     const Module<T>& module);
 // Loads into `module`, whose parameters and buffers must match the file's tensors exactly
 // (names and shapes; no tensor missing, none extra). Nothing is changed when a check fails.
 template <typename T>
-CheckpointInfo load_checkpoint(const std::string& path, const std::string& expected_kind,
-                               Module<T>& module);
+CheckpointInfo load_checkpoint(const std::string& path, const std::string& expected_kind, Module<T>& module);
 
 // Name → tensor maps (all stored with role "parameter" unless listed in `buffers`).
 template <typename T>
-void save_tensors(const std::string& path, const std::string& kind,
-                  const std::string& config_yaml, const std::map<std::string, Tensor<T>>& tensors,
-                  const std::vector<std::string>& buffers = {});
+void save_tensors(const std::string& path, const std::string& kind, const std::string& config_yaml,
+                  const std::map<std::string, Tensor<T>>& tensors, const std::vector<std::string>& buffers = {});
 // expected_kind "" accepts any kind.
 template <typename T>
-std::map<std::string, Tensor<T>> load_tensors(const std::string& path,
-                                              const std::string& expected_kind,
+std::map<std::string, Tensor<T>> load_tensors(const std::string& path, const std::string& expected_kind,
                                               CheckpointInfo* info = nullptr);
 
 // The GMM prior as kind "gmm": tensors "weights" [K], "means" [K, D], "covariances" [K, D, D]

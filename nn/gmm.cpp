@@ -40,10 +40,10 @@ bool cholesky_lower(const MatrixXd& cov, MatrixXd* l) {
 
 // Per-component state used inside the EM loop (x stored as [D, N], one sample per column).
 struct EmState {
-  VectorXd weights;                 // [K]
-  MatrixXd means;                   // [D, K]
-  std::vector<MatrixXd> cov;        // K × [D, D]
-  std::vector<MatrixXd> chol;       // K × [D, D]
+  VectorXd weights;            // [K]
+  MatrixXd means;              // [D, K]
+  std::vector<MatrixXd> cov;   // K × [D, D]
+  std::vector<MatrixXd> chol;  // K × [D, D]
   std::vector<double> log_det_half;
 };
 
@@ -127,8 +127,7 @@ std::vector<int> kmeans_assign(const MatrixXd& xt, int k_count, int iterations, 
       pick = rng.integer(0, n - 1);
     }
     centers.col(k) = xt.col(pick);
-    dist2 = dist2.cwiseMin(
-        (xt.colwise() - centers.col(k)).colwise().squaredNorm().transpose());
+    dist2 = dist2.cwiseMin((xt.colwise() - centers.col(k)).colwise().squaredNorm().transpose());
   }
   std::vector<int> assign(n, 0);
   MatrixXd d2(k_count, n);
@@ -187,8 +186,7 @@ RestartResult run_restart(const MatrixXd& xt, const GmmOptions& opt, int restart
   for (int it = 1; it <= opt.max_iterations; ++it) {
     if (!m_step(xt, resp, opt.reg_covar, &res.state, &work)) {
       VG_FAIL("gmm fit: restart " << restart << ", iteration " << it
-                                  << ": covariance is not positive definite (reg_covar "
-                                  << opt.reg_covar << ")");
+                                  << ": covariance is not positive definite (reg_covar " << opt.reg_covar << ")");
     }
     weighted_log_prob(xt, res.state, &resp, &work);
     const double next = normalise_responsibilities(&resp);
@@ -231,8 +229,8 @@ void GmmOptions::validate() const {
 std::string GmmFitSummary::str() const {
   std::ostringstream os;
   os << "gmm fit: " << (converged ? "converged" : "not converged") << " after " << iterations
-     << " EM iterations, mean log-likelihood " << mean_log_likelihood << " (restart "
-     << best_restart << " of " << restart_log_likelihoods.size() << ")";
+     << " EM iterations, mean log-likelihood " << mean_log_likelihood << " (restart " << best_restart << " of "
+     << restart_log_likelihoods.size() << ")";
   return os.str();
 }
 
@@ -240,20 +238,17 @@ Gmm::Gmm(VectorXd weights, MatrixXd means, std::vector<MatrixXd> covariances)
     : weights_(std::move(weights)), means_(std::move(means)), covariances_(std::move(covariances)) {
   const Eigen::Index k = weights_.size();
   VG_CHECK(k >= 1, "gmm: no components");
-  VG_CHECK(means_.rows() == k, "gmm: means has " << means_.rows() << " rows, expected " << k
-                                                  << " (one per weight)");
+  VG_CHECK(means_.rows() == k, "gmm: means has " << means_.rows() << " rows, expected " << k << " (one per weight)");
   VG_CHECK(static_cast<Eigen::Index>(covariances_.size()) == k,
            "gmm: " << covariances_.size() << " covariances, expected " << k);
   const Eigen::Index d = means_.cols();
   for (Eigen::Index i = 0; i < k; ++i) {
     VG_CHECK(covariances_[i].rows() == d && covariances_[i].cols() == d,
-             "gmm: covariance " << i << " is [" << covariances_[i].rows() << ","
-                                << covariances_[i].cols() << "], expected [" << d << "," << d
-                                << "]");
+             "gmm: covariance " << i << " is [" << covariances_[i].rows() << "," << covariances_[i].cols()
+                                << "], expected [" << d << "," << d << "]");
     VG_CHECK(weights_[i] > 0.0, "gmm: weight " << i << " is " << weights_[i] << ", expected > 0");
   }
-  VG_CHECK(std::abs(weights_.sum() - 1.0) < 1e-6,
-           "gmm: weights sum to " << weights_.sum() << ", expected 1");
+  VG_CHECK(std::abs(weights_.sum() - 1.0) < 1e-6, "gmm: weights sum to " << weights_.sum() << ", expected 1");
   factorize();
 }
 
@@ -263,8 +258,7 @@ void Gmm::factorize() {
   log_det_half_.resize(k);
   for (int i = 0; i < k; ++i) {
     Eigen::LLT<MatrixXd> llt(covariances_[i]);
-    VG_CHECK(llt.info() == Eigen::Success,
-             "gmm: covariance " << i << " is not symmetric positive definite");
+    VG_CHECK(llt.info() == Eigen::Success, "gmm: covariance " << i << " is not symmetric positive definite");
     cholesky_[i] = llt.matrixL();
     log_det_half_[i] = cholesky_[i].diagonal().array().log().sum();
   }
@@ -273,8 +267,7 @@ void Gmm::factorize() {
 Gmm Gmm::fit(const MatrixXd& x, const GmmOptions& options, GmmFitSummary* summary) {
   options.validate();
   VG_CHECK(x.rows() >= options.components,
-           "gmm fit: " << x.rows() << " samples, expected at least " << options.components
-                       << " (one per component)");
+           "gmm fit: " << x.rows() << " samples, expected at least " << options.components << " (one per component)");
   VG_CHECK(x.cols() >= 1, "gmm fit: samples have 0 dimensions");
   VG_CHECK(x.allFinite(), "gmm fit: samples contain NaN or infinity");
   const MatrixXd xt = x.transpose();  // [D, N]
@@ -327,9 +320,7 @@ MatrixXd Gmm::component_log_densities(const MatrixXd& x) const {
   for (int k = 0; k < components(); ++k) {
     work = xt.colwise() - means_.row(k).transpose();
     cholesky_[k].triangularView<Eigen::Lower>().solveInPlace(work);
-    out.col(k) = ((-0.5 * work.colwise().squaredNorm()).array() - log_det_half_[k] -
-                  0.5 * dim() * kLog2Pi)
-                     .transpose();
+    out.col(k) = ((-0.5 * work.colwise().squaredNorm()).array() - log_det_half_[k] - 0.5 * dim() * kLog2Pi).transpose();
   }
   return out;
 }
@@ -345,9 +336,7 @@ VectorXd Gmm::log_density(const MatrixXd& x) const {
   return out;
 }
 
-double Gmm::log_density(const VectorXd& x) const {
-  return log_density(MatrixXd(x.transpose()))[0];
-}
+double Gmm::log_density(const VectorXd& x) const { return log_density(MatrixXd(x.transpose()))[0]; }
 
 double Gmm::mean_log_likelihood(const MatrixXd& x) const { return log_density(x).mean(); }
 
@@ -403,8 +392,7 @@ VectorXd Gmm::sample(Rng& rng) const {
 
 int Gmm::overhead_component(int index) const {
   VG_CHECK(!empty(), "gmm: overhead component of an empty mixture");
-  VG_CHECK(index >= 0 && index < dim(),
-           "gmm: overhead index " << index << " out of range [0, " << dim() << ")");
+  VG_CHECK(index >= 0 && index < dim(), "gmm: overhead index " << index << " out of range [0, " << dim() << ")");
   Eigen::Index best;
   means_.col(index).maxCoeff(&best);
   return static_cast<int>(best);
@@ -412,8 +400,7 @@ int Gmm::overhead_component(int index) const {
 
 int Gmm::side_component(int index) const {
   VG_CHECK(!empty(), "gmm: side component of an empty mixture");
-  VG_CHECK(index >= 0 && index < dim(),
-           "gmm: side index " << index << " out of range [0, " << dim() << ")");
+  VG_CHECK(index >= 0 && index < dim(), "gmm: side index " << index << " out of range [0, " << dim() << ")");
   Eigen::Index best;
   means_.col(index).minCoeff(&best);
   return static_cast<int>(best);

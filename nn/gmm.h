@@ -24,14 +24,14 @@
 namespace voxgrasp {
 
 struct GmmOptions {
-  int components = 2;        // K
-  int restarts = 5;          // independent k-means++ initialisations; the best is kept
-  int max_iterations = 300;  // EM iterations per restart
+  int components = 2;          // K
+  int restarts = 5;            // independent k-means++ initialisations; the best is kept
+  int max_iterations = 300;    // EM iterations per restart
   int kmeans_iterations = 10;  // Lloyd iterations after k-means++ seeding (0 = seeding only)
-  double tol = 1e-3;         // stop when the mean log-likelihood gain is below this (nats/sample)
-  double reg_covar = 1e-6;   // added to every covariance diagonal (units of x squared)
-  std::uint64_t seed = 0;    // restart r uses Rng::stream(seed, r)
-  int overhead_index = 2;    // coordinate whose component mean decides "overhead" (palm z)
+  double tol = 1e-3;           // stop when the mean log-likelihood gain is below this (nats/sample)
+  double reg_covar = 1e-6;     // added to every covariance diagonal (units of x squared)
+  std::uint64_t seed = 0;      // restart r uses Rng::stream(seed, r)
+  int overhead_index = 2;      // coordinate whose component mean decides "overhead" (palm z)
 
   bool IsValid(std::string* why) const;
   void validate() const;  // throws voxgrasp::Error naming the bad field
@@ -41,8 +41,8 @@ struct GmmOptions {
 // `history` is the mean log-likelihood after each EM iteration of the kept restart (the value
 // before the first M-step is history[0]).
 struct GmmFitSummary {
-  bool converged = false;         // the kept restart reached tol before max_iterations
-  int iterations = 0;             // EM iterations of the kept restart
+  bool converged = false;  // the kept restart reached tol before max_iterations
+  int iterations = 0;      // EM iterations of the kept restart
   int best_restart = -1;
   double mean_log_likelihood = 0.0;  // of the kept restart, nats per sample
   std::vector<double> restart_log_likelihoods;
@@ -61,15 +61,14 @@ class Gmm {
   Gmm(Eigen::VectorXd weights, Eigen::MatrixXd means, std::vector<Eigen::MatrixXd> covariances);
 
   // Fits a K-component mixture to the rows of x ([N, D], N >= K). Deterministic for a seed.
-  static Gmm fit(const Eigen::MatrixXd& x, const GmmOptions& options = {},
-                 GmmFitSummary* summary = nullptr);
+  static Gmm fit(const Eigen::MatrixXd& x, const GmmOptions& options = {}, GmmFitSummary* summary = nullptr);
 
   int components() const { return static_cast<int>(weights_.size()); }
   int dim() const { return static_cast<int>(means_.cols()); }
   bool empty() const { return weights_.size() == 0; }
 
-  const Eigen::VectorXd& weights() const { return weights_; }          // [K]
-  const Eigen::MatrixXd& means() const { return means_; }              // [K, D]
+  const Eigen::VectorXd& weights() const { return weights_; }                       // [K]
+  const Eigen::MatrixXd& means() const { return means_; }                           // [K, D]
   const std::vector<Eigen::MatrixXd>& covariances() const { return covariances_; }  // K × [D, D]
   // Lower Cholesky factors L_k with Σ_k = L_k L_kᵀ (positive diagonal).
   const std::vector<Eigen::MatrixXd>& cholesky_factors() const { return cholesky_; }

@@ -18,34 +18,28 @@ GraspSuccessNet<T>::GraspSuccessNet(const GraspNetConfig& config) : config_(conf
   config_branch_ = this->add_module("config", std::make_unique<Sequential<T>>());
   head_ = this->add_module("head", std::make_unique<Sequential<T>>());
   if (config.standardize_inputs) {
-    object_input_ = object_->add(
-        "input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
+    object_input_ = object_->add("input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
     theta_input_ = config_branch_->add("input", std::make_unique<Standardize<T>>(config.theta_dim));
   }
-  const Index obj = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim,
-                                      config.object_widths, config.norm, config.activation, rng);
-  const Index cfg = add_mlp_blocks<T>(*config_branch_, "", config.theta_dim, config.config_widths,
+  const Index obj = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim, config.object_widths,
                                       config.norm, config.activation, rng);
-  const Index h = add_mlp_blocks<T>(*head_, "", obj + cfg, config.head_widths, config.norm,
-                                    config.activation, rng);
+  const Index cfg = add_mlp_blocks<T>(*config_branch_, "", config.theta_dim, config.config_widths, config.norm,
+                                      config.activation, rng);
+  const Index h = add_mlp_blocks<T>(*head_, "", obj + cfg, config.head_widths, config.norm, config.activation, rng);
   head_->add("logit", std::make_unique<Linear<T>>(h, 1, rng, true, InitKind::Xavier));
   encoder_->train(false);
   encoder_->set_requires_grad(false);
 }
 
 template <typename T>
-Var<T> GraspSuccessNet<T>::forward_features(const Var<T>& features, const Var<T>& size,
-                                            const Var<T>& theta) {
+Var<T> GraspSuccessNet<T>::forward_features(const Var<T>& features, const Var<T>& size, const Var<T>& theta) {
   const Index b = features.dim(0);
   VG_CHECK(features.ndim() == 2 && features.dim(1) == config_.encoder.latent,
-           "classifier: features " << features.shape() << ", expected [B,"
-                                   << config_.encoder.latent << "]");
+           "classifier: features " << features.shape() << ", expected [B," << config_.encoder.latent << "]");
   VG_CHECK(size.ndim() == 2 && size.dim(0) == b && size.dim(1) == config_.size_dim,
-           "classifier: size " << size.shape() << ", expected [" << b << "," << config_.size_dim
-                               << "]");
+           "classifier: size " << size.shape() << ", expected [" << b << "," << config_.size_dim << "]");
   VG_CHECK(theta.ndim() == 2 && theta.dim(0) == b && theta.dim(1) == config_.theta_dim,
-           "classifier: theta " << theta.shape() << ", expected [" << b << ","
-                                << config_.theta_dim << "]");
+           "classifier: theta " << theta.shape() << ", expected [" << b << "," << config_.theta_dim << "]");
   Var<T> obj_in = config_.size_dim > 0 ? concat<T>({features, size}, 1) : features;
   Var<T> obj = object_->forward(obj_in);
   Var<T> cfg = config_branch_->forward(theta);
@@ -55,8 +49,7 @@ Var<T> GraspSuccessNet<T>::forward_features(const Var<T>& features, const Var<T>
 template <typename T>
 void GraspSuccessNet<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
                                         const Tensor<T>& theta_mean, const Tensor<T>& theta_std) {
-  VG_CHECK(object_input_ && theta_input_,
-           "classifier: set_statistics needs standardize_inputs: true");
+  VG_CHECK(object_input_ && theta_input_, "classifier: set_statistics needs standardize_inputs: true");
   object_input_->set_statistics(object_mean, object_std);
   theta_input_->set_statistics(theta_mean, theta_std);
 }
@@ -89,9 +82,8 @@ Var<T> GraspSuccessNet<T>::loss(const Var<T>& logits, const Var<T>& labels) {
 }
 
 template <typename T>
-Tensor<T> GraspSuccessNet<T>::logit_gradient(Tape<T>& tape, const Tensor<T>& features,
-                                             const Tensor<T>& size, const Tensor<T>& theta,
-                                             Tensor<T>* logits) {
+Tensor<T> GraspSuccessNet<T>::logit_gradient(Tape<T>& tape, const Tensor<T>& features, const Tensor<T>& size,
+                                             const Tensor<T>& theta, Tensor<T>* logits) {
   tape.clear();
   Var<T> th = tape.input(theta, true);
   Var<T> out = forward_features(tape.constant(features), tape.constant(size), th);

@@ -43,13 +43,13 @@ class GraspSuccessNet : public Module<T> {
 
   // Clears `tape`, evaluates logits for B configurations and backpropagates: returns
   // d logit_b / d θ_b [B, theta_dim]; logits [B] into *logits when given. Eval mode expected.
-  Tensor<T> logit_gradient(Tape<T>& tape, const Tensor<T>& features, const Tensor<T>& size,
-                           const Tensor<T>& theta, Tensor<T>* logits = nullptr);
+  Tensor<T> logit_gradient(Tape<T>& tape, const Tensor<T>& features, const Tensor<T>& size, const Tensor<T>& theta,
+                           Tensor<T>* logits = nullptr);
 
   // Training-set mean and std of the object input [latent + size_dim] and of θ [theta_dim];
   // requires config().standardize_inputs.
-  void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
-                      const Tensor<T>& theta_mean, const Tensor<T>& theta_std);
+  void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std, const Tensor<T>& theta_mean,
+                      const Tensor<T>& theta_std);
 
   // Every parameter but the encoder's (what the optimizer trains).
   std::vector<Parameter<T>*> trainable_parameters();

@@ -37,8 +37,7 @@ Tensor<T> xavier_uniform(const Shape& shape, Index fan_in, Index fan_out, Rng& r
 
 template <typename T>
 Tensor<T> init_weight(InitKind kind, const Shape& shape, Index fan_in, Index fan_out, Rng& rng) {
-  return kind == InitKind::He ? he_normal<T>(shape, fan_in, rng)
-                              : xavier_uniform<T>(shape, fan_in, fan_out, rng);
+  return kind == InitKind::He ? he_normal<T>(shape, fan_in, rng) : xavier_uniform<T>(shape, fan_in, fan_out, rng);
 }
 
 template Tensor<float> he_normal(const Shape&, Index, Rng&);

@@ -22,8 +22,7 @@ Linear<T>::Linear(Index in, Index out, Rng& rng, bool bias, InitKind init) : in_
 template <typename T>
 Var<T> Linear<T>::forward(const Var<T>& x) {
   VG_CHECK(x.ndim() == 2 && x.dim(1) == in_,
-           "linear " << weight_->name << ": input " << x.shape() << ", expected [N," << in_
-                     << "]");
+           "linear " << weight_->name << ": input " << x.shape() << ", expected [N," << in_ << "]");
   Tape<T>& tape = x.tape();
   if (bias_) return linear(x, this->leaf(tape, *weight_), this->leaf(tape, *bias_));
   return linear(x, this->leaf(tape, *weight_));
@@ -31,24 +30,21 @@ Var<T> Linear<T>::forward(const Var<T>& x) {
 
 // ---- Conv3d ----
 template <typename T>
-Conv3d<T>::Conv3d(Index in_channels, Index out_channels, int kernel, const Conv3dOptions& opt,
-                  Rng& rng, bool bias, InitKind init)
+Conv3d<T>::Conv3d(Index in_channels, Index out_channels, int kernel, const Conv3dOptions& opt, Rng& rng, bool bias,
+                  InitKind init)
     : cin_(in_channels), cout_(out_channels), kernel_(kernel), opt_(opt) {
   VG_CHECK(cin_ > 0 && cout_ > 0 && kernel > 0,
-           "conv3d: channels " << cin_ << " -> " << cout_ << ", kernel " << kernel
-                               << ", expected > 0");
+           "conv3d: channels " << cin_ << " -> " << cout_ << ", kernel " << kernel << ", expected > 0");
   const Index k3 = static_cast<Index>(kernel) * kernel * kernel;
   weight_ = &this->add_parameter(
-      "weight", init_weight<T>(init, Shape{cout_, cin_, kernel, kernel, kernel}, cin_ * k3,
-                               cout_ * k3, rng));
+      "weight", init_weight<T>(init, Shape{cout_, cin_, kernel, kernel, kernel}, cin_ * k3, cout_ * k3, rng));
   if (bias) bias_ = &this->add_parameter("bias", Tensor<T>::zeros(Shape{cout_}));
 }
 
 template <typename T>
 Var<T> Conv3d<T>::forward(const Var<T>& x) {
   VG_CHECK(x.ndim() == 5 && x.dim(1) == cin_,
-           "conv3d " << weight_->name << ": input " << x.shape() << ", expected [B," << cin_
-                     << ",D,H,W]");
+           "conv3d " << weight_->name << ": input " << x.shape() << ", expected [B," << cin_ << ",D,H,W]");
   Tape<T>& tape = x.tape();
   if (bias_) return conv3d(x, this->leaf(tape, *weight_), this->leaf(tape, *bias_), opt_);
   return conv3d(x, this->leaf(tape, *weight_), opt_);
@@ -62,28 +58,25 @@ Index Conv3d<T>::output_size(Index in) const {
 // ---- ConvTranspose3d ----
 template <typename T>
 ConvTranspose3d<T>::ConvTranspose3d(Index in_channels, Index out_channels, int kernel,
-                                    const ConvTranspose3dOptions& opt, Rng& rng, bool bias,
-                                    InitKind init)
+                                    const ConvTranspose3dOptions& opt, Rng& rng, bool bias, InitKind init)
     : cin_(in_channels), cout_(out_channels), kernel_(kernel), opt_(opt) {
   VG_CHECK(cin_ > 0 && cout_ > 0 && kernel > 0 && opt.stride > 0,
-           "conv_transpose3d: channels " << cin_ << " -> " << cout_ << ", kernel " << kernel
-                                         << ", stride " << opt.stride << ", expected > 0");
+           "conv_transpose3d: channels " << cin_ << " -> " << cout_ << ", kernel " << kernel << ", stride "
+                                         << opt.stride << ", expected > 0");
   const Index k3 = static_cast<Index>(kernel) * kernel * kernel;
   const Index s3 = static_cast<Index>(opt.stride) * opt.stride * opt.stride;
   // Each output voxel receives about cin·k³/s³ input contributions.
   const Index fan_in = std::max<Index>(1, cin_ * k3 / s3);
   const Index fan_out = std::max<Index>(1, cout_ * k3 / s3);
   weight_ = &this->add_parameter(
-      "weight",
-      init_weight<T>(init, Shape{cin_, cout_, kernel, kernel, kernel}, fan_in, fan_out, rng));
+      "weight", init_weight<T>(init, Shape{cin_, cout_, kernel, kernel, kernel}, fan_in, fan_out, rng));
   if (bias) bias_ = &this->add_parameter("bias", Tensor<T>::zeros(Shape{cout_}));
 }
 
 template <typename T>
 Var<T> ConvTranspose3d<T>::forward(const Var<T>& x) {
   VG_CHECK(x.ndim() == 5 && x.dim(1) == cin_,
-           "conv_transpose3d " << weight_->name << ": input " << x.shape() << ", expected [B,"
-                               << cin_ << ",D,H,W]");
+           "conv_transpose3d " << weight_->name << ": input " << x.shape() << ", expected [B," << cin_ << ",D,H,W]");
   Tape<T>& tape = x.tape();
   if (bias_) return conv_transpose3d(x, this->leaf(tape, *weight_), this->leaf(tape, *bias_), opt_);
   return conv_transpose3d(x, this->leaf(tape, *weight_), opt_);
@@ -99,8 +92,7 @@ template <typename T>
 BatchNorm<T>::BatchNorm(Index channels, double momentum, double eps)
     : channels_(channels), momentum_(momentum), eps_(eps) {
   VG_CHECK(channels > 0, "batch_norm: " << channels << " channels, expected > 0");
-  VG_CHECK(momentum > 0.0 && momentum <= 1.0,
-           "batch_norm: momentum " << momentum << ", expected in (0, 1]");
+  VG_CHECK(momentum > 0.0 && momentum <= 1.0, "batch_norm: momentum " << momentum << ", expected in (0, 1]");
   gamma_ = &this->add_parameter("gamma", Tensor<T>::ones(Shape{channels}));
   beta_ = &this->add_parameter("beta", Tensor<T>::zeros(Shape{channels}));
   running_mean_ = &this->add_buffer("running_mean", Tensor<T>::zeros(Shape{channels}));
@@ -110,15 +102,15 @@ BatchNorm<T>::BatchNorm(Index channels, double momentum, double eps)
 template <typename T>
 Var<T> BatchNorm<T>::forward(const Var<T>& x) {
   VG_CHECK((x.ndim() == 2 || x.ndim() == 5) && x.dim(1) == channels_,
-           "batch_norm " << gamma_->name << ": input " << x.shape() << ", expected [N,"
-                         << channels_ << "] or [B," << channels_ << ",D,H,W]");
+           "batch_norm " << gamma_->name << ": input " << x.shape() << ", expected [N," << channels_ << "] or [B,"
+                         << channels_ << ",D,H,W]");
   BatchNormOptions opt;
   opt.training = this->is_training();
   opt.momentum = momentum_;
   opt.eps = eps_;
   Tape<T>& tape = x.tape();
-  return batch_norm(x, this->leaf(tape, *gamma_), this->leaf(tape, *beta_), &running_mean_->value,
-                    &running_var_->value, opt);
+  return batch_norm(x, this->leaf(tape, *gamma_), this->leaf(tape, *beta_), &running_mean_->value, &running_var_->value,
+                    opt);
 }
 
 // ---- Standardize ----
@@ -154,12 +146,11 @@ Var<T> Standardize<T>::inverse(const Var<T>& y) {
 template <typename T>
 void Standardize<T>::set_statistics(const Tensor<T>& mean, const Tensor<T>& stddev, double min_std) {
   VG_CHECK(mean.shape() == Shape{features_} && stddev.shape() == Shape{features_},
-           layer_name() << ": statistics " << mean.shape() << " and " << stddev.shape() << ", expected ["
-                        << features_ << "]");
+           layer_name() << ": statistics " << mean.shape() << " and " << stddev.shape() << ", expected [" << features_
+                        << "]");
   for (Index i = 0; i < features_; ++i) {
     const double m = static_cast<double>(mean[i]), s = static_cast<double>(stddev[i]);
-    VG_CHECK(std::isfinite(m) && std::isfinite(s),
-             layer_name() << ": non-finite statistic for feature " << i);
+    VG_CHECK(std::isfinite(m) && std::isfinite(s), layer_name() << ": non-finite statistic for feature " << i);
     mean_->value[i] = mean[i];
     std_->value[i] = s < min_std ? T(1) : stddev[i];
   }
@@ -167,8 +158,7 @@ void Standardize<T>::set_statistics(const Tensor<T>& mean, const Tensor<T>& stdd
 
 // ---- LayerNorm ----
 template <typename T>
-LayerNorm<T>::LayerNorm(const Shape& sample_shape, double eps)
-    : sample_shape_(sample_shape), eps_(eps) {
+LayerNorm<T>::LayerNorm(const Shape& sample_shape, double eps) : sample_shape_(sample_shape), eps_(eps) {
   VG_CHECK(sample_shape.ndim() >= 1 && sample_shape.numel() > 1,
            "layer_norm: sample shape " << sample_shape << ", expected at least 2 elements");
   gamma_ = &this->add_parameter("gamma", Tensor<T>::ones(sample_shape));
@@ -179,8 +169,7 @@ template <typename T>
 Var<T> LayerNorm<T>::forward(const Var<T>& x) {
   bool ok = x.ndim() == sample_shape_.ndim() + 1;
   for (int i = 0; ok && i < sample_shape_.ndim(); ++i) ok = x.dim(i + 1) == sample_shape_[i];
-  VG_CHECK(ok, "layer_norm " << gamma_->name << ": input " << x.shape()
-                             << ", expected [N] + " << sample_shape_);
+  VG_CHECK(ok, "layer_norm " << gamma_->name << ": input " << x.shape() << ", expected [N] + " << sample_shape_);
   Tape<T>& tape = x.tape();
   return layer_norm(x, this->leaf(tape, *gamma_), this->leaf(tape, *beta_), eps_);
 }
@@ -216,37 +205,33 @@ std::unique_ptr<Layer<T>> make_norm(NormKind kind, const Shape& sample_shape) {
 }
 
 template <typename T>
-Index add_mlp_blocks(Sequential<T>& seq, const std::string& prefix, Index in,
-                     const std::vector<int>& widths, NormKind norm, ActivationKind act,
-                     Rng& rng) {
+Index add_mlp_blocks(Sequential<T>& seq, const std::string& prefix, Index in, const std::vector<int>& widths,
+                     NormKind norm, ActivationKind act, Rng& rng) {
   Index width = in;
   for (size_t i = 0; i < widths.size(); ++i) {
     const std::string n = prefix + "fc" + std::to_string(i + 1);
-    VG_CHECK(widths[i] > 0, "mlp " << prefix << ": width " << i << " is " << widths[i]
-                                   << ", expected > 0");
-    seq.add(n, std::make_unique<Linear<T>>(width, widths[i], rng,
-                                                           norm == NormKind::None, init_for(act)));
+    VG_CHECK(widths[i] > 0, "mlp " << prefix << ": width " << i << " is " << widths[i] << ", expected > 0");
+    seq.add(n, std::make_unique<Linear<T>>(width, widths[i], rng, norm == NormKind::None, init_for(act)));
     width = widths[i];
     if (auto nl = make_norm<T>(norm, Shape{width})) seq.add(n + "_norm", std::move(nl));
-    if (act != ActivationKind::Identity)
-      seq.add(n + "_act", std::make_unique<Activation<T>>(act));
+    if (act != ActivationKind::Identity) seq.add(n + "_act", std::make_unique<Activation<T>>(act));
   }
   return width;
 }
 
-#define VG_NN_LAYERS(T)                                                                   \
-  template class Linear<T>;                                                               \
-  template class Conv3d<T>;                                                               \
-  template class ConvTranspose3d<T>;                                                      \
-  template class BatchNorm<T>;                                                            \
-  template class LayerNorm<T>;                                                            \
-  template class Standardize<T>;                                                          \
-  template class Flatten<T>;                                                              \
-  template class Reshape<T>;                                                              \
-  template class Sequential<T>;                                                           \
-  template std::unique_ptr<Layer<T>> make_norm<T>(NormKind, const Shape&);                \
-  template Index add_mlp_blocks<T>(Sequential<T>&, const std::string&, Index,             \
-                                   const std::vector<int>&, NormKind, ActivationKind, Rng&);
+#define VG_NN_LAYERS(T)                                                                                          \
+  template class Linear<T>;                                                                                      \
+  template class Conv3d<T>;                                                                                      \
+  template class ConvTranspose3d<T>;                                                                             \
+  template class BatchNorm<T>;                                                                                   \
+  template class LayerNorm<T>;                                                                                   \
+  template class Standardize<T>;                                                                                 \
+  template class Flatten<T>;                                                                                     \
+  template class Reshape<T>;                                                                                     \
+  template class Sequential<T>;                                                                                  \
+  template std::unique_ptr<Layer<T>> make_norm<T>(NormKind, const Shape&);                                       \
+  template Index add_mlp_blocks<T>(Sequential<T>&, const std::string&, Index, const std::vector<int>&, NormKind, \
+                                   ActivationKind, Rng&);
 VG_NN_LAYERS(float)
 VG_NN_LAYERS(double)
 #undef VG_NN_LAYERS

@@ -44,8 +44,8 @@ class Linear : public Layer<T> {
 template <typename T>
 class Conv3d : public Layer<T> {
  public:
-  Conv3d(Index in_channels, Index out_channels, int kernel, const Conv3dOptions& opt, Rng& rng,
-         bool bias = true, InitKind init = InitKind::He);
+  Conv3d(Index in_channels, Index out_channels, int kernel, const Conv3dOptions& opt, Rng& rng, bool bias = true,
+         InitKind init = InitKind::He);
   Var<T> forward(const Var<T>& x) override;
   // Output spatial size for an input of spatial size `in`.
   Index output_size(Index in) const;
@@ -64,9 +64,8 @@ class Conv3d : public Layer<T> {
 template <typename T>
 class ConvTranspose3d : public Layer<T> {
  public:
-  ConvTranspose3d(Index in_channels, Index out_channels, int kernel,
-                  const ConvTranspose3dOptions& opt, Rng& rng, bool bias = true,
-                  InitKind init = InitKind::He);
+  ConvTranspose3d(Index in_channels, Index out_channels, int kernel, const ConvTranspose3dOptions& opt, Rng& rng,
+                  bool bias = true, InitKind init = InitKind::He);
   Var<T> forward(const Var<T>& x) override;
   Index output_size(Index in) const;
 
@@ -192,8 +191,8 @@ std::unique_ptr<Layer<T>> make_norm(NormKind kind, const Shape& sample_shape);
 // only without a norm; weights are initialised for the activation (init_for).
 // Returns the last width (or `in` if widths is empty).
 template <typename T>
-Index add_mlp_blocks(Sequential<T>& seq, const std::string& prefix, Index in,
-                     const std::vector<int>& widths, NormKind norm, ActivationKind act, Rng& rng);
+Index add_mlp_blocks(Sequential<T>& seq, const std::string& prefix, Index in, const std::vector<int>& widths,
+                     NormKind norm, ActivationKind act, Rng& rng);
 
 extern template class Linear<float>;
 extern template class Linear<double>;

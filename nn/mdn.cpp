@@ -18,8 +18,7 @@ double DiagonalMixture::log_density(const Eigen::VectorXd& theta) const {
   const double c = 0.5 * std::log(2.0 * M_PI);
   Eigen::VectorXd lp(components());
   for (int k = 0; k < components(); ++k) {
-    const Eigen::ArrayXd z = (theta - means.row(k).transpose()).array() /
-                             scales.row(k).transpose().array();
+    const Eigen::ArrayXd z = (theta - means.row(k).transpose()).array() / scales.row(k).transpose().array();
     lp[k] = std::log(weights[k]) - 0.5 * z.square().sum() - scales.row(k).array().log().sum() -
             c * static_cast<double>(theta.size());
   }
@@ -31,8 +30,7 @@ Eigen::VectorXd DiagonalMixture::sample(int component, Rng& rng) const {
   VG_CHECK(component >= 0 && component < components(),
            "mdn mixture: component " << component << " out of range [0, " << components() << ")");
   Eigen::VectorXd x(means.cols());
-  for (Eigen::Index i = 0; i < x.size(); ++i)
-    x[i] = means(component, i) + scales(component, i) * rng.normal();
+  for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = means(component, i) + scales(component, i) * rng.normal();
   return x;
 }
 
@@ -84,18 +82,14 @@ Mdn<T>::Mdn(const MdnConfig& config) : config_(config) {
   object_ = this->add_module("object", std::make_unique<Sequential<T>>());
   const Index k = config.components, d = config.theta_dim;
   if (config.standardize) {
-    object_input_ = object_->add(
-        "input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
+    object_input_ = object_->add("input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
     theta_ = this->add_module("theta", std::make_unique<Standardize<T>>(k * d));
   }
-  const Index w = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim,
-                                    config.object_widths, config.norm, config.activation, rng);
-  logits_ = this->add_module("logits", std::make_unique<Linear<T>>(w, k, rng, true,
-                                                                   InitKind::Xavier));
-  means_ = this->add_module("means", std::make_unique<Linear<T>>(w, k * d, rng, true,
-                                                                 InitKind::Xavier));
-  log_scales_ = this->add_module("log_scales", std::make_unique<Linear<T>>(w, k * d, rng, true,
-                                                                           InitKind::Xavier));
+  const Index w = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim, config.object_widths,
+                                    config.norm, config.activation, rng);
+  logits_ = this->add_module("logits", std::make_unique<Linear<T>>(w, k, rng, true, InitKind::Xavier));
+  means_ = this->add_module("means", std::make_unique<Linear<T>>(w, k * d, rng, true, InitKind::Xavier));
+  log_scales_ = this->add_module("log_scales", std::make_unique<Linear<T>>(w, k * d, rng, true, InitKind::Xavier));
   encoder_->train(false);
   encoder_->set_requires_grad(false);
 }
@@ -103,15 +97,12 @@ Mdn<T>::Mdn(const MdnConfig& config) : config_(config) {
 template <typename T>
 MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size) {
   VG_CHECK(features.ndim() == 2 && features.dim(1) == config_.encoder.latent,
-           "mdn: features " << features.shape() << ", expected [B," << config_.encoder.latent
-                            << "]");
+           "mdn: features " << features.shape() << ", expected [B," << config_.encoder.latent << "]");
   VG_CHECK(size.ndim() == 2 && size.dim(0) == features.dim(0) && size.dim(1) == config_.size_dim,
-           "mdn: size " << size.shape() << ", expected [" << features.dim(0) << ","
-                        << config_.size_dim << "]");
+           "mdn: size " << size.shape() << ", expected [" << features.dim(0) << "," << config_.size_dim << "]");
   Var<T> in = config_.size_dim > 0 ? concat<T>({features, size}, 1) : features;
   Var<T> h = object_->forward(in);
-  if (!theta_)
-    return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
+  if (!theta_) return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
   // Standardised units back to θ's: μ = mean + std · m̂, log σ = log std + ŝ.
   Tensor<T> log_std(theta_->std().shape());
   for (Index i = 0; i < log_std.size(); ++i)
@@ -121,13 +112,13 @@ MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size
 }
 
 template <typename T>
-void Mdn<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
-                            const Tensor<T>& theta_mean, const Tensor<T>& theta_std) {
+void Mdn<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std, const Tensor<T>& theta_mean,
+                            const Tensor<T>& theta_std) {
   VG_CHECK(object_input_ && theta_, "mdn: set_statistics needs standardize: true");
   const Index k = config_.components, d = config_.theta_dim;
-  VG_CHECK(theta_mean.shape() == Shape{d} && theta_std.shape() == Shape{d},
-           "mdn: theta statistics " << theta_mean.shape() << " and " << theta_std.shape()
-                                    << ", expected [" << d << "]");
+  VG_CHECK(
+      theta_mean.shape() == Shape{d} && theta_std.shape() == Shape{d},
+      "mdn: theta statistics " << theta_mean.shape() << " and " << theta_std.shape() << ", expected [" << d << "]");
   object_input_->set_statistics(object_mean, object_std);
   // The θ statistics, tiled over the K components.
   Tensor<T> mean(Shape{k * d}), stddev(Shape{k * d});
@@ -163,9 +154,9 @@ Var<T> Mdn<T>::log_density(const MdnOutput<T>& out, const Var<T>& theta) {
     Var<T> ls = slice_cols(out.log_scales, k * d, d);
     comps.push_back(reshape(gaussian_diag_log_density(theta, mu, ls), Shape{b, 1}));
   }
-  Var<T> lp = k_count == 1 ? comps[0] : concat<T>(comps, 1);               // [B, K]
-  Var<T> log_w = out.logits - logsumexp(out.logits, 1, true);              // [B, K]
-  return logsumexp(lp + log_w, 1);                                          // [B]
+  Var<T> lp = k_count == 1 ? comps[0] : concat<T>(comps, 1);   // [B, K]
+  Var<T> log_w = out.logits - logsumexp(out.logits, 1, true);  // [B, K]
+  return logsumexp(lp + log_w, 1);                             // [B]
 }
 
 template <typename T>
@@ -174,8 +165,7 @@ Var<T> Mdn<T>::nll(const MdnOutput<T>& out, const Var<T>& theta) {
 }
 
 template <typename T>
-std::vector<DiagonalMixture> Mdn<T>::mixtures(Tape<T>& tape, const Tensor<T>& features,
-                                              const Tensor<T>& size) {
+std::vector<DiagonalMixture> Mdn<T>::mixtures(Tape<T>& tape, const Tensor<T>& features, const Tensor<T>& size) {
   tape.clear();
   NoGradGuard<T> guard(tape);
   MdnOutput<T> out = forward_features(tape.constant(features), tape.constant(size));

@@ -70,13 +70,12 @@ class Mdn : public Module<T> {
   Var<T> nll(const MdnOutput<T>& out, const Var<T>& theta);
 
   // Clears `tape` and evaluates the mixtures without gradients: one per row of features/size.
-  std::vector<DiagonalMixture> mixtures(Tape<T>& tape, const Tensor<T>& features,
-                                        const Tensor<T>& size);
+  std::vector<DiagonalMixture> mixtures(Tape<T>& tape, const Tensor<T>& features, const Tensor<T>& size);
 
   // Training-set mean and std of the object input [latent + size_dim] and of θ [theta_dim];
   // requires config().standardize.
-  void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std,
-                      const Tensor<T>& theta_mean, const Tensor<T>& theta_std);
+  void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std, const Tensor<T>& theta_mean,
+                      const Tensor<T>& theta_std);
 
   std::vector<Parameter<T>*> trainable_parameters();
   void train(bool on = true) override;

@@ -85,8 +85,7 @@ bool widths_ok(const std::vector<int>& w, const char* name, std::string* why, bo
   if (w.empty() && !allow_empty) return fail(why, std::string(name) + " is empty");
   for (size_t i = 0; i < w.size(); ++i)
     if (w[i] <= 0)
-      return fail(why, std::string(name) + "[" + std::to_string(i) + "] is " +
-                           std::to_string(w[i]) + ", expected > 0");
+      return fail(why, std::string(name) + "[" + std::to_string(i) + "] is " + std::to_string(w[i]) + ", expected > 0");
   return true;
 }
 
@@ -109,10 +108,10 @@ YAML::Node checkpoint_node(const std::string& yaml, const char* what, const char
 
 // ---- encoder ----
 int EncoderConfig::conv_output_size() const {
-  int s = grid - 2;   // 3³ stride 1 valid
-  s = (s + 1) / 2;    // stride 2 same: ceil(s / 2)
-  s = s - 2;          // stride 1 valid
-  s = (s + 1) / 2;    // stride 2 same
+  int s = grid - 2;  // 3³ stride 1 valid
+  s = (s + 1) / 2;   // stride 2 same: ceil(s / 2)
+  s = s - 2;         // stride 1 valid
+  s = (s + 1) / 2;   // stride 2 same
   return s;
 }
 
@@ -123,13 +122,11 @@ int EncoderConfig::flat_size() const {
 
 bool EncoderConfig::IsValid(std::string* why) const {
   if (channels.size() != 4)
-    return fail(why, "encoder: channels has " + std::to_string(channels.size()) +
-                         " entries, expected 4");
+    return fail(why, "encoder: channels has " + std::to_string(channels.size()) + " entries, expected 4");
   if (!widths_ok(channels, "encoder: channels", why, false)) return false;
   if (grid < 10) return fail(why, "encoder: grid is " + std::to_string(grid) + ", expected >= 10");
   if (fc <= 0 || latent <= 0)
-    return fail(why, "encoder: fc " + std::to_string(fc) + ", latent " + std::to_string(latent) +
-                         ", expected > 0");
+    return fail(why, "encoder: fc " + std::to_string(fc) + ", latent " + std::to_string(latent) + ", expected > 0");
   return true;
 }
 
@@ -150,12 +147,10 @@ EncoderConfig EncoderConfig::small() {
 // ---- decoder ----
 bool DecoderConfig::IsValid(std::string* why) const {
   if (channels.size() != 4)
-    return fail(why, "decoder: channels has " + std::to_string(channels.size()) +
-                         " entries, expected 4");
+    return fail(why, "decoder: channels has " + std::to_string(channels.size()) + " entries, expected 4");
   if (!widths_ok(channels, "decoder: channels", why, false)) return false;
   if (grid < 8 || grid % 4 != 0)
-    return fail(why, "decoder: grid is " + std::to_string(grid) +
-                         ", expected a multiple of 4 >= 8");
+    return fail(why, "decoder: grid is " + std::to_string(grid) + ", expected a multiple of 4 >= 8");
   if (latent <= 0) return fail(why, "decoder: latent is " + std::to_string(latent));
   return true;
 }
@@ -178,8 +173,8 @@ bool AutoencoderConfig::IsValid(std::string* why) const {
   if (!encoder.IsValid(why) || !decoder.IsValid(why)) return false;
   if (decoder.grid != encoder.grid || decoder.latent != encoder.latent)
     return fail(why, "autoencoder: decoder grid/latent " + std::to_string(decoder.grid) + "/" +
-                         std::to_string(decoder.latent) + " differ from the encoder's " +
-                         std::to_string(encoder.grid) + "/" + std::to_string(encoder.latent));
+                         std::to_string(decoder.latent) + " differ from the encoder's " + std::to_string(encoder.grid) +
+                         "/" + std::to_string(encoder.latent));
   if (!(pos_weight > 0.0)) return fail(why, "autoencoder: pos_weight must be > 0");
   return true;
 }
@@ -204,8 +199,7 @@ bool GraspNetConfig::IsValid(std::string* why) const {
       !widths_ok(head_widths, "classifier: head_widths", why, true))
     return false;
   if (theta_dim <= 0 || size_dim < 0)
-    return fail(why, "classifier: theta_dim " + std::to_string(theta_dim) + ", size_dim " +
-                         std::to_string(size_dim));
+    return fail(why, "classifier: theta_dim " + std::to_string(theta_dim) + ", size_dim " + std::to_string(size_dim));
   if (!(pos_weight > 0.0)) return fail(why, "classifier: pos_weight must be > 0");
   return true;
 }
@@ -230,8 +224,7 @@ bool MdnConfig::IsValid(std::string* why) const {
   if (!widths_ok(object_widths, "mdn: object_widths", why, false)) return false;
   if (components < 1) return fail(why, "mdn: components is " + std::to_string(components));
   if (theta_dim <= 0 || size_dim < 0)
-    return fail(why, "mdn: theta_dim " + std::to_string(theta_dim) + ", size_dim " +
-                         std::to_string(size_dim));
+    return fail(why, "mdn: theta_dim " + std::to_string(theta_dim) + ", size_dim " + std::to_string(size_dim));
   return true;
 }
 
@@ -287,8 +280,8 @@ AutoencoderConfig autoencoder_config_from_yaml(const YAML::Node& n) {
 GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
   GraspNetConfig c;
   check_keys(n, "classifier",
-             {"encoder", "object_widths", "config_widths", "head_widths", "norm", "activation",
-              "theta_dim", "size_dim", "pos_weight", "standardize_inputs", "seed"});
+             {"encoder", "object_widths", "config_widths", "head_widths", "norm", "activation", "theta_dim", "size_dim",
+              "pos_weight", "standardize_inputs", "seed"});
   if (n && n["encoder"]) c.encoder = encoder_config_from_yaml(n["encoder"]);
   read(n, "object_widths", "classifier", &c.object_widths);
   read(n, "config_widths", "classifier", &c.config_widths);
@@ -306,8 +299,9 @@ GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
 
 MdnConfig mdn_config_from_yaml(const YAML::Node& n) {
   MdnConfig c;
-  check_keys(n, "mdn", {"encoder", "object_widths", "components", "norm", "activation",
-                        "theta_dim", "size_dim", "standardize", "seed"});
+  check_keys(
+      n, "mdn",
+      {"encoder", "object_widths", "components", "norm", "activation", "theta_dim", "size_dim", "standardize", "seed"});
   if (n && n["encoder"]) c.encoder = encoder_config_from_yaml(n["encoder"]);
   read(n, "object_widths", "mdn", &c.object_widths);
   read(n, "components", "mdn", &c.components);
@@ -327,9 +321,7 @@ AutoencoderConfig autoencoder_config_from_yaml(const std::string& yaml) {
 GraspNetConfig grasp_net_config_from_yaml(const std::string& yaml) {
   return grasp_net_config_from_yaml(parse_text(yaml, "classifier"));
 }
-MdnConfig mdn_config_from_yaml(const std::string& yaml) {
-  return mdn_config_from_yaml(parse_text(yaml, "mdn"));
-}
+MdnConfig mdn_config_from_yaml(const std::string& yaml) { return mdn_config_from_yaml(parse_text(yaml, "mdn")); }
 GraspNetConfig grasp_net_config_from_checkpoint_yaml(const std::string& yaml) {
   return grasp_net_config_from_yaml(checkpoint_node(yaml, "classifier", "standardize_inputs"));
 }

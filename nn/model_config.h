@@ -31,7 +31,7 @@ namespace voxgrasp {
 // strides 1, 2, 1, 2 and padding valid, same, valid, same (32³ → 30³ → 15³ → 13³ → 7³), flatten,
 // FC → fc, FC → latent, each with norm + activation.
 struct EncoderConfig {
-  int grid = 32;                         // input voxels [B, 1, grid, grid, grid]
+  int grid = 32;  // input voxels [B, 1, grid, grid, grid]
   std::vector<int> channels{8, 16, 32, 64};
   int fc = 343;
   int latent = 100;
@@ -53,7 +53,7 @@ struct EncoderConfig {
 // conv 3³ same → c0, deconv 3³ s2 valid → (2s+1)³ × c1, conv 3³ same → c2, deconv 4³ s2 valid
 // → grid³ × c3, each + norm + act, conv 3³ same → 1 (the logits, with bias).
 struct DecoderConfig {
-  int grid = 32;    // output logits [B, 1, grid, grid, grid]; grid % 4 == 0, grid >= 8
+  int grid = 32;  // output logits [B, 1, grid, grid, grid]; grid % 4 == 0, grid >= 8
   int latent = 100;
   std::vector<int> channels{64, 32, 16, 8};
   NormKind norm = NormKind::Batch;
@@ -68,7 +68,7 @@ struct DecoderConfig {
 
 struct AutoencoderConfig {
   EncoderConfig encoder;
-  DecoderConfig decoder;  // its grid and latent must match the encoder's
+  DecoderConfig decoder;    // its grid and latent must match the encoder's
   double pos_weight = 1.0;  // positive-class weight of the sigmoid cross-entropy
 
   bool IsValid(std::string* why) const;

@@ -116,8 +116,7 @@ template <typename T>
 void Module<T>::check_new_child(const std::string& name) const {
   VG_CHECK(!name.empty() && name.find('.') == std::string::npos,
            "module: submodule name '" << name << "' must be non-empty without '.'");
-  for (const auto& c : children_)
-    VG_CHECK(c.first != name, "module: submodule '" << name << "' registered twice");
+  for (const auto& c : children_) VG_CHECK(c.first != name, "module: submodule '" << name << "' registered twice");
 }
 
 template <typename T>

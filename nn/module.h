@@ -69,9 +69,7 @@ class Module {
   void copy_state_from(const Module<U>& other);
 
   // Direct submodules as (local name, module).
-  const std::vector<std::pair<std::string, std::unique_ptr<Module<T>>>>& children() const {
-    return children_;
-  }
+  const std::vector<std::pair<std::string, std::unique_ptr<Module<T>>>>& children() const { return children_; }
 
  protected:
   Parameter<T>& add_parameter(const std::string& name, Tensor<T> value);
@@ -118,28 +116,22 @@ template <typename U>
 void Module<T>::copy_state_from(const Module<U>& other) {
   auto mine = parameters();
   auto theirs = other.parameters();
-  copy_module_state_check(mine.size() == theirs.size(),
-                          "copy_state_from: " + std::to_string(theirs.size()) +
-                              " parameters, expected " + std::to_string(mine.size()));
+  copy_module_state_check(mine.size() == theirs.size(), "copy_state_from: " + std::to_string(theirs.size()) +
+                                                            " parameters, expected " + std::to_string(mine.size()));
   for (size_t i = 0; i < mine.size(); ++i) {
-    copy_module_state_check(mine[i]->name == theirs[i]->name &&
-                                mine[i]->value.shape() == theirs[i]->value.shape(),
-                            "copy_state_from: parameter " + std::to_string(i) + " is '" +
-                                theirs[i]->name + "' " + theirs[i]->value.shape().str() +
-                                ", expected '" + mine[i]->name + "' " +
+    copy_module_state_check(mine[i]->name == theirs[i]->name && mine[i]->value.shape() == theirs[i]->value.shape(),
+                            "copy_state_from: parameter " + std::to_string(i) + " is '" + theirs[i]->name + "' " +
+                                theirs[i]->value.shape().str() + ", expected '" + mine[i]->name + "' " +
                                 mine[i]->value.shape().str());
     mine[i]->value = theirs[i]->value.template cast<T>();
   }
   auto mb = buffers();
   auto tb = other.buffers();
-  copy_module_state_check(mb.size() == tb.size(),
-                          "copy_state_from: " + std::to_string(tb.size()) +
-                              " buffers, expected " + std::to_string(mb.size()));
+  copy_module_state_check(mb.size() == tb.size(), "copy_state_from: " + std::to_string(tb.size()) +
+                                                      " buffers, expected " + std::to_string(mb.size()));
   for (size_t i = 0; i < mb.size(); ++i) {
-    copy_module_state_check(mb[i]->name == tb[i]->name &&
-                                mb[i]->value.shape() == tb[i]->value.shape(),
-                            "copy_state_from: buffer '" + tb[i]->name + "', expected '" +
-                                mb[i]->name + "'");
+    copy_module_state_check(mb[i]->name == tb[i]->name && mb[i]->value.shape() == tb[i]->value.shape(),
+                            "copy_state_from: buffer '" + tb[i]->name + "', expected '" + mb[i]->name + "'");
     mb[i]->value = tb[i]->value.template cast<T>();
   }
 }

@@ -16,22 +16,19 @@ namespace {
 template <typename T>
 void check_params(const std::vector<Parameter<T>*>& params, const char* who) {
   VG_CHECK(!params.empty(), who << ": no parameters to optimise");
-  for (size_t i = 0; i < params.size(); ++i)
-    VG_CHECK(params[i] != nullptr, who << ": parameter " << i << " is null");
+  for (size_t i = 0; i < params.size(); ++i) VG_CHECK(params[i] != nullptr, who << ": parameter " << i << " is null");
 }
 
 template <typename T>
 void check_grad(const Parameter<T>& p, const char* who) {
   VG_CHECK(p.grad.shape() == p.value.shape(),
-           who << ": parameter '" << p.name << "' grad " << p.grad.shape() << ", value "
-               << p.value.shape());
+           who << ": parameter '" << p.name << "' grad " << p.grad.shape() << ", value " << p.value.shape());
 }
 
 }  // namespace
 
 template <typename T>
-Optimizer<T>::Optimizer(std::vector<Parameter<T>*> params, double lr)
-    : params_(std::move(params)), lr_(lr) {
+Optimizer<T>::Optimizer(std::vector<Parameter<T>*> params, double lr) : params_(std::move(params)), lr_(lr) {
   set_lr(lr);
 }
 
@@ -71,8 +68,7 @@ Sgd<T>::Sgd(std::vector<Parameter<T>*> params, const SgdOptions& options)
 
 template <typename T>
 void Sgd<T>::step() {
-  const T lr = static_cast<T>(this->lr_), mu = static_cast<T>(opt_.momentum),
-          wd = static_cast<T>(opt_.weight_decay);
+  const T lr = static_cast<T>(this->lr_), mu = static_cast<T>(opt_.momentum), wd = static_cast<T>(opt_.weight_decay);
   for (size_t i = 0; i < this->params_.size(); ++i) {
     Parameter<T>& p = *this->params_[i];
     check_grad(p, "sgd");
@@ -163,12 +159,11 @@ std::vector<Tensor<T>*> Adam<T>::state() {
 }
 
 template <typename T>
-std::unique_ptr<Optimizer<T>> make_optimizer(const YAML::Node& node,
-                                             std::vector<Parameter<T>*> params) {
+std::unique_ptr<Optimizer<T>> make_optimizer(const YAML::Node& node, std::vector<Parameter<T>*> params) {
   try {
     const std::string type = node["type"] ? node["type"].as<std::string>() : "sgd";
-    const std::set<std::string> common{"type", "lr", "weight_decay", "schedule", "step_size",
-                                       "milestones", "gamma", "epochs", "batch_size"};
+    const std::set<std::string> common{"type",       "lr",    "weight_decay", "schedule",  "step_size",
+                                       "milestones", "gamma", "epochs",       "batch_size"};
     std::set<std::string> known = common;
     if (type == "sgd") known.insert({"momentum", "nesterov"});
     else if (type == "adam") known.insert({"beta1", "beta2", "eps", "decoupled"});
@@ -178,9 +173,7 @@ std::unique_ptr<Optimizer<T>> make_optimizer(const YAML::Node& node,
       for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
       check_known_keys(keys, known, "optimizer " + type);
     }
-    auto get = [&](const char* key, double def) {
-      return node[key] ? node[key].as<double>() : def;
-    };
+    auto get = [&](const char* key, double def) { return node[key] ? node[key].as<double>() : def; };
     if (type == "sgd") {
       SgdOptions o;
       o.lr = get("lr", o.lr);
@@ -202,10 +195,8 @@ std::unique_ptr<Optimizer<T>> make_optimizer(const YAML::Node& node,
   }
 }
 
-template std::unique_ptr<Optimizer<float>> make_optimizer(const YAML::Node&,
-                                                          std::vector<Parameter<float>*>);
-template std::unique_ptr<Optimizer<double>> make_optimizer(const YAML::Node&,
-                                                           std::vector<Parameter<double>*>);
+template std::unique_ptr<Optimizer<float>> make_optimizer(const YAML::Node&, std::vector<Parameter<float>*>);
+template std::unique_ptr<Optimizer<double>> make_optimizer(const YAML::Node&, std::vector<Parameter<double>*>);
 
 template class Optimizer<float>;
 template class Optimizer<double>;

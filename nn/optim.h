@@ -46,9 +46,9 @@ class Optimizer {
 
 struct SgdOptions {
   double lr = 1e-3;
-  double momentum = 0.0;     // 0: plain SGD
-  bool nesterov = false;     // requires momentum > 0
-  double weight_decay = 0.0; // L2: g += weight_decay · w
+  double momentum = 0.0;      // 0: plain SGD
+  bool nesterov = false;      // requires momentum > 0
+  double weight_decay = 0.0;  // L2: g += weight_decay · w
   bool IsValid(std::string* why) const;
 };
 
@@ -94,8 +94,7 @@ class Adam : public Optimizer<T> {
 // Schedule keys (schedule, step_size, milestones, gamma; see nn/schedule.h) are allowed and
 // ignored here; any other key throws naming it.
 template <typename T>
-std::unique_ptr<Optimizer<T>> make_optimizer(const YAML::Node& node,
-                                             std::vector<Parameter<T>*> params);
+std::unique_ptr<Optimizer<T>> make_optimizer(const YAML::Node& node, std::vector<Parameter<T>*> params);
 
 extern template class Optimizer<float>;
 extern template class Optimizer<double>;

@@ -24,16 +24,13 @@ std::string ConstantLr::str() const {
   return os.str();
 }
 
-StepLr::StepLr(double base_lr, int step_size, double gamma)
-    : base_(base_lr), gamma_(gamma), step_(step_size) {
+StepLr::StepLr(double base_lr, int step_size, double gamma) : base_(base_lr), gamma_(gamma), step_(step_size) {
   check_base(base_lr, "step lr");
   VG_CHECK(step_size > 0, "step lr: step_size " << step_size << ", expected > 0");
   VG_CHECK(gamma > 0.0, "step lr: gamma " << gamma << ", expected > 0");
 }
 
-double StepLr::lr(int epoch) const {
-  return base_ * std::pow(gamma_, std::max(epoch, 0) / step_);
-}
+double StepLr::lr(int epoch) const { return base_ * std::pow(gamma_, std::max(epoch, 0) / step_); }
 
 std::string StepLr::str() const {
   std::ostringstream os;
@@ -45,13 +42,11 @@ MultiStepLr::MultiStepLr(double base_lr, std::vector<int> milestones, double gam
     : base_(base_lr), gamma_(gamma), milestones_(std::move(milestones)) {
   check_base(base_lr, "multistep lr");
   VG_CHECK(gamma > 0.0, "multistep lr: gamma " << gamma << ", expected > 0");
-  VG_CHECK(std::is_sorted(milestones_.begin(), milestones_.end()),
-           "multistep lr: milestones must be increasing");
+  VG_CHECK(std::is_sorted(milestones_.begin(), milestones_.end()), "multistep lr: milestones must be increasing");
 }
 
 double MultiStepLr::lr(int epoch) const {
-  const auto passed = std::upper_bound(milestones_.begin(), milestones_.end(), epoch) -
-                      milestones_.begin();
+  const auto passed = std::upper_bound(milestones_.begin(), milestones_.end(), epoch) - milestones_.begin();
   return base_ * std::pow(gamma_, static_cast<double>(passed));
 }
 

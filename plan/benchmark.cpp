@@ -44,10 +44,10 @@ PriorKind prior_of(BenchmarkPlanner p) {
 
 // What a scene leaves for its trials.
 struct SceneData {
-  Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();       // true pose
-  Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();     // perceived frame
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();                          // perceived extent, metres
-  std::optional<EncodedObject> encoded;  // features [1, latent] and the perceived scene
+  Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();    // true pose
+  Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();  // perceived frame
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();                       // perceived extent, metres
+  std::optional<EncodedObject> encoded;                                 // features [1, latent] and the perceived scene
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -149,11 +149,10 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
   t.simulated = true;
   t.outcome = r.outcome;
   t.reason = r.detail;
-  t.initial_outcome =
-      theta0.size() == 0
-          ? r.outcome
-          : sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object, grasp_from_vector(hand, theta0, t.type))
-                .outcome;
+  t.initial_outcome = theta0.size() == 0 ? r.outcome
+                                         : sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object,
+                                                        grasp_from_vector(hand, theta0, t.type))
+                                               .outcome;
   return t;
 }
 
@@ -175,7 +174,8 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
         load_plan_models(o.models_dir, PriorKind::kUniform, hand, o.heuristic, o.uniform);
     for (BenchmarkPlanner p : o.planners)
       if (p == BenchmarkPlanner::kGmm || p == BenchmarkPlanner::kMdn)
-        tm.by_prior[prior_index(prior_of(p))] = load_plan_models(o.models_dir, prior_of(p), hand, o.heuristic, o.uniform);
+        tm.by_prior[prior_index(prior_of(p))] =
+            load_plan_models(o.models_dir, prior_of(p), hand, o.heuristic, o.uniform);
   }
 
   BenchmarkResult res;

@@ -39,9 +39,9 @@ std::string cell_json(const BenchmarkCell& c) {
      << ", \"collision\": " << c.status[1] << ", \"failed\": " << c.status[2] << "}, \"outcomes\": {";
   for (int k = 0; k < 4; ++k)
     os << (k ? ", " : "") << jstr(grasp_outcome_name(static_cast<GraspOutcome>(k))) << ": " << c.outcomes[k];
-  os << "}, \"held_when_plan_collision_free\": " << c.held_when_plan_free
-     << ", \"held_at_start\": " << c.held_at_start << ", \"starts\": " << c.starts
-     << ", \"raised_starts\": " << c.raised_starts << ", \"outside_bounds\": " << c.outside_bounds << "}";
+  os << "}, \"held_when_plan_collision_free\": " << c.held_when_plan_free << ", \"held_at_start\": " << c.held_at_start
+     << ", \"starts\": " << c.starts << ", \"raised_starts\": " << c.raised_starts
+     << ", \"outside_bounds\": " << c.outside_bounds << "}";
   return os.str();
 }
 
@@ -59,13 +59,14 @@ std::string BenchmarkResult::table_text() const {
      << " skipped: perception failed), " << trials.size() << " trials in " << format_duration(seconds) << " ("
      << threads << " threads over " << benchmark_parallel_name(parallel) << ")\n";
   for (GraspType type : types) {
-    os << "\n" << grasp_type_name(type) << " grasps: simulated success rate [mean predicted p], "
-       << perceived << " scenes\n";
+    os << "\n"
+       << grasp_type_name(type) << " grasps: simulated success rate [mean predicted p], " << perceived << " scenes\n";
     os << std::left << std::setw(static_cast<int>(name_w) + 2) << "object";
     for (BenchmarkPlanner p : planners) os << std::left << std::setw(col_w) << benchmark_planner_name(p);
     os << "\n";
     for (int o = 0; o <= all; ++o) {
-      os << std::left << std::setw(static_cast<int>(name_w) + 2) << (o == all ? std::string("all") : objects[static_cast<size_t>(o)]);
+      os << std::left << std::setw(static_cast<int>(name_w) + 2)
+         << (o == all ? std::string("all") : objects[static_cast<size_t>(o)]);
       for (BenchmarkPlanner p : planners) {
         const BenchmarkCell c = cell(o, p, type);
         char buf[64];
@@ -90,7 +91,8 @@ std::string BenchmarkResult::table_text() const {
         if (p == BenchmarkPlanner::kHeuristic) continue;
         const BenchmarkRatio r = success_ratio(p, BenchmarkPlanner::kHeuristic, type);
         char buf[96];
-        if (r.defined) std::snprintf(buf, sizeof buf, " %s %.2f (%.2f-%.2f)", benchmark_planner_name(p), r.ratio, r.lo, r.hi);
+        if (r.defined)
+          std::snprintf(buf, sizeof buf, " %s %.2f (%.2f-%.2f)", benchmark_planner_name(p), r.ratio, r.lo, r.hi);
         else std::snprintf(buf, sizeof buf, " %s - (the heuristic never held)", benchmark_planner_name(p));
         os << buf;
       }
@@ -102,8 +104,9 @@ std::string BenchmarkResult::table_text() const {
   os << std::left << std::setw(11) << "planner" << std::right << std::setw(7) << "trials" << std::setw(11)
      << "median ms" << std::setw(9) << "p95 ms" << std::setw(9) << "success" << std::setw(10) << "collision"
      << std::setw(7) << "failed" << std::setw(7) << "held" << std::setw(10) << "collided" << std::setw(11)
-     << "no_contact" << std::setw(8) << "slipped" << std::setw(16) << "held|plan free"
-     << std::setw(15) << "held at start" << std::setw(14) << "p raised" << "\n";
+     << "no_contact" << std::setw(8) << "slipped" << std::setw(16) << "held|plan free" << std::setw(15)
+     << "held at start" << std::setw(14) << "p raised"
+     << "\n";
   int outside = 0, planned = 0;  // planning must never return a θ outside its bounds
   for (BenchmarkPlanner p : planners) {
     const BenchmarkCell c = planner_cell(p);
@@ -123,8 +126,8 @@ std::string BenchmarkResult::table_text() const {
     os << std::left << std::setw(11) << benchmark_planner_name(p) << std::right << std::setw(7) << c.trials
        << std::setw(11) << med << std::setw(9) << p95 << std::setw(9) << c.status[0] << std::setw(10) << c.status[1]
        << std::setw(7) << c.status[2] << std::setw(7) << c.outcomes[0] << std::setw(10) << c.outcomes[1]
-       << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(16) << free_rate
-       << std::setw(15) << c.held_at_start << std::setw(14) << raised << "\n";
+       << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(16) << free_rate << std::setw(15)
+       << c.held_at_start << std::setw(14) << raised << "\n";
   }
   if (planned > 0) os << "optimised starts outside their bounds: " << outside << " of " << planned << "\n";
   double perception_s = 0.0, encoder_s = 0.0;
@@ -152,8 +155,8 @@ std::string BenchmarkResult::to_json() const {
      << ", \"parallel\": " << jstr(benchmark_parallel_name(parallel));
   double perception_s = 0.0, encoder_s = 0.0;
   scene_medians(&perception_s, &encoder_s);
-  os << ", \"scene_time_s\": {\"perception_median\": " << jnum(perception_s) << ", \"encoder_median\": "
-     << jnum(encoder_s) << "}, \"table\": {";
+  os << ", \"scene_time_s\": {\"perception_median\": " << jnum(perception_s)
+     << ", \"encoder_median\": " << jnum(encoder_s) << "}, \"table\": {";
   for (size_t ti = 0; ti < types.size(); ++ti) {
     os << (ti ? ", " : "") << jstr(grasp_type_name(types[ti])) << ": {";
     for (int o = 0; o <= all; ++o) {
@@ -180,8 +183,7 @@ std::string BenchmarkResult::to_json() const {
         if (r.defined)
           os << "{\"ratio\": " << jnum(r.ratio) << ", \"ci95\": [" << jnum(r.lo) << ", " << jnum(r.hi)
              << "], \"scenes\": " << r.scenes << ", \"resamples\": " << r.resamples << "}";
-        else
-          os << "null";
+        else os << "null";
       }
       os << "}";
     }
@@ -190,9 +192,9 @@ std::string BenchmarkResult::to_json() const {
   os << ", \"planners\": {";
   for (size_t pi = 0; pi < planners.size(); ++pi) {
     const BenchmarkTiming tm = timing(planners[pi]);
-    os << (pi ? ", " : "") << jstr(benchmark_planner_name(planners[pi])) << ": {\"time_s\": {\"median\": "
-       << jnum(tm.median) << ", \"p95\": " << jnum(tm.p95) << ", \"mean\": " << jnum(tm.mean)
-       << "}, \"all\": " << cell_json(planner_cell(planners[pi])) << "}";
+    os << (pi ? ", " : "") << jstr(benchmark_planner_name(planners[pi]))
+       << ": {\"time_s\": {\"median\": " << jnum(tm.median) << ", \"p95\": " << jnum(tm.p95)
+       << ", \"mean\": " << jnum(tm.mean) << "}, \"all\": " << cell_json(planner_cell(planners[pi])) << "}";
   }
   os << "}}";
   return os.str();
@@ -206,11 +208,11 @@ void BenchmarkResult::write_csv(const std::string& path) const {
   for (const auto& t : trials) {
     f << csv_field(objects[static_cast<size_t>(t.object)]) << ',' << t.scene << ',' << t.pose << ','
       << grasp_type_name(t.type) << ',' << benchmark_planner_name(t.planner) << ',' << jnum(t.predicted) << ','
-      << jnum(t.initial_predicted) << ',' << (t.simulated ? grasp_outcome_name(t.outcome) : "not_simulated")
-      << ',' << (t.held() && t.simulated ? 1 : 0) << ',' << csv_field(t.reason) << ',' << to_string(t.status)
-      << ',' << t.iterations << ',' << t.starts_run << ',' << t.colliding_starts << ',' << t.colliding_initial
-      << ',' << jnum(t.seconds) << ',' << (t.simulated ? grasp_outcome_name(t.initial_outcome) : "not_simulated")
-      << ',' << t.raised_starts << ',' << t.outside_bounds << '\n';
+      << jnum(t.initial_predicted) << ',' << (t.simulated ? grasp_outcome_name(t.outcome) : "not_simulated") << ','
+      << (t.held() && t.simulated ? 1 : 0) << ',' << csv_field(t.reason) << ',' << to_string(t.status) << ','
+      << t.iterations << ',' << t.starts_run << ',' << t.colliding_starts << ',' << t.colliding_initial << ','
+      << jnum(t.seconds) << ',' << (t.simulated ? grasp_outcome_name(t.initial_outcome) : "not_simulated") << ','
+      << t.raised_starts << ',' << t.outside_bounds << '\n';
   }
   VG_CHECK(f.good(), "benchmark: error writing " << path);
 }
@@ -236,8 +238,8 @@ void BenchmarkResult::write_starts_csv(const std::string& path) const {
         << grasp_type_name(t.type) << ',' << benchmark_planner_name(t.planner) << ',' << st.index << ','
         << jnum(st.initial_probability) << ',' << jnum(st.probability) << ','
         << (st.probability > st.initial_probability ? 1 : 0) << ',' << jnum(st.initial_prior_log_density) << ','
-        << jnum(st.prior_log_density) << ',' << jnum(st.initial_cost) << ',' << jnum(st.cost) << ','
-        << st.iterations << ',' << to_string(st.status) << ',' << (st.collision ? 1 : 0) << ','
+        << jnum(st.prior_log_density) << ',' << jnum(st.initial_cost) << ',' << jnum(st.cost) << ',' << st.iterations
+        << ',' << to_string(st.status) << ',' << (st.collision ? 1 : 0) << ','
         << (static_cast<int>(i) == t.chosen_start ? 1 : 0);
       put_vector(st.theta0);
       put_vector(st.theta);

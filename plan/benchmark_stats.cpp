@@ -95,7 +95,9 @@ BenchmarkRatio BenchmarkResult::success_ratio(BenchmarkPlanner planner, Benchmar
   r.lo = r.hi = r.ratio;
   if (!ratios.empty()) {
     std::sort(ratios.begin(), ratios.end());
-    auto at = [&](double q) { return ratios[static_cast<size_t>(std::floor(q * static_cast<double>(ratios.size() - 1)))]; };
+    auto at = [&](double q) {
+      return ratios[static_cast<size_t>(std::floor(q * static_cast<double>(ratios.size() - 1)))];
+    };
     r.lo = at(0.025);
     r.hi = at(0.975);
   }

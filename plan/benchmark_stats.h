@@ -17,36 +17,36 @@ namespace voxgrasp {
 
 // One planned and simulated grasp.
 struct BenchmarkTrial {
-  int object = 0;                 // index into BenchmarkResult::objects
-  int scene = 0;                  // global scene index (object · poses + pose)
-  int pose = 0;                   // pose of the object
+  int object = 0;  // index into BenchmarkResult::objects
+  int scene = 0;   // global scene index (object · poses + pose)
+  int pose = 0;    // pose of the object
   GraspType type = GraspType::kSide;
   BenchmarkPlanner planner = BenchmarkPlanner::kHeuristic;
-  double predicted = 0.0;         // the classifier's p(y=1 | θ, z) of the plan (heuristic: of its sample)
-  double initial_predicted = 0.0; // p of the chosen start (heuristic: same as predicted)
-  bool simulated = false;         // false only when the planner failed (no θ to simulate)
+  double predicted = 0.0;          // the classifier's p(y=1 | θ, z) of the plan (heuristic: of its sample)
+  double initial_predicted = 0.0;  // p of the chosen start (heuristic: same as predicted)
+  bool simulated = false;          // false only when the planner failed (no θ to simulate)
   GraspOutcome outcome = GraspOutcome::kNoContact;  // the simulator's verdict on the true mesh
-  std::string reason;             // SimulationResult::detail (or why nothing was simulated)
+  std::string reason;                               // SimulationResult::detail (or why nothing was simulated)
   // The simulator's verdict on the chosen start θ0 before optimisation (heuristic: the sample
   // itself): separates what the prior's samples give from what inference adds.
   GraspOutcome initial_outcome = GraspOutcome::kNoContact;
   PlanStatus status = PlanStatus::kFailed;  // heuristic: success / collision by the same perceived test
-  int iterations = 0;             // L-BFGS-B iterations of the chosen start (heuristic: 0)
-  int starts_run = 0;             // starts incl. replacements (heuristic: 1)
-  int colliding_starts = 0;       // starts whose optimised preshape collides with the perceived scene
-  int colliding_initial = 0;      // starts whose initial θ0 already collides
-  int raised_starts = 0;          // starts whose optimised θ has a higher classifier p than their θ0
-  int outside_bounds = 0;         // starts whose optimised θ lies outside the planning bounds
-  std::vector<PlanStart> starts;  // every start of the plan, in start order (heuristic: none)
-  int chosen_start = -1;          // index into starts of the one the plan kept (-1: none)
-  double seconds = 0.0;           // planning time (plan_grasp, or the heuristic sample); excludes
-                                  // perception and the encoder (once per scene, in BenchmarkScene)
+  int iterations = 0;                       // L-BFGS-B iterations of the chosen start (heuristic: 0)
+  int starts_run = 0;                       // starts incl. replacements (heuristic: 1)
+  int colliding_starts = 0;                 // starts whose optimised preshape collides with the perceived scene
+  int colliding_initial = 0;                // starts whose initial θ0 already collides
+  int raised_starts = 0;                    // starts whose optimised θ has a higher classifier p than their θ0
+  int outside_bounds = 0;                   // starts whose optimised θ lies outside the planning bounds
+  std::vector<PlanStart> starts;            // every start of the plan, in start order (heuristic: none)
+  int chosen_start = -1;                    // index into starts of the one the plan kept (-1: none)
+  double seconds = 0.0;                     // planning time (plan_grasp, or the heuristic sample); excludes
+                                            // perception and the encoder (once per scene, in BenchmarkScene)
   bool held() const { return outcome == GraspOutcome::kHeld; }
 };
 
 struct BenchmarkScene {
   int object = 0, pose = 0, index = 0;
-  bool perceived = false;         // false: perception failed, no trials
+  bool perceived = false;  // false: perception failed, no trials
   std::string skip_reason;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // perceived extent, metres
   double perception_seconds = 0.0, encoder_seconds = 0.0;
@@ -57,10 +57,10 @@ struct BenchmarkCell {
   int trials = 0;
   int held = 0;
   double predicted_sum = 0.0;
-  int status[3] = {0, 0, 0};      // by PlanStatus: success, collision, failed
-  int outcomes[4] = {0, 0, 0, 0}; // by GraspOutcome: held, collision, no_contact, slipped
-  int held_when_plan_free = 0;    // held among status success
-  int held_at_start = 0;          // simulated trials whose chosen start θ0 was held
+  int status[3] = {0, 0, 0};          // by PlanStatus: success, collision, failed
+  int outcomes[4] = {0, 0, 0, 0};     // by GraspOutcome: held, collision, no_contact, slipped
+  int held_when_plan_free = 0;        // held among status success
+  int held_at_start = 0;              // simulated trials whose chosen start θ0 was held
   int starts = 0, raised_starts = 0;  // all starts of the trials, and those whose p rose
   int outside_bounds = 0;             // starts whose optimised θ left the planning bounds
   double rate() const { return trials > 0 ? static_cast<double>(held) / trials : 0.0; }
@@ -74,11 +74,11 @@ struct BenchmarkCell {
 // with a 95% percentile interval from a paired bootstrap over scenes (each resample draws scenes
 // with replacement and keeps both planners' trials of a drawn scene together).
 struct BenchmarkRatio {
-  bool defined = false;   // false when the baseline never held (no ratio)
-  double ratio = 0.0;     // held(planner) / held(baseline) over all the scenes
+  bool defined = false;  // false when the baseline never held (no ratio)
+  double ratio = 0.0;    // held(planner) / held(baseline) over all the scenes
   double lo = 0.0, hi = 0.0;
-  int scenes = 0;         // scenes with a trial of both
-  int resamples = 0;      // bootstrap resamples with a defined ratio
+  int scenes = 0;     // scenes with a trial of both
+  int resamples = 0;  // bootstrap resamples with a defined ratio
 };
 
 struct BenchmarkTiming {
@@ -87,12 +87,12 @@ struct BenchmarkTiming {
 };
 
 struct BenchmarkResult {
-  std::vector<std::string> objects;   // names (mesh file stems)
+  std::vector<std::string> objects;  // names (mesh file stems)
   std::vector<BenchmarkPlanner> planners;
   std::vector<GraspType> types;
   std::vector<BenchmarkScene> scenes;
-  std::vector<BenchmarkTrial> trials; // in (scene, type, planner) order
-  double seconds = 0.0;               // wall time of the whole run
+  std::vector<BenchmarkTrial> trials;  // in (scene, type, planner) order
+  double seconds = 0.0;                // wall time of the whole run
   int threads = 1;
   BenchmarkParallel parallel = BenchmarkParallel::kTrials;
 

@@ -25,8 +25,7 @@ bool GraspBounds::contains(const Eigen::VectorXd& theta, double tol) const {
 }
 
 Eigen::VectorXd GraspBounds::clamp(const Eigen::VectorXd& theta) const {
-  VG_CHECK(theta.size() == lower.size(),
-           "bounds: theta has " << theta.size() << " values, expected " << lower.size());
+  VG_CHECK(theta.size() == lower.size(), "bounds: theta has " << theta.size() << " values, expected " << lower.size());
   return theta.cwiseMax(lower).cwiseMin(upper);
 }
 
@@ -38,8 +37,7 @@ std::string GraspBounds::str() const {
   return os.str();
 }
 
-GraspBounds planning_bounds(const HandModel& hand, const Eigen::Vector3d& size,
-                            const BoundsOptions& options) {
+GraspBounds planning_bounds(const HandModel& hand, const Eigen::Vector3d& size, const BoundsOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   VG_CHECK(size.minCoeff() > 0.0 && size.allFinite(),
@@ -82,8 +80,7 @@ GraspBounds box_around(const Eigen::VectorXd& center, double position_delta, dou
 }
 
 GraspBounds intersect(const GraspBounds& a, const GraspBounds& b) {
-  VG_CHECK(a.dims() == b.dims(), "bounds: intersecting boxes of " << a.dims() << " and " << b.dims()
-                                                                  << " dims");
+  VG_CHECK(a.dims() == b.dims(), "bounds: intersecting boxes of " << a.dims() << " and " << b.dims() << " dims");
   GraspBounds r;
   r.lower = a.lower.cwiseMax(b.lower);
   r.upper = a.upper.cwiseMin(b.upper);

@@ -40,8 +40,7 @@ struct GraspBounds {
 
 // The planning box for an object of extent `size` (metres, object frame). Throws for a
 // non-positive size entry or invalid options.
-GraspBounds planning_bounds(const HandModel& hand, const Eigen::Vector3d& size,
-                            const BoundsOptions& options = {});
+GraspBounds planning_bounds(const HandModel& hand, const Eigen::Vector3d& size, const BoundsOptions& options = {});
 // center ± position_delta on θ[0..2] (metres), ± angle_delta on every other entry (radians).
 GraspBounds box_around(const Eigen::VectorXd& center, double position_delta, double angle_delta);
 // Entrywise intersection; an empty intersection on an entry collapses to the point of `a` nearest

@@ -25,8 +25,7 @@ constexpr double kBigStep = 1e10;
 
 bool all_finite(const Eigen::VectorXd& v) { return v.allFinite(); }
 
-Eigen::VectorXd clamp_to_box(const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
-                             const Eigen::VectorXd& upper) {
+Eigen::VectorXd clamp_to_box(const Eigen::VectorXd& x, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   return x.cwiseMax(lower).cwiseMin(upper);
 }
 }  // namespace
@@ -69,9 +68,8 @@ LbfgsbSummary::operator bool() const {
 
 std::string LbfgsbSummary::str() const {
   std::ostringstream os;
-  os << "L-BFGS-B " << to_string(status) << " after " << iterations << " iterations, "
-     << evaluations << " evaluations: cost " << initial_cost << " -> " << final_cost
-     << ", |pg|inf " << projected_gradient_norm;
+  os << "L-BFGS-B " << to_string(status) << " after " << iterations << " iterations, " << evaluations
+     << " evaluations: cost " << initial_cost << " -> " << final_cost << ", |pg|inf " << projected_gradient_norm;
   if (skipped_updates > 0) os << ", " << skipped_updates << " skipped updates";
   if (memory_resets > 0) os << ", " << memory_resets << " memory resets";
   if (!message.empty()) os << " (" << message << ")";
@@ -80,13 +78,13 @@ std::string LbfgsbSummary::str() const {
 
 namespace lbfgsb {
 
-double projected_gradient_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
-                               const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+double projected_gradient_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
+                               const Eigen::VectorXd& upper) {
   double norm = 0.0;
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     double gi = g[i];
     if (gi < 0.0) gi = std::max(x[i] - upper[i], gi);  // room to move up is u - x
-    else gi = std::min(x[i] - lower[i], gi);            // room to move down is x - l
+    else gi = std::min(x[i] - lower[i], gi);           // room to move down is x - l
     norm = std::max(norm, std::abs(gi));
   }
   return norm;
@@ -97,8 +95,7 @@ double projected_gradient_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& 
 // =============================================================================================
 
 CompactBfgs::CompactBfgs(int n, int memory) : n_(n), memory_(memory) {
-  VG_CHECK(n >= 1 && memory >= 1,
-           "CompactBfgs: n = " << n << ", memory = " << memory << ", expected both >= 1");
+  VG_CHECK(n >= 1 && memory >= 1, "CompactBfgs: n = " << n << ", memory = " << memory << ", expected both >= 1");
   reset();
 }
 
@@ -112,8 +109,8 @@ void CompactBfgs::reset() {
 }
 
 bool CompactBfgs::add(const Eigen::VectorXd& s, const Eigen::VectorXd& y) {
-  VG_CHECK(s.size() == n_ && y.size() == n_, "CompactBfgs::add: s has " << s.size() << ", y has "
-                                                 << y.size() << " values, expected " << n_);
+  VG_CHECK(s.size() == n_ && y.size() == n_,
+           "CompactBfgs::add: s has " << s.size() << ", y has " << y.size() << " values, expected " << n_);
   const double sy = s.dot(y);
   const double yy = y.squaredNorm();
   if (!(sy > kEps * yy) || !std::isfinite(sy) || !std::isfinite(yy)) return false;
@@ -189,13 +186,12 @@ Eigen::MatrixXd CompactBfgs::dense() const {
 // Generalised Cauchy point (Byrd et al. 1995, section 4, algorithm CP)
 // =============================================================================================
 
-CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
-                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                         const CompactBfgs& B) {
+CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
+                         const Eigen::VectorXd& upper, const CompactBfgs& B) {
   const Eigen::Index n = x.size();
   VG_CHECK(g.size() == n && lower.size() == n && upper.size() == n && B.n() == n,
-           "cauchy_point: x has " << n << " values, g " << g.size() << ", lower " << lower.size()
-                                  << ", upper " << upper.size() << ", B is " << B.n());
+           "cauchy_point: x has " << n << " values, g " << g.size() << ", lower " << lower.size() << ", upper "
+                                  << upper.size() << ", B is " << B.n());
   const Eigen::MatrixXd& W = B.W();
   const Eigen::MatrixXd& M = B.M();
   const double theta = B.theta();
@@ -219,9 +215,8 @@ CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
       if (std::isfinite(t)) order.push_back(i);
     }
   }
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-    return tb[static_cast<size_t>(a)] < tb[static_cast<size_t>(b)];
-  });
+  std::sort(order.begin(), order.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return tb[static_cast<size_t>(a)] < tb[static_cast<size_t>(b)]; });
 
   Eigen::VectorXd p = W.transpose() * d;  // Wᵀd
   double f1 = -d.squaredNorm();           // f' = gᵀd
@@ -266,8 +261,7 @@ CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
   }
   out.xcp = clamp_to_box(out.xcp, lower, upper);
   out.free = Eigen::VectorXi::Zero(n);
-  for (Eigen::Index i = 0; i < n; ++i)
-    out.free[i] = (out.xcp[i] > lower[i] && out.xcp[i] < upper[i]) ? 1 : 0;
+  for (Eigen::Index i = 0; i < n; ++i) out.free[i] = (out.xcp[i] > lower[i] && out.xcp[i] < upper[i]) ? 1 : 0;
   return out;
 }
 
@@ -275,9 +269,8 @@ CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
 // Subspace minimisation (section 5.1, direct primal method; projection as in L-BFGS-B 3.0)
 // =============================================================================================
 
-Eigen::VectorXd subspace_minimization(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
-                                      const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                      const CauchyPoint& gcp, const CompactBfgs& B) {
+Eigen::VectorXd subspace_minimization(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
+                                      const Eigen::VectorXd& upper, const CauchyPoint& gcp, const CompactBfgs& B) {
   const Eigen::Index n = x.size();
   std::vector<Eigen::Index> F;
   for (Eigen::Index i = 0; i < n; ++i)
@@ -323,8 +316,7 @@ Eigen::VectorXd subspace_minimization(const Eigen::VectorXd& x, const Eigen::Vec
   for (Eigen::Index j = 0; j < nf; ++j) {
     const Eigen::Index i = F[static_cast<size_t>(j)];
     if (du[j] < 0.0 && std::isfinite(lower[i])) alpha = std::min(alpha, (lower[i] - gcp.xcp[i]) / du[j]);
-    else if (du[j] > 0.0 && std::isfinite(upper[i]))
-      alpha = std::min(alpha, (upper[i] - gcp.xcp[i]) / du[j]);
+    else if (du[j] > 0.0 && std::isfinite(upper[i])) alpha = std::min(alpha, (upper[i] - gcp.xcp[i]) / du[j]);
   }
   alpha = std::max(alpha, 0.0);
   xbar = gcp.xcp;
@@ -343,8 +335,8 @@ namespace {
 
 // One safeguarded step: updates the interval [stx, sty] that holds a step satisfying the
 // conditions and computes the next trial step stp within [stpmin, stpmax].
-void dcstep(double& stx, double& fx, double& dx, double& sty, double& fy, double& dy, double& stp,
-            double fp, double dp, bool& brackt, double stpmin, double stpmax) {
+void dcstep(double& stx, double& fx, double& dx, double& sty, double& fy, double& dy, double& stp, double fp, double dp,
+            bool& brackt, double stpmin, double stpmax) {
   const double sgnd = dp * (dx / std::abs(dx));
   double stpf;
   auto cubic_gamma = [](double theta, double a, double b, double s) {
@@ -433,9 +425,8 @@ void dcstep(double& stx, double& fx, double& dx, double& sty, double& fy, double
 
 }  // namespace
 
-LineSearchResult more_thuente(const std::function<double(double, double*)>& phi, double phi0,
-                              double dphi0, double alpha0, double alpha_max, double c1, double c2,
-                              int max_evaluations, double xtol) {
+LineSearchResult more_thuente(const std::function<double(double, double*)>& phi, double phi0, double dphi0,
+                              double alpha0, double alpha_max, double c1, double c2, int max_evaluations, double xtol) {
   constexpr double kXtrapLower = 1.1, kXtrapUpper = 4.0;
   LineSearchResult res;
   if (!(dphi0 < 0.0)) {
@@ -443,8 +434,8 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
     return res;
   }
   if (!(alpha_max > 0.0) || !(alpha0 > 0.0)) {
-    res.message = "no room to move (alpha0 = " + std::to_string(alpha0) +
-                  ", alpha_max = " + std::to_string(alpha_max) + ")";
+    res.message =
+        "no room to move (alpha0 = " + std::to_string(alpha0) + ", alpha_max = " + std::to_string(alpha_max) + ")";
     return res;
   }
   double stpmax = alpha_max;
@@ -525,8 +516,7 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
       stmax = stp + kXtrapUpper * (stp - stx);
     }
     stp = std::clamp(stp, stpmin, stpmax);
-    if ((brackt && (stp <= stmin || stp >= stmax)) || (brackt && stmax - stmin <= xtol * stmax))
-      stp = stx;
+    if ((brackt && (stp <= stmin || stp >= stmax)) || (brackt && stmax - stmin <= xtol * stmax)) stp = stx;
   }
 }
 
@@ -540,9 +530,8 @@ namespace {
 
 // Throws voxgrasp::Error unless the options are valid, x is given and NaN-free, and the bounds
 // have x's size with lower <= upper, lower < +inf and upper > -inf for every variable.
-void check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lower,
-                           const Eigen::VectorXd& upper, const Eigen::VectorXd* x_inout,
-                           const LbfgsbOptions& options) {
+void check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                           const Eigen::VectorXd* x_inout, const LbfgsbOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), "lbfgsb_minimize: invalid options: " << why);
   VG_CHECK(x_inout != nullptr, "lbfgsb_minimize: x is null");
@@ -550,14 +539,13 @@ void check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lowe
   const Eigen::Index n = x_inout->size();
   VG_CHECK(n >= 1, "lbfgsb_minimize: x has 0 values");
   VG_CHECK(lower.size() == n && upper.size() == n,
-           "lbfgsb_minimize: x has " << n << " values, lower " << lower.size() << ", upper "
-                                     << upper.size());
+           "lbfgsb_minimize: x has " << n << " values, lower " << lower.size() << ", upper " << upper.size());
   for (Eigen::Index i = 0; i < n; ++i) {
-    VG_CHECK(!std::isnan(lower[i]) && !std::isnan(upper[i]) && lower[i] <= upper[i] &&
-                 lower[i] < kInf && upper[i] > -kInf,
-             "lbfgsb_minimize: bounds of variable " << i << " are [" << lower[i] << ", "
-                                                    << upper[i] << "], expected lower <= upper, "
-                                                    << "lower < +inf, upper > -inf");
+    VG_CHECK(
+        !std::isnan(lower[i]) && !std::isnan(upper[i]) && lower[i] <= upper[i] && lower[i] < kInf && upper[i] > -kInf,
+        "lbfgsb_minimize: bounds of variable " << i << " are [" << lower[i] << ", " << upper[i]
+                                               << "], expected lower <= upper, "
+                                               << "lower < +inf, upper > -inf");
     VG_CHECK(!std::isnan((*x_inout)[i]), "lbfgsb_minimize: x[" << i << "] is NaN");
   }
 }
@@ -576,8 +564,7 @@ double step_to_box(const Eigen::VectorXd& x, const Eigen::VectorXd& d, const Eig
   double alpha_max = kInf;
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     if (d[i] > 0.0 && std::isfinite(upper[i])) alpha_max = std::min(alpha_max, (upper[i] - x[i]) / d[i]);
-    else if (d[i] < 0.0 && std::isfinite(lower[i]))
-      alpha_max = std::min(alpha_max, (lower[i] - x[i]) / d[i]);
+    else if (d[i] < 0.0 && std::isfinite(lower[i])) alpha_max = std::min(alpha_max, (lower[i] - x[i]) / d[i]);
   }
   return alpha_max;
 }
@@ -588,7 +575,12 @@ class Minimizer {
  public:
   Minimizer(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
             Eigen::VectorXd* x_inout, const LbfgsbOptions& options)
-      : f_(f), lower_(lower), upper_(upper), x_inout_(x_inout), options_(options), n_(x_inout->size()),
+      : f_(f),
+        lower_(lower),
+        upper_(upper),
+        x_inout_(x_inout),
+        options_(options),
+        n_(x_inout->size()),
         B_(static_cast<int>(n_), options.memory) {}
 
   // Iterates from *x_inout (clamped into the box) until a stopping test; leaves the last
@@ -637,8 +629,7 @@ class Minimizer {
       if (pg <= options_.pgtol) return finish(LbfgsbStatus::kConverged, relation("|pg|inf", pg, "<=", options_.pgtol));
       const double reduction = (f_old - fx_) / std::max({std::abs(f_old), std::abs(fx_), 1.0});
       if (reduction <= options_.ftol)
-        return finish(LbfgsbStatus::kFunctionTolerance,
-                      relation("relative reduction", reduction, "<=", options_.ftol));
+        return finish(LbfgsbStatus::kFunctionTolerance, relation("relative reduction", reduction, "<=", options_.ftol));
     }
   }
 
@@ -648,8 +639,8 @@ class Minimizer {
     grad->setZero(n_);
     const double value = f_(at, grad);
     ++sum_.evaluations;
-    VG_CHECK(grad->size() == n_, "lbfgsb_minimize: objective wrote a gradient of "
-                                     << grad->size() << " values, expected " << n_);
+    VG_CHECK(grad->size() == n_,
+             "lbfgsb_minimize: objective wrote a gradient of " << grad->size() << " values, expected " << n_);
     return value;
   }
 
@@ -658,8 +649,7 @@ class Minimizer {
     sum_.status = LbfgsbStatus::kInvalidInput;
     sum_.projected_gradient_norm = kInf;
     std::ostringstream os;
-    os << "non-finite " << (std::isfinite(fx_) ? "gradient" : "cost") << " at the start (cost "
-       << fx_ << ")";
+    os << "non-finite " << (std::isfinite(fx_) ? "gradient" : "cost") << " at the start (cost " << fx_ << ")";
     sum_.message = os.str();
     return sum_;
   }
@@ -698,12 +688,10 @@ class Minimizer {
     alpha_max = std::min(alpha_max, kBigStep);
     if (B_.pairs() == 0 && constrained_) alpha_max = std::min(alpha_max, 1.0);
     const double dnorm = d.norm();
-    const double alpha0 = (B_.pairs() == 0 && !boxed_) ? std::min(1.0 / dnorm, alpha_max)
-                                                       : std::min(1.0, alpha_max);
+    const double alpha0 = (B_.pairs() == 0 && !boxed_) ? std::min(1.0 / dnorm, alpha_max) : std::min(1.0, alpha_max);
 
     lbfgsb::LineSearchResult ls;
-    const int budget = std::min(options_.max_line_search_evaluations,
-                                options_.max_evaluations - sum_.evaluations);
+    const int budget = std::min(options_.max_line_search_evaluations, options_.max_evaluations - sum_.evaluations);
     if (gd < 0.0 && dnorm > 0.0) {
       auto phi = [&](double alpha, double* dphi) {
         xt_ = clamp_to_box(x_ + alpha * d, lower_, upper_);
@@ -716,8 +704,7 @@ class Minimizer {
         }
         return value;
       };
-      ls = lbfgsb::more_thuente(phi, fx_, gd, alpha0, alpha_max, options_.wolfe_c1, options_.wolfe_c2,
-                                budget);
+      ls = lbfgsb::more_thuente(phi, fx_, gd, alpha0, alpha_max, options_.wolfe_c1, options_.wolfe_c2, budget);
     } else {
       ls.message = "search direction is not a descent direction";
     }
@@ -747,8 +734,8 @@ class Minimizer {
   LbfgsbSummary steepest_descent_failed(const lbfgsb::LineSearchResult& ls) {
     if (failed_model_decrease_ <= 10.0 * kEps * std::max(std::abs(fx_), 1.0)) {
       std::ostringstream os;
-      os << "predicted decrease " << failed_model_decrease_ << " is below the rounding error of f ("
-         << ls.message << ")";
+      os << "predicted decrease " << failed_model_decrease_ << " is below the rounding error of f (" << ls.message
+         << ")";
       return finish(LbfgsbStatus::kFunctionTolerance, os.str());
     }
     return finish(LbfgsbStatus::kLineSearchFailed, ls.message);
@@ -787,9 +774,8 @@ class Minimizer {
 
 }  // namespace
 
-LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower,
-                              const Eigen::VectorXd& upper, Eigen::VectorXd* x_inout,
-                              const LbfgsbOptions& options) {
+LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                              Eigen::VectorXd* x_inout, const LbfgsbOptions& options) {
   check_minimize_inputs(f, lower, upper, x_inout, options);
   return Minimizer(f, lower, upper, x_inout, options).run();
 }

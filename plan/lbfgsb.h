@@ -31,8 +31,8 @@ struct LbfgsbOptions {
   // Stop when (f_k - f_{k+1}) / max(|f_k|, |f_{k+1}|, 1) <= ftol (the Fortran code's factr·eps;
   // ftol = 1e-12 is factr ≈ 4.5e3). Set 0 to rely on pgtol only.
   double ftol = 1e-12;
-  double wolfe_c1 = 1e-4;     // sufficient decrease, 0 < c1 < c2 < 1
-  double wolfe_c2 = 0.9;      // curvature (strong Wolfe: |φ'(α)| <= c2·|φ'(0)|)
+  double wolfe_c1 = 1e-4;                // sufficient decrease, 0 < c1 < c2 < 1
+  double wolfe_c2 = 0.9;                 // curvature (strong Wolfe: |φ'(α)| <= c2·|φ'(0)|)
   int max_line_search_evaluations = 20;  // per line search, before it counts as failed
 
   bool IsValid(std::string* why) const;
@@ -45,22 +45,22 @@ enum class LbfgsbStatus {
                        // minimised to its own precision)
   kMaxIterations,
   kMaxEvaluations,
-  kLineSearchFailed,   // no acceptable step, even along steepest descent with fresh memory
-  kInvalidInput,       // non-finite cost or gradient at the starting point
+  kLineSearchFailed,  // no acceptable step, even along steepest descent with fresh memory
+  kInvalidInput,      // non-finite cost or gradient at the starting point
 };
 
 const char* to_string(LbfgsbStatus status);
 
 struct LbfgsbSummary {
   LbfgsbStatus status = LbfgsbStatus::kInvalidInput;
-  int iterations = 0;                 // accepted steps
-  int evaluations = 0;                // objective calls, initial point included
-  double initial_cost = 0.0;          // at the (projected) start
-  double final_cost = 0.0;            // at the returned x
+  int iterations = 0;                    // accepted steps
+  int evaluations = 0;                   // objective calls, initial point included
+  double initial_cost = 0.0;             // at the (projected) start
+  double final_cost = 0.0;               // at the returned x
   double projected_gradient_norm = 0.0;  // ‖x - P(x - g)‖∞ at the returned x
-  int skipped_updates = 0;            // BFGS pairs rejected by the curvature test
-  int memory_resets = 0;              // line-search failures that restarted from steepest descent
-  std::string message;                // one line on why it stopped
+  int skipped_updates = 0;               // BFGS pairs rejected by the curvature test
+  int memory_resets = 0;                 // line-search failures that restarted from steepest descent
+  std::string message;                   // one line on why it stopped
 
   // True for kConverged and kFunctionTolerance: x is a (numerically) stationary point.
   explicit operator bool() const;
@@ -75,9 +75,8 @@ using LbfgsbObjective = std::function<double(const Eigen::VectorXd& x, Eigen::Ve
 // (projected into the box first) and receives the best point found. Throws voxgrasp::Error on
 // structural errors (null x, size mismatch, NaN or inverted bounds, invalid options, gradient of
 // the wrong size); a non-finite cost or gradient at the start returns kInvalidInput.
-LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower,
-                              const Eigen::VectorXd& upper, Eigen::VectorXd* x,
-                              const LbfgsbOptions& options = {});
+LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                              Eigen::VectorXd* x, const LbfgsbOptions& options = {});
 
 // ---- Building blocks, public so that tests can check each against a brute-force reference. ----
 namespace lbfgsb {
@@ -98,11 +97,11 @@ class CompactBfgs {
   int n() const { return n_; }
   int pairs() const { return static_cast<int>(S_.cols()); }
   double theta() const { return theta_; }
-  const Eigen::MatrixXd& W() const { return W_; }  // n × 2k
-  const Eigen::MatrixXd& M() const { return M_; }  // 2k × 2k
-  const Eigen::MatrixXd& K() const { return K_; }  // M⁻¹
+  const Eigen::MatrixXd& W() const { return W_; }         // n × 2k
+  const Eigen::MatrixXd& M() const { return M_; }         // 2k × 2k
+  const Eigen::MatrixXd& K() const { return K_; }         // M⁻¹
   Eigen::VectorXd times(const Eigen::VectorXd& v) const;  // B·v
-  Eigen::MatrixXd dense() const;                           // B as an n × n matrix (tests)
+  Eigen::MatrixXd dense() const;                          // B as an n × n matrix (tests)
 
  private:
   bool rebuild();
@@ -116,41 +115,39 @@ class CompactBfgs {
 // The generalised Cauchy point: the first local minimiser of the model
 // m(z) = gᵀ(z − x) + ½ (z − x)ᵀ B (z − x) along x(t) = P(x − t g).
 struct CauchyPoint {
-  Eigen::VectorXd xcp;     // the GCP (inside the box)
-  Eigen::VectorXd c;       // Wᵀ(xcp − x), 2k
-  Eigen::VectorXi free;    // 1 where lower < xcp < upper (the subspace variables), else 0
-  double t = 0.0;          // path parameter of the GCP
+  Eigen::VectorXd xcp;   // the GCP (inside the box)
+  Eigen::VectorXd c;     // Wᵀ(xcp − x), 2k
+  Eigen::VectorXi free;  // 1 where lower < xcp < upper (the subspace variables), else 0
+  double t = 0.0;        // path parameter of the GCP
   int breakpoints_passed = 0;
 };
-CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
-                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                         const CompactBfgs& B);
+CauchyPoint cauchy_point(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
+                         const Eigen::VectorXd& upper, const CompactBfgs& B);
 
 // Subspace minimisation (direct primal method): minimises the model over the free variables of
 // the GCP, then projects into the box; when the projected point is not a descent direction from x,
 // backtracks along the unconstrained step instead. Returns x̄, inside the box.
-Eigen::VectorXd subspace_minimization(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
-                                      const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                      const CauchyPoint& gcp, const CompactBfgs& B);
+Eigen::VectorXd subspace_minimization(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
+                                      const Eigen::VectorXd& upper, const CauchyPoint& gcp, const CompactBfgs& B);
 
 // Moré–Thuente line search (MINPACK-2 dcsrch/dcstep) on φ(α) for α in [0, alpha_max]:
 // finds α with φ(α) <= φ(0) + c1·α·φ'(0) and |φ'(α)| <= c2·|φ'(0)|. phi(α, &dphi) returns φ(α)
 // and writes φ'(α); a non-finite φ(α) makes the search retreat towards the best step so far.
 struct LineSearchResult {
-  bool ok = false;         // strong Wolfe satisfied, or stopped at alpha_max with decrease
+  bool ok = false;  // strong Wolfe satisfied, or stopped at alpha_max with decrease
   double alpha = 0.0;
   double phi = 0.0;
   double dphi = 0.0;
   int evaluations = 0;
   std::string message;
 };
-LineSearchResult more_thuente(const std::function<double(double, double*)>& phi, double phi0,
-                              double dphi0, double alpha0, double alpha_max, double c1, double c2,
-                              int max_evaluations, double xtol = 0.1);
+LineSearchResult more_thuente(const std::function<double(double, double*)>& phi, double phi0, double dphi0,
+                              double alpha0, double alpha_max, double c1, double c2, int max_evaluations,
+                              double xtol = 0.1);
 
 // ‖x − P(x − g)‖∞.
-double projected_gradient_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& g,
-                               const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+double projected_gradient_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
+                               const Eigen::VectorXd& upper);
 
 }  // namespace lbfgsb
 }  // namespace voxgrasp

@@ -52,10 +52,8 @@ template <typename T>
 void PlanningObjective<T>::set_object(const Tensor<T>& features, const Tensor<T>& size) {
   const auto& cfg = net_->config();
   VG_CHECK(features.ndim() == 2 && features.dim(0) == 1 && features.dim(1) == cfg.encoder.latent,
-           "objective: features " << features.shape() << ", expected [1," << cfg.encoder.latent
-                                  << "]");
-  VG_CHECK(size.size() == cfg.size_dim,
-           "objective: size has " << size.size() << " values, expected " << cfg.size_dim);
+           "objective: features " << features.shape() << ", expected [1," << cfg.encoder.latent << "]");
+  VG_CHECK(size.size() == cfg.size_dim, "objective: size has " << size.size() << " values, expected " << cfg.size_dim);
   Tensor<T> sz = size;
   sz.reshape(Shape{1, size.size()});
   Tape<T> tape;
@@ -79,8 +77,7 @@ void PlanningObjective<T>::set_object(const Tensor<T>& features, const Tensor<T>
   evaluations_ -= 2;
   const double tol = std::is_same<T, float>::value ? 1e-3 : 1e-8;
   fused_ok_ = std::abs(c_tape - c_fused) <= tol * (1.0 + std::abs(c_tape)) &&
-              (g_tape - g_fused).lpNorm<Eigen::Infinity>() <=
-                  tol * (1.0 + g_tape.lpNorm<Eigen::Infinity>());
+              (g_tape - g_fused).lpNorm<Eigen::Infinity>() <= tol * (1.0 + g_tape.lpNorm<Eigen::Infinity>());
 }
 
 namespace {
@@ -127,12 +124,10 @@ bool PlanningObjective<T>::build_fused() {
         const Tensor<T>& w = lin->weight().value;
         f.w.resize(lin->out_features(), lin->in_features());
         for (Index r = 0; r < lin->out_features(); ++r)
-          for (Index c = 0; c < lin->in_features(); ++c)
-            f.w(r, c) = static_cast<double>(w[r * lin->in_features() + c]);
+          for (Index c = 0; c < lin->in_features(); ++c) f.w(r, c) = static_cast<double>(w[r * lin->in_features() + c]);
         f.b = Eigen::VectorXd::Zero(lin->out_features());
         if (lin->bias())
-          for (Index r = 0; r < lin->out_features(); ++r)
-            f.b[r] = static_cast<double>(lin->bias()->value[r]);
+          for (Index r = 0; r < lin->out_features(); ++r) f.b[r] = static_cast<double>(lin->bias()->value[r]);
         if (input && fused_.size() == before) {
           // W·((x − m) / s) + b = (W·diag(1/s))·x + (b − W·(m / s)).
           if (input->mean().size() != lin->in_features()) return false;
@@ -151,11 +146,10 @@ bool PlanningObjective<T>::build_fused() {
         FusedLayer& f = fused_.back();
         const double eps = 1e-5;  // BatchNorm's default (make_norm); verified by the probe
         for (Index r = 0; r < f.w.rows(); ++r) {
-          const double sc = static_cast<double>(params[0]->value[r]) /
-                            std::sqrt(static_cast<double>(bufs[1]->value[r]) + eps);
+          const double sc =
+              static_cast<double>(params[0]->value[r]) / std::sqrt(static_cast<double>(bufs[1]->value[r]) + eps);
           f.w.row(r) *= sc;
-          f.b[r] = sc * (f.b[r] - static_cast<double>(bufs[0]->value[r])) +
-                   static_cast<double>(params[1]->value[r]);
+          f.b[r] = sc * (f.b[r] - static_cast<double>(bufs[0]->value[r])) + static_cast<double>(params[1]->value[r]);
         }
       } else if (auto* act = dynamic_cast<Activation<T>*>(m)) {
         if (fused_.size() == before) return false;
@@ -224,7 +218,7 @@ Var<T> PlanningObjective<T>::logit(const Var<T>& theta) {
 
 template <typename T>
 Var<T> PlanningObjective<T>::cost(const Var<T>& theta) {
-  Var<T> nll = sum(softplus(neg(logit(theta))));        // −log σ(logit)
+  Var<T> nll = sum(softplus(neg(logit(theta))));  // −log σ(logit)
   if (options_.prior_weight == 0.0) return nll;
   Var<T> lp = sum(prior_->log_density(theta));
   return nll - lp * options_.prior_weight;
@@ -232,16 +226,14 @@ Var<T> PlanningObjective<T>::cost(const Var<T>& theta) {
 
 template <typename T>
 void PlanningObjective<T>::load_theta(const Eigen::VectorXd& theta) {
-  VG_CHECK(theta.size() == dims_, "objective: theta has " << theta.size() << " values, expected "
-                                                          << dims_);
+  VG_CHECK(theta.size() == dims_, "objective: theta has " << theta.size() << " values, expected " << dims_);
   for (int i = 0; i < dims_; ++i) theta_[i] = static_cast<T>(theta[i]);
 }
 
 template <typename T>
 double PlanningObjective<T>::evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
   if (!fused_ok_) return evaluate_on_tape(theta, grad);
-  VG_CHECK(theta.size() == dims_, "objective: theta has " << theta.size() << " values, expected "
-                                                          << dims_);
+  VG_CHECK(theta.size() == dims_, "objective: theta has " << theta.size() << " values, expected " << dims_);
   ++evaluations_;
   const double l = fused_logit(theta, grad ? &dlogit_ : nullptr);
   // softplus(−l) = −log σ(l); d/dl = −σ(−l).

@@ -46,8 +46,7 @@ class PlanningObjective {
  public:
   // `net` and `prior` must outlive the objective; the prior's set_object() is the caller's job
   // (it is shared between objectives).
-  PlanningObjective(GraspSuccessNet<T>& net, const GraspPrior<T>& prior,
-                    const ObjectiveOptions& options = {});
+  PlanningObjective(GraspSuccessNet<T>& net, const GraspPrior<T>& prior, const ObjectiveOptions& options = {});
 
   // features [1, latent] (encoder output), size [3] or [1, 3] (object extent, metres).
   void set_object(const Tensor<T>& features, const Tensor<T>& size);

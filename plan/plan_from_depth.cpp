@@ -23,31 +23,28 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-PlanModels load_plan_models(const std::string& dir, PriorKind prior,
-                            std::shared_ptr<const HandModel> hand,
-                            const HeuristicPlannerOptions& heuristic,
-                            const UniformPriorOptions& uniform) {
+PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
+                            const HeuristicPlannerOptions& heuristic, const UniformPriorOptions& uniform) {
   VG_CHECK(std::filesystem::is_directory(dir), "models: folder " << dir << " does not exist");
   PlanModels m;
   const std::string cls = need_file(dir, "classifier.h5", "the grasp success classifier");
   CheckpointInfo info = read_checkpoint_info(cls);
-  m.classifier =
-      std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
+  m.classifier = std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
   load_checkpoint(cls, GraspSuccessNet<float>::kKind, *m.classifier);
   m.classifier->eval();
   m.classifier->set_requires_grad(false);
   VG_CHECK(m.classifier->config().theta_dim == hand->grasp_dims(),
-           "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '"
-                      << hand->name() << "' has " << hand->grasp_dims());
+           "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '" << hand->name()
+                      << "' has " << hand->grasp_dims());
   switch (prior) {
     case PriorKind::kMdn: {
       const std::string p = need_file(dir, "mdn.h5", "needed for --prior mdn");
       CheckpointInfo mi = read_checkpoint_info(p);
       m.mdn = std::make_unique<Mdn<float>>(mdn_config_from_checkpoint_yaml(mi.config_yaml));
       load_checkpoint(p, Mdn<float>::kKind, *m.mdn);
-      VG_CHECK(m.mdn->config().theta_dim == hand->grasp_dims(),
-               "models: " << p << " is over " << m.mdn->config().theta_dim << "-D grasps, expected "
-                          << hand->grasp_dims());
+      VG_CHECK(
+          m.mdn->config().theta_dim == hand->grasp_dims(),
+          "models: " << p << " is over " << m.mdn->config().theta_dim << "-D grasps, expected " << hand->grasp_dims());
       m.prior = std::make_unique<MdnPrior<float>>(*m.mdn, hand->palm().normal);
       break;
     }
@@ -59,9 +56,7 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior,
       m.prior = std::make_unique<GmmPrior<float>>(std::move(gmm));
       break;
     }
-    case PriorKind::kUniform:
-      m.prior = std::make_unique<UniformPrior<float>>(hand, heuristic, uniform);
-      break;
+    case PriorKind::kUniform: m.prior = std::make_unique<UniformPrior<float>>(hand, heuristic, uniform); break;
   }
   return m;
 }
@@ -71,8 +66,8 @@ EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid&
                             const std::string& who) {
   const auto t0 = std::chrono::steady_clock::now();
   const int g = classifier.config().encoder.grid;
-  VG_CHECK(g == VoxelGrid::kSize, who << ": the classifier's encoder takes " << g << "³ grids, perception makes "
-                                      << VoxelGrid::kSize << "³");
+  VG_CHECK(g == VoxelGrid::kSize,
+           who << ": the classifier's encoder takes " << g << "³ grids, perception makes " << VoxelGrid::kSize << "³");
   TensorF vox(Shape{1, 1, g, g, g});
   for (int i = 0; i < VoxelGrid::kCells; ++i) vox[i] = static_cast<float>(voxels.cells[static_cast<size_t>(i)]);
   TensorF features;
@@ -86,12 +81,10 @@ EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid&
                        PerceivedScene(voxels, perception.size, perception.table_in_object_frame(), scene), seconds};
 }
 
-bool PlanFromDepthOptions::IsValid(std::string* why) const {
-  return perception.IsValid(why) && planner.IsValid(why);
-}
+bool PlanFromDepthOptions::IsValid(std::string* why) const { return perception.IsValid(why) && planner.IsValid(why); }
 
-DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
-                          PlanModels& models, const PlanFromDepthOptions& options) {
+DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
+                          const PlanFromDepthOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   VG_CHECK(models.classifier && models.prior, "plan: models are not loaded");
@@ -105,8 +98,8 @@ DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const H
       encode_object(*models.classifier, out.voxels, out.perception, options.planner.scene, "plan");
   out.encoder_seconds = object.encoder_seconds;
 
-  out.summary = plan_grasp(hand, *models.classifier, *models.prior, object.features, out.perception.size,
-                           &object.scene, options.planner);
+  out.summary = plan_grasp(hand, *models.classifier, *models.prior, object.features, out.perception.size, &object.scene,
+                           options.planner);
   if (out.summary.status != PlanStatus::kFailed) {
     const GraspConfig grasp = grasp_from_vector(hand, out.summary.theta, options.planner.type);
     out.object_from_palm = grasp.object_from_palm;

@@ -16,10 +16,10 @@
 #include <memory>
 #include <string>
 
-#include "data/render/camera.h"
-#include "data/render/depth_image.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/perception.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
 #include "nn/grasp_net.h"
 #include "nn/mdn.h"
 #include "plan/planner.h"
@@ -29,17 +29,15 @@ namespace voxgrasp {
 
 struct PlanModels {
   std::unique_ptr<GraspSuccessNet<float>> classifier;
-  std::unique_ptr<Mdn<float>> mdn;            // with PriorKind::kMdn
-  std::unique_ptr<GraspPrior<float>> prior;   // the chosen prior (refers to mdn for kMdn)
+  std::unique_ptr<Mdn<float>> mdn;           // with PriorKind::kMdn
+  std::unique_ptr<GraspPrior<float>> prior;  // the chosen prior (refers to mdn for kMdn)
 };
 
 // Loads classifier.h5 and the chosen prior's file from `dir`. Throws one line naming the missing
 // or mismatched file ("models: DIR/mdn.h5 is missing (needed for --prior mdn)"). The uniform
 // prior starts from the heuristic planner with `heuristic` options.
-PlanModels load_plan_models(const std::string& dir, PriorKind prior,
-                            std::shared_ptr<const HandModel> hand,
-                            const HeuristicPlannerOptions& heuristic = {},
-                            const UniformPriorOptions& uniform = {});
+PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
+                            const HeuristicPlannerOptions& heuristic = {}, const UniformPriorOptions& uniform = {});
 
 // The perceived object as the planner takes it, made once per depth image (or benchmark scene):
 // the frozen encoder's latent of the partial grid, and the perceived scene (the partial voxels
@@ -70,13 +68,13 @@ struct DepthPlan {
   Eigen::Isometry3d object_from_palm = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d camera_from_palm = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_from_palm = Eigen::Isometry3d::Identity();  // valid with camera.has_pose
-  Eigen::VectorXd joints;                                            // [J] all joints, radians
+  Eigen::VectorXd joints;                                             // [J] all joints, radians
   double perception_seconds = 0.0, encoder_seconds = 0.0, total_seconds = 0.0;
 };
 
 // The whole pipeline. Throws voxgrasp::Error for bad input (from perception: image/camera size
 // mismatch, no table, no object above the table).
-DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
-                          PlanModels& models, const PlanFromDepthOptions& options = {});
+DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
+                          const PlanFromDepthOptions& options = {});
 
 }  // namespace voxgrasp

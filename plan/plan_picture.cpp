@@ -10,16 +10,18 @@
 
 namespace voxgrasp {
 
-void write_plan_png(const std::string& path, const DepthImage& depth, const CameraIntrinsics& k,
-                    const HandModel& hand, const Eigen::Isometry3d& camera_from_palm,
-                    const Eigen::VectorXd& joints, const std::vector<Eigen::Vector3d>& object_points,
-                    const std::string& title) {
+void write_plan_png(const std::string& path, const DepthImage& depth, const CameraIntrinsics& k, const HandModel& hand,
+                    const Eigen::Isometry3d& camera_from_palm, const Eigen::VectorXd& joints,
+                    const std::vector<Eigen::Vector3d>& object_points, const std::string& title) {
   VG_CHECK(depth.width == k.width && depth.height == k.height,
-           "plan picture: depth image is " << depth.width << "x" << depth.height << " but the camera is "
-                                           << k.width << "x" << k.height);
+           "plan picture: depth image is " << depth.width << "x" << depth.height << " but the camera is " << k.width
+                                           << "x" << k.height);
   float lo = 1e30f, hi = 0.0f;
   for (float d : depth.depth)
-    if (d > 0) { lo = std::min(lo, d); hi = std::max(hi, d); }
+    if (d > 0) {
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
   cv::Mat img(depth.height, depth.width, CV_8UC3, cv::Scalar(0, 0, 0));
   for (int v = 0; v < depth.height; ++v)
     for (int u = 0; u < depth.width; ++u) {
@@ -56,8 +58,7 @@ void write_plan_png(const std::string& path, const DepthImage& depth, const Came
     std::vector<cv::Point2f> corners;
     bool behind = false;
     for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d local((c & 1 ? 1 : -1) * shape.half_extents.x(),
-                                  (c & 2 ? 1 : -1) * shape.half_extents.y(),
+      const Eigen::Vector3d local((c & 1 ? 1 : -1) * shape.half_extents.x(), (c & 2 ? 1 : -1) * shape.half_extents.y(),
                                   (c & 4 ? 1 : -1) * shape.half_extents.z());
       const Eigen::Vector3d p = pose * local;
       if (p.z() <= 0.01) behind = true;
@@ -74,8 +75,7 @@ void write_plan_png(const std::string& path, const DepthImage& depth, const Came
   cv::addWeighted(overlay, 0.55, img, 0.45, 0.0, img);
   cv::polylines(img, outlines, true, cv::Scalar(0, 60, 200), 1, cv::LINE_AA);
   if (!title.empty()) {
-    cv::putText(img, title, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
-                cv::LINE_AA);
+    cv::putText(img, title, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   }
   VG_CHECK(cv::imwrite(path, img), "plan picture: cannot write " << path);
 }

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "data/hand/hand_model.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/hand/hand_model.h"
 
 namespace voxgrasp {
 
@@ -16,8 +16,7 @@ namespace voxgrasp {
 // joints [J] (boxes as filled projected hulls, spheres as discs), outlined, with `title` in the
 // corner. Throws naming the path if it cannot be written.
 void write_plan_png(const std::string& path, const DepthImage& depth, const CameraIntrinsics& intrinsics,
-                    const HandModel& hand, const Eigen::Isometry3d& camera_from_palm,
-                    const Eigen::VectorXd& joints, const std::vector<Eigen::Vector3d>& object_points,
-                    const std::string& title = "");
+                    const HandModel& hand, const Eigen::Isometry3d& camera_from_palm, const Eigen::VectorXd& joints,
+                    const std::vector<Eigen::Vector3d>& object_points, const std::string& title = "");
 
 }  // namespace voxgrasp

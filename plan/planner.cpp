@@ -21,7 +21,8 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (starts < 1) os << "planner: starts is " << starts << ", expected >= 1";
   else if (max_replacements < 0) os << "planner: max_replacements is " << max_replacements << ", expected >= 0";
   else if (start_draws < 1) os << "planner: start_draws is " << start_draws << ", expected >= 1";
-  else if (!(collision_tolerance >= 0.0)) os << "planner: collision_tolerance is " << collision_tolerance << ", expected >= 0";
+  else if (!(collision_tolerance >= 0.0))
+    os << "planner: collision_tolerance is " << collision_tolerance << ", expected >= 0";
   else if (threads < 0) os << "planner: threads is " << threads << ", expected >= 0";
   std::string sub;
   if (os.str().empty() && !scene.IsValid(&sub)) os << sub;
@@ -48,11 +49,10 @@ const char* to_string(PlanStatus status) {
 
 std::string PlanSummary::str() const {
   std::ostringstream os;
-  os << "plan " << to_string(status) << " (" << grasp_type_name(type) << "): p " << initial_probability
-     << " -> " << success_probability << ", log prior " << prior_log_density << ", cost "
-     << initial_cost << " -> " << cost << ", " << iterations << " iterations (" << total_iterations
-     << " in all), " << evaluations << " evaluations, " << starts_run << " starts ("
-     << replacements << " replacements), " << seconds * 1e3 << " ms";
+  os << "plan " << to_string(status) << " (" << grasp_type_name(type) << "): p " << initial_probability << " -> "
+     << success_probability << ", log prior " << prior_log_density << ", cost " << initial_cost << " -> " << cost
+     << ", " << iterations << " iterations (" << total_iterations << " in all), " << evaluations << " evaluations, "
+     << starts_run << " starts (" << replacements << " replacements), " << seconds * 1e3 << " ms";
   if (!message.empty()) os << "; " << message;
   return os.str();
 }
@@ -67,9 +67,7 @@ TriangleMesh voxel_surface(const VoxelGrid& grid, const VoxelMapping& map) {
   mesh.name = "perceived voxels";
   const double s = map.voxel_size;
   const int n = VoxelGrid::kSize;
-  auto filled = [&](int i, int j, int k) {
-    return VoxelGrid::in_bounds(i, j, k) && grid.at(i, j, k) != 0;
-  };
+  auto filled = [&](int i, int j, int k) { return VoxelGrid::in_bounds(i, j, k) && grid.at(i, j, k) != 0; };
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k) {
@@ -134,8 +132,8 @@ bool PerceivedSceneOptions::IsValid(std::string* why) const {
   return true;
 }
 
-PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size,
-                               const TablePlane& table, const PerceivedSceneOptions& options)
+PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size, const TablePlane& table,
+                               const PerceivedSceneOptions& options)
     : table_(table), keep_above_(table) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
@@ -160,8 +158,8 @@ PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& s
                                const PerceivedSceneOptions& options)
     : PerceivedScene(voxels, size, table_below(size), options) {}
 
-HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::VectorXd& theta,
-                                        double tolerance, HandWorkspace* ws) const {
+HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::VectorXd& theta, double tolerance,
+                                        HandWorkspace* ws) const {
   const GraspConfig g = grasp_from_vector(hand, theta);
   // As the simulator places the hand: joints clamped to the URDF limits (the preshape ranges of
   // the hand YAML may be wider).
@@ -182,9 +180,9 @@ HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::Vect
 
 namespace {
 
-PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& obj,
-                    const GraspPrior<float>& prior, const GraspBounds& bounds,
-                    const PerceivedScene* scene, const PlannerOptions& opt, HandWorkspace* ws) {
+PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& obj, const GraspPrior<float>& prior,
+                    const GraspBounds& bounds, const PerceivedScene* scene, const PlannerOptions& opt,
+                    HandWorkspace* ws) {
   PlanStart r;
   r.index = index;
   Rng rng = Rng::stream(opt.seed, static_cast<std::uint64_t>(index));
@@ -240,14 +238,13 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
 }  // namespace
 
 PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, GraspPrior<float>& prior,
-                       const Tensor<float>& features, const Eigen::Vector3d& size,
-                       const PerceivedScene* scene, const PlannerOptions& options) {
+                       const Tensor<float>& features, const Eigen::Vector3d& size, const PerceivedScene* scene,
+                       const PlannerOptions& options) {
   options.validate();
-  VG_CHECK(!options.check_collisions || scene,
-           "planner: collision checks are on but no perceived scene was given");
-  VG_CHECK(net.config().theta_dim == hand.grasp_dims(),
-           "planner: classifier takes " << net.config().theta_dim << "-D grasps, hand '"
-                                        << hand.name() << "' has " << hand.grasp_dims());
+  VG_CHECK(!options.check_collisions || scene, "planner: collision checks are on but no perceived scene was given");
+  VG_CHECK(net.config().theta_dim == hand.grasp_dims(), "planner: classifier takes "
+                                                            << net.config().theta_dim << "-D grasps, hand '"
+                                                            << hand.name() << "' has " << hand.grasp_dims());
   const auto t_start = std::chrono::steady_clock::now();
   PlanSummary sum;
   sum.type = options.type;
@@ -276,9 +273,9 @@ PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, Grasp
 #pragma omp for schedule(dynamic, 1)
       for (int j = 0; j < static_cast<int>(pending.size()); ++j) {
         try {
-          round[static_cast<size_t>(j)] = run_start(pending[static_cast<size_t>(j)], hand,
-                                                    *objectives[static_cast<size_t>(j)], prior,
-                                                    sum.bounds, scene, options, &ws);
+          round[static_cast<size_t>(j)] =
+              run_start(pending[static_cast<size_t>(j)], hand, *objectives[static_cast<size_t>(j)], prior, sum.bounds,
+                        scene, options, &ws);
         } catch (const std::exception& e) {
           errors[static_cast<size_t>(j)] = e.what();
         }

@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "data/geometry/voxel_grid.h"
 #include "data/hand/grasp_config.h"
 #include "data/hand/hand_collision.h"
 #include "data/hand/hand_model.h"
-#include "data/geometry/voxel_grid.h"
 #include "nn/grasp_net.h"
 #include "plan/bounds.h"
 #include "plan/lbfgsb.h"
@@ -58,13 +58,13 @@ struct PerceivedSceneOptions {
 };
 
 struct PlannerOptions {
-  int starts = 4;                 // parallel starts
-  int max_replacements = 5;       // colliding results replaced by new starts, in all
+  int starts = 4;            // parallel starts
+  int max_replacements = 5;  // colliding results replaced by new starts, in all
   GraspType type = GraspType::kSide;
-  ObjectiveOptions objective;     // λ
+  ObjectiveOptions objective;  // λ
   BoundsOptions bounds;
   LbfgsbOptions lbfgsb = default_lbfgsb();
-  bool check_collisions = true;   // needs a PerceivedScene
+  bool check_collisions = true;  // needs a PerceivedScene
   // With collision checks: every start is drawn again (up to start_draws times) until its preshape
   // is collision-free, and the optimiser sees +inf cost wherever the preshape penetrates the
   // perceived geometry, so its line search backs off and every iterate stays collision-free
@@ -72,10 +72,10 @@ struct PlannerOptions {
   // the final result is checked (the paper's protocol of replacements).
   bool collision_barrier = true;
   int start_draws = 20;
-  PerceivedSceneOptions scene;    // for callers that build the PerceivedScene
+  PerceivedSceneOptions scene;         // for callers that build the PerceivedScene
   double collision_tolerance = 0.002;  // metres of penetration tolerated
   std::uint64_t seed = 0;
-  int threads = 0;                // 0: OpenMP's default
+  int threads = 0;  // 0: OpenMP's default
 
   static LbfgsbOptions default_lbfgsb() {
     LbfgsbOptions o;
@@ -88,7 +88,6 @@ struct PlannerOptions {
   bool IsValid(std::string* why) const;
   void validate() const;
 };
-
 
 // The perceived geometry a preshape must not penetrate, in the object frame (metres): the object
 // as `geometry` says, and the table plane.
@@ -122,35 +121,35 @@ struct PlanStart {
   double initial_prior_log_density = 0.0, prior_log_density = 0.0;  // log p(θ | z) at theta0, theta
   int iterations = 0, evaluations = 0;
   LbfgsbStatus status = LbfgsbStatus::kInvalidInput;
-  HandCollision collision;         // of theta's preshape (none when not checked)
+  HandCollision collision;  // of theta's preshape (none when not checked)
   bool inside_bounds = true;
 };
 
 enum class PlanStatus {
-  kSuccess,     // a collision-free optimum
-  kCollision,   // every start (replacements included) collided; the best is returned anyway
-  kFailed,      // no start produced a finite cost
+  kSuccess,    // a collision-free optimum
+  kCollision,  // every start (replacements included) collided; the best is returned anyway
+  kFailed,     // no start produced a finite cost
 };
 const char* to_string(PlanStatus status);
 
 struct PlanSummary {
   PlanStatus status = PlanStatus::kFailed;
   GraspType type = GraspType::kSide;
-  Eigen::VectorXd theta;           // the plan, [D], object frame
-  Eigen::VectorXd initial_theta;   // its start
+  Eigen::VectorXd theta;             // the plan, [D], object frame
+  Eigen::VectorXd initial_theta;     // its start
   double initial_probability = 0.0;  // p(y=1 | θ0, z) of the chosen start
   double success_probability = 0.0;  // p(y=1 | θ, z)
   double prior_log_density = 0.0;    // log p(θ | z)
   double initial_cost = 0.0, cost = 0.0;
-  int iterations = 0;               // of the chosen start
-  int total_iterations = 0;         // all starts
-  int evaluations = 0;              // objective calls, all starts
+  int iterations = 0;        // of the chosen start
+  int total_iterations = 0;  // all starts
+  int evaluations = 0;       // objective calls, all starts
   int starts_run = 0;
   int replacements = 0;
   double seconds = 0.0;
-  GraspBounds bounds;               // the planning box (before the uniform prior's narrowing)
-  std::vector<PlanStart> starts;    // every start, in start order
-  int chosen = -1;                  // index into starts of the kept start (-1: failed)
+  GraspBounds bounds;             // the planning box (before the uniform prior's narrowing)
+  std::vector<PlanStart> starts;  // every start, in start order
+  int chosen = -1;                // index into starts of the kept start (-1: failed)
   std::string message;
 
   explicit operator bool() const { return status == PlanStatus::kSuccess; }
@@ -161,7 +160,7 @@ struct PlanSummary {
 // prior.set_object() is called here. `scene` may be null when options.check_collisions is false.
 // The net is put in eval mode and frozen.
 PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, GraspPrior<float>& prior,
-                       const Tensor<float>& features, const Eigen::Vector3d& size,
-                       const PerceivedScene* scene, const PlannerOptions& options = {});
+                       const Tensor<float>& features, const Eigen::Vector3d& size, const PerceivedScene* scene,
+                       const PlannerOptions& options = {});
 
 }  // namespace voxgrasp

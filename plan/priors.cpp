@@ -30,8 +30,7 @@ PriorKind prior_kind_from_string(const std::string& name) {
 }
 
 template <typename T>
-void GraspPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
-                            Eigen::VectorXd* upper) const {
+void GraspPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower, Eigen::VectorXd* upper) const {
   const double inf = std::numeric_limits<double>::infinity();
   *lower = Eigen::VectorXd::Constant(theta0.size(), -inf);
   *upper = Eigen::VectorXd::Constant(theta0.size(), inf);
@@ -51,8 +50,7 @@ bool UniformPriorOptions::IsValid(std::string* why) const {
 }
 
 template <typename T>
-UniformPrior<T>::UniformPrior(std::shared_ptr<const HandModel> hand,
-                              const HeuristicPlannerOptions& heuristic,
+UniformPrior<T>::UniformPrior(std::shared_ptr<const HandModel> hand, const HeuristicPlannerOptions& heuristic,
                               const UniformPriorOptions& options)
     : planner_(hand, heuristic), options_(options), dims_(hand->grasp_dims()) {
   std::string why;
@@ -66,8 +64,7 @@ template <typename T>
 void UniformPrior<T>::set_object(const Tensor<T>& /*features*/, const Tensor<T>& size) {
   VG_CHECK(size.size() == 3, "uniform prior: size has " << size.size() << " values, expected 3");
   for (int i = 0; i < 3; ++i) size_[i] = static_cast<double>(size[i]);
-  VG_CHECK(size_.minCoeff() > 0.0,
-           "uniform prior: object size [" << size_.transpose() << "] m, expected positive");
+  VG_CHECK(size_.minCoeff() > 0.0, "uniform prior: object size [" << size_.transpose() << "] m, expected positive");
 }
 
 template <typename T>
@@ -84,8 +81,7 @@ Eigen::VectorXd UniformPrior<T>::sample(GraspType type, Rng& rng) const {
 }
 
 template <typename T>
-void UniformPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
-                              Eigen::VectorXd* upper) const {
+void UniformPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower, Eigen::VectorXd* upper) const {
   *lower = theta0;
   *upper = theta0;
   for (Eigen::Index i = 0; i < theta0.size(); ++i) {
@@ -106,8 +102,7 @@ GmmPrior<T>::GmmPrior(Gmm gmm) : gmm_(std::move(gmm)) {
     const Eigen::MatrixXd& l = gmm_.cholesky_factors()[static_cast<size_t>(k)];
     Eigen::MatrixXd linv = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(d, d));
     precisions_.push_back(linv.transpose() * linv);
-    log_norm_[k] = std::log(gmm_.weights()[k]) - l.diagonal().array().log().sum() -
-                   0.5 * d * std::log(2.0 * M_PI);
+    log_norm_[k] = std::log(gmm_.weights()[k]) - l.diagonal().array().log().sum() - 0.5 * d * std::log(2.0 * M_PI);
   }
 }
 

@@ -53,13 +53,12 @@ class GraspPrior {
   // One initial θ [D] from the component of `type`.
   virtual Eigen::VectorXd sample(GraspType type, Rng& rng) const = 0;
   // Box of the prior's support around the start θ0 (±infinity when unbounded).
-  virtual void support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
-                       Eigen::VectorXd* upper) const;
+  virtual void support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
 };
 
 struct UniformPriorOptions {
-  double position_delta = 0.05;         // metres
-  double angle_delta = 0.05 * M_PI;     // radians
+  double position_delta = 0.05;      // metres
+  double angle_delta = 0.05 * M_PI;  // radians
   bool IsValid(std::string* why) const;
 };
 
@@ -77,8 +76,7 @@ class UniformPrior : public GraspPrior<T> {
     return log_constant_;
   }
   Eigen::VectorXd sample(GraspType type, Rng& rng) const override;
-  void support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower,
-               Eigen::VectorXd* upper) const override;
+  void support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override;
 
  private:
   HeuristicPlanner planner_;
@@ -132,7 +130,7 @@ class MdnPrior : public GraspPrior<T> {
   Mdn<T>* mdn_;
   Eigen::Vector3d palm_normal_;
   std::vector<int> side_group_, overhead_group_;  // by mean palm orientation (set_object)
-  Tensor<T> logits_, means_, log_scales_;  // [1, K], [1, K·D], [1, K·D]
+  Tensor<T> logits_, means_, log_scales_;         // [1, K], [1, K·D], [1, K·D]
   DiagonalMixture mixture_;
   bool ready_ = false;
 };

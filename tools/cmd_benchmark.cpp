@@ -27,9 +27,9 @@
 
 #include "core/error.h"
 #include "data/datagen/datagen_reconstruction.h"
+#include "data/geometry/primitives.h"
 #include "data/hand/hand_model.h"
 #include "data/hand/heuristic_planner.h"
-#include "data/geometry/primitives.h"
 #include "plan/benchmark.h"
 #include "tools/commands.h"
 #include "tools/config.h"
@@ -85,8 +85,9 @@ std::vector<fs::path> training_mesh_folders(const std::string& models_dir) {
 void check_not_training_meshes(const std::vector<std::string>& meshes, const std::string& models_dir) {
   const std::vector<fs::path> folders = training_mesh_folders(models_dir);
   if (folders.empty()) {
-    std::fprintf(stderr, "benchmark: note: the models' run folders record no generated training meshes; "
-                         "make sure the benchmark objects were not used in training\n");
+    std::fprintf(stderr,
+                 "benchmark: note: the models' run folders record no generated training meshes; "
+                 "make sure the benchmark objects were not used in training\n");
     return;
   }
   std::error_code ec;
@@ -99,14 +100,15 @@ void check_not_training_meshes(const std::vector<std::string>& meshes, const std
     }
     for (const std::string& m : meshes) {
       const fs::path mc = fs::canonical(fs::path(m).parent_path(), ec);
-      VG_CHECK(ec || mc != folder, "benchmark: the objects folder " << fs::path(m).parent_path().string()
-                                        << " is a training meshes folder of the models (" << folder.string()
-                                        << "); benchmark on objects never used in training");
+      VG_CHECK(ec || mc != folder, "benchmark: the objects folder "
+                                       << fs::path(m).parent_path().string()
+                                       << " is a training meshes folder of the models (" << folder.string()
+                                       << "); benchmark on objects never used in training");
       const auto size = fs::file_size(m, ec);
       for (const std::string& t : train) {
         if (ec || fs::file_size(t, ec) != size || ec) continue;
         VG_CHECK(read_file(m) != read_file(t), "benchmark: object " << m << " is identical to training mesh " << t
-                                                   << "; benchmark on objects never used in training");
+                                                                    << "; benchmark on objects never used in training");
       }
     }
   }
@@ -216,8 +218,8 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
 
 void setup_benchmark(CLI::App& app) {
   auto args = std::make_shared<BenchmarkArgs>();
-  auto* cmd = app.add_subcommand(
-      "benchmark", "Simulated planning benchmark: held-out objects x poses x grasp types x planners");
+  auto* cmd = app.add_subcommand("benchmark",
+                                 "Simulated planning benchmark: held-out objects x poses x grasp types x planners");
   add_config_options(cmd, &args->config, "configs/benchmark.yaml");
   cmd->add_option("--models", args->models, "Models folder: classifier.h5, gmm.h5, mdn.h5 (overrides config 'models')");
   cmd->add_option("--meshes", args->meshes,

@@ -40,10 +40,10 @@ std::vector<std::string> job_meshes(const std::string& folder, int count, std::u
 
 struct DataJobArgs {
   ConfigArgs config;
-  std::string out;      // overrides config `out`
-  std::string meshes;   // overrides config `objects.meshes`
+  std::string out;     // overrides config `out`
+  std::string meshes;  // overrides config `objects.meshes`
   long long max_items = -1;
-  bool fresh = false;   // overwrite instead of resuming
+  bool fresh = false;  // overwrite instead of resuming
 };
 
 // The config keys that name a job's objects, read before the job's own keys.
@@ -93,8 +93,7 @@ void resolve_job_output(const JobObjects& j, const DataJobArgs& args, Options* o
 }
 
 CLI::App* add_job_subcommand(CLI::App* datagen, const std::string& name, const std::string& help,
-                             const std::string& default_config, const std::string& max_items_help,
-                             DataJobArgs* args) {
+                             const std::string& default_config, const std::string& max_items_help, DataJobArgs* args) {
   auto* cmd = datagen->add_subcommand(name, help);
   add_config_options(cmd, &args->config, default_config);
   cmd->add_option("--out,-o", args->out, "Output HDF5 file (overrides config 'out')");
@@ -126,10 +125,9 @@ void run_reconstruction(const DataJobArgs& args) {
 
 void add_reconstruction(CLI::App* datagen) {
   auto args = std::make_shared<DataJobArgs>();
-  auto* cmd = add_job_subcommand(datagen, "reconstruction",
-                                 "Partial-view / full-mesh voxel pairs for the autoencoder (reconstruction.h5)",
-                                 "configs/datagen/reconstruction.yaml",
-                                 "Stop after writing this many new rows (resume later)", args.get());
+  auto* cmd = add_job_subcommand(
+      datagen, "reconstruction", "Partial-view / full-mesh voxel pairs for the autoencoder (reconstruction.h5)",
+      "configs/datagen/reconstruction.yaml", "Stop after writing this many new rows (resume later)", args.get());
   cmd->callback([args] { run_reconstruction(*args); });
 }
 
@@ -164,8 +162,8 @@ void run_grasps(const DataJobArgs& args) {
 void add_grasps(CLI::App* datagen) {
   auto args = std::make_shared<DataJobArgs>();
   auto* cmd = add_job_subcommand(datagen, "grasps", "Heuristic grasps labelled by the simulator (grasps.h5)",
-                                 "configs/datagen/grasps.yaml",
-                                 "Stop after writing this many new views (resume later)", args.get());
+                                 "configs/datagen/grasps.yaml", "Stop after writing this many new views (resume later)",
+                                 args.get());
   cmd->callback([args] { run_grasps(*args); });
 }
 

@@ -8,8 +8,8 @@
 // classifier: Table 2 of the paper (rows Both, Side, Overhead; accuracy, precision, recall, F1 at
 // 0.5), expected calibration error and a reliability diagram PNG; autoencoder: voxel metrics;
 // mdn, gmm: mean negative log-likelihood of the successful grasps.
-#include <CLI/CLI.hpp>
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -73,8 +73,8 @@ std::vector<std::int64_t> eval_rows(const std::string& split_path, SplitPart par
   DatasetSplit split = read_split_yaml(split_path);
   *what = std::string(split_part_name(part)) + " objects of " + split_path;
   auto rows = split.rows(objects, part);
-  VG_CHECK(!rows.empty(), "evaluate: no rows of the data belong to the " << split_part_name(part) << " objects of "
-                                                                         << split_path);
+  VG_CHECK(!rows.empty(),
+           "evaluate: no rows of the data belong to the " << split_part_name(part) << " objects of " << split_path);
   return rows;
 }
 
@@ -86,8 +86,8 @@ Tensor<float> eval_features(VoxelEncoder<float>& encoder, const std::string& mod
                             int batch) {
   const std::string cache = (fs::path(model_path).parent_path() / kind / "features.h5").string();
   Tensor<float> f;
-  if (load_cached_features(cache, encoder_features_key(data_path, set.rows, encoder), set.rows,
-                           encoder.config().latent, &f))
+  if (load_cached_features(cache, encoder_features_key(data_path, set.rows, encoder), set.rows, encoder.config().latent,
+                           &f))
     return f;
   const GraspGridReader grids(data_path);
   return encoder_features_of_rows(encoder, grid_rows(grids), set.rows, set.grid, rows, batch);

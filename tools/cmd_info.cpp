@@ -1,6 +1,6 @@
 // `voxgrasp info`: version, build settings and the thread count the numeric code will use.
-#include <CLI/CLI.hpp>
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 

@@ -18,11 +18,11 @@
 #include <string>
 
 #include "core/error.h"
-#include "data/render/camera.h"
-#include "data/render/depth_image.h"
 #include "data/hand/grasp_config.h"
 #include "data/hand/hand_model.h"
 #include "data/hand/heuristic_planner.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
 #include "plan/plan_from_depth.h"
 #include "plan/plan_picture.h"
 #include "tools/commands.h"
@@ -66,9 +66,8 @@ void run_plan(const PlanArgs& args) {
   const Camera camera = load_camera_yaml(args.camera);
   const DepthImage depth = read_depth(args.depth);
   VG_CHECK(depth.width == camera.intrinsics.width && depth.height == camera.intrinsics.height,
-           "plan: depth image " << args.depth << " is " << depth.width << "x" << depth.height
-                                << " but camera " << args.camera << " is " << camera.intrinsics.width
-                                << "x" << camera.intrinsics.height);
+           "plan: depth image " << args.depth << " is " << depth.width << "x" << depth.height << " but camera "
+                                << args.camera << " is " << camera.intrinsics.width << "x" << camera.intrinsics.height);
   PlanModels models = load_plan_models(args.models, prior, hand, heuristic);
 
   const DepthPlan plan = plan_from_depth(depth, camera, *hand, models, opt);
@@ -97,8 +96,7 @@ void run_plan(const PlanArgs& args) {
   std::printf("perception: %s\n", plan.perception.str().c_str());
   std::printf("%s\n", s.str().c_str());
   std::printf("time: perception %.1f ms, encoder %.1f ms, planning %.1f ms, total %.1f ms\n",
-              plan.perception_seconds * 1e3, plan.encoder_seconds * 1e3, s.seconds * 1e3,
-              plan.total_seconds * 1e3);
+              plan.perception_seconds * 1e3, plan.encoder_seconds * 1e3, s.seconds * 1e3, plan.total_seconds * 1e3);
   if (!s) std::printf("warning: every start's preshape collides with the perceived object or table\n");
   std::printf("wrote %s, %s\n", json.c_str(), png.c_str());
 }

@@ -16,11 +16,11 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "data/geometry/mesh.h"
+#include "data/geometry/primitives.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/geometry/mesh.h"
 #include "data/render/mesh_file.h"
-#include "data/geometry/primitives.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
@@ -46,8 +46,8 @@ struct RenderArgs {
 };
 
 void run_render(const RenderArgs& args) {
-  VG_CHECK(args.mesh.empty() != args.primitive.empty(),
-           "render: give either a mesh path or --primitive KIND (got " << (args.mesh.empty() ? "neither" : "both") << ")");
+  VG_CHECK(args.mesh.empty() != args.primitive.empty(), "render: give either a mesh path or --primitive KIND (got "
+                                                            << (args.mesh.empty() ? "neither" : "both") << ")");
   Config cfg = load_config(args.config);
   const long long seed = args.seed >= 0 ? args.seed : cfg.get<long long>("seed", 0);
   VG_CHECK(seed >= 0, cfg.source() << ": seed must be >= 0 (got " << seed << ")");
@@ -108,7 +108,8 @@ void run_render(const RenderArgs& args) {
   std::printf("scene: object at (%.4f, %.4f, %.4f) m, quaternion_xyzw (%.4f, %.4f, %.4f, %.4f), %s\n", t.x(), t.y(),
               t.z(), q.x(), q.y(), q.z(), q.w(),
               scene.resting_pose >= 0 ? ("resting pose " + std::to_string(scene.resting_pose) + " of " +
-                                         std::to_string(sampler.resting_poses().size())).c_str()
+                                         std::to_string(sampler.resting_poses().size()))
+                                            .c_str()
                                       : "random orientation");
   std::printf("camera: eye (%.3f, %.3f, %.3f) m, %dx%d, noise %s\n", eye.x(), eye.y(), eye.z(),
               scene.camera.intrinsics.width, scene.camera.intrinsics.height, noise.enabled ? "on" : "off");
@@ -124,7 +125,8 @@ void setup_render(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Render one noisy depth view of a mesh (or a primitive) on a table");
   cmd->add_option("mesh", args->mesh, "Mesh file (any format assimp reads; PLY/OBJ/STL ...), metres");
-  cmd->add_option("--primitive", args->primitive, "Generate a primitive instead: box, cylinder, sphere, ellipsoid, superquadric");
+  cmd->add_option("--primitive", args->primitive,
+                  "Generate a primitive instead: box, cylinder, sphere, ellipsoid, superquadric");
   cmd->add_option("--scale", args->scale, "Multiply mesh coordinates (e.g. 0.001 for millimetres)");
   cmd->add_option("--out", args->out, "Output scene folder")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Random seed (scene, primitive and noise); default: config `seed` or 0");

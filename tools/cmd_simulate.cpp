@@ -20,17 +20,17 @@
 #include <string>
 
 #include "core/error.h"
-#include "data/render/camera.h"
-#include "data/render/depth_image.h"
-#include "data/hand/grasp_config.h"
-#include "data/sim/grasp_picture.h"
-#include "data/sim/grasp_simulator.h"
-#include "data/hand/hand_model.h"
 #include "data/geometry/mesh.h"
-#include "data/render/mesh_file.h"
+#include "data/hand/grasp_config.h"
+#include "data/hand/hand_model.h"
 #include "data/perception/object_frame.h"
 #include "data/perception/perception.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
+#include "data/render/mesh_file.h"
 #include "data/render/scene.h"
+#include "data/sim/grasp_picture.h"
+#include "data/sim/grasp_simulator.h"
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/data_config.h"
@@ -58,8 +58,8 @@ Eigen::Isometry3d parse_pose(const std::string& text) {
   std::istringstream in(text);
   double v[7];
   for (int k = 0; k < 7; ++k)
-    VG_CHECK(static_cast<bool>(in >> v[k]), "simulate: --pose needs 7 numbers \"x y z qx qy qz qw\" (got '"
-                                                << text << "')");
+    VG_CHECK(static_cast<bool>(in >> v[k]),
+             "simulate: --pose needs 7 numbers \"x y z qx qy qz qw\" (got '" << text << "')");
   Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
   VG_CHECK(std::abs(q.norm() - 1.0) < 1e-3, "simulate: --pose quaternion has norm " << q.norm() << ", expected 1");
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -79,8 +79,8 @@ Eigen::Isometry3d mesh_object_frame(const TriangleMesh& mesh, const Eigen::Isome
 
 void run_simulate(const SimulateArgs& args) {
   VG_CHECK(!args.grasp.empty(), "simulate: --grasp G.json is required");
-  VG_CHECK(args.scene.empty() != args.mesh.empty(),
-           "simulate: give either --scene DIR or --mesh FILE (got " << (args.scene.empty() ? "neither" : "both") << ")");
+  VG_CHECK(args.scene.empty() != args.mesh.empty(), "simulate: give either --scene DIR or --mesh FILE (got "
+                                                        << (args.scene.empty() ? "neither" : "both") << ")");
   VG_CHECK(args.frame == "auto" || args.frame == "world" || args.frame == "perceived" || args.frame == "mesh",
            "simulate: --frame must be auto, world, perceived or mesh (got '" << args.frame << "')");
   Config cfg = load_config(args.config);
@@ -120,8 +120,8 @@ void run_simulate(const SimulateArgs& args) {
     VG_CHECK(!args.scene.empty(), "simulate: --frame perceived needs --scene DIR (depth.png, camera.yaml)");
     const fs::path dir(args.scene);
     Camera camera = load_camera_yaml((dir / "camera.yaml").string());
-    VG_CHECK(camera.has_pose, "simulate: " << (dir / "camera.yaml").string()
-                                           << " has no world_from_camera; use --frame mesh or world");
+    VG_CHECK(camera.has_pose,
+             "simulate: " << (dir / "camera.yaml").string() << " has no world_from_camera; use --frame mesh or world");
     DepthImage depth = read_depth((dir / "depth.png").string());
     PerceptionResult perceived = perceive(depth, camera, perception_options);
     world_from_palm = camera.world_from_camera * perceived.camera_from_object * grasp.object_from_palm;
@@ -135,8 +135,7 @@ void run_simulate(const SimulateArgs& args) {
 
   std::printf("grasp: %s (%s grasp, object frame: %s)\n", args.grasp.c_str(), grasp_type_name(grasp.type),
               frame.c_str());
-  std::printf("object: %s, %d triangles, mass %.3f kg\n", mesh.name.c_str(), object.collider->num_triangles(),
-              r.mass);
+  std::printf("object: %s, %d triangles, mass %.3f kg\n", mesh.name.c_str(), object.collider->num_triangles(), r.mass);
   std::printf("outcome: %s\n", grasp_outcome_name(r.outcome));
   std::printf("  %s\n", r.str().c_str());
   for (const auto& c : r.contacts) {
@@ -148,8 +147,8 @@ void run_simulate(const SimulateArgs& args) {
   if (out.empty()) out = args.scene.empty() ? "simulate.png" : (fs::path(args.scene) / "simulate.png").string();
   GraspPictureOptions picture;
   picture.title = std::string(grasp_outcome_name(r.outcome)) + " - " + fs::path(args.grasp).filename().string();
-  write_grasp_png(out, *hand, mesh, world_from_mesh, world_from_palm, r.preshape_joints, r.final_joints,
-                  r.contacts, picture);
+  write_grasp_png(out, *hand, mesh, world_from_mesh, world_from_palm, r.preshape_joints, r.final_joints, r.contacts,
+                  picture);
   std::printf("wrote %s\n", out.c_str());
 }
 
@@ -157,18 +156,22 @@ void run_simulate(const SimulateArgs& args) {
 
 void setup_simulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
-  auto* cmd = app.add_subcommand("simulate", "Simulate one grasp (closing + lift test) on the true mesh, with a picture");
+  auto* cmd =
+      app.add_subcommand("simulate", "Simulate one grasp (closing + lift test) on the true mesh, with a picture");
   cmd->add_option("--grasp", args->grasp, "Grasp JSON (the format `plan` writes)")->required();
   cmd->add_option("--scene", args->scene, "Scene folder written by `voxgrasp render`");
   cmd->add_option("--mesh", args->mesh, "Mesh file instead of a scene folder");
   cmd->add_option("--scale", args->scale, "With --mesh: multiply coordinates (e.g. 0.001 for millimetres)");
-  cmd->add_option("--pose", args->pose, "With --mesh: world_from_mesh as \"x y z qx qy qz qw\" (default: resting as given)");
+  cmd->add_option("--pose", args->pose,
+                  "With --mesh: world_from_mesh as \"x y z qx qy qz qw\" (default: resting as given)");
   cmd->add_option("--hand", args->hand, "Hand YAML (its `urdf` key names the URDF)")->capture_default_str();
-  cmd->add_option("--frame", args->frame, "Object frame of the grasp: auto, world, perceived, mesh")->capture_default_str();
+  cmd->add_option("--frame", args->frame, "Object frame of the grasp: auto, world, perceived, mesh")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Picture to write (PNG)");
   args->config.path = "configs/sim/simulator.yaml";
-  cmd->add_option("--sim-config,--config,-c", args->config.path, "Simulator YAML (configs/sim/simulator.yaml keys, "
-                                                                 "plus perception.* for --frame perceived)")
+  cmd->add_option("--sim-config,--config,-c", args->config.path,
+                  "Simulator YAML (configs/sim/simulator.yaml keys, "
+                  "plus perception.* for --frame perceived)")
       ->capture_default_str();
   cmd->add_option("--set", args->config.overrides, "Override a config key, KEY=VALUE (repeatable)");
   cmd->add_flag("--print-config", args->config.print_config, "Print the effective config and exit");

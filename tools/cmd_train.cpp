@@ -6,8 +6,8 @@
 //
 // SIGINT (Ctrl-C) stops at the next batch boundary, saves checkpoints/last.h5 and exits with
 // status 130 and "interrupted; resume with --resume". A kill loses at most the current epoch.
-#include <CLI/CLI.hpp>
 #include <omp.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <csignal>

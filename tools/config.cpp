@@ -153,8 +153,7 @@ void Config::check_all_used() const {
     std::string rest;
     if (parent.empty()) {
       rest = u;
-    } else if (u.size() > parent.size() && u.compare(0, parent.size(), parent) == 0 &&
-               u[parent.size()] == '.') {
+    } else if (u.size() > parent.size() && u.compare(0, parent.size(), parent) == 0 && u[parent.size()] == '.') {
       rest = u.substr(parent.size() + 1);
     } else {
       continue;
@@ -162,8 +161,7 @@ void Config::check_all_used() const {
     rest = rest.substr(0, rest.find('.'));
     if (siblings.empty() || siblings.back() != rest) siblings.push_back(rest);
   }
-  throw_unknown_keys(source_, unknown, parent.empty() ? "known keys" : "known keys under '" + parent + "'",
-                     siblings);
+  throw_unknown_keys(source_, unknown, parent.empty() ? "known keys" : "known keys under '" + parent + "'", siblings);
 }
 
 std::string Config::dump() const {
@@ -180,12 +178,10 @@ std::string Config::dump_effective() const {
 
 void add_config_options(CLI::App* cmd, ConfigArgs* args, const std::string& default_path) {
   args->path = default_path;
-  cmd->add_option("--config,-c", args->path, "YAML config file")
-      ->capture_default_str();
+  cmd->add_option("--config,-c", args->path, "YAML config file")->capture_default_str();
   cmd->add_option("--set", args->overrides,
                   "Override a config key, KEY=VALUE (repeatable), e.g. --set optimizer.lr=1e-4");
-  cmd->add_flag("--print-config", args->print_config,
-                "Print the merged config (file + --set) and exit");
+  cmd->add_flag("--print-config", args->print_config, "Print the merged config (file + --set) and exit");
 }
 
 bool finish_config(const ConfigArgs& args, const Config& config) {

@@ -90,8 +90,7 @@ class Config {
       return n.as<T>();
     } catch (const YAML::Exception&) {
       std::string shown = n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsMap() ? "map" : "list");
-      VG_FAIL(source_ << ": key '" << key << "' must be a " << ConfigTypeName<T>::name()
-                      << " (got '" << shown << "')");
+      VG_FAIL(source_ << ": key '" << key << "' must be a " << ConfigTypeName<T>::name() << " (got '" << shown << "')");
     }
   }
 

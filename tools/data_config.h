@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "data/perception/perception.h"
 #include "data/geometry/primitives.h"
+#include "data/perception/perception.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"

@@ -5,8 +5,7 @@
 
 namespace voxgrasp::tools {
 
-SimulatorOptions read_simulator_options(Config& config, const std::string& prefix,
-                                        const SimulatorOptions& d) {
+SimulatorOptions read_simulator_options(Config& config, const std::string& prefix, const SimulatorOptions& d) {
   auto key = [&](const char* k) { return prefix.empty() ? std::string(k) : prefix + "." + k; };
   SimulatorOptions o = d;
   o.friction = config.get<double>(key("friction"), d.friction);
@@ -23,11 +22,11 @@ SimulatorOptions read_simulator_options(Config& config, const std::string& prefi
   o.closing_step = config.get<double>(key("closing_step"), d.closing_step);
   o.max_closing_steps = config.get<int>(key("max_closing_steps"), d.max_closing_steps);
   o.bisection_steps = config.get<int>(key("bisection_steps"), d.bisection_steps);
-  const std::string solver = config.get<std::string>(
-      key("lift_solver"), d.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set");
-  VG_CHECK(solver == "active_set" || solver == "ceres",
-           config.source() << ": key '" << key("lift_solver") << "' must be active_set or ceres (got '"
-                           << solver << "')");
+  const std::string solver =
+      config.get<std::string>(key("lift_solver"), d.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set");
+  VG_CHECK(solver == "active_set" || solver == "ceres", config.source() << ": key '" << key("lift_solver")
+                                                                        << "' must be active_set or ceres (got '"
+                                                                        << solver << "')");
   o.lift_solver = solver == "ceres" ? LiftSolver::kCeres : LiftSolver::kActiveSet;
   o.solver_iterations = config.get<int>(key("solver_iterations"), d.solver_iterations);
   o.quality_directions = config.get<int>(key("quality_directions"), d.quality_directions);

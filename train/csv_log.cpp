@@ -100,8 +100,7 @@ bool slurp(const std::string& path, std::string* text) {
 
 // ---- the log ----
 
-CsvLog::CsvLog(const std::string& path, std::vector<std::string> columns)
-    : path_(path), columns_(std::move(columns)) {
+CsvLog::CsvLog(const std::string& path, std::vector<std::string> columns) : path_(path), columns_(std::move(columns)) {
   VG_CHECK(!columns_.empty(), "CsvLog: no columns for " << path_);
   for (std::size_t i = 0; i < columns_.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
@@ -124,8 +123,7 @@ void CsvLog::open_for_append() {
     if (!text.empty()) {
       std::string first = text.substr(0, text.find('\n'));
       if (!first.empty() && first.back() == '\r') first.pop_back();
-      VG_CHECK(first == header, "CsvLog: " << path_ << " has header '" << first
-                                           << "', expected '" << header << "'");
+      VG_CHECK(first == header, "CsvLog: " << path_ << " has header '" << first << "', expected '" << header << "'");
       write_header = false;
     }
   } else {
@@ -151,8 +149,8 @@ int CsvLog::column_index(const std::string& name) const {
 }
 
 void CsvLog::write(const std::vector<CsvValue>& values) {
-  VG_CHECK(values.size() == columns_.size(), "CsvLog::write: " << values.size() << " values for "
-                                                               << columns_.size() << " columns");
+  VG_CHECK(values.size() == columns_.size(),
+           "CsvLog::write: " << values.size() << " values for " << columns_.size() << " columns");
   std::vector<std::string> fields;
   fields.reserve(values.size());
   for (const CsvValue& v : values) fields.push_back(format_value(v));

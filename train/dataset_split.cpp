@@ -53,8 +53,7 @@ std::vector<std::int32_t> DatasetSplit::objects(SplitPart part) const {
   return all;
 }
 
-std::vector<std::int64_t> DatasetSplit::rows(const std::vector<std::int32_t>& object_of_row,
-                                             SplitPart part) const {
+std::vector<std::int64_t> DatasetSplit::rows(const std::vector<std::int32_t>& object_of_row, SplitPart part) const {
   std::vector<std::int64_t> out;
   if (part == SplitPart::kAll) {
     out.resize(object_of_row.size());
@@ -70,8 +69,7 @@ std::vector<std::int64_t> DatasetSplit::rows(const std::vector<std::int32_t>& ob
 
 std::string DatasetSplit::str() const {
   std::ostringstream os;
-  os << train_objects.size() << " train, " << val_objects.size() << " val, " << test_objects.size()
-     << " test objects";
+  os << train_objects.size() << " train, " << val_objects.size() << " val, " << test_objects.size() << " test objects";
   return os.str();
 }
 

@@ -49,9 +49,9 @@ ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& 
     const auto b = slice(rows, start, std::min(rows.size(), start + static_cast<size_t>(batch)));
     tape.clear();
     NoGradGuard<float> ng(tape);
-    Var<float> logits = net.forward_features(tape.constant(gather_rows(features, b)),
-                                             tape.constant(gather_rows(set.size, 3, b)),
-                                             tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
+    Var<float> logits =
+        net.forward_features(tape.constant(gather_rows(features, b)), tape.constant(gather_rows(set.size, 3, b)),
+                             tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
     Var<float> loss = net.loss(logits, tape.constant(gather_labels(set.label, b)));
     loss_sum += static_cast<double>(loss.item()) * static_cast<double>(b.size());
     for (size_t i = 0; i < b.size(); ++i) {
@@ -161,8 +161,8 @@ double mdn_mean_nll(Mdn<float>& mdn, const GraspSet& set, const Tensor<float>& f
     const auto b = slice(rows, start, std::min(rows.size(), start + static_cast<size_t>(batch)));
     tape.clear();
     NoGradGuard<float> ng(tape);
-    MdnOutput<float> out = mdn.forward_features(tape.constant(gather_rows(features, b)),
-                                                tape.constant(gather_rows(set.size, 3, b)));
+    MdnOutput<float> out =
+        mdn.forward_features(tape.constant(gather_rows(features, b)), tape.constant(gather_rows(set.size, 3, b)));
     Var<float> nll = mdn.nll(out, tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
     sum += static_cast<double>(nll.item()) * static_cast<double>(b.size());
   }

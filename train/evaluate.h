@@ -38,16 +38,15 @@ Eigen::MatrixXd config_matrix(const GraspSet& set, const std::vector<std::int64_
 struct ClassifierScores {
   std::vector<double> probability;  // p(y = 1 | θ, z) per row
   std::vector<std::uint8_t> label;
-  std::vector<std::int32_t> type;   // 0 side, 1 overhead
-  double mean_loss = 0.0;           // sigmoid cross-entropy
+  std::vector<std::int32_t> type;  // 0 side, 1 overhead
+  double mean_loss = 0.0;          // sigmoid cross-entropy
 };
 // Scores of `rows` of `set` from precomputed encoder features [N, latent] (eval mode, no grad).
-ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& set,
-                                   const Tensor<float>& features, const std::vector<std::int64_t>& rows,
-                                   int batch = 256);
+ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& set, const Tensor<float>& features,
+                                   const std::vector<std::int64_t>& rows, int batch = 256);
 
 struct ClassifierTableRow {
-  std::string name;      // "Both", "Side", "Overhead"
+  std::string name;  // "Both", "Side", "Overhead"
   std::int64_t count = 0;
   BinaryMetrics metrics;  // unset when count == 0
 };
@@ -55,7 +54,7 @@ struct ClassifierEvaluation {
   std::vector<ClassifierTableRow> table;  // Both, Side, Overhead
   Calibration calibration;                // of "Both", top-label confidence, 10 bins
   double mean_loss = 0.0;
-  std::string table_str() const;          // the aligned text table
+  std::string table_str() const;  // the aligned text table
 };
 ClassifierEvaluation summarize_classifier(const ClassifierScores& scores, double threshold = 0.5, int bins = 10);
 

@@ -94,8 +94,8 @@ bool load_cached_features(const std::string& path, const std::string& key, std::
   }
 }
 
-Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t n,
-                                       int grid, const std::vector<std::int64_t>& rows, int batch) {
+Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t n, int grid,
+                                       const std::vector<std::int64_t>& rows, int batch) {
   for (std::int64_t r : rows) VG_CHECK(r >= 0 && r < n, "features: row " << r << " outside [0, " << n << ")");
   const std::int64_t cells = std::int64_t{grid} * grid * grid;
   // The picked grids as one sequence; each run of consecutive row indices is one read.
@@ -115,9 +115,9 @@ Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const GridR
   return out;
 }
 
-Tensor<float> cached_encoder_features(const std::string& path, const std::string& key,
-                                      VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t rows,
-                                      int grid, int batch, bool* reused, bool progress) {
+Tensor<float> cached_encoder_features(const std::string& path, const std::string& key, VoxelEncoder<float>& encoder,
+                                      const GridRows& grids, std::int64_t rows, int grid, int batch, bool* reused,
+                                      bool progress) {
   const Index latent = encoder.config().latent;
   if (reused) *reused = false;
   {

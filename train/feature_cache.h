@@ -53,19 +53,18 @@ bool load_cached_features(const std::string& path, const std::string& key, std::
 
 // Features [N, latent] where only `rows` (indices into the N grids) are computed; the other rows
 // are zero. For evaluating a split without encoding the training objects.
-Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t n,
-                                       int grid, const std::vector<std::int64_t>& rows, int batch = 64);
-inline Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const std::uint8_t* voxels,
-                                              std::int64_t n, int grid, const std::vector<std::int64_t>& rows,
-                                              int batch = 64) {
+Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t n, int grid,
+                                       const std::vector<std::int64_t>& rows, int batch = 64);
+inline Tensor<float> encoder_features_of_rows(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t n,
+                                              int grid, const std::vector<std::int64_t>& rows, int batch = 64) {
   return encoder_features_of_rows(encoder, grid_rows(voxels, grid), n, grid, rows, batch);
 }
 
 // Loads `path` when it exists and its key equals `key` (and its shape matches), else computes
 // the features and writes them there (atomically; path "" = memory only). *reused tells which.
-Tensor<float> cached_encoder_features(const std::string& path, const std::string& key,
-                                      VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t rows,
-                                      int grid, int batch = 64, bool* reused = nullptr, bool progress = false);
+Tensor<float> cached_encoder_features(const std::string& path, const std::string& key, VoxelEncoder<float>& encoder,
+                                      const GridRows& grids, std::int64_t rows, int grid, int batch = 64,
+                                      bool* reused = nullptr, bool progress = false);
 inline Tensor<float> cached_encoder_features(const std::string& path, const std::string& key,
                                              VoxelEncoder<float>& encoder, const std::uint8_t* voxels,
                                              std::int64_t rows, int grid, int batch = 64, bool* reused = nullptr,

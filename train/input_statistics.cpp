@@ -49,8 +49,8 @@ ColumnStatistics concat_statistics(const ColumnStatistics& a, const ColumnStatis
   return s;
 }
 
-GraspInputStatistics grasp_input_statistics(const Tensor<float>& features, const GraspSet& set,
-                                            int size_dim, const std::vector<std::int64_t>& rows) {
+GraspInputStatistics grasp_input_statistics(const Tensor<float>& features, const GraspSet& set, int size_dim,
+                                            const std::vector<std::int64_t>& rows) {
   VG_CHECK(features.ndim() == 2 && features.dim(0) == set.rows,
            "input statistics: features " << features.shape() << " for " << set.rows << " rows");
   VG_CHECK(size_dim == 0 || size_dim == 3, "input statistics: size_dim " << size_dim << ", expected 0 or 3");

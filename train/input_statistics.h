@@ -16,8 +16,7 @@ struct ColumnStatistics {
 
 // Mean and std of each column over `rows` of a row-major [N, width] array (accumulated in
 // double). Throws for no rows or a row index outside [0, N).
-ColumnStatistics column_statistics(const float* data, std::int64_t n, int width,
-                                   const std::vector<std::int64_t>& rows);
+ColumnStatistics column_statistics(const float* data, std::int64_t n, int width, const std::vector<std::int64_t>& rows);
 
 // [a ‖ b] column statistics side by side: widths a + b.
 ColumnStatistics concat_statistics(const ColumnStatistics& a, const ColumnStatistics& b);
@@ -28,7 +27,7 @@ struct GraspInputStatistics {
   ColumnStatistics object;  // [latent + size_dim]
   ColumnStatistics theta;   // [kGraspConfigDim]
 };
-GraspInputStatistics grasp_input_statistics(const Tensor<float>& features, const GraspSet& set,
-                                            int size_dim, const std::vector<std::int64_t>& rows);
+GraspInputStatistics grasp_input_statistics(const Tensor<float>& features, const GraspSet& set, int size_dim,
+                                            const std::vector<std::int64_t>& rows);
 
 }  // namespace voxgrasp

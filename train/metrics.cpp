@@ -8,13 +8,11 @@ namespace voxgrasp {
 namespace metrics_detail {
 
 void check_sizes(const char* op, std::size_t scores, std::size_t labels) {
-  VG_CHECK(scores == labels,
-           op << ": " << scores << " scores but " << labels << " labels, expected equal sizes");
+  VG_CHECK(scores == labels, op << ": " << scores << " scores but " << labels << " labels, expected equal sizes");
 }
 
 bool label_value(const char* op, double label, std::size_t index) {
-  VG_CHECK(label == 0.0 || label == 1.0,
-           op << ": label " << index << " is " << label << ", expected 0 or 1");
+  VG_CHECK(label == 0.0 || label == 1.0, op << ": label " << index << " is " << label << ", expected 0 or 1");
   return label == 1.0;
 }
 
@@ -23,8 +21,7 @@ void check_score(const char* op, double score, std::size_t index) {
 }
 
 void check_probability(const char* op, double p, std::size_t index) {
-  VG_CHECK(p >= 0.0 && p <= 1.0,
-           op << ": probability " << index << " is " << p << ", expected in [0, 1]");
+  VG_CHECK(p >= 0.0 && p <= 1.0, op << ": probability " << index << " is " << p << ", expected in [0, 1]");
 }
 
 }  // namespace metrics_detail
@@ -38,8 +35,7 @@ double ratio(std::int64_t num, std::int64_t den) {
 
 BinaryMetrics binary_metrics(const BinaryCounts& c) {
   VG_CHECK(c.tp >= 0 && c.fp >= 0 && c.tn >= 0 && c.fn >= 0,
-           "binary_metrics: negative counts tp " << c.tp << " fp " << c.fp << " tn " << c.tn
-                                                 << " fn " << c.fn);
+           "binary_metrics: negative counts tp " << c.tp << " fp " << c.fp << " tn " << c.tn << " fn " << c.fn);
   VG_CHECK(c.total() > 0, "binary_metrics: no samples (empty input)");
   BinaryMetrics m;
   m.count = c.total();
@@ -57,9 +53,8 @@ BinaryMetrics binary_metrics(const BinaryCounts& c) {
 
 std::string BinaryMetrics::str() const {
   char buf[192];
-  std::snprintf(buf, sizeof buf, "acc %.4f prec %.4f%s rec %.4f%s f1 %.4f%s (n %lld, pos %lld)",
-                accuracy, precision, precision_undefined ? "*" : "", recall,
-                recall_undefined ? "*" : "", f1, f1_undefined ? "*" : "",
+  std::snprintf(buf, sizeof buf, "acc %.4f prec %.4f%s rec %.4f%s f1 %.4f%s (n %lld, pos %lld)", accuracy, precision,
+                precision_undefined ? "*" : "", recall, recall_undefined ? "*" : "", f1, f1_undefined ? "*" : "",
                 static_cast<long long>(count), static_cast<long long>(positives));
   return buf;
 }

@@ -28,7 +28,7 @@ struct BinaryCounts {
   std::int64_t tp = 0, fp = 0, tn = 0, fn = 0;
 
   std::int64_t total() const { return tp + fp + tn + fn; }
-  std::int64_t positives() const { return tp + fn; }           // actual positives
+  std::int64_t positives() const { return tp + fn; }  // actual positives
   std::int64_t predicted_positives() const { return tp + fp; }
   void add(bool predicted, bool actual) {
     if (predicted) (actual ? tp : fp) += 1;
@@ -38,15 +38,13 @@ struct BinaryCounts {
     tp += o.tp, fp += o.fp, tn += o.tn, fn += o.fn;
     return *this;
   }
-  bool operator==(const BinaryCounts& o) const {
-    return tp == o.tp && fp == o.fp && tn == o.tn && fn == o.fn;
-  }
+  bool operator==(const BinaryCounts& o) const { return tp == o.tp && fp == o.fp && tn == o.tn && fn == o.fn; }
 };
 
 namespace metrics_detail {
 void check_sizes(const char* op, std::size_t scores, std::size_t labels);
-bool label_value(const char* op, double label, std::size_t index);  // throws unless 0 or 1
-void check_score(const char* op, double score, std::size_t index);  // throws unless finite
+bool label_value(const char* op, double label, std::size_t index);    // throws unless 0 or 1
+void check_score(const char* op, double score, std::size_t index);    // throws unless finite
 void check_probability(const char* op, double p, std::size_t index);  // throws unless in [0, 1]
 }  // namespace metrics_detail
 
@@ -59,8 +57,7 @@ BinaryCounts count_binary(const Scores& scores, const Labels& labels, double thr
   for (std::size_t i = 0; i < n; ++i) {
     const double s = static_cast<double>(scores[i]);
     metrics_detail::check_score("count_binary", s, i);
-    c.add(s >= threshold,
-          metrics_detail::label_value("count_binary", static_cast<double>(labels[i]), i));
+    c.add(s >= threshold, metrics_detail::label_value("count_binary", static_cast<double>(labels[i]), i));
   }
   return c;
 }
@@ -70,9 +67,9 @@ struct BinaryMetrics {
   double precision = 0.0;  // 0 when undefined (see the file comment)
   double recall = 0.0;
   double f1 = 0.0;
-  double iou = 0.0;        // tp / (tp + fp + fn), the Jaccard index of the positive class
+  double iou = 0.0;  // tp / (tp + fp + fn), the Jaccard index of the positive class
   std::int64_t count = 0;
-  std::int64_t positives = 0;  // actual positives (tp + fn)
+  std::int64_t positives = 0;        // actual positives (tp + fn)
   bool precision_undefined = false;  // no predicted positives
   bool recall_undefined = false;     // no actual positives
   bool f1_undefined = false;         // neither
@@ -101,15 +98,15 @@ enum class CalibrationMode {
 struct ReliabilityBin {
   double lower = 0.0, upper = 0.0;  // [lower, upper); the last bin includes 1
   std::int64_t count = 0;
-  double mean_confidence = 0.0;     // mean confidence (or p) of the samples in the bin; 0 if empty
-  double accuracy = 0.0;            // fraction correct (or positive) in the bin; 0 if empty
+  double mean_confidence = 0.0;  // mean confidence (or p) of the samples in the bin; 0 if empty
+  double accuracy = 0.0;         // fraction correct (or positive) in the bin; 0 if empty
 };
 
 struct Calibration {
   CalibrationMode mode = CalibrationMode::kConfidence;
   std::vector<ReliabilityBin> bins;  // equal width over [0, 1]
-  double ece = 0.0;    // Σ_b (count_b / N) · |accuracy_b − mean_confidence_b|
-  double mce = 0.0;    // max over non-empty bins of |accuracy_b − mean_confidence_b|
+  double ece = 0.0;                  // Σ_b (count_b / N) · |accuracy_b − mean_confidence_b|
+  double mce = 0.0;                  // max over non-empty bins of |accuracy_b − mean_confidence_b|
   std::int64_t count = 0;
 };
 
@@ -132,8 +129,7 @@ class CalibrationAccumulator {
 };
 
 template <class Probabilities, class Labels>
-Calibration calibration(const Probabilities& probabilities, const Labels& labels, int bins,
-                        CalibrationMode mode) {
+Calibration calibration(const Probabilities& probabilities, const Labels& labels, int bins, CalibrationMode mode) {
   const std::size_t n = static_cast<std::size_t>(probabilities.size());
   metrics_detail::check_sizes("calibration", n, static_cast<std::size_t>(labels.size()));
   CalibrationAccumulator acc(bins, mode);
@@ -148,9 +144,9 @@ Calibration calibration(const Probabilities& probabilities, const Labels& labels
 // ---- voxel grids ----
 
 struct VoxelMetrics {
-  BinaryMetrics pooled;      // over every voxel of every grid
-  double mean_iou = 0.0;     // mean over grids of the per-grid IoU (0 for a grid empty in both)
-  double mean_f1 = 0.0;      // mean over grids of the per-grid F1
+  BinaryMetrics pooled;   // over every voxel of every grid
+  double mean_iou = 0.0;  // mean over grids of the per-grid IoU (0 for a grid empty in both)
+  double mean_f1 = 0.0;   // mean over grids of the per-grid F1
   std::int64_t grids = 0;
 };
 
@@ -158,28 +154,27 @@ struct VoxelMetrics {
 // `voxels_per_grid` = D·H·W values per grid. Predicted occupied: score >= threshold (0.5 for
 // probabilities, 0 for logits). Targets are 0 or 1.
 template <class Scores, class Targets>
-VoxelMetrics voxel_metrics(const Scores& scores, const Targets& targets,
-                           std::int64_t voxels_per_grid, double threshold = 0.5);
+VoxelMetrics voxel_metrics(const Scores& scores, const Targets& targets, std::int64_t voxels_per_grid,
+                           double threshold = 0.5);
 
 namespace metrics_detail {
 VoxelMetrics finish_voxel_metrics(const std::vector<BinaryCounts>& per_grid);
 }
 
 template <class Scores, class Targets>
-VoxelMetrics voxel_metrics(const Scores& scores, const Targets& targets,
-                           std::int64_t voxels_per_grid, double threshold) {
+VoxelMetrics voxel_metrics(const Scores& scores, const Targets& targets, std::int64_t voxels_per_grid,
+                           double threshold) {
   const std::size_t n = static_cast<std::size_t>(scores.size());
   metrics_detail::check_sizes("voxel_metrics", n, static_cast<std::size_t>(targets.size()));
   VG_CHECK(voxels_per_grid > 0 && n % static_cast<std::size_t>(voxels_per_grid) == 0,
-           "voxel_metrics: " << n << " values do not split into grids of " << voxels_per_grid
-                             << " voxels");
+           "voxel_metrics: " << n << " values do not split into grids of " << voxels_per_grid << " voxels");
   const std::size_t per = static_cast<std::size_t>(voxels_per_grid);
   std::vector<BinaryCounts> grids(n / per);
   for (std::size_t i = 0; i < n; ++i) {
     const double s = static_cast<double>(scores[i]);
     metrics_detail::check_score("voxel_metrics", s, i);
-    grids[i / per].add(s >= threshold, metrics_detail::label_value(
-                                           "voxel_metrics", static_cast<double>(targets[i]), i));
+    grids[i / per].add(s >= threshold,
+                       metrics_detail::label_value("voxel_metrics", static_cast<double>(targets[i]), i));
   }
   return metrics_detail::finish_voxel_metrics(grids);
 }

@@ -19,10 +19,10 @@ namespace voxgrasp {
 
 // Optimizer and learning-rate schedule of a training job (the YAML `optimizer` section).
 struct OptimizerSettings {
-  std::string type = "adam";   // "sgd" or "adam"
+  std::string type = "adam";  // "sgd" or "adam"
   double lr = 1e-3;
-  double momentum = 0.9;       // sgd
-  bool nesterov = false;       // sgd
+  double momentum = 0.9;                          // sgd
+  bool nesterov = false;                          // sgd
   double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;  // adam
   double weight_decay = 0.0;
   // Schedule: "constant", "step" (× gamma every step_size epochs) or "multistep" (× gamma at

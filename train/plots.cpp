@@ -19,8 +19,7 @@ namespace voxgrasp {
 namespace {
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrid(225, 225, 225),
-    kDark(60, 60, 60), kMid(120, 120, 120);
+const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrid(225, 225, 225), kDark(60, 60, 60), kMid(120, 120, 120);
 
 cv::Scalar bgr(Rgb c) { return cv::Scalar(c.b, c.g, c.r); }
 
@@ -98,13 +97,12 @@ Ticks log_ticks(double lo, double hi) {
 // ---- drawing helpers ----
 
 // Text with its anchor at (x, y): halign 0 left / 1 centre / 2 right; y is the vertical centre.
-void text(cv::Mat& img, const std::string& s, double x, double y, double scale, cv::Scalar color,
-          int halign = 0, int thickness = 1) {
+void text(cv::Mat& img, const std::string& s, double x, double y, double scale, cv::Scalar color, int halign = 0,
+          int thickness = 1) {
   int base = 0;
   const cv::Size sz = cv::getTextSize(s, kFont, scale, thickness, &base);
   const double ox = halign == 0 ? x : halign == 1 ? x - sz.width / 2.0 : x - sz.width;
-  cv::putText(img, s, cv::Point(static_cast<int>(std::lround(ox)),
-                                static_cast<int>(std::lround(y + sz.height / 2.0))),
+  cv::putText(img, s, cv::Point(static_cast<int>(std::lround(ox)), static_cast<int>(std::lround(y + sz.height / 2.0))),
               kFont, scale, color, thickness, cv::LINE_AA);
 }
 
@@ -125,16 +123,14 @@ void vertical_text(cv::Mat& img, const std::string& s, int cx, int cy, double sc
   const cv::Rect dst(cx - rot.cols / 2, cy - rot.rows / 2, rot.cols, rot.rows);
   const cv::Rect clipped = dst & cv::Rect(0, 0, img.cols, img.rows);
   if (clipped.empty()) return;
-  rot(cv::Rect(clipped.x - dst.x, clipped.y - dst.y, clipped.width, clipped.height))
-      .copyTo(img(clipped));
+  rot(cv::Rect(clipped.x - dst.x, clipped.y - dst.y, clipped.width, clipped.height)).copyTo(img(clipped));
 }
 
 cv::Point pt(double x, double y) {
   return cv::Point(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)));
 }
 
-void dashed_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, cv::Scalar color, int thickness,
-                 double dash = 8.0) {
+void dashed_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, cv::Scalar color, int thickness, double dash = 8.0) {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   const int n = std::max(1, static_cast<int>(len / dash));
   for (int i = 0; i < n; i += 2) {
@@ -145,8 +141,8 @@ void dashed_line(cv::Mat& img, cv::Point2d a, cv::Point2d b, cv::Scalar color, i
 }
 
 // Axes box, grid, ticks and tick labels, axis labels and title.
-void draw_axes(cv::Mat& img, const PlotFrame& f, const Ticks& xt, const Ticks& yt,
-               const std::string& title, const std::string& x_label, const std::string& y_label) {
+void draw_axes(cv::Mat& img, const PlotFrame& f, const Ticks& xt, const Ticks& yt, const std::string& title,
+               const std::string& x_label, const std::string& y_label) {
   for (double v : xt.values) cv::line(img, pt(f.px(v), f.top), pt(f.px(v), f.bottom), kGrid, 1);
   for (double v : yt.values) cv::line(img, pt(f.left, f.py(v)), pt(f.right, f.py(v)), kGrid, 1);
   cv::rectangle(img, cv::Point(f.left, f.top), cv::Point(f.right, f.bottom), kDark, 1);
@@ -215,9 +211,7 @@ void write_png(const std::string& path, const cv::Mat& img) {
 
 // ---- frame and colours ----
 
-double PlotFrame::px(double x) const {
-  return left + (x - x_min) / (x_max - x_min) * (right - left);
-}
+double PlotFrame::px(double x) const { return left + (x - x_min) / (x_max - x_min) * (right - left); }
 
 double PlotFrame::py(double y) const {
   const double t = log_y ? (std::log10(y) - std::log10(y_min)) / (std::log10(y_max) - std::log10(y_min))
@@ -226,9 +220,15 @@ double PlotFrame::py(double y) const {
 }
 
 Rgb series_color(int index) {
-  static const std::array<Rgb, 10> palette = {{{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
-                                               {214, 39, 40}, {148, 103, 189}, {140, 86, 75},
-                                               {227, 119, 194}, {127, 127, 127}, {188, 189, 34},
+  static const std::array<Rgb, 10> palette = {{{31, 119, 180},
+                                               {255, 127, 14},
+                                               {44, 160, 44},
+                                               {214, 39, 40},
+                                               {148, 103, 189},
+                                               {140, 86, 75},
+                                               {227, 119, 194},
+                                               {127, 127, 127},
+                                               {188, 189, 34},
                                                {23, 190, 207}}};
   const int n = static_cast<int>(palette.size());
   return palette[static_cast<size_t>(((index % n) + n) % n)];
@@ -244,8 +244,7 @@ bool CurvePlotOptions::IsValid(std::string* why) const {
           " is too small, expected at least 200x150";
   else if (width > 8000 || height > 8000)
     msg = "plot size " + std::to_string(width) + "x" + std::to_string(height) + " exceeds 8000";
-  else if (max_markers < 0)
-    msg = "max_markers is " + std::to_string(max_markers) + ", expected >= 0";
+  else if (max_markers < 0) msg = "max_markers is " + std::to_string(max_markers) + ", expected >= 0";
   if (why) *why = msg;
   return msg.empty();
 }
@@ -272,8 +271,7 @@ CurveLayout layout_curves(const std::vector<double>& x, const std::vector<PlotSe
     integer_x = integer_x && v == std::round(v);
   }
   for (const PlotSeries& s : series) {
-    VG_CHECK(s.y.size() == x.size(), "write_curves_png: series '" << s.name << "' has "
-                                                                  << s.y.size() << " values for "
+    VG_CHECK(s.y.size() == x.size(), "write_curves_png: series '" << s.name << "' has " << s.y.size() << " values for "
                                                                   << x.size() << " x values");
     for (double v : s.y) {
       if (!std::isfinite(v) || (o.log_y && v <= 0.0)) continue;
@@ -281,8 +279,7 @@ CurveLayout layout_curves(const std::vector<double>& x, const std::vector<PlotSe
       yhi = std::max(yhi, v);
     }
   }
-  VG_CHECK(ylo <= yhi, "write_curves_png: no finite" << (o.log_y ? " positive" : "")
-                                                     << " value to plot");
+  VG_CHECK(ylo <= yhi, "write_curves_png: no finite" << (o.log_y ? " positive" : "") << " value to plot");
   CurveLayout L;
   L.xt = linear_ticks(xlo, xhi, integer_x);
   if (o.log_y) {
@@ -314,9 +311,8 @@ PlotFrame curves_frame(const std::vector<double>& x, const std::vector<PlotSerie
   return layout_curves(x, series, options).frame;
 }
 
-void write_curves_png(const std::string& path, const std::string& title,
-                      const std::vector<double>& x, const std::vector<PlotSeries>& series,
-                      const CurvePlotOptions& o) {
+void write_curves_png(const std::string& path, const std::string& title, const std::vector<double>& x,
+                      const std::vector<PlotSeries>& series, const CurvePlotOptions& o) {
   const CurveLayout L = layout_curves(x, series, o);
   const PlotFrame& f = L.frame;
   cv::Mat img(o.height, o.width, CV_8UC3, kWhite);
@@ -378,9 +374,9 @@ void write_curves_png(const std::string& path, const std::string& title,
   write_png(path, img);
 }
 
-void write_csv_curves_png(const std::string& csv_path, const std::string& png_path,
-                          const std::string& title, const std::string& x_column,
-                          const std::vector<std::string>& y_columns, const CurvePlotOptions& options) {
+void write_csv_curves_png(const std::string& csv_path, const std::string& png_path, const std::string& title,
+                          const std::string& x_column, const std::vector<std::string>& y_columns,
+                          const CurvePlotOptions& options) {
   VG_CHECK(!y_columns.empty(), "write_csv_curves_png: no y columns for " << csv_path);
   const CsvTable table = read_csv(csv_path);
   const std::vector<double> xs = table.numbers(x_column);
@@ -394,8 +390,7 @@ void write_csv_curves_png(const std::string& csv_path, const std::string& png_pa
     x.push_back(xs[r]);
     for (size_t s = 0; s < ys.size(); ++s) series[s].y.push_back(ys[s][r]);
   }
-  VG_CHECK(!x.empty(), "write_csv_curves_png: " << csv_path << " has no rows with a numeric '"
-                                                << x_column << "'");
+  VG_CHECK(!x.empty(), "write_csv_curves_png: " << csv_path << " has no rows with a numeric '" << x_column << "'");
   CurvePlotOptions o = options;
   if (o.x_label == CurvePlotOptions{}.x_label) o.x_label = x_column;
   o.connect_gaps = true;
@@ -406,8 +401,7 @@ void write_csv_curves_png(const std::string& csv_path, const std::string& png_pa
 
 PlotFrame reliability_frame(const ReliabilityPlotOptions& o) {
   VG_CHECK(o.width >= 200 && o.height >= 200 && o.width <= 8000 && o.height <= 8000,
-           "write_reliability_png: plot size " << o.width << "x" << o.height
-                                               << ", expected 200..8000 each");
+           "write_reliability_png: plot size " << o.width << "x" << o.height << ", expected 200..8000 each");
   PlotFrame f;
   f.left = 80;
   f.right = o.width - 25;
@@ -420,8 +414,8 @@ PlotFrame reliability_frame(const ReliabilityPlotOptions& o) {
   return f;
 }
 
-void write_reliability_png(const std::string& path, const Calibration& cal,
-                           const std::string& title, const ReliabilityPlotOptions& o) {
+void write_reliability_png(const std::string& path, const Calibration& cal, const std::string& title,
+                           const ReliabilityPlotOptions& o) {
   VG_CHECK(!cal.bins.empty(), "write_reliability_png: calibration has no bins");
   const PlotFrame f = reliability_frame(o);
   cv::Mat img(o.height, o.width, CV_8UC3, kWhite);
@@ -431,8 +425,8 @@ void write_reliability_png(const std::string& path, const Calibration& cal,
     t.labels.push_back(format_tick(i / 10.0, 0.1));
   }
   char head[160];
-  std::snprintf(head, sizeof head, "%s  (ECE %.4f, MCE %.4f, n %lld)", title.c_str(), cal.ece,
-                cal.mce, static_cast<long long>(cal.count));
+  std::snprintf(head, sizeof head, "%s  (ECE %.4f, MCE %.4f, n %lld)", title.c_str(), cal.ece, cal.mce,
+                static_cast<long long>(cal.count));
   const bool top_label = cal.mode == CalibrationMode::kConfidence;
   draw_axes(img, f, t, t, head, top_label ? "confidence" : "mean predicted probability",
             top_label ? "accuracy" : "fraction of positives");
@@ -464,9 +458,10 @@ void write_reliability_png(const std::string& path, const Calibration& cal,
   }
   dashed_line(img, cv::Point2d(f.px(0.0), f.py(0.0)), cv::Point2d(f.px(1.0), f.py(1.0)), kDark, 1);
 
-  const std::vector<LegendEntry> entries = {{top_label ? "accuracy (count above)" : "fraction positive (count above)", bar, 1},
-                                            {"gap to mean confidence", gap, 1},
-                                            {"perfect calibration", kDark, 2}};
+  const std::vector<LegendEntry> entries = {
+      {top_label ? "accuracy (count above)" : "fraction positive (count above)", bar, 1},
+      {"gap to mean confidence", gap, 1},
+      {"perfect calibration", kDark, 2}};
   const cv::Size ls = legend_size(entries);
   draw_legend(img, entries, cv::Rect(f.left + 10, f.top + 10, ls.width, ls.height));
   write_png(path, img);

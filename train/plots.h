@@ -15,17 +15,17 @@
 namespace voxgrasp {
 
 struct PlotSeries {
-  std::string name;        // legend entry
-  std::vector<double> y;   // one value per x; NaN (or <= 0 on a log axis) leaves a gap
+  std::string name;       // legend entry
+  std::vector<double> y;  // one value per x; NaN (or <= 0 on a log axis) leaves a gap
 };
 
 struct CurvePlotOptions {
-  int width = 960;   // pixels
+  int width = 960;  // pixels
   int height = 600;
   std::string x_label = "epoch";
   std::string y_label;
   bool log_y = false;
-  int max_markers = 40;  // draws point markers when a series has at most this many points
+  int max_markers = 40;       // draws point markers when a series has at most this many points
   bool connect_gaps = false;  // join the points on either side of missing values (e.g. a
                               // validation curve logged every few epochs)
 
@@ -55,17 +55,15 @@ PlotFrame curves_frame(const std::vector<double>& x, const std::vector<PlotSerie
 // Line plot with axes, ticks, tick labels, axis labels, a grid, a title and a legend. Throws
 // voxgrasp::Error on an empty x, a series whose length differs from x, no finite value to plot,
 // invalid options or a file that cannot be written.
-void write_curves_png(const std::string& path, const std::string& title,
-                      const std::vector<double>& x, const std::vector<PlotSeries>& series,
-                      const CurvePlotOptions& options = {});
+void write_curves_png(const std::string& path, const std::string& title, const std::vector<double>& x,
+                      const std::vector<PlotSeries>& series, const CurvePlotOptions& options = {});
 
 // Curves from a CSV log (train/csv_log.h): the y columns against the x column (e.g. "epoch"); rows
 // whose x is empty or not a number are skipped; empty y fields are joined over (connect_gaps is
 // forced on, so a validation curve logged every few epochs is one line). Throws for a missing
 // column or a log without data rows.
-void write_csv_curves_png(const std::string& csv_path, const std::string& png_path,
-                          const std::string& title, const std::string& x_column,
-                          const std::vector<std::string>& y_columns,
+void write_csv_curves_png(const std::string& csv_path, const std::string& png_path, const std::string& title,
+                          const std::string& x_column, const std::vector<std::string>& y_columns,
                           const CurvePlotOptions& options = {});
 
 // Reliability diagram: per bin, a bar up to the bin's accuracy with its count written above, the gap
@@ -79,7 +77,6 @@ PlotFrame reliability_frame(const ReliabilityPlotOptions& options = {});
 Rgb reliability_bar_color();
 Rgb reliability_gap_color();
 void write_reliability_png(const std::string& path, const Calibration& calibration,
-                           const std::string& title = "Reliability",
-                           const ReliabilityPlotOptions& options = {});
+                           const std::string& title = "Reliability", const ReliabilityPlotOptions& options = {});
 
 }  // namespace voxgrasp

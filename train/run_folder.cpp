@@ -10,8 +10,7 @@ namespace voxgrasp {
 
 namespace fs = std::filesystem;
 
-RunFolder::RunFolder(const std::string& out, const std::string& kind)
-    : out_(out), dir_(out + "/" + kind), kind_(kind) {
+RunFolder::RunFolder(const std::string& out, const std::string& kind) : out_(out), dir_(out + "/" + kind), kind_(kind) {
   VG_CHECK(!out.empty(), "run folder: the output folder (out / --out) is empty");
   std::error_code ec;
   fs::create_directories(dir_ + "/checkpoints", ec);

@@ -27,8 +27,9 @@ bool TrainJob::IsValid(std::string* why) const {
   };
   if (model != "autoencoder" && model != "classifier" && model != "mdn" && model != "gmm")
     return fail("model is '" + model + "', expected autoencoder, classifier, mdn or gmm");
-  if (data.empty()) return fail("data is empty: give the path of the " +
-                                std::string(model == "autoencoder" ? "reconstruction.h5" : "grasps.h5"));
+  if (data.empty())
+    return fail("data is empty: give the path of the " +
+                std::string(model == "autoencoder" ? "reconstruction.h5" : "grasps.h5"));
   if ((model == "classifier" || model == "mdn") && encoder.empty())
     return fail(model + " needs `encoder`: the path of a trained autoencoder.h5");
   if (out.empty()) return fail("out is empty");
@@ -66,9 +67,9 @@ struct Encoder {
 
 Encoder load_encoder(const std::string& path, const std::string& who) {
   CheckpointInfo info = read_checkpoint_info(path);
-  VG_CHECK(info.kind == VoxelAutoencoder<float>::kKind,
-           "train " << who << ": encoder checkpoint " << path << " is a '" << info.kind
-                    << "' checkpoint, expected 'autoencoder'");
+  VG_CHECK(info.kind == VoxelAutoencoder<float>::kKind, "train " << who << ": encoder checkpoint " << path << " is a '"
+                                                                 << info.kind
+                                                                 << "' checkpoint, expected 'autoencoder'");
   Encoder e;
   e.ae = std::make_unique<VoxelAutoencoder<float>>(autoencoder_config_from_yaml(info.config_yaml));
   load_checkpoint(path, VoxelAutoencoder<float>::kKind, *e.ae);
@@ -86,11 +87,11 @@ Tensor<float> job_features(const TrainJob& job, RunFolder& run, VoxelEncoder<flo
   const GraspGridReader grids(job.data);
   VG_CHECK(grids.rows() == set.rows, "train " << job.model << ": " << job.data << " changed while it was read ("
                                               << set.rows << " rows, then " << grids.rows() << ")");
-  Tensor<float> f = cached_encoder_features(job.cache_features_on_disk ? run.features_path() : "", key, encoder,
-                                            grid_rows(grids), set.rows, set.grid, job.feature_batch, &reused,
-                                            job.loop.progress);
-  run.log(std::string(reused ? "reused" : "computed") + " encoder features for " + std::to_string(set.rows) +
-              " grids" + (job.cache_features_on_disk ? " (" + run.features_path() + ")" : ""),
+  Tensor<float> f =
+      cached_encoder_features(job.cache_features_on_disk ? run.features_path() : "", key, encoder, grid_rows(grids),
+                              set.rows, set.grid, job.feature_batch, &reused, job.loop.progress);
+  run.log(std::string(reused ? "reused" : "computed") + " encoder features for " + std::to_string(set.rows) + " grids" +
+              (job.cache_features_on_disk ? " (" + run.features_path() + ")" : ""),
           false);
   return f;
 }
@@ -113,9 +114,9 @@ TrainJobSummary finish(const TrainLoopSummary& s, const RunFolder& run) {
 TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomic<bool>* stop) {
   job.validate();
   RunFolder run(job.out, job.model);
-  VG_CHECK(resume || !run.has_checkpoint(),
-           "train: " << run.last_checkpoint()
-                     << " exists: pass --resume to continue that run, or choose another --out");
+  VG_CHECK(
+      resume || !run.has_checkpoint(),
+      "train: " << run.last_checkpoint() << " exists: pass --resume to continue that run, or choose another --out");
   RunFolder::write_text_atomic(run.config_path(), job.config_yaml);
   run.log(std::string(resume ? "resume" : "start") + " train " + job.model + ": data " + job.data + ", run folder " +
               run.dir(),
@@ -148,8 +149,10 @@ TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomi
     std::remove(run.metrics_path().c_str());
     CsvLog csv(run.metrics_path(), {"train_nll", "val_nll", "iterations", "converged", "train_grasps", "val_grasps"});
     auto row = csv.row();
-    row.set("train_nll", fit.train_nll).set("iterations", fit.summary.iterations)
-        .set("converged", fit.summary.converged ? 1 : 0).set("train_grasps", fit.train_count)
+    row.set("train_nll", fit.train_nll)
+        .set("iterations", fit.summary.iterations)
+        .set("converged", fit.summary.converged ? 1 : 0)
+        .set("train_grasps", fit.train_count)
         .set("val_grasps", fit.val_count);
     if (std::isfinite(fit.val_nll)) row.set("val_nll", fit.val_nll);
     row.write();

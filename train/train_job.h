@@ -16,20 +16,20 @@
 namespace voxgrasp {
 
 struct TrainJob {
-  std::string model;          // "autoencoder", "classifier", "mdn" or "gmm"
-  std::string out = "models"; // models folder; the run folder is out/<model>/
-  std::string data;           // reconstruction.h5 (autoencoder) or grasps.h5
-  std::string encoder;        // the trained autoencoder.h5 (classifier, mdn)
-  std::string split_file;     // reuse this split.yaml instead of splitting (optional)
+  std::string model;           // "autoencoder", "classifier", "mdn" or "gmm"
+  std::string out = "models";  // models folder; the run folder is out/<model>/
+  std::string data;            // reconstruction.h5 (autoencoder) or grasps.h5
+  std::string encoder;         // the trained autoencoder.h5 (classifier, mdn)
+  std::string split_file;      // reuse this split.yaml instead of splitting (optional)
   SplitOptions split;
   TrainLoopOptions loop;
   OptimizerSettings optimizer;
-  std::string network_yaml;   // the `network` section (nn/model_config.h keys for the model)
-  bool positives_only = true; // mdn, gmm: fit successful grasps only
+  std::string network_yaml;    // the `network` section (nn/model_config.h keys for the model)
+  bool positives_only = true;  // mdn, gmm: fit successful grasps only
   bool cache_features_on_disk = true;
   int feature_batch = 64;
   GmmOptions gmm;
-  std::string config_yaml;    // the job's config as used, written to config.yaml
+  std::string config_yaml;  // the job's config as used, written to config.yaml
 
   bool IsValid(std::string* why) const;
   void validate() const;
@@ -38,9 +38,9 @@ struct TrainJob {
 struct TrainJobSummary {
   bool completed = false;
   bool interrupted = false;
-  std::string model_path;   // out/<model>.h5 when completed
+  std::string model_path;  // out/<model>.h5 when completed
   std::string run_dir;
-  std::string message;      // one line for the console
+  std::string message;  // one line for the console
 };
 
 // Runs the job. With `resume`, continues from the run folder's checkpoints/last.h5; without it,

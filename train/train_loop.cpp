@@ -36,8 +36,10 @@ void TrainLoopOptions::validate() const {
 
 std::string TrainLoopSummary::str() const {
   std::ostringstream os;
-  os << (completed ? "completed" : interrupted ? "interrupted" : "stopped") << " after " << epochs_done
-     << " epochs, train loss " << last_train_loss;
+  os << (completed     ? "completed"
+         : interrupted ? "interrupted"
+                       : "stopped")
+     << " after " << epochs_done << " epochs, train loss " << last_train_loss;
   if (best_epoch >= 0) os << ", best validation loss " << best_val_loss << " (epoch " << best_epoch << ")";
   os << ", " << format_duration(seconds);
   return os.str();
@@ -47,7 +49,8 @@ std::vector<std::int64_t> epoch_order(std::int64_t n, std::uint64_t seed, int ep
   std::vector<std::int64_t> order(static_cast<size_t>(n));
   for (std::int64_t i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
   Rng rng = Rng::stream(seed, static_cast<std::uint64_t>(epoch));
-  for (std::int64_t i = n - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[static_cast<size_t>(rng.integer(0, i))]);
+  for (std::int64_t i = n - 1; i > 0; --i)
+    std::swap(order[static_cast<size_t>(i)], order[static_cast<size_t>(rng.integer(0, i))]);
   return order;
 }
 
@@ -108,11 +111,12 @@ TrainPosition load_train_checkpoint(const std::string& path, TrainTask& task) {
     pos.best_val_loss = y["best_val_loss"].as<double>();
     pos.best_epoch = y["best_epoch"].as<int>();
     const std::string cfg = y["model_config"].as<std::string>();
-    VG_CHECK(cfg == task.model_config_yaml(),
-             "checkpoint " << path << ": its network config differs from this job's (resume with the "
-                                      "config the run was started with; a run started before the "
-                                      "networks standardised their inputs needs network."
-                                      "standardize_inputs: false, or standardize: false for an MDN)");
+    VG_CHECK(cfg == task.model_config_yaml(), "checkpoint "
+                                                  << path
+                                                  << ": its network config differs from this job's (resume with the "
+                                                     "config the run was started with; a run started before the "
+                                                     "networks standardised their inputs needs network."
+                                                     "standardize_inputs: false, or standardize: false for an MDN)");
   } catch (const YAML::Exception& ex) {
     VG_FAIL("checkpoint " << path << ": bad training state (" << ex.what() << ")");
   }
@@ -175,12 +179,12 @@ std::vector<std::string> metrics_columns(const std::vector<std::string>& val_col
 
 // Progress over every epoch's examples (batches per epoch × batch size), resumed at pos; null
 // when options.progress is off.
-std::unique_ptr<Progress> make_progress(const TrainTask& task, const TrainLoopOptions& options,
-                                        std::int64_t per_epoch, const TrainPosition& pos) {
+std::unique_ptr<Progress> make_progress(const TrainTask& task, const TrainLoopOptions& options, std::int64_t per_epoch,
+                                        const TrainPosition& pos) {
   std::unique_ptr<Progress> progress;
   if (options.progress) {
-    progress = std::make_unique<Progress>(
-        task.kind(), static_cast<std::int64_t>(options.epochs) * per_epoch * options.batch_size);
+    progress = std::make_unique<Progress>(task.kind(),
+                                          static_cast<std::int64_t>(options.epochs) * per_epoch * options.batch_size);
     progress->resume_from((static_cast<std::int64_t>(pos.epoch) * per_epoch + pos.batch) * options.batch_size);
   }
   return progress;
@@ -220,25 +224,23 @@ bool train_epoch(EpochLoop& loop, int epoch, double lr, const std::vector<std::i
       pos.batch = b;
       pos.steps = task.optimizer().steps();
       save_train_checkpoint(loop.run.last_checkpoint(), task, pos);
-      loop.run.log("interrupted at epoch " + std::to_string(epoch) + ", batch " + std::to_string(b) +
-                   "; saved " + loop.run.last_checkpoint());
+      loop.run.log("interrupted at epoch " + std::to_string(epoch) + ", batch " + std::to_string(b) + "; saved " +
+                   loop.run.last_checkpoint());
       return false;
     }
     const std::int64_t begin = b * options.batch_size;
     const std::int64_t end = std::min<std::int64_t>(loop.n, begin + options.batch_size);
     std::vector<std::int64_t> batch(order.begin() + begin, order.begin() + end);
     const double loss = task.train_batch(batch);
-    VG_CHECK(std::isfinite(loss), "train " << task.kind() << ": loss is " << loss << " at epoch " << epoch
-                                           << ", batch " << b << " (lower optimizer.lr?)");
+    VG_CHECK(std::isfinite(loss), "train " << task.kind() << ": loss is " << loss << " at epoch " << epoch << ", batch "
+                                           << b << " (lower optimizer.lr?)");
     pos.loss_sum += loss * static_cast<double>(batch.size());
     pos.loss_rows += static_cast<std::int64_t>(batch.size());
     ++loop.batches_this_call;
     if (options.progress) {
       std::ostringstream st;
-      st << "epoch " << epoch + 1 << "/" << options.epochs << " loss " << pos.loss_sum / pos.loss_rows
-         << " lr " << lr;
-      loop.progress->update((static_cast<std::int64_t>(epoch) * loop.per_epoch + b + 1) * options.batch_size,
-                            st.str());
+      st << "epoch " << epoch + 1 << "/" << options.epochs << " loss " << pos.loss_sum / pos.loss_rows << " lr " << lr;
+      loop.progress->update((static_cast<std::int64_t>(epoch) * loop.per_epoch + b + 1) * options.batch_size, st.str());
     }
   }
   return true;
@@ -253,8 +255,8 @@ std::vector<double> validate_epoch(EpochLoop& loop, int epoch) {
   task.model().train(false);
   val = task.validate();
   task.model().train(true);
-  VG_CHECK(val.size() == loop.val_cols.size(), "train: validate() gave " << val.size() << " values for "
-                                                                         << loop.val_cols.size() << " columns");
+  VG_CHECK(val.size() == loop.val_cols.size(),
+           "train: validate() gave " << val.size() << " values for " << loop.val_cols.size() << " columns");
   if (loop.pos.best_epoch < 0 || val[0] < loop.pos.best_val_loss) {
     loop.pos.best_val_loss = val[0];
     loop.pos.best_epoch = epoch;
@@ -265,13 +267,12 @@ std::vector<double> validate_epoch(EpochLoop& loop, int epoch) {
 
 // Appends `epoch`'s row to the metrics CSV and logs its line (to the console too without a
 // progress bar); secs is the epoch's time in seconds.
-void log_epoch(EpochLoop& loop, int epoch, double lr, double train_loss, const std::vector<double>& val,
-               double secs) {
+void log_epoch(EpochLoop& loop, int epoch, double lr, double train_loss, const std::vector<double>& val, double secs) {
   auto row = loop.csv.row();
   row.set("epoch", epoch).set("lr", lr).set("train_loss", train_loss).set("seconds", secs);
   std::ostringstream line;
-  line << loop.task.kind() << " epoch " << epoch + 1 << "/" << loop.options.epochs << ": lr " << lr
-       << ", train loss " << train_loss;
+  line << loop.task.kind() << " epoch " << epoch + 1 << "/" << loop.options.epochs << ": lr " << lr << ", train loss "
+       << train_loss;
   for (size_t i = 0; i < val.size(); ++i) {
     row.set("val_" + loop.val_cols[i], val[i]);
     line << ", val " << loop.val_cols[i] << " " << val[i];

@@ -26,8 +26,8 @@ namespace voxgrasp {
 struct TrainLoopOptions {
   int epochs = 1;
   int batch_size = 64;
-  std::uint64_t seed = 0;      // shuffle of epoch e: Rng::stream(seed, e)
-  bool progress = true;        // progress bar / lines on stderr
+  std::uint64_t seed = 0;  // shuffle of epoch e: Rng::stream(seed, e)
+  bool progress = true;    // progress bar / lines on stderr
   // Stop (as if interrupted) after this many batches in this call; -1: never. For tests.
   std::int64_t stop_after_batches = -1;
 
@@ -39,8 +39,8 @@ struct TrainLoopOptions {
 class TrainTask {
  public:
   virtual ~TrainTask() = default;
-  virtual std::string kind() const = 0;              // "autoencoder", "classifier", "mdn"
-  virtual std::int64_t train_rows() const = 0;       // training examples
+  virtual std::string kind() const = 0;         // "autoencoder", "classifier", "mdn"
+  virtual std::int64_t train_rows() const = 0;  // training examples
   virtual Module<float>& model() = 0;
   virtual Optimizer<float>& optimizer() = 0;
   virtual std::string model_config_yaml() const = 0;
@@ -67,16 +67,15 @@ struct TrainLoopSummary {
 
 // Runs (or, with resume, continues from run.last_checkpoint()) the loop. On completion writes the
 // final model to run.model_path(). `stop` (may be null) is polled between batches.
-TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options,
-                                const LrSchedule& schedule, RunFolder& run, bool resume,
-                                const std::atomic<bool>* stop);
+TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options, const LrSchedule& schedule,
+                                RunFolder& run, bool resume, const std::atomic<bool>* stop);
 
 // Saves / loads the loop checkpoint format described above (kind "train/<task kind>").
 struct TrainPosition {
-  int epoch = 0;             // the epoch to run next (or being run)
-  std::int64_t batch = 0;    // the next batch of that epoch
-  long steps = 0;            // optimizer steps so far
-  double loss_sum = 0.0;     // Σ batch loss × batch rows over the epoch's finished batches
+  int epoch = 0;           // the epoch to run next (or being run)
+  std::int64_t batch = 0;  // the next batch of that epoch
+  long steps = 0;          // optimizer steps so far
+  double loss_sum = 0.0;   // Σ batch loss × batch rows over the epoch's finished batches
   std::int64_t loss_rows = 0;
   double best_val_loss = 0.0;
   int best_epoch = -1;

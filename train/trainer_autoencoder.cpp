@@ -10,8 +10,8 @@ AutoencoderTrainer::AutoencoderTrainer(const AutoencoderConfig& config, const Op
                                        std::vector<std::int64_t> val_rows)
     : set_(set), train_(std::move(train_rows)), val_(std::move(val_rows)) {
   config.validate();
-  VG_CHECK(config.encoder.grid == set.grid, "train autoencoder: data grids are " << set.grid
-                                                << "³, network.encoder.grid is " << config.encoder.grid);
+  VG_CHECK(config.encoder.grid == set.grid,
+           "train autoencoder: data grids are " << set.grid << "³, network.encoder.grid is " << config.encoder.grid);
   ae_ = std::make_unique<VoxelAutoencoder<float>>(config);
   opt_ = make_training_optimizer(optimizer, ae_->parameters());
 }

@@ -17,9 +17,8 @@ namespace voxgrasp {
 class AutoencoderTrainer : public TrainTask {
  public:
   // `set` must outlive the trainer; rows index into it.
-  AutoencoderTrainer(const AutoencoderConfig& config, const OptimizerSettings& optimizer,
-                     const ReconstructionSet& set, std::vector<std::int64_t> train_rows,
-                     std::vector<std::int64_t> val_rows);
+  AutoencoderTrainer(const AutoencoderConfig& config, const OptimizerSettings& optimizer, const ReconstructionSet& set,
+                     std::vector<std::int64_t> train_rows, std::vector<std::int64_t> val_rows);
 
   std::string kind() const override { return VoxelAutoencoder<float>::kKind; }
   std::int64_t train_rows() const override { return static_cast<std::int64_t>(train_.size()); }

@@ -22,11 +22,11 @@
 namespace voxgrasp {
 
 struct ItemBatches {
-  const char* job = "";     // "datagen grasps": prefixes a fatal error
-  std::int64_t first = 0;   // first item to compute
-  std::int64_t total = 0;   // one past the last item
-  std::int64_t batch = 1;   // items per parallel batch
-  int threads = 1;          // OpenMP threads per batch
+  const char* job = "";    // "datagen grasps": prefixes a fatal error
+  std::int64_t first = 0;  // first item to compute
+  std::int64_t total = 0;  // one past the last item
+  std::int64_t batch = 1;  // items per parallel batch
+  int threads = 1;         // OpenMP threads per batch
 };
 
 // A `limit` for run_item_batches: the end of the batch starting at `begin` when no more items than
@@ -90,12 +90,12 @@ std::string view_job_options_problem(const JobOptions& o) {
 
 // What a datagen job's options say about its loop.
 struct ViewJobSettings {
-  const char* job = "";               // "datagen grasps": the progress label and error prefix
-  int threads = 0;                    // OpenMP threads; 0 = OpenMP's default
-  int batch_size = 0;                 // views per batch; 0 = batch_per_thread · threads
+  const char* job = "";  // "datagen grasps": the progress label and error prefix
+  int threads = 0;       // OpenMP threads; 0 = OpenMP's default
+  int batch_size = 0;    // views per batch; 0 = batch_per_thread · threads
   int batch_per_thread = 4;
-  std::int64_t max_items = -1;        // views to write in this run; −1 = all
-  std::FILE* progress = stderr;       // nullptr: no progress
+  std::int64_t max_items = -1;   // views to write in this run; −1 = all
+  std::FILE* progress = stderr;  // nullptr: no progress
 };
 
 // One job's loop over views [summary->start_item, summary->total_items). `Summary` has the

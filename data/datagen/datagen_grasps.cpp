@@ -12,10 +12,10 @@
 #include "core/progress.h"
 #include "core/random.h"
 #include "data/datagen/datagen_batches.h"
-#include "data/io/grasp_dataset.h"
-#include "data/geometry/mesh.h"
 #include "data/datagen/scene_objects.h"
 #include "data/datagen/view_pipeline.h"
+#include "data/geometry/mesh.h"
+#include "data/io/grasp_dataset.h"
 
 namespace voxgrasp {
 
@@ -116,9 +116,9 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
   auto hand = HandModel::load(o.hand_yaml);
-  VG_CHECK(hand->grasp_dims() == kGraspConfigDim, "datagen grasps: hand '" << hand->name() << "' has "
-                                                      << hand->grasp_dims() << "-D grasps, grasps.h5 stores "
-                                                      << kGraspConfigDim);
+  VG_CHECK(hand->grasp_dims() == kGraspConfigDim, "datagen grasps: hand '"
+                                                      << hand->name() << "' has " << hand->grasp_dims()
+                                                      << "-D grasps, grasps.h5 stores " << kGraspConfigDim);
   HeuristicPlanner planner(hand, o.planner);
   GraspSimulator sim(hand, o.simulator);
   GraspJobSummary summary;

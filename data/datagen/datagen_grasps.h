@@ -20,12 +20,12 @@
 #include <vector>
 
 #include "data/datagen/grasp_set_summary.h"
-#include "data/sim/grasp_simulator.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/perception.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
+#include "data/sim/grasp_simulator.h"
 
 namespace voxgrasp {
 
@@ -36,20 +36,20 @@ struct GraspJobOptions {
   std::string hand_yaml = "configs/hands/allegro.yaml";
   int views_per_object = 5;
   int grasps_per_view = 20;
-  double overhead_fraction = -1.0;      // < 0: the planner's overhead_probability
+  double overhead_fraction = -1.0;  // < 0: the planner's overhead_probability
   std::uint64_t seed = 1;
   SceneSamplerOptions scene;
   SensorNoiseOptions noise;
   RenderOptions render;
   PerceptionOptions perception;
-  HeuristicPlannerOptions planner;      // usually load_heuristic_planner_options(hand_yaml)
-  SimulatorOptions simulator;           // also recorded, as YAML, in the `simulator` attribute
-  bool resume = true;                   // continue an existing out_path; false: start it afresh
-  std::int64_t max_items = -1;          // stop after writing this many new views; -1: run to the end
-  int batch_size = 0;                   // views per parallel batch; 0: 4 per thread
-  int threads = 0;                      // OpenMP threads; 0: the OpenMP default
-  std::string config_yaml;              // recorded in the file's `config` attribute
-  std::FILE* progress = stderr;         // nullptr: none
+  HeuristicPlannerOptions planner;  // usually load_heuristic_planner_options(hand_yaml)
+  SimulatorOptions simulator;       // also recorded, as YAML, in the `simulator` attribute
+  bool resume = true;               // continue an existing out_path; false: start it afresh
+  std::int64_t max_items = -1;      // stop after writing this many new views; -1: run to the end
+  int batch_size = 0;               // views per parallel batch; 0: 4 per thread
+  int threads = 0;                  // OpenMP threads; 0: the OpenMP default
+  std::string config_yaml;          // recorded in the file's `config` attribute
+  std::FILE* progress = stderr;     // nullptr: none
 
   bool IsValid(std::string* why) const;
   void validate() const;  // throws "datagen grasps: ..."
@@ -57,19 +57,19 @@ struct GraspJobOptions {
 
 struct GraspJobSummary {
   // This run.
-  std::int64_t total_items = 0;    // views to make: objects × views_per_object
-  std::int64_t start_item = 0;     // first view of this run (> 0 when resumed)
-  std::int64_t attempted = 0;      // views processed in this run
-  std::int64_t written = 0;        // views written in this run (grasps_per_view rows each)
-  std::int64_t skipped = 0;        // views of this run whose perception failed
-  std::int64_t written_rows = 0;   // grasps written in this run
-  bool complete = false;           // every view has been processed
+  std::int64_t total_items = 0;   // views to make: objects × views_per_object
+  std::int64_t start_item = 0;    // first view of this run (> 0 when resumed)
+  std::int64_t attempted = 0;     // views processed in this run
+  std::int64_t written = 0;       // views written in this run (grasps_per_view rows each)
+  std::int64_t skipped = 0;       // views of this run whose perception failed
+  std::int64_t written_rows = 0;  // grasps written in this run
+  bool complete = false;          // every view has been processed
   double seconds = 0.0;
-  int threads_used = 0;            // OpenMP threads that computed views (max over batches)
-  std::string first_skip_reason;   // the error of the first skipped view of this run
+  int threads_used = 0;           // OpenMP threads that computed views (max over batches)
+  std::string first_skip_reason;  // the error of the first skipped view of this run
   // The whole file at the end (read back from it, so a resumed file counts its earlier rows too).
   std::string out_path;
-  GraspSetSummary file;            // rows by type × outcome, views with rows (file.scenes)
+  GraspSetSummary file;  // rows by type × outcome, views with rows (file.scenes)
   std::int64_t rows() const { return file.rows(); }
   // Views processed so far but not in the file (perception failed), over all runs.
   std::int64_t file_skipped() const { return start_item + attempted - file.scenes; }

@@ -14,11 +14,11 @@
 #include "core/progress.h"
 #include "core/random.h"
 #include "data/datagen/datagen_batches.h"
-#include "data/geometry/mesh.h"
-#include "data/io/reconstruction_dataset.h"
 #include "data/datagen/scene_objects.h"
 #include "data/datagen/view_pipeline.h"
+#include "data/geometry/mesh.h"
 #include "data/geometry/voxelize.h"
+#include "data/io/reconstruction_dataset.h"
 
 namespace voxgrasp {
 
@@ -38,8 +38,8 @@ std::string ReconstructionJobSummary::str() const {
   os.precision(3);
   os << "datagen reconstruction: " << written << " rows written, " << skipped << " views skipped of " << attempted
      << " attempted in " << format_duration(seconds) << " (" << (seconds > 0 ? attempted / seconds : 0.0)
-     << " views/s, " << threads_used << " threads); file has " << rows << " rows, items " << start_item + attempted << "/" << total_items
-     << (complete ? " (complete)" : " (incomplete: run again to resume)");
+     << " views/s, " << threads_used << " threads); file has " << rows << " rows, items " << start_item + attempted
+     << "/" << total_items << (complete ? " (complete)" : " (incomplete: run again to resume)");
   return os.str();
 }
 
@@ -62,8 +62,8 @@ std::vector<std::string> list_mesh_files(const std::string& folder) {
 namespace {
 
 // Item g, or nothing when perception failed (reason in *skip_reason).
-std::optional<ReconstructionItem> make_item(const ReconstructionJobOptions& o, const SceneObject& obj,
-                                            std::int64_t g, std::string* skip_reason) {
+std::optional<ReconstructionItem> make_item(const ReconstructionJobOptions& o, const SceneObject& obj, std::int64_t g,
+                                            std::string* skip_reason) {
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
   View view = make_view(obj, o.noise, o.perception, rng);
   if (!view) {

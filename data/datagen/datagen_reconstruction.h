@@ -31,31 +31,31 @@ struct ReconstructionJobOptions {
   std::uint64_t seed = 1;
   SceneSamplerOptions scene = [] {
     SceneSamplerOptions s;
-    s.random_orientation = true;        // reconstruction data: random orientations
+    s.random_orientation = true;  // reconstruction data: random orientations
     return s;
   }();
   SensorNoiseOptions noise;
   RenderOptions render;
   PerceptionOptions perception;
-  bool resume = true;                   // continue an existing out_path; false: start it afresh
-  std::int64_t max_items = -1;          // stop after writing this many new rows; -1: run to the end
-  int batch_size = 0;                   // items per parallel batch; 0: 8 per thread
-  int threads = 0;                      // OpenMP threads; 0: the OpenMP default
-  std::string config_yaml;              // recorded in the file's `config` attribute
-  std::FILE* progress = stderr;         // progress bar / lines; nullptr: none
+  bool resume = true;            // continue an existing out_path; false: start it afresh
+  std::int64_t max_items = -1;   // stop after writing this many new rows; -1: run to the end
+  int batch_size = 0;            // items per parallel batch; 0: 8 per thread
+  int threads = 0;               // OpenMP threads; 0: the OpenMP default
+  std::string config_yaml;       // recorded in the file's `config` attribute
+  std::FILE* progress = stderr;  // progress bar / lines; nullptr: none
 
   bool IsValid(std::string* why) const;
   void validate() const;  // throws voxgrasp::Error "datagen reconstruction: ..."
 };
 
 struct ReconstructionJobSummary {
-  std::int64_t total_items = 0;   // objects × views
-  std::int64_t start_item = 0;    // first item of this run (> 0 when resumed)
-  std::int64_t attempted = 0;     // items processed in this run
-  std::int64_t written = 0;       // rows written in this run
-  std::int64_t skipped = 0;       // items whose perception failed
-  std::int64_t rows = 0;          // rows in the file at the end
-  bool complete = false;          // every item has been processed
+  std::int64_t total_items = 0;  // objects × views
+  std::int64_t start_item = 0;   // first item of this run (> 0 when resumed)
+  std::int64_t attempted = 0;    // items processed in this run
+  std::int64_t written = 0;      // rows written in this run
+  std::int64_t skipped = 0;      // items whose perception failed
+  std::int64_t rows = 0;         // rows in the file at the end
+  bool complete = false;         // every item has been processed
   double seconds = 0.0;
   int threads_used = 0;           // OpenMP threads that computed items (max over batches)
   std::string first_skip_reason;  // the error of the first skipped item, for the log

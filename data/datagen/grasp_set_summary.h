@@ -19,8 +19,8 @@
 namespace voxgrasp {
 
 struct GraspSetSummary {
-  static constexpr int kTypes = 2;     // 0 side, 1 overhead
-  static constexpr int kOutcomes = 4;  // GraspOutcome 0..3
+  static constexpr int kTypes = 2;             // 0 side, 1 overhead
+  static constexpr int kOutcomes = 4;          // GraspOutcome 0..3
   std::int64_t count[kTypes][kOutcomes] = {};  // rows by type × outcome
   std::int64_t failed_unknown[kTypes] = {};    // label-0 rows of a set without outcomes
   std::int64_t scenes = 0;                     // distinct `scene` values (views with rows)

@@ -10,8 +10,7 @@ namespace voxgrasp {
 
 std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths, double scale,
                                             const RenderOptions& render, const SceneSamplerOptions& scene,
-                                            bool with_sim, std::int64_t first, int threads,
-                                            const std::string& who) {
+                                            bool with_sim, std::int64_t first, int threads, const std::string& who) {
   const std::int64_t n = static_cast<std::int64_t>(mesh_paths.size());
   std::vector<SceneObject> objects(static_cast<size_t>(n));
   std::vector<std::string> errors(objects.size());

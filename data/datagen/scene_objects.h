@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "data/sim/grasp_simulator.h"
 #include "data/geometry/mesh.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
+#include "data/sim/grasp_simulator.h"
 
 namespace voxgrasp {
 
@@ -27,7 +27,6 @@ struct SceneObject {
 // `scale`. Throws "<who>: <the first error>" when a mesh cannot be loaded or prepared.
 std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths, double scale,
                                             const RenderOptions& render, const SceneSamplerOptions& scene,
-                                            bool with_sim, std::int64_t first, int threads,
-                                            const std::string& who);
+                                            bool with_sim, std::int64_t first, int threads, const std::string& who);
 
 }  // namespace voxgrasp

@@ -25,8 +25,8 @@ View make_view(const SceneObject& object, const SensorNoiseOptions& noise, const
   return v;
 }
 
-bool view_options_valid(const SceneSamplerOptions& scene, const SensorNoiseOptions& noise,
-                        const RenderOptions& render, const PerceptionOptions& perception, std::string* why) {
+bool view_options_valid(const SceneSamplerOptions& scene, const SensorNoiseOptions& noise, const RenderOptions& render,
+                        const PerceptionOptions& perception, std::string* why) {
   std::string sub;
   const char* part = nullptr;  // the options that failed
   if (!scene.IsValid(&sub)) part = "scene: ";

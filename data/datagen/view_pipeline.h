@@ -15,22 +15,22 @@
 #include <string>
 
 #include "core/random.h"
+#include "data/datagen/scene_objects.h"
+#include "data/geometry/voxel_grid.h"
 #include "data/perception/perception.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
-#include "data/datagen/scene_objects.h"
 #include "data/render/sensor_noise.h"
-#include "data/geometry/voxel_grid.h"
 
 namespace voxgrasp {
 
 struct View {
-  Scene scene;                 // camera (world_from_camera) and the true mesh pose world_from_object
-  RenderOutput render;         // the noisy depth (metres, 0 = no reading) and the normals it used
-  bool perceived = false;      // false: perception threw, skip_reason says why (nothing below is set)
+  Scene scene;             // camera (world_from_camera) and the true mesh pose world_from_object
+  RenderOutput render;     // the noisy depth (metres, 0 = no reading) and the normals it used
+  bool perceived = false;  // false: perception threw, skip_reason says why (nothing below is set)
   std::string skip_reason;
-  PerceptionResult perception; // camera frame: table, object points, camera_from_object, size (metres)
-  VoxelGrid partial;           // 32³ occupancy of the object's points, perceived object frame
+  PerceptionResult perception;      // camera frame: table, object points, camera_from_object, size (metres)
+  VoxelGrid partial;                // 32³ occupancy of the object's points, perceived object frame
   double perception_seconds = 0.0;  // wall time of perception and voxelization
 
   explicit operator bool() const { return perceived; }
@@ -47,7 +47,7 @@ View make_view(const SceneObject& object, const SensorNoiseOptions& noise, const
 
 // Checks the options of the view pipeline in the order the jobs report them: "scene: ...",
 // "noise: ...", "render: ...", "perception: ..." (the first that fails goes to *why).
-bool view_options_valid(const SceneSamplerOptions& scene, const SensorNoiseOptions& noise,
-                        const RenderOptions& render, const PerceptionOptions& perception, std::string* why);
+bool view_options_valid(const SceneSamplerOptions& scene, const SensorNoiseOptions& noise, const RenderOptions& render,
+                        const PerceptionOptions& perception, std::string* why);
 
 }  // namespace voxgrasp

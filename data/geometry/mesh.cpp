@@ -30,8 +30,7 @@ std::string MeshReport::str() const {
     Eigen::Vector3d e = bounds.sizes();
     os << ", extent " << e.x() << " x " << e.y() << " x " << e.z() << " m";
   }
-  os << ", COM (" << center_of_mass.x() << ", " << center_of_mass.y() << ", " << center_of_mass.z()
-     << ")";
+  os << ", COM (" << center_of_mass.x() << ", " << center_of_mass.y() << ", " << center_of_mass.z() << ")";
   return os.str();
 }
 
@@ -65,8 +64,7 @@ void save_obj(const TriangleMesh& mesh, const std::string& path) {
 
 double mesh_volume(const TriangleMesh& mesh) {
   double v6 = 0.0;
-  for (const auto& t : mesh.triangles)
-    v6 += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
+  for (const auto& t : mesh.triangles) v6 += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
   return v6 / 6.0;
 }
 
@@ -79,8 +77,7 @@ Eigen::Vector3d mesh_center_of_mass(const TriangleMesh& mesh) {
   double area = 0.0;
   Eigen::Vector3d area_moment = Eigen::Vector3d::Zero();
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d a = mesh.vertices[t[0]] - ref, b = mesh.vertices[t[1]] - ref,
-                          c = mesh.vertices[t[2]] - ref;
+    const Eigen::Vector3d a = mesh.vertices[t[0]] - ref, b = mesh.vertices[t[1]] - ref, c = mesh.vertices[t[2]] - ref;
     const double d = a.dot(b.cross(c));  // 6 x signed tetra volume (ref, a, b, c)
     vol6 += d;
     moment += d * (a + b + c) / 4.0;
@@ -112,9 +109,7 @@ int weld_vertices(TriangleMesh& mesh, double tolerance) {
     bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
   };
   struct Hash {
-    size_t operator()(const Key& k) const {
-      return size_t(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
-    }
+    size_t operator()(const Key& k) const { return size_t(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL); }
   };
   std::unordered_map<Key, int, Hash> index;
   index.reserve(mesh.vertices.size() * 2);
@@ -176,8 +171,8 @@ TriangleMesh transform_mesh(const TriangleMesh& mesh, const Eigen::Isometry3d& t
 
 Eigen::Vector3d triangle_normal(const TriangleMesh& mesh, int t) {
   const Eigen::Vector3i& tri = mesh.triangles[t];
-  Eigen::Vector3d n = (mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
-                          .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+  Eigen::Vector3d n =
+      (mesh.vertices[tri[1]] - mesh.vertices[tri[0]]).cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
   const double len = n.norm();
   return len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
 }

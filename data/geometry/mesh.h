@@ -24,15 +24,15 @@ struct TriangleMesh {
 
 // What inspect_mesh() found.
 struct MeshReport {
-  int triangles = 0;            // non-degenerate triangles
-  int removed_degenerate = 0;   // degenerate triangles (repeated index or zero area) found
-  bool watertight = false;      // every edge shared by exactly two triangles (after welding)
-  int boundary_edges = 0;       // edges used by one triangle only
-  int nonmanifold_edges = 0;    // edges used by more than two triangles
-  double volume = 0.0;          // signed volume by the divergence theorem, m^3
+  int triangles = 0;           // non-degenerate triangles
+  int removed_degenerate = 0;  // degenerate triangles (repeated index or zero area) found
+  bool watertight = false;     // every edge shared by exactly two triangles (after welding)
+  int boundary_edges = 0;      // edges used by one triangle only
+  int nonmanifold_edges = 0;   // edges used by more than two triangles
+  double volume = 0.0;         // signed volume by the divergence theorem, m^3
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  // uniform density solid, metres
-  Eigen::AlignedBox3d bounds;   // vertex bounds, metres
-  std::string str() const;      // one line for logs
+  Eigen::AlignedBox3d bounds;                                // vertex bounds, metres
+  std::string str() const;                                   // one line for logs
 };
 
 // Writes a Wavefront OBJ (v / f lines, 1-based). Throws naming the path if it cannot be written.

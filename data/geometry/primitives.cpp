@@ -23,8 +23,8 @@ constexpr double kPi = 3.14159265358979323846;
 // about z. Winding is outward for a surface enclosing the origin.
 template <typename F>
 TriangleMesh lat_long_mesh(int segments, int rings, F f, const std::string& name) {
-  VG_CHECK(segments >= 3 && rings >= 2, name << ": tessellation segments " << segments << ", rings " << rings
-                                             << " too small (need >= 3, >= 2)");
+  VG_CHECK(segments >= 3 && rings >= 2,
+           name << ": tessellation segments " << segments << ", rings " << rings << " too small (need >= 3, >= 2)");
   TriangleMesh m;
   m.name = name;
   m.vertices.push_back(f(0.0, 0.0));
@@ -131,10 +131,13 @@ TriangleMesh make_cylinder(double radius, double height, int segments, int rings
 
 TriangleMesh make_ellipsoid(const Eigen::Vector3d& r, int segments, int rings) {
   VG_CHECK((r.array() > 0).all(), "make_ellipsoid: radii (" << r.transpose() << ") must be > 0");
-  return lat_long_mesh(segments, rings, [&](double th, double ph) {
-    return Eigen::Vector3d(r.x() * std::sin(th) * std::cos(ph), r.y() * std::sin(th) * std::sin(ph),
-                           r.z() * std::cos(th));
-  }, "ellipsoid");
+  return lat_long_mesh(
+      segments, rings,
+      [&](double th, double ph) {
+        return Eigen::Vector3d(r.x() * std::sin(th) * std::cos(ph), r.y() * std::sin(th) * std::sin(ph),
+                               r.z() * std::cos(th));
+      },
+      "ellipsoid");
 }
 
 TriangleMesh make_sphere(double radius, int segments, int rings) {
@@ -146,14 +149,17 @@ TriangleMesh make_sphere(double radius, int segments, int rings) {
 
 TriangleMesh make_superquadric(const Eigen::Vector3d& r, double e1, double e2, int segments, int rings) {
   VG_CHECK((r.array() > 0).all(), "make_superquadric: radii (" << r.transpose() << ") must be > 0");
-  VG_CHECK(e1 > 0 && e1 <= 2 && e2 > 0 && e2 <= 2, "make_superquadric: exponents e1 " << e1 << ", e2 " << e2
-                                                                                     << " must be in (0, 2]");
-  return lat_long_mesh(segments, rings, [&](double th, double ph) {
-    const double eta = 0.5 * kPi - th;  // latitude
-    const double ce = signed_pow(std::cos(eta), e1), se = signed_pow(std::sin(eta), e1);
-    return Eigen::Vector3d(r.x() * ce * signed_pow(std::cos(ph), e2), r.y() * ce * signed_pow(std::sin(ph), e2),
-                           r.z() * se);
-  }, "superquadric");
+  VG_CHECK(e1 > 0 && e1 <= 2 && e2 > 0 && e2 <= 2,
+           "make_superquadric: exponents e1 " << e1 << ", e2 " << e2 << " must be in (0, 2]");
+  return lat_long_mesh(
+      segments, rings,
+      [&](double th, double ph) {
+        const double eta = 0.5 * kPi - th;  // latitude
+        const double ce = signed_pow(std::cos(eta), e1), se = signed_pow(std::sin(eta), e1);
+        return Eigen::Vector3d(r.x() * ce * signed_pow(std::cos(ph), e2), r.y() * ce * signed_pow(std::sin(ph), e2),
+                               r.z() * se);
+      },
+      "superquadric");
 }
 
 bool PrimitiveOptions::IsValid(std::string* why) const {
@@ -175,17 +181,13 @@ TriangleMesh generate_primitive(PrimitiveKind kind, Rng& rng, const PrimitiveOpt
   const int box_sub = std::max(2, o.segments / 4);
   TriangleMesh m;
   switch (kind) {
-    case PrimitiveKind::kBox:
-      m = make_box(Eigen::Vector3d(extent(), extent(), extent()), box_sub);
-      break;
+    case PrimitiveKind::kBox: m = make_box(Eigen::Vector3d(extent(), extent(), extent()), box_sub); break;
     case PrimitiveKind::kCylinder: {
       const double d = extent(), h = extent();
       m = make_cylinder(0.5 * d, h, o.segments, std::max(1, o.rings / 2));
       break;
     }
-    case PrimitiveKind::kSphere:
-      m = make_sphere(0.5 * extent(), o.segments, o.rings);
-      break;
+    case PrimitiveKind::kSphere: m = make_sphere(0.5 * extent(), o.segments, o.rings); break;
     case PrimitiveKind::kEllipsoid:
       m = make_ellipsoid(0.5 * Eigen::Vector3d(extent(), extent(), extent()), o.segments, o.rings);
       break;

@@ -24,8 +24,7 @@ TriangleMesh make_cylinder(double radius, double height, int segments = 64, int 
 TriangleMesh make_sphere(double radius, int segments = 64, int rings = 32);
 TriangleMesh make_ellipsoid(const Eigen::Vector3d& radii, int segments = 64, int rings = 32);
 // |x/a|^(2/e2) + |y/b|^(2/e2))^(e2/e1) + |z/c|^(2/e1) = 1; e1, e2 in (0, 2].
-TriangleMesh make_superquadric(const Eigen::Vector3d& radii, double e1, double e2,
-                               int segments = 64, int rings = 32);
+TriangleMesh make_superquadric(const Eigen::Vector3d& radii, double e1, double e2, int segments = 64, int rings = 32);
 
 struct PrimitiveOptions {
   double min_extent = 0.04;  // metres, smallest extent along any axis
@@ -39,8 +38,7 @@ struct PrimitiveOptions {
 // constraints, e.g. a cylinder's two radial extents are equal).
 TriangleMesh generate_primitive(PrimitiveKind kind, Rng& rng, const PrimitiveOptions& options = {});
 // `count` primitives cycling through the kinds; item i uses Rng::stream(seed, i).
-std::vector<TriangleMesh> generate_primitives(int count, std::uint64_t seed,
-                                              const PrimitiveOptions& options = {});
+std::vector<TriangleMesh> generate_primitives(int count, std::uint64_t seed, const PrimitiveOptions& options = {});
 // Writes generate_primitives() as OBJ files "<folder>/prim_<iii>_<kind>.obj" (creating the folder)
 // and returns their paths in order.
 std::vector<std::string> write_primitive_set(const std::string& folder, int count, std::uint64_t seed,

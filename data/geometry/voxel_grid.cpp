@@ -69,8 +69,7 @@ void write_voxel_ply(const VoxelGrid& g, const std::string& path, double s) {
              << (k - N / 2 + ((c >> 2) & 1)) * s << '\n';
       }
   // Quads with outward winding; corner bit 0 = x, 1 = y, 2 = z.
-  static const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                  {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  static const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (int c = 0; c < n; ++c)
     for (const auto& f : faces)
       os << "4 " << 8 * c + f[0] << ' ' << 8 * c + f[1] << ' ' << 8 * c + f[2] << ' ' << 8 * c + f[3] << '\n';
@@ -95,8 +94,8 @@ cv::Mat projection(const VoxelGrid& g, int axis, int px) {
       }
       if (hit < 0) continue;
       const double shade = 0.35 + 0.65 * hit / double(N - 1);
-      cv::rectangle(img, cv::Rect(u * px, (N - 1 - w) * px, px, px),
-                    cv::Scalar(90 * shade, 180 * shade, 255 * shade), cv::FILLED);
+      cv::rectangle(img, cv::Rect(u * px, (N - 1 - w) * px, px, px), cv::Scalar(90 * shade, 180 * shade, 255 * shade),
+                    cv::FILLED);
     }
   // Cell grid of the central 26^3 region.
   const int a = VoxelGrid::kOffset * px, b = (VoxelGrid::kOffset + VoxelGrid::kInner) * px;
@@ -159,8 +158,8 @@ void write_voxel_png(const VoxelGrid& g, const std::string& path) {
                 cv::LINE_AA);
     x += v.cols + gap;
   }
-  cv::putText(canvas, std::to_string(g.count()) + " cells", cv::Point(gap, height - 6), cv::FONT_HERSHEY_SIMPLEX,
-              0.4, cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
+  cv::putText(canvas, std::to_string(g.count()) + " cells", cv::Point(gap, height - 6), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
   VG_CHECK(cv::imwrite(path, canvas), "write_voxel_png: cannot write '" << path << "'");
 }
 

@@ -12,8 +12,8 @@ namespace voxgrasp {
 // (i * 32 + j) * 32 + k.
 struct VoxelGrid {
   static constexpr int kSize = 32;
-  static constexpr int kInner = 26;   // the object's largest extent spans the central 26 cells
-  static constexpr int kOffset = 3;   // (32 - 26) / 2
+  static constexpr int kInner = 26;  // the object's largest extent spans the central 26 cells
+  static constexpr int kOffset = 3;  // (32 - 26) / 2
   static constexpr int kCells = kSize * kSize * kSize;
   std::vector<std::uint8_t> cells = std::vector<std::uint8_t>(kCells, 0);
 
@@ -31,11 +31,11 @@ struct VoxelGrid {
 // s = max(size) / 26; the object's box [-size/2, size/2] is centred in the grid, so cell (i,j,k)
 // covers x in [(i - 16) s, (i - 15) s), likewise y, z.
 struct VoxelMapping {
-  double voxel_size = 0.0;                               // metres
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();      // object-frame corner of cell (0,0,0)
-  static VoxelMapping from_size(const Eigen::Vector3d& size);  // throws on a non-positive extent
-  Eigen::Vector3i cell_of(const Eigen::Vector3d& p_object) const;   // may be out of bounds
-  Eigen::Vector3d center_of(int i, int j, int k) const;             // object frame, metres
+  double voxel_size = 0.0;                                         // metres
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();                // object-frame corner of cell (0,0,0)
+  static VoxelMapping from_size(const Eigen::Vector3d& size);      // throws on a non-positive extent
+  Eigen::Vector3i cell_of(const Eigen::Vector3d& p_object) const;  // may be out of bounds
+  Eigen::Vector3d center_of(int i, int j, int k) const;            // object frame, metres
 };
 
 // Cells within `radius` (Chebyshev, i.e. a (2r+1)^3 cube) of a filled cell.

@@ -11,8 +11,7 @@ namespace voxgrasp {
 
 // Partial view: every point (object frame, metres) marks its cell; points outside the 32^3 grid
 // are ignored. size = object extent (metres) giving the mapping (VoxelMapping::from_size).
-VoxelGrid voxelize_points(const std::vector<Eigen::Vector3d>& points_in_object_frame,
-                          const Eigen::Vector3d& size);
+VoxelGrid voxelize_points(const std::vector<Eigen::Vector3d>& points_in_object_frame, const Eigen::Vector3d& size);
 
 // Full solid: the mesh mapped by object_from_mesh, a cell is filled when its centre is inside.
 // Inside test: ray parity along cell-centre columns in x, y and z (exact triangle crossings),

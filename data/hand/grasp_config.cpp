@@ -29,8 +29,7 @@ GraspType grasp_type_from_string(const std::string& name, const char* what) {
 }
 
 Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -52,9 +51,8 @@ Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& R) {
 }
 
 GraspConfig grasp_from_vector(const HandModel& hand, const Eigen::VectorXd& theta, GraspType type) {
-  VG_CHECK(theta.size() == hand.grasp_dims(), "grasp vector has " << theta.size()
-                                                                  << " values, expected "
-                                                                  << hand.grasp_dims());
+  VG_CHECK(theta.size() == hand.grasp_dims(),
+           "grasp vector has " << theta.size() << " values, expected " << hand.grasp_dims());
   VG_CHECK(theta.allFinite(), "grasp vector has a non-finite value");
   GraspConfig g;
   g.object_from_palm = Eigen::Isometry3d::Identity();
@@ -67,9 +65,8 @@ GraspConfig grasp_from_vector(const HandModel& hand, const Eigen::VectorXd& thet
 }
 
 Eigen::VectorXd grasp_to_vector(const HandModel& hand, const GraspConfig& grasp) {
-  VG_CHECK(grasp.joints.size() == hand.num_joints(), "grasp has " << grasp.joints.size()
-                                                                  << " joint angles, expected "
-                                                                  << hand.num_joints());
+  VG_CHECK(grasp.joints.size() == hand.num_joints(),
+           "grasp has " << grasp.joints.size() << " joint angles, expected " << hand.num_joints());
   Eigen::VectorXd theta(hand.grasp_dims());
   theta.head<3>() = grasp.object_from_palm.translation();
   theta.segment<3>(3) = rpy_from_rotation(grasp.object_from_palm.linear());
@@ -129,8 +126,8 @@ std::string pose_json(const std::optional<Eigen::Isometry3d>& pose) {
   const Eigen::Vector3d t = pose->translation();
   std::ostringstream os;
   os << "{\"position\": [" << num(t.x()) << ", " << num(t.y()) << ", " << num(t.z())
-     << "], \"quaternion\": {\"qx\": " << num(q.x()) << ", \"qy\": " << num(q.y())
-     << ", \"qz\": " << num(q.z()) << ", \"qw\": " << num(q.w()) << "}}";
+     << "], \"quaternion\": {\"qx\": " << num(q.x()) << ", \"qy\": " << num(q.y()) << ", \"qz\": " << num(q.z())
+     << ", \"qw\": " << num(q.w()) << "}}";
   return os.str();
 }
 
@@ -144,9 +141,8 @@ std::string opt_json(const std::optional<T>& v) {
 }  // namespace
 
 std::string grasp_record_to_json(const HandModel& hand, const GraspRecord& record) {
-  VG_CHECK(record.config.size() == hand.grasp_dims(), "grasp JSON: config has "
-                                                          << record.config.size()
-                                                          << " values, expected " << hand.grasp_dims());
+  VG_CHECK(record.config.size() == hand.grasp_dims(),
+           "grasp JSON: config has " << record.config.size() << " values, expected " << hand.grasp_dims());
   GraspConfig g = record_to_grasp(hand, record);
   std::vector<std::string> names = grasp_vector_names(hand);
   std::ostringstream os;
@@ -194,22 +190,20 @@ double read_number(const YAML::Node& n, const std::string& field, const std::str
     VG_CHECK(std::isfinite(v), "grasp JSON " << source << ": '" << field << "' is not finite");
     return v;
   } catch (const YAML::Exception&) {
-    VG_FAIL("grasp JSON " << source << ": '" << field << "' must be a number (got '" << n.Scalar()
-                          << "')");
+    VG_FAIL("grasp JSON " << source << ": '" << field << "' must be a number (got '" << n.Scalar() << "')");
   }
 }
 
 bool is_null(const YAML::Node& n) { return !n || n.IsNull(); }
 
-std::optional<Eigen::Isometry3d> read_pose(const YAML::Node& n, const std::string& field,
-                                           const std::string& source) {
+std::optional<Eigen::Isometry3d> read_pose(const YAML::Node& n, const std::string& field, const std::string& source) {
   if (is_null(n)) return std::nullopt;
   VG_CHECK(n.IsMap(), "grasp JSON " << source << ": '" << field << "' must be an object");
   YAML::Node p = n["position"], q = n["quaternion"];
   VG_CHECK(p && p.IsSequence() && p.size() == 3,
            "grasp JSON " << source << ": '" << field << ".position' must hold 3 numbers");
-  VG_CHECK(q && q.IsMap(), "grasp JSON " << source << ": '" << field
-                                         << ".quaternion' must be an object {qx, qy, qz, qw}");
+  VG_CHECK(q && q.IsMap(),
+           "grasp JSON " << source << ": '" << field << ".quaternion' must be an object {qx, qy, qz, qw}");
   Eigen::Vector3d t;
   for (int k = 0; k < 3; ++k) t[k] = read_number(p[k], field + ".position", source);
   double qx = read_number(q["qx"], field + ".quaternion.qx", source);
@@ -217,9 +211,8 @@ std::optional<Eigen::Isometry3d> read_pose(const YAML::Node& n, const std::strin
   double qz = read_number(q["qz"], field + ".quaternion.qz", source);
   double qw = read_number(q["qw"], field + ".quaternion.qw", source);
   Eigen::Quaterniond quat(qw, qx, qy, qz);
-  VG_CHECK(std::abs(quat.norm() - 1.0) < 1e-3, "grasp JSON " << source << ": '" << field
-                                                             << ".quaternion' has norm "
-                                                             << quat.norm() << ", expected 1");
+  VG_CHECK(std::abs(quat.norm() - 1.0) < 1e-3,
+           "grasp JSON " << source << ": '" << field << ".quaternion' has norm " << quat.norm() << ", expected 1");
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = quat.normalized().toRotationMatrix();
   pose.translation() = t;
@@ -228,8 +221,7 @@ std::optional<Eigen::Isometry3d> read_pose(const YAML::Node& n, const std::strin
 
 }  // namespace
 
-GraspRecord grasp_record_from_json(const std::string& text, const HandModel& hand,
-                                   const std::string& source) {
+GraspRecord grasp_record_from_json(const std::string& text, const HandModel& hand, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -239,20 +231,19 @@ GraspRecord grasp_record_from_json(const std::string& text, const HandModel& han
   VG_CHECK(root.IsMap(), "grasp JSON " << source << ": expected an object at the top level");
   GraspRecord r;
   r.hand = root["hand"] && root["hand"].IsScalar() ? root["hand"].as<std::string>() : hand.name();
-  VG_CHECK(r.hand == hand.name(), "grasp JSON " << source << ": written for hand '" << r.hand
-                                                << "', but the hand is '" << hand.name() << "'");
+  VG_CHECK(r.hand == hand.name(),
+           "grasp JSON " << source << ": written for hand '" << r.hand << "', but the hand is '" << hand.name() << "'");
   YAML::Node cfg = root["config"];
   VG_CHECK(cfg && cfg.IsSequence(), "grasp JSON " << source << ": missing list 'config'");
   VG_CHECK(static_cast<int>(cfg.size()) == hand.grasp_dims(),
-           "grasp JSON " << source << ": config has " << cfg.size() << " values, expected "
-                         << hand.grasp_dims());
+           "grasp JSON " << source << ": config has " << cfg.size() << " values, expected " << hand.grasp_dims());
   r.config.resize(hand.grasp_dims());
   for (int i = 0; i < hand.grasp_dims(); ++i)
     r.config[i] = read_number(cfg[i], "config[" + std::to_string(i) + "]", source);
   if (!is_null(root["type"])) {
     double t = read_number(root["type"], "type", source);
-    VG_CHECK(t == 0.0 || t == 1.0, "grasp JSON " << source << ": type is " << t
-                                                 << ", expected 0 (side) or 1 (overhead)");
+    VG_CHECK(t == 0.0 || t == 1.0,
+             "grasp JSON " << source << ": type is " << t << ", expected 0 (side) or 1 (overhead)");
     r.type = t == 1.0 ? GraspType::kOverhead : GraspType::kSide;
   }
   // Joints: all zero but the preshape ones unless given.
@@ -265,8 +256,8 @@ GraspRecord grasp_record_from_json(const std::string& text, const HandModel& han
       int j = -1;
       for (int k = 0; k < hand.num_joints(); ++k)
         if (hand.joints()[k].name == name) j = k;
-      VG_CHECK(j >= 0, "grasp JSON " << source << ": joint '" << name << "' is not a joint of hand '"
-                                     << hand.name() << "'");
+      VG_CHECK(j >= 0,
+               "grasp JSON " << source << ": joint '" << name << "' is not a joint of hand '" << hand.name() << "'");
       r.joints[j] = read_number(kv.second, "joints." + name, source);
     }
     for (int k = 0; k < hand.num_preshape(); ++k) r.joints[hand.preshape()[k].joint] = r.config[6 + k];

@@ -28,13 +28,12 @@ Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& R);
 // A grasp: the palm pose and every joint angle.
 struct GraspConfig {
   Eigen::Isometry3d object_from_palm = Eigen::Isometry3d::Identity();  // palm pose, object frame, m
-  Eigen::VectorXd joints;  // [J] radians, in HandModel::joints() order
+  Eigen::VectorXd joints;                                              // [J] radians, in HandModel::joints() order
   GraspType type = GraspType::kSide;
 };
 
 // θ [hand.grasp_dims()] → palm pose + joints (non-preshape joints 0). Throws on a wrong size.
-GraspConfig grasp_from_vector(const HandModel& hand, const Eigen::VectorXd& theta,
-                              GraspType type = GraspType::kSide);
+GraspConfig grasp_from_vector(const HandModel& hand, const Eigen::VectorXd& theta, GraspType type = GraspType::kSide);
 // Palm pose + preshape joints → θ.
 Eigen::VectorXd grasp_to_vector(const HandModel& hand, const GraspConfig& grasp);
 // Names of θ's entries: x, y, z, roll, pitch, yaw, then the preshape names.
@@ -43,10 +42,10 @@ std::vector<std::string> grasp_vector_names(const HandModel& hand);
 // What a grasp JSON holds. The config is authoritative; the object-frame palm pose and the joint
 // angles written next to it are derived from it. Optional fields are written as null when unset.
 struct GraspRecord {
-  std::string hand;                // hand name
-  Eigen::VectorXd config;          // θ, [grasp_dims]
+  std::string hand;        // hand name
+  Eigen::VectorXd config;  // θ, [grasp_dims]
   GraspType type = GraspType::kSide;
-  Eigen::VectorXd joints;          // [J] all joint angles (from config when read without them)
+  Eigen::VectorXd joints;                             // [J] all joint angles (from config when read without them)
   std::optional<Eigen::Isometry3d> camera_from_palm;  // palm pose in the camera frame
   std::optional<Eigen::Isometry3d> world_from_palm;   // palm pose in the world frame
   std::optional<double> success_probability;

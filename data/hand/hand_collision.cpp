@@ -36,8 +36,7 @@ double ray_triangle(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Ei
   return t > 1e-12 ? t : -1.0;
 }
 
-bool ray_hits_box(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o,
-                  const Eigen::Vector3d& inv_d) {
+bool ray_hits_box(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& inv_d) {
   double t0 = 0.0, t1 = kInf;
   for (int k = 0; k < 3; ++k) {
     double a = (box.min()[k] - o[k]) * inv_d[k];
@@ -52,8 +51,8 @@ bool ray_hits_box(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o,
 
 // Separation of the triangle's projection on `axis` from the box's (box centred at the origin
 // with half extents h): > 0 means separated by that much (in units of |axis|).
-inline double axis_gap(const Eigen::Vector3d& axis, const Eigen::Vector3d& h,
-                       const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+inline double axis_gap(const Eigen::Vector3d& axis, const Eigen::Vector3d& h, const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   double p0 = axis.dot(a), p1 = axis.dot(b), p2 = axis.dot(c);
   double r = h.x() * std::abs(axis.x()) + h.y() * std::abs(axis.y()) + h.z() * std::abs(axis.z());
   double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
@@ -62,9 +61,8 @@ inline double axis_gap(const Eigen::Vector3d& axis, const Eigen::Vector3d& h,
 
 // Distance between the box [-h, h] and triangle (a, b, c), all in the box frame; fills the
 // closest points. Alternating projections between the two convex sets.
-double box_triangle_distance(const Eigen::Vector3d& h, const Eigen::Vector3d& a,
-                             const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                             Eigen::Vector3d* on_tri, Eigen::Vector3d* on_box) {
+double box_triangle_distance(const Eigen::Vector3d& h, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                             const Eigen::Vector3d& c, Eigen::Vector3d* on_tri, Eigen::Vector3d* on_box) {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
   Eigen::Vector3d p = closest_point_on_triangle(q, a, b, c);
   for (int it = 0; it < 16; ++it) {
@@ -82,8 +80,8 @@ double box_triangle_distance(const Eigen::Vector3d& h, const Eigen::Vector3d& a,
 
 }  // namespace
 
-Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c) {
   Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0.0 && d2 <= 0.0) return a;
@@ -98,14 +96,13 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   double vb = d5 * d2 - d1 * d6;
   if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
   double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-bool box_triangle_overlap(const Eigen::Vector3d& h, const Eigen::Vector3d& a,
-                          const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+bool box_triangle_overlap(const Eigen::Vector3d& h, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& c) {
   // Box face normals.
   for (int k = 0; k < 3; ++k) {
     double lo = std::min({a[k], b[k], c[k]}), hi = std::max({a[k], b[k], c[k]});
@@ -129,17 +126,16 @@ bool box_triangle_overlap(const Eigen::Vector3d& h, const Eigen::Vector3d& a,
 }
 
 CollisionMesh::CollisionMesh(const TriangleMesh& mesh) {
-  VG_CHECK(mesh.num_triangles() > 0,
-           "CollisionMesh: mesh '" << mesh.name << "' has no triangles");
+  VG_CHECK(mesh.num_triangles() > 0, "CollisionMesh: mesh '" << mesh.name << "' has no triangles");
   const int n = mesh.num_triangles();
   std::vector<Tri> tris;
   tris.reserve(n);
   for (int t = 0; t < n; ++t) {
     const Eigen::Vector3i& f = mesh.triangles[t];
     for (int k = 0; k < 3; ++k)
-      VG_CHECK(f[k] >= 0 && f[k] < mesh.num_vertices(),
-               "CollisionMesh: mesh '" << mesh.name << "' triangle " << t << " has vertex index "
-                                       << f[k] << " outside [0, " << mesh.num_vertices() << ")");
+      VG_CHECK(f[k] >= 0 && f[k] < mesh.num_vertices(), "CollisionMesh: mesh '"
+                                                            << mesh.name << "' triangle " << t << " has vertex index "
+                                                            << f[k] << " outside [0, " << mesh.num_vertices() << ")");
     Tri tri;
     for (int k = 0; k < 3; ++k) tri.v[k] = mesh.vertices[f[k]];
     Eigen::Vector3d nn = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]);
@@ -151,8 +147,7 @@ CollisionMesh::CollisionMesh(const TriangleMesh& mesh) {
   VG_CHECK(!tris.empty(), "CollisionMesh: mesh '" << mesh.name << "' has only degenerate triangles");
   tris_ = std::move(tris);
   std::vector<Eigen::Vector3d> centroids(tris_.size());
-  for (size_t t = 0; t < tris_.size(); ++t)
-    centroids[t] = (tris_[t].v[0] + tris_[t].v[1] + tris_[t].v[2]) / 3.0;
+  for (size_t t = 0; t < tris_.size(); ++t) centroids[t] = (tris_[t].v[0] + tris_[t].v[1] + tris_[t].v[2]) / 3.0;
   nodes_.reserve(2 * tris_.size() / kLeafSize + 2);
   build(0, static_cast<int>(tris_.size()), centroids);
 }
@@ -239,8 +234,8 @@ SurfacePoint CollisionMesh::closest_point(const Eigen::Vector3d& p, double max_d
   return best;
 }
 
-SurfacePoint CollisionMesh::box_distance(const Eigen::Isometry3d& mesh_from_box,
-                                         const Eigen::Vector3d& half, double max_distance) const {
+SurfacePoint CollisionMesh::box_distance(const Eigen::Isometry3d& mesh_from_box, const Eigen::Vector3d& half,
+                                         double max_distance) const {
   SurfacePoint best;
   const Eigen::Matrix3d R = mesh_from_box.linear();
   const Eigen::Vector3d c = mesh_from_box.translation();
@@ -293,8 +288,7 @@ SurfacePoint CollisionMesh::box_distance(const Eigen::Isometry3d& mesh_from_box,
   return best;
 }
 
-bool CollisionMesh::box_intersects_surface(const Eigen::Isometry3d& mesh_from_box,
-                                           const Eigen::Vector3d& half) const {
+bool CollisionMesh::box_intersects_surface(const Eigen::Isometry3d& mesh_from_box, const Eigen::Vector3d& half) const {
   const Eigen::Matrix3d R = mesh_from_box.linear();
   const Eigen::Vector3d c = mesh_from_box.translation();
   const Eigen::Matrix3d Rt = R.transpose();
@@ -312,8 +306,7 @@ bool CollisionMesh::box_intersects_surface(const Eigen::Isometry3d& mesh_from_bo
     }
     for (int t = node.start; t < node.start + node.count; ++t) {
       const Tri& tri = tris_[t];
-      if (box_triangle_overlap(half, Rt * (tri.v[0] - c), Rt * (tri.v[1] - c), Rt * (tri.v[2] - c)))
-        return true;
+      if (box_triangle_overlap(half, Rt * (tri.v[0] - c), Rt * (tri.v[1] - c), Rt * (tri.v[2] - c))) return true;
     }
   }
   return false;
@@ -343,10 +336,9 @@ int CollisionMesh::ray_crossings(const Eigen::Vector3d& o, const Eigen::Vector3d
 
 bool CollisionMesh::contains(const Eigen::Vector3d& p) const {
   if (!bounds().contains(p)) return false;
-  static const Eigen::Vector3d dirs[3] = {
-      Eigen::Vector3d(0.5773, 0.5917, 0.5628).normalized(),
-      Eigen::Vector3d(-0.6512, 0.2135, -0.7283).normalized(),
-      Eigen::Vector3d(0.1375, -0.9121, 0.3862).normalized()};
+  static const Eigen::Vector3d dirs[3] = {Eigen::Vector3d(0.5773, 0.5917, 0.5628).normalized(),
+                                          Eigen::Vector3d(-0.6512, 0.2135, -0.7283).normalized(),
+                                          Eigen::Vector3d(0.1375, -0.9121, 0.3862).normalized()};
   int inside = 0;
   for (const auto& d : dirs) inside += ray_crossings(p, d) % 2;
   return inside >= 2;
@@ -354,8 +346,8 @@ bool CollisionMesh::contains(const Eigen::Vector3d& p) const {
 
 // ---- hand shapes ----
 
-SurfacePoint shape_distance(const CollisionMesh& mesh, const HandShape& shape,
-                            const Eigen::Isometry3d& mesh_from_shape, double max_distance) {
+SurfacePoint shape_distance(const CollisionMesh& mesh, const HandShape& shape, const Eigen::Isometry3d& mesh_from_shape,
+                            double max_distance) {
   if (shape.kind == HandShape::Kind::kSphere) {
     SurfacePoint sp = mesh.closest_point(mesh_from_shape.translation(), max_distance + shape.radius);
     if (!sp.found) return sp;
@@ -369,8 +361,8 @@ SurfacePoint shape_distance(const CollisionMesh& mesh, const HandShape& shape,
   return mesh.box_distance(mesh_from_shape, shape.half_extents, max_distance);
 }
 
-bool shape_penetrates(const CollisionMesh& mesh, const HandShape& shape,
-                      const Eigen::Isometry3d& mesh_from_shape, double tolerance) {
+bool shape_penetrates(const CollisionMesh& mesh, const HandShape& shape, const Eigen::Isometry3d& mesh_from_shape,
+                      double tolerance) {
   const Eigen::Vector3d centre = mesh_from_shape.translation();
   if (shape.kind == HandShape::Kind::kSphere) {
     double r = shape.radius - tolerance;
@@ -385,17 +377,15 @@ bool shape_penetrates(const CollisionMesh& mesh, const HandShape& shape,
   return mesh.contains(centre);
 }
 
-double shape_table_height(const HandShape& shape, const Eigen::Isometry3d& frame_from_shape,
-                          const TablePlane& table) {
+double shape_table_height(const HandShape& shape, const Eigen::Isometry3d& frame_from_shape, const TablePlane& table) {
   double h = table.height(frame_from_shape.translation());
   if (shape.kind == HandShape::Kind::kSphere) return h - shape.radius;
   Eigen::Vector3d n_local = frame_from_shape.linear().transpose() * table.normal;
   return h - n_local.cwiseAbs().dot(shape.half_extents);
 }
 
-HandCollision find_hand_collision(const HandModel& hand, const HandWorkspace& ws,
-                                  const CollisionMesh& mesh, const TablePlane& table,
-                                  double tolerance) {
+HandCollision find_hand_collision(const HandModel& hand, const HandWorkspace& ws, const CollisionMesh& mesh,
+                                  const TablePlane& table, double tolerance) {
   HandCollision result;
   const auto& shapes = hand.shapes();
   // Table first (cheap), then the object.

@@ -18,16 +18,16 @@
 #include <memory>
 #include <vector>
 
-#include "data/hand/hand_model.h"
 #include "data/geometry/mesh.h"
 #include "data/geometry/plane.h"
+#include "data/hand/hand_model.h"
 
 namespace voxgrasp {
 
 // Closest point found on the mesh.
 struct SurfacePoint {
-  bool found = false;           // false: nothing within the query's max distance
-  double distance = 0.0;        // metres, >= 0 (0 when the shapes overlap)
+  bool found = false;                                  // false: nothing within the query's max distance
+  double distance = 0.0;                               // metres, >= 0 (0 when the shapes overlap)
   Eigen::Vector3d point = Eigen::Vector3d::Zero();     // on the mesh, mesh frame
   Eigen::Vector3d on_shape = Eigen::Vector3d::Zero();  // closest point on the query shape
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();    // outward unit normal of the triangle
@@ -49,8 +49,7 @@ class CollisionMesh {
   SurfacePoint box_distance(const Eigen::Isometry3d& mesh_from_box, const Eigen::Vector3d& half,
                             double max_distance) const;
   // True when the solid box intersects a triangle of the mesh (exact separating axis test).
-  bool box_intersects_surface(const Eigen::Isometry3d& mesh_from_box,
-                              const Eigen::Vector3d& half) const;
+  bool box_intersects_surface(const Eigen::Isometry3d& mesh_from_box, const Eigen::Vector3d& half) const;
   // Whether p lies inside the closed surface (ray parity, three rays, majority).
   bool contains(const Eigen::Vector3d& p) const;
   // A vertex of the mesh (to test whether the whole mesh lies inside a shape).
@@ -74,38 +73,36 @@ class CollisionMesh {
 };
 
 // Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
-Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c);
 // Exact overlap test of the box [-half, half] (its own frame) with triangle (a, b, c) given in the
 // box frame (separating axis theorem, 13 axes).
-bool box_triangle_overlap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
-                          const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+bool box_triangle_overlap(const Eigen::Vector3d& half, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const Eigen::Vector3d& c);
 
 // ---- the hand's shapes ----
 
 // Distance from one hand shape at pose mesh_from_shape to the mesh (found = false beyond
 // max_distance). Spheres: centre distance minus radius, clamped at 0.
-SurfacePoint shape_distance(const CollisionMesh& mesh, const HandShape& shape,
-                            const Eigen::Isometry3d& mesh_from_shape, double max_distance);
+SurfacePoint shape_distance(const CollisionMesh& mesh, const HandShape& shape, const Eigen::Isometry3d& mesh_from_shape,
+                            double max_distance);
 // True when the shape, shrunk by `tolerance` metres, intersects the object: overlaps a triangle,
 // has its centre inside the surface, or holds the whole mesh.
-bool shape_penetrates(const CollisionMesh& mesh, const HandShape& shape,
-                      const Eigen::Isometry3d& mesh_from_shape, double tolerance);
+bool shape_penetrates(const CollisionMesh& mesh, const HandShape& shape, const Eigen::Isometry3d& mesh_from_shape,
+                      double tolerance);
 // Height of the shape's lowest point above the table plane (metres; negative = below the table).
-double shape_table_height(const HandShape& shape, const Eigen::Isometry3d& frame_from_shape,
-                          const TablePlane& table);
+double shape_table_height(const HandShape& shape, const Eigen::Isometry3d& frame_from_shape, const TablePlane& table);
 
 // Which link, if any, of a placed hand penetrates the object or the table.
 struct HandCollision {
-  int link = -1;             // first colliding link, -1 for none
-  bool with_table = false;   // the collision is with the table (else with the object)
+  int link = -1;            // first colliding link, -1 for none
+  bool with_table = false;  // the collision is with the table (else with the object)
   explicit operator bool() const { return link >= 0; }
 };
 // `ws` holds the shape poses in the mesh frame (forward_kinematics with mesh_from_palm); the table
 // plane is in the mesh frame. Object penetrations deeper than `tolerance`, and table ones below
 // -tolerance, count.
-HandCollision find_hand_collision(const HandModel& hand, const HandWorkspace& ws,
-                                  const CollisionMesh& mesh, const TablePlane& table,
-                                  double tolerance);
+HandCollision find_hand_collision(const HandModel& hand, const HandWorkspace& ws, const CollisionMesh& mesh,
+                                  const TablePlane& table, double tolerance);
 
 }  // namespace voxgrasp

@@ -71,9 +71,9 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& urdf_xml, const std:
   } catch (const std::exception& e) {
     VG_FAIL("hand URDF of " << source << ": does not parse: " << e.what());
   }
-  VG_CHECK(urdf_model && urdf_model->getRoot(),
-           "hand URDF of " << source << ": does not parse as a URDF robot (see the parser's "
-                           "message above)");
+  VG_CHECK(urdf_model && urdf_model->getRoot(), "hand URDF of " << source
+                                                                << ": does not parse as a URDF robot (see the parser's "
+                                                                   "message above)");
   return urdf_model;
 }
 
@@ -93,14 +93,13 @@ YAML::Node parse_hand_yaml(const std::string& hand_yaml, const std::string& sour
 
 // Names in the URDF tree, filled while its links are read.
 struct UrdfIndex {
-  std::map<std::string, int> link_of;                          // link name → index into links
+  std::map<std::string, int> link_of;                         // link name → index into links
   std::map<std::string, urdf::JointConstSharedPtr> revolute;  // joint name → revolute joint
 };
 
 // Fills link's parent, joint origin (metres) and unit axis from l's joint to its parent, and
 // records a revolute or continuous joint in index->revolute. Only revolute and fixed joints pass.
-void read_parent_joint(const urdf::LinkConstSharedPtr& l, const std::string& source, UrdfIndex* index,
-                       HandLink* link) {
+void read_parent_joint(const urdf::LinkConstSharedPtr& l, const std::string& source, UrdfIndex* index, HandLink* link) {
   const urdf::Joint& j = *l->parent_joint;
   VG_CHECK(index->link_of.count(j.parent_link_name),
            "hand URDF of " << source << ": link '" << l->name << "' has unknown parent");
@@ -108,14 +107,13 @@ void read_parent_joint(const urdf::LinkConstSharedPtr& l, const std::string& sou
   link->parent_from_joint = to_isometry(j.parent_to_joint_origin_transform);
   if (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS) {
     Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-    VG_CHECK(axis.norm() > 1e-9, "hand URDF of " << source << ": joint '" << j.name
-                                                << "' has a zero axis");
+    VG_CHECK(axis.norm() > 1e-9, "hand URDF of " << source << ": joint '" << j.name << "' has a zero axis");
     link->axis = axis.normalized();
     index->revolute[j.name] = l->parent_joint;
   } else {
-    VG_CHECK(j.type == urdf::Joint::FIXED,
-             "hand URDF of " << source << ": joint '" << j.name
-                             << "' is neither revolute nor fixed (only those are supported)");
+    VG_CHECK(j.type == urdf::Joint::FIXED, "hand URDF of "
+                                               << source << ": joint '" << j.name
+                                               << "' is neither revolute nor fixed (only those are supported)");
   }
 }
 
@@ -179,11 +177,11 @@ PalmFrame read_palm(YAML::Node palm, const UrdfIndex& index, const std::vector<H
                     const std::string& source) {
   VG_CHECK(palm && palm.IsMap(), "hand YAML " << source << ": missing map 'palm'");
   std::string palm_link = yaml_get<std::string>(palm["link"], "palm.link", source);
-  VG_CHECK(index.link_of.count(palm_link), "hand YAML " << source << ": palm link '" << palm_link
-                                                        << "' is not a link of the URDF");
+  VG_CHECK(index.link_of.count(palm_link),
+           "hand YAML " << source << ": palm link '" << palm_link << "' is not a link of the URDF");
   VG_CHECK(index.link_of.at(palm_link) == 0, "hand YAML " << source << ": palm link '" << palm_link
-                                                          << "' must be the URDF's root link ('"
-                                                          << links[0].name << "')");
+                                                          << "' must be the URDF's root link ('" << links[0].name
+                                                          << "')");
   PalmFrame p;
   p.link = 0;
   p.normal = yaml_vec3(palm["normal"], "palm.normal", source).normalized();
@@ -207,9 +205,9 @@ class JointOrder {
 
   // Throws, naming `where` in the YAML, unless the URDF has a revolute joint `jname`.
   void require_revolute(const std::string& jname, const std::string& where) const {
-    VG_CHECK(index_.revolute.count(jname), "hand YAML " << source_ << ": " << where << " names joint '"
-                                                        << jname << "', which the URDF lacks (or is not "
-                                                        "revolute)");
+    VG_CHECK(index_.revolute.count(jname), "hand YAML " << source_ << ": " << where << " names joint '" << jname
+                                                        << "', which the URDF lacks (or is not "
+                                                           "revolute)");
   }
 
   // Index of revolute joint `jname` among the actuated joints, adding it when it is new.
@@ -226,9 +224,8 @@ class JointOrder {
       hj.lower = j.limits->lower;
       hj.upper = j.limits->upper;
     }
-    VG_CHECK(hj.lower <= hj.upper, "hand URDF of " << source_ << ": joint '" << jname
-                                                   << "' has lower limit " << hj.lower
-                                                   << " > upper " << hj.upper);
+    VG_CHECK(hj.lower <= hj.upper, "hand URDF of " << source_ << ": joint '" << jname << "' has lower limit "
+                                                   << hj.lower << " > upper " << hj.upper);
     int idx = static_cast<int>(joints_.size());
     joint_of_[jname] = idx;
     links_[hj.link].joint = idx;
@@ -258,24 +255,22 @@ void read_closing(YAML::Node cl, const std::string& source, const JointOrder& jo
     if (cl[jname]) {
       f->closing.push_back(ji);
       f->speeds.push_back(cl[jname].as<double>());
-      VG_CHECK(f->speeds.back() > 0, "hand YAML " << source << ": closing speed of '" << jname
-                                                  << "' must be > 0");
+      VG_CHECK(f->speeds.back() > 0, "hand YAML " << source << ": closing speed of '" << jname << "' must be > 0");
     }
   }
   for (const auto& kv : cl) {
     std::string jname = kv.first.as<std::string>();
     joints.require_revolute(jname, "closing of finger '" + f->name + "'");
-    VG_CHECK(std::find(f->joints.begin(), f->joints.end(), joints.index(jname)) != f->joints.end(),
-             "hand YAML " << source << ": closing joint '" << jname << "' is not among finger '"
-                          << f->name << "''s joints");
+    VG_CHECK(
+        std::find(f->joints.begin(), f->joints.end(), joints.index(jname)) != f->joints.end(),
+        "hand YAML " << source << ": closing joint '" << jname << "' is not among finger '" << f->name << "''s joints");
   }
 }
 
 // The YAML's 'fingers' list: names, joints (adding them to the actuated order), closing joints
 // and speeds. The fingers' links are filled later (assign_finger_links).
 std::vector<Finger> read_fingers(YAML::Node fingers, const std::string& source, JointOrder* joints) {
-  VG_CHECK(fingers && fingers.IsSequence() && fingers.size() > 0,
-           "hand YAML " << source << ": missing list 'fingers'");
+  VG_CHECK(fingers && fingers.IsSequence() && fingers.size() > 0, "hand YAML " << source << ": missing list 'fingers'");
   std::vector<Finger> out;
   for (const auto& fn : fingers) {
     Finger f;
@@ -316,22 +311,20 @@ void set_ancestors(std::vector<HandLink>* links) {
 
 // Checks that each finger's joints form a chain, and gives it the links its first joint moves
 // (Finger::links, HandLink::finger); a link on two fingers throws.
-void assign_finger_links(const std::vector<HandJoint>& joints, const std::string& source,
-                         std::vector<Finger>* fingers, std::vector<HandLink>* links) {
+void assign_finger_links(const std::vector<HandJoint>& joints, const std::string& source, std::vector<Finger>* fingers,
+                         std::vector<HandLink>* links) {
   for (size_t fi = 0; fi < fingers->size(); ++fi) {
     Finger& f = (*fingers)[fi];
     for (size_t k = 1; k < f.joints.size(); ++k) {
       const HandLink& l = (*links)[joints[f.joints[k]].link];
       VG_CHECK(std::find(l.ancestors.begin(), l.ancestors.end(), f.joints[k - 1]) != l.ancestors.end(),
                "hand YAML " << source << ": joints of finger '" << f.name << "' do not form a chain ('"
-                            << joints[f.joints[k - 1]].name << "' does not move '"
-                            << joints[f.joints[k]].name << "')");
+                            << joints[f.joints[k - 1]].name << "' does not move '" << joints[f.joints[k]].name << "')");
     }
     for (size_t li = 0; li < links->size(); ++li) {
       HandLink& l = (*links)[li];
       if (std::find(l.ancestors.begin(), l.ancestors.end(), f.joints[0]) != l.ancestors.end()) {
-        VG_CHECK(l.finger < 0, "hand YAML " << source << ": link '" << l.name
-                                            << "' belongs to two fingers");
+        VG_CHECK(l.finger < 0, "hand YAML " << source << ": link '" << l.name << "' belongs to two fingers");
         l.finger = static_cast<int>(fi);
         f.links.push_back(static_cast<int>(li));
       }
@@ -354,8 +347,8 @@ std::vector<PreshapeJoint> read_preshape(YAML::Node pre, const std::string& sour
     p.joint = joints->add(jname);
     p.lower = yaml_get<double>(pn["lower"], "preshape[].lower", source);
     p.upper = yaml_get<double>(pn["upper"], "preshape[].upper", source);
-    VG_CHECK(p.lower <= p.upper, "hand YAML " << source << ": preshape joint '" << p.name
-                                              << "' has lower " << p.lower << " > upper " << p.upper);
+    VG_CHECK(p.lower <= p.upper, "hand YAML " << source << ": preshape joint '" << p.name << "' has lower " << p.lower
+                                              << " > upper " << p.upper);
     out.push_back(p);
   }
   return out;
@@ -372,15 +365,12 @@ std::shared_ptr<const HandModel> HandModel::load(const std::string& yaml_path) {
     VG_FAIL("hand YAML " << yaml_path << ": does not parse: " << e.what());
   }
   std::string urdf_rel = yaml_get<std::string>(root["urdf"], "urdf", yaml_path);
-  std::string urdf_path = urdf_rel.empty() || urdf_rel[0] == '/'
-                              ? urdf_rel
-                              : directory_of(yaml_path) + "/" + urdf_rel;
+  std::string urdf_path = urdf_rel.empty() || urdf_rel[0] == '/' ? urdf_rel : directory_of(yaml_path) + "/" + urdf_rel;
   std::string urdf_text = read_text_file(urdf_path, "hand URDF");
   return from_strings(urdf_text, yaml_text, yaml_path + " (URDF " + urdf_path + ")");
 }
 
-std::shared_ptr<const HandModel> HandModel::from_strings(const std::string& urdf_xml,
-                                                         const std::string& hand_yaml,
+std::shared_ptr<const HandModel> HandModel::from_strings(const std::string& urdf_xml, const std::string& hand_yaml,
                                                          const std::string& source) {
   const urdf::ModelInterfaceSharedPtr urdf_model = parse_urdf(urdf_xml, source);
   YAML::Node y = parse_hand_yaml(hand_yaml, source);
@@ -413,8 +403,8 @@ Eigen::VectorXd HandModel::upper_limits() const {
 }
 
 Eigen::VectorXd HandModel::clamp_to_limits(const Eigen::VectorXd& q) const {
-  VG_CHECK(q.size() == num_joints(), "hand " << name_ << ": joint vector has " << q.size()
-                                             << " values, expected " << num_joints());
+  VG_CHECK(q.size() == num_joints(),
+           "hand " << name_ << ": joint vector has " << q.size() << " values, expected " << num_joints());
   return q.cwiseMax(lower_limits()).cwiseMin(upper_limits());
 }
 
@@ -436,10 +426,10 @@ std::vector<std::string> HandModel::joint_names() const {
   return names;
 }
 
-void HandModel::forward_kinematics(const Eigen::Isometry3d& frame_from_palm,
-                                   const Eigen::VectorXd& q, HandWorkspace* ws) const {
-  VG_CHECK(q.size() == num_joints(), "hand " << name_ << ": joint vector has " << q.size()
-                                             << " values, expected " << num_joints());
+void HandModel::forward_kinematics(const Eigen::Isometry3d& frame_from_palm, const Eigen::VectorXd& q,
+                                   HandWorkspace* ws) const {
+  VG_CHECK(q.size() == num_joints(),
+           "hand " << name_ << ": joint vector has " << q.size() << " values, expected " << num_joints());
   ws->link_poses.resize(links_.size());
   ws->shape_poses.resize(shapes_.size());
   for (size_t i = 0; i < links_.size(); ++i) {

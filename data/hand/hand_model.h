@@ -20,45 +20,45 @@ namespace voxgrasp {
 struct HandShape {
   enum class Kind { kBox, kSphere };
   Kind kind = Kind::kBox;
-  int link = -1;                                            // index into HandModel::links()
+  int link = -1;  // index into HandModel::links()
   Eigen::Isometry3d link_from_shape = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();   // box half sizes, metres
-  double radius = 0.0;                                      // sphere radius, metres
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  // box half sizes, metres
+  double radius = 0.0;                                     // sphere radius, metres
   double bounding_radius = 0.0;  // radius of a sphere about the shape centre holding the shape
 };
 
 struct HandLink {
   std::string name;
-  int parent = -1;        // parent link index, -1 for the root (the palm)
-  int joint = -1;         // actuated joint index between parent and this link, -1 if fixed/root
+  int parent = -1;  // parent link index, -1 for the root (the palm)
+  int joint = -1;   // actuated joint index between parent and this link, -1 if fixed/root
   Eigen::Isometry3d parent_from_joint = Eigen::Isometry3d::Identity();  // URDF joint origin
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit joint axis in the joint (= link) frame
-  std::vector<int> shapes;     // indices into HandModel::shapes()
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                      // unit joint axis in the joint (= link) frame
+  std::vector<int> shapes;                                              // indices into HandModel::shapes()
   std::vector<int> ancestors;  // actuated joints between the root and this link, root first
   int finger = -1;             // index into HandModel::fingers(), -1 for links on no finger
 };
 
 struct HandJoint {
-  std::string name;      // URDF joint name
-  int link = -1;         // the child link this joint moves
-  double lower = 0.0;    // radians
-  double upper = 0.0;    // radians
+  std::string name;    // URDF joint name
+  int link = -1;       // the child link this joint moves
+  double lower = 0.0;  // radians
+  double upper = 0.0;  // radians
 };
 
 // A preshape joint: entry 6 + k of the grasp vector.
 struct PreshapeJoint {
-  std::string name;   // short name from the YAML (e.g. "index0")
-  int joint = -1;     // actuated joint index
-  double lower = 0.0; // sampling / planning range, radians (may exceed the URDF limits)
+  std::string name;    // short name from the YAML (e.g. "index0")
+  int joint = -1;      // actuated joint index
+  double lower = 0.0;  // sampling / planning range, radians (may exceed the URDF limits)
   double upper = 0.0;
 };
 
 struct Finger {
   std::string name;
-  std::vector<int> joints;          // actuated joints, palm outwards
-  std::vector<int> closing;         // the joints that move when closing, palm outwards
-  std::vector<double> speeds;       // closing speed per closing joint, rad per unit closing time
-  std::vector<int> links;           // links moved by the finger's joints
+  std::vector<int> joints;     // actuated joints, palm outwards
+  std::vector<int> closing;    // the joints that move when closing, palm outwards
+  std::vector<double> speeds;  // closing speed per closing joint, rad per unit closing time
+  std::vector<int> links;      // links moved by the finger's joints
 };
 
 // The palm frame: the 14-D grasp vector's pose is the pose of `link` in the object frame.
@@ -83,8 +83,7 @@ class HandModel {
   // or link the URDF lacks, or a malformed YAML.
   static std::shared_ptr<const HandModel> load(const std::string& yaml_path);
   // The same from texts (`source` names them in errors).
-  static std::shared_ptr<const HandModel> from_strings(const std::string& urdf_xml,
-                                                       const std::string& hand_yaml,
+  static std::shared_ptr<const HandModel> from_strings(const std::string& urdf_xml, const std::string& hand_yaml,
                                                        const std::string& source = "<hand>");
 
   const std::string& name() const { return name_; }
@@ -114,11 +113,9 @@ class HandModel {
   // Forward kinematics: `frame_from_palm` is the palm link's pose (metres) in any frame (object,
   // world); `q` [J] the joint angles (radians). Fills ws->link_poses and ws->shape_poses in that
   // frame. Throws if q has the wrong size.
-  void forward_kinematics(const Eigen::Isometry3d& frame_from_palm, const Eigen::VectorXd& q,
-                          HandWorkspace* ws) const;
+  void forward_kinematics(const Eigen::Isometry3d& frame_from_palm, const Eigen::VectorXd& q, HandWorkspace* ws) const;
   // Pose of every link (convenience over forward_kinematics).
-  std::vector<Eigen::Isometry3d> link_poses(const Eigen::Isometry3d& frame_from_palm,
-                                            const Eigen::VectorXd& q) const;
+  std::vector<Eigen::Isometry3d> link_poses(const Eigen::Isometry3d& frame_from_palm, const Eigen::VectorXd& q) const;
 
  private:
   HandModel() = default;

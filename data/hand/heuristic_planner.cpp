@@ -40,8 +40,7 @@ void HeuristicPlannerOptions::validate() const {
   VG_CHECK(IsValid(&why), why);
 }
 
-HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_yaml_path,
-                                                       const HandModel& hand) {
+HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_yaml_path, const HandModel& hand) {
   HeuristicPlannerOptions o;
   YAML::Node root;
   try {
@@ -69,9 +68,16 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
       VG_FAIL(src << key << " must be [lower, upper] numbers");
     }
   };
-  std::set<std::string> known = {"overhead_probability", "standoff", "overhead_standoff",
-                                 "grasp_point_offset", "overhead_grasp_point_offset", "table_clearance", "thumb_down_probability",
-                                 "prefer_narrow_probability", "position_noise", "orientation_noise",
+  std::set<std::string> known = {"overhead_probability",
+                                 "standoff",
+                                 "overhead_standoff",
+                                 "grasp_point_offset",
+                                 "overhead_grasp_point_offset",
+                                 "table_clearance",
+                                 "thumb_down_probability",
+                                 "prefer_narrow_probability",
+                                 "position_noise",
+                                 "orientation_noise",
                                  "joints"};
   std::vector<std::string> keys;
   for (const auto& kv : n) keys.push_back(kv.first.as<std::string>());
@@ -106,15 +112,13 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
   return o;
 }
 
-HeuristicPlanner::HeuristicPlanner(std::shared_ptr<const HandModel> hand,
-                                   const HeuristicPlannerOptions& options)
+HeuristicPlanner::HeuristicPlanner(std::shared_ptr<const HandModel> hand, const HeuristicPlannerOptions& options)
     : hand_(std::move(hand)), options_(options) {
   VG_CHECK(hand_ != nullptr, "HeuristicPlanner: no hand model");
   options_.validate();
   const int P = hand_->num_preshape();
   VG_CHECK(options_.joint_lower.empty() || static_cast<int>(options_.joint_lower.size()) == P,
-           "heuristic planner options: joint ranges have " << options_.joint_lower.size()
-                                                           << " values, expected " << P
+           "heuristic planner options: joint ranges have " << options_.joint_lower.size() << " values, expected " << P
                                                            << " (the hand's preshape joints)");
   lower_.resize(P);
   upper_.resize(P);
@@ -127,9 +131,8 @@ HeuristicPlanner::HeuristicPlanner(std::shared_ptr<const HandModel> hand,
       upper_[k] = std::min(upper_[k], options_.joint_upper[k]);
       VG_CHECK(lower_[k] <= upper_[k], "heuristic planner options: range of '"
                                            << pj.name << "' [" << options_.joint_lower[k] << ", "
-                                           << options_.joint_upper[k]
-                                           << "] misses the hand's preshape range [" << pj.lower
-                                           << ", " << pj.upper << "]");
+                                           << options_.joint_upper[k] << "] misses the hand's preshape range ["
+                                           << pj.lower << ", " << pj.upper << "]");
     }
   }
 }
@@ -185,8 +188,8 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
   // Perturb: rotate about the grasp point, then shift.
   Eigen::Vector3d rv(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
   rv *= o.orientation_noise;
-  Eigen::Matrix3d dR = rv.norm() > 0 ? Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix()
-                                     : Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d dR =
+      rv.norm() > 0 ? Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
   R = dR * R;
   Eigen::Vector3d shift(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
   g += o.position_noise * shift;

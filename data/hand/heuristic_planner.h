@@ -34,21 +34,21 @@
 namespace voxgrasp {
 
 struct HeuristicPlannerOptions {
-  double overhead_probability = 0.5;   // chance of an overhead grasp (else side)
-  double standoff_min = 0.0;           // m, palm-face gap before perturbation
+  double overhead_probability = 0.5;  // chance of an overhead grasp (else side)
+  double standoff_min = 0.0;          // m, palm-face gap before perturbation
   double standoff_max = 0.04;
   double overhead_standoff_min = 0.0;  // m, gap above the top face
   double overhead_standoff_max = 0.04;
-  double grasp_point_offset = 0.03;    // m along the finger direction from palm.center (side)
+  double grasp_point_offset = 0.03;           // m along the finger direction from palm.center (side)
   double overhead_grasp_point_offset = -1.0;  // the same for overhead grasps; < 0: grasp_point_offset
-  double table_clearance = 0.01;       // m the palm keeps above the table (side grasps)
-  double thumb_down_probability = 0.0; // side grasps with the thumb down
+  double table_clearance = 0.01;              // m the palm keeps above the table (side grasps)
+  double thumb_down_probability = 0.0;        // side grasps with the thumb down
   // Chance of choosing the approach so that the finger direction runs along the smaller
   // horizontal extent of the box (the width closed on between thumb and fingers); otherwise the
   // face (side) or finger axis (overhead) is uniform.
   double prefer_narrow_probability = 0.5;
-  double position_noise = 0.01;        // m, uniform per axis
-  double orientation_noise = 0.15;     // rad, uniform per rotation-vector component
+  double position_noise = 0.01;     // m, uniform per axis
+  double orientation_noise = 0.15;  // rad, uniform per rotation-vector component
   // Joint sampling ranges per preshape joint (radians), in the hand's preshape order; empty:
   // the hand's preshape ranges. Each range is intersected with the hand's preshape range.
   std::vector<double> joint_lower;
@@ -65,8 +65,7 @@ struct PlannedGrasp {
 
 // The `heuristic_planner` section of a hand YAML (configs/hands/allegro.yaml) over the defaults
 // above; joint ranges are given by preshape name. Throws naming the file and key on bad input.
-HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_yaml_path,
-                                                       const HandModel& hand);
+HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_yaml_path, const HandModel& hand);
 
 class HeuristicPlanner {
  public:

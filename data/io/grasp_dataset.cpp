@@ -22,15 +22,13 @@ std::string shape_str(const std::vector<std::int64_t>& s) {
   return os.str();
 }
 
-h5::Dataset open_checked(const h5::File& f, const std::string& name,
-                         const std::vector<std::int64_t>& row_shape) {
+h5::Dataset open_checked(const h5::File& f, const std::string& name, const std::vector<std::int64_t>& row_shape) {
   VG_CHECK(f.has_dataset(name), f.path() << " has no dataset '" << name
                                          << "' (not a grasp set: expected voxels, size, config, "
                                             "label, type, quality, object, scene)");
   h5::Dataset d = f.dataset(name);
   VG_CHECK(d.row_shape() == row_shape, f.path() << ": dataset '" << name << "' has row shape "
-                                                << shape_str(d.row_shape()) << ", expected "
-                                                << shape_str(row_shape));
+                                                << shape_str(d.row_shape()) << ", expected " << shape_str(row_shape));
   return d;
 }
 
@@ -102,8 +100,8 @@ GraspSet read_columns(const h5::File& f, Columns& c, Read what) {
     VG_CHECK(s.type[i] == 0 || s.type[i] == 1,
              f.path() << ": type[" << i << "] is " << s.type[i] << ", expected 0 (side) or 1 (overhead)");
     if (!s.outcome.empty()) {
-      VG_CHECK(s.outcome[i] < kOutcomes, f.path() << ": outcome[" << i << "] is " << int(s.outcome[i])
-                                                  << ", expected 0 (held) .. 3 (slipped)");
+      VG_CHECK(s.outcome[i] < kOutcomes,
+               f.path() << ": outcome[" << i << "] is " << int(s.outcome[i]) << ", expected 0 (held) .. 3 (slipped)");
       VG_CHECK((s.outcome[i] == 0) == (s.label[i] == 1), f.path() << ": outcome[" << i << "] is " << int(s.outcome[i])
                                                                   << " but label[" << i << "] is " << int(s.label[i])
                                                                   << " (label 1 is outcome 0, held)");
@@ -193,7 +191,6 @@ GraspSetWriter::~GraspSetWriter() = default;
 GraspSetWriter::GraspSetWriter(GraspSetWriter&&) noexcept = default;
 GraspSetWriter& GraspSetWriter::operator=(GraspSetWriter&&) noexcept = default;
 
-
 GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMeta& meta) {
   VG_CHECK(meta.grid > 0, "grasp set writer: grid " << meta.grid << " must be positive");
   VG_CHECK(meta.grasps_per_view >= 0, "grasp set writer: grasps_per_view " << meta.grasps_per_view << " must be >= 0");
@@ -237,24 +234,25 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
   const char* fix = "; use the same config, another output file, or --fresh to start it afresh";
   VG_CHECK(f.has_attribute("format") && f.attribute_string("format") == kFormat,
            path << ": not a grasp set (attribute 'format' is not '" << kFormat << "')" << fix);
-  VG_CHECK(f.has_attribute("seed") && f.has_attribute("views_per_object") && f.has_attribute("grasps_per_view"),
-           path << " has no seed / views_per_object / grasps_per_view attributes (not written by datagen grasps)"
-                << fix);
+  VG_CHECK(
+      f.has_attribute("seed") && f.has_attribute("views_per_object") && f.has_attribute("grasps_per_view"),
+      path << " has no seed / views_per_object / grasps_per_view attributes (not written by datagen grasps)" << fix);
   const GraspSetMeta old = read_meta(f);
-  VG_CHECK(old.seed == meta.seed, path << " was written with seed " << old.seed << ", this run has seed " << meta.seed << fix);
-  VG_CHECK(old.views_per_object == meta.views_per_object,
-           path << " was written with " << old.views_per_object << " views per object, this run has "
-                << meta.views_per_object << fix);
-  VG_CHECK(old.grasps_per_view == meta.grasps_per_view,
-           path << " was written with " << old.grasps_per_view << " grasps per view, this run has "
-                << meta.grasps_per_view << fix);
-  VG_CHECK(old.object_names.size() == meta.object_names.size(),
-           path << " was written for " << old.object_names.size() << " objects, this run has "
-                << meta.object_names.size() << fix);
+  VG_CHECK(old.seed == meta.seed,
+           path << " was written with seed " << old.seed << ", this run has seed " << meta.seed << fix);
+  VG_CHECK(old.views_per_object == meta.views_per_object, path << " was written with " << old.views_per_object
+                                                               << " views per object, this run has "
+                                                               << meta.views_per_object << fix);
+  VG_CHECK(old.grasps_per_view == meta.grasps_per_view, path << " was written with " << old.grasps_per_view
+                                                             << " grasps per view, this run has "
+                                                             << meta.grasps_per_view << fix);
+  VG_CHECK(old.object_names.size() == meta.object_names.size(), path << " was written for " << old.object_names.size()
+                                                                     << " objects, this run has "
+                                                                     << meta.object_names.size() << fix);
   for (size_t i = 0; i < old.object_names.size(); ++i)
-    VG_CHECK(old.object_names[i] == meta.object_names[i],
-             path << ": object " << i << " was '" << old.object_names[i] << "', this run has '"
-                  << meta.object_names[i] << "'" << fix);
+    VG_CHECK(old.object_names[i] == meta.object_names[i], path << ": object " << i << " was '" << old.object_names[i]
+                                                               << "', this run has '" << meta.object_names[i] << "'"
+                                                               << fix);
   VG_CHECK(old.hand == meta.hand,
            path << " was written for hand '" << old.hand << "', this run has hand '" << meta.hand << "'" << fix);
   VG_CHECK(old.grid == meta.grid,
@@ -300,15 +298,13 @@ void GraspSetWriter::append(const GraspSet& s) {
   VG_CHECK(static_cast<std::int64_t>(s.voxels.size()) == n * s.grid_cells() &&
                static_cast<std::int64_t>(s.size.size()) == n * 3 &&
                static_cast<std::int64_t>(s.config.size()) == n * kGraspConfigDim &&
-               static_cast<std::int64_t>(s.label.size()) == n &&
-               static_cast<std::int64_t>(s.type.size()) == n &&
-               static_cast<std::int64_t>(s.quality.size()) == n &&
-               static_cast<std::int64_t>(s.object.size()) == n &&
+               static_cast<std::int64_t>(s.label.size()) == n && static_cast<std::int64_t>(s.type.size()) == n &&
+               static_cast<std::int64_t>(s.quality.size()) == n && static_cast<std::int64_t>(s.object.size()) == n &&
                static_cast<std::int64_t>(s.scene.size()) == n,
            "grasp set writer: array sizes do not match " << n << " rows");
   VG_CHECK(static_cast<std::int64_t>(s.outcome.size()) == (with_outcome ? n : 0),
-           "grasp set writer: set has " << s.outcome.size() << " outcomes for " << n << " rows, "
-                                        << path_ << (with_outcome ? " records one per row" : " records none"));
+           "grasp set writer: set has " << s.outcome.size() << " outcomes for " << n << " rows, " << path_
+                                        << (with_outcome ? " records one per row" : " records none"));
   std::int64_t prev = last_scene_;
   for (std::int64_t i = 0; i < n; ++i) {
     VG_CHECK(s.scene[i] >= prev, "grasp set writer: scene " << s.scene[i] << " after scene " << prev

@@ -55,14 +55,14 @@ struct GraspSetMeta {
   std::vector<std::string> object_names;  // mesh paths or names, object-index order
   std::uint64_t seed = 0;
   std::int64_t views_per_object = 0;
-  std::int64_t grasps_per_view = 0;       // rows per written scene; 0: not fixed (hand-made sets)
-  std::string hand;                       // HandModel::name()
-  std::string hand_yaml;                  // path of the hand YAML
-  std::string simulator_yaml;             // the simulator settings (YAML)
-  std::string config_yaml;                // the job's YAML
-  std::string version;                    // filled on create from core/version.h; read back on open
-  int grid = 32;                          // voxels are [N, grid, grid, grid]
-  bool with_outcome = true;               // rows carry `outcome` (read back from the file)
+  std::int64_t grasps_per_view = 0;  // rows per written scene; 0: not fixed (hand-made sets)
+  std::string hand;                  // HandModel::name()
+  std::string hand_yaml;             // path of the hand YAML
+  std::string simulator_yaml;        // the simulator settings (YAML)
+  std::string config_yaml;           // the job's YAML
+  std::string version;               // filled on create from core/version.h; read back on open
+  int grid = 32;                     // voxels are [N, grid, grid, grid]
+  bool with_outcome = true;          // rows carry `outcome` (read back from the file)
 };
 
 // Reads every dataset of grasps.h5 (`outcome` when present). Throws "F: no such file",

@@ -17,15 +17,16 @@ const std::vector<std::int64_t> kGridShape{kN, kN, kN};
 
 void check_shape(const h5::Dataset& d, h5::DType type, const std::vector<std::int64_t>& row_shape,
                  const std::string& path) {
-  VG_CHECK(d.dtype() == type && d.row_shape() == row_shape,
-           path << ": dataset '" << d.name() << "' has the wrong type or shape (" << h5::dtype_name(d.dtype())
-                << " with " << d.row_shape().size() << " row dims; expected " << h5::dtype_name(type) << " [N"
-                << [&] {
-                     std::string s;
-                     for (auto v : row_shape) s += ", " + std::to_string(v);
-                     return s;
-                   }()
-                << "])");
+  VG_CHECK(
+      d.dtype() == type && d.row_shape() == row_shape,
+      path << ": dataset '" << d.name() << "' has the wrong type or shape (" << h5::dtype_name(d.dtype()) << " with "
+           << d.row_shape().size() << " row dims; expected " << h5::dtype_name(type) << " [N" <<
+          [&] {
+            std::string s;
+            for (auto v : row_shape) s += ", " + std::to_string(v);
+            return s;
+          }()
+           << "])");
 }
 
 ReconstructionMeta read_meta(const h5::File& f) {
@@ -92,9 +93,9 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
            path << " was written for " << old.object_names.size() << " objects, this run has "
                 << meta.object_names.size() << "; use the same meshes or another output file");
   for (size_t i = 0; i < old.object_names.size(); ++i)
-    VG_CHECK(old.object_names[i] == meta.object_names[i],
-             path << ": object " << i << " was '" << old.object_names[i] << "', this run has '"
-                  << meta.object_names[i] << "'; use the same meshes or another output file");
+    VG_CHECK(old.object_names[i] == meta.object_names[i], path << ": object " << i << " was '" << old.object_names[i]
+                                                               << "', this run has '" << meta.object_names[i]
+                                                               << "'; use the same meshes or another output file");
   impl->partial = f.dataset("partial");
   impl->full = f.dataset("full");
   impl->size = f.dataset("size");
@@ -106,8 +107,8 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
   check_shape(impl->object, h5::DType::kInt32, {}, path);
   check_shape(impl->view, h5::DType::kInt64, {}, path);
   // Complete rows: the shortest dataset (view is appended last). Drop anything beyond.
-  const std::int64_t n = std::min({impl->partial.rows(), impl->full.rows(), impl->size.rows(),
-                                   impl->object.rows(), impl->view.rows()});
+  const std::int64_t n =
+      std::min({impl->partial.rows(), impl->full.rows(), impl->size.rows(), impl->object.rows(), impl->view.rows()});
   for (h5::Dataset* d : {&impl->partial, &impl->full, &impl->size, &impl->object, &impl->view})
     if (d->rows() != n) d->resize(n);
   f.flush();
@@ -120,8 +121,8 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
 void ReconstructionWriter::append(const ReconstructionItem& item) {
   VG_CHECK(item.partial.cells.size() == static_cast<size_t>(VoxelGrid::kCells) &&
                item.full.cells.size() == static_cast<size_t>(VoxelGrid::kCells),
-           "reconstruction writer: grids must have " << VoxelGrid::kCells << " cells (got "
-                                                     << item.partial.cells.size() << " and " << item.full.cells.size() << ")");
+           "reconstruction writer: grids must have " << VoxelGrid::kCells << " cells (got " << item.partial.cells.size()
+                                                     << " and " << item.full.cells.size() << ")");
   VG_CHECK(item.view > last_view_, "reconstruction writer: view " << item.view << " after view " << last_view_
                                                                   << ", rows must be written in increasing view order");
   impl_->partial.append(item.partial.cells.data(), 1);
@@ -157,12 +158,13 @@ ReconstructionReader::ReconstructionReader(const std::string& path) : impl_(std:
   check_shape(impl_->object, h5::DType::kInt32, {}, path);
   check_shape(impl_->view, h5::DType::kInt64, {}, path);
   meta_ = read_meta(f);
-  rows_ = std::min({impl_->partial.rows(), impl_->full.rows(), impl_->size.rows(), impl_->object.rows(),
-                    impl_->view.rows()});
+  rows_ = std::min(
+      {impl_->partial.rows(), impl_->full.rows(), impl_->size.rows(), impl_->object.rows(), impl_->view.rows()});
 }
 
 ReconstructionItem ReconstructionReader::read(std::int64_t index) const {
-  VG_CHECK(index >= 0 && index < rows_, impl_->file.path() << ": row " << index << " out of range [0, " << rows_ << ")");
+  VG_CHECK(index >= 0 && index < rows_, impl_->file.path()
+                                            << ": row " << index << " out of range [0, " << rows_ << ")");
   ReconstructionItem item;
   item.partial.cells = impl_->partial.read<std::uint8_t>(index, 1);
   item.full.cells = impl_->full.read<std::uint8_t>(index, 1);

@@ -3,12 +3,12 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <unordered_set>
-#include <algorithm>
-#include <cstdint>
 
 #include "core/error.h"
 
@@ -19,7 +19,8 @@ bool ObjectFrameOptions::IsValid(std::string* why) const {
   if (!(resting_tolerance >= 0.0)) os << "resting_tolerance must be >= 0 (got " << resting_tolerance << ")";
   else if (!(min_extent > 0.0)) os << "min_extent must be > 0 (got " << min_extent << ")";
   else if (!(footprint_cell >= 0.0)) os << "footprint_cell must be >= 0 (got " << footprint_cell << ")";
-  else if (!(extent_trim >= 0.0 && extent_trim < 0.1)) os << "extent_trim must be in [0, 0.1) (got " << extent_trim << ")";
+  else if (!(extent_trim >= 0.0 && extent_trim < 0.1))
+    os << "extent_trim must be in [0, 0.1) (got " << extent_trim << ")";
   if (why) *why = os.str();
   return os.str().empty();
 }
@@ -47,8 +48,7 @@ ObjectFrame compute_object_frame(const std::vector<Eigen::Vector3d>& points, con
                                  const ObjectFrameOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), "object frame: invalid options: " << why);
-  VG_CHECK(points.size() >= 3,
-           "object frame: " << points.size() << " points, need at least 3 to find principal axes");
+  VG_CHECK(points.size() >= 3, "object frame: " << points.size() << " points, need at least 3 to find principal axes");
   VG_CHECK(std::abs(table.normal.norm() - 1.0) < 1e-6,
            "object frame: table normal has length " << table.normal.norm() << ", expected 1");
 

@@ -7,14 +7,14 @@
 //            direction of larger variance). The projected points are first reduced to one per
 //            `footprint_cell` square, so that the axes follow the object's footprint and not the
 //            view-dependent sampling density (a side face seen head-on projects onto a line of
-//            many points that would otherwise tilt the axes by several degrees). Its sign is chosen so that x points away from the
-//            camera (x · horizontal(centroid) > 0, the camera being at the origin); when the camera
-//            looks straight down, so that the horizontal direction is undefined, x · (camera x
-//            axis projected onto the plane) > 0 instead.
+//            many points that would otherwise tilt the axes by several degrees). Its sign is chosen so that x points
+//            away from the camera (x · horizontal(centroid) > 0, the camera being at the origin); when the camera looks
+//            straight down, so that the horizontal direction is undefined, x · (camera x axis projected onto the plane)
+//            > 0 instead.
 //   y      = z × x (right-handed).
 //   size   = extent of the points along x, y and z, ignoring the `extent_trim` fraction of points at
-//            each end of each axis (stray depth-edge pixels would otherwise inflate it). Along z the extent runs from the table plane
-//            (height 0) to the highest point when the object rests on the table (its lowest point
+//            each end of each axis (stray depth-edge pixels would otherwise inflate it). Along z the extent runs from
+//            the table plane (height 0) to the highest point when the object rests on the table (its lowest point
 //            within `resting_tolerance` of the plane): the hidden bottom is known to be the table.
 //            Otherwise (an object held above the table) from the lowest to the highest point.
 //   origin = the CENTRE OF THAT BOX (not the plain centroid of the points). DESIGN.md says "centroid

@@ -30,9 +30,10 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 // the heap ("double free or corruption" inside RandomSampleConsensus::computeModel was seen).
 void require_compatible_build(const char* what) {
 #if EIGEN_MAX_ALIGN_BYTES > 16
-  VG_FAIL("perception: " << what << " 'pcl' is disabled in this build: Eigen aligns to " << EIGEN_MAX_ALIGN_BYTES
-          << " bytes but Debian's PCL to 16, which corrupts the heap; use our implementation or build with "
-             "-DEIGEN_MAX_ALIGN_BYTES=16 everywhere (the default CMakeLists.txt does)");
+  VG_FAIL(
+      "perception: " << what << " 'pcl' is disabled in this build: Eigen aligns to " << EIGEN_MAX_ALIGN_BYTES
+                     << " bytes but Debian's PCL to 16, which corrupts the heap; use our implementation or build with "
+                        "-DEIGEN_MAX_ALIGN_BYTES=16 everywhere (the default CMakeLists.txt does)");
 #else
   (void)what;
 #endif
@@ -89,8 +90,9 @@ int fit_plane(const std::vector<Eigen::Vector3d>& points, double distance, int m
 std::vector<std::vector<int>> euclidean_clusters(const std::vector<Eigen::Vector3d>& points, double tolerance,
                                                  int min_size, int max_size) {
   VG_CHECK(tolerance > 0.0, "euclidean_clusters (pcl): tolerance " << tolerance << ", expected > 0");
-  VG_CHECK(min_size >= 1 && max_size >= min_size,
-           "euclidean_clusters (pcl): min_size " << min_size << ", max_size " << max_size << ", expected 1 <= min <= max");
+  VG_CHECK(min_size >= 1 && max_size >= min_size, "euclidean_clusters (pcl): min_size "
+                                                      << min_size << ", max_size " << max_size
+                                                      << ", expected 1 <= min <= max");
   require_compatible_build("cluster_method");
   quiet_pcl();
   std::vector<std::vector<int>> out;

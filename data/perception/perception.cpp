@@ -11,12 +11,12 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "core/error.h"
 #include "core/enum_names.h"
+#include "core/error.h"
 #include "core/random.h"
+#include "data/geometry/voxelize.h"
 #include "data/perception/pcl_backend.h"
 #include "data/perception/point_clusters.h"
-#include "data/geometry/voxelize.h"
 
 namespace voxgrasp {
 
@@ -89,11 +89,10 @@ TablePlane PerceptionResult::table_in_object_frame() const {
 std::string PerceptionResult::str() const {
   std::ostringstream os;
   os.precision(3);
-  os << "perception: " << valid_pixels << " readings, table " << table_inliers << "/" << plane_samples
-     << " inliers, " << above_table << " points above, " << clusters << " clusters, object "
-     << cluster_points << " pts (" << outliers_removed << " outliers) -> " << object_points.size()
-     << " points, size [" << size.x() << ", " << size.y() << ", " << size.z() << "] m, "
-     << seconds * 1e3 << " ms";
+  os << "perception: " << valid_pixels << " readings, table " << table_inliers << "/" << plane_samples << " inliers, "
+     << above_table << " points above, " << clusters << " clusters, object " << cluster_points << " pts ("
+     << outliers_removed << " outliers) -> " << object_points.size() << " points, size [" << size.x() << ", "
+     << size.y() << ", " << size.z() << "] m, " << seconds * 1e3 << " ms";
   return os.str();
 }
 
@@ -103,16 +102,16 @@ void validate_input(const DepthImage& depth, const Camera& camera) {
   camera.intrinsics.validate();
   const auto& K = camera.intrinsics;
   VG_CHECK(depth.width == K.width && depth.height == K.height,
-           "perception: depth image is " << depth.width << "x" << depth.height << " but the camera is "
-                                         << K.width << "x" << K.height);
+           "perception: depth image is " << depth.width << "x" << depth.height << " but the camera is " << K.width
+                                         << "x" << K.height);
   validate_depth(depth, "perception: depth image");
-  VG_CHECK(depth.valid_count() > 0, "perception: depth image (" << depth.width << "x" << depth.height
-                                                                << ") has no readings (all zero)");
+  VG_CHECK(depth.valid_count() > 0,
+           "perception: depth image (" << depth.width << "x" << depth.height << ") has no readings (all zero)");
 }
 
 // The plane through 3 points as (unit normal, offset); false when they are (nearly) collinear.
-bool plane_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                   Eigen::Vector3d* n, double* d) {
+bool plane_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, Eigen::Vector3d* n,
+                   double* d) {
   Eigen::Vector3d m = (b - a).cross(c - a);
   const double len = m.norm();
   if (len < 1e-12) return false;
@@ -188,8 +187,8 @@ int ransac_plane(const std::vector<Eigen::Vector3d>& pts, const PerceptionOption
 }
 
 // Table plane on the strided pixels; normal towards the camera.
-TablePlane fit_table(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& pixels,
-                     int width, const Camera& camera, const PerceptionOptions& o, PerceptionResult& r) {
+TablePlane fit_table(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& pixels, int width,
+                     const Camera& camera, const PerceptionOptions& o, PerceptionResult& r) {
   std::vector<Eigen::Vector3d> samples;
   samples.reserve(points.size() / static_cast<size_t>(o.plane_stride * o.plane_stride) + 1);
   for (size_t n = 0; n < points.size(); ++n) {
@@ -197,22 +196,21 @@ TablePlane fit_table(const std::vector<Eigen::Vector3d>& points, const std::vect
     if (u % o.plane_stride == 0 && v % o.plane_stride == 0) samples.push_back(points[n]);
   }
   r.plane_samples = static_cast<int>(samples.size());
-  VG_CHECK(samples.size() >= 3, "perception: only " << samples.size()
-                                                    << " depth readings to fit the table plane, need at least 3");
+  VG_CHECK(samples.size() >= 3,
+           "perception: only " << samples.size() << " depth readings to fit the table plane, need at least 3");
   const bool constrained = o.use_camera_pose && camera.has_pose;
   const Eigen::Vector3d up_camera = camera.world_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
   TablePlane t;
-  r.table_inliers = o.plane_method == PlaneMethod::kPcl
-                        ? pcl_backend::fit_plane(samples, o.ransac_distance, o.ransac_iterations,
-                                                 constrained ? &up_camera : nullptr,
-                                                 o.table_max_tilt_deg * M_PI / 180.0, &t.normal, &t.offset)
-                        : ransac_plane(samples, o, constrained ? &up_camera : nullptr, &t.normal, &t.offset);
+  r.table_inliers =
+      o.plane_method == PlaneMethod::kPcl
+          ? pcl_backend::fit_plane(samples, o.ransac_distance, o.ransac_iterations, constrained ? &up_camera : nullptr,
+                                   o.table_max_tilt_deg * M_PI / 180.0, &t.normal, &t.offset)
+          : ransac_plane(samples, o, constrained ? &up_camera : nullptr, &t.normal, &t.offset);
   const int needed = std::max(3, static_cast<int>(std::ceil(o.min_table_fraction * samples.size())));
-  VG_CHECK(r.table_inliers >= needed,
-           "perception: no table plane found (" << r.table_inliers << " of " << samples.size()
-                                                << " sampled points on the best plane, need " << needed
-                                                << (constrained ? ", normal within the tilt limit of world z" : "")
-                                                << ")");
+  VG_CHECK(r.table_inliers >= needed, "perception: no table plane found ("
+                                          << r.table_inliers << " of " << samples.size()
+                                          << " sampled points on the best plane, need " << needed
+                                          << (constrained ? ", normal within the tilt limit of world z" : "") << ")");
   if (t.offset < 0.0) {  // camera (origin) on the positive side: normal points up, towards it
     t.normal = -t.normal;
     t.offset = -t.offset;
@@ -277,7 +275,7 @@ PerceptionResult perceive(const DepthImage& depth, const Camera& camera, const P
   }
   r.valid_pixels = static_cast<int>(points.size());
   VG_CHECK(!points.empty(), "perception: no depth readings between min_depth " << o.min_depth << " m and max_depth "
-                                                                              << o.max_depth << " m");
+                                                                               << o.max_depth << " m");
 
   // 3. Table plane.
   r.table = fit_table(points, pixels, depth.width, camera, o, r);
@@ -361,8 +359,8 @@ PerceptionResult perceive(const DepthImage& depth, const Camera& camera, const P
   r.object_points.reserve(above.size());
   for (size_t n = 0; n < above.size(); ++n)
     if (keep_leaf[static_cast<size_t>(leaf_of[n])]) r.object_points.push_back(above[n]);
-  VG_CHECK(r.object_points.size() >= 3, "perception: the object cluster kept " << r.object_points.size()
-                                                                             << " points after outlier removal");
+  VG_CHECK(r.object_points.size() >= 3,
+           "perception: the object cluster kept " << r.object_points.size() << " points after outlier removal");
   r.frame = compute_object_frame(r.object_points, table, o.frame);
   r.camera_from_object = r.frame.camera_from_object;
   r.size = r.frame.size;

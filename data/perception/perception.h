@@ -43,47 +43,47 @@
 #include <string>
 #include <vector>
 
+#include "data/geometry/voxel_grid.h"
+#include "data/perception/object_frame.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/perception/object_frame.h"
-#include "data/geometry/voxel_grid.h"
 
 namespace voxgrasp {
 
 enum class PlaneMethod { kRansac, kPcl };
-const char* plane_method_name(PlaneMethod m);                // "ransac", "pcl"
+const char* plane_method_name(PlaneMethod m);                   // "ransac", "pcl"
 PlaneMethod plane_method_from_string(const std::string& name);  // throws listing the names
 
 // Who clusters and removes outliers (steps 5 and 6): kGrid = ours (data/perception/point_clusters.h, hash
 // grid), kPcl = pcl::EuclideanClusterExtraction + pcl::StatisticalOutlierRemoval (kd-tree).
 enum class ClusterMethod { kGrid, kPcl };
-const char* cluster_method_name(ClusterMethod m);                  // "grid", "pcl"
+const char* cluster_method_name(ClusterMethod m);                   // "grid", "pcl"
 ClusterMethod cluster_method_from_string(const std::string& name);  // throws listing the names
 
 enum class ClusterChoice { kLargest, kNearestCenter };
-const char* cluster_choice_name(ClusterChoice c);          // "largest", "nearest_center"
+const char* cluster_choice_name(ClusterChoice c);                   // "largest", "nearest_center"
 ClusterChoice cluster_choice_from_string(const std::string& name);  // throws listing the names
 
 struct PerceptionOptions {
-  double min_depth = 0.2;              // metres: nearer readings are ignored
-  double max_depth = 3.0;              // metres: farther readings are ignored
+  double min_depth = 0.2;  // metres: nearer readings are ignored
+  double max_depth = 3.0;  // metres: farther readings are ignored
   // Table plane (RANSAC).
   PlaneMethod plane_method = PlaneMethod::kPcl;  // PCL's SACSegmentation (see the top comment)
-  int plane_stride = 4;                // every n-th pixel in u and v feeds the plane fit
-  double ransac_distance = 0.006;      // metres: inlier distance to the plane
-  int ransac_iterations = 500;         // at most (RANSAC stops earlier at 99% confidence)
-  double min_table_fraction = 0.1;     // of the sampled points must be plane inliers
-  bool use_camera_pose = true;         // constrain the normal to world z when the pose is known
-  double table_max_tilt_deg = 15.0;    // with a known pose: allowed angle of the normal to world z
+  int plane_stride = 4;                          // every n-th pixel in u and v feeds the plane fit
+  double ransac_distance = 0.006;                // metres: inlier distance to the plane
+  int ransac_iterations = 500;                   // at most (RANSAC stops earlier at 99% confidence)
+  double min_table_fraction = 0.1;               // of the sampled points must be plane inliers
+  bool use_camera_pose = true;                   // constrain the normal to world z when the pose is known
+  double table_max_tilt_deg = 15.0;              // with a known pose: allowed angle of the normal to world z
   // Points above the table.
-  double above_table_margin = 0.006;   // metres: points lower than this count as table
-  double max_object_height = 0.6;      // metres: points higher than this are ignored
-  double workspace_radius = 0.0;       // metres, horizontal, around the optical axis' table point; 0 = unlimited
+  double above_table_margin = 0.006;  // metres: points lower than this count as table
+  double max_object_height = 0.6;     // metres: points higher than this are ignored
+  double workspace_radius = 0.0;      // metres, horizontal, around the optical axis' table point; 0 = unlimited
   // Clustering.
-  double voxel_leaf = 0.004;           // metres: downsampling leaf before clustering; 0 = none
-  double cluster_tolerance = 0.015;    // metres: Euclidean clustering distance
-  int min_cluster_size = 30;           // downsampled points
-  int max_cluster_size = 1000000;      // downsampled points
+  double voxel_leaf = 0.004;                            // metres: downsampling leaf before clustering; 0 = none
+  double cluster_tolerance = 0.015;                     // metres: Euclidean clustering distance
+  int min_cluster_size = 30;                            // downsampled points
+  int max_cluster_size = 1000000;                       // downsampled points
   ClusterMethod cluster_method = ClusterMethod::kGrid;  // and outlier removal; PCL's: ~20 ms slower
   ClusterChoice choice = ClusterChoice::kLargest;
   // Statistical outlier removal on the chosen cluster; outlier_mean_k = 0 switches it off.
@@ -101,17 +101,17 @@ struct PerceptionResult {
   std::vector<Eigen::Vector3d> object_points;  // full-resolution object points, camera frame
   Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // extent along object x, y, z (metres)
-  ObjectFrame frame;                           // frame details (centroid, variances, resting)
+  ObjectFrame frame;                               // frame details (centroid, variances, resting)
   // Diagnostics (counts of points).
-  int valid_pixels = 0;        // readings within [min_depth, max_depth]
-  int plane_samples = 0;       // points given to RANSAC
-  int table_inliers = 0;       // of plane_samples
-  int above_table = 0;         // full-resolution points above the table (within the workspace)
-  int downsampled = 0;         // after the voxel grid
-  int clusters = 0;            // clusters of at least min_cluster_size
-  int cluster_points = 0;      // downsampled points in the chosen cluster
-  int outliers_removed = 0;    // of those, removed as statistical outliers
-  double seconds = 0.0;        // wall time of perceive()
+  int valid_pixels = 0;      // readings within [min_depth, max_depth]
+  int plane_samples = 0;     // points given to RANSAC
+  int table_inliers = 0;     // of plane_samples
+  int above_table = 0;       // full-resolution points above the table (within the workspace)
+  int downsampled = 0;       // after the voxel grid
+  int clusters = 0;          // clusters of at least min_cluster_size
+  int cluster_points = 0;    // downsampled points in the chosen cluster
+  int outliers_removed = 0;  // of those, removed as statistical outliers
+  double seconds = 0.0;      // wall time of perceive()
 
   // Object pose in the world frame (needs the camera pose).
   Eigen::Isometry3d world_from_object(const Camera& camera) const {
@@ -119,7 +119,7 @@ struct PerceptionResult {
   }
   // The table plane in the object frame (normal up).
   TablePlane table_in_object_frame() const;
-  std::string str() const;     // one line for logs
+  std::string str() const;  // one line for logs
 };
 
 // Perceives the object; throws voxgrasp::Error for bad input ("perception: depth image is
@@ -132,7 +132,7 @@ std::vector<Eigen::Vector3d> object_points_in_object_frame(const PerceptionResul
 
 // The planner-facing path: perceive(), then the partial 32³ grid of the object's points in its
 // frame (voxelize_points with the perceived size). `result` (optional) receives the perception.
-VoxelGrid perceive_and_voxelize(const DepthImage& depth, const Camera& camera,
-                                const PerceptionOptions& options = {}, PerceptionResult* result = nullptr);
+VoxelGrid perceive_and_voxelize(const DepthImage& depth, const Camera& camera, const PerceptionOptions& options = {},
+                                PerceptionResult* result = nullptr);
 
 }  // namespace voxgrasp

@@ -55,7 +55,9 @@ class HashGrid {
                            static_cast<int>(std::floor(p.z() * inv_)));
   }
   static std::uint64_t key(const Eigen::Vector3i& c) {
-    const auto u = [](int v) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v + (1 << 20))) & 0x1FFFFF; };
+    const auto u = [](int v) {
+      return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v + (1 << 20))) & 0x1FFFFF;
+    };
     return (u(c.x()) << 42) | (u(c.y()) << 21) | u(c.z());
   }
   int find(const Eigen::Vector3i& c) const {
@@ -85,9 +87,9 @@ class HashGrid {
   };
   double inv_;
   std::vector<Cell> cells_;
-  std::vector<int> order_;                 // point index at each sorted position
-  std::vector<Eigen::Vector3d> sorted_;    // points in sorted order (locality)
-  std::vector<int> point_cell_;            // cell id of each point
+  std::vector<int> order_;               // point index at each sorted position
+  std::vector<Eigen::Vector3d> sorted_;  // points in sorted order (locality)
+  std::vector<int> point_cell_;          // cell id of each point
   std::vector<int> neighbours_, neighbour_begin_;
   std::unordered_map<std::uint64_t, int> index_;
 };

@@ -21,7 +21,6 @@ std::vector<std::vector<int>> euclidean_clusters(const std::vector<Eigen::Vector
 // excluded) is at most mean + stddev_mul * stddev of that statistic over all points — what
 // pcl::StatisticalOutlierRemoval keeps. Exact kNN on a grid of `cell` metres (> 0; about the
 // distance to the k-th neighbour is fastest). Fewer than k + 1 points: all are kept.
-std::vector<int> statistical_inliers(const std::vector<Eigen::Vector3d>& points, int k, double stddev_mul,
-                                     double cell);
+std::vector<int> statistical_inliers(const std::vector<Eigen::Vector3d>& points, int k, double stddev_mul, double cell);
 
 }  // namespace voxgrasp

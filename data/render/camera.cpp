@@ -35,8 +35,7 @@ YAML::Node require(const YAML::Node& node, const std::string& key, const std::st
   return node[key];
 }
 
-std::vector<double> require_list(const YAML::Node& node, const std::string& key, size_t n,
-                                 const std::string& path) {
+std::vector<double> require_list(const YAML::Node& node, const std::string& key, size_t n, const std::string& path) {
   YAML::Node v = require(node, key, path);
   VG_CHECK(v.IsSequence() && v.size() == n,
            "camera YAML '" << path << "': key '" << key << "' must be a list of " << n << " numbers");
@@ -98,9 +97,9 @@ Camera load_camera_yaml(const std::string& path) {
     std::vector<double> p = require_list(pose, "position", 3, path);
     std::vector<double> q = require_list(pose, "quaternion_xyzw", 4, path);
     Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
-    VG_CHECK(std::abs(quat.norm() - 1.0) < 1e-3,
-             "camera YAML '" << path << "': world_from_camera.quaternion_xyzw has norm " << quat.norm()
-                             << ", expected 1");
+    VG_CHECK(std::abs(quat.norm() - 1.0) < 1e-3, "camera YAML '" << path
+                                                                 << "': world_from_camera.quaternion_xyzw has norm "
+                                                                 << quat.norm() << ", expected 1");
     cam.world_from_camera = Eigen::Isometry3d::Identity();
     cam.world_from_camera.linear() = quat.normalized().toRotationMatrix();
     cam.world_from_camera.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -152,14 +151,13 @@ Eigen::Vector2d project(const CameraIntrinsics& k, const Eigen::Vector3d& p) {
   return Eigen::Vector2d(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy);
 }
 
-Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                          const Eigen::Vector3d& up) {
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
   Eigen::Vector3d z = target - eye;
   VG_CHECK(z.norm() > 1e-12, "look_at: eye and target coincide");
   z.normalize();
   Eigen::Vector3d x = z.cross(up);  // image right (y down = -up projected)
-  if (x.norm() < 1e-9) x = z.cross(Eigen::Vector3d::UnitX().cross(z).norm() > 1e-6 ? Eigen::Vector3d::UnitX()
-                                                                                 : Eigen::Vector3d::UnitY());
+  if (x.norm() < 1e-9)
+    x = z.cross(Eigen::Vector3d::UnitX().cross(z).norm() > 1e-6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
   x.normalize();
   const Eigen::Vector3d y = z.cross(x);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

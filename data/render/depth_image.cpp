@@ -24,13 +24,13 @@ void validate_depth(const DepthImage& image, const std::string& what) {
   VG_CHECK(image.width > 0 && image.height > 0,
            what << ": size " << image.width << "x" << image.height << " must be positive");
   VG_CHECK(image.depth.size() == size_t(image.width) * image.height,
-           what << ": buffer holds " << image.depth.size() << " values, expected " << image.width << "x"
-                << image.height << " = " << size_t(image.width) * image.height);
+           what << ": buffer holds " << image.depth.size() << " values, expected " << image.width << "x" << image.height
+                << " = " << size_t(image.width) * image.height);
   for (size_t i = 0; i < image.depth.size(); ++i) {
     const float d = image.depth[i];
-    VG_CHECK(std::isfinite(d) && d >= 0.0f,
-             what << ": pixel (u " << i % image.width << ", v " << i / image.width << ") has depth " << d
-                  << " (expected finite and >= 0, 0 = no reading)");
+    VG_CHECK(std::isfinite(d) && d >= 0.0f, what << ": pixel (u " << i % image.width << ", v " << i / image.width
+                                                 << ") has depth " << d
+                                                 << " (expected finite and >= 0, 0 = no reading)");
   }
 }
 
@@ -40,8 +40,8 @@ DepthImage read_depth(const std::string& path) {
   cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
   if (m.empty()) m = cv::imread(path, cv::IMREAD_UNCHANGED);
   VG_CHECK(!m.empty(), "read_depth: cannot read image '" << path << "'");
-  VG_CHECK(m.channels() == 1, "read_depth: '" << path << "' has " << m.channels()
-                                              << " channels, expected a single-channel depth image");
+  VG_CHECK(m.channels() == 1,
+           "read_depth: '" << path << "' has " << m.channels() << " channels, expected a single-channel depth image");
   DepthImage img(m.cols, m.rows);
   if (m.depth() == CV_16U) {
     for (int v = 0; v < m.rows; ++v)

@@ -38,8 +38,7 @@ void write_depth_preview(const DepthImage& image, const std::string& path);
 
 // Camera-frame points (metres) of all pixels with a reading; `pixels` (optional) gets the
 // pixel index v * width + u of each point.
-std::vector<Eigen::Vector3d> backproject_depth(const DepthImage& image,
-                                               const CameraIntrinsics& intrinsics,
+std::vector<Eigen::Vector3d> backproject_depth(const DepthImage& image, const CameraIntrinsics& intrinsics,
                                                std::vector<int>* pixels = nullptr);
 
 }  // namespace voxgrasp

@@ -1,9 +1,9 @@
 // Mesh loading with assimp.
 #include "data/render/mesh_file.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -31,8 +31,7 @@ void collect_node(const aiScene* scene, const aiNode* node, const aiMatrix4x4& p
                                  base + int(face.mIndices[2]));
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c)
-    collect_node(scene, node->mChildren[c], transform, scale, out);
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect_node(scene, node->mChildren[c], transform, scale, out);
 }
 
 }  // namespace
@@ -48,9 +47,8 @@ TriangleMesh load_mesh(const std::string& path, double scale) {
   // in metres (YCB: median 4e-7 m^2). Degenerates by area are removed below, after scaling.
   importer.SetPropertyBool(AI_CONFIG_PP_FD_CHECKAREA, false);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_FindDegenerates |
-                aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                     aiProcess_FindDegenerates | aiProcess_SortByPType);
   VG_CHECK(scene != nullptr && scene->mRootNode != nullptr,
            "load_mesh: cannot read mesh '" << path << "': " << importer.GetErrorString());
   TriangleMesh mesh;

@@ -75,8 +75,7 @@ std::mutex& build_mutex() {
 
 }  // namespace
 
-DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& options)
-    : impl_(std::make_unique<Impl>()) {
+DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& options) : impl_(std::make_unique<Impl>()) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   VG_CHECK(!mesh.triangles.empty(), "DepthRenderer: mesh '" << mesh.name << "' has no triangles");
@@ -90,8 +89,8 @@ DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& opti
   impl_->bounds = mesh.bounds();
   embree_error_message.clear();
   RTCDevice device = shared_device();
-  VG_CHECK(device != nullptr, "DepthRenderer: cannot create an Embree device (error "
-                                  << int(rtcGetDeviceError(nullptr)) << ")");
+  VG_CHECK(device != nullptr,
+           "DepthRenderer: cannot create an Embree device (error " << int(rtcGetDeviceError(nullptr)) << ")");
   rtcRetainDevice(device);
   impl_->device = device;
   std::lock_guard<std::mutex> lock(build_mutex());
@@ -99,11 +98,12 @@ DepthRenderer::DepthRenderer(const TriangleMesh& mesh, const RenderOptions& opti
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                         3 * sizeof(float), size_t(nv)));
+  auto* vb = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), size_t(nv)));
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                             3 * sizeof(unsigned), mesh.triangles.size()));
-  VG_CHECK(vb && ib, "DepthRenderer: Embree buffer allocation failed for '" << mesh.name << "': " << embree_error_message);
+  VG_CHECK(vb && ib,
+           "DepthRenderer: Embree buffer allocation failed for '" << mesh.name << "': " << embree_error_message);
   for (int i = 0; i < nv; ++i)
     for (int c = 0; c < 3; ++c) vb[3 * i + c] = static_cast<float>(mesh.vertices[i][c]);
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
@@ -190,8 +190,8 @@ PixelWindow object_window(const CameraIntrinsics& k, const Eigen::Isometry3d& ca
 
 // One image row of the outputs, [W] each; labels and normals may be null.
 struct RowOutput {
-  float* depth;            // z-depth, metres, 0 = no hit
-  std::uint8_t* labels;    // PixelLabel values
+  float* depth;              // z-depth, metres, 0 = no hit
+  std::uint8_t* labels;      // PixelLabel values
   Eigen::Vector3f* normals;  // camera frame, unit, facing the camera
 };
 
@@ -206,7 +206,7 @@ void render_table_row(const CameraIntrinsics& k, const RayFrames& f, const Rende
   const bool table_finite = table_e > 0;
   const Eigen::Vector3d& o_w = f.o_w;
   const Eigen::Vector3d& du_w = f.du_w;
-  const Eigen::Vector3d d0 = f.R_wc * Eigen::Vector3d(-k.cx / k.fx, yc, 1.0);  // u = 0
+  const Eigen::Vector3d d0 = f.R_wc * Eigen::Vector3d(-k.cx / k.fx, yc, 1.0);                // u = 0
   const Eigen::Vector3f n_table = f.table_n_c.cast<float>() * (o_w.z() < 0 ? -1.0f : 1.0f);  // faces the camera
   for (int u = 0; u < W; ++u) {
     const double dz = d0.z() + u * du_w.z();
@@ -225,8 +225,8 @@ void render_table_row(const CameraIntrinsics& k, const RayFrames& f, const Rende
 // An object hit at pixel u of the row with yc = (v − cy) / fy: z-depth t (metres), label
 // kObject, and the geometric normal Ng (object frame, any length) as a camera-frame unit normal
 // facing the camera.
-inline void store_object_hit(const CameraIntrinsics& k, const Eigen::Matrix3d& R_co, double yc,
-                             const RowOutput& row, int u, float t, float ngx, float ngy, float ngz) {
+inline void store_object_hit(const CameraIntrinsics& k, const Eigen::Matrix3d& R_co, double yc, const RowOutput& row,
+                             int u, float t, float ngx, float ngy, float ngz) {
   row.depth[u] = t;
   if (row.labels) row.labels[u] = std::uint8_t(PixelLabel::kObject);
   if (row.normals) {
@@ -249,8 +249,8 @@ struct RowRays {
 // Traces pixels u0..u1 of a row in packets of 8 (rtcIntersect8); each ray ends at the table
 // depth already in the row, or at max_depth (metres).
 void trace_row_packets(RTCScene scene, RTCIntersectContext* context, const CameraIntrinsics& k,
-                       const Eigen::Matrix3d& R_co, const RowRays& rays, double yc, int u0, int u1,
-                       double max_depth, const RowOutput& row) {
+                       const Eigen::Matrix3d& R_co, const RowRays& rays, double yc, int u0, int u1, double max_depth,
+                       const RowOutput& row) {
   const Eigen::Vector3d& o_o = rays.o;
   for (int ub = u0; ub <= u1; ub += 8) {
     alignas(32) RTCRayHit8 rh;
@@ -279,8 +279,8 @@ void trace_row_packets(RTCScene scene, RTCIntersectContext* context, const Camer
 
 // The same one ray at a time (rtcIntersect1).
 void trace_row_single(RTCScene scene, RTCIntersectContext* context, const CameraIntrinsics& k,
-                      const Eigen::Matrix3d& R_co, const RowRays& rays, double yc, int u0, int u1,
-                      double max_depth, const RowOutput& row) {
+                      const Eigen::Matrix3d& R_co, const RowRays& rays, double yc, int u0, int u1, double max_depth,
+                      const RowOutput& row) {
   const Eigen::Vector3d& o_o = rays.o;
   for (int u = u0; u <= u1; ++u) {
     const Eigen::Vector3d d = rays.dir0 + double(u) * rays.dir_u;
@@ -302,9 +302,8 @@ void trace_row_single(RTCScene scene, RTCIntersectContext* context, const Camera
 
 }  // namespace
 
-void DepthRenderer::Impl::render(const Camera& camera, const Eigen::Isometry3d& world_from_object,
-                                 DepthImage* depth, std::vector<std::uint8_t>* labels,
-                                 std::vector<Eigen::Vector3f>* normals) const {
+void DepthRenderer::Impl::render(const Camera& camera, const Eigen::Isometry3d& world_from_object, DepthImage* depth,
+                                 std::vector<std::uint8_t>* labels, std::vector<Eigen::Vector3f>* normals) const {
   const CameraIntrinsics& k = camera.intrinsics;
   k.validate();
   const int W = k.width, H = k.height;
@@ -328,8 +327,7 @@ void DepthRenderer::Impl::render(const Camera& camera, const Eigen::Isometry3d& 
     const RowRays rays{f.o_o, f.R_oc * Eigen::Vector3d(-k.cx / k.fx, yc, 1.0), f.R_oc.col(0) / k.fx};
     if (options.ray_packets)
       trace_row_packets(scene, &context, k, f.R_co, rays, yc, window.u0, window.u1, options.max_depth, row);
-    else
-      trace_row_single(scene, &context, k, f.R_co, rays, yc, window.u0, window.u1, options.max_depth, row);
+    else trace_row_single(scene, &context, k, f.R_co, rays, yc, window.u0, window.u1, options.max_depth, row);
   }
 }
 

@@ -6,17 +6,17 @@
 #include <memory>
 #include <vector>
 
+#include "data/geometry/mesh.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/geometry/mesh.h"
 
 namespace voxgrasp {
 
 struct RenderOptions {
-  bool table = true;                // render the table plane z = 0 (world frame)
-  double table_half_extent = 0.0;   // metres: square [-e, e]^2 around the world origin; <= 0: infinite plane
-  double max_depth = 10.0;          // metres: hits farther than this are "no reading"
-  bool ray_packets = true;          // trace 8-ray packets (rtcIntersect8) instead of single rays
+  bool table = true;               // render the table plane z = 0 (world frame)
+  double table_half_extent = 0.0;  // metres: square [-e, e]^2 around the world origin; <= 0: infinite plane
+  double max_depth = 10.0;         // metres: hits farther than this are "no reading"
+  bool ray_packets = true;         // trace 8-ray packets (rtcIntersect8) instead of single rays
   bool IsValid(std::string* why) const;
 };
 
@@ -25,9 +25,10 @@ enum class PixelLabel : std::uint8_t { kNone = 0, kTable = 1, kObject = 2 };
 
 // A render with optional extras.
 struct RenderOutput {
-  DepthImage depth;                       // z-depth, metres, 0 = no hit
-  std::vector<std::uint8_t> labels;       // [H*W] PixelLabel values
-  std::vector<Eigen::Vector3f> normals;   // [H*W] unit surface normals in the camera frame, facing the camera (0 where no hit)
+  DepthImage depth;                  // z-depth, metres, 0 = no hit
+  std::vector<std::uint8_t> labels;  // [H*W] PixelLabel values
+  std::vector<Eigen::Vector3f>
+      normals;  // [H*W] unit surface normals in the camera frame, facing the camera (0 where no hit)
 };
 
 // Holds the object's BVH (built once in the object frame) and renders it for any camera and

@@ -283,8 +283,7 @@ std::vector<RestingPose> compute_resting_poses(const TriangleMesh& mesh, double 
   std::vector<int> order(stable.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return stable[a].probability > stable[b].probability ||
-           (stable[a].probability == stable[b].probability && a < b);
+    return stable[a].probability > stable[b].probability || (stable[a].probability == stable[b].probability && a < b);
   });
   std::vector<RestingPose> sorted;
   sorted.reserve(stable.size());
@@ -297,9 +296,11 @@ bool SceneSamplerOptions::IsValid(std::string* why) const {
   std::string iw;
   if (!intrinsics.IsValid(&iw)) os << "scene: " << iw;
   else if (!(camera_distance_min > 0 && camera_distance_max >= camera_distance_min))
-    os << "scene: camera distance [" << camera_distance_min << ", " << camera_distance_max << "] must satisfy 0 < min <= max";
+    os << "scene: camera distance [" << camera_distance_min << ", " << camera_distance_max
+       << "] must satisfy 0 < min <= max";
   else if (!(elevation_min_deg > 0 && elevation_max_deg >= elevation_min_deg && elevation_max_deg < 90))
-    os << "scene: elevation [" << elevation_min_deg << ", " << elevation_max_deg << "] deg must satisfy 0 < min <= max < 90";
+    os << "scene: elevation [" << elevation_min_deg << ", " << elevation_max_deg
+       << "] deg must satisfy 0 < min <= max < 90";
   else if (!(azimuth_max_deg >= azimuth_min_deg)) os << "scene: azimuth range is empty";
   else if (!(object_yaw_max_deg >= object_yaw_min_deg)) os << "scene: object yaw range is empty";
   else if (!(table_x_max >= table_x_min && table_y_max >= table_y_min)) os << "scene: table position range is empty";
@@ -346,8 +347,8 @@ Scene SceneSampler::sample(Rng& rng) const {
   const double yaw = rng.uniform(o.object_yaw_min_deg, o.object_yaw_max_deg) * kPi / 180.0;
   Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
   placement.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  placement.translation() = Eigen::Vector3d(rng.uniform(o.table_x_min, o.table_x_max),
-                                            rng.uniform(o.table_y_min, o.table_y_max), 0.0);
+  placement.translation() =
+      Eigen::Vector3d(rng.uniform(o.table_x_min, o.table_x_max), rng.uniform(o.table_y_min, o.table_y_max), 0.0);
   scene.world_from_object = placement * table_from_object;
 
   const Eigen::Vector3d jitter(rng.uniform(-o.look_at_jitter, o.look_at_jitter),
@@ -415,7 +416,8 @@ SceneFile load_scene_yaml(const std::string& path) {
     YAML::Node pose = need(root, "world_from_object", "world_from_object");
     YAML::Node p = need(pose, "position", "world_from_object.position");
     YAML::Node q = need(pose, "quaternion_xyzw", "world_from_object.quaternion_xyzw");
-    VG_CHECK(p.IsSequence() && p.size() == 3, "scene YAML '" << path << "': world_from_object.position needs 3 numbers");
+    VG_CHECK(p.IsSequence() && p.size() == 3,
+             "scene YAML '" << path << "': world_from_object.position needs 3 numbers");
     VG_CHECK(q.IsSequence() && q.size() == 4,
              "scene YAML '" << path << "': world_from_object.quaternion_xyzw needs 4 numbers");
     Eigen::Quaterniond quat(q[3].as<double>(), q[0].as<double>(), q[1].as<double>(), q[2].as<double>());

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "core/random.h"
-#include "data/render/camera.h"
 #include "data/geometry/mesh.h"
+#include "data/render/camera.h"
 
 namespace voxgrasp {
 
@@ -18,8 +18,9 @@ namespace voxgrasp {
 struct RestingPose {
   Eigen::Isometry3d table_from_object;  // puts the face on z = 0, outward face normal = -z, COM at x = y = 0
   Eigen::Vector3d face_normal_object;   // outward unit normal of the face, object frame
-  double probability = 0.0;             // quasi-static: solid angle of the face seen from the COM / 4 pi, renormalised over stable faces
-  double margin = 0.0;                  // metres: distance from the COM projection to the face polygon's boundary
+  double probability =
+      0.0;  // quasi-static: solid angle of the face seen from the COM / 4 pi, renormalised over stable faces
+  double margin = 0.0;  // metres: distance from the COM projection to the face polygon's boundary
 };
 
 // Stable resting poses, most probable first. Computes the convex hull of the vertices (own
@@ -31,9 +32,9 @@ std::vector<RestingPose> compute_resting_poses(const TriangleMesh& mesh, double 
                                                double min_margin = 0.0);
 
 struct Scene {
-  Camera camera;                        // intrinsics + world_from_camera (has_pose = true)
+  Camera camera;  // intrinsics + world_from_camera (has_pose = true)
   Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();  // true mesh pose, metres
-  int resting_pose = -1;                // index into SceneSampler::resting_poses(), -1 = random orientation
+  int resting_pose = -1;  // index into SceneSampler::resting_poses(), -1 = random orientation
 };
 
 struct SceneSamplerOptions {
@@ -41,7 +42,7 @@ struct SceneSamplerOptions {
   double camera_distance_min = 0.55, camera_distance_max = 0.9;  // metres, eye to look-at point
   double elevation_min_deg = 30.0, elevation_max_deg = 75.0;     // above the table plane
   double azimuth_min_deg = -180.0, azimuth_max_deg = 180.0;      // about world z
-  double look_at_jitter = 0.02;       // metres, uniform per axis, added to the object's centre
+  double look_at_jitter = 0.02;  // metres, uniform per axis, added to the object's centre
   double object_yaw_min_deg = -180.0, object_yaw_max_deg = 180.0;
   double table_x_min = -0.1, table_x_max = 0.1;  // metres, object position on the table
   double table_y_min = -0.1, table_y_max = 0.1;
@@ -71,7 +72,7 @@ class SceneSampler {
 // Writes / reads scene.yaml: mesh path, world_from_object {position: [x,y,z],
 // quaternion_xyzw: [qx,qy,qz,qw]}, resting_pose, seed. Camera goes to camera.yaml separately.
 struct SceneFile {
-  std::string mesh;                     // mesh path (or "primitive:<kind>" with a seed)
+  std::string mesh;  // mesh path (or "primitive:<kind>" with a seed)
   Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
   int resting_pose = -1;
   long long seed = 0;

@@ -51,7 +51,7 @@ struct SplitMix64 {
   std::uint64_t state;
   static constexpr result_type min() { return 0; }
   static constexpr result_type max() { return ~result_type(0); }
-  result_type operator()() { return mix_seed(state += 0x9E3779B97F4A7C15ull) ; }
+  result_type operator()() { return mix_seed(state += 0x9E3779B97F4A7C15ull); }
 };
 
 bool smooth_triple(float zm, float z, float zp, double threshold) {

@@ -40,15 +40,13 @@ double axial_sigma(const SensorNoiseOptions& options, double z);
 // Gaussian noise, range limits, quantisation. Normals (camera frame, unit, one per pixel, from
 // DepthRenderer::render_full) are used when given, otherwise they are estimated from the depth.
 // Deterministic for a given rng state whatever the thread count. No-op when !options.enabled.
-void apply_sensor_noise(DepthImage& depth, const CameraIntrinsics& intrinsics,
-                        const SensorNoiseOptions& options, Rng& rng,
-                        const std::vector<Eigen::Vector3f>* normals_camera = nullptr);
+void apply_sensor_noise(DepthImage& depth, const CameraIntrinsics& intrinsics, const SensorNoiseOptions& options,
+                        Rng& rng, const std::vector<Eigen::Vector3f>* normals_camera = nullptr);
 
 // Camera-frame unit normals estimated from depth by central differences of back-projected
 // points (facing the camera); zero where a neighbour is missing or across a depth discontinuity
 // (steep but planar surfaces keep their normal, so grazing incidence is detected from depth alone).
-std::vector<Eigen::Vector3f> normals_from_depth(const DepthImage& depth,
-                                                const CameraIntrinsics& intrinsics,
+std::vector<Eigen::Vector3f> normals_from_depth(const DepthImage& depth, const CameraIntrinsics& intrinsics,
                                                 double edge_threshold = 0.02);
 
 }  // namespace voxgrasp

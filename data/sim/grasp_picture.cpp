@@ -74,7 +74,7 @@ cv::Mat draw_view(const View& view, const std::vector<Poly>& polys,
   }
   struct Item {
     double depth;
-    int poly;     // >= 0 polygon, else sphere -1 - index
+    int poly;  // >= 0 polygon, else sphere -1 - index
   };
   std::vector<Item> items;
   for (size_t i = 0; i < polys.size(); ++i) {
@@ -146,8 +146,8 @@ void write_grasp_png(const std::string& path, const HandModel& hand, const Trian
   cv::Mat canvas(2 * S + 30, 3 * S, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int r = 0; r < 2; ++r) {
     for (int v = 0; v < 3; ++v) {
-      cv::Mat view = draw_view(kViews[v], polys[r], spheres[r], r == 1 ? contact_world : std::vector<Eigen::Vector3d>{},
-                               box, S);
+      cv::Mat view =
+          draw_view(kViews[v], polys[r], spheres[r], r == 1 ? contact_world : std::vector<Eigen::Vector3d>{}, box, S);
       view.copyTo(canvas(cv::Rect(v * S, 30 + r * S, S, S)));
     }
     cv::putText(canvas, r == 0 ? "preshape" : "closed", cv::Point(6, 30 + r * S + 18), cv::FONT_HERSHEY_SIMPLEX, 0.55,

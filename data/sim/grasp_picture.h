@@ -9,16 +9,16 @@
 #include <string>
 #include <vector>
 
-#include "data/sim/grasp_quality.h"
-#include "data/hand/hand_model.h"
 #include "data/geometry/mesh.h"
+#include "data/hand/hand_model.h"
+#include "data/sim/grasp_quality.h"
 
 namespace voxgrasp {
 
 struct GraspPictureOptions {
-  int view_size = 360;        // pixels per square view
-  double margin = 0.03;       // metres around the hand and object
-  std::string title;          // drawn in the corner (e.g. the verdict)
+  int view_size = 360;   // pixels per square view
+  double margin = 0.03;  // metres around the hand and object
+  std::string title;     // drawn in the corner (e.g. the verdict)
 };
 
 // Writes a PNG at `path`. world_from_mesh: true mesh pose; world_from_palm: palm pose; joints

@@ -62,8 +62,8 @@ Eigen::Matrix3Xd friction_cone_edges(const std::vector<GraspContact>& contacts, 
 }
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<GraspContact>& contacts,
-                                                          const Eigen::Vector3d& center, double mu,
-                                                          int edges, double torque_scale) {
+                                                          const Eigen::Vector3d& center, double mu, int edges,
+                                                          double torque_scale) {
   VG_CHECK(torque_scale > 0.0, "contact wrenches: torque scale " << torque_scale << " must be > 0");
   Eigen::Matrix3Xd f = friction_cone_edges(contacts, mu, edges);
   Eigen::Matrix<double, 6, Eigen::Dynamic> w(6, f.cols());
@@ -78,8 +78,8 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Gras
   return w;
 }
 
-double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& center,
-                             double mu, int edges, double torque_scale, int directions) {
+double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& center, double mu,
+                             int edges, double torque_scale, int directions) {
   if (contacts.empty()) return 0.0;
   Eigen::Matrix<double, 6, Eigen::Dynamic> w = contact_wrenches(contacts, center, mu, edges, torque_scale);
   const auto& u = direction_set(directions);

@@ -23,8 +23,8 @@ Eigen::Matrix3Xd friction_cone_edges(const std::vector<GraspContact>& contacts, 
 // Wrenches [6, C·edges] of those unit-normal cone edges about `center` (object frame): force on
 // top, torque (p - center) × f divided by `torque_scale` (metres) below, so both are in newtons.
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<GraspContact>& contacts,
-                                                          const Eigen::Vector3d& center, double mu,
-                                                          int edges, double torque_scale);
+                                                          const Eigen::Vector3d& center, double mu, int edges,
+                                                          double torque_scale);
 
 // Ferrari–Canny ε (L1 version: total normal force ≤ 1): the radius of the largest ball about the
 // origin inside the convex hull of contact_wrenches(). Computed as the minimum over `directions`
@@ -33,8 +33,8 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Gras
 // the result is an upper bound of the exact value. The refinement matters in 6-D: on the test
 // pinch it lowers the sampled 0.28 to 0.07, and on a grasp the lift test rejects, 0.13 to 0. The
 // lift test, not ε, decides the label. 0 when the origin is not inside (no force closure) or there are no contacts.
-double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& center,
-                             double mu, int edges, double torque_scale, int directions = 1000);
+double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& center, double mu,
+                             int edges, double torque_scale, int directions = 1000);
 
 // Bounded least squares  min ||A x - c||  subject to  0 <= x <= upper  (A [m, n], any rank),
 // by the active-set method of Stark & Parker (BVLS): exact in finitely many steps, the free set

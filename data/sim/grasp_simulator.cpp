@@ -5,8 +5,8 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "core/error.h"
@@ -21,12 +21,10 @@ bool SimulatorOptions::IsValid(std::string* why) const {
   if (!(friction >= 0.0)) return fail("friction " + std::to_string(friction) + " < 0");
   if (cone_edges < 3) return fail("cone_edges " + std::to_string(cone_edges) + " < 3");
   if (mass <= 0.0 && !(density > 0.0))
-    return fail("mass " + std::to_string(mass) + " <= 0 needs density > 0 (got " +
-                std::to_string(density) + ")");
+    return fail("mass " + std::to_string(mass) + " <= 0 needs density > 0 (got " + std::to_string(density) + ")");
   if (!(gravity > 0.0)) return fail("gravity must be > 0");
   if (!(force_limit > 0.0)) return fail("force_limit " + std::to_string(force_limit) + " must be > 0");
-  if (!(lateral_disturbance >= 0.0) || !(torsional_disturbance >= 0.0))
-    return fail("disturbances must be >= 0");
+  if (!(lateral_disturbance >= 0.0) || !(torsional_disturbance >= 0.0)) return fail("disturbances must be >= 0");
   if (!(residual_tolerance > 0.0)) return fail("residual_tolerance must be > 0");
   if (!(contact_distance > 0.0)) return fail("contact_distance must be > 0");
   if (!(penetration_tolerance >= 0.0)) return fail("penetration_tolerance must be >= 0");
@@ -55,8 +53,7 @@ const char* grasp_outcome_name(GraspOutcome outcome) {
 std::string SimulationResult::str() const {
   std::ostringstream os;
   os << grasp_outcome_name(outcome) << ": " << contacts.size() << " contacts, epsilon " << epsilon
-     << ", worst residual " << worst_residual << " (case " << worst_case << "), mass " << mass
-     << " kg";
+     << ", worst residual " << worst_residual << " (case " << worst_case << "), mass " << mass << " kg";
   if (!detail.empty()) os << " — " << detail;
   return os.str();
 }
@@ -217,8 +214,7 @@ class Closer {
     for (size_t s = 0; s < hand_.shapes().size(); ++s) {
       const HandShape& shape = hand_.shapes()[s];
       const Eigen::Isometry3d& pose = ws_.shape_poses[s];
-      if (bounds.exteriorDistance(pose.translation()) > shape.bounding_radius + o_.contact_distance)
-        continue;
+      if (bounds.exteriorDistance(pose.translation()) > shape.bounding_radius + o_.contact_distance) continue;
       SurfacePoint sp = shape_distance(mesh_, shape, pose, o_.contact_distance);
       if (!sp.found) continue;
       GraspContact c;
@@ -266,8 +262,8 @@ std::vector<Wrench> lift_cases(const Eigen::Matrix3d& R_mw, double lat, double t
   std::vector<Wrench> cases;
   auto add_case = [&](const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
     Wrench w;
-    w.head<3>() = force;             // in units of the weight
-    w.tail<3>() = torque;            // torque / (weight · radius)
+    w.head<3>() = force;   // in units of the weight
+    w.tail<3>() = torque;  // torque / (weight · radius)
     cases.push_back(w);
   };
   add_case(down, Eigen::Vector3d::Zero());
@@ -286,9 +282,9 @@ std::vector<Wrench> lift_cases(const Eigen::Matrix3d& R_mw, double lat, double t
 
 // The Ceres problem min |A α + b|² over 0 <= α <= force_limit (A [6, N], b [6], α [N] kept at
 // their addresses), and its solver options in *sopts.
-std::unique_ptr<ceres::Problem> make_lift_problem(const Eigen::Matrix<double, 6, Eigen::Dynamic>& A,
-                                                  const Wrench& b, const SimulatorOptions& o,
-                                                  Eigen::VectorXd* alpha, ceres::Solver::Options* sopts) {
+std::unique_ptr<ceres::Problem> make_lift_problem(const Eigen::Matrix<double, 6, Eigen::Dynamic>& A, const Wrench& b,
+                                                  const SimulatorOptions& o, Eigen::VectorXd* alpha,
+                                                  ceres::Solver::Options* sopts) {
   const int n = static_cast<int>(A.cols());
   ceres::Problem::Options popts;
   popts.cost_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -322,7 +318,7 @@ void run_lift_test(const Eigen::Matrix<double, 6, Eigen::Dynamic>& A, const std:
   ceres::Solver::Options sopts;
   if (o.lift_solver == LiftSolver::kCeres) problem = make_lift_problem(A, b, o, &alpha, &sopts);
   const Eigen::MatrixXd A_dyn = A;
-  static const char* names[] = {"weight", "lateral +x", "lateral -x", "lateral +y",
+  static const char* names[] = {"weight",     "lateral +x", "lateral -x", "lateral +y",
                                 "lateral -y", "torsion +z", "torsion -z"};
   result->outcome = GraspOutcome::kHeld;
   result->worst_residual = 0.0;
@@ -344,8 +340,7 @@ void run_lift_test(const Eigen::Matrix<double, 6, Eigen::Dynamic>& A, const std:
     if (res > o.residual_tolerance) {
       result->outcome = GraspOutcome::kSlipped;
       std::ostringstream os;
-      os << "cannot balance " << (c < 7 ? names[c] : "a disturbance") << ": residual " << res
-         << " of the weight";
+      os << "cannot balance " << (c < 7 ? names[c] : "a disturbance") << ": residual " << res << " of the weight";
       result->detail = os.str();
       break;
     }
@@ -358,10 +353,9 @@ SimulationResult GraspSimulator::simulate(const SimObject& object, const Eigen::
                                           const Eigen::Isometry3d& world_from_palm,
                                           const Eigen::VectorXd& joints) const {
   VG_CHECK(object.collider != nullptr, "simulate: object '" << object.name << "' has no collision mesh");
-  VG_CHECK(joints.size() == hand_->num_joints(), "simulate: joint vector has " << joints.size()
-                                                     << " values, expected " << hand_->num_joints());
-  VG_CHECK(joints.allFinite() && world_from_palm.matrix().allFinite(),
-           "simulate: non-finite palm pose or joint angle");
+  VG_CHECK(joints.size() == hand_->num_joints(),
+           "simulate: joint vector has " << joints.size() << " values, expected " << hand_->num_joints());
+  VG_CHECK(joints.allFinite() && world_from_palm.matrix().allFinite(), "simulate: non-finite palm pose or joint angle");
   const HandModel& hand = *hand_;
   const SimulatorOptions& o = options_;
   const CollisionMesh& mesh = *object.collider;
@@ -395,21 +389,19 @@ SimulationResult GraspSimulator::simulate(const SimObject& object, const Eigen::
     return result;
   }
   const double scale = object.radius;
-  result.epsilon = ferrari_canny_epsilon(result.contacts, object.center_of_mass, o.friction,
-                                         o.cone_edges, scale, o.quality_directions);
+  result.epsilon = ferrari_canny_epsilon(result.contacts, object.center_of_mass, o.friction, o.cone_edges, scale,
+                                         o.quality_directions);
 
   // 4. lift test: G α + w = 0, rows divided by the weight.
   const double weight = result.mass * o.gravity;
   const Eigen::Matrix<double, 6, Eigen::Dynamic> A =
       contact_wrenches(result.contacts, object.center_of_mass, o.friction, o.cone_edges, scale) / weight;
-  run_lift_test(A, lift_cases(mesh_from_world.linear(), o.lateral_disturbance, o.torsional_disturbance), o,
-                &result);
+  run_lift_test(A, lift_cases(mesh_from_world.linear(), o.lateral_disturbance, o.torsional_disturbance), o, &result);
   return result;
 }
 
 SimulationResult GraspSimulator::simulate(const SimObject& object, const Eigen::Isometry3d& world_from_mesh,
-                                          const Eigen::Isometry3d& world_from_object,
-                                          const GraspConfig& grasp) const {
+                                          const Eigen::Isometry3d& world_from_object, const GraspConfig& grasp) const {
   return simulate(object, world_from_mesh, world_from_object * grasp.object_from_palm, grasp.joints);
 }
 

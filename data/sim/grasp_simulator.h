@@ -27,11 +27,11 @@
 #include <string>
 #include <vector>
 
+#include "data/geometry/mesh.h"
 #include "data/hand/grasp_config.h"
-#include "data/sim/grasp_quality.h"
 #include "data/hand/hand_collision.h"
 #include "data/hand/hand_model.h"
-#include "data/geometry/mesh.h"
+#include "data/sim/grasp_quality.h"
 
 namespace voxgrasp {
 
@@ -43,23 +43,23 @@ namespace voxgrasp {
 enum class LiftSolver { kActiveSet, kCeres };
 
 struct SimulatorOptions {
-  double friction = 0.5;               // Coulomb friction coefficient μ
-  int cone_edges = 8;                  // edges of the linearised friction cone
-  double mass = 0.0;                   // kg; <= 0: density × mesh volume
-  double density = 400.0;              // kg/m^3, used when mass <= 0
-  double gravity = 9.81;               // m/s^2
-  double force_limit = 10.0;           // N, bound of each cone-edge force coefficient
-  double lateral_disturbance = 0.25;   // lateral force, fraction of the weight (±x, ±y world)
-  double torsional_disturbance = 0.25; // torque about world z, fraction of weight × object radius
-  double residual_tolerance = 0.02;    // held when every residual norm ≤ this × weight
-  double contact_distance = 0.002;     // m: a link closer than this to the object touches it
+  double friction = 0.5;                 // Coulomb friction coefficient μ
+  int cone_edges = 8;                    // edges of the linearised friction cone
+  double mass = 0.0;                     // kg; <= 0: density × mesh volume
+  double density = 400.0;                // kg/m^3, used when mass <= 0
+  double gravity = 9.81;                 // m/s^2
+  double force_limit = 10.0;             // N, bound of each cone-edge force coefficient
+  double lateral_disturbance = 0.25;     // lateral force, fraction of the weight (±x, ±y world)
+  double torsional_disturbance = 0.25;   // torque about world z, fraction of weight × object radius
+  double residual_tolerance = 0.02;      // held when every residual norm ≤ this × weight
+  double contact_distance = 0.002;       // m: a link closer than this to the object touches it
   double penetration_tolerance = 0.001;  // m: placement overlaps deeper than this are collisions
-  double closing_step = 0.04;          // rad per step for a joint of speed 1
-  int max_closing_steps = 400;         // per finger
-  int bisection_steps = 8;             // to locate a contact inside a step
+  double closing_step = 0.04;            // rad per step for a joint of speed 1
+  int max_closing_steps = 400;           // per finger
+  int bisection_steps = 8;               // to locate a contact inside a step
   LiftSolver lift_solver = LiftSolver::kActiveSet;
-  int solver_iterations = 200;         // Ceres iterations per lift case (kCeres)
-  int quality_directions = 1000;       // directions sampled for Ferrari–Canny ε
+  int solver_iterations = 200;    // Ceres iterations per lift case (kCeres)
+  int quality_directions = 1000;  // directions sampled for Ferrari–Canny ε
 
   bool IsValid(std::string* why) const;
   void validate() const;  // throws voxgrasp::Error with IsValid's reason
@@ -71,7 +71,7 @@ const char* grasp_outcome_name(GraspOutcome outcome);  // "held", "collision", "
 // The object as the simulator sees it: its collision mesh and mass properties, mesh frame.
 struct SimObject {
   std::shared_ptr<const CollisionMesh> collider;
-  double volume = 0.0;                                  // m^3 (absolute)
+  double volume = 0.0;  // m^3 (absolute)
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();
   double radius = 0.0;  // m, largest vertex distance from the centre of mass (torque scale)
   std::string name;
@@ -81,18 +81,18 @@ SimObject make_sim_object(const TriangleMesh& mesh);
 
 struct SimulationResult {
   GraspOutcome outcome = GraspOutcome::kNoContact;
-  std::string detail;                      // why, in words (e.g. the colliding link)
-  std::vector<GraspContact> contacts;      // mesh frame
-  Eigen::VectorXd preshape_joints;         // [J] as placed (clamped to the URDF limits)
-  Eigen::VectorXd final_joints;            // [J] after closing
-  double epsilon = 0.0;                    // Ferrari–Canny ε (L1, sampled), 0 without closure
-  double worst_residual = 0.0;             // largest relative residual over the lift cases
-  int worst_case = -1;                     // which case (0 weight, 1-4 lateral, 5-6 torsion)
-  double mass = 0.0;                       // kg used
-  int closing_steps = 0;                   // steps taken by all fingers together
+  std::string detail;                  // why, in words (e.g. the colliding link)
+  std::vector<GraspContact> contacts;  // mesh frame
+  Eigen::VectorXd preshape_joints;     // [J] as placed (clamped to the URDF limits)
+  Eigen::VectorXd final_joints;        // [J] after closing
+  double epsilon = 0.0;                // Ferrari–Canny ε (L1, sampled), 0 without closure
+  double worst_residual = 0.0;         // largest relative residual over the lift cases
+  int worst_case = -1;                 // which case (0 weight, 1-4 lateral, 5-6 torsion)
+  double mass = 0.0;                   // kg used
+  int closing_steps = 0;               // steps taken by all fingers together
 
   explicit operator bool() const { return outcome == GraspOutcome::kHeld; }
-  std::string str() const;                 // one line
+  std::string str() const;  // one line
 };
 
 class GraspSimulator {
@@ -101,8 +101,7 @@ class GraspSimulator {
 
   // world_from_mesh: true pose of the mesh; world_from_palm: palm pose; joints [J] at the preshape.
   SimulationResult simulate(const SimObject& object, const Eigen::Isometry3d& world_from_mesh,
-                            const Eigen::Isometry3d& world_from_palm,
-                            const Eigen::VectorXd& joints) const;
+                            const Eigen::Isometry3d& world_from_palm, const Eigen::VectorXd& joints) const;
   // A grasp given in an object frame (e.g. the perceived one) whose pose in the world is
   // world_from_object: palm in world = world_from_object · grasp.object_from_palm.
   SimulationResult simulate(const SimObject& object, const Eigen::Isometry3d& world_from_mesh,

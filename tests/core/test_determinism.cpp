@@ -23,8 +23,7 @@ namespace {
 bool aligned64(const float* p) { return reinterpret_cast<std::uintptr_t>(p) % 64 == 0; }
 
 bool bitwise_equal(const TensorF& a, const TensorF& b) {
-  return a.shape() == b.shape() &&
-         std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<size_t>(a.size())) == 0;
+  return a.shape() == b.shape() && std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<size_t>(a.size())) == 0;
 }
 
 TensorF random_tensor(const Shape& s, std::uint64_t seed, double scale = 2.0) {
@@ -36,8 +35,7 @@ TensorF random_tensor(const Shape& s, std::uint64_t seed, double scale = 2.0) {
 
 // Copies of t, each allocated after a differently sized heap block, so that with a 16-byte
 // aligned allocator their addresses would differ modulo 64.
-std::vector<std::unique_ptr<TensorF>> scattered_copies(const TensorF& t, int n,
-                                                       std::vector<std::vector<char>>* pads) {
+std::vector<std::unique_ptr<TensorF>> scattered_copies(const TensorF& t, int n, std::vector<std::vector<char>>* pads) {
   std::vector<std::unique_ptr<TensorF>> out;
   for (int i = 0; i < n; ++i) {
     pads->emplace_back(static_cast<size_t>(16 * i + 8));
@@ -93,8 +91,7 @@ TEST(Determinism, OpsGiveTheSameBitsAtAnyAddress) {
     auto b = batch_norm(c, Var<float>(), Var<float>(), &rm, &rv, BatchNormOptions{});
     auto loss = add(sum(elu(b)), sum(tanh(l)));
     tape.backward(loss);
-    return Result{e.value(), s.value(), l.value(), c.value(), b.value(),
-                  tape.grad(vx), tape.grad(vm), w.grad};
+    return Result{e.value(), s.value(), l.value(), c.value(), b.value(), tape.grad(vx), tape.grad(vm), w.grad};
   };
   const Result ref = run(*xs[0], *ms[0]);
   for (size_t i = 1; i < xs.size(); ++i) {

@@ -12,8 +12,8 @@ namespace voxgrasp {
 namespace {
 
 // Direct 7-loop convolution with explicit leading pads (zeros outside).
-Tensor<double> naive_conv3d(const Tensor<double>& x, const Tensor<double>& w, const Tensor<double>* b,
-                            Index stride, const ConvDim& dd, const ConvDim& dh, const ConvDim& dw) {
+Tensor<double> naive_conv3d(const Tensor<double>& x, const Tensor<double>& w, const Tensor<double>* b, Index stride,
+                            const ConvDim& dd, const ConvDim& dh, const ConvDim& dw) {
   const Index Do = dd.out, Ho = dh.out, Wo = dw.out;
   const Index B = x.dim(0), Ci = x.dim(1), D = x.dim(2), H = x.dim(3), W = x.dim(4);
   const Index Co = w.dim(0), k0 = w.dim(2), k1 = w.dim(3), k2 = w.dim(4);
@@ -39,8 +39,8 @@ Tensor<double> naive_conv3d(const Tensor<double>& x, const Tensor<double>& w, co
 }
 
 // Direct scatter form of the transposed convolution.
-Tensor<double> naive_conv_transpose3d(const Tensor<double>& x, const Tensor<double>& w,
-                                      const Tensor<double>* b, Index stride, Index pad) {
+Tensor<double> naive_conv_transpose3d(const Tensor<double>& x, const Tensor<double>& w, const Tensor<double>* b,
+                                      Index stride, Index pad) {
   const Index B = x.dim(0), Ci = x.dim(1), D = x.dim(2), H = x.dim(3), W = x.dim(4);
   const Index Co = w.dim(1), k = w.dim(2);
   const Index Do = (D - 1) * stride + k - 2 * pad, Ho = (H - 1) * stride + k - 2 * pad,
@@ -60,8 +60,7 @@ Tensor<double> naive_conv_transpose3d(const Tensor<double>& x, const Tensor<doub
               for (Index a = 0; a < k; ++a)
                 for (Index e = 0; e < k; ++e)
                   for (Index f = 0; f < k; ++f) {
-                    const Index od = d * stride + a - pad, oh = h * stride + e - pad,
-                                ow = q * stride + f - pad;
+                    const Index od = d * stride + a - pad, oh = h * stride + e - pad, ow = q * stride + f - pad;
                     if (od < 0 || oh < 0 || ow < 0 || od >= Do || oh >= Ho || ow >= Wo) continue;
                     y.at({n, o, od, oh, ow}) += x.at({n, c, d, h, q}) * w.at({c, o, a, e, f});
                   }
@@ -130,8 +129,7 @@ TEST(Conv3dForward, MatchesNaiveLoops) {
     expect_near_all(y.value(), ref, 1e-12);
     // float path agrees too
     Tape<float> tf;
-    auto yf = conv3d(tf.constant(x.cast<float>()), tf.constant(w.cast<float>()),
-                     tf.constant(b.cast<float>()), c.opt);
+    auto yf = conv3d(tf.constant(x.cast<float>()), tf.constant(w.cast<float>()), tf.constant(b.cast<float>()), c.opt);
     expect_near_all(yf.value().cast<double>(), ref, 1e-4);
   }
 }
@@ -174,7 +172,10 @@ TEST(ConvTranspose3dForward, HandComputed) {
 }
 
 TEST(ConvTranspose3dForward, MatchesNaiveLoops) {
-  struct Case { Shape x, w; int stride, pad; };
+  struct Case {
+    Shape x, w;
+    int stride, pad;
+  };
   const Case cases[] = {{{2, 3, 3, 4, 3}, {3, 2, 3, 3, 3}, 2, 0},
                         {{2, 2, 3, 3, 3}, {2, 3, 4, 4, 4}, 2, 0},
                         {{1, 2, 4, 3, 3}, {2, 2, 3, 3, 3}, 1, 0},

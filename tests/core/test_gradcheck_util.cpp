@@ -35,8 +35,7 @@ TEST(GradcheckUtil, AcceptsCorrectCustomOp) {
 }
 
 TEST(GradcheckUtil, RejectsBackwardOffByOnePercent) {
-  auto r = gradcheck("twice_wrong",
-                     [](TapeD&, const std::vector<VarD>& in) { return twice<1010>(in[0]) * in[1]; },
+  auto r = gradcheck("twice_wrong", [](TapeD&, const std::vector<VarD>& in) { return twice<1010>(in[0]) * in[1]; },
                      {{"a", test::uniform({3, 5}, 2, 0.5, 1.0)}, {"b", test::uniform({3, 5}, 3, 0.5, 1.0)}});
   EXPECT_FALSE(r.ok) << r.str();
   EXPECT_EQ(r.input, "a");  // b's gradient (through mul) is right; a's is 1% off
@@ -52,9 +51,7 @@ TEST(GradcheckUtil, RejectsBackwardOffByOnePercent) {
 TEST(GradcheckUtil, RejectsWrongParameterGradient) {
   Parameter<double> p("layer.weight", test::uniform({4}, 4, 0.5, 1.0));
   auto r = gradcheck("param_wrong",
-                     [&](TapeD& tape, const std::vector<VarD>& in) {
-                       return twice<990>(tape.param(p)) * in[0];
-                     },
+                     [&](TapeD& tape, const std::vector<VarD>& in) { return twice<990>(tape.param(p)) * in[0]; },
                      {{"x", test::uniform({4}, 5)}}, {&p});
   EXPECT_FALSE(r.ok) << r.str();
   EXPECT_EQ(r.input, "layer.weight");
@@ -65,9 +62,10 @@ TEST(GradcheckUtil, InvalidOptionsThrow) {
   o.eps = 0;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_THROW(gradcheck("x", [](TapeD&, const std::vector<VarD>& in) { return in[0]; },
-                         {{"x", test::uniform({2}, 6)}}, {}, o),
-               Error);
+  EXPECT_THROW(
+      gradcheck(
+          "x", [](TapeD&, const std::vector<VarD>& in) { return in[0]; }, {{"x", test::uniform({2}, 6)}}, {}, o),
+      Error);
 }
 
 }  // namespace

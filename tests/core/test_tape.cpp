@@ -44,14 +44,14 @@ TEST(Tape, FanOutAccumulatesBothContributions) {
 TEST(Tape, ConstantsGetNoGradientAndNoBackwardWork) {
   Tape<double> tape;
   auto c = tape.constant(test::uniform(Shape{4, 5}, 1));
-  auto c2 = exp(c) * 2.0;                  // depends only on constants: 2 nodes, no backward
+  auto c2 = exp(c) * 2.0;  // depends only on constants: 2 nodes, no backward
   auto x = tape.input(test::uniform(Shape{4, 5}, 2));
-  auto loss = sum(c2 * x);                 // mul + sum need backward
+  auto loss = sum(c2 * x);  // mul + sum need backward
   EXPECT_FALSE(c.requires_grad());
   EXPECT_FALSE(c2.requires_grad());
   EXPECT_TRUE(loss.requires_grad());
   tape.backward(loss);
-  EXPECT_EQ(tape.backward_calls(), 2);     // mul and sum only
+  EXPECT_EQ(tape.backward_calls(), 2);  // mul and sum only
   EXPECT_FALSE(tape.has_grad(c));
   EXPECT_FALSE(tape.has_grad(c2));
   EXPECT_EQ(tape.node(c).grad.size(), 0);  // never allocated
@@ -66,8 +66,8 @@ TEST(Tape, ParameterGradAccumulatesAcrossUsesAndSteps) {
   for (int step = 0; step < 2; ++step) {
     tape.clear();
     auto a = tape.param(w);
-    auto b = tape.param(w);               // two leaves for one parameter
-    tape.backward(sum(a * 2.0 + b));      // d/dw = 3 per use of the step
+    auto b = tape.param(w);           // two leaves for one parameter
+    tape.backward(sum(a * 2.0 + b));  // d/dw = 3 per use of the step
   }
   EXPECT_DOUBLE_EQ(w.grad[0], 6.0);
   EXPECT_DOUBLE_EQ(w.grad[1], 6.0);

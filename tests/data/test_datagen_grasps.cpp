@@ -17,9 +17,9 @@
 #include "core/error.h"
 #include "core/hdf5_io.h"
 #include "data/datagen/datagen_grasps.h"
-#include "data/io/grasp_dataset.h"
 #include "data/datagen/grasp_set_summary.h"
 #include "data/geometry/primitives.h"
+#include "data/io/grasp_dataset.h"
 
 namespace voxgrasp {
 namespace {
@@ -165,7 +165,8 @@ TEST_F(DatagenGrasps, SummaryCountsAddUpToRowsAndMatchTheLabels) {
   EXPECT_EQ(s.held(), held);
   EXPECT_EQ(s.held(0) + s.held(1), held);
   std::int64_t sum = 0;
-  for (GraspOutcome o : {GraspOutcome::kHeld, GraspOutcome::kCollision, GraspOutcome::kNoContact, GraspOutcome::kSlipped})
+  for (GraspOutcome o :
+       {GraspOutcome::kHeld, GraspOutcome::kCollision, GraspOutcome::kNoContact, GraspOutcome::kSlipped})
     sum += s.outcome(o);
   EXPECT_EQ(sum, a.rows);
   EXPECT_GT(s.rows(0), 0) << "no side grasps in the sample";

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "tests/expect_error.h"
 #include "data/hand/grasp_config.h"
 #include "data/hand/hand_model.h"
+#include "tests/expect_error.h"
 
 namespace voxgrasp {
 namespace {
@@ -47,17 +47,15 @@ Eigen::Vector3d origin(const Eigen::Matrix4d& t) { return t.block<3, 1>(0, 3); }
 // Non-thumb finger tip: base (y offset, z offset, tilt about x), q0 about z, q1..q3 about y.
 Eigen::Vector3d finger_tip(double y, double z, double tilt, const double q[4]) {
   Eigen::Matrix4d t = trans(0, y, z) * rot(0, tilt) * rot(2, q[0]) * trans(0, 0, 0.0164) * rot(1, q[1]) *
-                      trans(0, 0, 0.054) * rot(1, q[2]) * trans(0, 0, 0.0384) * rot(1, q[3]) *
-                      trans(0, 0, 0.0267);
+                      trans(0, 0, 0.054) * rot(1, q[2]) * trans(0, 0, 0.0384) * rot(1, q[3]) * trans(0, 0, 0.0267);
   return origin(t);
 }
 // Thumb tip: base origin and rpy (R = Rz(yaw) Ry(pitch) Rx(roll)), q12 about -x, q13 about z,
 // q14, q15 about y.
 Eigen::Vector3d thumb_tip(const double q[4]) {
-  Eigen::Matrix4d t = trans(-0.0182, 0.019333, -0.045987) * rot(2, -1.570796) * rot(1, -1.65806) *
-                      rot(0, 0.0) * rot(0, -q[0]) * trans(-0.027, 0.005, 0.0399) * rot(2, q[1]) *
-                      trans(0, 0, 0.0177) * rot(1, q[2]) * trans(0, 0, 0.0514) * rot(1, q[3]) *
-                      trans(0, 0, 0.0423);
+  Eigen::Matrix4d t = trans(-0.0182, 0.019333, -0.045987) * rot(2, -1.570796) * rot(1, -1.65806) * rot(0, 0.0) *
+                      rot(0, -q[0]) * trans(-0.027, 0.005, 0.0399) * rot(2, q[1]) * trans(0, 0, 0.0177) * rot(1, q[2]) *
+                      trans(0, 0, 0.0514) * rot(1, q[3]) * trans(0, 0, 0.0423);
   return origin(t);
 }
 
@@ -101,8 +99,8 @@ void expect_tips(const HandModel& hand, const Eigen::VectorXd& q) {
   const Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Isometry3d> poses = hand.link_poses(palm, q);
   const double tilt = 0.0872665;
-  double qi[4] = {q[0], q[1], q[2], q[3]}, qm[4] = {q[4], q[5], q[6], q[7]},
-         qr[4] = {q[8], q[9], q[10], q[11]}, qt[4] = {q[12], q[13], q[14], q[15]};
+  double qi[4] = {q[0], q[1], q[2], q[3]}, qm[4] = {q[4], q[5], q[6], q[7]}, qr[4] = {q[8], q[9], q[10], q[11]},
+         qt[4] = {q[12], q[13], q[14], q[15]};
   struct Case {
     const char* link;
     Eigen::Vector3d expected;
@@ -143,8 +141,7 @@ TEST_F(HandModelTest, ForwardKinematicsTwoOtherConfigurations) {
   palm.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
   auto a = hand->link_poses(Eigen::Isometry3d::Identity(), q1);
   auto b = hand->link_poses(palm, q1);
-  for (size_t l = 0; l < a.size(); ++l)
-    EXPECT_LT(((palm * a[l]).matrix() - b[l].matrix()).norm(), 1e-12);
+  for (size_t l = 0; l < a.size(); ++l) EXPECT_LT(((palm * a[l]).matrix() - b[l].matrix()).norm(), 1e-12);
 }
 
 TEST_F(HandModelTest, GraspVectorRoundTrip) {
@@ -153,10 +150,10 @@ TEST_F(HandModelTest, GraspVectorRoundTrip) {
   GraspConfig g = grasp_from_vector(*hand, theta, GraspType::kOverhead);
   EXPECT_NEAR(g.joints[hand->joint_index("joint_12.0")], 1.0, 0);
   EXPECT_EQ(g.joints[hand->joint_index("joint_2.0")], 0.0);
-  Eigen::Matrix3d R = (Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitY()) *
-                       Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
-                          .toRotationMatrix();
+  Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   EXPECT_LT((g.object_from_palm.linear() - R).norm(), 1e-12);
   Eigen::VectorXd back = grasp_to_vector(*hand, g);
   EXPECT_LT((back - theta).norm(), 1e-12);
@@ -187,7 +184,6 @@ TEST_F(HandModelTest, GraspJsonRoundTrip) {
 }
 
 // ---- bad input: one clear error each ----
-
 
 TEST_F(HandModelTest, GraspJsonWith13ValuesFails) {
   std::string json = R"({"hand": "allegro_right", "type": 0,

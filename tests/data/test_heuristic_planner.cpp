@@ -8,11 +8,11 @@
 
 #include "core/error.h"
 #include "core/random.h"
-#include "data/sim/grasp_simulator.h"
+#include "data/geometry/primitives.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/object_frame.h"
-#include "data/geometry/primitives.h"
 #include "data/render/scene.h"
+#include "data/sim/grasp_simulator.h"
 
 namespace voxgrasp {
 namespace {
@@ -38,7 +38,7 @@ TEST(HeuristicPlanner, SamplesFacePalmAtTheBoxWithinRanges) {
       EXPECT_NEAR(normal.z(), -1.0, 1e-9);  // facing down
       EXPECT_GT(centre.z(), size.z() / 2 - 0.011);
     } else {
-      EXPECT_NEAR(normal.z(), 0.0, 1e-9);   // facing a vertical face, inwards
+      EXPECT_NEAR(normal.z(), 0.0, 1e-9);  // facing a vertical face, inwards
       EXPECT_LT(normal.dot(centre), 0.0);
       EXPECT_NEAR(std::abs((R * hand->palm().thumb).z()), 1.0, 1e-9);  // thumb up or down
     }

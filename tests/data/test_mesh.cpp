@@ -1,19 +1,19 @@
 // Meshes, primitives, cameras, depth I/O, resting poses and scenes.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
+#include "data/geometry/mesh.h"
+#include "data/geometry/primitives.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/geometry/mesh.h"
 #include "data/render/mesh_file.h"
-#include "data/geometry/primitives.h"
 #include "data/render/scene.h"
 
 namespace fs = std::filesystem;
@@ -180,22 +180,24 @@ TEST(Camera, YamlRoundTripAndMissingKeys) {
   EXPECT_TRUE(back.has_pose);
   EXPECT_TRUE(back.world_from_camera.isApprox(cam.world_from_camera, 1e-9));
   // ROS file without a pose.
-  const std::string ros = write_text(dir / "ros.yaml",
-                                     "image_width: 512\nimage_height: 424\ncamera_name: kinect2\n"
-                                     "camera_matrix: {rows: 3, cols: 3, data: [365.1, 0, 255.2, 0, 365.3, 207.4, 0, 0, 1]}\n"
-                                     "distortion_model: plumb_bob\n"
-                                     "distortion_coefficients: {rows: 1, cols: 5, data: [0.09, -0.27, 0, 0, 0.09]}\n");
+  const std::string ros =
+      write_text(dir / "ros.yaml",
+                 "image_width: 512\nimage_height: 424\ncamera_name: kinect2\n"
+                 "camera_matrix: {rows: 3, cols: 3, data: [365.1, 0, 255.2, 0, 365.3, 207.4, 0, 0, 1]}\n"
+                 "distortion_model: plumb_bob\n"
+                 "distortion_coefficients: {rows: 1, cols: 5, data: [0.09, -0.27, 0, 0, 0.09]}\n");
   Camera r = load_camera_yaml(ros);
   EXPECT_FALSE(r.has_pose);
   EXPECT_DOUBLE_EQ(r.intrinsics.cy, 207.4);
-  const std::string no_h = write_text(dir / "noh.yaml",
-                                      "image_width: 512\ncamera_matrix: {rows: 3, cols: 3, data: [1, 0, 1, 0, 1, 1, 0, 0, 1]}\n");
+  const std::string no_h = write_text(
+      dir / "noh.yaml", "image_width: 512\ncamera_matrix: {rows: 3, cols: 3, data: [1, 0, 1, 0, 1, 1, 0, 0, 1]}\n");
   expect_error([&] { load_camera_yaml(no_h); }, {"noh.yaml", "image_height"});
   const std::string no_k = write_text(dir / "nok.yaml", "image_width: 512\nimage_height: 424\n");
   expect_error([&] { load_camera_yaml(no_k); }, {"camera_matrix"});
-  const std::string bad_pose = write_text(dir / "pose.yaml",
-                                          "image_width: 4\nimage_height: 4\ncamera_matrix: {data: [1, 0, 1, 0, 1, 1, 0, 0, 1]}\n"
-                                          "world_from_camera: {position: [0, 0, 1]}\n");
+  const std::string bad_pose =
+      write_text(dir / "pose.yaml",
+                 "image_width: 4\nimage_height: 4\ncamera_matrix: {data: [1, 0, 1, 0, 1, 1, 0, 0, 1]}\n"
+                 "world_from_camera: {position: [0, 0, 1]}\n");
   expect_error([&] { load_camera_yaml(bad_pose); }, {"quaternion_xyzw"});
   expect_error([&] { load_camera_yaml((dir / "none.yaml").string()); }, {"none.yaml"});
   // Projection and back-projection are inverse.

@@ -2,8 +2,8 @@
 // boxes at known yaws, cluster choice, partial/full grids lining up, and clear errors.
 #include <gtest/gtest.h>
 
-#include "tests/expect_error.h"
 #include <omp.h>
+#include "tests/expect_error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,15 +13,15 @@
 
 #include "core/error.h"
 #include "core/random.h"
-#include "data/render/camera.h"
+#include "data/geometry/primitives.h"
+#include "data/geometry/voxelize.h"
 #include "data/perception/object_frame.h"
 #include "data/perception/pcl_backend.h"
 #include "data/perception/perception.h"
 #include "data/perception/point_clusters.h"
-#include "data/geometry/primitives.h"
+#include "data/render/camera.h"
 #include "data/render/renderer.h"
 #include "data/render/sensor_noise.h"
-#include "data/geometry/voxelize.h"
 
 using namespace voxgrasp;
 
@@ -174,7 +174,8 @@ TEST(PointClusters, EuclideanClustersEqualBruteForce) {
       std::sort(q.begin(), q.end());
       if (q.size() >= 5 && q.size() <= 400) expected.push_back(q);
     }
-    std::stable_sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+    std::stable_sort(expected.begin(), expected.end(),
+                     [](const auto& a, const auto& b) { return a.size() > b.size(); });
     const auto got = euclidean_clusters(pts, tol, 5, 400);
     ASSERT_EQ(got.size(), expected.size()) << "seed " << seed;
     for (size_t c = 0; c < got.size(); ++c) EXPECT_EQ(got[c], expected[c]) << "seed " << seed << " cluster " << c;
@@ -249,11 +250,9 @@ TEST(Perception, RansacRecoversTheTableFromNoisyRenders) {
         opts.plane_method = plane_method_from_string(method);
         const PerceptionResult r = perceive(depth, cam, opts);
         const TablePlane truth = true_table(cam);
-        EXPECT_LT(angle_deg(r.table.normal, truth.normal), 1.0)
-            << method << " trial " << trial << " pose " << use_pose;
+        EXPECT_LT(angle_deg(r.table.normal, truth.normal), 1.0) << method << " trial " << trial << " pose " << use_pose;
         // Offset = distance of the camera from the plane.
-        EXPECT_NEAR(r.table.offset, truth.offset, 0.005)
-            << method << " trial " << trial << " pose " << use_pose;
+        EXPECT_NEAR(r.table.offset, truth.offset, 0.005) << method << " trial " << trial << " pose " << use_pose;
         EXPECT_GT(r.table_inliers, r.plane_samples / 2) << method;
       }
     }
@@ -427,21 +426,25 @@ TEST(Perception, PartialGridLiesInsideTheFullGridOfTheSameFrame) {
   const DepthImage depth = noisy_render(renderer, cam, world_from_box, 11);
   PerceptionResult r;
   const VoxelGrid partial = perceive_and_voxelize(depth, cam, {}, &r);
-  const Eigen::Isometry3d object_from_mesh = r.camera_from_object.inverse() * cam.world_from_camera.inverse() * world_from_box;
+  const Eigen::Isometry3d object_from_mesh =
+      r.camera_from_object.inverse() * cam.world_from_camera.inverse() * world_from_box;
   const VoxelGrid full = voxelize_mesh_solid(mesh, object_from_mesh, r.size);
   const VoxelGrid full_dilated = dilate(full, 1);
   ASSERT_GT(partial.count(), 100);
   int outside = 0;
   for (int c = 0; c < VoxelGrid::kCells; ++c) outside += partial.cells[c] && !full_dilated.cells[c];
-  EXPECT_LT(outside, partial.count() / 50) << outside << " of " << partial.count() << " partial cells outside the full grid";
+  EXPECT_LT(outside, partial.count() / 50)
+      << outside << " of " << partial.count() << " partial cells outside the full grid";
   // The object spans the central 26 voxels along its largest extent.
   EXPECT_GT(full.count(), 26 * 10 * 10);
 }
 
 TEST(Perception, ClusterChoiceLargestOrNearestTheImageCentre) {
   // Two boxes in one mesh: a large one off to the side, a small one at the look-at point.
-  TriangleMesh big = transform_mesh(make_box({0.22, 0.14, 0.12}), Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.25, 0.06)));
-  const TriangleMesh small = transform_mesh(make_box({0.06, 0.05, 0.05}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.025)));
+  TriangleMesh big =
+      transform_mesh(make_box({0.22, 0.14, 0.12}), Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.25, 0.06)));
+  const TriangleMesh small =
+      transform_mesh(make_box({0.06, 0.05, 0.05}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.025)));
   const int offset = big.num_vertices();
   big.vertices.insert(big.vertices.end(), small.vertices.begin(), small.vertices.end());
   for (const auto& t : small.triangles) big.triangles.push_back(t + Eigen::Vector3i::Constant(offset));

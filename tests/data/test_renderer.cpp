@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "core/error.h"
-#include "data/render/camera.h"
 #include "data/geometry/primitives.h"
+#include "data/render/camera.h"
 #include "data/render/renderer.h"
 #include "data/render/sensor_noise.h"
 
@@ -31,9 +31,7 @@ void world_ray(const Camera& cam, int u, int v, Eigen::Vector3d* o, Eigen::Vecto
   *d = cam.world_from_camera.rotation() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
 }
 
-double table_t(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
-  return d.z() < 0 ? -o.z() / d.z() : INFINITY;
-}
+double table_t(const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return d.z() < 0 ? -o.z() / d.z() : INFINITY; }
 
 }  // namespace
 
@@ -118,7 +116,8 @@ TEST(Renderer, RotatedBoxMatchesAnalyticDepthAndBackprojectsOntoSurface) {
       if (!on_box) continue;
       ++box_px;
       // Back-projection: distance to the box surface (max over axes of |p| - half, at a face = 0).
-      const Eigen::Vector3d p = object_from_world * (cam.world_from_camera * backproject(cam.intrinsics, u, v, depth.at(u, v)));
+      const Eigen::Vector3d p =
+          object_from_world * (cam.world_from_camera * backproject(cam.intrinsics, u, v, depth.at(u, v)));
       const double surface = std::abs(((p.cwiseAbs() - half)).maxCoeff());
       max_surface = std::max(max_surface, surface);
     }
@@ -312,8 +311,7 @@ TEST(Renderer, ThousandsOfRenderersBuiltInParallelShareOneDevice) {
 #pragma omp parallel for num_threads(2) schedule(dynamic, 16)
   for (int i = 0; i < n; ++i) {
     const double side = 0.04 + 0.00002 * i;  // 4 cm .. 10 cm
-    renderers[static_cast<size_t>(i)] =
-        std::make_unique<DepthRenderer>(make_box(Eigen::Vector3d(side, side, side), 1));
+    renderers[static_cast<size_t>(i)] = std::make_unique<DepthRenderer>(make_box(Eigen::Vector3d(side, side, side), 1));
   }
   const Camera cam = make_camera(Eigen::Vector3d(0, 0.001, 1.0), Eigen::Vector3d::Zero());
   for (int i : {0, 1234, n - 1}) {

@@ -9,11 +9,11 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "data/geometry/primitives.h"
+#include "data/hand/hand_collision.h"
 #include "data/sim/grasp_picture.h"
 #include "data/sim/grasp_quality.h"
 #include "data/sim/grasp_simulator.h"
-#include "data/hand/hand_collision.h"
-#include "data/geometry/primitives.h"
 
 namespace voxgrasp {
 namespace {
@@ -70,11 +70,11 @@ TEST(CollisionMesh, BoxTriangleOverlapSeparatingAxes) {
   // Triangle cutting a corner region diagonally but outside: separated only by the normal axis.
   Eigen::Vector3d a(1.6, 1.6, -5), b(1.6, 1.6, 5), c(5, -2, 0);
   EXPECT_FALSE(box_triangle_overlap(h, a, b, c)) << "the corner (1,1,z) lies on the far side";
-  EXPECT_TRUE(box_triangle_overlap(h, Eigen::Vector3d(0.5, 0.5, -5), Eigen::Vector3d(0.5, 0.5, 5),
-                                   Eigen::Vector3d(5, -2, 0)));
+  EXPECT_TRUE(
+      box_triangle_overlap(h, Eigen::Vector3d(0.5, 0.5, -5), Eigen::Vector3d(0.5, 0.5, 5), Eigen::Vector3d(5, -2, 0)));
   // Triangle fully inside.
-  EXPECT_TRUE(box_triangle_overlap(h, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0),
-                                   Eigen::Vector3d(0, 0, 0.1)));
+  EXPECT_TRUE(
+      box_triangle_overlap(h, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0), Eigen::Vector3d(0, 0, 0.1)));
 }
 
 // ---- bounded least squares ----
@@ -252,8 +252,8 @@ TEST_F(SimulatorTest, WritesAPicture) {
   std::string path = std::string(::testing::TempDir()) + "/vg_grasp_picture.png";
   GraspPictureOptions po;
   po.title = r.str();
-  write_grasp_png(path, *hand, box, world_from_mesh, world_from_palm, r.preshape_joints, r.final_joints,
-                  r.contacts, po);
+  write_grasp_png(path, *hand, box, world_from_mesh, world_from_palm, r.preshape_joints, r.final_joints, r.contacts,
+                  po);
   std::ifstream in(path, std::ios::binary);
   ASSERT_TRUE(in.good());
   char sig[8] = {0};

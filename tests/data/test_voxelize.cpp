@@ -9,13 +9,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
+#include "data/geometry/primitives.h"
+#include "data/geometry/voxelize.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/geometry/primitives.h"
-#include "data/render/renderer.h"
 #include "data/render/mesh_file.h"
+#include "data/render/renderer.h"
 #include "data/render/scene.h"
-#include "data/geometry/voxelize.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;
@@ -78,8 +78,8 @@ TEST(Voxelize, SolidVolumesOfSphereAndCylinderWithin5Percent) {
     Eigen::Isometry3d rot = Eigen::Isometry3d::Identity();
     rot.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Vector3d size_rot(2 * r, h, 2 * r);
-    for (const auto& [T, sz] : {std::make_pair(Eigen::Isometry3d(Eigen::Isometry3d::Identity()), size),
-                                std::make_pair(rot, size_rot)}) {
+    for (const auto& [T, sz] :
+         {std::make_pair(Eigen::Isometry3d(Eigen::Isometry3d::Identity()), size), std::make_pair(rot, size_rot)}) {
       const VoxelGrid g = voxelize_mesh_solid(m, T, sz);
       const double s = VoxelMapping::from_size(sz).voxel_size;
       const double vol = g.count() * s * s * s, truth = M_PI * r * r * h;

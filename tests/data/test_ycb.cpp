@@ -6,15 +6,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
-#include <filesystem>
 
 #include "data/geometry/mesh.h"
+#include "data/geometry/voxelize.h"
 #include "data/render/mesh_file.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
-#include "data/geometry/voxelize.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;

@@ -12,13 +12,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
-#include "tests/expect_error.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
 #include "nn/grasp_net.h"
 #include "nn/mdn.h"
 #include "nn/optim.h"
 #include "nn/voxel_autoencoder.h"
+#include "tests/expect_error.h"
 
 namespace voxgrasp {
 namespace {
@@ -26,8 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string temp_path(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("voxgrasp_test_nn_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("voxgrasp_test_nn_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return (dir / name).string();
 }
@@ -47,8 +46,7 @@ TensorF voxels(Index b, std::uint64_t seed) {
 }
 
 bool bitwise_equal(const TensorF& a, const TensorF& b) {
-  return a.shape() == b.shape() &&
-         std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<size_t>(a.size())) == 0;
+  return a.shape() == b.shape() && std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<size_t>(a.size())) == 0;
 }
 
 // A small autoencoder with a few training steps (so batch-norm running statistics are non-trivial).
@@ -96,10 +94,8 @@ void expect_same_state(Module<float>& a, Module<float>& b) {
   }
   auto ba = a.buffers(), bb = b.buffers();
   ASSERT_EQ(ba.size(), bb.size());
-  for (size_t i = 0; i < ba.size(); ++i)
-    EXPECT_TRUE(bitwise_equal(ba[i]->value, bb[i]->value)) << ba[i]->name;
+  for (size_t i = 0; i < ba.size(); ++i) EXPECT_TRUE(bitwise_equal(ba[i]->value, bb[i]->value)) << ba[i]->name;
 }
-
 
 TEST(Checkpoint, AutoencoderRoundTripIsBitExact) {
   auto ae = trained_autoencoder();
@@ -132,7 +128,7 @@ TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   // Non-trivial input statistics, so that the round trip must carry them.
   const Index object_dim = net.config().encoder.latent + net.config().size_dim;
   net.set_statistics(random_tensor(Shape{object_dim}, 11), random_tensor(Shape{object_dim}, 12, 0.5, 2.0),
-                           random_tensor(Shape{14}, 13), random_tensor(Shape{14}, 14, 0.01, 2.0));
+                     random_tensor(Shape{14}, 13), random_tensor(Shape{14}, 14, 0.01, 2.0));
   Mdn<float> mdn(MdnConfig::small());
   const Index mdn_obj = mdn.config().encoder.latent + mdn.config().size_dim;
   mdn.set_statistics(random_tensor(Shape{mdn_obj}, 15), random_tensor(Shape{mdn_obj}, 16, 0.5, 2.0),
@@ -148,8 +144,7 @@ TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   mc.seed = 4321;
   Mdn<float> mdn2(mc);
   load_checkpoint(pm, "mdn", mdn2);
-  const TensorF vox = voxels(3, 2), size = random_tensor(Shape{3, 3}, 3),
-                theta = random_tensor(Shape{3, 14}, 4);
+  const TensorF vox = voxels(3, 2), size = random_tensor(Shape{3, 3}, 3), theta = random_tensor(Shape{3, 14}, 4);
   net.eval();
   net2.eval();
   mdn.eval();
@@ -197,8 +192,8 @@ TEST(Checkpoint, ClassifierConfigWithoutStandardizeKeyLoadsAsBefore) {
   // Shapes that would fit a standardised classifier: the error is the missing layers.
   const Index object_dim = old.encoder.latent + old.size_dim;
   EXPECT_NE(test::error_message_of([&] {
-              back.set_statistics(TensorF(Shape{object_dim}), TensorF::ones(Shape{object_dim}),
-                                  TensorF(Shape{14}), TensorF::ones(Shape{14}));
+              back.set_statistics(TensorF(Shape{object_dim}), TensorF::ones(Shape{object_dim}), TensorF(Shape{14}),
+                                  TensorF::ones(Shape{14}));
             }).find("needs standardize_inputs: true"),
             std::string::npos);
 }
@@ -255,8 +250,9 @@ TEST(Checkpoint, MissingReshapedAndExtraTensorsAreNamed) {
   auto extra = tensors_of(net);
   extra["head.fc9.weight"] = TensorF::zeros(Shape{2, 2});
   save_tensors(path, "classifier", net.config_yaml(), extra);
-  EXPECT_NE(test::error_message_of([&] { load_checkpoint(path, "classifier", net); })
-                .find("unexpected tensor 'head.fc9.weight'"),
+  EXPECT_NE(test::error_message_of([&] {
+              load_checkpoint(path, "classifier", net);
+            }).find("unexpected tensor 'head.fc9.weight'"),
             std::string::npos);
   // Failed loads left the module untouched.
   EXPECT_TRUE(bitwise_equal(net.find_parameter("head.fc1.weight")->value, before));
@@ -281,8 +277,9 @@ TEST(Checkpoint, TruncatedOrForeignFilesGiveOneError) {
   VoxelAutoencoder<float> target(AutoencoderConfig::small());
   EXPECT_EQ(test::error_message_of([&] { load_checkpoint(text, "autoencoder", target); }),
             "checkpoint " + text + ": not a readable HDF5 file (missing, truncated or corrupt)");
-  EXPECT_NE(test::error_message_of([&] { read_checkpoint_info(temp_path("does_not_exist.h5")); }).find("not a readable"),
-            std::string::npos);
+  EXPECT_NE(
+      test::error_message_of([&] { read_checkpoint_info(temp_path("does_not_exist.h5")); }).find("not a readable"),
+      std::string::npos);
 }
 
 TEST(Checkpoint, GmmRoundTrip) {

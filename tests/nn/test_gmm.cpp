@@ -163,8 +163,7 @@ TEST(Gmm, LogDensityMatchesDirectFormula) {
   for (int k = 0; k < 2; ++k) {
     const Eigen::VectorXd d = x - t.means.row(k).transpose();
     const double maha = d.dot(t.cov[k].inverse() * d);
-    p += t.weights[k] * std::exp(-0.5 * maha) /
-         std::sqrt(std::pow(2.0 * M_PI, kDim) * t.cov[k].determinant());
+    p += t.weights[k] * std::exp(-0.5 * maha) / std::sqrt(std::pow(2.0 * M_PI, kDim) * t.cov[k].determinant());
   }
   EXPECT_NEAR(g.log_density(x), std::log(p), 1e-9);
   const Eigen::MatrixXd r = g.responsibilities(Eigen::MatrixXd(x.transpose()));

@@ -33,8 +33,8 @@ TEST(Module, HierarchicalNamesAndBuffers) {
   root.add("model", std::move(outer));
   std::vector<std::string> names;
   for (auto* p : root.parameters()) names.push_back(p->name);
-  const std::vector<std::string> expected{"model.head.fc1.weight", "model.head.fc1.bias",
-                                          "model.head.fc1_norm.gamma", "model.head.fc1_norm.beta"};
+  const std::vector<std::string> expected{"model.head.fc1.weight", "model.head.fc1.bias", "model.head.fc1_norm.gamma",
+                                          "model.head.fc1_norm.beta"};
   EXPECT_EQ(names, expected);
   ASSERT_EQ(root.buffers().size(), 2u);
   EXPECT_EQ(root.buffers()[0]->name, "model.head.fc1_norm.running_mean");
@@ -59,8 +59,7 @@ TEST(Linear, ForwardMatchesHandComputation) {
   fc.bias()->value = TensorD(Shape{3}, {0.5, -1, 2});
   TapeD tape;
   auto y = fc.forward(tape.constant(TensorD(Shape{2, 2}, {1, -1, 2, 0.5})));
-  const std::vector<double> expected{1 - 2 + 0.5, 3 - 4 - 1, 5 - 6 + 2,
-                                     2 + 1 + 0.5, 6 + 2 - 1, 10 + 3 + 2};
+  const std::vector<double> expected{1 - 2 + 0.5, 3 - 4 - 1, 5 - 6 + 2, 2 + 1 + 0.5, 6 + 2 - 1, 10 + 3 + 2};
   ASSERT_EQ(y.shape(), Shape({2, 3}));
   for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(y.value()[i], expected[i]) << i;
   EXPECT_THROW(fc.forward(tape.constant(TensorD(Shape{2, 3}))), Error);
@@ -87,7 +86,7 @@ TEST(BatchNorm, TrainUpdatesRunningStatsEvalUsesThem) {
   EXPECT_NEAR(y.value()[3], 2.0 / std::sqrt(4 + 1e-5), 1e-12);
   const Buffer<double>* rm = bn.buffers()[0];
   const Buffer<double>* rv = bn.buffers()[1];
-  EXPECT_NEAR(rm->value[0], 1.0, 1e-12);        // 0.5·0 + 0.5·2
+  EXPECT_NEAR(rm->value[0], 1.0, 1e-12);            // 0.5·0 + 0.5·2
   EXPECT_NEAR(rv->value[1], 0.5 + 0.5 * 8, 1e-12);  // unbiased variance 8
   bn.eval();
   tape.clear();
@@ -113,15 +112,13 @@ TEST(Standardize, SubtractsMeanDividesByStdAndSavesBothAsBuffers) {
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(y.value()[i], expected[i], 1e-9) << i;
   EXPECT_THROW(st.forward(tape.constant(TensorD(Shape{2, 4}))), Error);
   EXPECT_THROW(st.set_statistics(TensorD(Shape{2}), TensorD(Shape{2})), Error);
-  EXPECT_THROW(st.set_statistics(TensorD(Shape{3}, {0, NAN, 0}), TensorD(Shape{3}, {1, 1, 1})),
-               Error);
+  EXPECT_THROW(st.set_statistics(TensorD(Shape{3}, {0, NAN, 0}), TensorD(Shape{3}, {1, 1, 1})), Error);
 }
 
 TEST(Gradcheck, StandardizeLayer) {
   Standardize<double> st(4);
   st.set_statistics(TensorD(Shape{4}, {0.1, -0.2, 3, 0}), TensorD(Shape{4}, {0.02, 1.5, 0.3, 2}));
-  auto r = gradcheck("Standardize",
-                     [&](TapeD&, const std::vector<VarD>& in) { return square(st.forward(in[0])); },
+  auto r = gradcheck("Standardize", [&](TapeD&, const std::vector<VarD>& in) { return square(st.forward(in[0])); },
                      {{"x", random_tensor(Shape{3, 4}, 6)}}, {});
   EXPECT_TRUE(r.ok) << r.str();
 }
@@ -129,8 +126,9 @@ TEST(Gradcheck, StandardizeLayer) {
 TEST(Gradcheck, LinearLayer) {
   Rng rng(4);
   Linear<double> fc(5, 3, rng);
-  auto r = gradcheck("Linear", [&](TapeD&, const std::vector<VarD>& in) { return fc.forward(in[0]); },
-                     {{"x", random_tensor(Shape{4, 5}, 1)}}, params_of(fc));
+  auto r = gradcheck(
+      "Linear", [&](TapeD&, const std::vector<VarD>& in) { return fc.forward(in[0]); },
+      {{"x", random_tensor(Shape{4, 5}, 1)}}, params_of(fc));
   EXPECT_TRUE(r.ok) << r.str();
 }
 
@@ -166,36 +164,37 @@ TEST(Gradcheck, NormLayersBothModes) {
   for (bool training : {true, false}) {
     bn_feat.train(training);
     bn_chan.train(training);
-    auto r1 = gradcheck("BatchNorm features",
-                        [&](TapeD&, const std::vector<VarD>& in) { return bn_feat.forward(in[0]); },
-                        {{"x", random_tensor(Shape{5, 3}, 3)}}, params_of(bn_feat));
+    auto r1 = gradcheck(
+        "BatchNorm features", [&](TapeD&, const std::vector<VarD>& in) { return bn_feat.forward(in[0]); },
+        {{"x", random_tensor(Shape{5, 3}, 3)}}, params_of(bn_feat));
     EXPECT_TRUE(r1.ok) << (training ? "train " : "eval ") << r1.str();
-    auto r2 = gradcheck("BatchNorm channels",
-                        [&](TapeD&, const std::vector<VarD>& in) { return bn_chan.forward(in[0]); },
-                        {{"x", random_tensor(Shape{2, 2, 3, 2, 3}, 4)}}, params_of(bn_chan));
+    auto r2 = gradcheck(
+        "BatchNorm channels", [&](TapeD&, const std::vector<VarD>& in) { return bn_chan.forward(in[0]); },
+        {{"x", random_tensor(Shape{2, 2, 3, 2, 3}, 4)}}, params_of(bn_chan));
     EXPECT_TRUE(r2.ok) << (training ? "train " : "eval ") << r2.str();
   }
-  auto r3 = gradcheck("LayerNorm", [&](TapeD&, const std::vector<VarD>& in) { return ln.forward(in[0]); },
-                      {{"x", random_tensor(Shape{4, 3}, 5)}}, params_of(ln));
+  auto r3 = gradcheck(
+      "LayerNorm", [&](TapeD&, const std::vector<VarD>& in) { return ln.forward(in[0]); },
+      {{"x", random_tensor(Shape{4, 3}, 5)}}, params_of(ln));
   EXPECT_TRUE(r3.ok) << r3.str();
 }
 
 TEST(Gradcheck, MlpBlocksWithEveryActivation) {
-  for (ActivationKind act : {ActivationKind::Elu, ActivationKind::Relu, ActivationKind::Tanh,
-                             ActivationKind::Sigmoid, ActivationKind::Softplus}) {
+  for (ActivationKind act : {ActivationKind::Elu, ActivationKind::Relu, ActivationKind::Tanh, ActivationKind::Sigmoid,
+                             ActivationKind::Softplus}) {
     Rng rng(6);
     Sequential<double> mlp;
     add_mlp_blocks<double>(mlp, "", 4, {5, 3}, NormKind::Layer, act, rng);
-    auto r = gradcheck(activation_name(act),
-                       [&](TapeD&, const std::vector<VarD>& in) { return mlp.forward(in[0]); },
-                       {{"x", random_tensor(Shape{3, 4}, 7)}}, params_of(mlp));
+    auto r = gradcheck(
+        activation_name(act), [&](TapeD&, const std::vector<VarD>& in) { return mlp.forward(in[0]); },
+        {{"x", random_tensor(Shape{3, 4}, 7)}}, params_of(mlp));
     EXPECT_TRUE(r.ok) << r.str();
   }
 }
 
 TEST(Activation, NamesRoundTripAndUnknownThrows) {
-  for (ActivationKind a : {ActivationKind::Elu, ActivationKind::Relu, ActivationKind::Sigmoid,
-                           ActivationKind::Tanh, ActivationKind::Softplus, ActivationKind::Identity})
+  for (ActivationKind a : {ActivationKind::Elu, ActivationKind::Relu, ActivationKind::Sigmoid, ActivationKind::Tanh,
+                           ActivationKind::Softplus, ActivationKind::Identity})
     EXPECT_EQ(parse_activation(activation_name(a)), a);
   EXPECT_THROW(parse_activation("gelu"), Error);
   EXPECT_EQ(parse_norm("layer"), NormKind::Layer);

@@ -135,8 +135,7 @@ void check_mdn_recovery(NormKind norm, double tol) {
       std::copy(theta.data() + start * 2, theta.data() + (start + batch) * 2, tb.data());
       tape.clear();
       opt.zero_grad();
-      auto loss = mdn.nll(mdn.forward_features(tape.constant(fb), tape.constant(sb)),
-                          tape.constant(tb));
+      auto loss = mdn.nll(mdn.forward_features(tape.constant(fb), tape.constant(sb)), tape.constant(tb));
       tape.backward(loss);
       opt.step();
     }

@@ -108,10 +108,9 @@ TEST(Gradcheck, SmallEncoderEvalMode) {
     enc.forward(tape.constant(random_voxels(3, 12, 4)));
   }
   enc.eval();
-  auto r = gradcheck("encoder(small, eval)",
-                     [&](TapeD&, const std::vector<VarD>& in) { return enc.forward(in[0]); },
-                     {{"voxels", random_tensor(Shape{1, 1, 12, 12, 12}, 5, 0.0, 1.0)}},
-                     enc.parameters());
+  auto r = gradcheck(
+      "encoder(small, eval)", [&](TapeD&, const std::vector<VarD>& in) { return enc.forward(in[0]); },
+      {{"voxels", random_tensor(Shape{1, 1, 12, 12, 12}, 5, 0.0, 1.0)}}, enc.parameters());
   EXPECT_TRUE(r.ok) << r.str();
 }
 
@@ -207,19 +206,15 @@ TEST(Gradcheck, SmallMdn) {
   const TensorD theta = random_tensor(Shape{4, 14}, 15);
   auto r = gradcheck(
       "mdn(small) nll",
-      [&](TapeD&, const std::vector<VarD>& in) {
-        return mdn.nll(mdn.forward_features(in[0], in[1]), in[2]);
-      },
+      [&](TapeD&, const std::vector<VarD>& in) { return mdn.nll(mdn.forward_features(in[0], in[1]), in[2]); },
       {{"features", feat}, {"size", size}, {"theta", theta}}, mdn.trainable_parameters());
   EXPECT_TRUE(r.ok) << r.str();
   mdn.eval();
-  auto r2 = gradcheck(
-      "mdn(small) log_density",
-      [&](TapeD& tape, const std::vector<VarD>& in) {
-        return mdn.log_density(mdn.forward_features(tape.constant(feat), tape.constant(size)),
-                               in[0]);
-      },
-      {{"theta", theta}});
+  auto r2 = gradcheck("mdn(small) log_density",
+                      [&](TapeD& tape, const std::vector<VarD>& in) {
+                        return mdn.log_density(mdn.forward_features(tape.constant(feat), tape.constant(size)), in[0]);
+                      },
+                      {{"theta", theta}});
   EXPECT_TRUE(r2.ok) << r2.str();
 }
 
@@ -233,8 +228,7 @@ TEST(Mdn, LogDensityMatchesMixtureAndSampling) {
   auto mixes = mdn.mixtures(tape, feat, size);
   ASSERT_EQ(mixes.size(), 2u);
   tape.clear();
-  auto lp = mdn.log_density(mdn.forward_features(tape.constant(feat), tape.constant(size)),
-                            tape.constant(theta));
+  auto lp = mdn.log_density(mdn.forward_features(tape.constant(feat), tape.constant(size)), tape.constant(theta));
   for (int b = 0; b < 2; ++b) {
     Eigen::VectorXd t(14);
     for (int j = 0; j < 14; ++j) t[j] = theta[b * 14 + j];
@@ -249,8 +243,7 @@ TEST(Mdn, LogDensityMatchesMixtureAndSampling) {
   const int n = 20000;
   for (int i = 0; i < n; ++i) mean += m.sample(over, rng);
   mean /= n;
-  for (int j = 0; j < 14; ++j)
-    EXPECT_NEAR(mean[j], m.means(over, j), 5 * m.scales(over, j) / std::sqrt(n)) << j;
+  for (int j = 0; j < 14; ++j) EXPECT_NEAR(mean[j], m.means(over, j), 5 * m.scales(over, j) / std::sqrt(n)) << j;
 }
 
 // With standardize the mixture is predicted in standardised θ units: output layers that predict
@@ -260,14 +253,12 @@ TEST(Mdn, StandardisedOutputsAreInThetaUnits) {
   Mdn<double> mdn(MdnConfig::small());
   mdn.eval();
   ASSERT_NE(mdn.find_buffer("theta.mean"), nullptr);
-  for (const char* layer : {"means", "log_scales"})
-    mdn.find_parameter(std::string(layer) + ".weight")->value.fill(0.0);
+  for (const char* layer : {"means", "log_scales"}) mdn.find_parameter(std::string(layer) + ".weight")->value.fill(0.0);
   mdn.find_parameter("means.bias")->value.fill(1.0);
   mdn.find_parameter("log_scales.bias")->value.fill(0.5);
   const Index obj = mdn.config().encoder.latent + mdn.config().size_dim;
   const TensorD theta_mean = random_tensor(Shape{14}, 21), theta_std = random_tensor(Shape{14}, 22, 0.005, 2.0);
-  mdn.set_statistics(random_tensor(Shape{obj}, 23), random_tensor(Shape{obj}, 24, 0.5, 2.0), theta_mean,
-                     theta_std);
+  mdn.set_statistics(random_tensor(Shape{obj}, 23), random_tensor(Shape{obj}, 24, 0.5, 2.0), theta_mean, theta_std);
   TapeD tape;
   auto mixes = mdn.mixtures(tape, random_tensor(Shape{1, 6}, 25), random_tensor(Shape{1, 3}, 26, 0.05, 0.3));
   const DiagonalMixture& m = mixes[0];
@@ -277,8 +268,7 @@ TEST(Mdn, StandardisedOutputsAreInThetaUnits) {
       EXPECT_NEAR(m.means(k, j), theta_mean[j] + theta_std[j], 1e-12) << k << "," << j;
       EXPECT_NEAR(m.scales(k, j), theta_std[j] * std::exp(0.5), 1e-12) << k << "," << j;
     }
-  EXPECT_THROW(mdn.set_statistics(TensorD(Shape{obj}), TensorD(Shape{obj}), TensorD(Shape{13}),
-                                  TensorD(Shape{13})),
+  EXPECT_THROW(mdn.set_statistics(TensorD(Shape{obj}), TensorD(Shape{obj}), TensorD(Shape{13}), TensorD(Shape{13})),
                Error);
 }
 
@@ -318,9 +308,9 @@ TEST(Gradcheck, GmmLogDensityOnTape) {
   }
   const Gmm gmm(Eigen::Vector2d(0.3, 0.7), means, covs);
   TensorD theta = random_tensor(Shape{3, d}, 20, -0.2, 0.2);
-  auto r = gradcheck("gmm_log_density",
-                     [&](TapeD&, const std::vector<VarD>& in) { return gmm_log_density(gmm, in[0]); },
-                     {{"theta", theta}});
+  auto r =
+      gradcheck("gmm_log_density", [&](TapeD&, const std::vector<VarD>& in) { return gmm_log_density(gmm, in[0]); },
+                {{"theta", theta}});
   EXPECT_TRUE(r.ok) << r.str();
   TapeD tape;
   auto th = tape.input(theta);
@@ -340,8 +330,7 @@ TEST(Gradcheck, GmmLogDensityOnTape) {
 // configs/models/*.yaml parse; the classifier and MDN take the autoencoder's encoder section.
 TEST(ModelConfig, ShippedConfigsParse) {
   for (const char* name : {"full.yaml", "small.yaml"}) {
-    const YAML::Node root =
-        YAML::LoadFile(std::string(VOXGRASP_SOURCE_DIR) + "/configs/models/" + name);
+    const YAML::Node root = YAML::LoadFile(std::string(VOXGRASP_SOURCE_DIR) + "/configs/models/" + name);
     const AutoencoderConfig ac = autoencoder_config_from_yaml(root["autoencoder"]);
     GraspNetConfig gc = grasp_net_config_from_yaml(root["classifier"]);
     gc.encoder = ac.encoder;

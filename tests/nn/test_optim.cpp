@@ -83,8 +83,7 @@ TEST(Optimizers, MinimiseAQuadratic) {
     for (int j = 0; j < 3; ++j) err = std::max(err, std::abs(p.value[j] - target[j]));
     return err;
   };
-  ParameterD a("a", TensorD::zeros(Shape{3})), b("b", TensorD::zeros(Shape{3})),
-      c("c", TensorD::zeros(Shape{3}));
+  ParameterD a("a", TensorD::zeros(Shape{3})), b("b", TensorD::zeros(Shape{3})), c("c", TensorD::zeros(Shape{3}));
   SgdOptions so;
   so.lr = 0.05;
   so.momentum = 0.9;
@@ -108,8 +107,7 @@ TEST(Optimizers, FromYaml) {
   sgd->step();
   sgd->step();
   EXPECT_NEAR(p.value[0], 0.855, 1e-15);  // same as the hand-computed momentum steps
-  EXPECT_NE(dynamic_cast<Adam<double>*>(make_optimizer<double>(YAML::Load("{type: adam}"), {&p}).get()),
-            nullptr);
+  EXPECT_NE(dynamic_cast<Adam<double>*>(make_optimizer<double>(YAML::Load("{type: adam}"), {&p}).get()), nullptr);
   EXPECT_THROW(make_optimizer<double>(YAML::Load("{type: rmsprop}"), {&p}), Error);
   EXPECT_THROW(make_optimizer<double>(YAML::Load("{type: adam, momentum: 0.9}"), {&p}), Error);
 }

@@ -12,9 +12,9 @@
 #include <string>
 
 #include "core/error.h"
+#include "data/geometry/primitives.h"
 #include "data/hand/hand_model.h"
 #include "data/hand/heuristic_planner.h"
-#include "data/geometry/primitives.h"
 #include "nn/gmm.h"
 #include "plan/benchmark.h"
 #include "tests/plan/random_models.h"
@@ -197,9 +197,9 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
 
   // JSON and text carry both tables, every planner and the "all" row.
   const std::string json = r.to_json();
-  for (const char* key : {"\"table\": {\"side\": {", "\"overhead\": {", "\"all\": {", "\"heuristic\": {",
-                          "\"uniform\": {", "\"gmm\": {", "\"mdn\": {", "\"median\": ", "\"p95\": ",
-                          "\"mean_predicted\": ", "\"collision\": "})
+  for (const char* key :
+       {"\"table\": {\"side\": {", "\"overhead\": {", "\"all\": {", "\"heuristic\": {", "\"uniform\": {", "\"gmm\": {",
+        "\"mdn\": {", "\"median\": ", "\"p95\": ", "\"mean_predicted\": ", "\"collision\": "})
     EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
   const std::string text = r.table_text();
   for (const char* key : {"side grasps", "overhead grasps", "all", "median ms", "p95 ms", "heuristic", "mdn"})

@@ -38,8 +38,8 @@ struct BoxRecorder {
       for (Eigen::Index i = 0; i < x.size(); ++i)
         if (!(x[i] >= lower[i] && x[i] <= upper[i])) {
           ++outside;
-          ADD_FAILURE() << "evaluated outside the box: x[" << i << "] = " << x[i] << " not in ["
-                        << lower[i] << ", " << upper[i] << "]";
+          ADD_FAILURE() << "evaluated outside the box: x[" << i << "] = " << x[i] << " not in [" << lower[i] << ", "
+                        << upper[i] << "]";
           break;
         }
       return f(x, g);
@@ -211,8 +211,8 @@ TEST(Lbfgsb, Rosenbrock2dBoundCutsTheValley) {
 TEST(Lbfgsb, Rosenbrock10dWithActiveBounds) {
   const int n = 10;
   VectorXd lower = constant(n, 0.0), upper = constant(n, 2.0);
-  upper[0] = 0.5;   // cuts the valley at the start of the chain
-  lower[9] = 1.2;   // pushes the end of the chain past 1
+  upper[0] = 0.5;  // cuts the valley at the start of the chain
+  lower[9] = 1.2;  // pushes the end of the chain past 1
   VectorXd ref = constant(n, 1.0);
   ref[0] = upper[0];
   ref[9] = lower[9];
@@ -236,8 +236,7 @@ TEST(Lbfgsb, Rosenbrock10dWithActiveBounds) {
     VectorXd x = constant(n, start);
     const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
     EXPECT_TRUE(s) << s.str();
-    EXPECT_LT((x - ref).lpNorm<Eigen::Infinity>(), 1e-6) << "x   " << x.transpose() << "\nref "
-                                                          << ref.transpose();
+    EXPECT_LT((x - ref).lpNorm<Eigen::Infinity>(), 1e-6) << "x   " << x.transpose() << "\nref " << ref.transpose();
     EXPECT_EQ(x[0], 0.5);
     EXPECT_EQ(x[9], 1.2);
     EXPECT_EQ(rec.outside, 0);
@@ -299,8 +298,7 @@ TEST(Lbfgsb, QuadraticWithSeveralActiveBounds) {
   ASSERT_EQ(kkt_points, 1);  // strictly convex: exactly one KKT point
   int active = 0;
   for (int i = 0; i < n; ++i) active += (ref[i] == lower[i] || ref[i] == upper[i]);
-  ASSERT_GE(active, 2) << "test problem should have several active bounds; free minimiser "
-                       << x_free.transpose();
+  ASSERT_GE(active, 2) << "test problem should have several active bounds; free minimiser " << x_free.transpose();
 
   auto quad = [&](const VectorXd& x, VectorXd* g) {
     *g = A * x - b;
@@ -325,8 +323,7 @@ TEST(Lbfgsb, InteriorOptimumIsFoundWithInactiveBounds) {
   auto fun = [&](const VectorXd& x, VectorXd* g) {
     const VectorXd d = x - c;
     const double coupling = d.sum();
-    *g = (2.0 * w.array() * d.array() + 4.0 * d.array().cube()).matrix() +
-         VectorXd::Constant(n, 2.0 * coupling);
+    *g = (2.0 * w.array() * d.array() + 4.0 * d.array().cube()).matrix() + VectorXd::Constant(n, 2.0 * coupling);
     return (w.array() * d.array().square() + d.array().pow(4)).sum() + coupling * coupling;
   };
   const VectorXd lower = constant(n, -3.0), upper = constant(n, 3.0);
@@ -535,8 +532,7 @@ TEST(Lbfgsb, InvalidInputs) {
 
 // ---- line search ----
 
-void expect_strong_wolfe(const lbfgsb::LineSearchResult& r, double phi0, double dphi0, double c1,
-                         double c2) {
+void expect_strong_wolfe(const lbfgsb::LineSearchResult& r, double phi0, double dphi0, double c1, double c2) {
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LE(r.phi, phi0 + c1 * r.alpha * dphi0);
   EXPECT_LE(std::abs(r.dphi), c2 * std::abs(dphi0));
@@ -684,8 +680,8 @@ TEST(LbfgsbCompact, MatchesDenseBfgsRecursion) {
 TEST(LbfgsbCompact, SkipsPairsWithoutPositiveCurvature) {
   lbfgsb::CompactBfgs B(3, 5);
   const VectorXd s = VectorXd::Ones(3);
-  EXPECT_FALSE(B.add(s, -s));                      // sᵀy < 0
-  EXPECT_FALSE(B.add(s, VectorXd::Zero(3)));       // sᵀy = 0
+  EXPECT_FALSE(B.add(s, -s));                 // sᵀy < 0
+  EXPECT_FALSE(B.add(s, VectorXd::Zero(3)));  // sᵀy = 0
   EXPECT_EQ(B.pairs(), 0);
   EXPECT_TRUE(B.add(s, 2.0 * s));
   EXPECT_EQ(B.pairs(), 1);
@@ -693,8 +689,8 @@ TEST(LbfgsbCompact, SkipsPairsWithoutPositiveCurvature) {
 }
 
 // The model value along the projected path x(t) = P(x − t g).
-double model_on_path(double t, const VectorXd& x, const VectorXd& g, const VectorXd& lo,
-                     const VectorXd& hi, const MatrixXd& B, VectorXd* z_out = nullptr) {
+double model_on_path(double t, const VectorXd& x, const VectorXd& g, const VectorXd& lo, const VectorXd& hi,
+                     const MatrixXd& B, VectorXd* z_out = nullptr) {
   const VectorXd z = (x - t * g).cwiseMax(lo).cwiseMin(hi);
   if (z_out) *z_out = z;
   const VectorXd dz = z - x;
@@ -733,9 +729,7 @@ TEST(LbfgsbCauchy, FindsTheFirstLocalMinimiserAlongTheProjectedPath) {
     const int steps = 200000;
     const double h = t_end / steps;
     int j = 0;
-    while (j < steps &&
-           model_on_path((j + 1) * h, x, g, lo, hi, Bd) < model_on_path(j * h, x, g, lo, hi, Bd))
-      ++j;
+    while (j < steps && model_on_path((j + 1) * h, x, g, lo, hi, Bd) < model_on_path(j * h, x, g, lo, hi, Bd)) ++j;
     double a = std::max(0.0, (j - 1) * h), b = (j + 1) * h;
     const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
     for (int it = 0; it < 100; ++it) {

@@ -66,8 +66,7 @@ GradcheckReport check_objective(PlanningObjective<double>& obj, const Eigen::Vec
   opt.atol = 1e-6;
   opt.rtol = 1e-5;
   return gradcheck(
-      "plan objective", [&](TapeD&, const std::vector<VarD>& in) { return obj.cost(in[0]); },
-      {{"theta", th}}, {}, opt);
+      "plan objective", [&](TapeD&, const std::vector<VarD>& in) { return obj.cost(in[0]); }, {{"theta", th}}, {}, opt);
 }
 
 Eigen::VectorXd random_theta(Rng& rng) {
@@ -156,10 +155,9 @@ TEST(PlanObjective, FusedPathEqualsTape) {
   Rng rng(21);
   ASSERT_NE(m.net.find_buffer("config.input.std"), nullptr);
   for (auto* b : m.net.buffers()) {
-    const bool positive = b->name.find("running_var") != std::string::npos ||
-                          b->name.find("input.std") != std::string::npos;
-    for (Index i = 0; i < b->value.size(); ++i)
-      b->value[i] = positive ? rng.uniform(0.02, 2.0) : rng.normal(0.0, 0.3);
+    const bool positive =
+        b->name.find("running_var") != std::string::npos || b->name.find("input.std") != std::string::npos;
+    for (Index i = 0; i < b->value.size(); ++i) b->value[i] = positive ? rng.uniform(0.02, 2.0) : rng.normal(0.0, 0.3);
   }
   for (auto* p : m.net.parameters()) {
     if (p->name.find("gamma") != std::string::npos || p->name.find("beta") != std::string::npos)
@@ -179,9 +177,10 @@ TEST(PlanObjective, FusedPathEqualsTape) {
       const double c_tape = obj.evaluate_on_tape(theta, &g_tape);
       const double c_fused = obj.evaluate(theta, &g_fused);
       EXPECT_NEAR(c_fused, c_tape, 1e-9 * (1 + std::abs(c_tape))) << prior_kind_name(prior->kind());
-      EXPECT_LT((g_fused - g_tape).lpNorm<Eigen::Infinity>(),
-                1e-8 * (1 + g_tape.lpNorm<Eigen::Infinity>()))
-          << prior_kind_name(prior->kind()) << "\n" << g_fused.transpose() << "\n" << g_tape.transpose();
+      EXPECT_LT((g_fused - g_tape).lpNorm<Eigen::Infinity>(), 1e-8 * (1 + g_tape.lpNorm<Eigen::Infinity>()))
+          << prior_kind_name(prior->kind()) << "\n"
+          << g_fused.transpose() << "\n"
+          << g_tape.transpose();
       EXPECT_NEAR(obj.evaluate(theta, nullptr), c_tape, 1e-9 * (1 + std::abs(c_tape)));
     }
   }
@@ -231,7 +230,7 @@ TEST(PlanObjective, RejectsBadInput) {
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(14), g;
   EXPECT_THROW(obj.evaluate(theta, &g), Error);  // no object yet
   EXPECT_THROW(obj.set_object(TensorD(Shape{1, 3}), m.size), Error);
-  EXPECT_THROW(prior.log_density(theta), Error);  // prior's object not set
+  EXPECT_THROW(prior.log_density(theta), Error);            // prior's object not set
   EXPECT_THROW(obj.set_object(m.features, m.size), Error);  // its probe needs the prior
   prior.set_object(m.features, m.size);
   obj.set_object(m.features, m.size);

@@ -27,9 +27,7 @@ const Eigen::Vector3d kSize(0.08, 0.06, 0.16);
 // the per-entry spread (so the log-odds of the heuristic samples spread around 0).
 struct Truth {
   Eigen::VectorXd c, w;
-  double logit(const Eigen::VectorXd& t) const {
-    return 3.5 - 0.25 * ((t - c).array() / w.array()).square().sum();
-  }
+  double logit(const Eigen::VectorXd& t) const { return 3.5 - 0.25 * ((t - c).array() / w.array()).square().sum(); }
 };
 
 struct Trained {
@@ -38,8 +36,8 @@ struct Trained {
   std::unique_ptr<GraspSuccessNet<float>> net;
   TensorF features;
   Truth truth;
-  Eigen::MatrixXd data;   // [N, 14] training θ
-  Eigen::VectorXd labels; // [N]
+  Eigen::MatrixXd data;    // [N, 14] training θ
+  Eigen::VectorXd labels;  // [N]
 
   Trained() {
     cfg = GraspNetConfig::small();
@@ -85,9 +83,8 @@ struct Trained {
       }
       tape.clear();
       opt.zero_grad();
-      Var<float> loss = net->loss(
-          net->forward_features(tape.constant(feat), tape.constant(size), tape.constant(theta)),
-          tape.constant(y));
+      Var<float> loss = net->loss(net->forward_features(tape.constant(feat), tape.constant(size), tape.constant(theta)),
+                                  tape.constant(y));
       tape.backward(loss);
       opt.step();
     }
@@ -104,8 +101,7 @@ Trained& trained() {
 // The toy model learned something: its probability correlates with the truth on held-out θ.
 TEST(PlanPlanner, ToyClassifierLearnsTheTruth) {
   Trained& t = trained();
-  GmmPrior<float> dummy(Gmm(Eigen::VectorXd::Ones(1), t.truth.c.transpose(),
-                            {Eigen::MatrixXd::Identity(14, 14)}));
+  GmmPrior<float> dummy(Gmm(Eigen::VectorXd::Ones(1), t.truth.c.transpose(), {Eigen::MatrixXd::Identity(14, 14)}));
   PlanningObjective<float> obj(*t.net, dummy);
   TensorF sz(Shape{1, 3}, std::vector<float>{0.08f, 0.06f, 0.16f});
   obj.set_object(t.features, sz);
@@ -117,8 +113,14 @@ TEST(PlanPlanner, ToyClassifierLearnsTheTruth) {
   for (int i = 0; i < 400; ++i) {
     Eigen::VectorXd th = heur.sample(kSize, rng, 0).theta;
     const double p = obj.success_probability(th);
-    if (t.truth.logit(th) > 0.5) { good += p; ++ng; }
-    if (t.truth.logit(th) < -1.5) { bad += p; ++nb; }
+    if (t.truth.logit(th) > 0.5) {
+      good += p;
+      ++ng;
+    }
+    if (t.truth.logit(th) < -1.5) {
+      bad += p;
+      ++nb;
+    }
   }
   ASSERT_GT(ng, 10);
   ASSERT_GT(nb, 10);
@@ -398,8 +400,8 @@ TEST(PlanPlanner, RejectsBadOptions) {
 
 #include <filesystem>
 
-#include "data/perception/perception.h"
 #include "data/geometry/primitives.h"
+#include "data/perception/perception.h"
 #include "data/render/renderer.h"
 #include "plan/plan_from_depth.h"
 #include "plan/plan_picture.h"
@@ -451,8 +453,8 @@ TEST(PlanFromDepth, PlansFromARenderedImage) {
   EXPECT_GT(plan.voxels.count(), 50);
   EXPECT_TRUE(plan.summary.bounds.contains(plan.summary.theta, 1e-12));
   // The palm poses in the three frames agree.
-  const Eigen::Isometry3d w = scene.camera.world_from_camera * plan.perception.camera_from_object *
-                              plan.object_from_palm;
+  const Eigen::Isometry3d w =
+      scene.camera.world_from_camera * plan.perception.camera_from_object * plan.object_from_palm;
   EXPECT_LT((w.matrix() - plan.world_from_palm.matrix()).norm(), 1e-9);
   EXPECT_EQ(plan.joints.size(), hand->num_joints());
   const std::string png = dir + "/plan.png";

@@ -16,8 +16,8 @@ struct CliResult {
 };
 
 inline CliResult run_voxgrasp(const std::string& args) {
-  const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " +
-                          std::string(VOXGRASP_BIN_DIR) + "/voxgrasp " + args + " 2>&1";
+  const std::string cmd =
+      "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + std::string(VOXGRASP_BIN_DIR) + "/voxgrasp " + args + " 2>&1";
   CliResult r{-1, ""};
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;

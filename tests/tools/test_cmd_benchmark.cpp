@@ -55,8 +55,8 @@ class BenchmarkCli : public ::testing::Test {
   void SetUp() override { ASSERT_TRUE(trained_) << train_log_; }
   static std::string path(const std::string& name) { return (dir_ / name).string(); }
   static std::string bench(const std::string& out, const std::string& extra = "") {
-    return "benchmark --config configs/benchmark_small.yaml --models " + path("models") + " --out " + path(out) +
-           " " + extra;
+    return "benchmark --config configs/benchmark_small.yaml --models " + path("models") + " --out " + path(out) + " " +
+           extra;
   }
   static fs::path dir_;
   static bool trained_;
@@ -72,8 +72,10 @@ std::vector<std::string> split(const std::string& line) {
   bool quoted = false;
   for (char c : line) {
     if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) { out.push_back(field); field.clear(); }
-    else field += c;
+    else if (c == ',' && !quoted) {
+      out.push_back(field);
+      field.clear();
+    } else field += c;
   }
   out.push_back(field);
   return out;
@@ -84,8 +86,8 @@ std::vector<std::string> split(const std::string& line) {
 TEST_F(BenchmarkCli, WritesOneCsvRowPerTrialAndConsistentTables) {
   const auto r = run_voxgrasp(bench("out"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* what : {"side grasps", "overhead grasps", "median ms", "p95 ms", "heuristic", "uniform",
-                           "gmm", "mdn", "benchmark.csv"})
+  for (const char* what :
+       {"side grasps", "overhead grasps", "median ms", "p95 ms", "heuristic", "uniform", "gmm", "mdn", "benchmark.csv"})
     EXPECT_TRUE(contains(r.output, what)) << what << " missing in:\n" << r.output;
   std::printf("%s", r.output.c_str());  // the table, for whoever reads the test log
 
@@ -132,8 +134,9 @@ TEST_F(BenchmarkCli, WritesOneCsvRowPerTrialAndConsistentTables) {
     ++rates;
   }
   EXPECT_EQ(rates, 2 * 3 * 4 + 4);  // types x (2 objects + all) x planners, + one per planner
-  const std::regex cell("\"trials\": ([0-9]+), \"held\": ([0-9]+), [^{]*\"status\": \\{\"success\": ([0-9]+), "
-                        "\"collision\": ([0-9]+), \"failed\": ([0-9]+)\\}");
+  const std::regex cell(
+      "\"trials\": ([0-9]+), \"held\": ([0-9]+), [^{]*\"status\": \\{\"success\": ([0-9]+), "
+      "\"collision\": ([0-9]+), \"failed\": ([0-9]+)\\}");
   int cells = 0, held_all = 0;
   for (auto it = std::sregex_iterator(json.begin(), json.end(), cell); it != std::sregex_iterator(); ++it) {
     const int n = std::stoi((*it)[1]);
@@ -154,8 +157,8 @@ TEST_F(BenchmarkCli, WritesOneCsvRowPerTrialAndConsistentTables) {
 TEST_F(BenchmarkCli, BadInputGivesOneClearError) {
   // Models missing from the folder.
   fs::create_directories(path("no_models"));
-  auto r = run_voxgrasp("benchmark --config configs/benchmark_small.yaml --models " + path("no_models") +
-                        " --out " + path("e1"));
+  auto r = run_voxgrasp("benchmark --config configs/benchmark_small.yaml --models " + path("no_models") + " --out " +
+                        path("e1"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "voxgrasp: error: models: ")) << r.output;
   EXPECT_TRUE(contains(r.output, "classifier.h5 is missing")) << r.output;

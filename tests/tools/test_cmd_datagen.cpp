@@ -59,13 +59,15 @@ TEST_F(DatagenCli, BadInputGivesOneErrorLine) {
     EXPECT_NE(r.output.find("voxgrasp: error: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
   };
-  expect_one_line_error(run_voxgrasp("datagen reconstruction --set perception.cluster_tolerance=-1 --out " + out("a.h5")),
-                        "cluster_tolerance must be > 0");
+  expect_one_line_error(
+      run_voxgrasp("datagen reconstruction --set perception.cluster_tolerance=-1 --out " + out("a.h5")),
+      "cluster_tolerance must be > 0");
   expect_one_line_error(run_voxgrasp("datagen reconstruction --set perception.no_such_key=1 --out " + out("a.h5")),
                         "no_such_key");
   expect_one_line_error(run_voxgrasp("datagen reconstruction --meshes " + out("nowhere") + " --out " + out("a.h5")),
                         "is not a folder");
   std::ofstream(out("bad.h5")) << "not hdf5";
-  expect_one_line_error(run_voxgrasp("datagen reconstruction" + kSmall + " --out " + out("bad.h5")), "not an HDF5 file");
+  expect_one_line_error(run_voxgrasp("datagen reconstruction" + kSmall + " --out " + out("bad.h5")),
+                        "not an HDF5 file");
   EXPECT_NE(run_voxgrasp("datagen").exit_code, 0);  // a kind is required
 }

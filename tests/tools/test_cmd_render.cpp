@@ -1,9 +1,9 @@
 // `voxgrasp render` smoke tests: the real binary writes a scene folder; bad input fails with one line.
 #include <gtest/gtest.h>
 
-#include "tests/tools/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/tools/cli_runner.h"
 
 #include <array>
 #include <cstdio>

@@ -43,16 +43,18 @@ class TrainCli : public ::testing::Test {
   // `voxgrasp train` on a small config with this test's data and output folder.
   std::string train_args(const std::string& model, const std::string& extra = "") const {
     std::string data = model == "autoencoder" ? path("rec.h5") : path("grasps.h5");
-    std::string a = "train -q --config configs/train/small/" + model + ".yaml --set data=" + data +
-                    " --out " + path("models") + " --set epochs=2";
-    if (model == "gmm") a = "train -q --config configs/train/small/gmm.yaml --set data=" + data + " --out " + path("models");
+    std::string a = "train -q --config configs/train/small/" + model + ".yaml --set data=" + data + " --out " +
+                    path("models") + " --set epochs=2";
+    if (model == "gmm")
+      a = "train -q --config configs/train/small/gmm.yaml --set data=" + data + " --out " + path("models");
     if (model == "classifier" || model == "mdn") a += " --set encoder=" + path("models/autoencoder.h5");
     return a + " " + extra;
   }
   std::string eval_args(const std::string& model) const {
     std::string data = model == "autoencoder" ? path("rec.h5") : path("grasps.h5");
-    return "evaluate --config configs/train/small/" + model + ".yaml --set data=" + data + " --set out=" +
-           path("models") + (model == "classifier" || model == "mdn" ? " --set encoder=" + path("models/autoencoder.h5") : "");
+    return "evaluate --config configs/train/small/" + model + ".yaml --set data=" + data +
+           " --set out=" + path("models") +
+           (model == "classifier" || model == "mdn" ? " --set encoder=" + path("models/autoencoder.h5") : "");
   }
   fs::path dir_;
 };
@@ -68,8 +70,8 @@ TEST_F(TrainCli, TrainsAllFourModelsAndEvaluates) {
 
   Result r = run_voxgrasp(eval_args("classifier"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* row : {"Both", "Side", "Overhead", "accuracy", "precision", "recall", "F1",
-                          "expected calibration error"})
+  for (const char* row :
+       {"Both", "Side", "Overhead", "accuracy", "precision", "recall", "F1", "expected calibration error"})
     EXPECT_TRUE(contains(r.output, row)) << row << " missing in:\n" << r.output;
   EXPECT_TRUE(contains(r.output, "test objects")) << r.output;
   EXPECT_TRUE(fs::exists(path("models/classifier/reliability.png")));
@@ -101,8 +103,8 @@ TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
   // A long classifier run: interrupt it once its first checkpoint exists.
   const std::string log = path("int.log");
   const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && exec " + std::string(VOXGRASP_BIN_DIR) +
-                          "/voxgrasp " + train_args("classifier", "--set epochs=100000 --set batch_size=4") + " > " + log +
-                          " 2>&1";
+                          "/voxgrasp " + train_args("classifier", "--set epochs=100000 --set batch_size=4") + " > " +
+                          log + " 2>&1";
   pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -128,9 +130,11 @@ TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
 }
 
 TEST_F(TrainCli, BadInputGivesOneErrorLine) {
-  Result r = run_voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("none.h5") + " --out " + path("m"));
+  Result r =
+      run_voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("none.h5") + " --out " + path("m"));
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_TRUE(contains(r.output, "voxgrasp: error: ") && contains(r.output, "none.h5") && contains(r.output, "no such file"))
+  EXPECT_TRUE(contains(r.output, "voxgrasp: error: ") && contains(r.output, "none.h5") &&
+              contains(r.output, "no such file"))
       << r.output;
 
   r = run_voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("rec.h5") + " --out " + path("m"));

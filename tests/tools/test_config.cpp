@@ -1,14 +1,13 @@
 // tools/config: strict YAML reading, overrides, unknown keys and wrong types named.
 #include <gtest/gtest.h>
 
-#include "tools/config.h"
 #include "tests/expect_error.h"
+#include "tools/config.h"
 
 using voxgrasp::Error;
 using voxgrasp::tools::Config;
 
 namespace {
-
 
 TEST(Config, ReadsValuesAndDefaults) {
   Config c = Config::from_yaml_text("a: 3\nb:\n  c: 0.5\n  d: [1, 2]\nname: box\n");

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <string>
 
-#include "data/io/grasp_dataset.h"
 #include "data/datagen/grasp_set_summary.h"
+#include "data/io/grasp_dataset.h"
 #include "tests/tools/cli_runner.h"
 
 namespace fs = std::filesystem;

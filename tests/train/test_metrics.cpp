@@ -147,8 +147,8 @@ TEST(Calibration, WeightsBinsByCount) {
 
 TEST(Calibration, EdgesAndErrors) {
   // p = 1 goes to the last bin, p = 0 to the first; a value on an inner edge to the upper bin.
-  const Calibration c = calibration(std::vector<double>{0.0, 1.0, 0.5}, std::vector<int>{0, 1, 1}, 2,
-                                    CalibrationMode::kPositiveClass);
+  const Calibration c =
+      calibration(std::vector<double>{0.0, 1.0, 0.5}, std::vector<int>{0, 1, 1}, 2, CalibrationMode::kPositiveClass);
   EXPECT_EQ(c.bins[0].count, 1);
   EXPECT_EQ(c.bins[1].count, 2);
   EXPECT_THROW(calibration(std::vector<double>{}, std::vector<int>{}), Error);

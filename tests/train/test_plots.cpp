@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
 #include "train/csv_log.h"
@@ -23,8 +23,8 @@ namespace fs = std::filesystem;
 std::string out_path(const std::string& name) {
   // VOXGRASP_PLOT_DIR keeps the pictures for a look; otherwise a temporary folder.
   const char* keep = std::getenv("VOXGRASP_PLOT_DIR");
-  const fs::path dir = keep ? fs::path(keep)
-                            : fs::temp_directory_path() / ("voxgrasp_test_plots_" + std::to_string(::getpid()));
+  const fs::path dir =
+      keep ? fs::path(keep) : fs::temp_directory_path() / ("voxgrasp_test_plots_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / name;
   fs::remove(p);
@@ -71,7 +71,7 @@ TEST(Plots, AKnownLinePassesWhereTheFrameSaysAndNowhereElse) {
   std::vector<double> x, diag, flat;
   for (int i = 0; i <= 10; ++i) {
     x.push_back(i);
-    diag.push_back(i);   // y = x
+    diag.push_back(i);    // y = x
     flat.push_back(2.0);  // y = 2
   }
   const std::vector<PlotSeries> series = {{"y = x", diag}, {"y = 2", flat}};
@@ -131,8 +131,7 @@ TEST(Plots, CurvesRejectBadInput) {
   CurvePlotOptions tiny;
   tiny.width = 10;
   EXPECT_THROW(write_curves_png(path, "t", {1, 2}, {{"a", {1, 2}}}, tiny), Error);
-  EXPECT_THROW(write_curves_png("/proc/voxgrasp/no/such/dir/x.png", "t", {1, 2}, {{"a", {1, 2}}}),
-               Error);
+  EXPECT_THROW(write_curves_png("/proc/voxgrasp/no/such/dir/x.png", "t", {1, 2}, {{"a", {1, 2}}}), Error);
   // A single point and a constant series still plot.
   EXPECT_NO_THROW(write_curves_png(path, "t", {3}, {{"a", {0.5}}}));
 }
@@ -199,13 +198,11 @@ TEST(Plots, ReliabilityDiagramBarsReachEachBinsAccuracy) {
     // (where the gap shading starts): bar colour.
     const double conf = centre;  // every sample of the bin has p = centre
     EXPECT_LT(nearest(img, f.px(centre - 0.02), f.py(acc / 2), bar, 1), 10.0) << centre;
-    EXPECT_LT(nearest(img, f.px(centre - 0.02), f.py(std::min(acc, conf) - 0.015), bar, 1), 10.0)
-        << centre;
+    EXPECT_LT(nearest(img, f.px(centre - 0.02), f.py(std::min(acc, conf) - 0.015), bar, 1), 10.0) << centre;
     // Between accuracy and confidence: shaded, so no longer the plain bar colour.
     EXPECT_GT(nearest(img, f.px(centre - 0.02), f.py((acc + conf) / 2), bar, 0), 30.0) << centre;
     // Well above the bar's top: not bar colour.
-    EXPECT_GT(nearest(img, f.px(centre - 0.02), f.py(std::max(acc, conf) + 0.1), bar, 1), 60.0)
-        << centre;
+    EXPECT_GT(nearest(img, f.px(centre - 0.02), f.py(std::max(acc, conf) + 0.1), bar, 1), 60.0) << centre;
   }
   // An empty bin has no bar.
   EXPECT_GT(nearest(img, f.px(0.35), f.py(0.05), bar, 2), 60.0);

@@ -56,7 +56,8 @@ TEST(Split, DeterministicPerSeedAndDifferentAcrossSeeds) {
 TEST(Split, YamlRoundTrip) {
   const auto obj = objects_of_rows(10, 3);
   DatasetSplit s = split_by_object(obj, SplitOptions{});
-  const std::string path = (std::filesystem::temp_directory_path() / ("vg_split_" + std::to_string(::getpid()) + ".yaml")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("vg_split_" + std::to_string(::getpid()) + ".yaml")).string();
   write_split_yaml(path, s);
   DatasetSplit r = read_split_yaml(path);
   EXPECT_EQ(r.train_objects, s.train_objects);
@@ -78,7 +79,8 @@ TEST(Split, Errors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
   }
-  const std::string path = (std::filesystem::temp_directory_path() / ("vg_split_bad_" + std::to_string(::getpid()) + ".yaml")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("vg_split_bad_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(path) << "train_objects: [1, 2]\nval_objects: []\ntest_objects: [2]\n";
   try {
     read_split_yaml(path);

@@ -6,11 +6,11 @@
 
 #include "core/error.h"
 #include "core/hdf5_io.h"
-#include "tests/expect_error.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
 #include "nn/grasp_net.h"
 #include "nn/mdn.h"
+#include "tests/expect_error.h"
 #include "train/csv_log.h"
 #include "train/train_job.h"
 #include "train_test_util.h"
@@ -41,7 +41,6 @@ void expect_theta_statistics_from(const GraspSet& set, const TensorF& mean, cons
   }
 }
 
-
 TEST_F(Trainers, AutoencoderLossFallsAndRunFolderIsComplete) {
   test::write_toy_reconstruction(path("rec.h5"), 8, 3, 1);
   TrainJob j = job("autoencoder", path("rec.h5"), path("models"), 5);
@@ -49,10 +48,10 @@ TEST_F(Trainers, AutoencoderLossFallsAndRunFolderIsComplete) {
   j.optimizer.milestones = {10};
   TrainJobSummary s = run_train_job(j, false, nullptr);
   ASSERT_TRUE(s.completed) << s.message;
-  for (const char* f : {"models/autoencoder.h5", "models/autoencoder/config.yaml", "models/autoencoder/log.txt",
-                        "models/autoencoder/metrics.csv", "models/autoencoder/curves.png",
-                        "models/autoencoder/split.yaml", "models/autoencoder/checkpoints/last.h5",
-                        "models/autoencoder/checkpoints/best.h5"})
+  for (const char* f :
+       {"models/autoencoder.h5", "models/autoencoder/config.yaml", "models/autoencoder/log.txt",
+        "models/autoencoder/metrics.csv", "models/autoencoder/curves.png", "models/autoencoder/split.yaml",
+        "models/autoencoder/checkpoints/last.h5", "models/autoencoder/checkpoints/best.h5"})
     EXPECT_TRUE(fs::exists(path(f))) << f;
   CsvTable t = read_csv(path("models/autoencoder/metrics.csv"));
   ASSERT_EQ(t.rows.size(), 5u);

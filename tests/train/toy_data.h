@@ -24,7 +24,8 @@ inline void fill_box(std::uint8_t* cells, int a, int b, int c, bool lower_half) 
 }
 
 // `objects` boxes, `per_object` grasps each. Label: θ[0] + θ[1] (not moved by the type
-// offset) > 0.1·(box size − 1), learnable from θ, type and size; successful grasps concentrate in two clusters (side, overhead) for the priors.
+// offset) > 0.1·(box size − 1), learnable from θ, type and size; successful grasps concentrate in two clusters (side,
+// overhead) for the priors.
 inline GraspSet make_toy_grasps(int objects, int per_object, std::uint64_t seed) {
   GraspSet s;
   s.grid = 32;

@@ -33,7 +33,7 @@ struct ConvLayer {
   Index cin, cout, size;  // input channels, output channels, input edge
   int stride;
   PadMode pad;
-  bool data_input;        // the first layer: its input needs no gradient
+  bool data_input;  // the first layer: its input needs no gradient
 };
 
 const ConvLayer kEnc1{1, 8, 32, 1, PadMode::Valid, true};
@@ -78,15 +78,15 @@ void BM_Conv3dBackward(benchmark::State& state, ConvLayer l) {
     benchmark::DoNotOptimize(w.grad.data());
   }
   const double passes = l.data_input ? 1.0 : 2.0;  // weight grad (+ input grad)
-  state.counters["GFLOP/s"] = benchmark::Counter(passes * 2.0 * conv_macs(l) * 1e-9,
-                                                 benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(passes * 2.0 * conv_macs(l) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 struct DeconvLayer {
   Index cin, cout, size, kernel;
 };
-const DeconvLayer kDec1{64, 32, 7, 3};   // 7³×64 -> 15³×32
-const DeconvLayer kDec2{16, 8, 15, 4};   // 15³×16 -> 32³×8
+const DeconvLayer kDec1{64, 32, 7, 3};  // 7³×64 -> 15³×32
+const DeconvLayer kDec2{16, 8, 15, 4};  // 15³×16 -> 32³×8
 
 double deconv_macs(const DeconvLayer& l) {
   return static_cast<double>(kBatch) * l.cin * l.cout * static_cast<double>(l.kernel * l.kernel * l.kernel) *
@@ -120,8 +120,8 @@ void BM_ConvTranspose3dBackward(benchmark::State& state, DeconvLayer l) {
     tape.backward(y, seed);
     benchmark::DoNotOptimize(w.grad.data());
   }
-  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * 2.0 * deconv_macs(l) * 1e-9,
-                                                 benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * 2.0 * deconv_macs(l) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 }  // namespace

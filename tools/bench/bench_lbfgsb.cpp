@@ -33,17 +33,16 @@ void BM_LbfgsbRosenbrock(benchmark::State& state) {
   int iterations = 0, evaluations = 0;
   for (auto _ : state) {
     Eigen::VectorXd x = Eigen::VectorXd::Constant(n, 0.5);
-    const voxgrasp::LbfgsbSummary s =
-        voxgrasp::lbfgsb_minimize(chained_rosenbrock, lower, upper, &x);
+    const voxgrasp::LbfgsbSummary s = voxgrasp::lbfgsb_minimize(chained_rosenbrock, lower, upper, &x);
     iterations = s.iterations;
     evaluations = s.evaluations;
     benchmark::DoNotOptimize(x.data());
   }
   state.counters["iterations"] = iterations;
   state.counters["evaluations"] = evaluations;
-  state.counters["time_per_iteration"] = benchmark::Counter(
-      static_cast<double>(iterations) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_iteration"] =
+      benchmark::Counter(static_cast<double>(iterations) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_LbfgsbRosenbrock)
     ->Args({14, 0})

@@ -2,7 +2,8 @@
 // training step on cached encoder features, and a GMM fit. Each reports samples/s. The timed loops
 // start after warm-up steps (a tape's first use allocates and first-touches its buffers).
 //
-//   OMP_WAIT_POLICY=passive OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter='Autoencoder|Encoder|Classifier|Gmm'
+//   OMP_WAIT_POLICY=passive OMP_NUM_THREADS=2 build/bin/voxgrasp_bench
+//   --benchmark_filter='Autoencoder|Encoder|Classifier|Gmm'
 #include <benchmark/benchmark.h>
 
 #include "core/random.h"
@@ -80,8 +81,7 @@ void BM_ClassifierTrainStepCached(benchmark::State& state) {
   auto run = [&] {
     tape.clear();
     opt.zero_grad();
-    auto loss = net.loss(net.forward_features(tape.constant(feat), tape.constant(size),
-                                              tape.constant(theta)),
+    auto loss = net.loss(net.forward_features(tape.constant(feat), tape.constant(size), tape.constant(theta)),
                          tape.constant(labels));
     tape.backward(loss);
     opt.step();

@@ -20,14 +20,14 @@
 #include <vector>
 
 #include "core/random.h"
-#include "data/render/camera.h"
+#include "data/geometry/primitives.h"
 #include "data/perception/pcl_backend.h"
 #include "data/perception/perception.h"
 #include "data/perception/point_clusters.h"
-#include "data/geometry/primitives.h"
+#include "data/render/camera.h"
 #include "data/render/renderer.h"
-#include "tools/bench/bench_scenes.h"
 #include "data/render/sensor_noise.h"
+#include "tools/bench/bench_scenes.h"
 
 namespace {
 

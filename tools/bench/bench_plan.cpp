@@ -13,17 +13,17 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "data/render/camera.h"
+#include "data/geometry/primitives.h"
 #include "data/hand/hand_model.h"
+#include "data/perception/perception.h"
+#include "data/render/camera.h"
+#include "data/render/renderer.h"
+#include "data/render/sensor_noise.h"
 #include "nn/gmm.h"
 #include "nn/model_config.h"
 #include "plan/objective.h"
 #include "plan/plan_from_depth.h"
 #include "plan/priors.h"
-#include "data/perception/perception.h"
-#include "data/geometry/primitives.h"
-#include "data/render/renderer.h"
-#include "data/render/sensor_noise.h"
 
 using namespace voxgrasp;
 

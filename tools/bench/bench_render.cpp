@@ -10,12 +10,12 @@
 
 #include "core/random.h"
 #include "data/geometry/mesh.h"
-#include "data/render/mesh_file.h"
 #include "data/geometry/primitives.h"
+#include "data/geometry/voxelize.h"
+#include "data/render/mesh_file.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
-#include "data/geometry/voxelize.h"
 
 namespace {
 

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "core/random.h"
+#include "data/geometry/primitives.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/geometry/primitives.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
@@ -28,8 +28,7 @@ struct BoxScene {
     const double e = 45 * M_PI / 180, a = 30 * M_PI / 180;
     const Eigen::Vector3d target(0, 0, 0.06);
     camera.world_from_camera = look_at(
-        target + 0.7 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)),
-        target);
+        target + 0.7 * Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)), target);
     camera.has_pose = true;
     Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
     world_from_object.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();

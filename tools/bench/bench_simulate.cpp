@@ -6,19 +6,19 @@
 //   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter=SimulateGrasp
 #include <benchmark/benchmark.h>
 
-#include "tools/bench/bench_scenes.h"
 #include <omp.h>
+#include "tools/bench/bench_scenes.h"
 
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "core/random.h"
-#include "data/sim/grasp_simulator.h"
+#include "data/geometry/primitives.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/object_frame.h"
-#include "data/geometry/primitives.h"
 #include "data/render/scene.h"
+#include "data/sim/grasp_simulator.h"
 
 namespace {
 
