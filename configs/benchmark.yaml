@@ -7,7 +7,8 @@
 # Every object x pose is a scene made exactly as `datagen grasps` makes its views (stable resting
 # pose, noisy depth render, perception, partial 32^3 grid in the perceived object frame); every
 # scene x grasp type x planner is one trial: plan, then simulate the plan on the TRUE mesh at its
-# true pose. Writes OUT/benchmark.csv (one row per trial), OUT/benchmark.json and OUT/config.yaml.
+# true pose. Writes OUT/benchmark.csv (one row per trial), OUT/benchmark.json, OUT/config.yaml and
+# OUT/montage_<planner>_<type>.png (montage: below).
 
 seed: 7                        # scenes, planner starts, heuristic samples
 models: runs/quickstart/models # classifier.h5, gmm.h5, mdn.h5 as `voxgrasp plan --models` reads them
@@ -49,6 +50,11 @@ plan:                          # as `voxgrasp plan` (plan/planner.h)
   uniform:
     position_delta: 0.05       # metres around the heuristic start
     angle_delta: 0.15707963267948966   # 0.05 pi radians
+
+montage:                       # OUT/montage_<planner>_<type>.png: every plan of one planner and type over
+  write: true                  # its depth image, framed green (held) or red (failed, with the reason)
+  planner: ""                  # "" = mdn when it runs, else the last planner listed
+  type: ""                     # "" = the first type listed
 
 job:
   threads: 0                   # 0 = OpenMP default

@@ -17,6 +17,7 @@
 #include "data/datagen/view_pipeline.h"
 #include "plan/objective.h"
 #include "plan/plan_from_depth.h"
+#include "plan/plan_picture.h"
 
 namespace voxgrasp {
 
@@ -48,6 +49,10 @@ struct SceneData {
   Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();  // perceived frame
   Eigen::Vector3d size = Eigen::Vector3d::Zero();                       // perceived extent, metres
   std::optional<EncodedObject> encoded;                                 // features [1, latent] and the perceived scene
+  // For the montage only: the noisy depth image, the object's points and the perceived frame
+  // (camera_from_palm and joints are set per plan).
+  std::optional<PlanTile> tile;
+  Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -72,6 +77,13 @@ void make_scene(const BenchmarkOptions& o, const SceneObject& obj, GraspSuccessN
   out->world_from_object = view.world_from_perceived();
   out->size = view.perception.size;
   out->encoded.emplace(encode_object(classifier, view.partial, view.perception, o.planner.scene, "benchmark"));
+  if (!o.montage_path.empty()) {
+    PlanTile& tile = out->tile.emplace();
+    tile.depth = view.render.depth;
+    tile.intrinsics = view.scene.camera.intrinsics;
+    tile.object_points = view.perception.object_points;
+    out->camera_from_object = view.perception.camera_from_object;
+  }
   info->encoder_seconds = out->encoded->encoder_seconds;
 }
 
@@ -144,6 +156,7 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     theta = s.theta;
     theta0 = s.initial_theta;
   }
+  t.theta = theta;
   const SimulationResult r =
       sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object, grasp_from_vector(hand, theta, t.type));
   t.simulated = true;
@@ -154,6 +167,28 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
                                                         grasp_from_vector(hand, theta0, t.type))
                                                .outcome;
   return t;
+}
+
+// Every simulated plan of o.montage_planner and o.montage_type, in trial order, as one PNG.
+void write_montage(const BenchmarkOptions& o, const HandModel& hand, const BenchmarkResult& res,
+                   const std::vector<SceneData>& scene_data) {
+  std::vector<PlanTile> tiles;
+  for (const BenchmarkTrial& t : res.trials) {
+    if (t.planner != o.montage_planner || t.type != o.montage_type || !t.simulated) continue;
+    const SceneData& sd = scene_data[static_cast<size_t>(t.scene)];
+    PlanTile tile = *sd.tile;
+    const GraspConfig g = grasp_from_vector(hand, t.theta, t.type);
+    tile.camera_from_palm = sd.camera_from_object * g.object_from_palm;
+    tile.joints = g.joints;
+    tile.held = t.held();
+    tile.label = res.objects[static_cast<size_t>(t.object)] + " pose " + std::to_string(t.pose) + ": " +
+                 (t.held() ? std::string("held") : std::string(grasp_outcome_name(t.outcome)));
+    tiles.push_back(std::move(tile));
+  }
+  const std::string title = std::string(benchmark_planner_name(o.montage_planner)) + " planner, " +
+                            grasp_type_name(o.montage_type) + " grasps: " + std::to_string(tiles.size()) +
+                            " plans on held-out objects, each simulated on the true mesh";
+  write_plan_montage_png(o.montage_path, hand, tiles, title);
 }
 
 }  // namespace
@@ -245,6 +280,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
   }
   trial_errors.throw_first("benchmark: ");
   if (progress) progress->finish();
+  if (!o.montage_path.empty()) write_montage(o, *hand, res, scene_data);
   res.seconds = seconds_since(t_start);
   return res;
 }

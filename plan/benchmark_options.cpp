@@ -1,6 +1,8 @@
 // The benchmark's options and the names of its planners and parallel levels; see benchmark_options.h.
 #include "plan/benchmark_options.h"
 
+#include <algorithm>
+
 #include <iterator>
 #include <sstream>
 
@@ -56,6 +58,12 @@ bool BenchmarkOptions::IsValid(std::string* why) const {
     for (size_t i = 0; i < types.size(); ++i)
       for (size_t j = 0; j < i; ++j)
         if (types[i] == types[j]) os << "grasp type '" << grasp_type_name(types[i]) << "' is listed twice";
+  }
+  if (os.str().empty() && !montage_path.empty()) {
+    if (std::find(planners.begin(), planners.end(), montage_planner) == planners.end())
+      os << "montage planner '" << benchmark_planner_name(montage_planner) << "' is not among the planners run";
+    else if (std::find(types.begin(), types.end(), montage_type) == types.end())
+      os << "montage grasp type '" << grasp_type_name(montage_type) << "' is not among the types run";
   }
   if (why) *why = os.str();
   return os.str().empty();

@@ -51,6 +51,12 @@ struct BenchmarkOptions {
   BenchmarkParallel parallel = BenchmarkParallel::kTrials;
   int threads = 0;               // 0: OpenMP's default
   std::FILE* progress = stderr;  // nullptr: no progress bar
+  // A montage PNG of every plan of one planner and grasp type over its scene's depth image, each
+  // framed by the simulator's verdict (plan/plan_picture.h); "" = none. The planner and the type
+  // must be among those run.
+  std::string montage_path;
+  BenchmarkPlanner montage_planner = BenchmarkPlanner::kMdn;
+  GraspType montage_type = GraspType::kSide;
 
   bool IsValid(std::string* why) const;
   void validate() const;  // throws "benchmark: ..."

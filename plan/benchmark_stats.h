@@ -37,6 +37,7 @@ struct BenchmarkTrial {
   int colliding_initial = 0;                // starts whose initial θ0 already collides
   int raised_starts = 0;                    // starts whose optimised θ has a higher classifier p than their θ0
   int outside_bounds = 0;                   // starts whose optimised θ lies outside the planning bounds
+  Eigen::VectorXd theta;                    // the simulated plan θ [14], perceived object frame (empty if none)
   std::vector<PlanStart> starts;            // every start of the plan, in start order (heuristic: none)
   int chosen_start = -1;                    // index into starts of the one the plan kept (-1: none)
   double seconds = 0.0;                     // planning time (plan_grasp, or the heuristic sample); excludes

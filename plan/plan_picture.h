@@ -19,4 +19,21 @@ void write_plan_png(const std::string& path, const DepthImage& depth, const Came
                     const HandModel& hand, const Eigen::Isometry3d& camera_from_palm, const Eigen::VectorXd& joints,
                     const std::vector<Eigen::Vector3d>& object_points, const std::string& title = "");
 
+// One tile of a plan montage: a plan drawn as write_plan_png draws it.
+struct PlanTile {
+  DepthImage depth;  // metres, 0 = no reading
+  CameraIntrinsics intrinsics;
+  Eigen::Isometry3d camera_from_palm = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd joints;                      // [J]
+  std::vector<Eigen::Vector3d> object_points;  // camera frame, metres
+  std::string label;                           // under the tile: "box_0003 pose 1: held"
+  bool held = false;                           // the frame: green when held, red otherwise
+};
+
+// Writes one PNG of `tiles` in rows of `columns`, each scaled to `tile_width` pixels wide and
+// framed by its outcome, with `title` above them and a legend of the frame colours. Throws naming
+// the path if it cannot be written, or when there are no tiles.
+void write_plan_montage_png(const std::string& path, const HandModel& hand, const std::vector<PlanTile>& tiles,
+                            const std::string& title, int columns = 5, int tile_width = 256);
+
 }  // namespace voxgrasp

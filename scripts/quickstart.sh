@@ -1,21 +1,25 @@
 #!/usr/bin/env bash
-# The whole mission on built-in data: generate primitive objects, reconstruction data, train the
-# autoencoder, grasp data, train the classifier and MDN and fit the GMM, evaluate, render a demo
-# scene of an object held out of training, plan on it with each prior and simulate each plan.
+# The whole mission on built-in data (generated primitives, no scans needed): reconstruction data,
+# the voxel autoencoder, grasp data labelled by the simulator, the grasp classifier, the MDN and GMM
+# priors, their evaluation on held-out objects (the paper's Table 2 layout), then a planning
+# benchmark on primitives no training set contains (success per planner and grasp type, with
+# intervals) and a montage of the MDN planner's side grasps marked held or failed.
 # Everything goes under one run folder; a step whose output exists is skipped, so a rerun resumes.
 #
-#   scripts/quickstart.sh                  # small configs (minutes on 2 cores), run folder runs/quickstart
-#   scripts/quickstart.sh --full           # the paper-scale configs (hours), run folder runs/full
-#   RUN=DIR scripts/quickstart.sh          # another run folder
+#   scripts/quickstart.sh           # models that work (the recipe of scripts/results.sh, smaller), runs/quickstart
+#   scripts/quickstart.sh --tiny    # a seconds-long smoke run (tiny data; the models do not work), runs/quickstart_tiny
+#   scripts/quickstart.sh --full    # the paper-scale configs (hours), runs/full
+#   RUN=DIR scripts/quickstart.sh   # another run folder
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-SCALE=small
+SCALE=default
 for arg in "$@"; do
   case "$arg" in
+    --tiny) SCALE=tiny ;;
     --full) SCALE=full ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
-    *) echo "quickstart: unknown option '$arg' (use --full or --help)" >&2; exit 2 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    *) echo "quickstart: unknown option '$arg' (use --tiny, --full or --help)" >&2; exit 2 ;;
   esac
 done
 
@@ -24,22 +28,45 @@ TARGETS=${TARGETS:-voxgrasp} scripts/setup.sh
 VG=build/bin/voxgrasp
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
-if [ "$SCALE" = full ]; then
-  RUN=${RUN:-runs/full}
-  TRAIN=configs/train
-  RECON_SET=(--set objects.primitives=200 --set views_per_object=20)
-  GRASP_SET=(--set objects.primitives=200 --set views_per_object=10 --set grasps_per_view=10)
-else
-  RUN=${RUN:-runs/quickstart}
-  TRAIN=configs/train/small
-  RECON_SET=()
-  GRASP_SET=()
-fi
+# Data sizes, epochs and the benchmark per scale. Hand-sized primitives (5-14 cm) in stable resting
+# poses for the autoencoder as for the grasp data, each from its own seed (no object in both).
+SMALL_PRIMITIVES=(--set objects.primitive.min_extent=0.05 --set objects.primitive.max_extent=0.14
+                  --set scene.random_orientation=false)
+case "$SCALE" in
+  default)
+    RUN=${RUN:-runs/quickstart}
+    TRAIN=configs/train/small
+    RECON_SET=(--set seed=12 --set objects.primitives=100 --set views_per_object=8 "${SMALL_PRIMITIVES[@]}")
+    AE_SET=(--set epochs=12 --set 'optimizer.milestones=[8, 11]')
+    GRASP_SET=(--set seed=11 --set objects.primitives=600 --set views_per_object=8 --set grasps_per_view=20)
+    NET_SET=(--set epochs=45 --set optimizer.step_size=15)
+    BENCH_SET=(--set objects.primitives=10 --set poses_per_object=2)
+    ;;
+  tiny)
+    RUN=${RUN:-runs/quickstart_tiny}
+    TRAIN=configs/train/small
+    RECON_SET=()
+    AE_SET=()
+    GRASP_SET=()
+    NET_SET=()
+    BENCH_SET=(--set objects.primitives=2 --set poses_per_object=1 --set plan.starts=2)
+    ;;
+  full)
+    RUN=${RUN:-runs/full}
+    TRAIN=configs/train
+    RECON_SET=(--set objects.primitives=200 --set views_per_object=20)
+    AE_SET=()
+    GRASP_SET=(--set objects.primitives=200 --set views_per_object=10 --set grasps_per_view=10)
+    NET_SET=()
+    BENCH_SET=(--set objects.primitives=30 --set poses_per_object=4)
+    ;;
+esac
 MODELS=$RUN/models
-mkdir -p "$RUN"
+mkdir -p "$RUN" "$MODELS"
 START=$(date +%s)
+TIMES=$RUN/step_times.txt  # one line per step that ran, appended (a rerun keeps the earlier lines)
 
-step() {  # step NAME DONE_FILE COMMAND...: runs COMMAND unless DONE_FILE exists
+step() {  # step NAME DONE_FILE COMMAND...: runs COMMAND unless DONE_FILE exists, prints its time
   local name=$1 done_file=$2
   shift 2
   if [ -e "$done_file" ]; then
@@ -50,53 +77,58 @@ step() {  # step NAME DONE_FILE COMMAND...: runs COMMAND unless DONE_FILE exists
   local t0
   t0=$(date +%s)
   "$@"
-  echo "== $name: $(( $(date +%s) - t0 )) s"
+  local secs=$(( $(date +%s) - t0 ))
+  echo "== $name: ${secs} s"
+  echo "$(date -u +%FT%TZ) $name: ${secs} s" >> "$TIMES"
 }
 
+R=$RUN/recon/reconstruction.h5
+D=$RUN/grasps/grasps.h5
 step "reconstruction data" "$RUN/reconstruction.done" \
-  bash -c "$VG datagen reconstruction --out $RUN/recon/reconstruction.h5 ${RECON_SET[*]:-} && touch $RUN/reconstruction.done"
+  bash -c "$VG datagen reconstruction --out $R ${RECON_SET[*]:-} && touch $RUN/reconstruction.done"
 step "train autoencoder" "$MODELS/autoencoder.h5" \
-  "$VG" train --config "$TRAIN/autoencoder.yaml" --set data="$RUN/recon/reconstruction.h5" --out "$MODELS"
+  "$VG" train --config "$TRAIN/autoencoder.yaml" --set data="$R" --out "$MODELS" "${AE_SET[@]}"
+# (Making the grasp data beside the autoencoder was slower in all, 163 s against 152 s in turn:
+# both use both cores.)
 step "grasp data" "$RUN/grasps.done" \
-  bash -c "$VG datagen grasps --out $RUN/grasps/grasps.h5 ${GRASP_SET[*]:-} && touch $RUN/grasps.done"
-for model in classifier mdn; do
-  step "train $model" "$MODELS/$model.h5" \
-    "$VG" train --config "$TRAIN/$model.yaml" --set data="$RUN/grasps/grasps.h5" \
-    --set encoder="$MODELS/autoencoder.h5" --out "$MODELS"
-done
+  bash -c "$VG datagen grasps --out $D ${GRASP_SET[*]:-} && touch $RUN/grasps.done"
+step "train classifier" "$MODELS/classifier.h5" \
+  "$VG" train --config "$TRAIN/classifier.yaml" --set data="$D" --set encoder="$MODELS/autoencoder.h5" \
+  --out "$MODELS" "${NET_SET[@]}"
+# Same data and encoder as the classifier: its cached features serve the MDN too.
+if [ ! -e "$MODELS/mdn.h5" ] && [ -e "$MODELS/classifier/features.h5" ] && [ ! -e "$MODELS/mdn/features.h5" ]; then
+  mkdir -p "$MODELS/mdn" && cp "$MODELS/classifier/features.h5" "$MODELS/mdn/features.h5"
+fi
+step "train mdn" "$MODELS/mdn.h5" \
+  "$VG" train --config "$TRAIN/mdn.yaml" --set data="$D" --set encoder="$MODELS/autoencoder.h5" \
+  --out "$MODELS" "${NET_SET[@]}"
 step "fit gmm" "$MODELS/gmm.h5" \
-  "$VG" train --config "$TRAIN/gmm.yaml" --set data="$RUN/grasps/grasps.h5" --out "$MODELS"
+  "$VG" train --config "$TRAIN/gmm.yaml" --set data="$D" --out "$MODELS"
 
-echo "== evaluate (held-out objects)"
-"$VG" evaluate --config "$TRAIN/autoencoder.yaml" --set data="$RUN/recon/reconstruction.h5" --set out="$MODELS"
-for model in classifier mdn; do
-  "$VG" evaluate --config "$TRAIN/$model.yaml" --set data="$RUN/grasps/grasps.h5" \
-    --set encoder="$MODELS/autoencoder.h5" --set out="$MODELS"
-done
-"$VG" evaluate --config "$TRAIN/gmm.yaml" --set data="$RUN/grasps/grasps.h5" --set out="$MODELS"
+EVAL=$RUN/evaluation.txt
+evaluate_all() {
+  {
+    "$VG" evaluate --config "$TRAIN/autoencoder.yaml" --set data="$R" --set out="$MODELS"
+    "$VG" evaluate --config "$TRAIN/classifier.yaml" --set data="$D" --set encoder="$MODELS/autoencoder.h5" \
+      --set out="$MODELS" --reliability "$RUN/reliability.png"
+    "$VG" evaluate --config "$TRAIN/mdn.yaml" --set data="$D" --set encoder="$MODELS/autoencoder.h5" --set out="$MODELS"
+    "$VG" evaluate --config "$TRAIN/gmm.yaml" --set data="$D" --set out="$MODELS"
+  } > "$EVAL.part"
+  mv "$EVAL.part" "$EVAL"
+}
+step "evaluate on held-out objects" "$EVAL" evaluate_all
+cat "$EVAL"
 
-# A demo object that no training set contains: a primitive from another seed.
-DEMO=$RUN/demo
-step "render demo scene" "$DEMO/depth.png" \
-  "$VG" render --primitive box --seed 424242 --out "$DEMO"
+B=$RUN/benchmark
+step "planning benchmark on held-out primitives" "$B/benchmark.json" \
+  bash -c "$VG benchmark --models $MODELS --out $B ${BENCH_SET[*]} > $B.txt.part && mv $B.txt.part $B.txt"
+cat "$B.txt"
 
-echo "== plan and simulate on $DEMO"
-SUMMARY=$RUN/summary.txt
-mkdir -p "$RUN/plans"
-: > "$SUMMARY"
-for prior in mdn gmm uniform; do
-  out=$RUN/plans/$prior
-  if "$VG" plan --depth "$DEMO/depth.png" --camera "$DEMO/camera.yaml" --models "$MODELS" \
-      --prior "$prior" --type side --out "$out" > "$out.log" 2>&1; then
-    sim=$("$VG" simulate --grasp "$out/plan.json" --scene "$DEMO" --out "$out/simulated.png" 2>&1 |
-          grep -m1 '^outcome:' || echo "outcome: simulate failed")
-    p=$(grep -m1 -o '"success_probability": *[0-9.eE+-]*' "$out/plan.json" | sed 's/.*: *//' |
-        awk '{printf "%.3f", $1}')
-    t=$(grep -m1 -o '"time_s": *[0-9.eE+-]*' "$out/plan.json" | sed 's/.*: *//' | awk '{printf "%.3f", $1}')
-    echo "$prior: plan $out/plan.json, picture $out/plan.png, p(success) ${p:-?}, planning ${t:-?} s, simulated $sim" |
-      tee -a "$SUMMARY"
-  else
-    echo "$prior: planning failed: $(tail -1 "$out.log")" | tee -a "$SUMMARY"
-  fi
-done
-echo "== quickstart finished in $(( $(date +%s) - START )) s; run folder $RUN; summary $SUMMARY"
+echo
+echo "== quickstart finished in $(( $(date +%s) - START )) s; run folder $RUN"
+echo "   step times        $TIMES"
+echo "   models            $MODELS/{autoencoder,classifier,mdn,gmm}.h5 (training curves: $MODELS/*/curves.png)"
+echo "   evaluation        $EVAL (reliability diagram $RUN/reliability.png)"
+echo "   benchmark         $B.txt, $B/benchmark.csv, $B/benchmark.json"
+for m in "$B"/montage_*.png; do [ -e "$m" ] && echo "   montage           $m"; done
+echo "   plan your own     $VG plan --depth DEPTH.png --camera CAMERA.yaml --models $MODELS --out DIR"

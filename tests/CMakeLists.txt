@@ -19,7 +19,7 @@ voxgrasp_test_suite(core voxgrasp_hdf5)  # test_hdf5_io checks files with the C 
 voxgrasp_test_suite(nn)
 voxgrasp_test_suite(data ${OpenCV_LIBS})
 voxgrasp_test_suite(train ${OpenCV_LIBS})
-voxgrasp_test_suite(plan)
+voxgrasp_test_suite(plan ${OpenCV_LIBS})  # test_benchmark reads the montage PNG
 # CLI smoke tests run the real binary.
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
 if(tools_tests)

@@ -17,6 +17,8 @@
 // OUT/config.yaml (the effective config); prints the tables (or, with --json, the JSON).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -153,6 +155,16 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   o.planner = read_planner_options(cfg);
   o.uniform.position_delta = cfg.get<double>("plan.uniform.position_delta", o.uniform.position_delta);
   o.uniform.angle_delta = cfg.get<double>("plan.uniform.angle_delta", o.uniform.angle_delta);
+  // The montage: one planner's plans of one grasp type (the MDN's side grasps by default, or the
+  // last planner and first type listed when those are not run).
+  const bool has_mdn = std::find(o.planners.begin(), o.planners.end(), BenchmarkPlanner::kMdn) != o.planners.end();
+  std::string montage_planner = cfg.get<std::string>("montage.planner", "");
+  if (montage_planner.empty()) montage_planner = has_mdn ? "mdn" : benchmark_planner_name(o.planners.back());
+  std::string montage_type = cfg.get<std::string>("montage.type", "");
+  if (montage_type.empty()) montage_type = grasp_type_name(o.types.front());
+  const bool montage = cfg.get<bool>("montage.write", true);
+  o.montage_planner = benchmark_planner_from_string(montage_planner);
+  o.montage_type = grasp_type_from_string(montage_type, (cfg.source() + ": montage.type").c_str());
   o.threads = cfg.get<int>("job.threads", 0);
   o.parallel = benchmark_parallel_from_string(cfg.get<std::string>("job.parallel", "trials"));
   if (finish_config(args.config, cfg)) return;
@@ -183,6 +195,7 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
                                        static_cast<std::uint64_t>(object_seed), primitive);
   }
   check_not_training_meshes(o.mesh_paths, o.models_dir);
+  if (montage) o.montage_path = (fs::path(out) / ("montage_" + montage_planner + "_" + montage_type + ".png")).string();
   {
     std::ofstream f(fs::path(out) / "config.yaml");
     f << cfg.dump_effective() << "\n";
@@ -210,7 +223,8 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
     std::printf("%s\n", json.c_str());
   } else {
     std::printf("%s", r.table_text().c_str());
-    std::printf("wrote %s, %s, %s\n", csv.c_str(), starts_csv.c_str(), json_path.c_str());
+    std::printf("wrote %s, %s, %s%s%s\n", csv.c_str(), starts_csv.c_str(), json_path.c_str(),
+                o.montage_path.empty() ? "" : ", ", o.montage_path.c_str());
   }
 }
 

@@ -5,6 +5,7 @@
 // Keys (configs/train/*.yaml):
 //   model: autoencoder | classifier | mdn | gmm      data: FILE.h5       encoder: autoencoder.h5
 //   out: models/small    seed: 0    threads: 2    epochs: 90    batch_size: 64
+//   select: best (the lowest validation loss's epoch becomes the model) | last
 //   positives_only: true (mdn, gmm)    feature_cache: {disk: true, batch: 64}
 //   split: {test_fraction: 0.2, val_fraction: 0.1, seed: 0, file: ""}
 //   optimizer: {type: adam|sgd, lr, momentum, nesterov, beta1, beta2, eps, weight_decay,
@@ -52,6 +53,10 @@ inline TrainJob read_train_job(Config& cfg) {
   } else {
     job.loop.epochs = cfg.get<int>("epochs", job.loop.epochs);
     job.loop.batch_size = cfg.get<int>("batch_size", job.loop.batch_size);
+    const std::string select = cfg.get<std::string>("select", model_select_name(job.loop.select));
+    VG_CHECK(select == "best" || select == "last",
+             cfg.source() << ": key 'select' is '" << select << "', expected best or last");
+    job.loop.select = parse_model_select(select);
     OptimizerSettings& o = job.optimizer;
     o.type = cfg.get<std::string>("optimizer.type", o.type);
     o.lr = cfg.get<double>("optimizer.lr", o.lr);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -38,17 +39,44 @@ Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const GridRows& gri
   Tape<float> tape;
   std::unique_ptr<Progress> bar;
   if (progress) bar = std::make_unique<Progress>("features", rows);
-  std::vector<std::uint8_t> src(static_cast<size_t>(std::min<std::int64_t>(batch, rows) * cells));
-  for (std::int64_t start = 0; start < rows; start += batch) {
-    const std::int64_t count = std::min<std::int64_t>(batch, rows - start);
+  // Rows of one view share its grid (datagen writes grasps_per_view rows per view, in a run): a
+  // grid equal to the row before's reuses that row's features, so only distinct grids are
+  // encoded, `batch` at a time.
+  std::vector<float> features;        // [distinct, latent]
+  std::vector<std::uint8_t> pending;  // [≤ batch, cells]: distinct grids not yet encoded
+  std::vector<std::uint8_t> last(static_cast<size_t>(cells));
+  std::vector<std::int64_t> distinct_of(static_cast<size_t>(rows));  // row → its grid among the distinct
+  std::int64_t distinct = 0;
+  const auto encode_pending = [&] {
+    const Index count = static_cast<Index>(pending.size()) / cells;
     Tensor<float> x(Shape{count, 1, grid, grid, grid});
-    grids(start, count, src.data());
-    for (Index i = 0; i < count * cells; ++i) x[i] = src[i] ? 1.0f : 0.0f;
+    for (Index i = 0; i < count * cells; ++i) x[i] = pending[static_cast<size_t>(i)] ? 1.0f : 0.0f;
     tape.clear();
     NoGradGuard<float> ng(tape);
     Var<float> f = encoder.forward(tape.constant(x));
-    std::copy(f.value().data(), f.value().data() + count * latent, out.data() + start * latent);
+    features.insert(features.end(), f.value().data(), f.value().data() + count * latent);
+    pending.clear();
+  };
+  std::vector<std::uint8_t> src(static_cast<size_t>(std::min<std::int64_t>(batch, rows) * cells));
+  for (std::int64_t start = 0; start < rows; start += batch) {
+    const std::int64_t count = std::min<std::int64_t>(batch, rows - start);
+    grids(start, count, src.data());
+    for (std::int64_t k = 0; k < count; ++k) {
+      const std::uint8_t* g = src.data() + k * cells;
+      if (distinct == 0 || std::memcmp(g, last.data(), static_cast<size_t>(cells)) != 0) {
+        std::memcpy(last.data(), g, static_cast<size_t>(cells));
+        pending.insert(pending.end(), g, g + cells);
+        ++distinct;
+        if (static_cast<Index>(pending.size()) == batch * cells) encode_pending();
+      }
+      distinct_of[static_cast<size_t>(start + k)] = distinct - 1;
+    }
     if (bar) bar->update(start + count);
+  }
+  if (!pending.empty()) encode_pending();
+  for (std::int64_t r = 0; r < rows; ++r) {
+    const float* f = features.data() + distinct_of[static_cast<size_t>(r)] * latent;
+    std::copy(f, f + latent, out.data() + r * latent);
   }
   if (bar) bar->finish();
   encoder.train(was_training);

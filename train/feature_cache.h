@@ -31,7 +31,8 @@ GridRows grid_rows(const std::uint8_t* voxels, int grid);
 GridRows grid_rows(const GraspGridReader& reader);
 
 // Encoder outputs [rows, latent] for `rows` grids of grid³ uint8 occupancies (row-major), in eval
-// mode without gradients, `batch` grids at a time.
+// mode without gradients, `batch` distinct grids at a time: a row whose grid equals the row
+// before's (the grasps of one view) gets that row's features without a second encoding.
 Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const GridRows& grids, std::int64_t rows, int grid,
                                int batch = 64, bool progress = false);
 inline Tensor<float> encoder_features(VoxelEncoder<float>& encoder, const std::uint8_t* voxels, std::int64_t rows,

@@ -160,7 +160,10 @@ void draw_axes(cv::Mat& img, const PlotFrame& f, const Ticks& xt, const Ticks& y
   }
   text(img, x_label, (f.left + f.right) / 2.0, f.bottom + 42, 0.55, kBlack, 1);
   vertical_text(img, y_label, std::max(12, f.left - widest - 22), (f.top + f.bottom) / 2, 0.55, kBlack);
-  text(img, title, img.cols / 2.0, f.top / 2.0, 0.7, kBlack, 1, 2);
+  // The title at 0.7, smaller when that would not fit between 10-pixel margins.
+  const int room = img.cols - 20, wide = text_width(title, 0.7, 2);
+  const double scale = wide > room ? 0.7 * room / wide : 0.7;
+  text(img, title, img.cols / 2.0, f.top / 2.0, scale, kBlack, 1, 2);
 }
 
 struct LegendEntry {

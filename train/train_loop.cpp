@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -29,6 +31,14 @@ bool TrainLoopOptions::IsValid(std::string* why) const {
   return true;
 }
 
+const char* model_select_name(ModelSelect s) { return s == ModelSelect::kBest ? "best" : "last"; }
+
+ModelSelect parse_model_select(const std::string& name) {
+  if (name == "best") return ModelSelect::kBest;
+  if (name == "last") return ModelSelect::kLast;
+  VG_FAIL("train: select '" << name << "' is unknown, expected best or last");
+}
+
 void TrainLoopOptions::validate() const {
   std::string why;
   VG_CHECK(IsValid(&why), "train: " << why);
@@ -40,7 +50,8 @@ std::string TrainLoopSummary::str() const {
          : interrupted ? "interrupted"
                        : "stopped")
      << " after " << epochs_done << " epochs, train loss " << last_train_loss;
-  if (best_epoch >= 0) os << ", best validation loss " << best_val_loss << " (epoch " << best_epoch << ")";
+  if (best_epoch >= 0) os << ", best validation loss " << best_val_loss << " (epoch " << best_epoch + 1 << ")";
+  if (!model_choice.empty()) os << ", model: " << model_choice;
   os << ", " << format_duration(seconds);
   return os.str();
 }
@@ -296,11 +307,39 @@ void end_epoch(EpochLoop& loop, int epoch) {
   write_csv_curves_png(loop.run.metrics_path(), loop.run.curves_path(), loop.task.kind() + " loss", "epoch", ys);
 }
 
-// Writes the trained model, in eval mode, to the run's model path.
-void write_final_model(TrainTask& task, RunFolder& run) {
-  task.model().train(false);
-  save_checkpoint(run.model_path(), task.kind(), task.model_config_yaml(), task.model());
-  run.log("wrote " + run.model_path(), false);
+// Writes the model options.select picks to the run's model path: the best validation epoch's
+// (a copy of checkpoints/best.h5) or the last epoch's (the model now, in eval mode); logs the
+// choice and records it in model.yaml. Fills summary's model_epoch and model_choice.
+void write_final_model(TrainTask& task, RunFolder& run, const TrainLoopOptions& options, const TrainPosition& pos,
+                       TrainLoopSummary* summary) {
+  const bool best =
+      options.select == ModelSelect::kBest && pos.best_epoch >= 0 && std::filesystem::exists(run.best_checkpoint());
+  std::ostringstream choice;
+  if (best) {
+    std::filesystem::copy_file(run.best_checkpoint(), run.model_path(),
+                               std::filesystem::copy_options::overwrite_existing);
+    summary->model_epoch = pos.best_epoch;
+    choice << "best validation epoch " << pos.best_epoch + 1 << "/" << options.epochs << " (loss " << pos.best_val_loss
+           << ")";
+  } else {
+    task.model().train(false);
+    save_checkpoint(run.model_path(), task.kind(), task.model_config_yaml(), task.model());
+    summary->model_epoch = options.epochs - 1;
+    choice << "last epoch " << options.epochs << "/" << options.epochs;
+    if (options.select == ModelSelect::kBest) choice << " (no validation data)";
+  }
+  summary->model_choice = choice.str();
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "select" << YAML::Value << model_select_name(options.select);
+  e << YAML::Key << "epoch" << YAML::Value << summary->model_epoch + 1 << YAML::Key << "epochs" << YAML::Value
+    << options.epochs;
+  if (best) e << YAML::Key << "val_loss" << YAML::Value << pos.best_val_loss;
+  e << YAML::EndMap;
+  std::ofstream(run.file("model.yaml")) << "# The weights in " << run.model_path() << " (1-based epochs)\n"
+                                        << e.c_str() << "\n";
+  run.log("wrote " + run.model_path() + ": " + summary->model_choice +
+              " (select: " + model_select_name(options.select) + ")",
+          false);
 }
 
 }  // namespace
@@ -346,7 +385,7 @@ TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options
   summary.best_epoch = pos.best_epoch;
   summary.interrupted = stopped;
   summary.completed = !stopped && pos.epoch >= options.epochs;
-  if (summary.completed) write_final_model(task, run);
+  if (summary.completed) write_final_model(task, run, options, pos, &summary);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) progress->finish(summary.str());
   return summary;

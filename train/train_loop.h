@@ -23,6 +23,14 @@
 
 namespace voxgrasp {
 
+// Which weights become the model (run.model_path()) when training completes.
+enum class ModelSelect {
+  kBest,  // the epoch with the lowest validation loss (checkpoints/best.h5); the last without validation data
+  kLast,  // the last epoch's
+};
+const char* model_select_name(ModelSelect s);             // "best", "last"
+ModelSelect parse_model_select(const std::string& name);  // throws naming the value
+
 struct TrainLoopOptions {
   int epochs = 1;
   int batch_size = 64;
@@ -30,6 +38,7 @@ struct TrainLoopOptions {
   bool progress = true;    // progress bar / lines on stderr
   // Stop (as if interrupted) after this many batches in this call; -1: never. For tests.
   std::int64_t stop_after_batches = -1;
+  ModelSelect select = ModelSelect::kBest;
 
   bool IsValid(std::string* why) const;
   void validate() const;
@@ -60,13 +69,17 @@ struct TrainLoopSummary {
   int epochs_done = 0;       // complete epochs
   double last_train_loss = 0.0;
   double best_val_loss = 0.0;  // NaN when there is no validation data
-  int best_epoch = -1;
+  int best_epoch = -1;         // 0-based; -1 without validation data
+  int model_epoch = -1;        // 0-based epoch whose weights are the model; -1 until it is written
+  std::string model_choice;    // "best validation epoch 9/90 (loss 0.34)" or "last epoch 90/90"
   double seconds = 0.0;
   std::string str() const;
 };
 
 // Runs (or, with resume, continues from run.last_checkpoint()) the loop. On completion writes the
-// final model to run.model_path(). `stop` (may be null) is polled between batches.
+// model chosen by options.select to run.model_path(), logs the choice and records it in
+// run.file("model.yaml") (select, epoch, epochs, val_loss). `stop` (may be null) is polled between
+// batches.
 TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options, const LrSchedule& schedule,
                                 RunFolder& run, bool resume, const std::atomic<bool>* stop);
 

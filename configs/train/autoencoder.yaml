@@ -7,6 +7,7 @@ seed: 0                         # shuffle of epoch e: Rng::stream(seed, e)
 threads: 0                      # 0: all cores (resume bitwise needs the same thread count)
 epochs: 100
 batch_size: 64
+select: best  # the model is the lowest validation loss's epoch (checkpoints/best.h5); last: the last epoch
 split: {test_fraction: 0.2, val_fraction: 0.1, seed: 0}   # by object
 optimizer:
   type: sgd

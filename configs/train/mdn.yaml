@@ -8,6 +8,7 @@ seed: 0
 threads: 0
 epochs: 90
 batch_size: 64
+select: best  # the model is the lowest validation loss's epoch (checkpoints/best.h5); last: the last epoch
 positives_only: true
 split: {test_fraction: 0.2, val_fraction: 0.1, seed: 0}
 feature_cache: {disk: true, batch: 64}

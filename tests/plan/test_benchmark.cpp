@@ -5,6 +5,9 @@
 // input gives one clear error.
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -80,6 +83,7 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   const fs::path dir = scratch("counts");
   BenchmarkOptions o = toy_options(dir);
   o.threads = 2;
+  o.montage_path = (dir / "montage.png").string();  // the MDN's side grasps (the defaults)
   const BenchmarkResult r = run_benchmark(o);
   ASSERT_EQ(r.objects.size(), 2u);
   ASSERT_EQ(r.scenes.size(), 2u);
@@ -194,6 +198,27 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   EXPECT_EQ(start_rows, expected_starts);
   EXPECT_EQ(raised_rows, expected_raised);
   EXPECT_EQ(chosen_rows, planned);
+
+  // The montage: one tile per simulated MDN side plan (rows of 5 tiles of 256x212 pixels, each in
+  // a 4-pixel frame with a 22-pixel label, 6 pixels apart, under a 56-pixel head), each framed
+  // green when held and red when not.
+  std::vector<const BenchmarkTrial*> shown;
+  for (const BenchmarkTrial& t : r.trials)
+    if (t.planner == BenchmarkPlanner::kMdn && t.type == GraspType::kSide && t.simulated) shown.push_back(&t);
+  ASSERT_FALSE(shown.empty());
+  const cv::Mat montage = cv::imread(o.montage_path, cv::IMREAD_COLOR);
+  ASSERT_FALSE(montage.empty()) << o.montage_path;
+  const int n = static_cast<int>(shown.size()), cols = std::min(n, 5), tile_rows = (n + 4) / 5;
+  EXPECT_EQ(montage.cols, cols * (256 + 8 + 6) + 6);
+  EXPECT_EQ(montage.rows, 56 + tile_rows * (212 + 8 + 22 + 6) + 6);
+  for (int i = 0; i < n; ++i) {
+    const cv::Vec3b frame = montage.at<cv::Vec3b>(56 + i / 5 * 248 + 1, 6 + i % 5 * 270 + 1);  // BGR
+    const bool green = frame[1] > 150 && frame[2]<100, red = frame[2]> 180 && frame[1] < 100;
+    EXPECT_TRUE(shown[static_cast<size_t>(i)]->held() ? green : red) << "tile " << i;
+  }
+  o.montage_planner = BenchmarkPlanner::kMdn;
+  o.planners = {BenchmarkPlanner::kHeuristic};
+  expect_error([&] { o.validate(); }, "montage planner 'mdn' is not among the planners run");
 
   // JSON and text carry both tables, every planner and the "all" row.
   const std::string json = r.to_json();

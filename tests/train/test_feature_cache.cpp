@@ -61,6 +61,30 @@ TEST_F(FeatureCache, FeaturesFromTheFileEqualFeaturesFromMemory) {
           << "row " << r << " feature " << k;  // other batches: rounding may differ
 }
 
+// The grasps of one view share its grid: runs of equal grids are encoded once, and every row of a
+// run gets the same features, those of its grid encoded alone (up to rounding of other batches).
+TEST_F(FeatureCache, RowsOfOneGridShareItsFeatures) {
+  test::write_toy_grasps(path("g.h5"), 4, 5, 3);  // 20 rows
+  const GraspSet all = read_grasp_set(path("g.h5"));
+  const std::int64_t cells = all.grid_cells();
+  // Rows: grid 0 ×3, grid 1 ×1, grid 2 ×4, grid 0 again ×2 (not merged with the first run).
+  const std::vector<int> source{0, 0, 0, 1, 2, 2, 2, 2, 0, 0};
+  std::vector<std::uint8_t> voxels;
+  for (int g : source)
+    voxels.insert(voxels.end(), all.voxels.begin() + g * cells, all.voxels.begin() + (g + 1) * cells);
+  VoxelEncoder<float> encoder(tiny_encoder());
+  const std::int64_t n = static_cast<std::int64_t>(source.size());
+  const Tensor<float> f = encoder_features(encoder, voxels.data(), n, all.grid, 2);  // batches of 2 distinct grids
+  const Tensor<float> alone = encoder_features(encoder, all.voxels.data(), 3, all.grid, 1);
+  const Index latent = encoder.config().latent;
+  for (std::int64_t r = 0; r < n; ++r)
+    for (Index k = 0; k < latent; ++k) {
+      ASSERT_NEAR(f[r * latent + k], alone[source[static_cast<size_t>(r)] * latent + k], 1e-5) << "row " << r;
+      if (r > 0 && source[static_cast<size_t>(r)] == source[static_cast<size_t>(r - 1)])
+        ASSERT_EQ(f[r * latent + k], f[(r - 1) * latent + k]) << "row " << r;
+    }
+}
+
 TEST_F(FeatureCache, ReadingPastTheRowsFailsNamingTheFile) {
   test::write_toy_grasps(path("g.h5"), 2, 3, 1);  // 6 rows
   const GraspGridReader reader(path("g.h5"));

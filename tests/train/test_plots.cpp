@@ -211,6 +211,35 @@ TEST(Plots, ReliabilityDiagramBarsReachEachBinsAccuracy) {
   EXPECT_THROW(write_reliability_png(path, empty), Error);
 }
 
+// Whether any pixel of columns [c0, c1) in rows [r0, r1) is darker than near-white.
+bool any_ink(const cv::Mat& img, int r0, int r1, int c0, int c1) {
+  for (int y = r0; y < r1; ++y)
+    for (int x = c0; x < c1; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      if (p[0] < 200 || p[1] < 200 || p[2] < 200) return true;
+    }
+  return false;
+}
+
+TEST(Plots, LongTitlesStayInsideThePicture) {
+  std::vector<double> p{0.1, 0.4, 0.6, 0.9};
+  std::vector<int> y{0, 0, 1, 1};
+  const Calibration cal = calibration(p, y, 10, CalibrationMode::kPositiveClass);
+  // The title evaluate writes for a classifier on held-out objects, and a longer one.
+  for (const std::string title : {std::string("Grasp classifier (held-out objects)"),
+                                  std::string("Grasp classifier (held-out objects of runs/quickstart/grasps/grasps.h5, "
+                                              "every grasp type)")}) {
+    const std::string path = out_path("reliability_title.png");
+    write_reliability_png(path, cal, title);
+    const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty());
+    const PlotFrame f = reliability_frame();
+    EXPECT_TRUE(any_ink(img, 0, f.top, 0, img.cols)) << "no title drawn: " << title;
+    EXPECT_FALSE(any_ink(img, 0, f.top, 0, 8)) << "title cut at the left: " << title;
+    EXPECT_FALSE(any_ink(img, 0, f.top, img.cols - 8, img.cols)) << "title cut at the right: " << title;
+  }
+}
+
 TEST(Plots, ReliabilityDiagramTopLabelMode) {
   std::vector<double> p;
   std::vector<int> y;

@@ -6,6 +6,7 @@ seed: 0
 threads: 2
 epochs: 10
 batch_size: 16
+select: best  # the model is the lowest validation loss's epoch (checkpoints/best.h5); last: the last epoch
 split: {test_fraction: 0.2, val_fraction: 0.1, seed: 0}
 optimizer:
   type: sgd
