@@ -79,7 +79,12 @@ cv::Mat draw_plan(const DepthImage& depth, const CameraIntrinsics& k, const Hand
   cv::addWeighted(overlay, 0.55, img, 0.45, 0.0, img);
   cv::polylines(img, outlines, true, cv::Scalar(0, 60, 200), 1, cv::LINE_AA);
   if (!title.empty()) {
-    cv::putText(img, title, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    // At 0.5, smaller when it would not fit between 8-pixel margins.
+    int base = 0;
+    const int wide = cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base).width;
+    const double scale = wide > img.cols - 16 ? 0.5 * (img.cols - 16) / wide : 0.5;
+    cv::putText(img, title, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1,
+                cv::LINE_AA);
   }
   return img;
 }

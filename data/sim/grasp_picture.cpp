@@ -153,7 +153,11 @@ void write_grasp_png(const std::string& path, const HandModel& hand, const Trian
     cv::putText(canvas, r == 0 ? "preshape" : "closed", cv::Point(6, 30 + r * S + 18), cv::FONT_HERSHEY_SIMPLEX, 0.55,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  cv::putText(canvas, options.title, cv::Point(6, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1,
+  // The title at 0.55, smaller when it would not fit between 6-pixel margins.
+  int base = 0;
+  const int wide = cv::getTextSize(options.title, cv::FONT_HERSHEY_SIMPLEX, 0.55, 1, &base).width;
+  const double scale = wide > canvas.cols - 12 ? 0.55 * (canvas.cols - 12) / wide : 0.55;
+  cv::putText(canvas, options.title, cv::Point(6, 20), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1,
               cv::LINE_AA);
   bool ok = false;
   try {
