@@ -120,15 +120,12 @@ void Tape<T>::backward(const Var<T>& out, const Tensor<T>& seed) {
 }
 
 template <typename T>
-const Tensor<T>& Tape<T>::grad(const Var<T>& v) const {
+Tensor<T> Tape<T>::grad(const Var<T>& v) const {
   VG_CHECK(v.valid() && v.tape_ptr() == this, "grad: value is not of this tape");
   const Node<T>& n = node(v.id());
   if (n.param) return n.param->grad;
   if (n.grad_ready) return n.grad;
-  auto& z = const_cast<Tensor<T>&>(zeros_);
-  z.resize(n.val().shape());
-  z.set_zero();
-  return zeros_;
+  return Tensor<T>::zeros(n.val().shape());
 }
 
 template <typename T>

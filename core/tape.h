@@ -89,7 +89,7 @@ class Var {
   T item() const { return value().item(); }
   bool requires_grad() const;
   // Gradient after backward (zeros when backward did not reach this value).
-  const Tensor<T>& grad() const;
+  Tensor<T> grad() const;  // tape().grad(*this), a copy
 
  private:
   Tape<T>* tape_ = nullptr;
@@ -131,8 +131,9 @@ class Tape {
   void backward(const Var<T>& loss);
   // Same with an explicit seed d(something)/d(out) of out's shape.
   void backward(const Var<T>& out, const Tensor<T>& seed);
-  // Gradient of v after backward (zeros of v's shape if backward did not reach v).
-  const Tensor<T>& grad(const Var<T>& v) const;
+  // Gradient of v after backward, as a copy (zeros of v's shape if backward did not reach v):
+  // nothing the tape keeps is handed out, so concurrent readers of a const tape share no buffer.
+  Tensor<T> grad(const Var<T>& v) const;
   // Whether backward allocated a gradient for v (false for constants, by design).
   bool has_grad(const Var<T>& v) const;
   // Number of node backward functions run by the last backward() (constants run none).
@@ -160,7 +161,6 @@ class Tape {
   int count_ = 0;
   bool grad_enabled_ = true;
   int backward_calls_ = 0;
-  Tensor<T> zeros_;  // returned by grad() for unreached values
 };
 
 // RAII: disables gradients on a tape for a scope (eval / inference), restoring the old mode.
@@ -186,7 +186,7 @@ bool Var<T>::requires_grad() const {
   return tape_->needs_grad(id_);
 }
 template <typename T>
-const Tensor<T>& Var<T>::grad() const {
+Tensor<T> Var<T>::grad() const {
   return tape_->grad(*this);
 }
 

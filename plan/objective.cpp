@@ -262,7 +262,7 @@ double PlanningObjective<T>::evaluate_on_tape(const Eigen::VectorXd& theta, Eige
   Var<T> th = tape_.input(theta_, true);
   Var<T> c = cost(th);
   tape_.backward(c);
-  const Tensor<T>& g = tape_.grad(th);
+  const Tensor<T> g = tape_.grad(th);
   grad->resize(dims_);
   for (int i = 0; i < dims_; ++i) (*grad)[i] = static_cast<double>(g[i]);
   return static_cast<double>(c.item());

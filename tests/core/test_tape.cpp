@@ -119,6 +119,23 @@ TEST(Tape, GradientOfUnreachedInputIsZero) {
   (void)z;
 }
 
+// grad() hands out no buffer the tape keeps: the zero gradients of two unreached values of
+// different shapes stay what they are side by side (they once shared one resized buffer).
+TEST(Tape, GradientsOfUnreachedValuesDoNotAlias) {
+  Tape<double> tape;
+  auto x = tape.input(test::uniform(Shape{3}, 3));
+  auto a = tape.input(test::uniform(Shape{3}, 4));
+  auto b = tape.input(test::uniform(Shape{2, 5}, 5));
+  tape.backward(sum(x));
+  const auto& ga = tape.grad(a);
+  const auto& gb = tape.grad(b);
+  EXPECT_EQ(ga.shape(), Shape{3});
+  EXPECT_EQ(gb.shape(), (Shape{2, 5}));
+  EXPECT_NE(ga.data(), gb.data());
+  for (Index i = 0; i < ga.size(); ++i) EXPECT_EQ(ga[i], 0.0);
+  for (Index i = 0; i < gb.size(); ++i) EXPECT_EQ(gb[i], 0.0);
+}
+
 TEST(Tape, ErrorsNameOpAndShapes) {
   Tape<float> tape;
   auto a = tape.input(Tensor<float>(Shape{2, 3}));
