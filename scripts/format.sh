@@ -13,7 +13,17 @@ if [ -z "$CLANG_FORMAT" ]; then
   echo "format: clang-format is not installed (apt-get install clang-format)" >&2
   exit 2
 fi
-if [ $# -gt 0 ]; then files=("$@"); else mapfile -t files < <(git ls-files '*.h' '*.cpp'); fi
+if [ $# -gt 0 ]; then
+  files=("$@")
+elif command -v git >/dev/null && git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  mapfile -t files < <(git ls-files '*.h' '*.cpp')
+else  # a copy without git: the source folders
+  mapfile -t files < <(find core nn data train plan tools tests \( -name '*.h' -o -name '*.cpp' \) | sort)
+fi
+if [ ${#files[@]} -eq 0 ]; then
+  echo "format: no C++ files found under $PWD" >&2
+  exit 2
+fi
 
 if [ $CHECK -eq 0 ]; then
   "$CLANG_FORMAT" -i --style=file "${files[@]}"
