@@ -98,6 +98,8 @@ void write_plan_png(const std::string& path, const DepthImage& depth, const Came
   VG_CHECK(cv::imwrite(path, img), "plan picture: cannot write " << path);
 }
 
+constexpr int kMinMontageWidth = 520;  // pixels
+
 void write_plan_montage_png(const std::string& path, const HandModel& hand, const std::vector<PlanTile>& tiles,
                             const std::string& title, int columns, int tile_width) {
   VG_CHECK(!tiles.empty(), "plan montage " << path << ": no plans to draw");
@@ -110,7 +112,8 @@ void write_plan_montage_png(const std::string& path, const HandModel& hand, cons
   const int cols = std::min<int>(columns, static_cast<int>(tiles.size()));
   const int rows = (static_cast<int>(tiles.size()) + cols - 1) / cols;
   const int cell_w = tile_width + 2 * border + pad, cell_h = tile_h + 2 * border + label_h + pad;
-  cv::Mat canvas(head_h + rows * cell_h + pad, cols * cell_w + pad, CV_8UC3, white);
+  // At least as wide as the legend line (it ends near x = 500), however few the tiles.
+  cv::Mat canvas(head_h + rows * cell_h + pad, std::max(cols * cell_w + pad, kMinMontageWidth), CV_8UC3, white);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   // The title, shrunk to fit, then the legend of the frames.
   int base = 0;

@@ -200,7 +200,8 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   EXPECT_EQ(chosen_rows, planned);
 
   // The montage: one tile per simulated MDN side plan (rows of 5 tiles of 256x212 pixels, each in
-  // a 4-pixel frame with a 22-pixel label, 6 pixels apart, under a 56-pixel head), each framed
+  // a 4-pixel frame with a 22-pixel label, 6 pixels apart, under a 56-pixel head, at least 520
+  // pixels wide for the legend), each framed
   // green when held and red when not.
   std::vector<const BenchmarkTrial*> shown;
   for (const BenchmarkTrial& t : r.trials)
@@ -209,7 +210,7 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   const cv::Mat montage = cv::imread(o.montage_path, cv::IMREAD_COLOR);
   ASSERT_FALSE(montage.empty()) << o.montage_path;
   const int n = static_cast<int>(shown.size()), cols = std::min(n, 5), tile_rows = (n + 4) / 5;
-  EXPECT_EQ(montage.cols, cols * (256 + 8 + 6) + 6);
+  EXPECT_EQ(montage.cols, std::max(cols * (256 + 8 + 6) + 6, 520));  // never narrower than its legend
   EXPECT_EQ(montage.rows, 56 + tile_rows * (212 + 8 + 22 + 6) + 6);
   for (int i = 0; i < n; ++i) {
     const cv::Vec3b frame = montage.at<cv::Vec3b>(56 + i / 5 * 248 + 1, 6 + i % 5 * 270 + 1);  // BGR
