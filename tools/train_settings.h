@@ -53,10 +53,8 @@ inline TrainJob read_train_job(Config& cfg) {
   } else {
     job.loop.epochs = cfg.get<int>("epochs", job.loop.epochs);
     job.loop.batch_size = cfg.get<int>("batch_size", job.loop.batch_size);
-    const std::string select = cfg.get<std::string>("select", model_select_name(job.loop.select));
-    VG_CHECK(select == "best" || select == "last",
-             cfg.source() << ": key 'select' is '" << select << "', expected best or last");
-    job.loop.select = parse_model_select(select);
+    job.loop.select = parse_model_select(cfg.get<std::string>("select", model_select_name(job.loop.select)),
+                                         cfg.source() + ": key 'select'");
     OptimizerSettings& o = job.optimizer;
     o.type = cfg.get<std::string>("optimizer.type", o.type);
     o.lr = cfg.get<double>("optimizer.lr", o.lr);

@@ -33,10 +33,10 @@ bool TrainLoopOptions::IsValid(std::string* why) const {
 
 const char* model_select_name(ModelSelect s) { return s == ModelSelect::kBest ? "best" : "last"; }
 
-ModelSelect parse_model_select(const std::string& name) {
+ModelSelect parse_model_select(const std::string& name, const std::string& what) {
   if (name == "best") return ModelSelect::kBest;
   if (name == "last") return ModelSelect::kLast;
-  VG_FAIL("train: select '" << name << "' is unknown, expected best or last");
+  VG_FAIL(what << " is '" << name << "', expected best or last");
 }
 
 void TrainLoopOptions::validate() const {

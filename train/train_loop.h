@@ -28,8 +28,9 @@ enum class ModelSelect {
   kBest,  // the epoch with the lowest validation loss (checkpoints/best.h5); the last without validation data
   kLast,  // the last epoch's
 };
-const char* model_select_name(ModelSelect s);             // "best", "last"
-ModelSelect parse_model_select(const std::string& name);  // throws naming the value
+const char* model_select_name(ModelSelect s);  // "best", "last"
+// Throws "<what> is 'x', expected best or last" for any other name.
+ModelSelect parse_model_select(const std::string& name, const std::string& what = "train: select");
 
 struct TrainLoopOptions {
   int epochs = 1;

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -17,6 +16,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "data/datagen/scene_objects.h"
 #include "data/datagen/view_pipeline.h"
 
 namespace voxgrasp {
@@ -88,37 +88,37 @@ std::string view_job_options_problem(const JobOptions& o) {
   return os.str();
 }
 
-// What a datagen job's options say about its loop.
-struct ViewJobSettings {
-  const char* job = "";  // "datagen grasps": the progress label and error prefix
-  int threads = 0;       // OpenMP threads; 0 = OpenMP's default
-  int batch_size = 0;    // views per batch; 0 = batch_per_thread · threads
-  int batch_per_thread = 4;
-  std::int64_t max_items = -1;   // views to write in this run; −1 = all
-  std::FILE* progress = stderr;  // nullptr: no progress
+// What differs between the loops of the two datagen jobs.
+struct ViewJob {
+  const char* name = "";     // "datagen grasps": the progress label and error prefix
+  int batch_per_thread = 4;  // views per batch and thread when the options' batch_size is 0
+  bool with_sim = false;     // load the simulator's collision meshes with the objects
 };
 
-// One job's loop over views [summary->start_item, summary->total_items). `Summary` has the
-// counters both job summaries share (start_item, total_items, attempted, written, skipped,
-// first_skip_reason, threads_used); `Item` has `bool skipped` and `std::string reason`.
-//   load(threads) runs first, before any view (the job loads its objects there, in parallel);
-//   make(g) → Item computes view g on a batch's threads (an exception is fatal, see
+// One job's loop over views [summary->start_item, summary->total_items), view g of object
+// g / views_per_object. `JobOptions` has the fields both jobs' options share (mesh_paths,
+// mesh_scale, render, scene, views_per_object, threads, batch_size, max_items, progress);
+// `Summary` the counters both summaries share (start_item, total_items, attempted, written,
+// skipped, first_skip_reason, threads_used); `Item` has `bool skipped` and `std::string reason`.
+//   The objects still to do are loaded first, in parallel (load_scene_objects);
+//   make(object, g) → Item computes view g on a batch's threads (an exception is fatal, see
 //   run_item_batches); write(item) stores a view that was not skipped, on the calling thread, in
-//   view order; status() is the progress line's text ("1200 grasps, 3 skipped").
-// Returns the progress bar (null without one) for the job to finish once its summary is complete.
-template <typename Item, typename Summary, typename Load, typename Make, typename Write, typename Status>
-std::unique_ptr<Progress> run_view_job(const ViewJobSettings& s, Summary* summary, Load load, Make make, Write write,
-                                       Status status) {
-  const int threads = s.threads > 0 ? s.threads : omp_get_max_threads();
-  const int batch = s.batch_size > 0 ? s.batch_size : s.batch_per_thread * threads;
+//   view order; status() is the progress line's text ("1200 grasps, 3 skipped"), drawn a last
+//   time when the loop ends.
+template <typename Item, typename JobOptions, typename Summary, typename Make, typename Write, typename Status>
+void run_view_job(const ViewJob& job, const JobOptions& o, Summary* summary, Make make, Write write, Status status) {
+  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  const int batch = o.batch_size > 0 ? o.batch_size : job.batch_per_thread * threads;
   std::unique_ptr<Progress> progress;
-  if (s.progress) {
-    progress = std::make_unique<Progress>(s.job, summary->total_items, s.progress);
+  if (o.progress) {
+    progress = std::make_unique<Progress>(job.name, summary->total_items, o.progress);
     progress->resume_from(summary->start_item);
   }
-  load(threads);
+  const std::int64_t first_object = summary->total_items > 0 ? summary->start_item / o.views_per_object : 0;
+  const std::vector<SceneObject> objects =
+      load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene, job.with_sim, first_object, threads, job.name);
   const auto limit = [&](std::int64_t begin) {
-    return end_within_max_items(begin, s.max_items, summary->written, summary->total_items);
+    return end_within_max_items(begin, o.max_items, summary->written, summary->total_items);
   };
   const auto take = [&](std::int64_t, const Item& item) {
     ++summary->attempted;
@@ -129,14 +129,20 @@ std::unique_ptr<Progress> run_view_job(const ViewJobSettings& s, Summary* summar
       write(item);
       ++summary->written;
     }
-    return s.max_items < 0 || summary->written < s.max_items;
+    return o.max_items < 0 || summary->written < o.max_items;
   };
   const auto after_batch = [&](std::int64_t end) {
     if (progress && end < summary->total_items) progress->update(end, status());  // finish() draws the last line
   };
-  const ItemBatches batches{s.job, summary->start_item, summary->total_items, batch, threads};
-  summary->threads_used = run_item_batches<Item>(batches, make, limit, take, after_batch);
-  return progress;
+  const auto make_view_item = [&](std::int64_t g) {
+    return make(objects[static_cast<size_t>(g / o.views_per_object)], g);
+  };
+  const ItemBatches batches{job.name, summary->start_item, summary->total_items, batch, threads};
+  summary->threads_used = run_item_batches<Item>(batches, make_view_item, limit, take, after_batch);
+  if (progress) {
+    progress->update(summary->start_item + summary->attempted, status());
+    progress->finish();
+  }
 }
 
 }  // namespace voxgrasp

@@ -145,17 +145,8 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   }
   summary.start_item = writer->last_scene() + 1;
 
-  // Meshes, renderers, samplers and collision meshes of the objects still to do (in parallel, once).
-  std::vector<SceneObject> objects;
-  const auto load = [&](int threads) {
-    const std::int64_t first_object = summary.total_items > 0 ? summary.start_item / o.views_per_object : 0;
-    objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene, /*with_sim=*/true, first_object,
-                                 threads, "datagen grasps");
-  };
   // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
-  const auto make = [&](std::int64_t g) {
-    return make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], planner, sim, g);
-  };
+  const auto make = [&](const SceneObject& object, std::int64_t g) { return make_item(o, object, planner, sim, g); };
   const auto write = [&](const ItemRows& it) {
     writer->append(it.set);
     summary.written_rows += it.set.rows;
@@ -165,17 +156,13 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
     os << summary.written_rows << " grasps, " << summary.skipped << " skipped";
     return os.str();
   };
-  const ViewJobSettings job{"datagen grasps", o.threads, o.batch_size, 4, o.max_items, o.progress};
-  const std::unique_ptr<Progress> progress = run_view_job<ItemRows>(job, &summary, load, make, write, status);
+  // The objects with their collision meshes, 4 views per thread in a batch.
+  run_view_job<ItemRows>(ViewJob{"datagen grasps", 4, /*with_sim=*/true}, o, &summary, make, write, status);
   writer->close();
   summary.complete = summary.start_item + summary.attempted == summary.total_items;
   // The whole file, read back: earlier runs' rows count too.
   summary.file = summarize_grasp_set(read_grasp_labels(o.out_path));
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (progress) {
-    progress->update(summary.start_item + summary.attempted, status());
-    progress->finish();
-  }
   return summary;
 }
 

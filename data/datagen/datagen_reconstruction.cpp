@@ -107,13 +107,6 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   summary.start_item = writer->last_view() + 1;
   summary.rows = writer->rows();
 
-  // Meshes, renderers and samplers of the objects still to do (loaded in parallel, once).
-  std::vector<SceneObject> objects;
-  const auto load = [&](int threads) {
-    const std::int64_t first_object = summary.total_items > 0 ? summary.start_item / o.views_per_object : 0;
-    objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene, /*with_sim=*/false, first_object,
-                                 threads, "datagen reconstruction");
-  };
   // A view whose perception fails is skipped (no item, its reason kept); any other error is fatal
   // (run_item_batches).
   struct Made {
@@ -121,9 +114,9 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
     bool skipped = false;
     std::string reason;
   };
-  const auto make = [&](std::int64_t g) {
+  const auto make = [&](const SceneObject& object, std::int64_t g) {
     Made m;
-    m.item = make_item(o, objects[static_cast<size_t>(g / o.views_per_object)], g, &m.reason);
+    m.item = make_item(o, object, g, &m.reason);
     m.skipped = !m.item;
     return m;
   };
@@ -133,15 +126,11 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
     os << summary.skipped << " skipped";
     return os.str();
   };
-  const ViewJobSettings job{"datagen reconstruction", o.threads, o.batch_size, 8, o.max_items, o.progress};
-  const std::unique_ptr<Progress> progress = run_view_job<Made>(job, &summary, load, make, write, status);
+  // The objects without collision meshes, 8 views per thread in a batch.
+  run_view_job<Made>(ViewJob{"datagen reconstruction", 8, /*with_sim=*/false}, o, &summary, make, write, status);
   summary.rows = writer->rows();
   summary.complete = summary.start_item + summary.attempted == summary.total_items;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (progress) {
-    progress->update(summary.start_item + summary.attempted, status());
-    progress->finish();
-  }
   return summary;
 }
 
