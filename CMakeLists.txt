@@ -50,6 +50,7 @@ find_package(assimp REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(mujoco 2.2 REQUIRED)  # the physics judge (data/sim/physics_judge.cpp)
 find_package(PCL REQUIRED COMPONENTS common sample_consensus segmentation filters search kdtree)
 
 # HDF5 as one imported target.

@@ -1,8 +1,10 @@
-// `voxgrasp simulate`: the grasp simulator's verdict on one grasp, with a picture.
+// `voxgrasp simulate`: the judges' verdicts on one grasp, with a picture.
 //
 //   voxgrasp simulate --grasp G.json --scene DIR [--frame auto|world|perceived|mesh] [--out PNG]
 //   voxgrasp simulate --grasp G.json --mesh FILE [--scale S] [--pose "x y z qx qy qz qw"] ...
-//     [--hand configs/hands/allegro.yaml] [--sim-config configs/sim/simulator.yaml] [--set k=v]
+//     [--judge quasi_static|mujoco|both] [--hand configs/hands/allegro.yaml]
+//     [--sim-config configs/sim/simulator.yaml] [--physics-config configs/sim/physics.yaml]
+//     [--write-mjcf FILE] [--set k=v]
 //
 // The scene folder is what `voxgrasp render` writes (scene.yaml: mesh path and the true
 // world_from_object; camera.yaml; depth.png). The grasp's 14-D config is in an object frame; which
@@ -10,12 +12,14 @@
 // perception on DIR/depth.png + camera.yaml (needs the camera pose) and uses its object frame, as
 // the planner did; `mesh` uses the object frame of the whole true mesh (same definition, all
 // vertices); `auto` = world if the JSON has it, else perceived with a scene folder, else mesh.
-// Prints the verdict and the contacts, writes the picture (default DIR/simulate.png or
-// simulate.png). Exit code 0 whatever the verdict.
+// Prints each judge's verdict (the quasi-static simulator's with its contacts; the MuJoCo physics
+// judge's with the links touching and the drift), writes the picture of the quasi-static closing
+// (default DIR/simulate.png or simulate.png). Exit code 0 whatever the verdict.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -31,6 +35,9 @@
 #include "data/render/scene.h"
 #include "data/sim/grasp_picture.h"
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/judge_choice.h"
+#include "data/sim/physics_judge.h"
+#include "data/sim/physics_object.h"
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/data_config.h"
@@ -52,6 +59,9 @@ struct SimulateArgs {
   std::string hand = "configs/hands/allegro.yaml";
   std::string frame = "auto";
   std::string out;
+  std::string judge = "both";
+  std::string physics_config = "configs/sim/physics.yaml";
+  std::string write_mjcf;
 };
 
 Eigen::Isometry3d parse_pose(const std::string& text) {
@@ -83,10 +93,17 @@ void run_simulate(const SimulateArgs& args) {
                                                         << (args.scene.empty() ? "neither" : "both") << ")");
   VG_CHECK(args.frame == "auto" || args.frame == "world" || args.frame == "perceived" || args.frame == "mesh",
            "simulate: --frame must be auto, world, perceived or mesh (got '" << args.frame << "')");
+  const JudgeChoice judge = judge_choice_from_string(args.judge, "simulate: --judge");
   Config cfg = load_config(args.config);
   const SimulatorOptions sim_options = read_simulator_options(cfg, "");
   const PerceptionOptions perception_options = read_perception_options(cfg, "perception");
   if (finish_config(args.config, cfg)) return;
+  PhysicsOptions physics_options;
+  if (uses_mujoco(judge)) {
+    Config physics_cfg = Config::load(args.physics_config);
+    physics_options = read_physics_options(physics_cfg, "");
+    physics_cfg.check_all_used();
+  }
 
   auto hand = HandModel::load(args.hand);
   const GraspRecord record = read_grasp_json(args.grasp, *hand);
@@ -129,14 +146,34 @@ void run_simulate(const SimulateArgs& args) {
     world_from_palm = mesh_object_frame(mesh, world_from_mesh) * grasp.object_from_palm;
   }
 
+  std::printf("grasp: %s (%s grasp, object frame: %s)\n", args.grasp.c_str(), grasp_type_name(grasp.type),
+              frame.c_str());
+  std::printf("object: %s, %d triangles\n", mesh.name.c_str(), mesh.num_triangles());
+  if (uses_mujoco(judge)) {
+    PhysicsJudge physics(hand, physics_options);
+    const PhysicsObject body = make_physics_object(mesh);
+    if (!args.write_mjcf.empty()) {
+      std::ofstream f(args.write_mjcf);
+      f << physics.mjcf(body);
+      VG_CHECK(f.good(), "simulate: cannot write " << args.write_mjcf);
+      std::printf("wrote %s\n", args.write_mjcf.c_str());
+    }
+    const PhysicsResult p = physics.judge(*physics.prepare(body), world_from_mesh, world_from_palm, grasp.joints);
+    std::printf("mujoco: %s (%zu convex parts, %s)\n", physics_outcome_name(p.outcome), body.parts.size(),
+                body.decomposition.c_str());
+    std::printf("  %s\n", p.str().c_str());
+    if (!p.contact_links.empty()) {
+      std::string links;
+      for (const auto& l : p.contact_links) links += (links.empty() ? "" : ", ") + l;
+      std::printf("  touching after closing: %s\n", links.c_str());
+    }
+  }
+  if (!uses_quasi_static(judge)) return;
+
   GraspSimulator simulator(hand, sim_options);
   const SimObject object = make_sim_object(mesh);
   const SimulationResult r = simulator.simulate(object, world_from_mesh, world_from_palm, grasp.joints);
-
-  std::printf("grasp: %s (%s grasp, object frame: %s)\n", args.grasp.c_str(), grasp_type_name(grasp.type),
-              frame.c_str());
-  std::printf("object: %s, %d triangles, mass %.3f kg\n", mesh.name.c_str(), object.collider->num_triangles(), r.mass);
-  std::printf("outcome: %s\n", grasp_outcome_name(r.outcome));
+  std::printf("quasi_static: %s (mass %.3f kg)\n", grasp_outcome_name(r.outcome), r.mass);
   std::printf("  %s\n", r.str().c_str());
   for (const auto& c : r.contacts) {
     Eigen::Vector3d p = world_from_mesh * c.position, n = world_from_mesh.linear() * c.normal;
@@ -156,8 +193,8 @@ void run_simulate(const SimulateArgs& args) {
 
 void setup_simulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
-  auto* cmd =
-      app.add_subcommand("simulate", "Simulate one grasp (closing + lift test) on the true mesh, with a picture");
+  auto* cmd = app.add_subcommand("simulate",
+                                 "Judge one grasp on the true mesh (quasi-static lift test, MuJoCo), with a picture");
   cmd->add_option("--grasp", args->grasp, "Grasp JSON (the format `plan` writes)")->required();
   cmd->add_option("--scene", args->scene, "Scene folder written by `voxgrasp render`");
   cmd->add_option("--mesh", args->mesh, "Mesh file instead of a scene folder");
@@ -168,6 +205,10 @@ void setup_simulate(CLI::App& app) {
   cmd->add_option("--frame", args->frame, "Object frame of the grasp: auto, world, perceived, mesh")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Picture to write (PNG)");
+  cmd->add_option("--judge", args->judge, "quasi_static, mujoco or both")->capture_default_str();
+  cmd->add_option("--physics-config", args->physics_config, "Physics judge YAML (configs/sim/physics.yaml keys)")
+      ->capture_default_str();
+  cmd->add_option("--write-mjcf", args->write_mjcf, "Also write the MuJoCo model the physics judge builds (MJCF)");
   args->config.path = "configs/sim/simulator.yaml";
   cmd->add_option("--sim-config,--config,-c", args->config.path,
                   "Simulator YAML (configs/sim/simulator.yaml keys, "

@@ -1,4 +1,4 @@
-// SimulatorOptions from YAML.
+// SimulatorOptions and PhysicsOptions from YAML.
 #include "tools/sim_config.h"
 
 #include "core/error.h"
@@ -30,6 +30,47 @@ SimulatorOptions read_simulator_options(Config& config, const std::string& prefi
   o.lift_solver = solver == "ceres" ? LiftSolver::kCeres : LiftSolver::kActiveSet;
   o.solver_iterations = config.get<int>(key("solver_iterations"), d.solver_iterations);
   o.quality_directions = config.get<int>(key("quality_directions"), d.quality_directions);
+  std::string why;
+  VG_CHECK(o.IsValid(&why), config.source() << ": " << why);
+  return o;
+}
+
+PhysicsOptions read_physics_options(Config& config, const std::string& prefix, const PhysicsOptions& d) {
+  auto key = [&](const char* k) { return prefix.empty() ? std::string(k) : prefix + "." + k; };
+  PhysicsOptions o = d;
+  o.timestep = config.get<double>(key("world.timestep"), d.timestep);
+  o.gravity = config.get<double>(key("world.gravity"), d.gravity);
+  o.friction = config.get<double>(key("contact.friction"), d.friction);
+  o.table_friction = config.get<double>(key("contact.table_friction"), d.table_friction);
+  o.torsional_friction = config.get<double>(key("contact.torsional_friction"), d.torsional_friction);
+  o.contact_time_constant = config.get<double>(key("contact.time_constant"), d.contact_time_constant);
+  o.impratio = config.get<double>(key("contact.impratio"), d.impratio);
+  o.cone = config.get<std::string>(key("contact.cone"), d.cone);
+  o.solver = config.get<std::string>(key("contact.solver"), d.solver);
+  o.solver_iterations = config.get<int>(key("contact.solver_iterations"), d.solver_iterations);
+  o.mass = config.get<double>(key("object.mass"), d.mass);
+  o.density = config.get<double>(key("object.density"), d.density);
+  o.joint_stiffness = config.get<double>(key("hand.joint_stiffness"), d.joint_stiffness);
+  o.joint_damping = config.get<double>(key("hand.joint_damping"), d.joint_damping);
+  o.joint_armature = config.get<double>(key("hand.joint_armature"), d.joint_armature);
+  o.torque_limit = config.get<double>(key("hand.torque_limit"), d.torque_limit);
+  o.link_density = config.get<double>(key("hand.link_density"), d.link_density);
+  o.palm_mass = config.get<double>(key("hand.palm_mass"), d.palm_mass);
+  o.weld_time_constant = config.get<double>(key("hand.weld_time_constant"), d.weld_time_constant);
+  o.settle_time = config.get<double>(key("protocol.settle_time"), d.settle_time);
+  o.penetration_limit = config.get<double>(key("protocol.penetration_limit"), d.penetration_limit);
+  o.closing_speed = config.get<double>(key("protocol.closing_speed"), d.closing_speed);
+  o.max_closing_time = config.get<double>(key("protocol.max_closing_time"), d.max_closing_time);
+  o.stall_velocity = config.get<double>(key("protocol.stall_velocity"), d.stall_velocity);
+  o.stall_time = config.get<double>(key("protocol.stall_time"), d.stall_time);
+  o.push_distance = config.get<double>(key("protocol.push_distance"), d.push_distance);
+  o.lift_height = config.get<double>(key("protocol.lift_height"), d.lift_height);
+  o.lift_time = config.get<double>(key("protocol.lift_time"), d.lift_time);
+  o.shake_amplitude = config.get<double>(key("protocol.shake_amplitude"), d.shake_amplitude);
+  o.shake_period = config.get<double>(key("protocol.shake_period"), d.shake_period);
+  o.hold_time = config.get<double>(key("protocol.hold_time"), d.hold_time);
+  o.success_distance = config.get<double>(key("protocol.success_distance"), d.success_distance);
+  o.success_angle = config.get<double>(key("protocol.success_angle"), d.success_angle);
   std::string why;
   VG_CHECK(o.IsValid(&why), config.source() << ": " << why);
   return o;

@@ -1,4 +1,4 @@
-// Fills SimulatorOptions from a Config (configs/sim/simulator.yaml keys, optionally under a
+// Fills SimulatorOptions (and PhysicsOptions) from a Config (configs/sim/simulator.yaml keys, optionally under a
 // prefix), with the struct's in-class defaults as fallbacks. Shared by `simulate` and the grasp
 // data job so that a key means the same thing everywhere.
 #pragma once
@@ -6,6 +6,7 @@
 #include <string>
 
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/physics_judge.h"
 #include "tools/config.h"
 
 namespace voxgrasp::tools {
@@ -13,5 +14,10 @@ namespace voxgrasp::tools {
 // prefix "" reads top-level keys (friction, disturbance.lateral, ...); "sim" reads sim.friction...
 SimulatorOptions read_simulator_options(Config& config, const std::string& prefix = "",
                                         const SimulatorOptions& defaults = {});
+
+// PhysicsOptions from configs/sim/physics.yaml keys (world.*, contact.*, object.*, hand.*,
+// protocol.*), optionally under a prefix.
+PhysicsOptions read_physics_options(Config& config, const std::string& prefix = "",
+                                    const PhysicsOptions& defaults = {});
 
 }  // namespace voxgrasp::tools

@@ -223,6 +223,7 @@ class JointOrder {
     } else {
       hj.lower = j.limits->lower;
       hj.upper = j.limits->upper;
+      hj.effort = j.limits->effort;
     }
     VG_CHECK(hj.lower <= hj.upper, "hand URDF of " << source_ << ": joint '" << jname << "' has lower limit "
                                                    << hj.lower << " > upper " << hj.upper);
@@ -393,6 +394,12 @@ std::shared_ptr<const HandModel> HandModel::from_strings(const std::string& urdf
 Eigen::VectorXd HandModel::lower_limits() const {
   Eigen::VectorXd v(num_joints());
   for (int j = 0; j < num_joints(); ++j) v[j] = joints_[j].lower;
+  return v;
+}
+
+Eigen::VectorXd HandModel::effort_limits() const {
+  Eigen::VectorXd v(num_joints());
+  for (int j = 0; j < num_joints(); ++j) v[j] = joints_[j].effort;
   return v;
 }
 

@@ -39,10 +39,11 @@ struct HandLink {
 };
 
 struct HandJoint {
-  std::string name;    // URDF joint name
-  int link = -1;       // the child link this joint moves
-  double lower = 0.0;  // radians
-  double upper = 0.0;  // radians
+  std::string name;     // URDF joint name
+  int link = -1;        // the child link this joint moves
+  double lower = 0.0;   // radians
+  double upper = 0.0;   // radians
+  double effort = 0.0;  // N·m, the URDF's <limit effort>; 0 when the URDF gives none
 };
 
 // A preshape joint: entry 6 + k of the grasp vector.
@@ -103,6 +104,8 @@ class HandModel {
   // URDF joint limits as vectors [J] (radians).
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
+  // URDF effort limits [J] (N·m; 0 where the URDF gives none).
+  Eigen::VectorXd effort_limits() const;
   // Joint angles clamped to the URDF limits.
   Eigen::VectorXd clamp_to_limits(const Eigen::VectorXd& q) const;
   // Index of a joint / link by URDF name; throws naming the name when absent.

@@ -1,3 +1,3 @@
-# sim: the grasp simulator (closing, contacts, the quasi-static lift test), grasp quality and
-# pictures of simulated grasps.
-voxgrasp_library(sim PUBLIC voxgrasp::hand voxgrasp::geometry PRIVATE Ceres::ceres ${OpenCV_LIBS})
+# sim: the two judges of a grasp (the quasi-static simulator: closing, contacts, the lift test;
+# the MuJoCo physics judge), grasp quality and pictures of simulated grasps.
+voxgrasp_library(sim PUBLIC voxgrasp::hand voxgrasp::geometry PRIVATE Ceres::ceres mujoco::mujoco ${OpenCV_LIBS})

@@ -28,8 +28,29 @@ TEST(CliSimulate, SimulatesAGraspOnARenderedScene) {
       "config": [-0.03, 0, 0.3, 0, 1.5707963, 0, 0, 0, 0, 0, 0, 0, 1.2, 0.2]})";
   CliRun sim = run("simulate --grasp " + grasp.string() + " --scene " + dir.string() + " --frame mesh");
   EXPECT_EQ(sim.exit_code, 0) << sim.output;
-  EXPECT_NE(sim.output.find("outcome: "), std::string::npos) << sim.output;
+  // Both judges by default.
+  EXPECT_NE(sim.output.find("quasi_static: "), std::string::npos) << sim.output;
+  EXPECT_NE(sim.output.find("mujoco: "), std::string::npos) << sim.output;
   EXPECT_TRUE(fs::exists(dir / "simulate.png")) << sim.output;
+  CliRun mujoco = run("simulate --judge mujoco --grasp " + grasp.string() + " --scene " + dir.string() +
+                      " --frame mesh --write-mjcf " + (dir / "model.xml").string());
+  EXPECT_EQ(mujoco.exit_code, 0) << mujoco.output;
+  EXPECT_EQ(mujoco.output.find("quasi_static: "), std::string::npos) << mujoco.output;
+  EXPECT_TRUE(fs::exists(dir / "model.xml")) << mujoco.output;
+  // A physics YAML with an unknown key, or a negative timestep: one clear error each.
+  std::ofstream(dir / "typo.yaml") << "protocol:\n  lift_hieght: 0.2\n";
+  CliRun typo = run("simulate --judge mujoco --grasp " + grasp.string() + " --scene " + dir.string() +
+                    " --physics-config " + (dir / "typo.yaml").string());
+  EXPECT_NE(typo.exit_code, 0);
+  EXPECT_NE(typo.output.find("lift_hieght"), std::string::npos) << typo.output;
+  std::ofstream(dir / "negative.yaml") << "world:\n  timestep: -0.001\n";
+  CliRun negative = run("simulate --judge mujoco --grasp " + grasp.string() + " --scene " + dir.string() +
+                        " --physics-config " + (dir / "negative.yaml").string());
+  EXPECT_NE(negative.exit_code, 0);
+  EXPECT_NE(negative.output.find("timestep"), std::string::npos) << negative.output;
+  CliRun judge = run("simulate --judge physics --grasp " + grasp.string() + " --scene " + dir.string());
+  EXPECT_NE(judge.exit_code, 0);
+  EXPECT_NE(judge.output.find("expected quasi_static, mujoco or both"), std::string::npos) << judge.output;
 
   std::ofstream(dir / "bad.json") << R"({"config": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]})";
   CliRun bad = run("simulate --grasp " + (dir / "bad.json").string() + " --scene " + dir.string());

@@ -1,0 +1,146 @@
+// Physics judge: verdicts on constructed grasps (a firm pinch holds, empty space has no contact,
+// no friction drops, a hand inside the object collides, a fast closing shoves a light cylinder),
+// determinism across threads, and bad options.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "data/geometry/primitives.h"
+#include "data/sim/physics_judge.h"
+#include "data/sim/physics_object.h"
+#include "tests/expect_error.h"
+
+namespace voxgrasp {
+namespace {
+
+const std::string kHandYaml = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro.yaml";
+
+class PhysicsJudgeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    hand = HandModel::load(kHandYaml);
+    box = make_box(Eigen::Vector3d(0.05, 0.08, 0.16));
+    world_from_mesh = Eigen::Isometry3d::Identity();
+    world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.08);  // resting on the table
+    // Overhead pinch across the 5 cm width (the quasi-static simulator's test grasp): palm normal
+    // down, fingers along +x, the thumb reaching down the -x side, fingers curling down the +x side.
+    world_from_palm = Eigen::Isometry3d::Identity();
+    Eigen::Matrix3d R;
+    R.col(0) = Eigen::Vector3d(0, 0, -1);
+    R.col(1) = Eigen::Vector3d(0, 1, 0);
+    R.col(2) = Eigen::Vector3d(1, 0, 0);
+    world_from_palm.linear() = R;
+    world_from_palm.translation() = Eigen::Vector3d(0.02, 0, 0.16 + 0.0111 + 0.004);
+    q = Eigen::VectorXd::Zero(16);
+    q[hand->joint_index("joint_12.0")] = 1.3;
+    q[hand->joint_index("joint_13.0")] = 0.5;
+    options.mass = 0.2;
+  }
+  PhysicsResult run(const PhysicsOptions& o, const TriangleMesh& mesh, const Eigen::Isometry3d& palm) const {
+    PhysicsJudge judge(hand, o);
+    auto scene = judge.prepare(make_physics_object(mesh));
+    return judge.judge(*scene, world_from_mesh, palm, q);
+  }
+  std::shared_ptr<const HandModel> hand;
+  TriangleMesh box;
+  Eigen::Isometry3d world_from_mesh, world_from_palm;
+  Eigen::VectorXd q;
+  PhysicsOptions options;
+};
+
+TEST_F(PhysicsJudgeTest, FirmOpposedPinchOnABoxHolds) {
+  PhysicsResult r = run(options, box, world_from_palm);
+  EXPECT_EQ(r.outcome, PhysicsOutcome::kHeld) << r.str();
+  EXPECT_GE(r.contacts, 2) << r.str();
+  EXPECT_GT(r.lift, 0.15) << r.str();
+  EXPECT_LT(r.drift, options.success_distance) << r.str();
+}
+
+TEST_F(PhysicsJudgeTest, WithoutFrictionTheBoxSlipsOut) {
+  // Frictionless fingers squeeze the box out sideways while closing, or lose it in the lift.
+  PhysicsOptions o = options;
+  o.friction = 0.0;
+  PhysicsResult r = run(o, box, world_from_palm);
+  EXPECT_FALSE(r) << r.str();
+  EXPECT_TRUE(r.outcome == PhysicsOutcome::kPushed || r.outcome == PhysicsOutcome::kDropped) << r.str();
+  EXPECT_TRUE(r.push > o.push_distance || r.drift > o.success_distance) << r.str();
+}
+
+TEST_F(PhysicsJudgeTest, ClosingOnEmptySpaceHasNoContact) {
+  Eigen::Isometry3d away = world_from_palm;
+  away.translation().x() += 0.5;
+  PhysicsResult r = run(options, box, away);
+  EXPECT_EQ(r.outcome, PhysicsOutcome::kNoContact) << r.str();
+  EXPECT_EQ(r.contacts, 0);
+}
+
+TEST_F(PhysicsJudgeTest, AHandTwoCentimetresInsideTheObjectCollides) {
+  Eigen::Isometry3d inside = world_from_palm;
+  inside.translation().z() -= 0.02 + 0.004;  // the palm surface 2 cm below the box's top face
+  PhysicsResult r = run(options, box, inside);
+  EXPECT_EQ(r.outcome, PhysicsOutcome::kCollision) << r.str();
+  EXPECT_NE(r.detail.find("penetrates the object"), std::string::npos) << r.detail;
+}
+
+TEST_F(PhysicsJudgeTest, AFastClosingShovesALightCylinder) {
+  // A 20 g cylinder 2 cm off the pinch's centre: closing at the default speed holds it; ten
+  // times faster, the fingers reach it first and shove it away before the thumb arrives.
+  TriangleMesh cylinder = make_cylinder(0.025, 0.12);
+  world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.06);
+  Eigen::Isometry3d palm = world_from_palm;
+  palm.translation() = Eigen::Vector3d(0.02, 0, 0.12 + 0.0111 + 0.004);
+  PhysicsOptions o = options;
+  o.mass = 0.02;
+  PhysicsResult slow = run(o, cylinder, palm);
+  EXPECT_EQ(slow.outcome, PhysicsOutcome::kHeld) << slow.str();
+  o.closing_speed = 10.0 * options.closing_speed;
+  PhysicsResult fast = run(o, cylinder, palm);
+  EXPECT_EQ(fast.outcome, PhysicsOutcome::kPushed) << fast.str();
+  EXPECT_GT(fast.push, o.push_distance);
+}
+
+TEST_F(PhysicsJudgeTest, SameInputSameBitsAtOneAndTwoThreads) {
+  PhysicsJudge judge(hand, options);
+  auto scene = judge.prepare(make_physics_object(box));
+  std::vector<Eigen::Isometry3d> palms;
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Isometry3d p = world_from_palm;
+    p.translation().y() += 0.01 * i;
+    palms.push_back(p);
+  }
+  std::vector<PhysicsResult> one(palms.size()), two(palms.size());
+  for (size_t i = 0; i < palms.size(); ++i) one[i] = judge.judge(*scene, world_from_mesh, palms[i], q);
+#pragma omp parallel for num_threads(2)
+  for (int i = 0; i < static_cast<int>(palms.size()); ++i) two[i] = judge.judge(*scene, world_from_mesh, palms[i], q);
+  for (size_t i = 0; i < palms.size(); ++i) {
+    EXPECT_EQ(one[i].outcome, two[i].outcome);
+    EXPECT_EQ(one[i].final_joints, two[i].final_joints);
+    EXPECT_EQ(one[i].drift, two[i].drift);
+    EXPECT_EQ(one[i].lift, two[i].lift);
+    EXPECT_EQ(one[i].steps, two[i].steps);
+  }
+}
+
+TEST(PhysicsOptions, BadValuesAreRejected) {
+  PhysicsOptions o;
+  o.timestep = -0.001;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("timestep"), std::string::npos) << why;
+  o = PhysicsOptions();
+  o.contact_time_constant = 0.001;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("contact_time_constant"), std::string::npos) << why;
+}
+
+TEST(PhysicsObject, AFlatMeshHasNoVolume) {
+  TriangleMesh flat;
+  flat.name = "flat";
+  flat.vertices = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0.1, 0.1, 0}};
+  flat.triangles = {{0, 1, 2}, {1, 3, 2}};
+  test::expect_error([&] { make_physics_object(flat); }, "no volume");
+}
+
+}  // namespace
+}  // namespace voxgrasp
