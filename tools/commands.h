@@ -16,5 +16,6 @@ void setup_train(CLI::App& app);
 void setup_evaluate(CLI::App& app);
 void setup_plan(CLI::App& app);
 void setup_benchmark(CLI::App& app);
+void setup_agreement(CLI::App& app);
 
 }  // namespace voxgrasp::tools

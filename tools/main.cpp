@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   voxgrasp::tools::setup_evaluate(app);
   voxgrasp::tools::setup_plan(app);
   voxgrasp::tools::setup_benchmark(app);
+  voxgrasp::tools::setup_agreement(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -60,6 +60,7 @@ PhysicsOptions read_physics_options(Config& config, const std::string& prefix, c
   o.settle_time = config.get<double>(key("protocol.settle_time"), d.settle_time);
   o.penetration_limit = config.get<double>(key("protocol.penetration_limit"), d.penetration_limit);
   o.closing_speed = config.get<double>(key("protocol.closing_speed"), d.closing_speed);
+  o.squeeze = config.get<double>(key("protocol.squeeze"), d.squeeze);
   o.max_closing_time = config.get<double>(key("protocol.max_closing_time"), d.max_closing_time);
   o.stall_velocity = config.get<double>(key("protocol.stall_velocity"), d.stall_velocity);
   o.stall_time = config.get<double>(key("protocol.stall_time"), d.stall_time);

@@ -29,6 +29,8 @@ protocol:
   settle_time: 0.3            # s, the object alone on the table
   penetration_limit: 0.01     # m, deeper placement overlaps are `collision`
   closing_speed: 2.0          # rad/s for a closing joint of speed 1 (the hand YAML's speeds)
+  squeeze: 0.2                # rad: a touching link's joints aim this far past their angle at contact
+                              # (kp 3 N·m/rad → 0.6 N·m); < 0 = every target runs to its limit
   max_closing_time: 2.0       # s
   stall_velocity: 0.05        # rad/s: every finger joint slower than this ...
   stall_time: 0.1             # s ... for this long ends the closing

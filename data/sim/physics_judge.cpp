@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <functional>
 #include <mutex>
 #include <set>
@@ -367,6 +368,7 @@ class Trial {
     }
     mj_forward(m_, d);
     if (std::string why = penetration(); !why.empty()) return finish(r, PhysicsOutcome::kCollision, why);
+
     const Eigen::Vector3d placed_at = object_position();
 
     // 2. closing.
@@ -491,6 +493,16 @@ class Trial {
     links->assign(names.begin(), names.end());
   }
 
+  // touched[l] = 1 for every hand link l in contact with the object.
+  void touching_links(std::vector<char>* touched) const {
+    std::fill(touched->begin(), touched->end(), 0);
+    for (int c = 0; c < d_->ncon; ++c) {
+      int a = s_.geom_owner[d_->contact[c].geom1], b = s_.geom_owner[d_->contact[c].geom2];
+      if (a < 0) std::swap(a, b);
+      if (a >= 0 && b == kObjectGeom && d_->contact[c].dist < 1e-3) (*touched)[a] = 1;
+    }
+  }
+
   bool touches_table() const {
     for (int c = 0; c < d_->ncon; ++c) {
       int a = s_.geom_owner[d_->contact[c].geom1], b = s_.geom_owner[d_->contact[c].geom2];
@@ -500,26 +512,54 @@ class Trial {
     return false;
   }
 
-  // Closing: targets of the closing joints rise at their speeds to the upper limits; done when
-  // all targets are there and every finger joint has been slower than stall_velocity for
-  // stall_time, or at max_closing_time.
+  // Closing: each closing joint's target rises at its speed towards the upper limit. A hand link
+  // touching the object freezes the closing joints it hangs from (those before it on its finger;
+  // the quasi-static simulator's stopping rule) at their angle then + `squeeze`, so the actuator
+  // presses with about joint_stiffness × squeeze (capped by the torque limit); the joints after it
+  // go on. Done when every target is frozen or at its limit and every finger joint has been
+  // slower than stall_velocity for stall_time, or at max_closing_time.
   void close(const Eigen::VectorXd& q0) {
     const Eigen::VectorXd upper = hand_.upper_limits();
-    std::vector<std::pair<int, double>> closing;  // (joint, rad/s)
+    struct Closing {
+      int joint;
+      double speed;    // rad/s
+      bool frozen;
+      double target;   // rad
+    };
+    std::vector<Closing> closing;
     for (const Finger& f : hand_.fingers())
-      for (size_t i = 0; i < f.closing.size(); ++i) closing.emplace_back(f.closing[i], f.speeds[i] * o_.closing_speed);
+      for (size_t i = 0; i < f.closing.size(); ++i)
+        closing.push_back({f.closing[i], f.speeds[i] * o_.closing_speed, false, q0[f.closing[i]]});
     const int stall_steps = static_cast<int>(std::lround(o_.stall_time / o_.timestep));
     const double t0 = d_->time;
     int still = 0;
+    std::vector<char> touched(hand_.num_links());
     while (d_->time - t0 < o_.max_closing_time) {
       const double t = d_->time - t0;
       bool all_there = true;
-      for (const auto& [j, speed] : closing) {
-        const double target = std::min(q0[j] + speed * t, upper[j]);
-        all_there = all_there && target >= upper[j];
-        d_->ctrl[s_.joint_actuator[j]] = target;
+      for (Closing& c : closing) {
+        if (!c.frozen) c.target = std::min(q0[c.joint] + c.speed * t, upper[c.joint]);
+        all_there = all_there && (c.frozen || c.target >= upper[c.joint]);
+        d_->ctrl[s_.joint_actuator[c.joint]] = c.target;
       }
       step();
+      if (std::getenv("VG_PHYSICS_DEBUG") && (steps_ % 10 == 0)) {
+        int n = 0; std::vector<std::string> l; touching(&n, &l);
+        Eigen::Vector3d p = object_position();
+        std::fprintf(stderr, "t %.3f obj %.4f %.4f %.4f contacts %d\n", d_->time, p.x(), p.y(), p.z(), n);
+      }
+      if (o_.squeeze >= 0.0) {
+        touching_links(&touched);
+        for (int l = 0; l < hand_.num_links(); ++l) {
+          if (!touched[l]) continue;
+          for (int j : hand_.links()[l].ancestors)
+            for (Closing& c : closing)
+              if (c.joint == j && !c.frozen) {
+                c.frozen = true;
+                c.target = std::min(d_->qpos[s_.joint_qpos[j]] + o_.squeeze, upper[j]);
+              }
+        }
+      }
       bool slow = true;
       for (int j = 0; j < hand_.num_joints() && slow; ++j)
         slow = std::abs(d_->qvel[s_.joint_dof[j]]) < o_.stall_velocity;

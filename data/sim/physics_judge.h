@@ -7,9 +7,11 @@
 //   1. the hand is placed at the preshape: a hand shape penetrating the object or the table
 //      deeper than `penetration_limit` → collision;
 //   2. closing: each closing joint's position target moves towards its upper limit at the hand
-//      YAML's speed × `closing_speed`; the actuators' torques saturate at the URDF's effort
-//      limits, so the fingers press past contact until they stall. The object moving more than
-//      `push_distance` meanwhile → pushed; no hand-object contact at the end → no_contact;
+//      YAML's speed × `closing_speed`; when a link touches the object, the closing joints before
+//      it on its finger aim `squeeze` past their angle then (the quasi-static stopping rule, plus
+//      a squeeze), so the fingers press past contact until they stall, with torques capped at
+//      the URDF's effort limits. The object moving more than `push_distance` meanwhile → pushed;
+//      no hand-object contact at the end → no_contact;
 //   3. the palm (a free body welded to a mocap target) lifts `lift_height` in `lift_time`;
 //   4. a shake: ±`shake_amplitude` along world x, then y, then z, one sine period each;
 //   5. held = the object is off the table and within `success_distance` and `success_angle` of
@@ -57,6 +59,8 @@ struct PhysicsOptions {
   double settle_time = 0.3;         // s, object alone on the table
   double penetration_limit = 0.01;  // m, deeper placement overlaps are collisions
   double closing_speed = 2.0;       // rad/s for a closing joint of speed 1 (hand YAML speeds)
+  double squeeze = 0.2;             // rad past the angle of first contact a touching link's joints aim
+                                    // at (< 0: no freezing, every target runs to its limit)
   double max_closing_time = 2.0;    // s, closing ends here if the fingers have not stalled
   double stall_velocity = 0.05;     // rad/s, every finger joint slower than this ...
   double stall_time = 0.1;          // s, ... for this long = stalled
