@@ -51,6 +51,13 @@ find_package(embree 3 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common sample_consensus segmentation filters search kdtree)
+# HACD (convex decomposition, Debian's libbullet-extras-dev) has no CMake config: one imported
+# target from its header and library.
+find_path(HACD_INCLUDE_DIR HACD/hacdHACD.h PATH_SUFFIXES bullet REQUIRED)
+find_library(HACD_LIBRARY NAMES HACD REQUIRED)
+add_library(voxgrasp_hacd INTERFACE)
+target_include_directories(voxgrasp_hacd SYSTEM INTERFACE ${HACD_INCLUDE_DIR})
+target_link_libraries(voxgrasp_hacd INTERFACE ${HACD_LIBRARY})
 
 # HDF5 as one imported target.
 add_library(voxgrasp_hdf5 INTERFACE)

@@ -1,4 +1,5 @@
-// Meshes: OBJ export, mass properties, welding and the watertightness report.
+// Meshes: OBJ export, mass properties (volume, centre of mass, inertia), welding and the
+// watertightness report.
 #include "data/geometry/mesh.h"
 
 #include <cmath>
@@ -90,6 +91,36 @@ Eigen::Vector3d mesh_center_of_mass(const TriangleMesh& mesh) {
   if (std::abs(vol6) > 1e-9 * 6.0 * scale3 && std::abs(vol6) > 0) return ref + moment / vol6;
   if (area > 0) return ref + area_moment / area;
   return ref;
+}
+
+Eigen::Matrix3d mesh_inertia(const TriangleMesh& mesh) {
+  VG_CHECK(!mesh.triangles.empty(), "mesh_inertia: mesh '" << mesh.name << "' has no triangles");
+  // Second moments about a reference point near the mesh (less cancellation far from the origin).
+  // Tetrahedron (ref, a, b, c) with d = det[a b c]: volume d/6 and
+  // ∫ x xᵀ dV = d/120 (a aᵀ + b bᵀ + c cᵀ + s sᵀ), s = a + b + c.
+  const Eigen::Vector3d ref = mesh.bounds().center();
+  double vol6 = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[t[0]] - ref, b = mesh.vertices[t[1]] - ref, c = mesh.vertices[t[2]] - ref;
+    const double d = a.dot(b.cross(c));
+    const Eigen::Vector3d s = a + b + c;
+    vol6 += d;
+    moment += d * s / 4.0;
+    second += d * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  const Eigen::Vector3d ext = mesh.bounds().sizes();
+  VG_CHECK(std::abs(vol6) > 1e-9 * 6.0 * std::max(ext.prod(), 1e-300),
+           "mesh_inertia: mesh '" << mesh.name << "' encloses no volume (" << vol6 / 6.0 << " m^3, extent " << ext.x()
+                                  << " x " << ext.y() << " x " << ext.z() << " m)");
+  const double volume = vol6 / 6.0;
+  const Eigen::Vector3d com = moment / vol6;  // relative to ref; the sign cancels
+  // Covariance about the centre of mass, positive whatever the winding.
+  Eigen::Matrix3d cov = second / 120.0 - volume * com * com.transpose();
+  if (volume < 0) cov = -cov;
+  Eigen::Matrix3d inertia = cov.trace() * Eigen::Matrix3d::Identity() - cov;
+  return 0.5 * (inertia + inertia.transpose());
 }
 
 int remove_degenerate_triangles(TriangleMesh& mesh, double min_area) {

@@ -1,4 +1,4 @@
-// Triangle meshes: OBJ export, volume, centre of mass and a watertightness report (files are
+// Triangle meshes: OBJ export, volume, centre of mass, inertia and a watertightness report (files are
 // read by data/render/mesh_file.h). A mesh lives in its own frame, in metres.
 #pragma once
 
@@ -43,6 +43,11 @@ double mesh_volume(const TriangleMesh& mesh);
 // Centre of mass of the enclosed solid at uniform density (metres, mesh frame). Falls back to
 // the area-weighted surface centroid when the volume is ~0 (open or flat meshes).
 Eigen::Vector3d mesh_center_of_mass(const TriangleMesh& mesh);
+// Inertia tensor of the enclosed solid at unit density about its centre of mass, mesh frame:
+// kg·m² per kg/m³ (m^5); multiply by the density for kg·m². Signed tetrahedra (divergence
+// theorem) taken in the absolute sense, so an inward-wound closed mesh gives the same positive
+// definite tensor. Throws naming the mesh when it encloses no volume (open or flat).
+Eigen::Matrix3d mesh_inertia(const TriangleMesh& mesh);
 MeshReport inspect_mesh(const TriangleMesh& mesh);
 
 // Merges vertices closer than `tolerance` (metres) and drops triangles that become degenerate.

@@ -83,6 +83,41 @@ TEST(Primitives, ExactVolumesAndCentres) {
   EXPECT_EQ(primitive_kind_from_string("cylinder"), PrimitiveKind::kCylinder);
 }
 
+TEST(Mesh, InertiaOfBoxAndSphereMatchesAnalyticValues) {
+  // Box a x b x c at unit density: I_xx = V (b² + c²) / 12, diagonal in its own frame.
+  const Eigen::Vector3d size(0.1, 0.2, 0.05);
+  const TriangleMesh box = make_box(size, 3);
+  const double v = size.prod();
+  const Eigen::Matrix3d box_exact = Eigen::Vector3d(v * (size.y() * size.y() + size.z() * size.z()) / 12,
+                                                    v * (size.x() * size.x() + size.z() * size.z()) / 12,
+                                                    v * (size.x() * size.x() + size.y() * size.y()) / 12)
+                                        .asDiagonal();
+  EXPECT_LT((mesh_inertia(box) - box_exact).norm(), 1e-12 * box_exact.norm()) << mesh_inertia(box);
+  // About the centre of mass: moved and turned, the tensor turns with the box and ignores the shift.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.4, -0.3, 0.2);
+  const Eigen::Matrix3d turned = T.linear() * box_exact * T.linear().transpose();
+  EXPECT_LT((mesh_inertia(transform_mesh(box, T)) - turned).norm(), 1e-9 * box_exact.norm());
+  // Inward winding gives the same positive tensor.
+  TriangleMesh inward = box;
+  for (auto& t : inward.triangles) std::swap(t[1], t[2]);
+  EXPECT_LT(mesh_volume(inward), 0);
+  EXPECT_LT((mesh_inertia(inward) - box_exact).norm(), 1e-12 * box_exact.norm());
+  // Sphere: I = 2/5 m r² on every axis, m = 4/3 π r³ (tessellation loses well under 1 %).
+  const double r = 0.05;
+  const Eigen::Matrix3d sphere = mesh_inertia(make_sphere(r, 128, 64));
+  const double i_exact = 0.4 * (4.0 / 3.0 * M_PI * r * r * r) * r * r;
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(sphere(d, d), i_exact, 0.01 * i_exact) << d;
+  EXPECT_LT((sphere - Eigen::Matrix3d(sphere.diagonal().asDiagonal())).norm(), 1e-3 * i_exact);
+  // A flat square encloses nothing.
+  TriangleMesh flat;
+  flat.name = "flat_square";
+  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  flat.triangles = {{0, 1, 2}, {0, 2, 3}};
+  expect_error([&] { mesh_inertia(flat); }, {"mesh_inertia", "flat_square", "no volume"});
+}
+
 TEST(Primitives, SetIsDeterministicAndLoadsBack) {
   const fs::path dir = temp_dir("prims");
   auto a = write_primitive_set((dir / "a").string(), 6, 42);
