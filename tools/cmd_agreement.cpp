@@ -72,6 +72,7 @@ void run_agreement_cmd(const AgreementArgs& args) {
   sim_cfg.check_all_used();
   Config physics_cfg = Config::load(physics_yaml);
   o.physics = read_physics_options(physics_cfg, "");
+  o.decomposition = read_decomposition_options(physics_cfg);
   physics_cfg.check_all_used();
   auto hand = HandModel::load(o.hand_yaml);
   o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
@@ -98,6 +99,7 @@ void run_agreement_cmd(const AgreementArgs& args) {
   }
   VG_CHECK(!o.mesh_paths.empty(), "agreement: no objects (objects.primitives is 0 and no objects.meshes folder)");
   o.pictures_dir = (fs::path(out) / "disagreements").string();
+  o.physics_cache = (fs::path(out) / "physics_cache").string();
   {
     std::ofstream f(fs::path(out) / "config.yaml");
     f << cfg.dump_effective() << "\n";

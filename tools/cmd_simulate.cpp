@@ -99,9 +99,11 @@ void run_simulate(const SimulateArgs& args) {
   const PerceptionOptions perception_options = read_perception_options(cfg, "perception");
   if (finish_config(args.config, cfg)) return;
   PhysicsOptions physics_options;
+  DecompositionOptions decomposition;
   if (uses_mujoco(judge)) {
     Config physics_cfg = Config::load(args.physics_config);
     physics_options = read_physics_options(physics_cfg, "");
+    decomposition = read_decomposition_options(physics_cfg);
     physics_cfg.check_all_used();
   }
 
@@ -151,7 +153,8 @@ void run_simulate(const SimulateArgs& args) {
   std::printf("object: %s, %d triangles\n", mesh.name.c_str(), mesh.num_triangles());
   if (uses_mujoco(judge)) {
     PhysicsJudge physics(hand, physics_options);
-    const PhysicsObject body = make_physics_object(mesh);
+    const PhysicsObject body = make_physics_object(mesh, decomposition);
+    if (!body.warning.empty()) std::printf("warning: %s\n", body.warning.c_str());
     if (!args.write_mjcf.empty()) {
       std::ofstream f(args.write_mjcf);
       f << physics.mjcf(body);

@@ -77,4 +77,17 @@ PhysicsOptions read_physics_options(Config& config, const std::string& prefix, c
   return o;
 }
 
+DecompositionOptions read_decomposition_options(Config& config, const std::string& prefix) {
+  auto key = [&](const char* k) { return prefix + "." + k; };
+  DecompositionOptions o;
+  o.convex_ratio = config.get<double>(key("convex_ratio"), o.convex_ratio);
+  o.max_parts = config.get<int>(key("max_parts"), o.max_parts);
+  o.concavity = config.get<double>(key("concavity"), o.concavity);
+  o.max_vertices_per_part = config.get<int>(key("max_vertices_per_part"), o.max_vertices_per_part);
+  o.max_triangles = config.get<int>(key("max_triangles"), o.max_triangles);
+  std::string why;
+  VG_CHECK(o.IsValid(&why), config.source() << ": " << prefix << ": " << why);
+  return o;
+}
+
 }  // namespace voxgrasp::tools

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/convex_decomposition.h"
 #include "data/sim/physics_judge.h"
 #include "tools/config.h"
 
@@ -19,5 +20,8 @@ SimulatorOptions read_simulator_options(Config& config, const std::string& prefi
 // protocol.*), optionally under a prefix.
 PhysicsOptions read_physics_options(Config& config, const std::string& prefix = "",
                                     const PhysicsOptions& defaults = {});
+// The physics YAML's object.decomposition section (convex_ratio, max_parts, concavity,
+// max_vertices_per_part, max_triangles).
+DecompositionOptions read_decomposition_options(Config& config, const std::string& prefix = "object.decomposition");
 
 }  // namespace voxgrasp::tools

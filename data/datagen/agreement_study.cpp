@@ -49,6 +49,7 @@ bool AgreementStudyOptions::IsValid(std::string* why) const {
   else if (!planner.IsValid(&sub)) os << sub;
   else if (!simulator.IsValid(&sub)) os << sub;
   else if (!physics.IsValid(&sub)) os << sub;
+  else if (!decomposition.IsValid(&sub)) os << "decomposition: " << sub;
   if (why) *why = os.str();
   return os.str().empty();
 }
@@ -266,7 +267,12 @@ AgreementStudy run_agreement_study(const AgreementStudyOptions& o) {
   for (int i = 0; i < num_objects; ++i)
     load_errors.run(
         static_cast<size_t>(i),
-        [&] { physics[static_cast<size_t>(i)] = judge.prepare(make_physics_object(objects[static_cast<size_t>(i)].mesh)); },
+        [&] {
+          const PhysicsObject body =
+              make_physics_object(objects[static_cast<size_t>(i)].mesh, o.decomposition, o.physics_cache);
+          if (!body.warning.empty()) std::fprintf(stderr, "agreement: warning: %s\n", body.warning.c_str());
+          physics[static_cast<size_t>(i)] = judge.prepare(body);
+        },
         [&] { return "object " + o.mesh_paths[static_cast<size_t>(i)] + ": "; });
   load_errors.throw_first("agreement: ");
 

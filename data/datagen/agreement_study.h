@@ -25,6 +25,7 @@
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/convex_decomposition.h"
 #include "data/sim/judge_agreement.h"
 #include "data/sim/physics_judge.h"
 
@@ -46,6 +47,8 @@ struct AgreementStudyOptions {
   HeuristicPlannerOptions planner;
   SimulatorOptions simulator;
   PhysicsOptions physics;
+  DecompositionOptions decomposition;  // the objects' collision geometry for MuJoCo
+  std::string physics_cache;           // folder caching the decompositions ("" = none)
   std::string pictures_dir;    // disagreement pictures go here ("" = none)
   int pictures_per_cause = 2;  // per (quasi-static outcome, MuJoCo outcome) pair where they disagree
   int threads = 0;             // 0: OpenMP's default
