@@ -7,14 +7,16 @@
 # Every object x pose is a scene made exactly as `datagen grasps` makes its views (stable resting
 # pose, noisy depth render, perception, partial 32^3 grid in the perceived object frame); every
 # scene x grasp type x planner is one trial: plan, then simulate the plan on the TRUE mesh at its
-# true pose. Writes OUT/benchmark.csv (one row per trial), OUT/benchmark.json, OUT/config.yaml and
-# OUT/montage_<planner>_<type>.png (montage: below).
+# true pose (with judge: mujoco|both, in MuJoCo too). Writes OUT/benchmark.csv (one row per
+# trial), OUT/benchmark.json, OUT/config.yaml and OUT/montage_<planner>_<type>.png (montage: below).
 
 seed: 7                        # scenes, planner starts, heuristic samples
 models: runs/quickstart/models # classifier.h5, gmm.h5, mdn.h5 as `voxgrasp plan --models` reads them
 out: runs/benchmark
 hand: configs/hands/allegro.yaml
 simulator_config: configs/sim/simulator.yaml   # the simulator that labelled the training grasps
+judge: quasi_static            # quasi_static | mujoco | both: mujoco/both also judge every plan in MuJoCo
+physics_config: configs/sim/physics.yaml       # the MuJoCo judge's settings (read for judge mujoco or both)
 poses_per_object: 2
 types: [side, overhead]
 planners: [heuristic, uniform, gmm, mdn]       # any subset, in the table's column order

@@ -15,6 +15,8 @@
 #include "core/random.h"
 #include "data/datagen/scene_objects.h"
 #include "data/datagen/view_pipeline.h"
+#include "data/sim/physics_judge.h"
+#include "data/sim/physics_object.h"
 #include "plan/objective.h"
 #include "plan/plan_from_depth.h"
 #include "plan/plan_picture.h"
@@ -94,10 +96,16 @@ struct TrialKey {
 constexpr std::uint64_t kHeuristicStream = 0x6865757269737469ULL;  // "heuristi"
 constexpr std::uint64_t kPlannerStream = 0x706c616e6e657273ULL;    // "planners"
 
+// The MuJoCo judge and its scene of the trial's object; both null when MuJoCo does not run.
+struct TrialPhysics {
+  const PhysicsJudge* judge = nullptr;
+  const PhysicsScene* scene = nullptr;
+};
+
 BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const HandModel& hand,
                          const HeuristicPlanner& heuristic, const GraspSimulator& sim, const SceneObject& obj,
-                         const SceneData& sd, const BenchmarkScene& info, ThreadModels& models, int plan_threads,
-                         HandWorkspace* ws) {
+                         const TrialPhysics& physics, const SceneData& sd, const BenchmarkScene& info,
+                         ThreadModels& models, int plan_threads, HandWorkspace* ws) {
   BenchmarkTrial t;
   t.object = info.object;
   t.scene = info.index;
@@ -157,11 +165,18 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     theta0 = s.initial_theta;
   }
   t.theta = theta;
-  const SimulationResult r =
-      sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object, grasp_from_vector(hand, theta, t.type));
+  const GraspConfig grasp = grasp_from_vector(hand, theta, t.type);
+  const SimulationResult r = sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object, grasp);
   t.simulated = true;
   t.outcome = r.outcome;
   t.reason = r.detail;
+  if (physics.judge) {  // the same true pose, the same palm in the world as the simulator's
+    const PhysicsResult p = physics.judge->judge(*physics.scene, sd.world_from_mesh,
+                                                 sd.world_from_object * grasp.object_from_palm, grasp.joints);
+    t.physics_judged = true;
+    t.physics_outcome = p.outcome;
+    t.physics_reason = p.detail;
+  }
   t.initial_outcome = theta0.size() == 0 ? r.outcome
                                          : sim.simulate(obj.sim, sd.world_from_mesh, sd.world_from_object,
                                                         grasp_from_vector(hand, theta0, t.type))
@@ -169,7 +184,8 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
   return t;
 }
 
-// Every simulated plan of o.montage_planner and o.montage_type, in trial order, as one PNG.
+// Every simulated plan of o.montage_planner and o.montage_type, in trial order, as one PNG: labelled
+// with the quasi-static verdict, or with both judges' when MuJoCo ran (framed by MuJoCo's then).
 void write_montage(const BenchmarkOptions& o, const HandModel& hand, const BenchmarkResult& res,
                    const std::vector<SceneData>& scene_data) {
   std::vector<PlanTile> tiles;
@@ -180,14 +196,21 @@ void write_montage(const BenchmarkOptions& o, const HandModel& hand, const Bench
     const GraspConfig g = grasp_from_vector(hand, t.theta, t.type);
     tile.camera_from_palm = sd.camera_from_object * g.object_from_palm;
     tile.joints = g.joints;
-    tile.held = t.held();
-    tile.label = res.objects[static_cast<size_t>(t.object)] + " pose " + std::to_string(t.pose) + ": " +
-                 (t.held() ? std::string("held") : std::string(grasp_outcome_name(t.outcome)));
+    tile.label = res.objects[static_cast<size_t>(t.object)] + " pose " + std::to_string(t.pose) + ": ";
+    if (t.physics_judged) {  // "mug pose 0: qs held / mujoco dropped"
+      tile.held = t.held_by(JudgeChoice::kMujoco);
+      tile.label +=
+          std::string("qs ") + grasp_outcome_name(t.outcome) + " / mujoco " + physics_outcome_name(t.physics_outcome);
+    } else {
+      tile.held = t.held();
+      tile.label += t.held() ? std::string("held") : std::string(grasp_outcome_name(t.outcome));
+    }
     tiles.push_back(std::move(tile));
   }
-  const std::string title = std::string(benchmark_planner_name(o.montage_planner)) + " planner, " +
-                            grasp_type_name(o.montage_type) + " grasps: " + std::to_string(tiles.size()) +
-                            " plans on held-out objects, each simulated on the true mesh";
+  std::string title = std::string(benchmark_planner_name(o.montage_planner)) + " planner, " +
+                      grasp_type_name(o.montage_type) + " grasps: " + std::to_string(tiles.size()) +
+                      " plans on held-out objects, each simulated on the true mesh";
+  if (uses_mujoco(o.judge)) title += " (frame: the MuJoCo verdict)";
   write_plan_montage_png(o.montage_path, hand, tiles, title);
 }
 
@@ -199,6 +222,8 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
   auto hand = HandModel::load(o.hand_yaml);
   HeuristicPlanner heuristic(hand, o.heuristic);
   GraspSimulator sim(hand, o.simulator);
+  std::optional<PhysicsJudge> physics;
+  if (uses_mujoco(o.judge)) physics.emplace(hand, o.physics);
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
   const int copies = o.parallel == BenchmarkParallel::kTrials ? threads : 1;
 
@@ -218,10 +243,27 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
   res.types = o.types;
   res.threads = threads;
   res.parallel = o.parallel;
+  res.judge = o.judge;
   const int num_objects = static_cast<int>(o.mesh_paths.size());
   const std::vector<SceneObject> objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene,
                                                               /*with_sim=*/true, 0, threads, "benchmark");
   for (const std::string& path : o.mesh_paths) res.objects.push_back(fs::path(path).stem().string());
+  // One compiled MuJoCo scene per object (parallel; MuJoCo's compile itself is serialised).
+  std::vector<std::shared_ptr<const PhysicsScene>> physics_scenes;
+  if (physics) {
+    physics_scenes.resize(static_cast<size_t>(num_objects));
+    ParallelErrors physics_errors(static_cast<size_t>(num_objects));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int i = 0; i < num_objects; ++i)
+      physics_errors.run(
+          static_cast<size_t>(i),
+          [&] {
+            physics_scenes[static_cast<size_t>(i)] =
+                physics->prepare(make_physics_object(objects[static_cast<size_t>(i)].mesh));
+          },
+          [&] { return "physics judge, object " + res.objects[static_cast<size_t>(i)] + ": "; });
+    physics_errors.throw_first("benchmark: ");
+  }
 
   // Scenes (parallel; each thread encodes with its own classifier copy in kTrials mode).
   const int num_scenes = num_objects * o.poses_per_object;
@@ -265,8 +307,13 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
       const TrialKey& key = keys[static_cast<size_t>(k)];
       const BenchmarkScene& info = res.scenes[static_cast<size_t>(key.scene)];
       const auto trial = [&] {
+        TrialPhysics tp;
+        if (physics) {
+          tp.judge = &*physics;
+          tp.scene = physics_scenes[static_cast<size_t>(info.object)].get();
+        }
         res.trials[static_cast<size_t>(k)] =
-            run_trial(o, key, *hand, heuristic, sim, objects[static_cast<size_t>(info.object)],
+            run_trial(o, key, *hand, heuristic, sim, objects[static_cast<size_t>(info.object)], tp,
                       scene_data[static_cast<size_t>(key.scene)], info, tm, plan_threads, &ws);
       };
       const auto context = [&] {  // "mdn planner, side grasp, object mug pose 0: "

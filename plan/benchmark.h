@@ -9,7 +9,8 @@
 // SceneSampler (stable resting pose) → noisy depth render → perception → partial 32³ grid in the
 // perceived object frame, so the planners see what training saw. Every plan is simulated on the
 // TRUE mesh at its true pose (GraspSimulator, palm in world = perceived world_from_object · plan),
-// exactly as datagen labels grasps.
+// exactly as datagen labels grasps; with options.judge mujoco or both also by the MuJoCo physics
+// judge (data/sim/physics_judge.h; one PhysicsScene per object) at the same poses.
 //
 // Randomness: scene g = object · poses_per_object + pose uses Rng::stream(seed, g) (scene, noise);
 // the trials of one scene and grasp type share one planner seed and one heuristic stream (common

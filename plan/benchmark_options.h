@@ -14,6 +14,8 @@
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/judge_choice.h"
+#include "data/sim/physics_judge.h"
 #include "plan/planner.h"
 #include "plan/priors.h"
 
@@ -47,12 +49,18 @@ struct BenchmarkOptions {
   HeuristicPlannerOptions heuristic;  // usually load_heuristic_planner_options(hand_yaml)
   UniformPriorOptions uniform;
   SimulatorOptions simulator;
+  // Which judge grades the plans: the quasi-static simulator always runs (cheap); kMujoco and
+  // kBoth also judge every simulated plan θ with the MuJoCo physics judge (data/sim/physics_judge.h,
+  // ~10-100 ms a plan; the start θ0 is not), at the same true pose and palm pose.
+  JudgeChoice judge = JudgeChoice::kQuasiStatic;
+  PhysicsOptions physics;  // used unless judge is kQuasiStatic
   PlannerOptions planner;  // its type, seed and threads are set per trial
   BenchmarkParallel parallel = BenchmarkParallel::kTrials;
   int threads = 0;               // 0: OpenMP's default
   std::FILE* progress = stderr;  // nullptr: no progress bar
   // A montage PNG of every plan of one planner and grasp type over its scene's depth image, each
-  // framed by the simulator's verdict (plan/plan_picture.h); "" = none. The planner and the type
+  // framed by the simulator's verdict, or by the MuJoCo judge's when it ran, and labelled with
+  // both (plan/plan_picture.h); "" = none. The planner and the type
   // must be among those run.
   std::string montage_path;
   BenchmarkPlanner montage_planner = BenchmarkPlanner::kMdn;

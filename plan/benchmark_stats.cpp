@@ -10,13 +10,29 @@
 
 namespace voxgrasp {
 
-void BenchmarkCell::add(const BenchmarkTrial& t) {
+static_assert(static_cast<int>(PhysicsOutcome::kNoContact) == 4, "BenchmarkCell::physics_outcomes has 5 slots");
+
+bool BenchmarkTrial::held_by(JudgeChoice which) const {
+  switch (which) {
+    case JudgeChoice::kQuasiStatic: return held();
+    case JudgeChoice::kMujoco: return physics_judged && physics_outcome == PhysicsOutcome::kHeld;
+    case JudgeChoice::kBoth: break;
+  }
+  VG_FAIL("benchmark: held_by needs one judge (quasi_static or mujoco), got '" << judge_choice_name(which) << "'");
+}
+
+void BenchmarkCell::add(const BenchmarkTrial& t, JudgeChoice which) {
+  const bool h = t.held_by(which);
   ++trials;
-  if (t.held()) ++held;
+  if (h) ++held;
   predicted_sum += t.predicted;
   ++status[static_cast<int>(t.status)];
   if (t.simulated) ++outcomes[static_cast<int>(t.outcome)];
-  if (t.status == PlanStatus::kSuccess && t.held()) ++held_when_plan_free;
+  if (t.physics_judged) {
+    ++physics_judged;
+    ++physics_outcomes[static_cast<int>(t.physics_outcome)];
+  }
+  if (t.status == PlanStatus::kSuccess && h) ++held_when_plan_free;
   if (t.simulated && t.initial_outcome == GraspOutcome::kHeld) ++held_at_start;
   starts += t.starts_run;
   raised_starts += t.raised_starts;
@@ -40,30 +56,61 @@ int BenchmarkResult::skipped_scenes() const {
   return n;
 }
 
-BenchmarkCell BenchmarkResult::cell(int object, BenchmarkPlanner planner, GraspType type) const {
+JudgeAgreement judge_agreement(const std::vector<std::pair<bool, bool>>& pairs) {
+  JudgeAgreement a;
+  for (const auto& [qs, mj] : pairs) {
+    if (qs && mj) ++a.both_held;
+    else if (qs) ++a.quasi_static_only;
+    else if (mj) ++a.mujoco_only;
+    else ++a.neither;
+  }
+  a.pairs = static_cast<int>(pairs.size());
+  if (a.pairs == 0) return a;
+  const double n = a.pairs;
+  const double observed = (a.both_held + a.neither) / n;
+  const double qs_yes = (a.both_held + a.quasi_static_only) / n, mj_yes = (a.both_held + a.mujoco_only) / n;
+  const double chance = qs_yes * mj_yes + (1.0 - qs_yes) * (1.0 - mj_yes);
+  a.agreement = observed;
+  // p_e = 1 only when both judges give one and the same verdict to every grasp: κ is 0/0.
+  if (chance < 1.0 - 1e-12) {
+    a.kappa_defined = true;
+    a.kappa = (observed - chance) / (1.0 - chance);
+  }
+  return a;
+}
+
+BenchmarkCell BenchmarkResult::cell(int object, BenchmarkPlanner planner, GraspType type, JudgeChoice which) const {
   BenchmarkCell c;
   const bool all = object >= static_cast<int>(objects.size());
   for (const auto& t : trials)
-    if ((all || t.object == object) && t.planner == planner && t.type == type) c.add(t);
+    if ((all || t.object == object) && t.planner == planner && t.type == type) c.add(t, which);
   return c;
 }
 
-BenchmarkCell BenchmarkResult::planner_cell(BenchmarkPlanner planner) const {
+BenchmarkCell BenchmarkResult::planner_cell(BenchmarkPlanner planner, JudgeChoice which) const {
   BenchmarkCell c;
   for (const auto& t : trials)
-    if (t.planner == planner) c.add(t);
+    if (t.planner == planner) c.add(t, which);
   return c;
+}
+
+JudgeAgreement BenchmarkResult::agreement(std::optional<GraspType> type) const {
+  std::vector<std::pair<bool, bool>> pairs;
+  for (const auto& t : trials)
+    if (t.simulated && t.physics_judged && (!type || t.type == *type))
+      pairs.emplace_back(t.held_by(JudgeChoice::kQuasiStatic), t.held_by(JudgeChoice::kMujoco));
+  return judge_agreement(pairs);
 }
 
 BenchmarkRatio BenchmarkResult::success_ratio(BenchmarkPlanner planner, BenchmarkPlanner baseline, GraspType type,
-                                              int resamples, std::uint64_t seed) const {
+                                              JudgeChoice which, int resamples, std::uint64_t seed) const {
   VG_CHECK(resamples >= 0, "benchmark: resamples is " << resamples << ", expected >= 0");
   // Per scene: held by planner, held by baseline (-1: no trial).
   std::vector<std::array<int, 2>> per_scene(scenes.size(), {-1, -1});
   for (const auto& t : trials) {
     if (t.type != type || t.scene < 0 || t.scene >= static_cast<int>(scenes.size())) continue;
-    if (t.planner == planner) per_scene[static_cast<size_t>(t.scene)][0] = t.held() ? 1 : 0;
-    if (t.planner == baseline) per_scene[static_cast<size_t>(t.scene)][1] = t.held() ? 1 : 0;
+    if (t.planner == planner) per_scene[static_cast<size_t>(t.scene)][0] = t.held_by(which) ? 1 : 0;
+    if (t.planner == baseline) per_scene[static_cast<size_t>(t.scene)][1] = t.held_by(which) ? 1 : 0;
   }
   std::vector<std::array<int, 2>> paired;
   for (const auto& s : per_scene)

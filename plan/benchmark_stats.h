@@ -1,15 +1,20 @@
 // The records of a benchmark run (one per trial and per scene) and their statistics: success
 // rates with 95% Wilson intervals, paired-bootstrap success ratios between planners, planning-time
-// quantiles. BenchmarkResult's report (tables, JSON, CSV) is in plan/benchmark_report.cpp.
+// quantiles, each by either judge (the quasi-static simulator or MuJoCo), and how often the two
+// judges agree. BenchmarkResult's report (tables, JSON, CSV) is in plan/benchmark_report.cpp.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "data/hand/grasp_config.h"
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/judge_choice.h"
+#include "data/sim/physics_judge.h"
 #include "plan/benchmark_options.h"
 #include "plan/planner.h"
 
@@ -42,7 +47,13 @@ struct BenchmarkTrial {
   int chosen_start = -1;                    // index into starts of the one the plan kept (-1: none)
   double seconds = 0.0;                     // planning time (plan_grasp, or the heuristic sample); excludes
                                             // perception and the encoder (once per scene, in BenchmarkScene)
-  bool held() const { return outcome == GraspOutcome::kHeld; }
+  // The MuJoCo judge's verdict on θ (judge mujoco or both; θ0 is not judged by it).
+  bool physics_judged = false;  // false when MuJoCo did not run or nothing was simulated
+  PhysicsOutcome physics_outcome = PhysicsOutcome::kNoContact;
+  std::string physics_reason;                                   // PhysicsResult::detail
+  bool held() const { return outcome == GraspOutcome::kHeld; }  // by the quasi-static simulator
+  // Held by one judge: kQuasiStatic = held(); kMujoco = judged and held in MuJoCo. kBoth throws.
+  bool held_by(JudgeChoice which) const;
 };
 
 struct BenchmarkScene {
@@ -53,23 +64,39 @@ struct BenchmarkScene {
   double perception_seconds = 0.0, encoder_seconds = 0.0;
 };
 
-// Counts of a set of trials (one table cell, or one planner).
+// Counts of a set of trials (one table cell, or one planner), `held` by one judge.
 struct BenchmarkCell {
   int trials = 0;
   int held = 0;
   double predicted_sum = 0.0;
-  int status[3] = {0, 0, 0};          // by PlanStatus: success, collision, failed
-  int outcomes[4] = {0, 0, 0, 0};     // by GraspOutcome: held, collision, no_contact, slipped
-  int held_when_plan_free = 0;        // held among status success
-  int held_at_start = 0;              // simulated trials whose chosen start θ0 was held
-  int starts = 0, raised_starts = 0;  // all starts of the trials, and those whose p rose
-  int outside_bounds = 0;             // starts whose optimised θ left the planning bounds
+  int status[3] = {0, 0, 0};                  // by PlanStatus: success, collision, failed
+  int outcomes[4] = {0, 0, 0, 0};             // by GraspOutcome: held, collision, no_contact, slipped
+  int physics_judged = 0;                     // trials the MuJoCo judge graded
+  int physics_outcomes[5] = {0, 0, 0, 0, 0};  // by PhysicsOutcome: held, dropped, pushed, collision, no_contact
+  int held_when_plan_free = 0;                // held (by the judge add() counted) among status success
+  int held_at_start = 0;                      // simulated trials whose chosen start θ0 was held (quasi-static)
+  int starts = 0, raised_starts = 0;          // all starts of the trials, and those whose p rose
+  int outside_bounds = 0;                     // starts whose optimised θ left the planning bounds
   double rate() const { return trials > 0 ? static_cast<double>(held) / trials : 0.0; }
   // 95% Wilson score interval of the success rate (both 0 without trials).
   void rate_interval(double* lo, double* hi) const;
   double mean_predicted() const { return trials > 0 ? predicted_sum / trials : 0.0; }
-  void add(const BenchmarkTrial& t);
+  // Counts t, `held` and `held_when_plan_free` by `which` (kQuasiStatic or kMujoco).
+  void add(const BenchmarkTrial& t, JudgeChoice which = JudgeChoice::kQuasiStatic);
 };
+
+// The two judges' verdicts on the same grasps: counts of the 2×2 table, the fraction where they
+// agree and Cohen's κ = (p_o − p_e) / (1 − p_e), p_e the agreement expected by chance from each
+// judge's own held rate.
+struct JudgeAgreement {
+  int pairs = 0;
+  int both_held = 0, quasi_static_only = 0, mujoco_only = 0, neither = 0;
+  double agreement = 0.0;      // (both_held + neither) / pairs; 0 without pairs
+  bool kappa_defined = false;  // false without pairs or when p_e = 1 (both judges always say the same one thing)
+  double kappa = 0.0;
+};
+// pairs: (held by the quasi-static simulator, held by MuJoCo), one per grasp judged by both.
+JudgeAgreement judge_agreement(const std::vector<std::pair<bool, bool>>& pairs);
 
 // How many times as often `planner` held as `baseline` on the same scenes of one grasp type,
 // with a 95% percentile interval from a paired bootstrap over scenes (each resample draws scenes
@@ -96,29 +123,42 @@ struct BenchmarkResult {
   double seconds = 0.0;                // wall time of the whole run
   int threads = 1;
   BenchmarkParallel parallel = BenchmarkParallel::kTrials;
+  JudgeChoice judge = JudgeChoice::kQuasiStatic;  // the run's options.judge
+  bool mujoco_ran() const { return uses_mujoco(judge); }
 
   int skipped_scenes() const;
-  // Cell of object o (o == objects.size(): all objects), planner, type.
-  BenchmarkCell cell(int object, BenchmarkPlanner planner, GraspType type) const;
+  // Cell of object o (o == objects.size(): all objects), planner, type; held by `which`
+  // (kQuasiStatic or kMujoco).
+  BenchmarkCell cell(int object, BenchmarkPlanner planner, GraspType type,
+                     JudgeChoice which = JudgeChoice::kQuasiStatic) const;
   // Every trial of one planner (both types).
-  BenchmarkCell planner_cell(BenchmarkPlanner planner) const;
+  BenchmarkCell planner_cell(BenchmarkPlanner planner, JudgeChoice which = JudgeChoice::kQuasiStatic) const;
   BenchmarkTiming timing(BenchmarkPlanner planner) const;
   // Median perception and encoder seconds over the perceived scenes (0 without any).
   void scene_medians(double* perception, double* encoder) const;
-  // Paired bootstrap (`resamples` draws, Rng(seed): deterministic) of held(planner) / held(baseline).
+  // Paired bootstrap (`resamples` draws, Rng(seed): deterministic) of held(planner) / held(baseline),
+  // held by `which`.
   BenchmarkRatio success_ratio(BenchmarkPlanner planner, BenchmarkPlanner baseline, GraspType type,
-                               int resamples = 2000, std::uint64_t seed = 1) const;
+                               JudgeChoice which = JudgeChoice::kQuasiStatic, int resamples = 2000,
+                               std::uint64_t seed = 1) const;
+  // The judges' agreement over the trials both judged, of one grasp type (nullopt: all types).
+  JudgeAgreement agreement(std::optional<GraspType> type = std::nullopt) const;
 
-  // The report, in plan/benchmark_report.cpp. The tables as text: per grasp type, rows objects +
-  // "all", columns planners, each cell "rate [mean predicted p]", then the all row's 95% intervals
-  // and, when the heuristic is among the planners, each planner's success ratio to it; then time
-  // and plan status / outcome counts per planner.
+  // The report, in plan/benchmark_report.cpp. The tables as text: per grasp type and per judge
+  // the run used (quasi-static, MuJoCo, one after the other), rows objects + "all", columns
+  // planners, each cell "rate [mean predicted p]", then the all row's 95% intervals and, when the
+  // heuristic is among the planners, each planner's success ratio to it; with MuJoCo, the judges'
+  // agreement per type and overall; then time and plan status / outcome counts per planner (and
+  // the MuJoCo outcome counts).
   std::string table_text() const;
-  // The same as one JSON object.
+  // The same as one JSON object: the quasi-static tables at the top level ("table",
+  // "ratio_to_heuristic", "planners"), "judge", and when MuJoCo ran "mujoco" (the same layout)
+  // and "agreement" (per type and "all").
   std::string to_json() const;
   // One row per trial: object, scene, pose, type, planner, predicted, initial_predicted, outcome,
   // held, reason, status, iterations, starts, colliding_starts, colliding_initial, seconds,
-  // initial_outcome, raised_starts, outside_bounds.
+  // initial_outcome, raised_starts, outside_bounds, physics_outcome ("not_judged" when MuJoCo did
+  // not judge the trial), physics_held (1/0, empty when not judged), physics_reason.
   void write_csv(const std::string& path) const;
   // One row per start of every planned trial (the heuristic has none): object, scene, pose, type,
   // planner, start, initial_predicted, predicted, raised, initial_log_prior, log_prior,

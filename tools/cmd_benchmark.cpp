@@ -12,6 +12,8 @@
 // running, the training meshes recorded in the models' run folders (DIR/<model>/config.yaml
 // `data:` → its folder's `primitives/`, where `datagen` writes generated objects) are compared
 // with the benchmark's: the same folder or a byte-identical mesh is an error.
+// Judges: the quasi-static simulator (simulator_config) always; with `judge: mujoco|both` also the
+// MuJoCo physics judge (physics_config, configs/sim/physics.yaml keys).
 // Writes OUT/benchmark.csv (one row per trial), OUT/starts.csv (one row per planner start: p and
 // log prior before and after L-BFGS-B, θ0 and θ), OUT/benchmark.json (the tables) and
 // OUT/config.yaml (the effective config); prints the tables (or, with --json, the JSON).
@@ -32,6 +34,7 @@
 #include "data/geometry/primitives.h"
 #include "data/hand/hand_model.h"
 #include "data/hand/heuristic_planner.h"
+#include "data/sim/judge_choice.h"
 #include "plan/benchmark.h"
 #include "tools/commands.h"
 #include "tools/config.h"
@@ -126,6 +129,10 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   const std::string out_cfg = cfg.get<std::string>("out", "runs/benchmark");
   o.hand_yaml = cfg.get<std::string>("hand", o.hand_yaml);
   const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
+  // The MuJoCo judge besides the quasi-static simulator (judge: mujoco | both), with its settings.
+  o.judge =
+      judge_choice_from_string(cfg.get<std::string>("judge", judge_choice_name(o.judge)), cfg.source() + ": judge");
+  const std::string physics_yaml = cfg.get<std::string>("physics_config", "configs/sim/physics.yaml");
   o.poses_per_object = cfg.get<int>("poses_per_object", o.poses_per_object);
   o.types.clear();
   const std::string types_what = cfg.source() + ": types lists";
@@ -172,6 +179,11 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   Config sim_cfg = Config::load(sim_yaml);
   o.simulator = read_simulator_options(sim_cfg, "");
   sim_cfg.check_all_used();
+  if (uses_mujoco(o.judge)) {
+    Config physics_cfg = Config::load(physics_yaml);
+    o.physics = read_physics_options(physics_cfg, "");
+    physics_cfg.check_all_used();
+  }
   auto hand = HandModel::load(o.hand_yaml);
   o.heuristic = load_heuristic_planner_options(o.hand_yaml, *hand);
 
@@ -202,9 +214,11 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   }
   o.validate();
   if (!args.json) {
-    std::printf("benchmark: %zu objects x %d pose(s) x %zu grasp type(s) x %zu planner(s), models %s -> %s\n",
-                o.mesh_paths.size(), o.poses_per_object, o.types.size(), o.planners.size(), o.models_dir.c_str(),
-                out.c_str());
+    const std::string judge =
+        o.judge == JudgeChoice::kQuasiStatic ? "" : ", judge " + std::string(judge_choice_name(o.judge));
+    std::printf("benchmark: %zu objects x %d pose(s) x %zu grasp type(s) x %zu planner(s)%s, models %s -> %s\n",
+                o.mesh_paths.size(), o.poses_per_object, o.types.size(), o.planners.size(), judge.c_str(),
+                o.models_dir.c_str(), out.c_str());
     std::fflush(stdout);
   }
   const BenchmarkResult r = run_benchmark(o);

@@ -2,7 +2,8 @@
 // types × the 4 planners with small random-weight models (and a GMM fitted to heuristic samples):
 // every trial is accounted for in the tables, rates and probabilities are in [0, 1], the CSV has
 // one row per trial, the result does not depend on the parallel level or thread count, and bad
-// input gives one clear error.
+// input gives one clear error. With judge = both every simulated plan also has MuJoCo's verdict,
+// counted per judge, with the judges' agreement (Cohen's κ checked by hand).
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -13,6 +14,8 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "data/geometry/primitives.h"
@@ -66,6 +69,18 @@ BenchmarkOptions toy_options(const fs::path& dir) {
   o.planner.max_replacements = 1;
   o.progress = nullptr;
   return o;
+}
+
+// The fields of one CSV line ("a,\"b,c\",d" → a | b,c | d).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
 }
 
 void expect_error(const std::function<void()>& f, const std::string& what) {
@@ -144,19 +159,25 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   EXPECT_EQ(total, static_cast<int>(r.trials.size()));
   EXPECT_EQ(outcome_total, simulated);
 
-  // CSV: a header and one row per trial, 19 fields each (no reason has a bare comma).
+  // CSV: a header and one row per trial, 22 fields each; the physics columns come last and say
+  // not_judged (MuJoCo did not run).
   const std::string csv = (dir / "benchmark.csv").string();
   r.write_csv(csv);
   std::ifstream f(csv);
   std::string line;
   ASSERT_TRUE(std::getline(f, line));
   EXPECT_EQ(line.rfind("object,scene,pose,type,planner,predicted,", 0), 0u) << line;
-  EXPECT_NE(line.find(",raised_starts,outside_bounds"), std::string::npos) << line;
+  EXPECT_NE(line.find(",raised_starts,outside_bounds,physics_outcome,physics_held,physics_reason"), std::string::npos)
+      << line;
   int rows = 0;
   while (std::getline(f, line)) {
     ++rows;
-    EXPECT_EQ(line.substr(line.rfind(',')), ",0") << "outside_bounds: " << line;
-    EXPECT_TRUE(line.find(",side,") != std::string::npos || line.find(",overhead,") != std::string::npos) << line;
+    const std::vector<std::string> v = csv_fields(line);
+    ASSERT_EQ(v.size(), 22u) << line;
+    EXPECT_EQ(v[18], "0") << "outside_bounds: " << line;
+    EXPECT_EQ(v[19], "not_judged") << line;
+    EXPECT_EQ(v[20], "") << line;
+    EXPECT_TRUE(v[3] == "side" || v[3] == "overhead") << line;
   }
   EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
 
@@ -230,6 +251,15 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
   const std::string text = r.table_text();
   for (const char* key : {"side grasps", "overhead grasps", "all", "median ms", "p95 ms", "heuristic", "mdn"})
     EXPECT_NE(text.find(key), std::string::npos) << key << " missing in\n" << text;
+  // The quasi-static judge alone: no MuJoCo anywhere, the JSON names the judge.
+  EXPECT_EQ(r.judge, JudgeChoice::kQuasiStatic);
+  EXPECT_EQ(text.find("MuJoCo"), std::string::npos) << text;
+  EXPECT_EQ(text.find("kappa"), std::string::npos) << text;
+  EXPECT_EQ(text.find("quasi-static judge"), std::string::npos) << text;
+  EXPECT_NE(json.find("\"judge\": \"quasi_static\""), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"mujoco\""), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"agreement\""), std::string::npos) << json;
+  for (const BenchmarkTrial& t : r.trials) EXPECT_FALSE(t.physics_judged);
   // No optimised start may leave its bounds; every start is counted.
   int outside = 0;
   for (const BenchmarkTrial& t : r.trials) outside += t.outside_bounds;
@@ -364,4 +394,215 @@ TEST(Benchmark, WilsonIntervalsAndPairedBootstrapRatios) {
   EXPECT_NE(text.find("95% (Wilson)"), std::string::npos) << text;
   EXPECT_NE(text.find("the heuristic never held"), std::string::npos) << text;
   EXPECT_NE(r.to_json().find("\"ratio_to_heuristic\": {\"side\": {\"mdn\": null}}"), std::string::npos) << r.to_json();
+}
+
+// judge = both: every simulated plan has the MuJoCo verdict too (and only those), the cells count
+// each judge's held, the agreement covers every simulated plan, and the text, JSON, CSV and
+// montage carry both.
+TEST(Benchmark, BothJudgesGradeEverySimulatedPlan) {
+  const fs::path dir = scratch("both");
+  BenchmarkOptions o = toy_options(dir);
+  o.planners = {BenchmarkPlanner::kHeuristic, BenchmarkPlanner::kMdn};
+  o.types = {GraspType::kSide};
+  o.threads = 2;
+  o.judge = JudgeChoice::kBoth;
+  o.montage_path = (dir / "montage.png").string();
+  const BenchmarkResult r = run_benchmark(o);
+  EXPECT_EQ(r.judge, JudgeChoice::kBoth);
+  ASSERT_EQ(r.trials.size(), 2u * (2u - static_cast<size_t>(r.skipped_scenes())));  // planners x scenes
+  int simulated = 0, qs_held = 0, mj_held = 0;
+  for (const BenchmarkTrial& t : r.trials) {
+    EXPECT_EQ(t.physics_judged, t.simulated) << t.reason;
+    if (t.physics_judged) EXPECT_FALSE(t.physics_reason.empty());
+    simulated += t.simulated ? 1 : 0;
+    qs_held += t.held_by(JudgeChoice::kQuasiStatic) ? 1 : 0;
+    mj_held += t.held_by(JudgeChoice::kMujoco) ? 1 : 0;
+    EXPECT_EQ(t.held_by(JudgeChoice::kQuasiStatic), t.held());
+  }
+  ASSERT_GT(simulated, 0);
+  expect_error([&] { r.trials.front().held_by(JudgeChoice::kBoth); }, "held_by needs one judge");
+
+  const int all = static_cast<int>(r.objects.size());
+  int qs_cells = 0, mj_cells = 0, judged = 0;
+  for (BenchmarkPlanner p : r.planners) {
+    const BenchmarkCell q = r.cell(all, p, GraspType::kSide),
+                        m = r.cell(all, p, GraspType::kSide, JudgeChoice::kMujoco);
+    EXPECT_EQ(q.trials, m.trials);
+    EXPECT_EQ(q.outcomes[0], q.held);
+    EXPECT_EQ(m.physics_outcomes[0], m.held);
+    int sum = 0;
+    for (int k = 0; k < 5; ++k) sum += m.physics_outcomes[k];
+    EXPECT_EQ(sum, m.physics_judged);
+    qs_cells += q.held;
+    mj_cells += m.held;
+    judged += m.physics_judged;
+    EXPECT_EQ(r.planner_cell(p, JudgeChoice::kMujoco).held, m.held);  // one type only
+  }
+  EXPECT_EQ(qs_cells, qs_held);
+  EXPECT_EQ(mj_cells, mj_held);
+  EXPECT_EQ(judged, simulated);
+  const JudgeAgreement a = r.agreement(), side = r.agreement(GraspType::kSide);
+  EXPECT_EQ(a.pairs, simulated);
+  EXPECT_EQ(side.pairs, simulated);
+  EXPECT_EQ(a.both_held + a.quasi_static_only, qs_held);
+  EXPECT_EQ(a.both_held + a.mujoco_only, mj_held);
+  EXPECT_EQ(r.agreement(GraspType::kOverhead).pairs, 0);
+
+  // Text: both judges' tables, the agreement lines and the MuJoCo outcome table.
+  const std::string text = r.table_text();
+  for (const char* key : {"side grasps, quasi-static judge: simulated success rate", "side grasps, MuJoCo judge: ",
+                          "side grasps: the judges agree on ", "all grasps: the judges agree on ", "Cohen's kappa",
+                          "MuJoCo outcome of the simulated plans", "dropped", "pushed"})
+    EXPECT_NE(text.find(key), std::string::npos) << key << " missing in\n" << text;
+  EXPECT_LT(text.find("quasi-static judge"), text.find("MuJoCo judge")) << text;
+  // The new lines fit 120 columns.
+  std::stringstream lines(text);
+  for (std::string l; std::getline(lines, l);)
+    if (l.find("judges agree") != std::string::npos || l.find("MuJoCo") != std::string::npos)
+      EXPECT_LE(l.size(), 120u) << l;
+  std::printf("%s", text.c_str());
+
+  // JSON: today's keys, the judge, the MuJoCo tables and the agreement.
+  const std::string json = r.to_json();
+  for (const char* key : {"\"judge\": \"both\"", "\"table\": {\"side\": {", "\"mujoco\": {\"table\": {\"side\": {",
+                          "\"dropped\": ", "\"agreement\": {\"side\": {\"pairs\": ", "\"all\": {\"pairs\": ",
+                          "\"kappa\": ", "\"ratio_to_heuristic\": {\"side\": {\"mdn\": "})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
+  EXPECT_NE(json.find("\"ratio_to_heuristic\"", json.find("\"mujoco\"")), std::string::npos) << json;
+
+  // CSV: the physics columns, filled for every simulated plan.
+  const std::string csv = (dir / "benchmark.csv").string();
+  r.write_csv(csv);
+  std::ifstream f(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(f, line));
+  const std::vector<std::string> header = csv_fields(line);
+  ASSERT_EQ(header.size(), 22u) << line;
+  EXPECT_EQ(header[18], "outside_bounds");
+  EXPECT_EQ(header[19], "physics_outcome");
+  EXPECT_EQ(header[20], "physics_held");
+  EXPECT_EQ(header[21], "physics_reason");
+  int rows = 0, csv_held = 0;
+  while (std::getline(f, line)) {
+    const std::vector<std::string> v = csv_fields(line);
+    ASSERT_EQ(v.size(), 22u) << line;
+    const BenchmarkTrial& t = r.trials[static_cast<size_t>(rows++)];
+    EXPECT_EQ(v[19], t.simulated ? physics_outcome_name(t.physics_outcome) : "not_judged") << line;
+    EXPECT_EQ(v[20], t.simulated ? (v[19] == "held" ? "1" : "0") : "") << line;
+    EXPECT_EQ(v[21].empty(), !t.simulated) << line;
+    csv_held += v[20] == "1" ? 1 : 0;
+  }
+  EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
+  EXPECT_EQ(csv_held, mj_held);
+
+  // The montage: MDN side plans, each framed by its MuJoCo verdict.
+  std::vector<const BenchmarkTrial*> shown;
+  for (const BenchmarkTrial& t : r.trials)
+    if (t.planner == BenchmarkPlanner::kMdn && t.simulated) shown.push_back(&t);
+  const cv::Mat montage = cv::imread(o.montage_path, cv::IMREAD_COLOR);
+  ASSERT_FALSE(montage.empty()) << o.montage_path;
+  for (size_t i = 0; i < shown.size(); ++i) {
+    const cv::Vec3b frame = montage.at<cv::Vec3b>(56 + 1, 6 + static_cast<int>(i) * 270 + 1);  // BGR, one row
+    const bool green = frame[1] > 150 && frame[2]<100, red = frame[2]> 180 && frame[1] < 100;
+    EXPECT_TRUE(shown[i]->held_by(JudgeChoice::kMujoco) ? green : red) << "tile " << i;
+  }
+
+  // Invalid physics options are refused before anything runs.
+  BenchmarkOptions bad = o;
+  bad.physics.timestep = 0.1;
+  expect_error([&] { bad.validate(); }, "benchmark: physics options: timestep");
+  bad.judge = JudgeChoice::kQuasiStatic;  // ... but only when MuJoCo runs
+  EXPECT_NO_THROW(bad.validate());
+  fs::remove_all(dir);
+}
+
+// Cohen's κ by hand: 50 pairs, both held 20, quasi-static only 5, MuJoCo only 10, neither 15:
+// p_o = 35/50 = 0.7; the held rates are 25/50 and 30/50, so p_e = 0.5·0.6 + 0.5·0.4 = 0.5 and
+// κ = (0.7 − 0.5) / (1 − 0.5) = 0.4.
+TEST(Benchmark, JudgeAgreementAndCohensKappa) {
+  std::vector<std::pair<bool, bool>> pairs;
+  for (int i = 0; i < 20; ++i) pairs.emplace_back(true, true);
+  for (int i = 0; i < 5; ++i) pairs.emplace_back(true, false);
+  for (int i = 0; i < 10; ++i) pairs.emplace_back(false, true);
+  for (int i = 0; i < 15; ++i) pairs.emplace_back(false, false);
+  JudgeAgreement a = judge_agreement(pairs);
+  EXPECT_EQ(a.pairs, 50);
+  EXPECT_EQ(a.both_held, 20);
+  EXPECT_EQ(a.quasi_static_only, 5);
+  EXPECT_EQ(a.mujoco_only, 10);
+  EXPECT_EQ(a.neither, 15);
+  EXPECT_DOUBLE_EQ(a.agreement, 0.7);
+  ASSERT_TRUE(a.kappa_defined);
+  EXPECT_NEAR(a.kappa, 0.4, 1e-12);
+  // Opposite verdicts on a balanced set: κ = −1; the same verdicts: κ = 1.
+  a = judge_agreement({{true, false}, {false, true}, {true, false}, {false, true}});
+  EXPECT_DOUBLE_EQ(a.agreement, 0.0);
+  EXPECT_NEAR(a.kappa, -1.0, 1e-12);
+  a = judge_agreement({{true, true}, {false, false}, {false, false}});
+  EXPECT_NEAR(a.kappa, 1.0, 1e-12);
+  // Both judges always "held": they agree, but κ is 0/0; no pairs: nothing.
+  a = judge_agreement({{true, true}, {true, true}});
+  EXPECT_DOUBLE_EQ(a.agreement, 1.0);
+  EXPECT_FALSE(a.kappa_defined);
+  a = judge_agreement({});
+  EXPECT_EQ(a.pairs, 0);
+  EXPECT_FALSE(a.kappa_defined);
+
+  // The same on a result built by hand: 10 scenes, heuristic and MDN side trials; quasi-static
+  // holds the MDN in scenes 0..5, MuJoCo in scenes 0..2 and 8; the heuristic held by both in 0..1.
+  BenchmarkResult r;
+  r.objects = {"a"};
+  r.planners = {BenchmarkPlanner::kHeuristic, BenchmarkPlanner::kMdn};
+  r.types = {GraspType::kSide};
+  r.judge = JudgeChoice::kBoth;
+  for (int g = 0; g < 10; ++g) {
+    BenchmarkScene s;
+    s.index = g;
+    s.perceived = true;
+    r.scenes.push_back(s);
+    for (BenchmarkPlanner p : r.planners) {
+      BenchmarkTrial t;
+      t.scene = g;
+      t.planner = p;
+      t.simulated = t.physics_judged = true;
+      const bool mdn = p == BenchmarkPlanner::kMdn;
+      t.outcome = (mdn ? g < 6 : g < 2) ? GraspOutcome::kHeld : GraspOutcome::kSlipped;
+      t.physics_outcome = (mdn ? g < 3 || g == 8 : g < 2) ? PhysicsOutcome::kHeld : PhysicsOutcome::kDropped;
+      r.trials.push_back(t);
+    }
+  }
+  EXPECT_EQ(r.cell(1, BenchmarkPlanner::kMdn, GraspType::kSide).held, 6);
+  EXPECT_EQ(r.cell(1, BenchmarkPlanner::kMdn, GraspType::kSide, JudgeChoice::kMujoco).held, 4);
+  EXPECT_EQ(r.cell(1, BenchmarkPlanner::kMdn, GraspType::kSide, JudgeChoice::kMujoco).physics_outcomes[1], 6);
+  EXPECT_DOUBLE_EQ(r.success_ratio(BenchmarkPlanner::kMdn, BenchmarkPlanner::kHeuristic, GraspType::kSide).ratio, 3.0);
+  EXPECT_DOUBLE_EQ(
+      r.success_ratio(BenchmarkPlanner::kMdn, BenchmarkPlanner::kHeuristic, GraspType::kSide, JudgeChoice::kMujoco)
+          .ratio,
+      2.0);
+  // MDN: both 3 (0..2), quasi-static only 3 (3..5), MuJoCo only 1 (8), neither 3; heuristic: both 2,
+  // neither 8. Over 20: both 5, qs only 3, mujoco only 1, neither 11: p_o = 0.8, held rates 8/20
+  // and 6/20, p_e = 0.4·0.3 + 0.6·0.7 = 0.54, κ = 0.26 / 0.46.
+  a = r.agreement();
+  EXPECT_EQ(a.both_held, 5);
+  EXPECT_EQ(a.quasi_static_only, 3);
+  EXPECT_EQ(a.mujoco_only, 1);
+  EXPECT_EQ(a.neither, 11);
+  EXPECT_DOUBLE_EQ(a.agreement, 0.8);
+  EXPECT_NEAR(a.kappa, 0.26 / 0.46, 1e-12);
+  const std::string text = r.table_text();
+  EXPECT_NE(text.find("all grasps: the judges agree on 16/20 plans (0.80), Cohen's kappa 0.57; both held 5, qs only 3, "
+                      "mujoco only 1, neither 11"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(r.to_json().find("\"all\": {\"pairs\": 20, \"both_held\": 5, \"quasi_static_only\": 3, \"mujoco_only\": 1, "
+                             "\"neither\": 11, \"agreement\": 0.8, \"kappa\": 0.56521739"),
+            std::string::npos)
+      << r.to_json();
+  // judge = mujoco: only MuJoCo's tables (the quasi-static simulator ran, so the agreement too).
+  r.judge = JudgeChoice::kMujoco;
+  const std::string mujoco_text = r.table_text();
+  EXPECT_EQ(mujoco_text.find("quasi-static judge"), std::string::npos) << mujoco_text;
+  EXPECT_EQ(mujoco_text.find("simulated success rate"), std::string::npos) << mujoco_text;
+  EXPECT_NE(mujoco_text.find("side grasps, MuJoCo judge: "), std::string::npos) << mujoco_text;
+  EXPECT_NE(mujoco_text.find("all grasps: the judges agree on 16/20"), std::string::npos) << mujoco_text;
 }

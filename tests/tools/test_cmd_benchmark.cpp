@@ -1,8 +1,9 @@
 // `voxgrasp benchmark` end to end with the real binary at toy size: the four models trained by
 // `voxgrasp train` on the toy data sets (tests/train/toy_data.h, as test_cmd_train), then
 // configs/benchmark_small.yaml (2 generated primitives × 1 pose × both types × 4 planners): the
-// CSV has one row per trial, the JSON table's rates are in [0, 1] and its counts add up; and bad
-// input (models missing, an empty mesh folder, an unknown planner, the training meshes) gives one
+// CSV has one row per trial, the JSON table's rates are in [0, 1] and its counts add up; with
+// `--set judge=both` every simulated plan has the MuJoCo verdict too; and bad input (models
+// missing, an empty mesh folder, an unknown planner or judge, the training meshes) gives one
 // clear error line and a non-zero exit.
 #include <gtest/gtest.h>
 
@@ -96,16 +97,18 @@ TEST_F(BenchmarkCli, WritesOneCsvRowPerTrialAndConsistentTables) {
   std::string line;
   ASSERT_TRUE(std::getline(f, line));
   const std::vector<std::string> header = split(line);
-  ASSERT_EQ(header.size(), 19u) << line;
+  ASSERT_EQ(header.size(), 22u) << line;
   EXPECT_EQ(header[4], "planner");
   EXPECT_EQ(header[5], "predicted");
   EXPECT_EQ(header[7], "outcome");
   EXPECT_EQ(header[10], "status");
+  EXPECT_EQ(header[19], "physics_outcome");
   int rows = 0, held = 0;
   std::map<std::string, int> per_planner;
   while (std::getline(f, line)) {
     const auto v = split(line);
-    ASSERT_EQ(v.size(), 19u) << line;
+    ASSERT_EQ(v.size(), 22u) << line;
+    EXPECT_EQ(v[19], "not_judged") << line;
     ++rows;
     ++per_planner[v[4]];
     const double p = std::stod(v[5]);
@@ -154,6 +157,55 @@ TEST_F(BenchmarkCli, WritesOneCsvRowPerTrialAndConsistentTables) {
   EXPECT_TRUE(contains(rj.output, "{\"objects\": [\"prim_000_box\", \"prim_001_cylinder\"]")) << rj.output;
 }
 
+TEST_F(BenchmarkCli, JudgeBothAddsTheMujocoVerdicts) {
+  const auto r = run_voxgrasp(bench("out_both", "--set judge=both --set montage.write=false"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* what : {"judge both", "side grasps, quasi-static judge: ", "side grasps, MuJoCo judge: ",
+                           "overhead grasps, MuJoCo judge: ", "all grasps: the judges agree on ", "Cohen's kappa",
+                           "MuJoCo outcome of the simulated plans"})
+    EXPECT_TRUE(contains(r.output, what)) << what << " missing in:\n" << r.output;
+  std::printf("%s", r.output.c_str());
+  std::ifstream f(path("out_both/benchmark.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(f, line));
+  const std::vector<std::string> header = split(line);
+  ASSERT_EQ(header.size(), 22u) << line;
+  EXPECT_EQ(header[19], "physics_outcome");
+  EXPECT_EQ(header[20], "physics_held");
+  EXPECT_EQ(header[21], "physics_reason");
+  int rows = 0, judged = 0;
+  while (std::getline(f, line)) {
+    const auto v = split(line);
+    ASSERT_EQ(v.size(), 22u) << line;
+    ++rows;
+    if (v[7] == "not_simulated") {
+      EXPECT_EQ(v[19], "not_judged") << line;
+      continue;
+    }
+    ++judged;
+    EXPECT_TRUE(v[19] == "held" || v[19] == "dropped" || v[19] == "pushed" || v[19] == "collision" ||
+                v[19] == "no_contact")
+        << line;
+    EXPECT_EQ(v[20], v[19] == "held" ? "1" : "0") << line;
+  }
+  EXPECT_EQ(rows, 16) << r.output;
+  EXPECT_GT(judged, 0);
+  std::ifstream jf(path("out_both/benchmark.json"));
+  std::stringstream js;
+  js << jf.rdbuf();
+  const std::string json = js.str();
+  const std::vector<std::string> keys = {"\"judge\": \"both\"", "\"mujoco\": {\"table\": {", "\"agreement\": {",
+                                         "\"all\": {\"pairs\": " + std::to_string(judged)};
+  for (const std::string& key : keys) EXPECT_TRUE(contains(json, key)) << key << " missing in " << json;
+  // The physics settings are read strictly too.
+  const auto bad =
+      run_voxgrasp(bench("out_both_bad", "--set judge=mujoco --set physics_config=" + std::string(VOXGRASP_SOURCE_DIR) +
+                                             "/configs/sim/simulator.yaml"));
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_TRUE(contains(bad.output, "voxgrasp: error: ")) << bad.output;
+  EXPECT_TRUE(contains(bad.output, "unknown key")) << bad.output;
+}
+
 TEST_F(BenchmarkCli, BadInputGivesOneClearError) {
   // Models missing from the folder.
   fs::create_directories(path("no_models"));
@@ -172,6 +224,11 @@ TEST_F(BenchmarkCli, BadInputGivesOneClearError) {
   r = run_voxgrasp(bench("e3", "--set planners=[heuristic,random]"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "voxgrasp: error: benchmark: unknown planner 'random'")) << r.output;
+  // An unknown judge.
+  r = run_voxgrasp(bench("e7", "--set judge=physics"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "judge 'physics' (expected quasi_static, mujoco or both)")) << r.output;
+  EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
   // Generated objects with the grasp data's seed would be the training objects.
   r = run_voxgrasp(bench("e6", "--set objects.seed=1"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
