@@ -51,6 +51,7 @@ bool BenchmarkOptions::IsValid(std::string* why) const {
   else if (!uniform.IsValid(&sub)) os << sub;
   else if (!simulator.IsValid(&sub)) os << sub;
   else if (uses_mujoco(judge) && !physics.IsValid(&sub)) os << sub;
+  else if (uses_mujoco(judge) && !decomposition.IsValid(&sub)) os << "decomposition: " << sub;
   else if (!planner.IsValid(&sub)) os << sub;
   if (os.str().empty()) {
     for (size_t i = 0; i < planners.size(); ++i)

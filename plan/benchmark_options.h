@@ -15,6 +15,7 @@
 #include "data/render/sensor_noise.h"
 #include "data/sim/grasp_simulator.h"
 #include "data/sim/judge_choice.h"
+#include "data/sim/convex_decomposition.h"
 #include "data/sim/physics_judge.h"
 #include "plan/planner.h"
 #include "plan/priors.h"
@@ -53,7 +54,9 @@ struct BenchmarkOptions {
   // kBoth also judge every simulated plan θ with the MuJoCo physics judge (data/sim/physics_judge.h,
   // ~10-100 ms a plan; the start θ0 is not), at the same true pose and palm pose.
   JudgeChoice judge = JudgeChoice::kQuasiStatic;
-  PhysicsOptions physics;  // used unless judge is kQuasiStatic
+  PhysicsOptions physics;              // used unless judge is kQuasiStatic
+  DecompositionOptions decomposition;  // the objects' collision geometry for MuJoCo
+  std::string physics_cache;           // folder caching the decompositions ("" = none)
   PlannerOptions planner;  // its type, seed and threads are set per trial
   BenchmarkParallel parallel = BenchmarkParallel::kTrials;
   int threads = 0;               // 0: OpenMP's default

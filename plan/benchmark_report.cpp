@@ -57,10 +57,10 @@ std::string cell_json(const BenchmarkCell& c, JudgeChoice which = JudgeChoice::k
 
 std::string agreement_json(const JudgeAgreement& a) {
   std::ostringstream os;
-  os << "{\"pairs\": " << a.pairs << ", \"both_held\": " << a.both_held
+  os << "{\"pairs\": " << a.pairs() << ", \"both_held\": " << a.both_held
      << ", \"quasi_static_only\": " << a.quasi_static_only << ", \"mujoco_only\": " << a.mujoco_only
-     << ", \"neither\": " << a.neither << ", \"agreement\": " << jnum(a.agreement)
-     << ", \"kappa\": " << (a.kappa_defined ? jnum(a.kappa) : std::string("null")) << "}";
+     << ", \"neither\": " << a.neither << ", \"agreement\": " << jnum(a.agreement())
+     << ", \"kappa\": " << (a.kappa_defined() ? jnum(a.kappa()) : std::string("null")) << "}";
   return os.str();
 }
 
@@ -68,13 +68,14 @@ std::string agreement_json(const JudgeAgreement& a) {
 std::string agreement_line(const std::string& what, const JudgeAgreement& a) {
   char buf[320];
   char kappa[32];
-  if (a.kappa_defined) std::snprintf(kappa, sizeof kappa, "%.2f", a.kappa);
+  if (a.kappa_defined()) std::snprintf(kappa, sizeof kappa, "%.2f", a.kappa());
   else std::snprintf(kappa, sizeof kappa, "-");
   std::snprintf(buf, sizeof buf,
-                "%s: the judges agree on %d/%d plans (%.2f), Cohen's kappa %s; both held %d, qs only %d, "
-                "mujoco only %d, neither %d\n",
-                what.c_str(), a.both_held + a.neither, a.pairs, a.agreement, kappa, a.both_held, a.quasi_static_only,
-                a.mujoco_only, a.neither);
+                "%s: the judges agree on %lld/%lld plans (%.2f), Cohen's kappa %s; both held %lld, qs only %lld, "
+                "mujoco only %lld, neither %lld\n",
+                what.c_str(), static_cast<long long>(a.both_held + a.neither), static_cast<long long>(a.pairs()),
+                a.agreement(), kappa, static_cast<long long>(a.both_held), static_cast<long long>(a.quasi_static_only),
+                static_cast<long long>(a.mujoco_only), static_cast<long long>(a.neither));
   return buf;
 }
 

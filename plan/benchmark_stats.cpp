@@ -56,29 +56,6 @@ int BenchmarkResult::skipped_scenes() const {
   return n;
 }
 
-JudgeAgreement judge_agreement(const std::vector<std::pair<bool, bool>>& pairs) {
-  JudgeAgreement a;
-  for (const auto& [qs, mj] : pairs) {
-    if (qs && mj) ++a.both_held;
-    else if (qs) ++a.quasi_static_only;
-    else if (mj) ++a.mujoco_only;
-    else ++a.neither;
-  }
-  a.pairs = static_cast<int>(pairs.size());
-  if (a.pairs == 0) return a;
-  const double n = a.pairs;
-  const double observed = (a.both_held + a.neither) / n;
-  const double qs_yes = (a.both_held + a.quasi_static_only) / n, mj_yes = (a.both_held + a.mujoco_only) / n;
-  const double chance = qs_yes * mj_yes + (1.0 - qs_yes) * (1.0 - mj_yes);
-  a.agreement = observed;
-  // p_e = 1 only when both judges give one and the same verdict to every grasp: κ is 0/0.
-  if (chance < 1.0 - 1e-12) {
-    a.kappa_defined = true;
-    a.kappa = (observed - chance) / (1.0 - chance);
-  }
-  return a;
-}
-
 BenchmarkCell BenchmarkResult::cell(int object, BenchmarkPlanner planner, GraspType type, JudgeChoice which) const {
   BenchmarkCell c;
   const bool all = object >= static_cast<int>(objects.size());

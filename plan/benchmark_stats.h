@@ -13,6 +13,7 @@
 
 #include "data/hand/grasp_config.h"
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/judge_agreement.h"
 #include "data/sim/judge_choice.h"
 #include "data/sim/physics_judge.h"
 #include "plan/benchmark_options.h"
@@ -85,18 +86,6 @@ struct BenchmarkCell {
   void add(const BenchmarkTrial& t, JudgeChoice which = JudgeChoice::kQuasiStatic);
 };
 
-// The two judges' verdicts on the same grasps: counts of the 2×2 table, the fraction where they
-// agree and Cohen's κ = (p_o − p_e) / (1 − p_e), p_e the agreement expected by chance from each
-// judge's own held rate.
-struct JudgeAgreement {
-  int pairs = 0;
-  int both_held = 0, quasi_static_only = 0, mujoco_only = 0, neither = 0;
-  double agreement = 0.0;      // (both_held + neither) / pairs; 0 without pairs
-  bool kappa_defined = false;  // false without pairs or when p_e = 1 (both judges always say the same one thing)
-  double kappa = 0.0;
-};
-// pairs: (held by the quasi-static simulator, held by MuJoCo), one per grasp judged by both.
-JudgeAgreement judge_agreement(const std::vector<std::pair<bool, bool>>& pairs);
 
 // How many times as often `planner` held as `baseline` on the same scenes of one grasp type,
 // with a 95% percentile interval from a paired bootstrap over scenes (each resample draws scenes

@@ -182,6 +182,7 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   if (uses_mujoco(o.judge)) {
     Config physics_cfg = Config::load(physics_yaml);
     o.physics = read_physics_options(physics_cfg, "");
+    o.decomposition = read_decomposition_options(physics_cfg);
     physics_cfg.check_all_used();
   }
   auto hand = HandModel::load(o.hand_yaml);
@@ -193,6 +194,7 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   std::error_code ec;
   fs::create_directories(out, ec);
   VG_CHECK(fs::is_directory(out), "benchmark: cannot create output folder '" << out << "'");
+  o.physics_cache = (fs::path(out) / "physics_cache").string();
   const std::string meshes = args.meshes.empty() ? meshes_cfg : args.meshes;
   if (!meshes.empty()) {
     VG_CHECK(fs::is_directory(meshes), "benchmark: objects folder " << meshes << " does not exist");

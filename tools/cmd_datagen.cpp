@@ -142,15 +142,27 @@ void run_grasps(const DataJobArgs& args) {
   o.overhead_fraction = cfg.get<double>("overhead_fraction", -1.0);
   o.hand_yaml = cfg.get<std::string>("hand", "configs/hands/allegro.yaml");
   const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
+  o.judge = judge_choice_from_string(cfg.get<std::string>("simulator.judge", "quasi_static"),
+                                     cfg.source() + ": simulator.judge");
+  const std::string physics_yaml = cfg.get<std::string>("simulator.physics_config", "configs/sim/physics.yaml");
   read_job_pipeline(cfg, args, &o);
   if (finish_config(args.config, cfg)) return;
   o.config_yaml = cfg.dump_effective();
   Config sim_cfg = Config::load(sim_yaml);
   o.simulator = read_simulator_options(sim_cfg, "");
   sim_cfg.check_all_used();
+  if (o.judge == JudgeChoice::kMujoco) {
+    Config physics_cfg = Config::load(physics_yaml);
+    o.physics = read_physics_options(physics_cfg, "");
+    o.decomposition = read_decomposition_options(physics_cfg);
+    physics_cfg.check_all_used();
+    o.physics_yaml = physics_cfg.dump_effective();
+  }
   auto hand = HandModel::load(o.hand_yaml);
   o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
   resolve_job_output(objects, args, &o);
+  if (o.judge == JudgeChoice::kMujoco)
+    o.physics_cache = (std::filesystem::path(o.out_path).parent_path() / "physics_cache").string();
   std::printf("datagen grasps: %zu objects x %d views x %d grasps -> %s\n", o.mesh_paths.size(), o.views_per_object,
               o.grasps_per_view, o.out_path.c_str());
   std::fflush(stdout);

@@ -19,6 +19,9 @@ grasps_per_view: 20
 overhead_fraction: -1.0      # < 0: the planner's overhead_probability; else the chance of overhead
 hand: configs/hands/allegro.yaml
 simulator_config: configs/sim/simulator.yaml
+simulator:
+  judge: quasi_static          # quasi_static | mujoco (labels by the physics judge, ~40x slower: docs/physics_judge.md)
+  physics_config: configs/sim/physics.yaml   # judge mujoco
 
 objects:
   meshes: ""                 # folder of meshes; "" = generated primitives

@@ -77,9 +77,9 @@ std::string AgreementStudy::report() const {
      << threads << " threads)\n\n";
   os << "confusion (rows quasi-static, columns MuJoCo):\n"
      << "                     mujoco held  mujoco failed\n"
-     << "  quasi-static held  " << std::setw(11) << all.both_held << "  " << std::setw(13) << all.only_quasi_static
+     << "  quasi-static held  " << std::setw(11) << all.both_held << "  " << std::setw(13) << all.quasi_static_only
      << "\n"
-     << "  quasi-static fail  " << std::setw(11) << all.only_mujoco << "  " << std::setw(13) << all.neither << "\n";
+     << "  quasi-static fail  " << std::setw(11) << all.mujoco_only << "  " << std::setw(13) << all.neither << "\n";
   os << "all: " << all.str() << "\n\n";
 
   std::vector<std::string> names;
@@ -91,11 +91,11 @@ std::string AgreementStudy::report() const {
   for (const std::string& source : names)
     for (int type = -1; type < 2; ++type) {
       const JudgeAgreement a = agreement(source, type);
-      if (a.total() == 0) continue;
+      if (a.pairs() == 0) continue;
       char line[160];
       std::snprintf(line, sizeof line, "%-14s%-10s%8lld%11.3f%8.3f%10.3f%13.3f\n", source.c_str(),
                     type < 0 ? "both" : grasp_type_name(static_cast<GraspType>(type)),
-                    static_cast<long long>(a.total()), a.agreement(), a.kappa(), a.quasi_static_rate(),
+                    static_cast<long long>(a.pairs()), a.agreement(), a.kappa(), a.quasi_static_rate(),
                     a.mujoco_rate());
       os << line;
     }
@@ -123,7 +123,7 @@ std::string AgreementStudy::report() const {
                                            ", MuJoCo " + physics_outcome_name(static_cast<PhysicsOutcome>(m)));
     }
   std::sort(causes.begin(), causes.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  os << "\ndisagreements by cause (" << all.only_quasi_static + all.only_mujoco << "):\n";
+  os << "\ndisagreements by cause (" << all.quasi_static_only + all.mujoco_only << "):\n";
   for (const auto& [n, what] : causes) os << "  " << std::setw(6) << n << "  " << what << "\n";
   const double n = std::max<double>(1.0, static_cast<double>(attempts.size()));
   char timing[160];
@@ -143,7 +143,8 @@ void AgreementStudy::write_csv(const std::string& path) const {
     for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
     return o + "\"";
   };
-  f << "object,source,view,type,quasi_static,mujoco,agree,epsilon,push,drift,lift,quasi_static_detail,mujoco_detail";
+  f << "object,source,view,type,quasi_static,mujoco,agree,epsilon,push,push_horizontal,drift,lift,"
+       "quasi_static_detail,mujoco_detail";
   const long dims = attempts.empty() ? 0 : static_cast<long>(attempts.front().theta.size());
   for (long d = 0; d < dims; ++d) f << ",theta_" << d;
   f << "\n";
@@ -152,7 +153,7 @@ void AgreementStudy::write_csv(const std::string& path) const {
     f << field(objects[static_cast<size_t>(t.object)]) << ',' << sources[static_cast<size_t>(t.object)] << ','
       << t.view << ',' << grasp_type_name(t.type) << ',' << grasp_outcome_name(t.quasi_static) << ','
       << physics_outcome_name(t.mujoco) << ',' << (t.quasi_static_held() == t.mujoco_held() ? 1 : 0) << ','
-      << t.epsilon << ',' << t.push << ',' << t.drift << ',' << t.lift << ',' << field(t.quasi_static_detail) << ','
+      << t.epsilon << ',' << t.push << ',' << t.push_horizontal << ',' << t.drift << ',' << t.lift << ',' << field(t.quasi_static_detail) << ','
       << field(t.mujoco_detail);
     for (int d = 0; d < t.theta.size(); ++d) f << ',' << t.theta[d];
     f << "\n";
@@ -204,6 +205,7 @@ ViewAttempts make_view_attempts(const AgreementStudyOptions& o, const SceneObjec
     a.mujoco = m.outcome;
     a.mujoco_detail = m.detail;
     a.push = m.push;
+    a.push_horizontal = m.push_horizontal;
     a.drift = m.drift;
     a.lift = m.lift;
     a.mujoco_final_joints = m.final_joints;

@@ -67,7 +67,7 @@ struct AgreementAttempt {
   double epsilon = 0.0;  // Ferrari–Canny ε of the quasi-static contacts
   PhysicsOutcome mujoco = PhysicsOutcome::kNoContact;
   std::string mujoco_detail;
-  double push = 0.0, drift = 0.0, lift = 0.0;  // m, from the physics judge
+  double push = 0.0, push_horizontal = 0.0, drift = 0.0, lift = 0.0;  // m, from the physics judge
   Eigen::VectorXd theta;                       // [14] perceived object frame
   Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_from_palm = Eigen::Isometry3d::Identity();
@@ -93,7 +93,7 @@ struct AgreementStudy {
   // causes sorted by count; time per grasp of each judge.
   std::string report() const;
   // One row per attempt: object, source, view, type, quasi_static, mujoco, agree, epsilon, push,
-  // drift, lift, quasi_static_detail, mujoco_detail, theta_0..theta_13.
+  // push_horizontal, drift, lift, quasi_static_detail, mujoco_detail, theta_0..theta_13.
   void write_csv(const std::string& path) const;
 };
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "data/datagen/view_pipeline.h"
 #include "data/geometry/mesh.h"
 #include "data/io/grasp_dataset.h"
+#include "data/sim/physics_object.h"
 
 namespace voxgrasp {
 
@@ -28,6 +30,9 @@ bool GraspJobOptions::IsValid(std::string* why) const {
   else if (overhead_fraction > 1.0) os << "overhead_fraction must be <= 1 (got " << overhead_fraction << ")";
   else if (!planner.IsValid(&sub)) os << sub;
   else if (!simulator.IsValid(&sub)) os << sub;
+  else if (judge == JudgeChoice::kBoth) os << "simulator.judge both labels nothing: use quasi_static or mujoco (`voxgrasp agreement` compares them)";
+  else if (judge == JudgeChoice::kMujoco && !physics.IsValid(&sub)) os << sub;
+  else if (judge == JudgeChoice::kMujoco && !decomposition.IsValid(&sub)) os << "decomposition: " << sub;
   if (why) *why = os.str();
   return os.str().empty();
 }
@@ -70,6 +75,27 @@ std::string simulator_yaml(const SimulatorOptions& o) {
   return os.str();
 }
 
+// The MuJoCo scenes of the job's objects, each compiled the first time a view of it needs it.
+class PhysicsScenes {
+ public:
+  PhysicsScenes(const GraspJobOptions& o, std::shared_ptr<const HandModel> hand, size_t objects)
+      : o_(o), judge_(std::move(hand), o.physics), once_(objects), scenes_(objects) {}
+  const PhysicsJudge& judge() const { return judge_; }
+  const PhysicsScene& scene(const SceneObject& obj, size_t index) {
+    std::call_once(once_[index], [&] {
+      scenes_[index] = judge_.prepare(make_physics_object(obj.mesh, o_.decomposition, o_.physics_cache));
+    });
+    VG_CHECK(scenes_[index] != nullptr, "datagen grasps: no physics scene for object " << index);
+    return *scenes_[index];
+  }
+
+ private:
+  const GraspJobOptions& o_;
+  PhysicsJudge judge_;
+  std::vector<std::once_flag> once_;
+  std::vector<std::shared_ptr<const PhysicsScene>> scenes_;
+};
+
 struct ItemRows {
   GraspSet set;
   bool skipped = false;
@@ -77,7 +103,7 @@ struct ItemRows {
 };
 
 ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, const HeuristicPlanner& planner,
-                   const GraspSimulator& sim, std::int64_t g) {
+                   const GraspSimulator& sim, PhysicsScenes* physics, std::int64_t g) {
   ItemRows out;
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
   const View view = make_view(obj, o.noise, o.perception, rng);  // then the preshapes, same stream
@@ -96,15 +122,24 @@ ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, const Heuri
   for (int k = 0; k < n; ++k) {
     int type = o.overhead_fraction < 0 ? -1 : (rng.bernoulli(o.overhead_fraction) ? 1 : 0);
     PlannedGrasp p = planner.sample(perceived.size, rng, type);
-    SimulationResult r = sim.simulate(obj.sim, view.scene.world_from_object, world_from_object, planner.to_config(p));
+    const GraspConfig grasp = planner.to_config(p);
+    const size_t object = static_cast<size_t>(g / o.views_per_object);
+    if (physics) {  // labelled by the MuJoCo physics judge
+      const PhysicsResult m = physics->judge().judge(physics->scene(obj, object), view.scene.world_from_object,
+                                                     world_from_object * grasp.object_from_palm, grasp.joints);
+      s.label.push_back(m ? 1 : 0);
+      s.quality.push_back(0.0f);
+    } else {
+      SimulationResult r = sim.simulate(obj.sim, view.scene.world_from_object, world_from_object, grasp);
+      s.label.push_back(r ? 1 : 0);
+      s.quality.push_back(r ? static_cast<float>(r.epsilon) : 0.0f);
+      s.outcome.push_back(static_cast<std::uint8_t>(r.outcome));
+    }
     s.voxels.insert(s.voxels.end(), grid.cells.begin(), grid.cells.end());
     for (int c = 0; c < 3; ++c) s.size.push_back(static_cast<float>(perceived.size[c]));
     for (int c = 0; c < p.theta.size(); ++c) s.config.push_back(static_cast<float>(p.theta[c]));
-    s.label.push_back(r ? 1 : 0);
     s.type.push_back(static_cast<std::int32_t>(p.type));
-    s.quality.push_back(r ? static_cast<float>(r.epsilon) : 0.0f);
-    s.object.push_back(static_cast<std::int32_t>(g / o.views_per_object));
-    s.outcome.push_back(static_cast<std::uint8_t>(r.outcome));
+    s.object.push_back(static_cast<std::int32_t>(object));
     s.scene.push_back(g);
   }
   return out;
@@ -133,10 +168,12 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   meta.grasps_per_view = o.grasps_per_view;
   meta.hand = hand->name();
   meta.hand_yaml = o.hand_yaml;
-  meta.simulator_yaml = simulator_yaml(o.simulator);
+  meta.simulator_yaml = o.judge == JudgeChoice::kMujoco
+                            ? "judge: mujoco\n" + o.physics_yaml
+                            : simulator_yaml(o.simulator);
   meta.config_yaml = o.config_yaml;
   meta.grid = VoxelGrid::kSize;
-  meta.with_outcome = true;
+  meta.with_outcome = o.judge != JudgeChoice::kMujoco;
   std::optional<GraspSetWriter> writer;
   if (o.resume && std::filesystem::exists(o.out_path)) {
     writer.emplace(GraspSetWriter::open_for_append(o.out_path, meta));
@@ -146,7 +183,11 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   summary.start_item = writer->last_scene() + 1;
 
   // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
-  const auto make = [&](const SceneObject& object, std::int64_t g) { return make_item(o, object, planner, sim, g); };
+  std::unique_ptr<PhysicsScenes> physics;
+  if (o.judge == JudgeChoice::kMujoco) physics = std::make_unique<PhysicsScenes>(o, hand, o.mesh_paths.size());
+  const auto make = [&](const SceneObject& object, std::int64_t g) {
+    return make_item(o, object, planner, sim, physics.get(), g);
+  };
   const auto write = [&](const ItemRows& it) {
     writer->append(it.set);
     summary.written_rows += it.set.rows;

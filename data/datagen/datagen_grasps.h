@@ -1,7 +1,9 @@
 // The grasp-data job (`voxgrasp datagen grasps`): for every mesh and view, a random scene (object
 // in a stable resting pose on the table), a noisy depth render, perception (object frame, size,
 // partial 32³ grid), then `grasps_per_view` heuristic preshapes in the *perceived* object frame,
-// each labelled by the grasp simulator on the true mesh; one grasps.h5 row per grasp
+// each labelled on the true mesh by the quasi-static grasp simulator or, with judge kMujoco, by
+// the MuJoCo physics judge (label = physics held; the `outcome` column, GraspOutcome codes of the
+// quasi-static simulator, is then not written); one grasps.h5 row per grasp
 // (data/io/grasp_dataset.h: voxels, size, config, label, type, quality, object, outcome, scene, and
 // attributes naming the hand, the simulator settings, the job's config, seed and code version).
 //
@@ -25,7 +27,10 @@
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
+#include "data/sim/convex_decomposition.h"
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/judge_choice.h"
+#include "data/sim/physics_judge.h"
 
 namespace voxgrasp {
 
@@ -44,6 +49,11 @@ struct GraspJobOptions {
   PerceptionOptions perception;
   HeuristicPlannerOptions planner;  // usually load_heuristic_planner_options(hand_yaml)
   SimulatorOptions simulator;       // also recorded, as YAML, in the `simulator` attribute
+  JudgeChoice judge = JudgeChoice::kQuasiStatic;  // kQuasiStatic or kMujoco (kBoth: `voxgrasp agreement`)
+  PhysicsOptions physics;                         // judge kMujoco
+  DecompositionOptions decomposition;             // judge kMujoco: the objects' collision geometry
+  std::string physics_cache;                      // judge kMujoco: decomposition cache folder ("" = none)
+  std::string physics_yaml;                       // judge kMujoco: recorded with the simulator settings
   bool resume = true;               // continue an existing out_path; false: start it afresh
   std::int64_t max_items = -1;      // stop after writing this many new views; -1: run to the end
   int batch_size = 0;               // views per parallel batch; 0: 4 per thread

@@ -7,43 +7,53 @@ namespace voxgrasp {
 
 void JudgeAgreement::add(bool quasi_static_held, bool mujoco_held) {
   if (quasi_static_held && mujoco_held) ++both_held;
-  else if (quasi_static_held) ++only_quasi_static;
-  else if (mujoco_held) ++only_mujoco;
+  else if (quasi_static_held) ++quasi_static_only;
+  else if (mujoco_held) ++mujoco_only;
   else ++neither;
 }
 
-void JudgeAgreement::add(const JudgeAgreement& o) {
-  both_held += o.both_held;
-  only_quasi_static += o.only_quasi_static;
-  only_mujoco += o.only_mujoco;
-  neither += o.neither;
-}
-
 double JudgeAgreement::quasi_static_rate() const {
-  return total() > 0 ? static_cast<double>(both_held + only_quasi_static) / total() : 0.0;
+  return pairs() > 0 ? static_cast<double>(both_held + quasi_static_only) / pairs() : 0.0;
 }
 
 double JudgeAgreement::mujoco_rate() const {
-  return total() > 0 ? static_cast<double>(both_held + only_mujoco) / total() : 0.0;
+  return pairs() > 0 ? static_cast<double>(both_held + mujoco_only) / pairs() : 0.0;
 }
 
 double JudgeAgreement::agreement() const {
-  return total() > 0 ? static_cast<double>(both_held + neither) / total() : 0.0;
+  return pairs() > 0 ? static_cast<double>(both_held + neither) / pairs() : 0.0;
 }
 
+namespace {
+
+double chance_agreement(const JudgeAgreement& a) {
+  const double q = a.quasi_static_rate(), m = a.mujoco_rate();
+  return q * m + (1.0 - q) * (1.0 - m);
+}
+
+}  // namespace
+
+bool JudgeAgreement::kappa_defined() const { return pairs() > 0 && chance_agreement(*this) < 1.0 - 1e-12; }
+
 double JudgeAgreement::kappa() const {
-  if (total() == 0) return 0.0;
-  const double a = quasi_static_rate(), b = mujoco_rate();
-  const double expected = a * b + (1.0 - a) * (1.0 - b);
-  if (expected >= 1.0) return agreement() >= 1.0 ? 1.0 : 0.0;
-  return (agreement() - expected) / (1.0 - expected);
+  if (!kappa_defined()) return 0.0;
+  const double chance = chance_agreement(*this);
+  return (agreement() - chance) / (1.0 - chance);
 }
 
 std::string JudgeAgreement::str() const {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%lld grasps: agreement %.3f, kappa %.3f; held quasi-static %.3f, MuJoCo %.3f",
-                static_cast<long long>(total()), agreement(), kappa(), quasi_static_rate(), mujoco_rate());
+  char kappa_text[32] = "-";
+  if (kappa_defined()) std::snprintf(kappa_text, sizeof kappa_text, "%.3f", kappa());
+  char buf[192];
+  std::snprintf(buf, sizeof buf, "%lld grasps: agreement %.3f, kappa %s; held quasi-static %.3f, MuJoCo %.3f",
+                static_cast<long long>(pairs()), agreement(), kappa_text, quasi_static_rate(), mujoco_rate());
   return buf;
+}
+
+JudgeAgreement judge_agreement(const std::vector<std::pair<bool, bool>>& pairs) {
+  JudgeAgreement a;
+  for (const auto& [qs, mj] : pairs) a.add(qs, mj);
+  return a;
 }
 
 }  // namespace voxgrasp

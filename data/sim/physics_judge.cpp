@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <cstdlib>
 #include <functional>
 #include <mutex>
 #include <set>
@@ -374,7 +373,9 @@ class Trial {
     // 2. closing.
     close(q);
     r.final_joints = joint_angles();
-    r.push = (object_position() - placed_at).norm();
+    const Eigen::Vector3d pushed_by = object_position() - placed_at;
+    r.push = pushed_by.norm();
+    r.push_horizontal = pushed_by.head<2>().norm();
     touching(&r.contacts, &r.contact_links);
     if (unstable()) return finish(r, PhysicsOutcome::kDropped, "the simulation became unstable while closing");
     if (r.push > o_.push_distance) {
@@ -543,11 +544,6 @@ class Trial {
         d_->ctrl[s_.joint_actuator[c.joint]] = c.target;
       }
       step();
-      if (std::getenv("VG_PHYSICS_DEBUG") && (steps_ % 10 == 0)) {
-        int n = 0; std::vector<std::string> l; touching(&n, &l);
-        Eigen::Vector3d p = object_position();
-        std::fprintf(stderr, "t %.3f obj %.4f %.4f %.4f contacts %d\n", d_->time, p.x(), p.y(), p.z(), n);
-      }
       if (o_.squeeze >= 0.0) {
         touching_links(&touched);
         for (int l = 0; l < hand_.num_links(); ++l) {

@@ -48,7 +48,7 @@ struct PhysicsOptions {
   std::string solver = "Newton";         // MuJoCo constraint solver: Newton, CG or PGS
   std::string cone = "elliptic";         // friction cones: elliptic or pyramidal
   // The hand.
-  double joint_stiffness = 6.0;      // N·m/rad, position actuator gain kp
+  double joint_stiffness = 3.0;      // N·m/rad, position actuator gain kp
   double joint_damping = 0.05;       // N·m·s/rad
   double joint_armature = 0.001;     // kg·m², reflected rotor inertia per joint
   double torque_limit = 0.7;         // N·m, used for joints whose URDF effort is 0
@@ -59,7 +59,7 @@ struct PhysicsOptions {
   double settle_time = 0.3;         // s, object alone on the table
   double penetration_limit = 0.01;  // m, deeper placement overlaps are collisions
   double closing_speed = 2.0;       // rad/s for a closing joint of speed 1 (hand YAML speeds)
-  double squeeze = 0.1;             // rad past the angle of first contact a touching link's joints aim
+  double squeeze = 0.2;             // rad past the angle of first contact a touching link's joints aim
                                     // at (< 0: no freezing, every target runs to its limit)
   double max_closing_time = 2.0;    // s, closing ends here if the fingers have not stalled
   double stall_velocity = 0.05;     // rad/s, every finger joint slower than this ...
@@ -98,6 +98,7 @@ struct PhysicsResult {
   std::vector<std::string> contact_links;  // the hand links touching the object then (sorted, unique)
   Eigen::VectorXd final_joints;            // [J] joint angles at the end of closing
   double push = 0.0;                       // m, object displacement while closing
+  double push_horizontal = 0.0;            // m, its part along the table
   double drift = 0.0;                      // m, object drift relative to the palm at the end
   double drift_angle = 0.0;                // rad
   double lift = 0.0;                       // m, object centre height gained over its settled height

@@ -1,6 +1,7 @@
 // Physics judge: verdicts on constructed grasps (a firm pinch holds, empty space has no contact,
-// no friction drops, a hand inside the object collides, a fast closing shoves a light cylinder),
-// determinism across threads, and bad options.
+// no friction slips, a hand inside the object collides, a fast closing shoves a light cylinder),
+// a mug's convex parts, determinism across threads, and bad input (options, an open or flat mesh,
+// a hand without collision geometry).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "data/geometry/primitives.h"
 #include "data/sim/physics_judge.h"
 #include "data/sim/physics_object.h"
+#include "tests/data/test_meshes.h"
 #include "tests/expect_error.h"
 
 namespace voxgrasp {
@@ -23,7 +25,8 @@ class PhysicsJudgeTest : public ::testing::Test {
     box = make_box(Eigen::Vector3d(0.05, 0.08, 0.16));
     world_from_mesh = Eigen::Isometry3d::Identity();
     world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.08);  // resting on the table
-    // Overhead pinch across the 5 cm width (the quasi-static simulator's test grasp): palm normal
+    // Overhead pinch across the 5 cm width (the quasi-static simulator's test grasp, centred on the
+    // box): palm normal
     // down, fingers along +x, the thumb reaching down the -x side, fingers curling down the +x side.
     world_from_palm = Eigen::Isometry3d::Identity();
     Eigen::Matrix3d R;
@@ -31,11 +34,11 @@ class PhysicsJudgeTest : public ::testing::Test {
     R.col(1) = Eigen::Vector3d(0, 1, 0);
     R.col(2) = Eigen::Vector3d(1, 0, 0);
     world_from_palm.linear() = R;
-    world_from_palm.translation() = Eigen::Vector3d(0.02, 0, 0.16 + 0.0111 + 0.004);
+    world_from_palm.translation() = Eigen::Vector3d(0.0, 0, 0.16 + 0.0111 + 0.004);
     q = Eigen::VectorXd::Zero(16);
     q[hand->joint_index("joint_12.0")] = 1.3;
     q[hand->joint_index("joint_13.0")] = 0.5;
-    options.mass = 0.2;
+    options.mass = 0.1;
   }
   PhysicsResult run(const PhysicsOptions& o, const TriangleMesh& mesh, const Eigen::Isometry3d& palm) const {
     PhysicsJudge judge(hand, o);
@@ -84,20 +87,56 @@ TEST_F(PhysicsJudgeTest, AHandTwoCentimetresInsideTheObjectCollides) {
 }
 
 TEST_F(PhysicsJudgeTest, AFastClosingShovesALightCylinder) {
-  // A 20 g cylinder 2 cm off the pinch's centre: closing at the default speed holds it; ten
-  // times faster, the fingers reach it first and shove it away before the thumb arrives.
+  // A 10 g cylinder 2 cm off the pinch's centre: closing at the default speed (with the default
+  // squeeze) holds it; 40 times faster with every target running to its limit, the fingers reach
+  // it first and shove it more than push_distance (2.5 cm when measured) before the thumb arrives.
   TriangleMesh cylinder = make_cylinder(0.025, 0.12);
   world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.06);
   Eigen::Isometry3d palm = world_from_palm;
   palm.translation() = Eigen::Vector3d(0.02, 0, 0.12 + 0.0111 + 0.004);
   PhysicsOptions o = options;
-  o.mass = 0.02;
+  o.mass = 0.01;
   PhysicsResult slow = run(o, cylinder, palm);
   EXPECT_EQ(slow.outcome, PhysicsOutcome::kHeld) << slow.str();
-  o.closing_speed = 10.0 * options.closing_speed;
+  o.closing_speed = 40.0 * options.closing_speed;
+  o.squeeze = -1.0;
   PhysicsResult fast = run(o, cylinder, palm);
   EXPECT_EQ(fast.outcome, PhysicsOutcome::kPushed) << fast.str();
   EXPECT_GT(fast.push, o.push_distance);
+}
+
+TEST_F(PhysicsJudgeTest, AMugIsDecomposedIntoConvexParts) {
+  // A cup with a wall and a handle (watertight): more than one convex part, so the hand can
+  // reach into it; mass properties from the solid, not from the parts' hulls.
+  TriangleMesh mug = test::make_test_mug();
+  const PhysicsObject body = make_physics_object(mug);
+  EXPECT_GE(body.parts.size(), 2u) << body.decomposition;
+  EXPECT_EQ(body.decomposition, "hacd");
+  EXPECT_NEAR(body.volume, std::abs(mesh_volume(mug)), 1e-12);
+  PhysicsJudge judge(hand, options);
+  EXPECT_NE(judge.prepare(body), nullptr);
+}
+
+TEST_F(PhysicsJudgeTest, AnOpenMeshIsJudgedByItsHullWithAWarning) {
+  TriangleMesh open = box;
+  open.triangles.resize(open.triangles.size() - 2);  // a hole in the last face
+  const PhysicsObject body = make_physics_object(open);
+  EXPECT_EQ(body.decomposition, "hull_fallback");
+  EXPECT_NE(body.warning.find("hull"), std::string::npos) << body.warning;
+  EXPECT_NEAR(body.volume, 0.05 * 0.08 * 0.16, 1e-6);  // the hull of the box
+}
+
+TEST(PhysicsJudge, AHandWithoutCollisionGeometryIsRefused) {
+  const std::string urdf = R"(<robot name="bare"><link name="palm_link"/><link name="f"/>
+    <joint name="j" type="revolute"><parent link="palm_link"/><child link="f"/><axis xyz="0 1 0"/>
+      <limit lower="0" upper="1" effort="0.7" velocity="1"/></joint></robot>)";
+  const std::string yaml = R"(name: bare
+palm: {link: palm_link, normal: [1, 0, 0], fingers: [0, 0, 1], thumb: [0, 1, 0], center: [0, 0, 0]}
+preshape: [{name: j, joint: j, lower: 0, upper: 1}]
+fingers: [{name: f, joints: [j], closing: {j: 1.0}}]
+)";
+  auto bare = HandModel::from_strings(urdf, yaml, "bare hand");
+  test::expect_error([&] { PhysicsJudge judge(bare); }, "has no collision geometry");
 }
 
 TEST_F(PhysicsJudgeTest, SameInputSameBitsAtOneAndTwoThreads) {

@@ -413,7 +413,8 @@ TEST(Benchmark, BothJudgesGradeEverySimulatedPlan) {
   int simulated = 0, qs_held = 0, mj_held = 0;
   for (const BenchmarkTrial& t : r.trials) {
     EXPECT_EQ(t.physics_judged, t.simulated) << t.reason;
-    if (t.physics_judged) EXPECT_FALSE(t.physics_reason.empty());
+    // A failure says why; a hold needs no reason.
+    if (t.physics_judged) EXPECT_EQ(t.physics_reason.empty(), t.physics_outcome == PhysicsOutcome::kHeld);
     simulated += t.simulated ? 1 : 0;
     qs_held += t.held_by(JudgeChoice::kQuasiStatic) ? 1 : 0;
     mj_held += t.held_by(JudgeChoice::kMujoco) ? 1 : 0;
@@ -442,11 +443,11 @@ TEST(Benchmark, BothJudgesGradeEverySimulatedPlan) {
   EXPECT_EQ(mj_cells, mj_held);
   EXPECT_EQ(judged, simulated);
   const JudgeAgreement a = r.agreement(), side = r.agreement(GraspType::kSide);
-  EXPECT_EQ(a.pairs, simulated);
-  EXPECT_EQ(side.pairs, simulated);
+  EXPECT_EQ(a.pairs(), simulated);
+  EXPECT_EQ(side.pairs(), simulated);
   EXPECT_EQ(a.both_held + a.quasi_static_only, qs_held);
   EXPECT_EQ(a.both_held + a.mujoco_only, mj_held);
-  EXPECT_EQ(r.agreement(GraspType::kOverhead).pairs, 0);
+  EXPECT_EQ(r.agreement(GraspType::kOverhead).pairs(), 0);
 
   // Text: both judges' tables, the agreement lines and the MuJoCo outcome table.
   const std::string text = r.table_text();
@@ -489,7 +490,7 @@ TEST(Benchmark, BothJudgesGradeEverySimulatedPlan) {
     const BenchmarkTrial& t = r.trials[static_cast<size_t>(rows++)];
     EXPECT_EQ(v[19], t.simulated ? physics_outcome_name(t.physics_outcome) : "not_judged") << line;
     EXPECT_EQ(v[20], t.simulated ? (v[19] == "held" ? "1" : "0") : "") << line;
-    EXPECT_EQ(v[21].empty(), !t.simulated) << line;
+    EXPECT_EQ(v[21], t.simulated ? t.physics_reason : std::string()) << line;
     csv_held += v[20] == "1" ? 1 : 0;
   }
   EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
@@ -526,27 +527,27 @@ TEST(Benchmark, JudgeAgreementAndCohensKappa) {
   for (int i = 0; i < 10; ++i) pairs.emplace_back(false, true);
   for (int i = 0; i < 15; ++i) pairs.emplace_back(false, false);
   JudgeAgreement a = judge_agreement(pairs);
-  EXPECT_EQ(a.pairs, 50);
+  EXPECT_EQ(a.pairs(), 50);
   EXPECT_EQ(a.both_held, 20);
   EXPECT_EQ(a.quasi_static_only, 5);
   EXPECT_EQ(a.mujoco_only, 10);
   EXPECT_EQ(a.neither, 15);
-  EXPECT_DOUBLE_EQ(a.agreement, 0.7);
-  ASSERT_TRUE(a.kappa_defined);
-  EXPECT_NEAR(a.kappa, 0.4, 1e-12);
+  EXPECT_DOUBLE_EQ(a.agreement(), 0.7);
+  ASSERT_TRUE(a.kappa_defined());
+  EXPECT_NEAR(a.kappa(), 0.4, 1e-12);
   // Opposite verdicts on a balanced set: κ = −1; the same verdicts: κ = 1.
   a = judge_agreement({{true, false}, {false, true}, {true, false}, {false, true}});
-  EXPECT_DOUBLE_EQ(a.agreement, 0.0);
-  EXPECT_NEAR(a.kappa, -1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(a.agreement(), 0.0);
+  EXPECT_NEAR(a.kappa(), -1.0, 1e-12);
   a = judge_agreement({{true, true}, {false, false}, {false, false}});
-  EXPECT_NEAR(a.kappa, 1.0, 1e-12);
+  EXPECT_NEAR(a.kappa(), 1.0, 1e-12);
   // Both judges always "held": they agree, but κ is 0/0; no pairs: nothing.
   a = judge_agreement({{true, true}, {true, true}});
-  EXPECT_DOUBLE_EQ(a.agreement, 1.0);
-  EXPECT_FALSE(a.kappa_defined);
+  EXPECT_DOUBLE_EQ(a.agreement(), 1.0);
+  EXPECT_FALSE(a.kappa_defined());
   a = judge_agreement({});
-  EXPECT_EQ(a.pairs, 0);
-  EXPECT_FALSE(a.kappa_defined);
+  EXPECT_EQ(a.pairs(), 0);
+  EXPECT_FALSE(a.kappa_defined());
 
   // The same on a result built by hand: 10 scenes, heuristic and MDN side trials; quasi-static
   // holds the MDN in scenes 0..5, MuJoCo in scenes 0..2 and 8; the heuristic held by both in 0..1.
@@ -587,8 +588,8 @@ TEST(Benchmark, JudgeAgreementAndCohensKappa) {
   EXPECT_EQ(a.quasi_static_only, 3);
   EXPECT_EQ(a.mujoco_only, 1);
   EXPECT_EQ(a.neither, 11);
-  EXPECT_DOUBLE_EQ(a.agreement, 0.8);
-  EXPECT_NEAR(a.kappa, 0.26 / 0.46, 1e-12);
+  EXPECT_DOUBLE_EQ(a.agreement(), 0.8);
+  EXPECT_NEAR(a.kappa(), 0.26 / 0.46, 1e-12);
   const std::string text = r.table_text();
   EXPECT_NE(text.find("all grasps: the judges agree on 16/20 plans (0.80), Cohen's kappa 0.57; both held 5, qs only 3, "
                       "mujoco only 1, neither 11"),

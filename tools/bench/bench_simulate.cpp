@@ -1,9 +1,11 @@
-// Benchmark of the grasp simulator: labelled grasp attempts per second, the data-collection
-// loop's inner cost. Heuristic-planner preshapes (side and overhead, the hand YAML's tuning) on 8
+// Benchmarks of the two judges: labelled grasp attempts per second. BM_SimulateGrasp: the
+// quasi-static simulator, the data-collection loop's inner cost. BM_PhysicsJudge: the MuJoCo
+// physics judge on the same attempts (settle, placement, closing, lift, shake; the compiled
+// scenes are made once, outside the timing). Heuristic-planner preshapes (side and overhead, the hand YAML's tuning) on 8
 // built-in primitives resting on the table, simulated in parallel over OpenMP threads (the whole
 // attempt: placement check, closing, contacts, lift test, Ferrari–Canny ε). Items = attempts.
 //
-//   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter=SimulateGrasp
+//   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter='SimulateGrasp|PhysicsJudge'
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
@@ -19,6 +21,8 @@
 #include "data/perception/object_frame.h"
 #include "data/render/scene.h"
 #include "data/sim/grasp_simulator.h"
+#include "data/sim/physics_judge.h"
+#include "data/sim/physics_object.h"
 
 namespace {
 
@@ -35,6 +39,7 @@ struct Attempt {
 struct Fixture {
   std::shared_ptr<const HandModel> hand;
   std::vector<SimObject> objects;
+  std::vector<PhysicsObject> bodies;  // the same objects for MuJoCo
   std::vector<Eigen::Isometry3d> poses;
   std::vector<Attempt> attempts;
 
@@ -45,6 +50,7 @@ struct Fixture {
     std::vector<TriangleMesh> meshes = generate_primitives(8, 5);
     for (size_t m = 0; m < meshes.size(); ++m) {
       objects.push_back(make_sim_object(meshes[m]));
+      bodies.push_back(make_physics_object(meshes[m]));
       Eigen::Isometry3d pose = compute_resting_poses(meshes[m]).front().table_from_object;
       poses.push_back(pose);
       std::vector<Eigen::Vector3d> pts;
@@ -79,5 +85,36 @@ void BM_SimulateGrasp(benchmark::State& state) {
   state.counters["threads"] = omp_get_max_threads();
 }
 BENCHMARK(BM_SimulateGrasp)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PhysicsJudge(benchmark::State& state) {
+  static Fixture f;
+  PhysicsJudge judge(f.hand, PhysicsOptions());
+  std::vector<std::shared_ptr<const PhysicsScene>> scenes;
+  for (const PhysicsObject& b : f.bodies) scenes.push_back(judge.prepare(b));
+  const int n = static_cast<int>(f.attempts.size());
+  std::vector<int> held(n);
+  std::vector<double> simulated(n);
+  for (auto _ : state) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int i = 0; i < n; ++i) {
+      const Attempt& a = f.attempts[i];
+      const PhysicsResult r = judge.judge(*scenes[a.object], f.poses[a.object], a.world_from_palm, a.joints);
+      held[i] = static_cast<bool>(r);
+      simulated[i] = r.sim_time;
+    }
+    benchmark::DoNotOptimize(held.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  int h = 0;
+  double seconds = 0.0;
+  for (int i = 0; i < n; ++i) {
+    h += held[i];
+    seconds += simulated[i];
+  }
+  state.counters["held_fraction"] = double(h) / n;
+  state.counters["simulated_s_per_grasp"] = seconds / n;
+  state.counters["threads"] = omp_get_max_threads();
+}
+BENCHMARK(BM_PhysicsJudge)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
