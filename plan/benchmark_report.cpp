@@ -45,7 +45,7 @@ std::string cell_json(const BenchmarkCell& c, JudgeChoice which = JudgeChoice::k
          << c.physics_outcomes[k];
     os << "}, \"judged\": " << c.physics_judged << ", \"held_when_plan_collision_free\": " << c.held_when_plan_free;
   } else {
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < kNumGraspOutcomes; ++k)
       os << (k ? ", " : "") << jstr(grasp_outcome_name(static_cast<GraspOutcome>(k))) << ": " << c.outcomes[k];
     os << "}, \"held_when_plan_collision_free\": " << c.held_when_plan_free
        << ", \"held_at_start\": " << c.held_at_start;
@@ -157,8 +157,8 @@ std::string BenchmarkResult::table_text() const {
   os << std::left << std::setw(11) << "planner" << std::right << std::setw(7) << "trials" << std::setw(11)
      << "median ms" << std::setw(9) << "p95 ms" << std::setw(9) << "success" << std::setw(10) << "collision"
      << std::setw(7) << "failed" << std::setw(7) << "held" << std::setw(10) << "collided" << std::setw(11)
-     << "no_contact" << std::setw(8) << "slipped" << std::setw(16) << "held|plan free" << std::setw(15)
-     << "held at start" << std::setw(14) << "p raised"
+     << "no_contact" << std::setw(8) << "slipped" << std::setw(7) << "pushed" << std::setw(16) << "held|plan free"
+     << std::setw(15) << "held at start" << std::setw(14) << "p raised"
      << "\n";
   int outside = 0, planned = 0;  // planning must never return a θ outside its bounds
   for (BenchmarkPlanner p : planners) {
@@ -179,8 +179,8 @@ std::string BenchmarkResult::table_text() const {
     os << std::left << std::setw(11) << benchmark_planner_name(p) << std::right << std::setw(7) << c.trials
        << std::setw(11) << med << std::setw(9) << p95 << std::setw(9) << c.status[0] << std::setw(10) << c.status[1]
        << std::setw(7) << c.status[2] << std::setw(7) << c.outcomes[0] << std::setw(10) << c.outcomes[1]
-       << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(16) << free_rate << std::setw(15)
-       << c.held_at_start << std::setw(14) << raised << "\n";
+       << std::setw(11) << c.outcomes[2] << std::setw(8) << c.outcomes[3] << std::setw(7) << c.outcomes[4]
+       << std::setw(16) << free_rate << std::setw(15) << c.held_at_start << std::setw(14) << raised << "\n";
   }
   if (mujoco_ran()) {
     os << "\nper planner (both types): MuJoCo outcome of the simulated plans\n";

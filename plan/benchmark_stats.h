@@ -71,7 +71,7 @@ struct BenchmarkCell {
   int held = 0;
   double predicted_sum = 0.0;
   int status[3] = {0, 0, 0};                  // by PlanStatus: success, collision, failed
-  int outcomes[4] = {0, 0, 0, 0};             // by GraspOutcome: held, collision, no_contact, slipped
+  int outcomes[kNumGraspOutcomes] = {};       // by GraspOutcome: held, collision, no_contact, slipped, pushed
   int physics_judged = 0;                     // trials the MuJoCo judge graded
   int physics_outcomes[5] = {0, 0, 0, 0, 0};  // by PhysicsOutcome: held, dropped, pushed, collision, no_contact
   int held_when_plan_free = 0;                // held (by the judge add() counted) among status success
@@ -85,7 +85,6 @@ struct BenchmarkCell {
   // Counts t, `held` and `held_when_plan_free` by `which` (kQuasiStatic or kMujoco).
   void add(const BenchmarkTrial& t, JudgeChoice which = JudgeChoice::kQuasiStatic);
 };
-
 
 // How many times as often `planner` held as `baseline` on the same scenes of one grasp type,
 // with a 95% percentile interval from a paired bootstrap over scenes (each resample draws scenes

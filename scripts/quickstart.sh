@@ -40,7 +40,7 @@ case "$SCALE" in
     AE_SET=(--set epochs=12 --set 'optimizer.milestones=[8, 11]')
     GRASP_SET=(--set seed=11 --set objects.primitives=600 --set views_per_object=8 --set grasps_per_view=20)
     NET_SET=(--set epochs=45 --set optimizer.step_size=15)
-    BENCH_SET=(--set objects.primitives=10 --set poses_per_object=2)
+    BENCH_SET=(--set objects.primitives=10 --set poses_per_object=2 --set judge=both)
     ;;
   tiny)
     RUN=${RUN:-runs/quickstart_tiny}

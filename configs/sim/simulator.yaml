@@ -15,6 +15,7 @@ penetration_tolerance: 0.001  # m, deeper placement overlaps are collisions
 closing_step: 0.04            # rad per step for a joint of speed 1
 max_closing_steps: 400
 bisection_steps: 8
+push_distance: 0.02           # m a closing may shove the object before "pushed"; 0 = no pushing (docs/hand_and_simulator.md)
 lift_solver: active_set       # active_set (exact BVLS) | ceres (bounded trust region, comparison)
 solver_iterations: 200        # ceres only
 quality_directions: 1000      # Ferrari–Canny ε direction samples

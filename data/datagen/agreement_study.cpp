@@ -30,8 +30,8 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-constexpr int kQuasiStaticOutcomes = 4;  // GraspOutcome
-constexpr int kPhysicsOutcomes = 5;      // PhysicsOutcome
+constexpr int kQuasiStaticOutcomes = kNumGraspOutcomes;
+constexpr int kPhysicsOutcomes = 5;  // PhysicsOutcome
 
 }  // namespace
 
@@ -73,8 +73,8 @@ std::string AgreementStudy::report() const {
   std::ostringstream os;
   const JudgeAgreement all = agreement();
   os << "agreement study: " << attempts.size() << " heuristic attempts on " << objects.size() << " objects, " << views
-     << " views (" << skipped_views << " skipped: perception failed) in " << format_duration(seconds) << " ("
-     << threads << " threads)\n\n";
+     << " views (" << skipped_views << " skipped: perception failed) in " << format_duration(seconds) << " (" << threads
+     << " threads)\n\n";
   os << "confusion (rows quasi-static, columns MuJoCo):\n"
      << "                     mujoco held  mujoco failed\n"
      << "  quasi-static held  " << std::setw(11) << all.both_held << "  " << std::setw(13) << all.quasi_static_only
@@ -127,9 +127,8 @@ std::string AgreementStudy::report() const {
   for (const auto& [n, what] : causes) os << "  " << std::setw(6) << n << "  " << what << "\n";
   const double n = std::max<double>(1.0, static_cast<double>(attempts.size()));
   char timing[160];
-  std::snprintf(timing, sizeof timing,
-                "\ntime per grasp (one thread): quasi-static %.2f ms, MuJoCo %.2f ms\n", 1e3 * quasi_static_seconds / n,
-                1e3 * mujoco_seconds / n);
+  std::snprintf(timing, sizeof timing, "\ntime per grasp (one thread): quasi-static %.2f ms, MuJoCo %.2f ms\n",
+                1e3 * quasi_static_seconds / n, 1e3 * mujoco_seconds / n);
   os << timing;
   if (skipped_views > 0) os << "first skipped view: " << first_skip_reason << "\n";
   return os.str();
@@ -143,18 +142,18 @@ void AgreementStudy::write_csv(const std::string& path) const {
     for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
     return o + "\"";
   };
-  f << "object,source,view,type,quasi_static,mujoco,agree,epsilon,push,push_horizontal,drift,lift,"
-       "quasi_static_detail,mujoco_detail";
+  f << "object,source,view,type,quasi_static,mujoco,agree,epsilon,quasi_static_push,push,push_horizontal,drift,"
+       "lift,quasi_static_detail,mujoco_detail";
   const long dims = attempts.empty() ? 0 : static_cast<long>(attempts.front().theta.size());
   for (long d = 0; d < dims; ++d) f << ",theta_" << d;
   f << "\n";
   f.precision(9);
   for (const auto& t : attempts) {
-    f << field(objects[static_cast<size_t>(t.object)]) << ',' << sources[static_cast<size_t>(t.object)] << ','
-      << t.view << ',' << grasp_type_name(t.type) << ',' << grasp_outcome_name(t.quasi_static) << ','
-      << physics_outcome_name(t.mujoco) << ',' << (t.quasi_static_held() == t.mujoco_held() ? 1 : 0) << ','
-      << t.epsilon << ',' << t.push << ',' << t.push_horizontal << ',' << t.drift << ',' << t.lift << ',' << field(t.quasi_static_detail) << ','
-      << field(t.mujoco_detail);
+    f << field(objects[static_cast<size_t>(t.object)]) << ',' << sources[static_cast<size_t>(t.object)] << ',' << t.view
+      << ',' << grasp_type_name(t.type) << ',' << grasp_outcome_name(t.quasi_static) << ','
+      << physics_outcome_name(t.mujoco) << ',' << (t.quasi_static_held() == t.mujoco_held() ? 1 : 0) << ',' << t.epsilon
+      << ',' << t.quasi_static_push << ',' << t.push << ',' << t.push_horizontal << ',' << t.drift << ',' << t.lift
+      << ',' << field(t.quasi_static_detail) << ',' << field(t.mujoco_detail);
     for (int d = 0; d < t.theta.size(); ++d) f << ',' << t.theta[d];
     f << "\n";
   }
@@ -199,6 +198,7 @@ ViewAttempts make_view_attempts(const AgreementStudyOptions& o, const SceneObjec
     a.quasi_static = r.outcome;
     a.quasi_static_detail = r.detail;
     a.epsilon = r.epsilon;
+    a.quasi_static_push = r.push;
     t0 = Clock::now();
     const PhysicsResult m = judge.judge(physics, a.world_from_mesh, a.world_from_palm, grasp.joints);
     out.mujoco_seconds += seconds_since(t0);
@@ -304,8 +304,7 @@ AgreementStudy run_agreement_study(const AgreementStudyOptions& o) {
     study.mujoco_seconds += v.mujoco_seconds;
     for (auto& a : v.attempts) study.attempts.push_back(std::move(a));
   }
-  if (!o.pictures_dir.empty() && o.pictures_per_cause > 0)
-    write_disagreement_pictures(o, study, objects, *hand, sim);
+  if (!o.pictures_dir.empty() && o.pictures_per_cause > 0) write_disagreement_pictures(o, study, objects, *hand, sim);
   study.seconds = seconds_since(t_start);
   return study;
 }

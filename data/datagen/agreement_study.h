@@ -24,8 +24,8 @@
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
-#include "data/sim/grasp_simulator.h"
 #include "data/sim/convex_decomposition.h"
+#include "data/sim/grasp_simulator.h"
 #include "data/sim/judge_agreement.h"
 #include "data/sim/physics_judge.h"
 
@@ -49,9 +49,9 @@ struct AgreementStudyOptions {
   PhysicsOptions physics;
   DecompositionOptions decomposition;  // the objects' collision geometry for MuJoCo
   std::string physics_cache;           // folder caching the decompositions ("" = none)
-  std::string pictures_dir;    // disagreement pictures go here ("" = none)
-  int pictures_per_cause = 2;  // per (quasi-static outcome, MuJoCo outcome) pair where they disagree
-  int threads = 0;             // 0: OpenMP's default
+  std::string pictures_dir;            // disagreement pictures go here ("" = none)
+  int pictures_per_cause = 2;          // per (quasi-static outcome, MuJoCo outcome) pair where they disagree
+  int threads = 0;                     // 0: OpenMP's default
   std::FILE* progress = stderr;
 
   bool IsValid(std::string* why) const;
@@ -64,11 +64,12 @@ struct AgreementAttempt {
   GraspType type = GraspType::kSide;
   GraspOutcome quasi_static = GraspOutcome::kNoContact;
   std::string quasi_static_detail;
-  double epsilon = 0.0;  // Ferrari–Canny ε of the quasi-static contacts
+  double epsilon = 0.0;            // Ferrari–Canny ε of the quasi-static contacts
+  double quasi_static_push = 0.0;  // m the quasi-static closing shoved the object (push_distance > 0)
   PhysicsOutcome mujoco = PhysicsOutcome::kNoContact;
   std::string mujoco_detail;
   double push = 0.0, push_horizontal = 0.0, drift = 0.0, lift = 0.0;  // m, from the physics judge
-  Eigen::VectorXd theta;                       // [14] perceived object frame
+  Eigen::VectorXd theta;                                              // [14] perceived object frame
   Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_from_palm = Eigen::Isometry3d::Identity();
   Eigen::VectorXd mujoco_final_joints;  // [J] at the end of the physics closing
@@ -82,7 +83,7 @@ struct AgreementStudy {
   std::vector<AgreementAttempt> attempts;
   std::int64_t views = 0, skipped_views = 0;
   std::string first_skip_reason;
-  double seconds = 0.0;                                 // wall time
+  double seconds = 0.0;                                     // wall time
   double quasi_static_seconds = 0.0, mujoco_seconds = 0.0;  // summed over threads
   int threads = 1;
 
@@ -92,8 +93,9 @@ struct AgreementStudy {
   // outcome-pair table (quasi-static outcome rows × MuJoCo outcome columns); the disagreement
   // causes sorted by count; time per grasp of each judge.
   std::string report() const;
-  // One row per attempt: object, source, view, type, quasi_static, mujoco, agree, epsilon, push,
-  // push_horizontal, drift, lift, quasi_static_detail, mujoco_detail, theta_0..theta_13.
+  // One row per attempt: object, source, view, type, quasi_static, mujoco, agree, epsilon,
+  // quasi_static_push, push, push_horizontal, drift, lift, quasi_static_detail, mujoco_detail,
+  // theta_0..theta_13.
   void write_csv(const std::string& path) const;
 };
 

@@ -30,7 +30,8 @@ bool GraspJobOptions::IsValid(std::string* why) const {
   else if (overhead_fraction > 1.0) os << "overhead_fraction must be <= 1 (got " << overhead_fraction << ")";
   else if (!planner.IsValid(&sub)) os << sub;
   else if (!simulator.IsValid(&sub)) os << sub;
-  else if (judge == JudgeChoice::kBoth) os << "simulator.judge both labels nothing: use quasi_static or mujoco (`voxgrasp agreement` compares them)";
+  else if (judge == JudgeChoice::kBoth)
+    os << "simulator.judge both labels nothing: use quasi_static or mujoco (`voxgrasp agreement` compares them)";
   else if (judge == JudgeChoice::kMujoco && !physics.IsValid(&sub)) os << sub;
   else if (judge == JudgeChoice::kMujoco && !decomposition.IsValid(&sub)) os << "decomposition: " << sub;
   if (why) *why = os.str();
@@ -70,6 +71,7 @@ std::string simulator_yaml(const SimulatorOptions& o) {
      << "\nresidual_tolerance: " << o.residual_tolerance << "\ncontact_distance: " << o.contact_distance
      << "\npenetration_tolerance: " << o.penetration_tolerance << "\nclosing_step: " << o.closing_step
      << "\nmax_closing_steps: " << o.max_closing_steps << "\nbisection_steps: " << o.bisection_steps
+     << "\npush_distance: " << o.push_distance
      << "\nlift_solver: " << (o.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set")
      << "\nsolver_iterations: " << o.solver_iterations << "\nquality_directions: " << o.quality_directions << "\n";
   return os.str();
@@ -168,9 +170,8 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   meta.grasps_per_view = o.grasps_per_view;
   meta.hand = hand->name();
   meta.hand_yaml = o.hand_yaml;
-  meta.simulator_yaml = o.judge == JudgeChoice::kMujoco
-                            ? "judge: mujoco\n" + o.physics_yaml
-                            : simulator_yaml(o.simulator);
+  meta.simulator_yaml =
+      o.judge == JudgeChoice::kMujoco ? "judge: mujoco\n" + o.physics_yaml : simulator_yaml(o.simulator);
   meta.config_yaml = o.config_yaml;
   meta.grid = VoxelGrid::kSize;
   meta.with_outcome = o.judge != JudgeChoice::kMujoco;

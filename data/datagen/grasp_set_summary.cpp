@@ -28,16 +28,17 @@ std::string GraspSetSummary::table(const std::string& indent) const {
   const bool unknown = failed_unknown[0] + failed_unknown[1] > 0;
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %8s %8s %10s %11s %8s", "type", "grasps", "held", "collision", "no_contact",
-                "slipped");
+  std::snprintf(line, sizeof line, "%-10s %8s %8s %10s %11s %8s %8s", "type", "grasps", "held", "collision",
+                "no_contact", "slipped", "pushed");
   out += indent + line + (unknown ? "  failed (?)" : "") + "\n";
   static const char* names[] = {"side", "overhead", "all"};
   for (int t : {0, 1, -1}) {
     const std::int64_t n = rows(t);
     auto pct = [&](std::int64_t k) { return n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : 0.0; };
-    std::snprintf(line, sizeof line, "%-10s %8lld %7.1f%% %9.1f%% %10.1f%% %7.1f%%", names[t < 0 ? 2 : t],
+    std::snprintf(line, sizeof line, "%-10s %8lld %7.1f%% %9.1f%% %10.1f%% %7.1f%% %7.1f%%", names[t < 0 ? 2 : t],
                   static_cast<long long>(n), pct(held(t)), pct(outcome(GraspOutcome::kCollision, t)),
-                  pct(outcome(GraspOutcome::kNoContact, t)), pct(outcome(GraspOutcome::kSlipped, t)));
+                  pct(outcome(GraspOutcome::kNoContact, t)), pct(outcome(GraspOutcome::kSlipped, t)),
+                  pct(outcome(GraspOutcome::kPushed, t)));
     out += indent + line;
     if (unknown) {
       const std::int64_t u = t < 0 ? failed_unknown[0] + failed_unknown[1] : failed_unknown[t];
@@ -62,7 +63,7 @@ GraspSetSummary summarize_grasp_set(const GraspSet& s) {
     if (!s.outcome.empty()) {
       const int o = s.outcome[i];
       VG_CHECK(o >= 0 && o < GraspSetSummary::kOutcomes,
-               "summarize_grasp_set: outcome[" << i << "] is " << o << ", expected 0..3");
+               "summarize_grasp_set: outcome[" << i << "] is " << o << ", expected 0..4");
       ++sum.count[t][o];
     } else if (s.label[i]) {
       ++sum.count[t][static_cast<int>(GraspOutcome::kHeld)];

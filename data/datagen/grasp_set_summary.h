@@ -1,5 +1,5 @@
 // Counts of a grasp set by grasp type (side, overhead) and simulator outcome (held, collision,
-// no_contact, slipped), and the small table `datagen grasps` prints at its end:
+// no_contact, slipped, pushed), and the small table `datagen grasps` prints at its end:
 //
 //   type       grasps     held  collision  no_contact  slipped
 //   side         1000     6.1%      40.2%        5.1%    48.6%
@@ -20,7 +20,7 @@ namespace voxgrasp {
 
 struct GraspSetSummary {
   static constexpr int kTypes = 2;             // 0 side, 1 overhead
-  static constexpr int kOutcomes = 4;          // GraspOutcome 0..3
+  static constexpr int kOutcomes = 5;          // GraspOutcome 0..4
   std::int64_t count[kTypes][kOutcomes] = {};  // rows by type × outcome
   std::int64_t failed_unknown[kTypes] = {};    // label-0 rows of a set without outcomes
   std::int64_t scenes = 0;                     // distinct `scene` values (views with rows)

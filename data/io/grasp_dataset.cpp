@@ -12,7 +12,7 @@ namespace voxgrasp {
 namespace {
 
 constexpr const char* kFormat = "voxgrasp.grasps/1";
-constexpr int kOutcomes = 4;  // GraspOutcome values 0..3 (data/sim/grasp_simulator.h)
+constexpr int kOutcomes = 5;  // GraspOutcome values 0..4 (data/sim/grasp_simulator.h)
 
 std::string shape_str(const std::vector<std::int64_t>& s) {
   std::ostringstream os;
@@ -101,7 +101,7 @@ GraspSet read_columns(const h5::File& f, Columns& c, Read what) {
              f.path() << ": type[" << i << "] is " << s.type[i] << ", expected 0 (side) or 1 (overhead)");
     if (!s.outcome.empty()) {
       VG_CHECK(s.outcome[i] < kOutcomes,
-               f.path() << ": outcome[" << i << "] is " << int(s.outcome[i]) << ", expected 0 (held) .. 3 (slipped)");
+               f.path() << ": outcome[" << i << "] is " << int(s.outcome[i]) << ", expected 0 (held) .. 4 (pushed)");
       VG_CHECK((s.outcome[i] == 0) == (s.label[i] == 1), f.path() << ": outcome[" << i << "] is " << int(s.outcome[i])
                                                                   << " but label[" << i << "] is " << int(s.label[i])
                                                                   << " (label 1 is outcome 0, held)");

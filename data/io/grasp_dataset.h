@@ -7,7 +7,7 @@
 //   type    [N] int32            0 = side, 1 = overhead
 //   quality [N] float32          Ferrari–Canny ε (0 for failures)
 //   object  [N] int32            object index into `object_names` (splits are made by object)
-//   outcome [N] uint8            GraspOutcome: 0 held, 1 collision, 2 no_contact, 3 slipped
+//   outcome [N] uint8            GraspOutcome: 0 held, 1 collision, 2 no_contact, 3 slipped, 4 pushed
 //                                (optional: older and hand-made files have none)
 //   scene   [N] int64            scene (view) item index, object * views_per_object + view; rows
 //                                come in non-decreasing scene order (skipped views leave gaps), all

@@ -46,6 +46,7 @@ const char* grasp_outcome_name(GraspOutcome outcome) {
     case GraspOutcome::kCollision: return "collision";
     case GraspOutcome::kNoContact: return "no_contact";
     case GraspOutcome::kSlipped: return "slipped";
+    case GraspOutcome::kPushed: return "pushed";
   }
   return "?";
 }
@@ -146,64 +147,130 @@ class Closer {
     return b;
   }
 
-  // Closes every finger from q (modified in place). Returns the steps taken.
-  int close(Eigen::VectorXd* q) {
+  // Closes the fingers together from q (modified in place), one step of every active finger at a
+  // time (fingers do not touch each other, so without pushing the order does not matter). With
+  // push_distance > 0, a touching link the other contacts do not oppose shoves the object
+  // (push()). Returns the steps taken by all fingers together; *push gets the object's travel.
+  int close(Eigen::VectorXd* q, double* push) {
     int steps = 0;
+    *push = 0.0;
     const Eigen::VectorXd upper = hand_.upper_limits();
-    for (const Finger& f : hand_.fingers()) {
-      const int nc = static_cast<int>(f.closing.size());
-      std::vector<bool> active(nc);
-      for (int i = 0; i < nc; ++i) active[i] = (*q)[f.closing[i]] < upper[f.closing[i]] - 1e-12;
-      for (int step = 0; step < o_.max_closing_steps; ++step) {
-        if (std::none_of(active.begin(), active.end(), [](bool a) { return a; })) break;
-        // Links moved by an active joint.
-        std::vector<int> moving;
-        for (int l : f.links) {
-          const auto& anc = hand_.links()[l].ancestors;
-          for (int i = 0; i < nc; ++i)
-            if (active[i] && std::find(anc.begin(), anc.end(), f.closing[i]) != anc.end()) {
-              moving.push_back(l);
-              break;
-            }
-        }
-        std::vector<LinkState> before, now;
-        evaluate(*q, moving, &before);
-        Eigen::VectorXd q0 = *q, delta = Eigen::VectorXd::Zero(q->size());
-        for (int i = 0; i < nc; ++i) {
-          if (!active[i]) continue;
-          int j = f.closing[i];
-          delta[j] = std::min(q0[j] + f.speeds[i] * o_.closing_step, upper[j]) - q0[j];
-        }
-        evaluate(q0 + delta, moving, &now);
-        std::vector<int> hit = blocked(moving, now, before, o_.contact_distance);
-        if (!hit.empty()) {
-          double lo = 0.0, hi = 1.0;
-          for (int b = 0; b < o_.bisection_steps; ++b) {
-            double mid = 0.5 * (lo + hi);
-            evaluate(q0 + mid * delta, moving, &now);
-            std::vector<int> h = blocked(moving, now, before, o_.contact_distance);
-            if (h.empty()) {
-              lo = mid;
-            } else {
-              hi = mid;
-              hit = h;
-            }
-          }
-          *q = q0 + hi * delta;
-        } else {
-          *q = q0 + delta;
-        }
+    const int nf = static_cast<int>(hand_.fingers().size());
+    std::vector<std::vector<bool>> active(nf);
+    for (int fi = 0; fi < nf; ++fi) {
+      const Finger& f = hand_.fingers()[fi];
+      active[fi].resize(f.closing.size());
+      for (size_t i = 0; i < f.closing.size(); ++i) active[fi][i] = (*q)[f.closing[i]] < upper[f.closing[i]] - 1e-12;
+    }
+    std::vector<int> finger_steps(nf, 0);
+    for (bool any = true; any;) {
+      any = false;
+      for (int fi = 0; fi < nf; ++fi) {
+        std::vector<bool>& act = active[fi];
+        if (finger_steps[fi] >= o_.max_closing_steps || std::none_of(act.begin(), act.end(), [](bool a) { return a; }))
+          continue;
+        any = true;
+        ++finger_steps[fi];
         ++steps;
-        for (int l : hit) {
-          const auto& anc = hand_.links()[l].ancestors;
-          for (int i = 0; i < nc; ++i)
-            if (std::find(anc.begin(), anc.end(), f.closing[i]) != anc.end()) active[i] = false;
-        }
-        for (int i = 0; i < nc; ++i)
-          if ((*q)[f.closing[i]] >= upper[f.closing[i]] - 1e-12) active[i] = false;
+        step_finger(hand_.fingers()[fi], upper, q, &act, push);
+        if (o_.push_distance > 0.0 && *push > o_.push_distance) return steps;
       }
     }
     return steps;
+  }
+
+  // One closing step of finger f (its active closing joints `act`).
+  void step_finger(const Finger& f, const Eigen::VectorXd& upper, Eigen::VectorXd* q, std::vector<bool>* act,
+                   double* push) {
+    std::vector<bool>& active = *act;
+    const int nc = static_cast<int>(f.closing.size());
+    // Links moved by an active joint.
+    std::vector<int> moving;
+    for (int l : f.links) {
+      const auto& anc = hand_.links()[l].ancestors;
+      for (int i = 0; i < nc; ++i)
+        if (active[i] && std::find(anc.begin(), anc.end(), f.closing[i]) != anc.end()) {
+          moving.push_back(l);
+          break;
+        }
+    }
+    std::vector<LinkState> before, now;
+    evaluate(*q, moving, &before);
+    Eigen::VectorXd q0 = *q, delta = Eigen::VectorXd::Zero(q->size());
+    for (int i = 0; i < nc; ++i) {
+      if (!active[i]) continue;
+      int j = f.closing[i];
+      delta[j] = std::min(q0[j] + f.speeds[i] * o_.closing_step, upper[j]) - q0[j];
+    }
+    evaluate(q0 + delta, moving, &now);
+    std::vector<int> hit = blocked(moving, now, before, o_.contact_distance);
+    if (!hit.empty()) {
+      double lo = 0.0, hi = 1.0;
+      for (int b = 0; b < o_.bisection_steps; ++b) {
+        double mid = 0.5 * (lo + hi);
+        evaluate(q0 + mid * delta, moving, &now);
+        std::vector<int> h = blocked(moving, now, before, o_.contact_distance);
+        if (h.empty()) {
+          lo = mid;
+        } else {
+          hi = mid;
+          hit = h;
+        }
+      }
+      *q = q0 + hi * delta;
+      // A lone object hit with an unopposed push along the table shoves the object instead of
+      // stopping the finger: the rest of the step goes on and the object moves out of its way.
+      if (o_.push_distance > 0.0 && hit.size() == 1 && shoves(*q, q0 + delta, hit[0], push)) {
+        *q = q0 + delta;
+        hit.clear();
+      }
+    } else {
+      *q = q0 + delta;
+    }
+    for (int l : hit) {
+      const auto& anc = hand_.links()[l].ancestors;
+      for (int i = 0; i < nc; ++i)
+        if (std::find(anc.begin(), anc.end(), f.closing[i]) != anc.end()) active[i] = false;
+    }
+    for (int i = 0; i < nc; ++i)
+      if ((*q)[f.closing[i]] >= upper[f.closing[i]] - 1e-12) active[i] = false;
+  }
+
+  // Link `link` touches the object at q_touch and would go on to q_next. If that touch pushes the
+  // object along the table (its push into the object has a horizontal part of at least half its
+  // length) and no other current contact pushes back (horizontal pushes within 60° of opposite),
+  // the object moves along the push by the contact point's travel to q_next: the hand's pose in
+  // the mesh frame shifts the other way. Adds the travel to *push; true when it moved.
+  bool shoves(const Eigen::VectorXd& q_touch, const Eigen::VectorXd& q_next, int link, double* push) {
+    const Eigen::Vector3d up = table_.normal;  // world +z, mesh frame
+    auto along_table = [&](const Eigen::Vector3d& normal, Eigen::Vector3d* dir) {
+      Eigen::Vector3d p = -normal;  // the hand pushes into the object
+      p -= p.dot(up) * up;
+      if (p.norm() < 0.5) return false;
+      *dir = p.normalized();
+      return true;
+    };
+    const std::vector<GraspContact> touching = contacts(q_touch);
+    Eigen::Vector3d dir = Eigen::Vector3d::Zero(), point = Eigen::Vector3d::Zero();
+    double closest = 1e9;
+    for (const GraspContact& c : touching)
+      if (c.link == link && c.distance < closest) {
+        closest = c.distance;
+        point = c.position;
+        if (!along_table(c.normal, &dir)) return false;  // into the table or up: nothing moves
+      }
+    if (closest >= 1e9) return false;  // the hit was the table
+    for (const GraspContact& c : touching) {
+      Eigen::Vector3d other;
+      if (c.link != link && along_table(c.normal, &other) && other.dot(dir) < -0.5) return false;  // opposed
+    }
+    // The contact point's travel along the push from q_touch to q_next (mesh frame).
+    const Eigen::Isometry3d a = hand_.link_poses(mesh_from_palm_, q_touch)[link];
+    const Eigen::Isometry3d b = hand_.link_poses(mesh_from_palm_, q_next)[link];
+    const double travel = std::max(0.0, (b * (a.inverse() * point) - point).dot(dir));
+    mesh_from_palm_.translation() -= travel * dir;  // the object moves by +travel·dir
+    *push += travel;
+    return true;
   }
 
   // Contacts of every shape within the contact distance at q.
@@ -380,8 +447,16 @@ SimulationResult GraspSimulator::simulate(const SimObject& object, const Eigen::
   }
 
   // 2. closing, 3. contacts
-  result.closing_steps = closer.close(&q);
+  result.closing_steps = closer.close(&q, &result.push);
   result.final_joints = q;
+  if (o.push_distance > 0.0 && result.push > o.push_distance) {
+    result.outcome = GraspOutcome::kPushed;
+    std::ostringstream os;
+    os.precision(3);
+    os << "the fingers shoved the object " << result.push * 100 << " cm along the table while closing";
+    result.detail = os.str();
+    return result;
+  }
   result.contacts = closer.contacts(q);
   if (result.contacts.empty()) {
     result.outcome = GraspOutcome::kNoContact;

@@ -5,6 +5,12 @@
 //      closing joint before it on its finger (the joints after it go on); a link reaching the table
 //      stops the same way. A finger stops when all its closing joints are stopped or at limits.
 //      Each contact event is located by bisection inside the step.
+//      Pushing (push_distance > 0): the fingers close together, step by step. A link that
+//      touches the object where no other contact opposes its push (no contact whose push into
+//      the object, along the table, is within 60° of the opposite direction) does not stop: it
+//      shoves the object along the table (the object translates with the contact point's motion
+//      along the push), as a motor pressing on a free object does. Pushes mostly into the
+//      table (or up) move nothing. Once the object has moved more than push_distance → "pushed".
 //   3. Contacts: every hand shape within `contact_distance` of the object after closing gives a
 //      contact: the closest point on the mesh and the normal from it towards the hand; Coulomb
 //      friction cones (μ = `friction`) linearised with `cone_edges` edges.
@@ -57,6 +63,8 @@ struct SimulatorOptions {
   double closing_step = 0.04;            // rad per step for a joint of speed 1
   int max_closing_steps = 400;           // per finger
   int bisection_steps = 8;               // to locate a contact inside a step
+  double push_distance = 0.02;           // m the object may be shoved while closing before "pushed"
+                                         // (<= 0: no pushing, every touching link stops)
   LiftSolver lift_solver = LiftSolver::kActiveSet;
   int solver_iterations = 200;    // Ceres iterations per lift case (kCeres)
   int quality_directions = 1000;  // directions sampled for Ferrari–Canny ε
@@ -65,8 +73,10 @@ struct SimulatorOptions {
   void validate() const;  // throws voxgrasp::Error with IsValid's reason
 };
 
-enum class GraspOutcome { kHeld = 0, kCollision = 1, kNoContact = 2, kSlipped = 3 };
-const char* grasp_outcome_name(GraspOutcome outcome);  // "held", "collision", "no_contact", "slipped"
+enum class GraspOutcome { kHeld = 0, kCollision = 1, kNoContact = 2, kSlipped = 3, kPushed = 4 };
+constexpr int kNumGraspOutcomes = 5;
+// "held", "collision", "no_contact", "slipped", "pushed"
+const char* grasp_outcome_name(GraspOutcome outcome);
 
 // The object as the simulator sees it: its collision mesh and mass properties, mesh frame.
 struct SimObject {
@@ -90,6 +100,7 @@ struct SimulationResult {
   int worst_case = -1;                 // which case (0 weight, 1-4 lateral, 5-6 torsion)
   double mass = 0.0;                   // kg used
   int closing_steps = 0;               // steps taken by all fingers together
+  double push = 0.0;                   // m the closing shoved the object along the table
 
   explicit operator bool() const { return outcome == GraspOutcome::kHeld; }
   std::string str() const;  // one line

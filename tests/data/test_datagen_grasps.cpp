@@ -151,7 +151,7 @@ TEST_F(DatagenGrasps, WritesLabelledRowsWithTheirAttributes) {
 
 TEST_F(DatagenGrasps, SummaryCountsAddUpToRowsAndMatchTheLabels) {
   const GraspSet a = read_grasp_set(path("reference.h5"));
-  std::int64_t count[2][4] = {};
+  std::int64_t count[2][GraspSetSummary::kOutcomes] = {};
   std::int64_t held = 0;
   for (std::int64_t r = 0; r < a.rows; ++r) {
     ++count[a.type[r]][a.outcome[r]];
@@ -159,14 +159,15 @@ TEST_F(DatagenGrasps, SummaryCountsAddUpToRowsAndMatchTheLabels) {
   }
   const GraspSetSummary& s = reference_.file;
   for (int t = 0; t < 2; ++t)
-    for (int o = 0; o < 4; ++o) EXPECT_EQ(s.count[t][o], count[t][o]) << "type " << t << " outcome " << o;
+    for (int o = 0; o < GraspSetSummary::kOutcomes; ++o)
+      EXPECT_EQ(s.count[t][o], count[t][o]) << "type " << t << " outcome " << o;
   EXPECT_EQ(s.rows(), a.rows);
   EXPECT_EQ(s.rows(0) + s.rows(1), a.rows);
   EXPECT_EQ(s.held(), held);
   EXPECT_EQ(s.held(0) + s.held(1), held);
   std::int64_t sum = 0;
-  for (GraspOutcome o :
-       {GraspOutcome::kHeld, GraspOutcome::kCollision, GraspOutcome::kNoContact, GraspOutcome::kSlipped})
+  for (GraspOutcome o : {GraspOutcome::kHeld, GraspOutcome::kCollision, GraspOutcome::kNoContact,
+                         GraspOutcome::kSlipped, GraspOutcome::kPushed})
     sum += s.outcome(o);
   EXPECT_EQ(sum, a.rows);
   EXPECT_GT(s.rows(0), 0) << "no side grasps in the sample";
@@ -453,10 +454,10 @@ TEST(GraspSetFile, OutcomeIsOptionalAndChecked) {
 TEST(GraspSetSummaryTest, CountsByTypeAndOutcome) {
   const GraspSet s = rows_for_scenes({0, 1, 5}, 4);
   const GraspSetSummary sum = summarize_grasp_set(s);
-  std::int64_t want[2][4] = {};
+  std::int64_t want[2][GraspSetSummary::kOutcomes] = {};
   for (std::int64_t r = 0; r < s.rows; ++r) ++want[s.type[r]][s.outcome[r]];
   for (int t = 0; t < 2; ++t)
-    for (int o = 0; o < 4; ++o) EXPECT_EQ(sum.count[t][o], want[t][o]);
+    for (int o = 0; o < GraspSetSummary::kOutcomes; ++o) EXPECT_EQ(sum.count[t][o], want[t][o]);
   EXPECT_EQ(sum.rows(), 12);
   EXPECT_EQ(sum.rows(0), 6);
   EXPECT_EQ(sum.rows(1), 6);

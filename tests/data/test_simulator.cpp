@@ -152,7 +152,7 @@ class SimulatorTest : public ::testing::Test {
     R.col(1) = Eigen::Vector3d(0, 1, 0);
     R.col(2) = Eigen::Vector3d(1, 0, 0);
     world_from_palm.linear() = R;
-    world_from_palm.translation() = Eigen::Vector3d(0.02, 0, 0.16 + 0.0111 + 0.004);
+    world_from_palm.translation() = Eigen::Vector3d(0.0, 0, 0.16 + 0.0111 + 0.004);
     q = Eigen::VectorXd::Zero(16);
     q[hand->joint_index("joint_12.0")] = 1.3;
     q[hand->joint_index("joint_13.0")] = 0.5;
@@ -195,6 +195,27 @@ TEST_F(SimulatorTest, OpposedGraspHoldsWithFrictionAndSlipsWithout) {
   EXPECT_EQ(slipped.outcome, GraspOutcome::kSlipped) << slipped.str();
   EXPECT_FALSE(slipped.contacts.empty());
   EXPECT_GT(slipped.worst_residual, options.residual_tolerance);
+}
+
+TEST_F(SimulatorTest, AnUnopposedFingerShovesTheObject) {
+  // The opposed pinch: the box is barely moved (the thumb and the fingers meet it from both sides).
+  SimulationResult pinch = run(0.5);
+  EXPECT_EQ(pinch.outcome, GraspOutcome::kHeld) << pinch.str();
+  EXPECT_LT(pinch.push, options.push_distance) << pinch.str();
+  // The thumb swung away: the fingers curl down the box's +x side alone and shove it towards -x.
+  Eigen::VectorXd alone = q;
+  for (const char* j : {"joint_12.0", "joint_13.0"})
+    alone[hand->joint_index(j)] = hand->lower_limits()[hand->joint_index(j)];
+  SimulationResult shoved = GraspSimulator(hand, options).simulate(object, world_from_mesh, world_from_palm, alone);
+  EXPECT_EQ(shoved.outcome, GraspOutcome::kPushed) << shoved.str();
+  EXPECT_GT(shoved.push, options.push_distance);
+  EXPECT_NE(shoved.detail.find("shoved the object"), std::string::npos) << shoved.detail;
+  // Without pushing every touching link stops, and the same grasp goes on to the lift test.
+  SimulatorOptions no_push = options;
+  no_push.push_distance = 0.0;
+  SimulationResult stopped = GraspSimulator(hand, no_push).simulate(object, world_from_mesh, world_from_palm, alone);
+  EXPECT_NE(stopped.outcome, GraspOutcome::kPushed) << stopped.str();
+  EXPECT_EQ(stopped.push, 0.0);
 }
 
 TEST_F(SimulatorTest, CeresLiftSolverAgreesOnTheClearCases) {

@@ -135,7 +135,7 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
     EXPECT_EQ(pc.status[0] + pc.status[1] + pc.status[2], pc.trials);
     EXPECT_LE(pc.held_when_plan_free, pc.status[0]);
     total += pc.trials;
-    for (int k = 0; k < 4; ++k) outcome_total += pc.outcomes[k];
+    for (int k = 0; k < kNumGraspOutcomes; ++k) outcome_total += pc.outcomes[k];
     for (GraspType type : r.types) {
       const BenchmarkCell a = r.cell(all, p, type);
       int sum = 0, held = 0;
