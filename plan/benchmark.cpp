@@ -260,7 +260,8 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
           [&] {
             const PhysicsObject body =
                 make_physics_object(objects[static_cast<size_t>(i)].mesh, o.decomposition, o.physics_cache);
-            if (!body.warning.empty() && o.progress) std::fprintf(o.progress, "benchmark: warning: %s\n", body.warning.c_str());
+            if (!body.warning.empty() && o.progress)
+              std::fprintf(o.progress, "benchmark: warning: %s\n", body.warning.c_str());
             physics_scenes[static_cast<size_t>(i)] = physics->prepare(body);
           },
           [&] { return "physics judge, object " + res.objects[static_cast<size_t>(i)] + ": "; });

@@ -13,9 +13,9 @@
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/render/sensor_noise.h"
+#include "data/sim/convex_decomposition.h"
 #include "data/sim/grasp_simulator.h"
 #include "data/sim/judge_choice.h"
-#include "data/sim/convex_decomposition.h"
 #include "data/sim/physics_judge.h"
 #include "plan/planner.h"
 #include "plan/priors.h"
@@ -57,7 +57,7 @@ struct BenchmarkOptions {
   PhysicsOptions physics;              // used unless judge is kQuasiStatic
   DecompositionOptions decomposition;  // the objects' collision geometry for MuJoCo
   std::string physics_cache;           // folder caching the decompositions ("" = none)
-  PlannerOptions planner;  // its type, seed and threads are set per trial
+  PlannerOptions planner;              // its type, seed and threads are set per trial
   BenchmarkParallel parallel = BenchmarkParallel::kTrials;
   int threads = 0;               // 0: OpenMP's default
   std::FILE* progress = stderr;  // nullptr: no progress bar

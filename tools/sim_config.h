@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "data/sim/grasp_simulator.h"
 #include "data/sim/convex_decomposition.h"
+#include "data/sim/grasp_simulator.h"
 #include "data/sim/physics_judge.h"
 #include "tools/config.h"
 

@@ -47,19 +47,19 @@ struct GraspJobOptions {
   SensorNoiseOptions noise;
   RenderOptions render;
   PerceptionOptions perception;
-  HeuristicPlannerOptions planner;  // usually load_heuristic_planner_options(hand_yaml)
-  SimulatorOptions simulator;       // also recorded, as YAML, in the `simulator` attribute
+  HeuristicPlannerOptions planner;                // usually load_heuristic_planner_options(hand_yaml)
+  SimulatorOptions simulator;                     // also recorded, as YAML, in the `simulator` attribute
   JudgeChoice judge = JudgeChoice::kQuasiStatic;  // kQuasiStatic or kMujoco (kBoth: `voxgrasp agreement`)
   PhysicsOptions physics;                         // judge kMujoco
   DecompositionOptions decomposition;             // judge kMujoco: the objects' collision geometry
   std::string physics_cache;                      // judge kMujoco: decomposition cache folder ("" = none)
   std::string physics_yaml;                       // judge kMujoco: recorded with the simulator settings
-  bool resume = true;               // continue an existing out_path; false: start it afresh
-  std::int64_t max_items = -1;      // stop after writing this many new views; -1: run to the end
-  int batch_size = 0;               // views per parallel batch; 0: 4 per thread
-  int threads = 0;                  // OpenMP threads; 0: the OpenMP default
-  std::string config_yaml;          // recorded in the file's `config` attribute
-  std::FILE* progress = stderr;     // nullptr: none
+  bool resume = true;                             // continue an existing out_path; false: start it afresh
+  std::int64_t max_items = -1;                    // stop after writing this many new views; -1: run to the end
+  int batch_size = 0;                             // views per parallel batch; 0: 4 per thread
+  int threads = 0;                                // OpenMP threads; 0: the OpenMP default
+  std::string config_yaml;                        // recorded in the file's `config` attribute
+  std::FILE* progress = stderr;                   // nullptr: none
 
   bool IsValid(std::string* why) const;
   void validate() const;  // throws "datagen grasps: ..."

@@ -523,9 +523,9 @@ class Trial {
     const Eigen::VectorXd upper = hand_.upper_limits();
     struct Closing {
       int joint;
-      double speed;    // rad/s
+      double speed;  // rad/s
       bool frozen;
-      double target;   // rad
+      double target;  // rad
     };
     std::vector<Closing> closing;
     for (const Finger& f : hand_.fingers())

@@ -85,7 +85,7 @@ struct PhysicsObject {
   std::string name;
   std::vector<std::vector<Eigen::Vector3d>> parts;                // convex parts' vertices, mesh frame, metres
   std::string decomposition;                                      // how the parts were made ("hull", "hacd", ...)
-  std::string warning;  // e.g. an open mesh judged by its hull ("" = none)
+  std::string warning;                                            // e.g. an open mesh judged by its hull ("" = none)
   double volume = 0.0;                                            // m^3, of the solid the mass comes from
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();       // mesh frame, metres
   Eigen::Matrix3d inertia_per_density = Eigen::Matrix3d::Zero();  // about the centre of mass, m^5

@@ -24,9 +24,9 @@ std::string geometry_key(const TriangleMesh& mesh) {
 
 PhysicsObject make_physics_object(const TriangleMesh& mesh, const DecompositionOptions& options,
                                   const std::string& cache_dir) {
-  const ConvexDecomposition parts =
-      cache_dir.empty() ? decompose_convex(mesh, options)
-                        : decompose_convex_cached(mesh, geometry_key(mesh), options, cache_dir);
+  const ConvexDecomposition parts = cache_dir.empty()
+                                        ? decompose_convex(mesh, options)
+                                        : decompose_convex_cached(mesh, geometry_key(mesh), options, cache_dir);
   PhysicsObject o;
   o.name = mesh.name;
   o.decomposition = parts.method;

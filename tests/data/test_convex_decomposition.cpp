@@ -34,7 +34,6 @@ using test::make_outward;
 
 TriangleMesh make_mug(int segments = 32) { return test::make_test_mug(segments); }
 
-
 // Torus about z (major radius R, tube radius r), outward, segments × rings quads.
 TriangleMesh make_torus(double R, double r, int segments, int rings) {
   TriangleMesh m;

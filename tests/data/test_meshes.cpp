@@ -5,8 +5,6 @@
 
 namespace voxgrasp::test {
 
-
-
 void make_outward(TriangleMesh& m) {
   if (mesh_volume(m) < 0)
     for (auto& t : m.triangles) std::swap(t[1], t[2]);

@@ -40,8 +40,8 @@ TEST(CliAgreement, ReportsTheConfusionMatrixKappaAndCauses) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 13);
   EXPECT_TRUE(fs::is_directory(dir / "physics_cache"));
   // A missing scans folder is a note, not an error; no objects at all is an error.
-  CliRun none = run("agreement --out " + (dir / "none").string() + " --set objects.primitives=0 --set objects.meshes=" +
-                    (dir / "no_such_folder").string());
+  CliRun none = run("agreement --out " + (dir / "none").string() +
+                    " --set objects.primitives=0 --set objects.meshes=" + (dir / "no_such_folder").string());
   EXPECT_NE(none.exit_code, 0);
   EXPECT_NE(none.output.find("no folder"), std::string::npos) << none.output;
   EXPECT_NE(none.output.find("agreement: no objects"), std::string::npos) << none.output;

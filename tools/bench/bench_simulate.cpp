@@ -1,9 +1,9 @@
 // Benchmarks of the two judges: labelled grasp attempts per second. BM_SimulateGrasp: the
 // quasi-static simulator, the data-collection loop's inner cost. BM_PhysicsJudge: the MuJoCo
 // physics judge on the same attempts (settle, placement, closing, lift, shake; the compiled
-// scenes are made once, outside the timing). Heuristic-planner preshapes (side and overhead, the hand YAML's tuning) on 8
-// built-in primitives resting on the table, simulated in parallel over OpenMP threads (the whole
-// attempt: placement check, closing, contacts, lift test, Ferrari–Canny ε). Items = attempts.
+// scenes are made once, outside the timing). Heuristic-planner preshapes (side and overhead, the hand YAML's tuning) on
+// 8 built-in primitives resting on the table, simulated in parallel over OpenMP threads (the whole attempt: placement
+// check, closing, contacts, lift test, Ferrari–Canny ε). Items = attempts.
 //
 //   OMP_NUM_THREADS=2 build/bin/voxgrasp_bench --benchmark_filter='SimulateGrasp|PhysicsJudge'
 #include <benchmark/benchmark.h>
