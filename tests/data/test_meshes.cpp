@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "data/geometry/primitives.h"
+
 namespace voxgrasp::test {
 
 void make_outward(TriangleMesh& m) {
@@ -90,6 +92,24 @@ TriangleMesh make_test_mug(int segments) {
   make_outward(handle);
   append(mug, handle);
   return mug;
+}
+
+BoxPinch make_box_pinch(const HandModel& hand) {
+  BoxPinch p;
+  p.box = make_box(Eigen::Vector3d(0.05, 0.08, 0.16));
+  p.world_from_mesh = Eigen::Isometry3d::Identity();
+  p.world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.08);  // resting on the table
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, 0, -1);  // palm normal
+  R.col(1) = Eigen::Vector3d(0, 1, 0);   // thumb side
+  R.col(2) = Eigen::Vector3d(1, 0, 0);   // fingers
+  p.world_from_palm = Eigen::Isometry3d::Identity();
+  p.world_from_palm.linear() = R;
+  p.world_from_palm.translation() = Eigen::Vector3d(0.0, 0, 0.16 + 0.0111 + 0.004);  // palm surface 4 mm above
+  p.joints = Eigen::VectorXd::Zero(hand.num_joints());
+  p.joints[hand.joint_index("joint_12.0")] = 1.3;
+  p.joints[hand.joint_index("joint_13.0")] = 0.5;
+  return p;
 }
 
 }  // namespace voxgrasp::test

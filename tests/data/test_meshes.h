@@ -1,11 +1,15 @@
-// Meshes for tests: a watertight mug (a cup with a wall, a bottom and a handle) and the helpers
-// that build it. Metres, outward normals.
+// Meshes and grasps for tests: a watertight mug (a cup with a wall, a bottom and a handle) and
+// the helpers that build it; the overhead pinch of a box both judges are tested on. Metres,
+// outward normals.
 #pragma once
 
 #include <Eigen/Core>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "data/geometry/mesh.h"
+#include "data/hand/hand_model.h"
 
 namespace voxgrasp::test {
 
@@ -22,5 +26,16 @@ TriangleMesh revolve(const std::vector<Eigen::Vector2d>& profile, int segments);
 // The mug: the cup (radius kCupRadius, height kCupHeight, wall kWall, bottom kBottom) standing on
 // z = 0, its handle on the +x side. Watertight.
 TriangleMesh make_test_mug(int segments = 32);
+
+// An overhead pinch across the 5 cm width of a 5 × 8 × 16 cm box standing on the table (world
+// z = 0): palm normal down above the box's top face, fingers along +x, the thumb (opposition
+// 1.3 rad) reaching down the -x side, the fingers curling down the +x side.
+struct BoxPinch {
+  TriangleMesh box;
+  Eigen::Isometry3d world_from_mesh;
+  Eigen::Isometry3d world_from_palm;
+  Eigen::VectorXd joints;  // [J] the preshape
+};
+BoxPinch make_box_pinch(const HandModel& hand);
 
 }  // namespace voxgrasp::test

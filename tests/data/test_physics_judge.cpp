@@ -22,22 +22,12 @@ class PhysicsJudgeTest : public ::testing::Test {
  protected:
   void SetUp() override {
     hand = HandModel::load(kHandYaml);
-    box = make_box(Eigen::Vector3d(0.05, 0.08, 0.16));
-    world_from_mesh = Eigen::Isometry3d::Identity();
-    world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.08);  // resting on the table
-    // Overhead pinch across the 5 cm width (the quasi-static simulator's test grasp, centred on the
-    // box): palm normal
-    // down, fingers along +x, the thumb reaching down the -x side, fingers curling down the +x side.
-    world_from_palm = Eigen::Isometry3d::Identity();
-    Eigen::Matrix3d R;
-    R.col(0) = Eigen::Vector3d(0, 0, -1);
-    R.col(1) = Eigen::Vector3d(0, 1, 0);
-    R.col(2) = Eigen::Vector3d(1, 0, 0);
-    world_from_palm.linear() = R;
-    world_from_palm.translation() = Eigen::Vector3d(0.0, 0, 0.16 + 0.0111 + 0.004);
-    q = Eigen::VectorXd::Zero(16);
-    q[hand->joint_index("joint_12.0")] = 1.3;
-    q[hand->joint_index("joint_13.0")] = 0.5;
+    // The quasi-static simulator's test grasp: an overhead pinch across the box's 5 cm width.
+    const test::BoxPinch pinch = test::make_box_pinch(*hand);
+    box = pinch.box;
+    world_from_mesh = pinch.world_from_mesh;
+    world_from_palm = pinch.world_from_palm;
+    q = pinch.joints;
     options.mass = 0.1;
   }
   PhysicsResult run(const PhysicsOptions& o, const TriangleMesh& mesh, const Eigen::Isometry3d& palm) const {

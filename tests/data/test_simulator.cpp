@@ -14,6 +14,7 @@
 #include "data/sim/grasp_picture.h"
 #include "data/sim/grasp_quality.h"
 #include "data/sim/grasp_simulator.h"
+#include "tests/data/test_meshes.h"
 
 namespace voxgrasp {
 namespace {
@@ -140,22 +141,12 @@ class SimulatorTest : public ::testing::Test {
  protected:
   void SetUp() override {
     hand = HandModel::load(kHandYaml);
-    box = make_box(Eigen::Vector3d(0.05, 0.08, 0.16));
+    const test::BoxPinch pinch = test::make_box_pinch(*hand);  // overhead pinch across the 5 cm width
+    box = pinch.box;
     object = make_sim_object(box);
-    world_from_mesh = Eigen::Isometry3d::Identity();
-    world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.08);  // resting on the table
-    // Overhead pinch across the 5 cm width: palm normal down, fingers along +x, the thumb
-    // (opposition 1.3 rad) reaching down the -x side, fingers curling down the +x side.
-    world_from_palm = Eigen::Isometry3d::Identity();
-    Eigen::Matrix3d R;
-    R.col(0) = Eigen::Vector3d(0, 0, -1);
-    R.col(1) = Eigen::Vector3d(0, 1, 0);
-    R.col(2) = Eigen::Vector3d(1, 0, 0);
-    world_from_palm.linear() = R;
-    world_from_palm.translation() = Eigen::Vector3d(0.0, 0, 0.16 + 0.0111 + 0.004);
-    q = Eigen::VectorXd::Zero(16);
-    q[hand->joint_index("joint_12.0")] = 1.3;
-    q[hand->joint_index("joint_13.0")] = 0.5;
+    world_from_mesh = pinch.world_from_mesh;
+    world_from_palm = pinch.world_from_palm;
+    q = pinch.joints;
     options.mass = 0.2;
   }
   SimulationResult run(double mu) const {
