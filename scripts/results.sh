@@ -57,4 +57,4 @@ $V evaluate --config configs/train/small/gmm.yaml --set data="$D" --set out="$M"
 
 step "planning benchmark (30 held-out primitives x 4 poses x 2 types)"
 $V benchmark --config configs/benchmark.yaml --models "$M" --out "$R/benchmark" \
-  --set objects.primitives=30 --set poses_per_object=4
+  --set objects.primitives=30 --set poses_per_object=4 --set judge=both
