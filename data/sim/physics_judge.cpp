@@ -125,6 +125,59 @@ std::string pose_attributes(const Eigen::Isometry3d& T) {
 // Where the hand waits while the object settles: far above the table.
 const Eigen::Vector3d kHandParking(0.0, 0.0, 5.0);
 
+// The hand's links as nested bodies (parents before children in HandModel order): the palm a free
+// body parked at kHandParking, the others at their URDF joint origins with their hinge joints,
+// every link with its collision boxes and spheres.
+void write_hand(const HandModel& hand, const PhysicsOptions& o, std::ostringstream& x) {
+  std::vector<std::vector<int>> children(hand.num_links());
+  for (int l = 1; l < hand.num_links(); ++l) children[hand.links()[l].parent].push_back(l);
+  const Eigen::VectorXd lower = hand.lower_limits(), upper = hand.upper_limits();
+  std::function<void(int, int)> write_link = [&](int l, int depth) {
+    const HandLink& link = hand.links()[l];
+    const std::string pad(2 * depth, ' ');
+    if (l == 0) {
+      x << pad << "<body name=\"" << link.name << "\" pos=\"" << vec3(kHandParking) << "\">\n"
+        << pad << "  <freejoint name=\"palm\"/>\n"
+        << pad << "  <inertial pos=\"0 0 0\" mass=\"" << o.palm_mass << "\" diaginertia=\"" << o.palm_mass * 2e-3 << ' '
+        << o.palm_mass * 2e-3 << ' ' << o.palm_mass * 2e-3 << "\"/>\n";
+    } else {
+      x << pad << "<body name=\"" << link.name << "\" " << pose_attributes(link.parent_from_joint) << ">\n";
+      if (link.joint >= 0) {
+        const int j = link.joint;
+        x << pad << "  <joint name=\"" << hand.joints()[j].name << "\" type=\"hinge\" axis=\"" << vec3(link.axis)
+          << "\" limited=\"true\" range=\"" << lower[j] << ' ' << upper[j] << "\" damping=\"" << o.joint_damping
+          << "\" armature=\"" << o.joint_armature << "\"/>\n";
+      }
+    }
+    for (int s : link.shapes) {
+      const HandShape& shape = hand.shapes()[s];
+      x << pad << "  <geom name=\"shape" << s << "\" " << pose_attributes(shape.link_from_shape) << " contype=\""
+        << kHandType << "\" conaffinity=\"" << kHandAffinity << "\" density=\"" << (l == 0 ? 0.0 : o.link_density)
+        << "\" ";
+      if (shape.kind == HandShape::Kind::kBox) x << "type=\"box\" size=\"" << vec3(shape.half_extents) << "\"/>\n";
+      else x << "type=\"sphere\" size=\"" << shape.radius << "\"/>\n";
+    }
+    for (int c : children[l]) write_link(c, depth + 1);
+    x << pad << "</body>\n";
+  };
+  write_link(0, 2);
+}
+
+// One position actuator per joint, kp joint_stiffness, torque-limited by the URDF's effort (or
+// torque_limit where the URDF gives none).
+void write_actuators(const HandModel& hand, const PhysicsOptions& o, std::ostringstream& x) {
+  const Eigen::VectorXd lower = hand.lower_limits(), upper = hand.upper_limits();
+  const Eigen::VectorXd effort = hand.effort_limits();
+  x << "  <actuator>\n";
+  for (int j = 0; j < hand.num_joints(); ++j) {
+    const double limit = effort[j] > 0.0 ? effort[j] : o.torque_limit;
+    x << "    <position name=\"" << hand.joints()[j].name << "\" joint=\"" << hand.joints()[j].name << "\" kp=\""
+      << o.joint_stiffness << "\" ctrllimited=\"true\" ctrlrange=\"" << lower[j] << ' ' << upper[j]
+      << "\" forcelimited=\"true\" forcerange=\"" << -limit << ' ' << limit << "\"/>\n";
+  }
+  x << "  </actuator>\n";
+}
+
 }  // namespace
 
 // The compiled model and what the protocol needs to find in it.
@@ -195,51 +248,12 @@ std::string PhysicsJudge::mjcf(const PhysicsObject& object) const {
   x << "    </body>\n";
   x << "    <body name=\"palm_target\" mocap=\"true\" pos=\"" << vec3(kHandParking) << "\"/>\n";
 
-  // The hand: links as nested bodies (parents before children in HandModel order).
-  std::vector<std::vector<int>> children(hand.num_links());
-  for (int l = 1; l < hand.num_links(); ++l) children[hand.links()[l].parent].push_back(l);
-  const Eigen::VectorXd lower = hand.lower_limits(), upper = hand.upper_limits();
-  const Eigen::VectorXd effort = hand.effort_limits();
-  std::function<void(int, int)> write_link = [&](int l, int depth) {
-    const HandLink& link = hand.links()[l];
-    const std::string pad(2 * depth, ' ');
-    if (l == 0) {
-      x << pad << "<body name=\"" << link.name << "\" pos=\"" << vec3(kHandParking) << "\">\n"
-        << pad << "  <freejoint name=\"palm\"/>\n"
-        << pad << "  <inertial pos=\"0 0 0\" mass=\"" << o.palm_mass << "\" diaginertia=\"" << o.palm_mass * 2e-3 << ' '
-        << o.palm_mass * 2e-3 << ' ' << o.palm_mass * 2e-3 << "\"/>\n";
-    } else {
-      x << pad << "<body name=\"" << link.name << "\" " << pose_attributes(link.parent_from_joint) << ">\n";
-      if (link.joint >= 0) {
-        const int j = link.joint;
-        x << pad << "  <joint name=\"" << hand.joints()[j].name << "\" type=\"hinge\" axis=\"" << vec3(link.axis)
-          << "\" limited=\"true\" range=\"" << lower[j] << ' ' << upper[j] << "\" damping=\"" << o.joint_damping
-          << "\" armature=\"" << o.joint_armature << "\"/>\n";
-      }
-    }
-    for (int s : link.shapes) {
-      const HandShape& shape = hand.shapes()[s];
-      x << pad << "  <geom name=\"shape" << s << "\" " << pose_attributes(shape.link_from_shape) << " contype=\""
-        << kHandType << "\" conaffinity=\"" << kHandAffinity << "\" density=\"" << (l == 0 ? 0.0 : o.link_density)
-        << "\" ";
-      if (shape.kind == HandShape::Kind::kBox) x << "type=\"box\" size=\"" << vec3(shape.half_extents) << "\"/>\n";
-      else x << "type=\"sphere\" size=\"" << shape.radius << "\"/>\n";
-    }
-    for (int c : children[l]) write_link(c, depth + 1);
-    x << pad << "</body>\n";
-  };
-  write_link(0, 2);
+  write_hand(hand, o, x);
   x << "  </worldbody>\n";
   x << "  <equality><weld body1=\"" << hand.links()[0].name << "\" body2=\"palm_target\" solref=\""
     << o.weld_time_constant << " 1\"/></equality>\n";
-  x << "  <actuator>\n";
-  for (int j = 0; j < hand.num_joints(); ++j) {
-    const double limit = effort[j] > 0.0 ? effort[j] : o.torque_limit;
-    x << "    <position name=\"" << hand.joints()[j].name << "\" joint=\"" << hand.joints()[j].name << "\" kp=\""
-      << o.joint_stiffness << "\" ctrllimited=\"true\" ctrlrange=\"" << lower[j] << ' ' << upper[j]
-      << "\" forcelimited=\"true\" forcerange=\"" << -limit << ' ' << limit << "\"/>\n";
-  }
-  x << "  </actuator>\n</mujoco>\n";
+  write_actuators(hand, o, x);
+  x << "</mujoco>\n";
   return x.str();
 }
 
@@ -351,11 +365,9 @@ class Trial {
       d->ctrl[s_.joint_actuator[j]] = q[j];
     }
     mj_forward(m_, d);
-    const double settled_from = object_position().z();
     advance(o_.settle_time);
     if (unstable()) return finish(r, PhysicsOutcome::kDropped, "the simulation became unstable while settling");
     const double settled_z = object_position().z();
-    (void)settled_from;
 
     // 1. placement.
     set_free_pose(d, s_.palm_qpos, world_from_palm);
@@ -388,29 +400,8 @@ class Trial {
     const Eigen::Isometry3d palm_from_object = palm_pose().inverse() * object_pose();
 
     // 3. lift, 4. shake, hold.
-    const Eigen::Isometry3d start = world_from_palm;
-    auto drifted = [&]() { return drift(palm_from_object).first > 2.0 * o_.success_distance; };
-    const char* phase = "lift";
-    bool lost = move_palm(o_.lift_time, drifted, [&](double u) {
-      Eigen::Isometry3d T = start;
-      T.translation().z() += o_.lift_height * (3 * u * u - 2 * u * u * u);
-      return T;
-    });
-    Eigen::Isometry3d lifted = start;
-    lifted.translation().z() += o_.lift_height;
-    for (int axis = 0; axis < 3 && !lost; ++axis) {
-      phase = "shake";
-      if (o_.shake_amplitude <= 0.0) break;
-      lost = move_palm(o_.shake_period, drifted, [&](double u) {
-        Eigen::Isometry3d T = lifted;
-        T.translation()[axis] += o_.shake_amplitude * std::sin(2.0 * M_PI * u);
-        return T;
-      });
-    }
-    if (!lost) {
-      phase = "hold";
-      lost = move_palm(o_.hold_time, drifted, [&](double) { return lifted; });
-    }
+    const char* phase = lift_and_shake(world_from_palm, palm_from_object);
+    const bool lost = phase != nullptr;
     const auto [dist, angle] = drift(palm_from_object);
     r.drift = dist;
     r.drift_angle = angle;
@@ -431,6 +422,30 @@ class Trial {
   }
 
  private:
+  // 3. Lift, 4. shake, hold, the palm starting at `start`. Returns the phase in which the object
+  // drifted more than twice success_distance from palm_from_object ("lift", "shake", "hold"), or
+  // nullptr when it stayed.
+  const char* lift_and_shake(const Eigen::Isometry3d& start, const Eigen::Isometry3d& palm_from_object) {
+    auto drifted = [&]() { return drift(palm_from_object).first > 2.0 * o_.success_distance; };
+    if (move_palm(o_.lift_time, drifted, [&](double u) {
+          Eigen::Isometry3d T = start;
+          T.translation().z() += o_.lift_height * (3 * u * u - 2 * u * u * u);  // smoothstep
+          return T;
+        }))
+      return "lift";
+    Eigen::Isometry3d lifted = start;
+    lifted.translation().z() += o_.lift_height;
+    for (int axis = 0; axis < 3 && o_.shake_amplitude > 0.0; ++axis)
+      if (move_palm(o_.shake_period, drifted, [&](double u) {
+            Eigen::Isometry3d T = lifted;
+            T.translation()[axis] += o_.shake_amplitude * std::sin(2.0 * M_PI * u);
+            return T;
+          }))
+        return "shake";
+    if (move_palm(o_.hold_time, drifted, [&](double) { return lifted; })) return "hold";
+    return nullptr;
+  }
+
   PhysicsResult& finish(PhysicsResult& r, PhysicsOutcome outcome, const std::string& detail) {
     r.outcome = outcome;
     r.detail = detail;
