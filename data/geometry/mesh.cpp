@@ -140,7 +140,13 @@ int weld_vertices(TriangleMesh& mesh, double tolerance) {
     bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
   };
   struct Hash {
-    size_t operator()(const Key& k) const { return size_t(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL); }
+    // Unsigned arithmetic: the products wrap (signed ones overflowed, undefined behaviour that
+    // UndefinedBehaviorSanitizer reported for the bit patterns of exact keys).
+    size_t operator()(const Key& k) const {
+      return static_cast<size_t>(static_cast<std::uint64_t>(k.x) * 73856093u ^
+                                 static_cast<std::uint64_t>(k.y) * 19349663u ^
+                                 static_cast<std::uint64_t>(k.z) * 83492791u);
+    }
   };
   std::unordered_map<Key, int, Hash> index;
   index.reserve(mesh.vertices.size() * 2);
