@@ -87,7 +87,6 @@ class PhysicsScenes {
     std::call_once(once_[index], [&] {
       scenes_[index] = judge_.prepare(make_physics_object(obj.mesh, o_.decomposition, o_.physics_cache));
     });
-    VG_CHECK(scenes_[index] != nullptr, "datagen grasps: no physics scene for object " << index);
     return *scenes_[index];
   }
 
@@ -198,8 +197,9 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
     os << summary.written_rows << " grasps, " << summary.skipped << " skipped";
     return os.str();
   };
-  // The objects with their collision meshes, 4 views per thread in a batch.
-  run_view_job<ItemRows>(ViewJob{"datagen grasps", 4, /*with_sim=*/true}, o, &summary, make, write, status);
+  // The objects (with the quasi-static simulator's collision meshes unless MuJoCo labels), 4 views
+  // per thread in a batch.
+  run_view_job<ItemRows>(ViewJob{"datagen grasps", 4, /*with_sim=*/!physics}, o, &summary, make, write, status);
   writer->close();
   summary.complete = summary.start_item + summary.attempted == summary.total_items;
   // The whole file, read back: earlier runs' rows count too.

@@ -207,11 +207,15 @@ PhysicsJudge::PhysicsJudge(std::shared_ptr<const HandModel> hand, const PhysicsO
   install_mujoco_handlers();
 }
 
+double PhysicsJudge::object_mass(const PhysicsObject& object) const {
+  return options_.mass > 0.0 ? options_.mass : options_.density * object.volume;
+}
+
 std::string PhysicsJudge::mjcf(const PhysicsObject& object) const {
   const HandModel& hand = *hand_;
   const PhysicsOptions& o = options_;
   VG_CHECK(!object.parts.empty(), "physics object '" << object.name << "' has no convex parts");
-  const double mass = o.mass > 0.0 ? o.mass : o.density * object.volume;
+  const double mass = object_mass(object);
   VG_CHECK(mass > 0.0 && std::isfinite(mass), "physics object '" << object.name << "' has no volume (mass " << mass
                                                                  << " kg from volume " << object.volume << " m^3)");
   std::ostringstream x;
@@ -262,7 +266,7 @@ std::shared_ptr<const PhysicsScene> PhysicsJudge::prepare(const PhysicsObject& o
   const std::string xml = mjcf(object);
   auto scene = std::make_shared<PhysicsScene>();
   scene->name = object.name;
-  scene->mass = options_.mass > 0.0 ? options_.mass : options_.density * object.volume;
+  scene->mass = object_mass(object);
   {
     // MuJoCo's XML loader keeps global state (the last loaded model); one compile at a time.
     static std::mutex compile_mutex;

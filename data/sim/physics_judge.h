@@ -128,6 +128,8 @@ class PhysicsJudge {
 
   // The MJCF text prepare() compiles (for debugging: `voxgrasp simulate --write-mjcf`).
   std::string mjcf(const PhysicsObject& object) const;
+  // kg: options().mass, or density × the object's volume.
+  double object_mass(const PhysicsObject& object) const;
 
   const HandModel& hand() const { return *hand_; }
   const PhysicsOptions& options() const { return options_; }
