@@ -60,6 +60,10 @@ add_library(voxgrasp_hacd INTERFACE)
 target_include_directories(voxgrasp_hacd SYSTEM INTERFACE ${HACD_INCLUDE_DIR})
 target_link_libraries(voxgrasp_hacd INTERFACE ${HACD_LIBRARY})
 
+# The reference L-BFGS-B 3.0 (Fortran, Debian's liblbfgsb-dev; plan/lbfgsb_reference.cpp): a
+# library without headers or CMake config. The shared one brings its BLAS and libgfortran along.
+find_library(LBFGSB_LIBRARY NAMES lbfgsb REQUIRED)
+
 # HDF5 as one imported target.
 add_library(voxgrasp_hdf5 INTERFACE)
 target_include_directories(voxgrasp_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})

@@ -49,6 +49,7 @@ plan:                          # as `voxgrasp plan` (plan/planner.h)
   box_margin: 0.0              # metres the perceived box grows on its sides and top (docs/planning_benchmark.md)
   collision_tolerance: 0.002   # metres of penetration of the perceived geometry tolerated
   max_iterations: 100          # L-BFGS-B
+  optimizer: own               # own (plan/lbfgsb.cpp) | reference (L-BFGS-B 3.0 Fortran, docs/planning_benchmark.md)
   uniform:
     position_delta: 0.05       # metres around the heuristic start
     angle_delta: 0.15707963267948966   # 0.05 pi radians

@@ -314,7 +314,7 @@ void BenchmarkResult::write_starts_csv(const std::string& path) const {
   for (const auto& t : trials)
     for (const PlanStart& st : t.starts) dims = std::max(dims, static_cast<long>(st.theta.size()));
   f << "object,scene,pose,type,planner,start,initial_predicted,predicted,raised,initial_log_prior,log_prior,"
-       "initial_cost,cost,iterations,lbfgsb_status,collides,chosen";
+       "initial_cost,cost,iterations,evaluations,lbfgsb_status,collides,chosen";
   for (const char* name : {"theta0_", "theta_"})
     for (long d = 0; d < dims; ++d) f << ',' << name << d;
   f << '\n';
@@ -329,7 +329,7 @@ void BenchmarkResult::write_starts_csv(const std::string& path) const {
         << jnum(st.initial_probability) << ',' << jnum(st.probability) << ','
         << (st.probability > st.initial_probability ? 1 : 0) << ',' << jnum(st.initial_prior_log_density) << ','
         << jnum(st.prior_log_density) << ',' << jnum(st.initial_cost) << ',' << jnum(st.cost) << ',' << st.iterations
-        << ',' << to_string(st.status) << ',' << (st.collision ? 1 : 0) << ','
+        << ',' << st.evaluations << ',' << to_string(st.status) << ',' << (st.collision ? 1 : 0) << ','
         << (static_cast<int>(i) == t.chosen_start ? 1 : 0);
       put_vector(st.theta0);
       put_vector(st.theta);

@@ -150,7 +150,7 @@ struct BenchmarkResult {
   void write_csv(const std::string& path) const;
   // One row per start of every planned trial (the heuristic has none): object, scene, pose, type,
   // planner, start, initial_predicted, predicted, raised, initial_log_prior, log_prior,
-  // initial_cost, cost, iterations, lbfgsb_status, collides, chosen (the start the plan kept),
+  // initial_cost, cost, iterations, evaluations, lbfgsb_status, collides, chosen (the start the plan kept),
   // theta0_0..theta0_{D-1}, theta_0..theta_{D-1}.
   void write_starts_csv(const std::string& path) const;
 };

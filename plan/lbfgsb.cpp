@@ -13,7 +13,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "core/enum_names.h"
 #include "core/error.h"
+#include "plan/lbfgsb_reference.h"
 
 namespace voxgrasp {
 
@@ -60,6 +62,17 @@ const char* to_string(LbfgsbStatus status) {
     case LbfgsbStatus::kInvalidInput: return "invalid input";
   }
   return "unknown";
+}
+
+namespace {
+constexpr EnumName<LbfgsbSolver> kSolverNames[] = {{LbfgsbSolver::kOwn, "own"},
+                                                   {LbfgsbSolver::kReference, "reference"}};
+}  // namespace
+
+const char* to_string(LbfgsbSolver solver) { return enum_name(solver, kSolverNames); }
+
+LbfgsbSolver lbfgsb_solver_from_string(const std::string& name) {
+  return enum_from_name(name, kSolverNames, "unknown L-BFGS-B solver");
 }
 
 LbfgsbSummary::operator bool() const {
@@ -526,12 +539,8 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
 // The driver
 // =============================================================================================
 
-namespace {
-
-// Throws voxgrasp::Error unless the options are valid, x is given and NaN-free, and the bounds
-// have x's size with lower <= upper, lower < +inf and upper > -inf for every variable.
-void check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                           const Eigen::VectorXd* x_inout, const LbfgsbOptions& options) {
+void lbfgsb::check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                   const Eigen::VectorXd* x_inout, const LbfgsbOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), "lbfgsb_minimize: invalid options: " << why);
   VG_CHECK(x_inout != nullptr, "lbfgsb_minimize: x is null");
@@ -549,6 +558,8 @@ void check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lowe
     VG_CHECK(!std::isnan((*x_inout)[i]), "lbfgsb_minimize: x[" << i << "] is NaN");
   }
 }
+
+namespace {
 
 // "<what> <a> <rel> <b>", the summary's message for a met tolerance.
 std::string relation(const char* what, double a, const char* rel, double b) {
@@ -776,7 +787,8 @@ class Minimizer {
 
 LbfgsbSummary lbfgsb_minimize(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                               Eigen::VectorXd* x_inout, const LbfgsbOptions& options) {
-  check_minimize_inputs(f, lower, upper, x_inout, options);
+  if (options.solver == LbfgsbSolver::kReference) return reference_lbfgsb_minimize(f, lower, upper, x_inout, options);
+  lbfgsb::check_minimize_inputs(f, lower, upper, x_inout, options);
   return Minimizer(f, lower, upper, x_inout, options).run();
 }
 

@@ -23,7 +23,14 @@
 
 namespace voxgrasp {
 
+// Which implementation solves: the own one (this file) or the reference Fortran code
+// (plan/lbfgsb_reference.h). Names "own", "reference".
+enum class LbfgsbSolver { kOwn, kReference };
+const char* to_string(LbfgsbSolver solver);
+LbfgsbSolver lbfgsb_solver_from_string(const std::string& name);  // throws listing the names
+
 struct LbfgsbOptions {
+  LbfgsbSolver solver = LbfgsbSolver::kOwn;
   int memory = 10;            // m, number of (s, y) correction pairs kept
   int max_iterations = 200;   // accepted steps
   int max_evaluations = 500;  // objective calls in total, initial point included
@@ -31,6 +38,7 @@ struct LbfgsbOptions {
   // Stop when (f_k - f_{k+1}) / max(|f_k|, |f_{k+1}|, 1) <= ftol (the Fortran code's factr·eps;
   // ftol = 1e-12 is factr ≈ 4.5e3). Set 0 to rely on pgtol only.
   double ftol = 1e-12;
+  // The own solver's line search (the reference code has its own constants: 1e-3, 0.9, 20).
   double wolfe_c1 = 1e-4;                // sufficient decrease, 0 < c1 < c2 < 1
   double wolfe_c2 = 0.9;                 // curvature (strong Wolfe: |φ'(α)| <= c2·|φ'(0)|)
   int max_line_search_evaluations = 20;  // per line search, before it counts as failed
@@ -71,7 +79,8 @@ struct LbfgsbSummary {
 // x always lies within [lower, upper].
 using LbfgsbObjective = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* grad)>;
 
-// Minimises f over the box lower <= x <= upper; ±infinity bounds mean unbounded. *x is the start
+// Minimises f over the box lower <= x <= upper with options.solver; ±infinity bounds mean
+// unbounded. *x is the start
 // (projected into the box first) and receives the best point found. Throws voxgrasp::Error on
 // structural errors (null x, size mismatch, NaN or inverted bounds, invalid options, gradient of
 // the wrong size); a non-finite cost or gradient at the start returns kInvalidInput.
@@ -148,6 +157,11 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
 // ‖x − P(x − g)‖∞.
 double projected_gradient_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
                                const Eigen::VectorXd& upper);
+
+// Throws voxgrasp::Error unless the options are valid, x is given and NaN-free, and the bounds
+// have x's size with lower <= upper, lower < +inf and upper > -inf (both solvers' checks).
+void check_minimize_inputs(const LbfgsbObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                           const Eigen::VectorXd* x, const LbfgsbOptions& options);
 
 }  // namespace lbfgsb
 }  // namespace voxgrasp

@@ -13,6 +13,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libopencv-dev libpcl-dev libassimp-dev libembree-dev libceres-dev
   libyaml-cpp-dev libcli11-dev libhdf5-dev liburdfdom-dev libspdlog-dev libbullet-extras-dev libmujoco-dev
+  liblbfgsb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 # Callers add their own (scripts/test.sh: clang-format for the format check).

@@ -19,6 +19,7 @@ PlannerOptions read_planner_options(Config& c, const std::string& p, const Plann
   o.scene.table_clearance = c.get<double>(key("table_clearance"), o.scene.table_clearance);
   o.scene.box_margin = c.get<double>(key("box_margin"), o.scene.box_margin);
   o.lbfgsb.max_iterations = c.get<int>(key("max_iterations"), o.lbfgsb.max_iterations);
+  o.lbfgsb.solver = lbfgsb_solver_from_string(c.get<std::string>(key("optimizer"), to_string(o.lbfgsb.solver)));
   return o;
 }
 

@@ -195,10 +195,11 @@ TEST(Benchmark, EveryTrialIsCountedAndTheOutputsAgree) {
     std::vector<std::string> v;
     std::stringstream ls(line);
     for (std::string field; std::getline(ls, field, ',');) v.push_back(field);
-    ASSERT_EQ(v.size(), 17u + 28u) << line;
+    ASSERT_EQ(v.size(), 18u + 28u) << line;
     ++start_rows;
     raised_rows += std::stoi(v[8]);
-    chosen_rows += std::stoi(v[16]);
+    chosen_rows += std::stoi(v[17]);
+    EXPECT_GT(std::stoi(v[14]), 0) << "evaluations: " << line;
     EXPECT_EQ(v[8] == "1", std::stod(v[7]) > std::stod(v[6])) << line;
   }
   int expected_starts = 0, expected_raised = 0, planned = 0;

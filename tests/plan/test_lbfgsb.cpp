@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -129,13 +130,24 @@ LbfgsbOptions tight() {
   return o;
 }
 
+// The driver tests run with both solvers: the own one and the reference Fortran code.
+class LbfgsbDriver : public testing::TestWithParam<LbfgsbSolver> {
+ protected:
+  LbfgsbOptions solver(LbfgsbOptions o = {}) const {
+    o.solver = GetParam();
+    return o;
+  }
+};
+INSTANTIATE_TEST_SUITE_P(Solvers, LbfgsbDriver, testing::Values(LbfgsbSolver::kOwn, LbfgsbSolver::kReference),
+                         [](const testing::TestParamInfo<LbfgsbSolver>& i) { return std::string(to_string(i.param)); });
+
 // ---- known minimisers ----
 
-TEST(Lbfgsb, Rosenbrock2dUnbounded) {
+TEST_P(LbfgsbDriver, Rosenbrock2dUnbounded) {
   BoxRecorder rec{rosenbrock, constant(2, -kInf), constant(2, kInf)};
   VectorXd x(2);
   x << -1.2, 1.0;
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), rec.lower, rec.upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), rec.lower, rec.upper, &x, solver(tight()));
   EXPECT_TRUE(s) << s.str();
   EXPECT_NEAR(x[0], 1.0, 1e-6);
   EXPECT_NEAR(x[1], 1.0, 1e-6);
@@ -144,24 +156,24 @@ TEST(Lbfgsb, Rosenbrock2dUnbounded) {
   EXPECT_LT(s.final_cost, 1e-12);
 }
 
-TEST(Lbfgsb, Rosenbrock10dUnbounded) {
+TEST_P(LbfgsbDriver, Rosenbrock10dUnbounded) {
   const int n = 10;
   BoxRecorder rec{rosenbrock, constant(n, -kInf), constant(n, kInf)};
   VectorXd x = VectorXd::Zero(n);
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), rec.lower, rec.upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), rec.lower, rec.upper, &x, solver(tight()));
   EXPECT_TRUE(s) << s.str();
   EXPECT_LT((x - constant(n, 1.0)).lpNorm<Eigen::Infinity>(), 1e-6) << x.transpose();
 }
 
 // Bounds that are present but inactive at the minimiser (1, ..., 1), in 2-D and 10-D: the path
 // meets them on the way (the start sits on a bound), the answer must not.
-TEST(Lbfgsb, RosenbrockWithInactiveBounds) {
+TEST_P(LbfgsbDriver, RosenbrockWithInactiveBounds) {
   for (int n : {2, 10}) {
     SCOPED_TRACE("n " + std::to_string(n));
     const VectorXd lower = constant(n, -0.5), upper = constant(n, 1.5);
     BoxRecorder rec{rosenbrock, lower, upper};
     VectorXd x = constant(n, -0.5);
-    const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
+    const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, solver(tight()));
     EXPECT_TRUE(s) << s.str();
     EXPECT_LT((x - constant(n, 1.0)).lpNorm<Eigen::Infinity>(), 1e-6) << x.transpose();
     EXPECT_EQ(rec.outside, 0);
@@ -171,7 +183,7 @@ TEST(Lbfgsb, RosenbrockWithInactiveBounds) {
 // y <= 0.5 cuts the valley y = x²: the constrained minimiser lies on y = 0.5 (Rosenbrock's only
 // stationary point is (1, 1)), so it is the minimiser of r(x) = f(x, 0.5), found here by a grid
 // search and bisection on r'(x).
-TEST(Lbfgsb, Rosenbrock2dBoundCutsTheValley) {
+TEST_P(LbfgsbDriver, Rosenbrock2dBoundCutsTheValley) {
   VectorXd lower(2), upper(2);
   lower << -2.0, -1.0;
   upper << 2.0, 0.5;
@@ -196,7 +208,7 @@ TEST(Lbfgsb, Rosenbrock2dBoundCutsTheValley) {
   BoxRecorder rec{rosenbrock, lower, upper};
   VectorXd x(2);
   x << 0.2, -0.5;
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, solver(tight()));
   EXPECT_TRUE(s) << s.str();
   EXPECT_NEAR(x[0], x_star, 1e-6);
   EXPECT_EQ(x[1], 0.5);
@@ -208,7 +220,7 @@ TEST(Lbfgsb, Rosenbrock2dBoundCutsTheValley) {
 // bound 0 keeps out the other KKT points of the chained Rosenbrock function (the basin near
 // x0 = −1, and chains that decay through 0 with x0 = 0.5), so the bounded minimiser is unique and
 // every start must reach it.
-TEST(Lbfgsb, Rosenbrock10dWithActiveBounds) {
+TEST_P(LbfgsbDriver, Rosenbrock10dWithActiveBounds) {
   const int n = 10;
   VectorXd lower = constant(n, 0.0), upper = constant(n, 2.0);
   upper[0] = 0.5;  // cuts the valley at the start of the chain
@@ -234,7 +246,7 @@ TEST(Lbfgsb, Rosenbrock10dWithActiveBounds) {
     SCOPED_TRACE("start " + std::to_string(start));
     BoxRecorder rec{rosenbrock, lower, upper};
     VectorXd x = constant(n, start);
-    const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
+    const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, solver(tight()));
     EXPECT_TRUE(s) << s.str();
     EXPECT_LT((x - ref).lpNorm<Eigen::Infinity>(), 1e-6) << "x   " << x.transpose() << "\nref " << ref.transpose();
     EXPECT_EQ(x[0], 0.5);
@@ -246,7 +258,7 @@ TEST(Lbfgsb, Rosenbrock10dWithActiveBounds) {
 // A convex quadratic ½xᵀAx − bᵀx whose unconstrained minimiser violates several bounds. The
 // reference enumerates every active set (3ⁿ: lower, upper or free per variable) and keeps the one
 // that satisfies the KKT conditions.
-TEST(Lbfgsb, QuadraticWithSeveralActiveBounds) {
+TEST_P(LbfgsbDriver, QuadraticWithSeveralActiveBounds) {
   const int n = 6;
   Rng rng(7);
   MatrixXd R(n, n);
@@ -306,7 +318,7 @@ TEST(Lbfgsb, QuadraticWithSeveralActiveBounds) {
   };
   BoxRecorder rec{quad, lower, upper};
   VectorXd x = constant(n, 3.0);  // outside the box: projected first
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, solver(tight()));
   EXPECT_TRUE(s) << s.str();
   EXPECT_LT((x - ref).lpNorm<Eigen::Infinity>(), 1e-6) << x.transpose() << "\n" << ref.transpose();
   ASSERT_FALSE(rec.points.empty());
@@ -314,7 +326,7 @@ TEST(Lbfgsb, QuadraticWithSeveralActiveBounds) {
   EXPECT_EQ(rec.outside, 0);
 }
 
-TEST(Lbfgsb, InteriorOptimumIsFoundWithInactiveBounds) {
+TEST_P(LbfgsbDriver, InteriorOptimumIsFoundWithInactiveBounds) {
   const int n = 5;
   VectorXd c(n), w(n);
   c << 0.3, -1.2, 2.0, 0.0, -0.7;
@@ -329,7 +341,7 @@ TEST(Lbfgsb, InteriorOptimumIsFoundWithInactiveBounds) {
   const VectorXd lower = constant(n, -3.0), upper = constant(n, 3.0);
   BoxRecorder rec{fun, lower, upper};
   VectorXd x = constant(n, 2.9);
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, solver(tight()));
   EXPECT_EQ(s.status, LbfgsbStatus::kConverged) << s.str();
   EXPECT_LT((x - c).lpNorm<Eigen::Infinity>(), 1e-6);
   EXPECT_EQ(rec.outside, 0);
@@ -339,7 +351,7 @@ TEST(Lbfgsb, InteriorOptimumIsFoundWithInactiveBounds) {
 
 // An objective that is undefined outside the box (log of a variable bounded below by 0.01) and a
 // linear pull that sends the unconstrained iterates far away: every evaluation must be inside.
-TEST(Lbfgsb, NeverEvaluatesOutsideTheBounds) {
+TEST_P(LbfgsbDriver, NeverEvaluatesOutsideTheBounds) {
   const int n = 4;
   const VectorXd lower = constant(n, 0.01);
   VectorXd upper(n);
@@ -358,7 +370,7 @@ TEST(Lbfgsb, NeverEvaluatesOutsideTheBounds) {
   BoxRecorder rec{fun, lower, upper};
   VectorXd x(n);
   x << -4.0, 100.0, 0.5, 9.0;  // two coordinates outside
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, solver(tight()));
   EXPECT_TRUE(s) << s.str();
   EXPECT_EQ(rec.outside, 0);
   EXPECT_GT(rec.calls, 3);
@@ -371,14 +383,14 @@ TEST(Lbfgsb, NeverEvaluatesOutsideTheBounds) {
 }
 
 // Fixed variables (lower == upper), one-sided bounds and a single variable.
-TEST(Lbfgsb, FixedVariablesAndOneSidedBounds) {
+TEST_P(LbfgsbDriver, FixedVariablesAndOneSidedBounds) {
   const int n = 4;
   VectorXd lower(n), upper(n);
   lower << 0.3, -kInf, 1.5, -kInf;
   upper << 0.3, kInf, kInf, 0.8;
   BoxRecorder rec{rosenbrock, lower, upper};
   VectorXd x = VectorXd::Zero(n);
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), lower, upper, &x, solver(tight()));
   EXPECT_TRUE(s) << s.str();
   EXPECT_EQ(x[0], 0.3);  // fixed
   EXPECT_EQ(rec.outside, 0);
@@ -402,20 +414,20 @@ TEST(Lbfgsb, FixedVariablesAndOneSidedBounds) {
     return (x[0] - 3.0) * (x[0] - 3.0);
   };
   VectorXd y = VectorXd::Constant(1, -10.0);
-  const LbfgsbSummary t = lbfgsb_minimize(f1, constant(1, -kInf), constant(1, 1.0), &y);
+  const LbfgsbSummary t = lbfgsb_minimize(f1, constant(1, -kInf), constant(1, 1.0), &y, solver());
   EXPECT_EQ(t.status, LbfgsbStatus::kConverged) << t.str();
   EXPECT_EQ(y[0], 1.0);
 }
 
 // A gradient with the wrong sign never gives a decrease: the search fails after retrying from
 // steepest descent, and x stays at the (feasible) best point seen.
-TEST(Lbfgsb, ReportsLineSearchFailureForAWrongGradient) {
+TEST_P(LbfgsbDriver, ReportsLineSearchFailureForAWrongGradient) {
   auto wrong = [](const VectorXd& x, VectorXd* g) {
     *g = -2.0 * x;  // true gradient is +2x
     return x.squaredNorm();
   };
   VectorXd x = constant(3, 1.0);
-  const LbfgsbSummary s = lbfgsb_minimize(wrong, constant(3, -5.0), constant(3, 5.0), &x);
+  const LbfgsbSummary s = lbfgsb_minimize(wrong, constant(3, -5.0), constant(3, 5.0), &x, solver());
   EXPECT_EQ(s.status, LbfgsbStatus::kLineSearchFailed) << s.str();
   EXPECT_FALSE(s);
   EXPECT_FALSE(s.message.empty());
@@ -425,14 +437,14 @@ TEST(Lbfgsb, ReportsLineSearchFailureForAWrongGradient) {
 
 // ---- summary, statuses, errors ----
 
-TEST(Lbfgsb, SummaryFieldsAreSensible) {
+TEST_P(LbfgsbDriver, SummaryFieldsAreSensible) {
   const int n = 3;
   BoxRecorder rec{rosenbrock, constant(n, -kInf), constant(n, kInf)};
   VectorXd x(n);
   x << -1.0, 2.0, 0.5;
   VectorXd g0;
   const double f0 = rosenbrock(x, &g0);
-  LbfgsbOptions o;
+  LbfgsbOptions o = solver();
   const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), rec.lower, rec.upper, &x, o);
   ASSERT_TRUE(s) << s.str();
   EXPECT_EQ(s.initial_cost, f0);
@@ -451,10 +463,10 @@ TEST(Lbfgsb, SummaryFieldsAreSensible) {
   EXPECT_NE(s.str().find(to_string(s.status)), std::string::npos);
 }
 
-TEST(Lbfgsb, StopsAtTheIterationAndEvaluationLimits) {
+TEST_P(LbfgsbDriver, StopsAtTheIterationAndEvaluationLimits) {
   const int n = 10;
   const VectorXd lo = constant(n, -kInf), hi = constant(n, kInf);
-  LbfgsbOptions o;
+  LbfgsbOptions o = solver();
   o.max_iterations = 3;
   VectorXd x = VectorXd::Zero(n);
   LbfgsbSummary s = lbfgsb_minimize(rosenbrock, lo, hi, &x, o);
@@ -464,7 +476,7 @@ TEST(Lbfgsb, StopsAtTheIterationAndEvaluationLimits) {
   EXPECT_LT(s.final_cost, s.initial_cost);
   EXPECT_DOUBLE_EQ(s.final_cost, rosenbrock(x, nullptr));
 
-  o = LbfgsbOptions{};
+  o = solver();
   o.max_evaluations = 7;
   x = VectorXd::Zero(n);
   s = lbfgsb_minimize(rosenbrock, lo, hi, &x, o);
@@ -472,7 +484,7 @@ TEST(Lbfgsb, StopsAtTheIterationAndEvaluationLimits) {
   EXPECT_EQ(s.evaluations, 7);
   EXPECT_DOUBLE_EQ(s.final_cost, rosenbrock(x, nullptr));
 
-  o = LbfgsbOptions{};
+  o = solver();
   o.ftol = 1e-3;
   o.pgtol = 0.0;
   x = VectorXd::Zero(n);
@@ -481,28 +493,28 @@ TEST(Lbfgsb, StopsAtTheIterationAndEvaluationLimits) {
   EXPECT_TRUE(s);
 }
 
-TEST(Lbfgsb, AlreadyOptimalStartReturnsAtOnce) {
+TEST_P(LbfgsbDriver, AlreadyOptimalStartReturnsAtOnce) {
   VectorXd x = constant(4, 1.0);
-  const LbfgsbSummary s = lbfgsb_minimize(rosenbrock, constant(4, -kInf), constant(4, kInf), &x);
+  const LbfgsbSummary s = lbfgsb_minimize(rosenbrock, constant(4, -kInf), constant(4, kInf), &x, solver());
   EXPECT_EQ(s.status, LbfgsbStatus::kConverged);
   EXPECT_EQ(s.iterations, 0);
   EXPECT_EQ(s.evaluations, 1);
   // A point pinned against bounds by its gradient is stationary for the box problem.
   VectorXd y = constant(2, 0.0);
-  const LbfgsbSummary t = lbfgsb_minimize(rosenbrock, constant(2, -kInf), constant(2, 0.0), &y);
+  const LbfgsbSummary t = lbfgsb_minimize(rosenbrock, constant(2, -kInf), constant(2, 0.0), &y, solver());
   EXPECT_NEAR(y[1], 0.0, 1e-12);
   EXPECT_TRUE(t) << t.str();
 }
 
-TEST(Lbfgsb, InvalidInputs) {
+TEST_P(LbfgsbDriver, InvalidInputs) {
   VectorXd x = VectorXd::Zero(2);
-  EXPECT_THROW(lbfgsb_minimize(rosenbrock, constant(3, -1.0), constant(2, 1.0), &x), Error);
-  EXPECT_THROW(lbfgsb_minimize(rosenbrock, constant(2, 1.0), constant(2, -1.0), &x), Error);
-  EXPECT_THROW(lbfgsb_minimize(rosenbrock, constant(2, -1.0), constant(2, 1.0), nullptr), Error);
+  EXPECT_THROW(lbfgsb_minimize(rosenbrock, constant(3, -1.0), constant(2, 1.0), &x, solver()), Error);
+  EXPECT_THROW(lbfgsb_minimize(rosenbrock, constant(2, 1.0), constant(2, -1.0), &x, solver()), Error);
+  EXPECT_THROW(lbfgsb_minimize(rosenbrock, constant(2, -1.0), constant(2, 1.0), nullptr, solver()), Error);
   VectorXd nan_lower = constant(2, -1.0);
   nan_lower[1] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(lbfgsb_minimize(rosenbrock, nan_lower, constant(2, 1.0), &x), Error);
-  LbfgsbOptions bad;
+  EXPECT_THROW(lbfgsb_minimize(rosenbrock, nan_lower, constant(2, 1.0), &x, solver()), Error);
+  LbfgsbOptions bad = solver();
   bad.wolfe_c2 = 1e-5;  // c2 < c1
   std::string why;
   EXPECT_FALSE(bad.IsValid(&why));
@@ -511,13 +523,13 @@ TEST(Lbfgsb, InvalidInputs) {
   EXPECT_TRUE(LbfgsbOptions{}.IsValid(&why)) << why;
 
   try {
-    lbfgsb_minimize(rosenbrock, constant(2, 1.0), constant(2, -1.0), &x);
+    lbfgsb_minimize(rosenbrock, constant(2, 1.0), constant(2, -1.0), &x, solver());
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("[1, -1]"), std::string::npos) << e.what();
   }
 
   auto nan_cost = [](const VectorXd&, VectorXd*) { return std::numeric_limits<double>::quiet_NaN(); };
-  const LbfgsbSummary s = lbfgsb_minimize(nan_cost, constant(2, -1.0), constant(2, 1.0), &x);
+  const LbfgsbSummary s = lbfgsb_minimize(nan_cost, constant(2, -1.0), constant(2, 1.0), &x, solver());
   EXPECT_EQ(s.status, LbfgsbStatus::kInvalidInput);
   EXPECT_FALSE(s);
   EXPECT_EQ(s.evaluations, 1);
@@ -527,7 +539,101 @@ TEST(Lbfgsb, InvalidInputs) {
     g->setZero();
     return 0.0;
   };
-  EXPECT_THROW(lbfgsb_minimize(wrong_grad, constant(2, -1.0), constant(2, 1.0), &x), Error);
+  EXPECT_THROW(lbfgsb_minimize(wrong_grad, constant(2, -1.0), constant(2, 1.0), &x, solver()), Error);
+}
+
+// Classic problems with known minimisers: Beale's function (minimum 0 at (3, 0.5)) inside
+// [-4.5, 4.5]², and Booth's function (x + 2y − 7)² + (2x + y − 5)² with x <= 0.5, whose bounded
+// minimiser (0.5, 3.4) follows from ∂f/∂y = 0 on x = 0.5 (and ∂f/∂x = −1.8 < 0 there: active).
+TEST_P(LbfgsbDriver, ClassicProblemsReachTheirKnownMinima) {
+  auto beale = [](const VectorXd& v, VectorXd* g) {
+    const double x = v[0], y = v[1];
+    const double a = 1.5 - x + x * y, b = 2.25 - x + x * y * y, c = 2.625 - x + x * y * y * y;
+    (*g)[0] = 2 * a * (y - 1) + 2 * b * (y * y - 1) + 2 * c * (y * y * y - 1);
+    (*g)[1] = 2 * a * x + 2 * b * 2 * x * y + 2 * c * 3 * x * y * y;
+    return a * a + b * b + c * c;
+  };
+  VectorXd x = constant(2, 1.0);
+  LbfgsbSummary s = lbfgsb_minimize(beale, constant(2, -4.5), constant(2, 4.5), &x, solver(tight()));
+  EXPECT_TRUE(s) << s.str();
+  EXPECT_NEAR(x[0], 3.0, 1e-6);
+  EXPECT_NEAR(x[1], 0.5, 1e-6);
+
+  auto booth = [](const VectorXd& v, VectorXd* g) {
+    const double a = v[0] + 2 * v[1] - 7, b = 2 * v[0] + v[1] - 5;
+    (*g)[0] = 2 * a + 4 * b;
+    (*g)[1] = 4 * a + 2 * b;
+    return a * a + b * b;
+  };
+  VectorXd upper(2);
+  upper << 0.5, kInf;
+  x = VectorXd::Zero(2);
+  s = lbfgsb_minimize(booth, constant(2, -kInf), upper, &x, solver(tight()));
+  EXPECT_TRUE(s) << s.str();
+  EXPECT_EQ(x[0], 0.5);
+  EXPECT_NEAR(x[1], 3.4, 1e-6);
+}
+
+// The planner's barrier: +inf wherever x0 > 1 (a collision), a pull towards (2, 2) from (−1, −1).
+// The solver must back off from every infinite cost, keep a finite cost and never return a point
+// inside the barrier. It ends against the barrier near (1, 1): every descent direction there
+// points into it (the barrier is no constraint the solver knows of).
+TEST_P(LbfgsbDriver, BacksOffFromAnInfiniteBarrier) {
+  int infinite = 0;
+  auto fun = [&](const VectorXd& x, VectorXd* g) {
+    if (x[0] > 1.0) {
+      ++infinite;
+      g->setZero(2);
+      return kInf;
+    }
+    *g = 2.0 * (x - constant(2, 2.0));
+    return (x - constant(2, 2.0)).squaredNorm();
+  };
+  VectorXd x(2);
+  x << -1.0, -1.0;
+  const LbfgsbSummary s = lbfgsb_minimize(fun, constant(2, -5.0), constant(2, 5.0), &x, solver());
+  EXPECT_GT(infinite, 0) << "the test should reach the barrier";
+  EXPECT_TRUE(std::isfinite(s.final_cost)) << s.str();
+  EXPECT_LE(x[0], 1.0);
+  EXPECT_GT(x[0], 0.99) << s.str();
+  EXPECT_NEAR(x[1], 1.0, 0.01) << s.str();
+  EXPECT_LT(s.final_cost, s.initial_cost);
+  VectorXd g;
+  EXPECT_DOUBLE_EQ(s.final_cost, fun(x, &g));
+}
+
+// The reference code keeps its state in each call's workspace: solves on several threads give
+// the serial results bit for bit.
+TEST(LbfgsbReference, ConcurrentSolvesEqualSerialOnes) {
+  const int n = 10, solves = 8;
+  LbfgsbOptions o;
+  o.solver = LbfgsbSolver::kReference;
+  auto start = [](int k) { return constant(n, 0.1 * k - 0.3); };
+  std::vector<VectorXd> serial(solves), threaded(solves);
+  for (int k = 0; k < solves; ++k) {
+    serial[k] = start(k);
+    lbfgsb_minimize(rosenbrock, constant(n, -2.0), constant(n, 2.0), &serial[k], o);
+  }
+  std::vector<std::thread> threads;
+  for (int k = 0; k < solves; ++k)
+    threads.emplace_back([&, k] {
+      threaded[k] = start(k);
+      lbfgsb_minimize(rosenbrock, constant(n, -2.0), constant(n, 2.0), &threaded[k], o);
+    });
+  for (std::thread& t : threads) t.join();
+  for (int k = 0; k < solves; ++k) EXPECT_EQ(threaded[k], serial[k]) << k;
+}
+
+TEST(LbfgsbSolverNames, RoundTripAndRejectUnknownNames) {
+  for (LbfgsbSolver s : {LbfgsbSolver::kOwn, LbfgsbSolver::kReference})
+    EXPECT_EQ(lbfgsb_solver_from_string(to_string(s)), s);
+  try {
+    lbfgsb_solver_from_string("scipy");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'scipy'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("reference"), std::string::npos) << e.what();
+  }
 }
 
 // ---- line search ----
@@ -609,7 +715,7 @@ TEST(LbfgsbLineSearch, RejectsAscentDirections) {
 // The driver's line search is used: the pseudo-Huber cost Σ √(1 + xᵢ²) − 1 (written as
 // xᵢ² / (√(1 + xᵢ²) + 1) to avoid cancellation near 0) makes steepest descent and early
 // quasi-Newton steps overshoot, so some iterations need more than one evaluation.
-TEST(Lbfgsb, WolfeLineSearchIsExercisedByTheDriver) {
+TEST_P(LbfgsbDriver, WolfeLineSearchIsExercisedByTheDriver) {
   const int n = 4;
   auto huber = [](const VectorXd& x, VectorXd* g) {
     const Eigen::ArrayXd r = (1.0 + x.array().square()).sqrt();
@@ -619,7 +725,7 @@ TEST(Lbfgsb, WolfeLineSearchIsExercisedByTheDriver) {
   VectorXd x(n);
   x << 8.0, -3.0, 0.5, 20.0;
   BoxRecorder rec{huber, constant(n, -kInf), constant(n, kInf)};
-  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), rec.lower, rec.upper, &x, tight());
+  const LbfgsbSummary s = lbfgsb_minimize(rec.objective(), rec.lower, rec.upper, &x, solver(tight()));
   EXPECT_TRUE(s) << s.str();
   EXPECT_LT(x.lpNorm<Eigen::Infinity>(), 1e-6);
   EXPECT_GT(s.evaluations, s.iterations + 1) << s.str();

@@ -98,6 +98,11 @@ Trained& trained() {
 
 }  // namespace
 
+// The planner's tests run with both L-BFGS-B solvers (plan/lbfgsb.h, plan/lbfgsb_reference.h).
+class PlanPlannerSolvers : public testing::TestWithParam<LbfgsbSolver> {};
+INSTANTIATE_TEST_SUITE_P(Solvers, PlanPlannerSolvers, testing::Values(LbfgsbSolver::kOwn, LbfgsbSolver::kReference),
+                         [](const testing::TestParamInfo<LbfgsbSolver>& i) { return std::string(to_string(i.param)); });
+
 // The toy model learned something: its probability correlates with the truth on held-out θ.
 TEST(PlanPlanner, ToyClassifierLearnsTheTruth) {
   Trained& t = trained();
@@ -129,10 +134,11 @@ TEST(PlanPlanner, ToyClassifierLearnsTheTruth) {
 
 // Planning raises p in at least 90% of the starts and keeps every start inside its bounds, with
 // the uniform prior (starts from the heuristic planner, box ±0.05 m / ±0.05π).
-TEST(PlanPlanner, UniformPriorRaisesProbabilityInsideBounds) {
+TEST_P(PlanPlannerSolvers, UniformPriorRaisesProbabilityInsideBounds) {
   Trained& t = trained();
   UniformPrior<float> prior(t.hand);
   PlannerOptions opt;
+  opt.lbfgsb.solver = GetParam();
   opt.check_collisions = false;
   opt.starts = 4;
   int raised = 0, total = 0;
@@ -159,7 +165,7 @@ TEST(PlanPlanner, UniformPriorRaisesProbabilityInsideBounds) {
 
 // The same (p raised in at least 90% of the starts, every start inside its bounds) with a GMM
 // prior fitted to the grasps the truth deems good.
-TEST(PlanPlanner, GmmPriorRaisesProbabilityInsideBounds) {
+TEST_P(PlanPlannerSolvers, GmmPriorRaisesProbabilityInsideBounds) {
   Trained& t = trained();
   std::vector<int> rows;
   for (int i = 0; i < t.data.rows(); ++i)
@@ -170,6 +176,7 @@ TEST(PlanPlanner, GmmPriorRaisesProbabilityInsideBounds) {
   go.restarts = 2;
   GmmPrior<float> prior(Gmm::fit(good, go));
   PlannerOptions opt;
+  opt.lbfgsb.solver = GetParam();
   opt.check_collisions = false;
   int raised = 0, total = 0;
   for (int run = 0; run < 8; ++run) {
@@ -187,10 +194,11 @@ TEST(PlanPlanner, GmmPriorRaisesProbabilityInsideBounds) {
   EXPECT_GE(raised, 0.9 * total) << raised << " of " << total << " starts raised p";
 }
 
-TEST(PlanPlanner, DeterministicForASeedWhateverTheThreads) {
+TEST_P(PlanPlannerSolvers, DeterministicForASeedWhateverTheThreads) {
   Trained& t = trained();
   UniformPrior<float> prior(t.hand);
   PlannerOptions opt;
+  opt.lbfgsb.solver = GetParam();
   opt.check_collisions = false;
   opt.seed = 77;
   opt.threads = 1;
@@ -333,11 +341,12 @@ TEST(PlanPlanner, TableClearanceIsKept) {
 }
 
 // With the barrier every start that begins collision-free ends collision-free.
-TEST(PlanPlanner, CollisionBarrierKeepsStartsFree) {
+TEST_P(PlanPlannerSolvers, CollisionBarrierKeepsStartsFree) {
   Trained& t = trained();
   UniformPrior<float> prior(t.hand);
   PerceivedScene scene(box_grid(), kSize);
   PlannerOptions opt;
+  opt.lbfgsb.solver = GetParam();
   opt.seed = 5;
   opt.starts = 6;
   PlanSummary s = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &scene, opt);
@@ -353,7 +362,7 @@ TEST(PlanPlanner, CollisionBarrierKeepsStartsFree) {
 }
 
 // Every start collides (a table above everything): 5 replacements, status kCollision.
-TEST(PlanPlanner, CollidingResultsAreReplacedAtMostFiveTimes) {
+TEST_P(PlanPlannerSolvers, CollidingResultsAreReplacedAtMostFiveTimes) {
   Trained& t = trained();
   UniformPrior<float> prior(t.hand);
   TablePlane high;
@@ -361,6 +370,7 @@ TEST(PlanPlanner, CollidingResultsAreReplacedAtMostFiveTimes) {
   high.offset = -5.0;  // the plane z = 5 m: every link is below it
   PerceivedScene scene(box_grid(), kSize, high);
   PlannerOptions opt;
+  opt.lbfgsb.solver = GetParam();
   opt.seed = 3;
   PlanSummary s = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &scene, opt);
   EXPECT_EQ(s.status, PlanStatus::kCollision) << s.str();
@@ -441,12 +451,17 @@ std::string write_small_models(const std::string& name) {
 
 }  // namespace
 
-TEST(PlanFromDepth, PlansFromARenderedImage) {
+class PlanFromDepthSolvers : public testing::TestWithParam<LbfgsbSolver> {};
+INSTANTIATE_TEST_SUITE_P(Solvers, PlanFromDepthSolvers, testing::Values(LbfgsbSolver::kOwn, LbfgsbSolver::kReference),
+                         [](const testing::TestParamInfo<LbfgsbSolver>& i) { return std::string(to_string(i.param)); });
+
+TEST_P(PlanFromDepthSolvers, PlansFromARenderedImage) {
   auto hand = allegro();
   const DepthScene scene;
-  const std::string dir = write_small_models("ok");
+  const std::string dir = write_small_models(std::string("ok_") + to_string(GetParam()));
   PlanModels models = load_plan_models(dir, PriorKind::kMdn, hand);
-  const PlanFromDepthOptions opt = default_options();
+  PlanFromDepthOptions opt = default_options();
+  opt.planner.lbfgsb.solver = GetParam();
   DepthPlan plan = plan_from_depth(scene.depth, scene.camera, *hand, models, opt);
   ASSERT_NE(plan.summary.status, PlanStatus::kFailed) << plan.summary.str();
   EXPECT_NEAR(plan.perception.size.z(), 0.14, 0.02);

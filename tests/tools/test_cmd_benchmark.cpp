@@ -229,6 +229,10 @@ TEST_F(BenchmarkCli, BadInputGivesOneClearError) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "judge 'physics' (expected quasi_static, mujoco or both)")) << r.output;
   EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
+  // An unknown L-BFGS-B solver.
+  r = run_voxgrasp(bench("e8", "--set plan.optimizer=scipy"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "unknown L-BFGS-B solver 'scipy' (expected own or reference)")) << r.output;
   // Generated objects with the grasp data's seed would be the training objects.
   r = run_voxgrasp(bench("e6", "--set objects.seed=1"));
   EXPECT_EQ(r.exit_code, 1) << r.output;

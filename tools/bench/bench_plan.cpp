@@ -84,7 +84,7 @@ BENCHMARK(BM_PlanObjectiveGrad)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmar
 
 // Depth image → perception → voxels → full-size encoder (random weights) → 4-start planning with
 // the MDN prior and collision checks against the perceived geometry. Args: prior 0 mdn, 1 uniform;
-// classifier widths (see above).
+// classifier widths (see above); L-BFGS-B solver 0 own, 1 reference (plan/lbfgsb_reference.h).
 void BM_PlanFromDepth(benchmark::State& state) {
   const int widths = static_cast<int>(state.range(1));
   const bench::BoxScene& scene = bench::box_scene();
@@ -101,6 +101,7 @@ void BM_PlanFromDepth(benchmark::State& state) {
   }
   PlanFromDepthOptions opt;
   opt.planner.starts = 4;
+  opt.planner.lbfgsb.solver = state.range(2) == 0 ? LbfgsbSolver::kOwn : LbfgsbSolver::kReference;
   DepthPlan plan;
   double perception = 0, encoder = 0, planning = 0, evals = 0;
   for (auto _ : state) {
@@ -116,8 +117,9 @@ void BM_PlanFromDepth(benchmark::State& state) {
   state.counters["planning_ms"] = 1e3 * planning / n;
   state.counters["evaluations"] = evals / n;
   state.counters["starts_run"] = plan.summary.starts_run;
-  state.SetLabel(std::string(prior_kind_name(models.prior->kind())) + ", " + widths_label(widths));
+  state.SetLabel(std::string(prior_kind_name(models.prior->kind())) + ", " + widths_label(widths) + ", " +
+                 to_string(opt.planner.lbfgsb.solver));
 }
-BENCHMARK(BM_PlanFromDepth)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanFromDepth)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
