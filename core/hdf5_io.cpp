@@ -5,7 +5,9 @@
 
 #include <hdf5.h>
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
@@ -16,6 +18,16 @@
 namespace voxgrasp::h5 {
 
 namespace {
+
+// HDF5's atexit handler closes whatever is still open when the program exits. After a failed
+// flush (a full disk, a file size limit) HDF5 1.10.8 keeps the file half-closed and that handler
+// crashes in H5F__close_cb. Every file of this layer is closed by its owner before exit, so the
+// handler is switched off; H5dont_atexit must come before any other HDF5 call, hence a static
+// initialiser (tests/tools/test_kill_resume.cpp, "OnAFullDisk").
+[[maybe_unused]] const bool kNoHdf5Atexit = [] {
+  H5dont_atexit();
+  return true;
+}();
 
 // Silences HDF5's printing of its error stack (we report errors ourselves) for a scope and restores
 // the caller's handler at its end. H5Eget_auto2 clears the error stack: construct it before the
@@ -37,7 +49,11 @@ class QuietErrors {
 
 herr_t collect_error(unsigned n, const H5E_error2_t* err, void* data) {
   auto* out = static_cast<std::vector<std::string>*>(data);
-  if (err->desc && *err->desc) out->push_back(err->desc);
+  if (err->desc && *err->desc) {
+    std::string desc = err->desc;  // some hold newlines (the file driver's); one line each
+    std::replace(desc.begin(), desc.end(), '\n', ' ');
+    out->push_back(desc);
+  }
   return 0;
 }
 
@@ -276,7 +292,11 @@ Dataset::~Dataset() {
 }
 
 Dataset::Dataset(Dataset&& o) noexcept
-    : name_(std::move(o.name_)), file_(std::move(o.file_)), dtype_(o.dtype_), row_shape_(std::move(o.row_shape_)) {
+    : name_(std::move(o.name_)),
+      file_(std::move(o.file_)),
+      dtype_(o.dtype_),
+      row_shape_(std::move(o.row_shape_)),
+      chunk_rows_(o.chunk_rows_) {
   id_ = o.id_;
   o.id_ = -1;
 }
@@ -292,9 +312,14 @@ Dataset& Dataset::operator=(Dataset&& o) noexcept {
     file_ = std::move(o.file_);
     dtype_ = o.dtype_;
     row_shape_ = std::move(o.row_shape_);
+    chunk_rows_ = o.chunk_rows_;
     o.id_ = -1;
   }
   return *this;
+}
+
+std::int64_t Dataset::append_bytes_bound(std::int64_t rows) const {
+  return (rows + chunk_rows_) * row_elements() * static_cast<std::int64_t>(dtype_size(dtype_));
 }
 
 std::int64_t Dataset::rows() const {
@@ -394,7 +419,7 @@ bool Dataset::try_read_all_raw(void* out, DType type) const {
 
 File::~File() { close(); }
 
-File::File(File&& o) noexcept : path_(std::move(o.path_)) {
+File::File(File&& o) noexcept : path_(std::move(o.path_)), reserved_(o.reserved_) {
   id_ = o.id_;
   o.id_ = -1;
 }
@@ -404,6 +429,7 @@ File& File::operator=(File&& o) noexcept {
     close();
     id_ = o.id_;
     path_ = std::move(o.path_);
+    reserved_ = o.reserved_;
     o.id_ = -1;
   }
   return *this;
@@ -412,6 +438,12 @@ File& File::operator=(File&& o) noexcept {
 void File::close() {
   if (id_ >= 0) {
     const QuietErrors quiet;
+    int fd = -1;
+    std::uint64_t end = 0;
+    // A reservation no flush trimmed (an append that failed after it): HDF5 would keep it.
+    if (reserved_ && descriptor(&fd, &end)) [[maybe_unused]]
+      const int ignored = ftruncate(fd, static_cast<off_t>(end));
+    reserved_ = false;
     H5Fclose(id_);
     id_ = -1;
   }
@@ -488,6 +520,11 @@ Dataset File::dataset(const std::string& name) const {
   const bool shaped = d.try_shape(&dims);
   VG_CHECK(shaped && !dims.empty(), path_ << ": dataset '" << name << "' is a scalar, expected [N, ...]");
   d.row_shape_.assign(dims.begin() + 1, dims.end());
+  Handle dcpl(H5Dget_create_plist(d.id_));
+  std::vector<hsize_t> chunk(dims.size());
+  if (dcpl >= 0 && H5Pget_layout(dcpl) == H5D_CHUNKED &&
+      H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) == static_cast<int>(chunk.size()))
+    d.chunk_rows_ = static_cast<std::int64_t>(chunk[0]);
   return d;
 }
 
@@ -509,6 +546,7 @@ Dataset File::create_dataset(const std::string& name, DType type, const std::vec
     const std::int64_t row_bytes = d.row_elements() * static_cast<std::int64_t>(dtype_size(type));
     chunk_rows = std::max<std::int64_t>(1, (256 * 1024) / std::max<std::int64_t>(1, row_bytes));
   }
+  d.chunk_rows_ = chunk_rows;
   std::vector<hsize_t> dims = full_dims(0, row_shape);
   std::vector<hsize_t> maxdims = dims;
   maxdims[0] = H5S_UNLIMITED;
@@ -689,11 +727,39 @@ void File::flush() {
   const QuietErrors quiet;
   VG_CHECK(id_ >= 0, "h5: flush on a closed file");
   VG_CHECK(H5Fflush(id_, H5F_SCOPE_LOCAL) >= 0, path_ << ": flush failed (" << reason() << ")");
+  if (reserved_) {  // give back what reserve() set aside beyond HDF5's end of allocated space
+    reserved_ = false;
+    int fd = -1;
+    haddr_t end = 0;
+    VG_CHECK(descriptor(&fd, &end) && ftruncate(fd, static_cast<off_t>(end)) == 0,
+             path_ << ": cannot trim the space reserved at its end");
+  }
+}
+
+bool File::descriptor(int* fd, std::uint64_t* end) const {
+  haddr_t eoa = 0;
+  void* handle = nullptr;
+  if (H5Fget_eoa(id_, &eoa) < 0 || H5Fget_vfd_handle(id_, H5P_DEFAULT, &handle) < 0 || handle == nullptr) return false;
+  *fd = *static_cast<int*>(handle);  // the default (sec2) driver's handle is the descriptor
+  *end = eoa;
+  return true;
 }
 
 bool File::try_flush() {
   const QuietErrors quiet;
   return H5Fflush(id_, H5F_SCOPE_LOCAL) >= 0;
+}
+
+void File::reserve(std::int64_t bytes) {
+  const QuietErrors quiet;
+  VG_CHECK(id_ >= 0, "h5: reserve on a closed file");
+  int fd = -1;
+  std::uint64_t end = 0;
+  VG_CHECK(descriptor(&fd, &end), path_ << ": cannot find the end of the file (" << reason() << ")");
+  const int rc = posix_fallocate(fd, static_cast<off_t>(end), static_cast<off_t>(bytes));
+  VG_CHECK(rc == 0, path_ << ": no room for " << bytes << " more bytes (" << std::strerror(rc)
+                          << "); it holds what was written before");
+  reserved_ = true;
 }
 
 }  // namespace voxgrasp::h5

@@ -62,6 +62,10 @@ struct DatasetOptions {
   bool shuffle = true;
 };
 
+// Bytes File::reserve's callers add to the datasets' append_bytes_bound for the metadata an
+// append changes (chunk index, object headers) and deflate's worst-case growth.
+constexpr std::int64_t kReserveSlack = 256 * 1024;
+
 // How a string attribute is stored.
 enum class StringType {
   kVariableUtf8,  // variable-length UTF-8 (the datasets; h5py reads str)
@@ -136,6 +140,10 @@ class Dataset : public Object {
   std::vector<T> read_all() const {
     return read<T>(0, rows());
   }
+  // A bound on the bytes that appending `rows` rows adds to the file: the rows and the partly
+  // filled chunk that is written again (deflate does not grow these beyond their raw size by more
+  // than the slack File::reserve's callers add). For File::reserve.
+  std::int64_t append_bytes_bound(std::int64_t rows) const;
   // Shrinks (or grows, zero-filled) the first dimension: used on resume to drop a partial row.
   void resize(std::int64_t rows);
 
@@ -163,6 +171,7 @@ class Dataset : public Object {
   std::string file_;  // for messages
   DType dtype_ = DType::kUInt8;
   std::vector<std::int64_t> row_shape_;
+  std::int64_t chunk_rows_ = 1;  // rows per chunk (1 for a contiguous dataset)
 };
 
 class File : public Object {
@@ -219,13 +228,22 @@ class File : public Object {
   std::int64_t attribute_int(const std::string& name) const;
   double attribute_double(const std::string& name) const;
 
-  // Writes everything buffered (data and metadata) to disk.
+  // Writes everything buffered (data and metadata) to disk, then trims what reserve() set aside.
   void flush();
   bool try_flush();
+  // Makes sure the next `bytes` bytes past the file's end can be written (posix_fallocate from
+  // HDF5's end of allocated space), so that appends and the flush after them cannot run out of
+  // disk half way, which would leave the file unreadable. Throws "F: no room for N more bytes
+  // (reason); it holds what was written before" when the disk is full or a file size limit is hit.
+  // The next flush() trims the file back to HDF5's end.
+  void reserve(std::int64_t bytes);
   void close();
 
  private:
+  // The file descriptor (default driver) and HDF5's end of allocated space; false on failure.
+  bool descriptor(int* fd, std::uint64_t* end) const;
   std::string path_;
+  bool reserved_ = false;  // reserve() grew the file past HDF5's end
 };
 
 }  // namespace voxgrasp::h5

@@ -27,6 +27,8 @@ if(tools_tests)
   target_link_libraries(test_tools PRIVATE voxgrasp::cli GTest::gtest GTest::gtest_main)
   # test_cmd_train writes tiny HDF5 data sets with the data library's writers.
   target_link_libraries(test_tools PRIVATE voxgrasp::data)
+  # test_kill_resume compares HDF5 files dataset by dataset (tests/tools/hdf5_contents.h).
+  target_link_libraries(test_tools PRIVATE voxgrasp_hdf5)
   target_compile_definitions(test_tools PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VOXGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(test_tools voxgrasp)

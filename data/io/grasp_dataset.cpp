@@ -312,6 +312,13 @@ void GraspSetWriter::append(const GraspSet& s) {
     prev = s.scene[i];
   }
   if (n == 0) return;
+  // Room for the rows first: a disk that fills half way through the appends and flush below
+  // would leave the file unreadable; this way the file keeps the rows written before.
+  std::int64_t bytes = h5::kReserveSlack;
+  for (const h5::Dataset* d : {&impl_->voxels, &impl_->size, &impl_->config, &impl_->label, &impl_->type,
+                               &impl_->quality, &impl_->object, &impl_->outcome, &impl_->scene})
+    if (d->valid()) bytes += d->append_bytes_bound(n);
+  impl_->file.reserve(bytes);
   impl_->voxels.append(s.voxels.data(), n);
   impl_->size.append(s.size.data(), n);
   impl_->config.append(s.config.data(), n);

@@ -125,6 +125,11 @@ void ReconstructionWriter::append(const ReconstructionItem& item) {
                                                      << " and " << item.full.cells.size() << ")");
   VG_CHECK(item.view > last_view_, "reconstruction writer: view " << item.view << " after view " << last_view_
                                                                   << ", rows must be written in increasing view order");
+  // Room for the row first (see GraspSetWriter::append).
+  std::int64_t bytes = h5::kReserveSlack;
+  for (const h5::Dataset* d : {&impl_->partial, &impl_->full, &impl_->size, &impl_->object, &impl_->view})
+    bytes += d->append_bytes_bound(1);
+  impl_->file.reserve(bytes);
   impl_->partial.append(item.partial.cells.data(), 1);
   impl_->full.append(item.full.cells.data(), 1);
   impl_->size.append(item.size.data(), 1);

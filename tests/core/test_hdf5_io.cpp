@@ -75,6 +75,31 @@ TEST(Hdf5Io, AppendRowsAndReadRanges) {
   fs::remove_all(dir);
 }
 
+// reserve() sets space aside past HDF5's end; the next flush gives it back, and the file stays
+// readable with what was appended in between. The bound covers the rows and one chunk.
+TEST(Hdf5Io, ReserveIsTrimmedByTheNextFlush) {
+  const fs::path dir = temp_dir("reserve");
+  const std::string path = write_sample(dir);
+  {
+    h5::File f = h5::File::open(path, h5::File::Mode::kReadWrite);
+    h5::Dataset x = f.dataset("x");
+    // Rows of 6 floats (24 bytes), default chunks of 256 KiB / 24 bytes = 10922 rows, read back
+    // from the opened file.
+    EXPECT_EQ(x.append_bytes_bound(3), (3 + 262144 / 24) * 24);
+    const auto before = fs::file_size(path);
+    f.reserve(4 << 20);
+    EXPECT_GE(fs::file_size(path), before + (4 << 20));
+    std::vector<float> row(6, 7.0f);
+    x.append(row);
+    f.flush();
+    EXPECT_LT(fs::file_size(path), before + (1 << 20));
+  }
+  h5::File f = h5::File::open(path);
+  EXPECT_EQ(f.dataset("x").rows(), 6);
+  EXPECT_EQ(f.dataset("x").read<float>(5, 1)[0], 7.0f);
+  fs::remove_all(dir);
+}
+
 TEST(Hdf5Io, ReopenAppendAndResize) {
   const fs::path dir = temp_dir("reopen");
   const std::string path = write_sample(dir);
