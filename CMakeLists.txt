@@ -51,6 +51,7 @@ find_package(embree 3 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(mujoco 2.2 REQUIRED)  # the physics judge (data/sim/physics_judge.cpp)
+find_package(fcl 0.7 REQUIRED)  # the reference collision queries (data/hand/fcl_collision.cpp)
 find_package(PCL REQUIRED COMPONENTS common sample_consensus segmentation filters search kdtree)
 # HACD (convex decomposition, Debian's libbullet-extras-dev) has no CMake config: one imported
 # target from its header and library.

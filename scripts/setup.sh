@@ -13,7 +13,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libopencv-dev libpcl-dev libassimp-dev libembree-dev libceres-dev
   libyaml-cpp-dev libcli11-dev libhdf5-dev liburdfdom-dev libspdlog-dev libbullet-extras-dev libmujoco-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libfcl-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
 # Callers add their own (scripts/test.sh: clang-format for the format check).
 read -r -a extra <<<"${EXTRA_PACKAGES:-}"

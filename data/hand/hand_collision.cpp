@@ -59,25 +59,6 @@ inline double axis_gap(const Eigen::Vector3d& axis, const Eigen::Vector3d& h, co
   return std::max(lo - r, -r - hi);
 }
 
-// Distance between the box [-h, h] and triangle (a, b, c), all in the box frame; fills the
-// closest points. Alternating projections between the two convex sets.
-double box_triangle_distance(const Eigen::Vector3d& h, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                             const Eigen::Vector3d& c, Eigen::Vector3d* on_tri, Eigen::Vector3d* on_box) {
-  Eigen::Vector3d q = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p = closest_point_on_triangle(q, a, b, c);
-  for (int it = 0; it < 16; ++it) {
-    q = p.cwiseMax(-h).cwiseMin(h);
-    Eigen::Vector3d p_new = closest_point_on_triangle(q, a, b, c);
-    double moved = (p_new - p).squaredNorm();
-    p = p_new;
-    if (moved < 1e-14) break;
-  }
-  q = p.cwiseMax(-h).cwiseMin(h);
-  *on_tri = p;
-  *on_box = q;
-  return (p - q).norm();
-}
-
 }  // namespace
 
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -99,6 +80,106 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+namespace {
+
+// Closest points c1 on segment p1q1 and c2 on p2q2; returns |c1 − c2|² (Ericson, Real-Time
+// Collision Detection 5.1.9).
+double segment_segment_closest(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                               const Eigen::Vector3d& q2, Eigen::Vector3d* c1, Eigen::Vector3d* c2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kTiny = 1e-30;  // squared length of a segment that is a point
+  double s = 0.0, t = 0.0;
+  if (a <= kTiny && e <= kTiny) {
+    // Both points.
+  } else if (a <= kTiny) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kTiny) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2);
+      const double denom = a * e - b * b;  // >= 0; 0 for parallel segments
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  *c1 = p1 + d1 * s;
+  *c2 = p2 + d2 * t;
+  return (*c1 - *c2).squaredNorm();
+}
+
+}  // namespace
+
+double box_triangle_distance(const Eigen::Vector3d& h, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                             const Eigen::Vector3d& c, Eigen::Vector3d* on_tri, Eigen::Vector3d* on_box) {
+  const Eigen::Vector3d tri[3] = {a, b, c};
+  double best = kInf;
+  auto keep = [&](double d2, const Eigen::Vector3d& t, const Eigen::Vector3d& q) {
+    if (d2 < best) {
+      best = d2;
+      *on_tri = t;
+      *on_box = q;
+    }
+  };
+  // Triangle vertices against the solid box.
+  for (const Eigen::Vector3d& v : tri) {
+    const Eigen::Vector3d q = v.cwiseMax(-h).cwiseMin(h);
+    keep((v - q).squaredNorm(), v, q);
+  }
+  // A corner or edge of the box can hold the closest point only if the triangle reaches into its
+  // Voronoi region, which needs, per axis of the feature's sign s, a vertex with s·x >= h (the
+  // slack keeps the boundary cases).
+  constexpr double kSlack = 1e-9;  // m
+  const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  bool reach_pos[3], reach_neg[3];
+  for (int k = 0; k < 3; ++k) {
+    reach_pos[k] = hi[k] >= h[k] - kSlack;
+    reach_neg[k] = lo[k] <= -h[k] + kSlack;
+  }
+  // Box corners against the triangle.
+  for (int corner = 0; corner < 8; ++corner) {
+    bool reached = true;
+    Eigen::Vector3d q;
+    for (int k = 0; k < 3; ++k) {
+      const bool pos = (corner >> k) & 1;
+      reached = reached && (pos ? reach_pos[k] : reach_neg[k]);
+      q[k] = pos ? h[k] : -h[k];
+    }
+    if (!reached) continue;
+    const Eigen::Vector3d t = closest_point_on_triangle(q, a, b, c);
+    keep((t - q).squaredNorm(), t, q);
+  }
+  // Box edges (4 along each axis) against triangle edges.
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    for (int side = 0; side < 4; ++side) {
+      const bool pos_u = side & 1, pos_w = side & 2;
+      if (!(pos_u ? reach_pos[u] : reach_neg[u]) || !(pos_w ? reach_pos[w] : reach_neg[w])) continue;
+      Eigen::Vector3d lo_end;
+      lo_end[axis] = -h[axis];
+      lo_end[u] = pos_u ? h[u] : -h[u];
+      lo_end[w] = pos_w ? h[w] : -h[w];
+      Eigen::Vector3d hi_end = lo_end;
+      hi_end[axis] = h[axis];
+      for (int e = 0; e < 3; ++e) {
+        Eigen::Vector3d t, q;
+        const double d2 = segment_segment_closest(tri[e], tri[(e + 1) % 3], lo_end, hi_end, &t, &q);
+        keep(d2, t, q);
+      }
+    }
+  }
+  return std::sqrt(best);
 }
 
 bool box_triangle_overlap(const Eigen::Vector3d& h, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -361,18 +442,26 @@ SurfacePoint shape_distance(const CollisionMesh& mesh, const HandShape& shape, c
   return mesh.box_distance(mesh_from_shape, shape.half_extents, max_distance);
 }
 
+bool shape_intersects_surface(const CollisionMesh& mesh, const HandShape& shape,
+                              const Eigen::Isometry3d& mesh_from_shape) {
+  if (shape.kind == HandShape::Kind::kSphere)
+    return mesh.closest_point(mesh_from_shape.translation(), shape.radius).found;
+  return mesh.box_intersects_surface(mesh_from_shape, shape.half_extents);
+}
+
 bool shape_penetrates(const CollisionMesh& mesh, const HandShape& shape, const Eigen::Isometry3d& mesh_from_shape,
                       double tolerance) {
   const Eigen::Vector3d centre = mesh_from_shape.translation();
+  HandShape shrunk = shape;
   if (shape.kind == HandShape::Kind::kSphere) {
-    double r = shape.radius - tolerance;
-    if (r > 0.0 && mesh.closest_point(centre, r).found) return true;
+    shrunk.radius = shape.radius - tolerance;
+    if (shrunk.radius > 0.0 && shape_intersects_surface(mesh, shrunk, mesh_from_shape)) return true;
   } else {
-    Eigen::Vector3d half = (shape.half_extents.array() - tolerance).max(1e-6).matrix();
-    if (mesh.box_intersects_surface(mesh_from_shape, half)) return true;
+    shrunk.half_extents = (shape.half_extents.array() - tolerance).max(1e-6).matrix();
+    if (shape_intersects_surface(mesh, shrunk, mesh_from_shape)) return true;
     // The whole mesh inside the box.
     Eigen::Vector3d v = mesh_from_shape.inverse() * mesh.any_vertex();
-    if ((v.cwiseAbs().array() <= half.array()).all()) return true;
+    if ((v.cwiseAbs().array() <= shrunk.half_extents.array()).all()) return true;
   }
   return mesh.contains(centre);
 }

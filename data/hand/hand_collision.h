@@ -6,10 +6,10 @@
 // frame: callers map hand poses into it (mesh_from_palm = mesh_from_world · world_from_palm).
 //
 // Exactness: box–triangle overlap is the exact separating-axis test (13 axes); box–triangle
-// distance is computed by alternating projections between the two convex sets (exact in the limit,
-// converged to < 1e-7 m or 16 iterations); sphere–mesh distance is exact (closest point on the
-// triangles). "Inside the object" uses ray parity along three skew directions (majority vote), so
-// it tolerates small holes in scanned meshes.
+// distance is exact (the least of the vertex–triangle, vertex–box and edge–edge distances); sphere–
+// mesh distance is exact (closest point on the triangles). FCL computes the same queries
+// (data/hand/fcl_collision.h); docs/hand_and_simulator.md compares the two. "Inside the object" uses ray parity along
+// three skew directions (majority vote), so it tolerates small holes in scanned meshes.
 #pragma once
 
 #include <Eigen/Core>
@@ -79,6 +79,12 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
 // box frame (separating axis theorem, 13 axes).
 bool box_triangle_overlap(const Eigen::Vector3d& half, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                           const Eigen::Vector3d& c);
+// Distance between the box [-half, half] and a triangle (a, b, c) that does not overlap it (see
+// box_triangle_overlap), both in the box frame, metres: the least distance of the triangle's
+// vertices to the box, the box's corners to the triangle and the box's edges to the triangle's
+// edges, which is exact for two disjoint convex polytopes. Fills the closest points.
+double box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                             const Eigen::Vector3d& c, Eigen::Vector3d* on_tri, Eigen::Vector3d* on_box);
 
 // ---- the hand's shapes ----
 
@@ -86,6 +92,9 @@ bool box_triangle_overlap(const Eigen::Vector3d& half, const Eigen::Vector3d& a,
 // max_distance). Spheres: centre distance minus radius, clamped at 0.
 SurfacePoint shape_distance(const CollisionMesh& mesh, const HandShape& shape, const Eigen::Isometry3d& mesh_from_shape,
                             double max_distance);
+// True when the solid shape at pose mesh_from_shape intersects (or touches) a triangle of the mesh.
+bool shape_intersects_surface(const CollisionMesh& mesh, const HandShape& shape,
+                              const Eigen::Isometry3d& mesh_from_shape);
 // True when the shape, shrunk by `tolerance` metres, intersects the object: overlaps a triangle,
 // has its centre inside the surface, or holds the whole mesh.
 bool shape_penetrates(const CollisionMesh& mesh, const HandShape& shape, const Eigen::Isometry3d& mesh_from_shape,
