@@ -5,7 +5,8 @@
 //
 // FclCollisionMesh holds FCL's BVHModel<OBBRSS> over the same triangles as CollisionMesh (zero-area
 // ones dropped), in the mesh's own frame, metres. Immutable after construction; the queries are
-// const and may run from several threads.
+// const and keep FCL's per-call state on the stack (the comparison test gives each thread its own
+// mesh, so calls from several threads on one mesh are untested).
 #pragma once
 
 #include <Eigen/Core>
