@@ -55,8 +55,8 @@ class FortranLbfgsb {
   // One call of setulb: x, f and g in, x (a new point to evaluate) out; returns the task.
   std::string step(Eigen::VectorXd* x, double* f, Eigen::VectorXd* g) {
     const int iprint = -1;
-    setulb_(&n_, &m_, x->data(), lower_.data(), upper_.data(), nbd_.data(), f, g->data(), &factr_, &pgtol_,
-            wa_.data(), iwa_.data(), task_, &iprint, csave_, lsave_, isave_, dsave_, kTaskLength, kTaskLength);
+    setulb_(&n_, &m_, x->data(), lower_.data(), upper_.data(), nbd_.data(), f, g->data(), &factr_, &pgtol_, wa_.data(),
+            iwa_.data(), task_, &iprint, csave_, lsave_, isave_, dsave_, kTaskLength, kTaskLength);
     return task();
   }
 
@@ -212,9 +212,9 @@ class ReferenceSolve {
   const LbfgsbOptions& options_;
   FortranLbfgsb fortran_;
   LbfgsbSummary sum_;
-  Eigen::VectorXd x_, g_;        // [n] the Fortran code's point and gradient
-  Eigen::VectorXd xk_, gk_;      // [n] the current iterate and its gradient
-  double fk_ = kInf;             // f at x_k
+  Eigen::VectorXd x_, g_;    // [n] the Fortran code's point and gradient
+  Eigen::VectorXd xk_, gk_;  // [n] the current iterate and its gradient
+  double fk_ = kInf;         // f at x_k
   Eigen::VectorXd best_x_, best_g_;
   double best_f_ = kInf;
   bool have_iterate_ = false;

@@ -311,8 +311,11 @@ TEST(FclCollision, AgreesOnYcbScans) {
   std::sort(files.begin(), files.end());
   if (files.empty()) GTEST_SKIP() << "no .ply files in " << dir;
   const auto hand = allegro();
-  // ≥ 10^5 queries in all (issue 24).
-  const int per_mesh = (100000 + static_cast<int>(files.size()) - 1) / static_cast<int>(files.size());
+  // VOXGRASP_FCL_QUERIES queries in all: 10^4 in ctest (about 20 s), 10^5 for the documented
+  // comparison (issue 24; docs/hand_and_simulator.md).
+  const char* queries_env = std::getenv("VOXGRASP_FCL_QUERIES");
+  const int queries = queries_env ? std::max(1, std::atoi(queries_env)) : 10000;
+  const int per_mesh = (queries + static_cast<int>(files.size()) - 1) / static_cast<int>(files.size());
   // VOXGRASP_FCL_TOLERANCE reruns the comparison with another GJK tolerance (FCL's default: 1e-6).
   const char* tolerance_env = std::getenv("VOXGRASP_FCL_TOLERANCE");
   const double tolerance = tolerance_env ? std::atof(tolerance_env) : kFclTolerance;
@@ -329,6 +332,6 @@ TEST(FclCollision, AgreesOnYcbScans) {
   char what[96];
   std::snprintf(what, sizeof(what), "YCB scans (%zu meshes), FCL tolerance %g m", files.size(), tolerance);
   total.print(what);
-  EXPECT_GE(total.queries, 100000);
+  EXPECT_GE(total.queries, queries);
   expect_agreement(total);
 }
