@@ -67,10 +67,10 @@ std::string read_text(const std::string& path) {
 
 // What a killed-and-resumed job did.
 struct KillRun {
-  int kills = 0;        // SIGKILLs that hit a running process
+  int kills = 0;                     // SIGKILLs that hit a running process
   int kills_after_file_created = 0;  // of those, with the output file present
-  int exit_code = -1;   // of the run that completed
-  std::string output;   // of that run
+  int exit_code = -1;                // of the run that completed
+  std::string output;                // of that run
 };
 
 class KillResume : public ::testing::Test {
@@ -89,8 +89,9 @@ class KillResume : public ::testing::Test {
   // Runs `first_args` (then `resume_args` after each kill; `can_resume` false: `first_args` again)
   // until a run exits by itself, killing at most `max_kills` runs. The delays are uniform in
   // [0, 1.2 · `seconds`] (the uninterrupted run's time), seeded.
-  KillRun run_with_kills(const std::string& first_args, const std::string& resume_args, double seconds,
-                         unsigned seed, int max_kills, const std::function<bool()>& can_resume = [] { return true; }) {
+  KillRun run_with_kills(
+      const std::string& first_args, const std::string& resume_args, double seconds, unsigned seed, int max_kills,
+      const std::function<bool()>& can_resume = [] { return true; }) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> delay(0.0, 1.2 * seconds);
     KillRun r;
@@ -235,8 +236,8 @@ class KillResumeTrain : public KillResume {
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   std::string args(const std::string& model, const std::string& out, int epochs) const {
-    std::string a = "train -q --config configs/train/small/" + model + ".yaml --out " + out + " --set data=" +
-                    (model == "autoencoder" ? path("rec.h5") : path("grasps.h5"));
+    std::string a = "train -q --config configs/train/small/" + model + ".yaml --out " + out +
+                    " --set data=" + (model == "autoencoder" ? path("rec.h5") : path("grasps.h5"));
     if (model != "gmm") a += " --set epochs=" + std::to_string(epochs);
     if (model == "classifier" || model == "mdn") a += " --set encoder=" + path("encoder/autoencoder.h5");
     return a;
@@ -258,8 +259,8 @@ class KillResumeTrain : public KillResume {
     }
     EXPECT_GE(total_kills, kills_per_job());
     std::cout << "train " << model << ": " << total_kills << " kills (" << with_checkpoint
-              << " with a checkpoint present) in " << rounds
-              << " resumed runs, uninterrupted run " << seconds << " s: every dataset equal\n";
+              << " with a checkpoint present) in " << rounds << " resumed runs, uninterrupted run " << seconds
+              << " s: every dataset equal\n";
   }
 };
 
