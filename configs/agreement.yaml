@@ -1,12 +1,14 @@
 # voxgrasp agreement: the two judges on the same heuristic grasp attempts (data/datagen/agreement_study.h).
 # Attempts are made as `datagen grasps` makes them; each is judged on the true mesh by the
 # quasi-static simulator (simulator_config) and the MuJoCo physics judge (physics_config).
+# Paths: hand and the *_config files are relative to this file; out and objects.meshes to the
+# current folder (README "The command line").
 seed: 3
 out: runs/agreement
-hand: configs/hands/allegro.yaml
-datagen_config: configs/datagen/grasps.yaml  # scene, noise, render, perception and primitive shapes
-simulator_config: configs/sim/simulator.yaml
-physics_config: configs/sim/physics.yaml
+hand: hands/allegro.yaml
+datagen_config: datagen/grasps.yaml  # scene, noise, render, perception and primitive shapes
+simulator_config: sim/simulator.yaml
+physics_config: sim/physics.yaml
 objects:
   primitives: 50               # generated primitives (source "primitives"), written to OUT/primitives
   seed: 9101                   # their seed (not the training data's)

@@ -10,13 +10,15 @@
 # true pose (with judge: mujoco|both, in MuJoCo too). Writes OUT/benchmark.csv (one row per
 # trial), OUT/benchmark.json, OUT/config.yaml and OUT/montage_<planner>_<type>.png (montage: below).
 
+# Paths: hand and the *_config files are relative to this file; models, out and objects.meshes to
+# the current folder (README "The command line").
 seed: 7                        # scenes, planner starts, heuristic samples
 models: runs/quickstart/models # classifier.h5, gmm.h5, mdn.h5 as `voxgrasp plan --models` reads them
 out: runs/benchmark
-hand: configs/hands/allegro.yaml
-simulator_config: configs/sim/simulator.yaml   # the simulator that labelled the training grasps
+hand: hands/allegro.yaml
+simulator_config: sim/simulator.yaml          # the simulator that labelled the training grasps
 judge: quasi_static            # quasi_static | mujoco | both: mujoco/both also judge every plan in MuJoCo
-physics_config: configs/sim/physics.yaml       # the MuJoCo judge's settings (read for judge mujoco or both)
+physics_config: sim/physics.yaml              # the MuJoCo judge's settings (read for judge mujoco or both)
 poses_per_object: 2
 types: [side, overhead]
 planners: [heuristic, uniform, gmm, mdn]       # any subset, in the table's column order
@@ -34,7 +36,7 @@ objects:
 # Scenes, sensor noise, rendering, perception and the primitives' ranges come from the grasp-data
 # config the models were trained on, so the benchmark sees what training saw; keys under scene:,
 # noise:, render:, perception:, objects.primitive: here override single values (same names).
-datagen_config: configs/datagen/grasps.yaml
+datagen_config: datagen/grasps.yaml
 
 plan:                          # as `voxgrasp plan` (plan/planner.h)
   prior_weight: 0.5            # lambda

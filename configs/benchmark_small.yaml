@@ -3,6 +3,8 @@
 #
 #   voxgrasp benchmark --config configs/benchmark_small.yaml --models DIR --out DIR
 
+# Paths: hand and the *_config files are relative to this file; models, out and objects.meshes to
+# the current folder (README "The command line").
 seed: 7
 models: runs/quickstart/models
 out: runs/benchmark_small
@@ -13,7 +15,7 @@ objects:
   meshes: ""
   primitives: 2
   seed: 9001                   # not the training data's seed (datagen_config's seed is refused)
-datagen_config: configs/datagen/grasps.yaml
+datagen_config: datagen/grasps.yaml
 plan:
   starts: 2
   max_replacements: 2

@@ -9,6 +9,8 @@ target_include_directories(voxgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(voxgrasp_cli PUBLIC voxgrasp::core yaml-cpp CLI11::CLI11 voxgrasp::render
                       voxgrasp::perception voxgrasp::sim voxgrasp::plan PRIVATE voxgrasp_warnings)
 add_library(voxgrasp::cli ALIAS voxgrasp_cli)
+# The source tree is the last place shipped files are looked for (tools/shipped_files.h).
+set_source_files_properties(shipped_files.cpp PROPERTIES COMPILE_DEFINITIONS VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)

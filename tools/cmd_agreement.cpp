@@ -44,10 +44,10 @@ void run_agreement_cmd(const AgreementArgs& args) {
   o.seed = static_cast<std::uint64_t>(seed);
   const std::string out_cfg = cfg.get<std::string>("out", "runs/agreement");
   const std::string out = args.out.empty() ? out_cfg : args.out;
-  o.hand_yaml = cfg.get<std::string>("hand", o.hand_yaml);
-  const std::string datagen_yaml = cfg.get<std::string>("datagen_config", "configs/datagen/grasps.yaml");
-  const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
-  const std::string physics_yaml = cfg.get<std::string>("physics_config", "configs/sim/physics.yaml");
+  o.hand_yaml = cfg.get_config_path("hand", "configs/hands/allegro.yaml");
+  const std::string datagen_yaml = cfg.get_config_path("datagen_config", "configs/datagen/grasps.yaml");
+  const std::string sim_yaml = cfg.get_config_path("simulator_config", "configs/sim/simulator.yaml");
+  const std::string physics_yaml = cfg.get_config_path("physics_config", "configs/sim/physics.yaml");
   const int primitives = cfg.get<int>("objects.primitives", 50);
   const long long object_seed = cfg.get<long long>("objects.seed", 9101);
   VG_CHECK(object_seed >= 0, cfg.source() << ": objects.seed must be >= 0");

@@ -127,12 +127,12 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   o.seed = static_cast<std::uint64_t>(seed);
   const std::string models_cfg = cfg.get<std::string>("models", "runs/quickstart/models");
   const std::string out_cfg = cfg.get<std::string>("out", "runs/benchmark");
-  o.hand_yaml = cfg.get<std::string>("hand", o.hand_yaml);
-  const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
+  o.hand_yaml = cfg.get_config_path("hand", "configs/hands/allegro.yaml");
+  const std::string sim_yaml = cfg.get_config_path("simulator_config", "configs/sim/simulator.yaml");
   // The MuJoCo judge besides the quasi-static simulator (judge: mujoco | both), with its settings.
   o.judge =
       judge_choice_from_string(cfg.get<std::string>("judge", judge_choice_name(o.judge)), cfg.source() + ": judge");
-  const std::string physics_yaml = cfg.get<std::string>("physics_config", "configs/sim/physics.yaml");
+  const std::string physics_yaml = cfg.get_config_path("physics_config", "configs/sim/physics.yaml");
   o.poses_per_object = cfg.get<int>("poses_per_object", o.poses_per_object);
   o.types.clear();
   const std::string types_what = cfg.source() + ": types lists";
@@ -144,7 +144,7 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
 
   // Scenes, noise, rendering, perception and the primitives' shape ranges: the grasp-data config's
   // sections, then ours on top.
-  const std::string datagen_yaml = cfg.get<std::string>("datagen_config", "configs/datagen/grasps.yaml");
+  const std::string datagen_yaml = cfg.get_config_path("datagen_config", "configs/datagen/grasps.yaml");
   Config dcfg = Config::load(datagen_yaml);
   const long long training_seed = dcfg.get<long long>("seed", 1);
   const std::string meshes_cfg = cfg.get<std::string>("objects.meshes", "");

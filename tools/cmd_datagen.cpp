@@ -140,11 +140,11 @@ void run_grasps(const DataJobArgs& args) {
   o.views_per_object = cfg.get<int>("views_per_object", 5);
   o.grasps_per_view = cfg.get<int>("grasps_per_view", 20);
   o.overhead_fraction = cfg.get<double>("overhead_fraction", -1.0);
-  o.hand_yaml = cfg.get<std::string>("hand", "configs/hands/allegro.yaml");
-  const std::string sim_yaml = cfg.get<std::string>("simulator_config", "configs/sim/simulator.yaml");
+  o.hand_yaml = cfg.get_config_path("hand", "configs/hands/allegro.yaml");
+  const std::string sim_yaml = cfg.get_config_path("simulator_config", "configs/sim/simulator.yaml");
   o.judge = judge_choice_from_string(cfg.get<std::string>("simulator.judge", "quasi_static"),
                                      cfg.source() + ": simulator.judge");
-  const std::string physics_yaml = cfg.get<std::string>("simulator.physics_config", "configs/sim/physics.yaml");
+  const std::string physics_yaml = cfg.get_config_path("simulator.physics_config", "configs/sim/physics.yaml");
   read_job_pipeline(cfg, args, &o);
   if (finish_config(args.config, cfg)) return;
   o.config_yaml = cfg.dump_effective();

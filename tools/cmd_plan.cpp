@@ -39,7 +39,7 @@ namespace fs = std::filesystem;
 struct PlanArgs {
   ConfigArgs config;
   std::string depth, camera, models, prior = "mdn", type = "side", out = "runs/plan";
-  std::string hand = "configs/hands/allegro.yaml";
+  std::string hand;  // default: the shipped configs/hands/allegro.yaml
   int starts = -1;
   long long seed = -1;
 };
@@ -61,8 +61,9 @@ void run_plan(const PlanArgs& args) {
   VG_CHECK(!args.depth.empty() && !args.camera.empty() && !args.models.empty(),
            "plan: --depth, --camera and --models are required");
 
-  auto hand = HandModel::load(args.hand);
-  const HeuristicPlannerOptions heuristic = load_heuristic_planner_options(args.hand, *hand);
+  const std::string hand_yaml = given_or_shipped(args.hand, "configs/hands/allegro.yaml");
+  auto hand = HandModel::load(hand_yaml);
+  const HeuristicPlannerOptions heuristic = load_heuristic_planner_options(hand_yaml, *hand);
   const Camera camera = load_camera_yaml(args.camera);
   const DepthImage depth = read_depth(args.depth);
   VG_CHECK(depth.width == camera.intrinsics.width && depth.height == camera.intrinsics.height,
@@ -112,7 +113,7 @@ void setup_plan(CLI::App& app) {
   cmd->add_option("--prior", args->prior, "Prior: mdn, gmm or uniform")->capture_default_str();
   cmd->add_option("--type", args->type, "Grasp type: side or overhead")->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (plan.json, plan.png)")->capture_default_str();
-  cmd->add_option("--hand", args->hand, "Hand YAML")->capture_default_str();
+  cmd->add_option("--hand", args->hand, "Hand YAML (default: the shipped configs/hands/allegro.yaml)");
   cmd->add_option("--starts", args->starts, "Parallel starts (default: config plan.starts or 4)");
   cmd->add_option("--seed", args->seed, "Random seed (default: config plan.seed or 0)");
   add_config_options(cmd, &args->config);

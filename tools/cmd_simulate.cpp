@@ -56,11 +56,11 @@ struct SimulateArgs {
   std::string mesh;
   double scale = 1.0;
   std::string pose;  // "x y z qx qy qz qw"
-  std::string hand = "configs/hands/allegro.yaml";
+  std::string hand;  // default: the shipped configs/hands/allegro.yaml
   std::string frame = "auto";
   std::string out;
   std::string judge = "both";
-  std::string physics_config = "configs/sim/physics.yaml";
+  std::string physics_config;  // default: the shipped configs/sim/physics.yaml
   std::string write_mjcf;
 };
 
@@ -101,13 +101,13 @@ void run_simulate(const SimulateArgs& args) {
   PhysicsOptions physics_options;
   DecompositionOptions decomposition;
   if (uses_mujoco(judge)) {
-    Config physics_cfg = Config::load(args.physics_config);
+    Config physics_cfg = Config::load(given_or_shipped(args.physics_config, "configs/sim/physics.yaml"));
     physics_options = read_physics_options(physics_cfg, "");
     decomposition = read_decomposition_options(physics_cfg);
     physics_cfg.check_all_used();
   }
 
-  auto hand = HandModel::load(args.hand);
+  auto hand = HandModel::load(given_or_shipped(args.hand, "configs/hands/allegro.yaml"));
   const GraspRecord record = read_grasp_json(args.grasp, *hand);
   const GraspConfig grasp = record_to_grasp(*hand, record);
 
@@ -204,19 +204,19 @@ void setup_simulate(CLI::App& app) {
   cmd->add_option("--scale", args->scale, "With --mesh: multiply coordinates (e.g. 0.001 for millimetres)");
   cmd->add_option("--pose", args->pose,
                   "With --mesh: world_from_mesh as \"x y z qx qy qz qw\" (default: resting as given)");
-  cmd->add_option("--hand", args->hand, "Hand YAML (its `urdf` key names the URDF)")->capture_default_str();
+  cmd->add_option("--hand", args->hand,
+                  "Hand YAML (its `urdf` key names the URDF; default: the shipped configs/hands/allegro.yaml)");
   cmd->add_option("--frame", args->frame, "Object frame of the grasp: auto, world, perceived, mesh")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Picture to write (PNG)");
   cmd->add_option("--judge", args->judge, "quasi_static, mujoco or both")->capture_default_str();
-  cmd->add_option("--physics-config", args->physics_config, "Physics judge YAML (configs/sim/physics.yaml keys)")
-      ->capture_default_str();
+  cmd->add_option("--physics-config", args->physics_config,
+                  "Physics judge YAML (default: the shipped configs/sim/physics.yaml)");
   cmd->add_option("--write-mjcf", args->write_mjcf, "Also write the MuJoCo model the physics judge builds (MJCF)");
-  args->config.path = "configs/sim/simulator.yaml";
+  args->config.shipped_default = "configs/sim/simulator.yaml";
   cmd->add_option("--sim-config,--config,-c", args->config.path,
-                  "Simulator YAML (configs/sim/simulator.yaml keys, "
-                  "plus perception.* for --frame perceived)")
-      ->capture_default_str();
+                  "Simulator YAML (default: the shipped configs/sim/simulator.yaml; plus perception.* for "
+                  "--frame perceived)");
   cmd->add_option("--set", args->config.overrides, "Override a config key, KEY=VALUE (repeatable)");
   cmd->add_flag("--print-config", args->config.print_config, "Print the effective config and exit");
   cmd->callback([args] { run_simulate(*args); });

@@ -3,10 +3,12 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/config_keys.h"
+#include "tools/shipped_files.h"
 
 namespace voxgrasp::tools {
 namespace {
@@ -60,6 +62,7 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
     std::ifstream f(path);
     VG_CHECK(f.good(), "config " << path << ": cannot open file");
     c.source_ = "config " + path;
+    c.folder_ = std::filesystem::path(path).parent_path().string();
     try {
       c.root_ = YAML::LoadFile(path);
     } catch (const YAML::Exception& e) {
@@ -98,6 +101,26 @@ void Config::apply_override(const std::string& assignment) {
     VG_FAIL("--set " << key << ": value '" << text << "' is not valid YAML");
   }
   set_path(root_, key, value);
+  overridden_.insert(key);
+}
+
+bool Config::from_override(const std::string& key) const {
+  // The key itself, or a map above it, was set with --set.
+  for (size_t end = key.find('.');; end = key.find('.', end + 1)) {
+    if (overridden_.count(key.substr(0, end))) return true;
+    if (end == std::string::npos) return false;
+  }
+}
+
+std::string Config::get_config_path(const std::string& key, const std::string& shipped) {
+  std::string value = get<std::string>(key, "");
+  if (value.empty()) {
+    value = shipped_file(shipped);
+  } else if (!from_override(key) && std::filesystem::path(value).is_relative()) {
+    value = (std::filesystem::path(folder_) / value).lexically_normal().string();
+  }
+  set_path(effective_, key, YAML::Node(value));
+  return value;
 }
 
 YAML::Node Config::lookup(const std::string& key) const {
@@ -176,12 +199,23 @@ std::string Config::dump_effective() const {
   return std::string(out.c_str()) + "\n";
 }
 
-void add_config_options(CLI::App* cmd, ConfigArgs* args, const std::string& default_path) {
-  args->path = default_path;
-  cmd->add_option("--config,-c", args->path, "YAML config file")->capture_default_str();
+void add_config_options(CLI::App* cmd, ConfigArgs* args, const std::string& shipped_default) {
+  args->shipped_default = shipped_default;
+  cmd->add_option("--config,-c", args->path,
+                  shipped_default.empty() ? std::string("YAML config file")
+                                          : "YAML config file (default: the shipped " + shipped_default + ")");
   cmd->add_option("--set", args->overrides,
                   "Override a config key, KEY=VALUE (repeatable), e.g. --set optimizer.lr=1e-4");
   cmd->add_flag("--print-config", args->print_config, "Print the merged config (file + --set) and exit");
+}
+
+Config load_config(const ConfigArgs& args) {
+  const bool shipped = args.path.empty() && !args.shipped_default.empty();
+  return Config::load(shipped ? shipped_file(args.shipped_default) : args.path, args.overrides);
+}
+
+std::string given_or_shipped(const std::string& given, const std::string& shipped) {
+  return given.empty() ? shipped_file(shipped) : given;
 }
 
 bool finish_config(const ConfigArgs& args, const Config& config) {

@@ -6,6 +6,13 @@
 //   int views = cfg.get<int>("views", 10);
 //   double sigma = cfg.get<double>("noise.axial_sigma", 0.0015);
 //   if (finish_config(args, cfg)) return;   // unknown keys → error; --print-config → print, stop
+//
+// Paths in a config. A key naming another config or hand file (`hand`, `simulator_config`, ...) is
+// read with get_config_path: a relative path written in the YAML file resolves against that
+// file's own folder, one given with --set against the current folder (the user typed it), and an
+// absent key means a shipped file (tools/shipped_files.h). Keys naming the job's data and
+// outputs (`out`, `data`, `encoder`, `models`, `objects.meshes`) are plain strings and resolve
+// against the current folder, like the paths typed on the command line (README "The command line").
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -69,6 +76,10 @@ class Config {
     set_path(effective_, key, YAML::Node(value));
     return value;
   }
+  // A path naming another config or hand file (see the top of this file): the value resolved
+  // against the YAML's folder (from the file) or as typed (from --set); absent or empty:
+  // shipped_file(`shipped`). The resolved path is what --print-config shows.
+  std::string get_config_path(const std::string& key, const std::string& shipped);
   // The sub-tree at `key` (marks all of it as used). Null node when absent.
   YAML::Node node(const std::string& key);
   // Throws "config F: unknown key 'a.c' (known keys under 'a': b, d)" for keys nobody read.
@@ -84,6 +95,7 @@ class Config {
   YAML::Node lookup(const std::string& key) const;
   static void set_path(YAML::Node root, const std::string& key, const YAML::Node& value);
   void mark_used(const std::string& key) { used_.insert(key); }
+  bool from_override(const std::string& key) const;
   template <typename T>
   T convert(const YAML::Node& n, const std::string& key) const {
     try {
@@ -97,17 +109,23 @@ class Config {
   YAML::Node root_;
   YAML::Node effective_{YAML::NodeType::Map};
   std::string source_ = "config";
+  std::string folder_;  // the YAML file's folder ("" without a file: the current folder)
   std::set<std::string> used_;
+  std::set<std::string> overridden_;  // keys set by --set
 };
 
-// The config-related flags every job subcommand takes.
+// The config-related flags every job subcommand takes. Without --config, `shipped_default` (a
+// shipped file, tools/shipped_files.h) is read when given.
 struct ConfigArgs {
   std::string path;
+  std::string shipped_default;
   std::vector<std::string> overrides;
   bool print_config = false;
 };
-void add_config_options(CLI::App* cmd, ConfigArgs* args, const std::string& default_path = "");
-inline Config load_config(const ConfigArgs& args) { return Config::load(args.path, args.overrides); }
+void add_config_options(CLI::App* cmd, ConfigArgs* args, const std::string& shipped_default = "");
+Config load_config(const ConfigArgs& args);
+// `given` when not empty, else the shipped file `shipped` (the defaults of --hand and the like).
+std::string given_or_shipped(const std::string& given, const std::string& shipped);
 // After the subcommand has read its Options from `config`: rejects unknown keys, and with
 // --print-config prints the effective config and returns true (the caller then stops).
 bool finish_config(const ConfigArgs& args, const Config& config);

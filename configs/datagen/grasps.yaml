@@ -12,16 +12,18 @@
 # seed, view or grasp count, object list or hand is refused: use --fresh). The closing summary
 # counts the whole file by grasp type and outcome.
 
+# Paths: hand and the *_config files are relative to this file; out and objects.meshes to the
+# current folder (README "The command line").
 seed: 1
 out: runs/datagen/grasps.h5
 views_per_object: 5
 grasps_per_view: 20
 overhead_fraction: -1.0      # < 0: the planner's overhead_probability; else the chance of overhead
-hand: configs/hands/allegro.yaml
-simulator_config: configs/sim/simulator.yaml
+hand: ../hands/allegro.yaml
+simulator_config: ../sim/simulator.yaml
 simulator:
   judge: quasi_static          # quasi_static | mujoco (labels by the physics judge, ~40x slower: docs/physics_judge.md)
-  physics_config: configs/sim/physics.yaml   # judge mujoco
+  physics_config: ../sim/physics.yaml       # judge mujoco
 
 objects:
   meshes: ""                 # folder of meshes; "" = generated primitives

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <random>
@@ -413,6 +414,9 @@ SceneFile load_scene_yaml(const std::string& path) {
   SceneFile s;
   try {
     s.mesh = need(root, "mesh", "mesh").as<std::string>();
+    // A relative mesh path is relative to the scene YAML's folder (render writes absolute ones).
+    if (std::filesystem::path(s.mesh).is_relative())
+      s.mesh = (std::filesystem::path(path).parent_path() / s.mesh).lexically_normal().string();
     YAML::Node pose = need(root, "world_from_object", "world_from_object");
     YAML::Node p = need(pose, "position", "world_from_object.position");
     YAML::Node q = need(pose, "quaternion_xyzw", "world_from_object.quaternion_xyzw");

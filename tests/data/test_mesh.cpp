@@ -377,5 +377,9 @@ TEST(SceneFile, YamlRoundTrip) {
   EXPECT_EQ(b.seed, 99);
   const std::string bad = write_text(dir / "bad.yaml", "mesh: x\nworld_from_object: {position: [0, 0, 0]}\n");
   expect_error([&] { load_scene_yaml(bad); }, {"world_from_object.quaternion_xyzw"});
+  // A relative mesh path is relative to the scene YAML's folder, not the current one.
+  s.mesh = "meshes/object.obj";
+  save_scene_yaml(s, (dir / "relative.yaml").string());
+  EXPECT_EQ(load_scene_yaml((dir / "relative.yaml").string()).mesh, (dir / "meshes/object.obj").string());
   fs::remove_all(dir);
 }
