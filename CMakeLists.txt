@@ -14,6 +14,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(VOXGRASP_NATIVE "Compile with -march=native" ON)
 option(VOXGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOXGRASP_BUILD_BENCH "Build voxgrasp_bench (Google Benchmark)" ON)
+include(GNUInstallDirs)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -68,6 +69,7 @@ target_compile_definitions(voxgrasp_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
 # voxgrasp_library(<folder> [PUBLIC deps...] [PRIVATE deps...]): one library per folder, built
 # from the folder's *.cpp files, aliased voxgrasp::<folder>. Headers are included as "<folder>/x.h".
+# `cmake --install` puts the archive in lib/ and the headers in include/voxgrasp/<folder path>/.
 function(voxgrasp_library folder)
   cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -83,6 +85,12 @@ function(voxgrasp_library folder)
     target_link_libraries(${target} INTERFACE ${ARG_PUBLIC} voxgrasp_arch)
   endif()
   add_library(voxgrasp::${folder} ALIAS ${target})
+  if(sources)
+    install(TARGETS ${target} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  endif()
+  file(RELATIVE_PATH header_dir ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/voxgrasp/${header_dir}
+          FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE)
 endfunction()
 
 # Library dependency order: core <- nn <- (train, plan) <- tools; data/* <- (train, plan), with
@@ -93,6 +101,10 @@ add_subdirectory(data)
 add_subdirectory(train)
 add_subdirectory(plan)
 add_subdirectory(tools)
+
+# The shipped configs and hands (configs/), found by the installed binary
+# under <prefix>/share/voxgrasp (tools/shipped_files.h).
+install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/voxgrasp)
 
 if(VOXGRASP_BUILD_TESTS)
   enable_testing()

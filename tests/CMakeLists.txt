@@ -35,3 +35,9 @@ endif()
 
 # The module arrows of docs/architecture.md, checked over every #include.
 add_test(NAME ModuleLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
+
+# The installed binary run from an empty folder (`cmake --install` into a temporary prefix; toy
+# sizes).
+add_test(NAME InstalledPipeline COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/install_test.sh ${CMAKE_BINARY_DIR}
+                                        ${CMAKE_BINARY_DIR}/test_install)
+set_tests_properties(InstalledPipeline PROPERTIES FIXTURES_SETUP voxgrasp_models TIMEOUT 900)

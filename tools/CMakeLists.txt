@@ -17,6 +17,7 @@ file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
 add_executable(voxgrasp ${command_sources})
 target_link_libraries(voxgrasp PRIVATE voxgrasp::cli voxgrasp::core voxgrasp::nn voxgrasp::data
                                        voxgrasp::train voxgrasp::plan spdlog::spdlog voxgrasp_warnings)
+install(TARGETS voxgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(VOXGRASP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
