@@ -14,6 +14,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(VOXGRASP_NATIVE "Compile with -march=native" ON)
 option(VOXGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOXGRASP_BUILD_BENCH "Build voxgrasp_bench (Google Benchmark)" ON)
+option(VOXGRASP_PYTHON "Build the Python module (pybind11; tools/python)" ON)
 include(GNUInstallDirs)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -38,6 +39,13 @@ target_compile_definitions(voxgrasp_arch INTERFACE EIGEN_MAX_ALIGN_BYTES=16)
 if(VOXGRASP_NATIVE)
   target_compile_options(voxgrasp_arch INTERFACE -march=native)
 endif()
+# The Python module is a shared object that links the static libraries: with VOXGRASP_PYTHON
+# they are compiled as position-independent code (voxgrasp_library below), without semantic
+# interposition so that -fPIC costs the executables no inlining. Executables keep their flags.
+if(VOXGRASP_PYTHON)
+  target_compile_options(voxgrasp_arch
+                         INTERFACE $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,STATIC_LIBRARY>:-fno-semantic-interposition>)
+endif()
 
 # ---- dependencies (all from Debian's packages; scripts/setup.sh installs them) ----
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -53,6 +61,17 @@ find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(mujoco 2.2 REQUIRED)  # the physics judge (data/sim/physics_judge.cpp)
 find_package(PCL REQUIRED COMPONENTS common sample_consensus segmentation filters search kdtree)
+# The Python module (tools/python): Debian's python3 (/usr/bin/python3) unless -DPython_EXECUTABLE=
+# names another; its numpy and pybind11 are the Debian packages scripts/setup.sh installs (a pyenv
+# or virtualenv python3 earlier on PATH may lack numpy).
+if(VOXGRASP_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 # HACD (convex decomposition, Debian's libbullet-extras-dev) has no CMake config: one imported
 # target from its header and library.
 find_path(HACD_INCLUDE_DIR HACD/hacdHACD.h PATH_SUFFIXES bullet REQUIRED)
@@ -86,6 +105,9 @@ function(voxgrasp_library folder)
   endif()
   add_library(voxgrasp::${folder} ALIAS ${target})
   if(sources)
+    if(VOXGRASP_PYTHON)
+      set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    endif()
     install(TARGETS ${target} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   endif()
   file(RELATIVE_PATH header_dir ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
@@ -102,7 +124,7 @@ add_subdirectory(train)
 add_subdirectory(plan)
 add_subdirectory(tools)
 
-# The shipped configs and hands (configs/), found by the installed binary
+# The shipped configs and hands (configs/), found by the installed binary and the Python module
 # under <prefix>/share/voxgrasp (tools/shipped_files.h).
 install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/voxgrasp)
 

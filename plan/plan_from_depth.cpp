@@ -36,29 +36,39 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared
   VG_CHECK(m.classifier->config().theta_dim == hand->grasp_dims(),
            "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '" << hand->name()
                       << "' has " << hand->grasp_dims());
+  m.prior = load_plan_prior(dir, prior, hand, heuristic, uniform, &m.mdn);
+  return m;
+}
+
+std::unique_ptr<GraspPrior<float>> load_plan_prior(const std::string& dir, PriorKind prior,
+                                                   std::shared_ptr<const HandModel> hand,
+                                                   const HeuristicPlannerOptions& heuristic,
+                                                   const UniformPriorOptions& uniform,
+                                                   std::unique_ptr<Mdn<float>>* mdn) {
+  VG_CHECK(std::filesystem::is_directory(dir), "models: folder " << dir << " does not exist");
+  mdn->reset();
   switch (prior) {
     case PriorKind::kMdn: {
       const std::string p = need_file(dir, "mdn.h5", "needed for --prior mdn");
       CheckpointInfo mi = read_checkpoint_info(p);
-      m.mdn = std::make_unique<Mdn<float>>(mdn_config_from_checkpoint_yaml(mi.config_yaml));
-      load_checkpoint(p, Mdn<float>::kKind, *m.mdn);
-      VG_CHECK(
-          m.mdn->config().theta_dim == hand->grasp_dims(),
-          "models: " << p << " is over " << m.mdn->config().theta_dim << "-D grasps, expected " << hand->grasp_dims());
-      m.prior = std::make_unique<MdnPrior<float>>(*m.mdn, hand->palm().normal);
-      break;
+      *mdn = std::make_unique<Mdn<float>>(mdn_config_from_checkpoint_yaml(mi.config_yaml));
+      Mdn<float>& net = **mdn;
+      load_checkpoint(p, Mdn<float>::kKind, net);
+      VG_CHECK(net.config().theta_dim == hand->grasp_dims(), "models: " << p << " is over " << net.config().theta_dim
+                                                                        << "-D grasps, expected "
+                                                                        << hand->grasp_dims());
+      return std::make_unique<MdnPrior<float>>(net, hand->palm().normal);
     }
     case PriorKind::kGmm: {
       const std::string p = need_file(dir, "gmm.h5", "needed for --prior gmm");
       Gmm gmm = load_gmm(p);
       VG_CHECK(gmm.dim() == hand->grasp_dims(),
                "models: " << p << " is over " << gmm.dim() << "-D grasps, expected " << hand->grasp_dims());
-      m.prior = std::make_unique<GmmPrior<float>>(std::move(gmm));
-      break;
+      return std::make_unique<GmmPrior<float>>(std::move(gmm));
     }
-    case PriorKind::kUniform: m.prior = std::make_unique<UniformPrior<float>>(hand, heuristic, uniform); break;
+    case PriorKind::kUniform: return std::make_unique<UniformPrior<float>>(hand, heuristic, uniform);
   }
-  return m;
+  VG_FAIL("models: unknown prior kind");
 }
 
 EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid& voxels,
@@ -88,18 +98,41 @@ DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const H
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   VG_CHECK(models.classifier && models.prior, "plan: models are not loaded");
+  return plan_from_depth(depth, camera, hand, *models.classifier, *models.prior, options);
+}
+
+DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
+                          GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
+                          const PlanFromDepthOptions& options) {
+  std::string why;
+  VG_CHECK(options.IsValid(&why), why);
+  const auto t0 = std::chrono::steady_clock::now();
+  PerceptionResult perception;
+  VoxelGrid voxels = perceive_and_voxelize(depth, camera, options.perception, &perception);
+  const double perception_seconds = seconds_since(t0);
+  DepthPlan out = plan_perceived(std::move(perception), std::move(voxels), camera, hand, classifier, prior, options);
+  out.perception_seconds = perception_seconds;  // with the voxelization
+  out.total_seconds = seconds_since(t0);
+  return out;
+}
+
+DepthPlan plan_perceived(PerceptionResult perception, VoxelGrid voxels, const Camera& camera, const HandModel& hand,
+                         GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
+                         const PlanFromDepthOptions& options) {
+  std::string why;
+  VG_CHECK(options.IsValid(&why), why);
   const auto t0 = std::chrono::steady_clock::now();
   DepthPlan out;
-  out.voxels = perceive_and_voxelize(depth, camera, options.perception, &out.perception);
-  out.perception_seconds = seconds_since(t0);
+  out.perception = std::move(perception);
+  out.voxels = std::move(voxels);
+  out.perception_seconds = out.perception.seconds;
 
   // The encoder, once, and the perceived scene for the collision test.
-  const EncodedObject object =
-      encode_object(*models.classifier, out.voxels, out.perception, options.planner.scene, "plan");
+  const EncodedObject object = encode_object(classifier, out.voxels, out.perception, options.planner.scene, "plan");
   out.encoder_seconds = object.encoder_seconds;
 
-  out.summary = plan_grasp(hand, *models.classifier, *models.prior, object.features, out.perception.size, &object.scene,
-                           options.planner);
+  out.summary =
+      plan_grasp(hand, classifier, prior, object.features, out.perception.size, &object.scene, options.planner);
   if (out.summary.status != PlanStatus::kFailed) {
     const GraspConfig grasp = grasp_from_vector(hand, out.summary.theta, options.planner.type);
     out.object_from_palm = grasp.object_from_palm;
@@ -107,7 +140,7 @@ DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const H
     out.camera_from_palm = out.perception.camera_from_object * grasp.object_from_palm;
     out.world_from_palm = camera.world_from_camera * out.camera_from_palm;
   }
-  out.total_seconds = seconds_since(t0);
+  out.total_seconds = out.perception_seconds + seconds_since(t0);
   return out;
 }
 

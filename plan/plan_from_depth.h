@@ -38,6 +38,13 @@ struct PlanModels {
 // prior starts from the heuristic planner with `heuristic` options.
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic = {}, const UniformPriorOptions& uniform = {});
+// The prior of load_plan_models alone (the classifier is not read): `mdn` receives the MDN that an
+// MDN prior refers to (null otherwise); it must outlive the prior.
+std::unique_ptr<GraspPrior<float>> load_plan_prior(const std::string& dir, PriorKind prior,
+                                                   std::shared_ptr<const HandModel> hand,
+                                                   const HeuristicPlannerOptions& heuristic,
+                                                   const UniformPriorOptions& uniform,
+                                                   std::unique_ptr<Mdn<float>>* mdn);
 
 // The perceived object as the planner takes it, made once per depth image (or benchmark scene):
 // the frozen encoder's latent of the partial grid, and the perceived scene (the partial voxels
@@ -76,5 +83,16 @@ struct DepthPlan {
 // mismatch, no table, no object above the table).
 DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
                           const PlanFromDepthOptions& options = {});
+// The same with the classifier and the prior given apart (the Python module keeps one classifier
+// for several priors).
+DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
+                          GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
+                          const PlanFromDepthOptions& options = {});
+// The same for an object already perceived in `camera`'s image (`perception` and its partial grid
+// `voxels`, as perceive_and_voxelize makes them), with the classifier and prior given apart.
+// perception_seconds is perception.seconds; total_seconds adds the rest.
+DepthPlan plan_perceived(PerceptionResult perception, VoxelGrid voxels, const Camera& camera, const HandModel& hand,
+                         GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
+                         const PlanFromDepthOptions& options = {});
 
 }  // namespace voxgrasp

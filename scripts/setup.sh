@@ -14,6 +14,7 @@ PACKAGES=(
   libeigen3-dev libopencv-dev libpcl-dev libassimp-dev libembree-dev libceres-dev
   libyaml-cpp-dev libcli11-dev libhdf5-dev liburdfdom-dev libspdlog-dev libbullet-extras-dev libmujoco-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # Callers add their own (scripts/test.sh: clang-format for the format check).
 read -r -a extra <<<"${EXTRA_PACKAGES:-}"

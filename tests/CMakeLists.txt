@@ -37,7 +37,16 @@ endif()
 add_test(NAME ModuleLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
 
 # The installed binary run from an empty folder (`cmake --install` into a temporary prefix; toy
-# sizes).
+# sizes). It leaves the toy models and a rendered scene that the Python tests use.
 add_test(NAME InstalledPipeline COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/install_test.sh ${CMAKE_BINARY_DIR}
-                                        ${CMAKE_BINARY_DIR}/test_install)
+                                        ${CMAKE_BINARY_DIR}/test_install $<$<BOOL:${VOXGRASP_PYTHON}>:${Python_EXECUTABLE}>)
 set_tests_properties(InstalledPipeline PROPERTIES FIXTURES_SETUP voxgrasp_models TIMEOUT 900)
+# The Python module (tests/tools/python, pytest) on those models, imported from the build folder.
+if(VOXGRASP_PYTHON)
+  add_test(NAME PythonModule COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                     ${PROJECT_SOURCE_DIR}/tests/tools/python)
+  set_tests_properties(
+    PythonModule
+    PROPERTIES FIXTURES_REQUIRED voxgrasp_models TIMEOUT 600
+               ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR};VOXGRASP_TEST_RUN=${CMAKE_BINARY_DIR}/test_install/run;VOXGRASP_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/voxgrasp")
+endif()

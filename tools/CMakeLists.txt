@@ -9,6 +9,9 @@ target_include_directories(voxgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(voxgrasp_cli PUBLIC voxgrasp::core yaml-cpp CLI11::CLI11 voxgrasp::render
                       voxgrasp::perception voxgrasp::sim voxgrasp::plan PRIVATE voxgrasp_warnings)
 add_library(voxgrasp::cli ALIAS voxgrasp_cli)
+if(VOXGRASP_PYTHON)  # linked into the Python module too
+  set_target_properties(voxgrasp_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 # The source tree is the last place shipped files are looked for (tools/shipped_files.h).
 set_source_files_properties(shipped_files.cpp PROPERTIES COMPILE_DEFINITIONS VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -26,4 +29,8 @@ if(VOXGRASP_BUILD_BENCH)
   target_link_libraries(voxgrasp_bench PRIVATE voxgrasp::core voxgrasp::nn voxgrasp::data
                         voxgrasp::train voxgrasp::plan benchmark::benchmark_main voxgrasp_warnings)
   target_compile_definitions(voxgrasp_bench PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+if(VOXGRASP_PYTHON)
+  add_subdirectory(python)
 endif()
