@@ -93,7 +93,7 @@ EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid&
 
 bool PlanFromDepthOptions::IsValid(std::string* why) const { return perception.IsValid(why) && planner.IsValid(why); }
 
-DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
+DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
                           const PlanFromDepthOptions& options) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
@@ -101,7 +101,7 @@ DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const H
   return plan_from_depth(depth, camera, hand, *models.classifier, *models.prior, options);
 }
 
-DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
+DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand,
                           GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
                           const PlanFromDepthOptions& options) {
   std::string why;

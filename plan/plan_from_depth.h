@@ -81,11 +81,11 @@ struct DepthPlan {
 
 // The whole pipeline. Throws voxgrasp::Error for bad input (from perception: image/camera size
 // mismatch, no table, no object above the table).
-DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
+DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
                           const PlanFromDepthOptions& options = {});
 // The same with the classifier and the prior given apart (the Python module keeps one classifier
 // for several priors).
-DepthPlan plan_from_depth(const DepthImage& depth, const Camera& camera, const HandModel& hand,
+DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand,
                           GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
                           const PlanFromDepthOptions& options = {});
 // The same for an object already perceived in `camera`'s image (`perception` and its partial grid

@@ -98,7 +98,7 @@ std::string PerceptionResult::str() const {
 
 namespace {
 
-void validate_input(const DepthImage& depth, const Camera& camera) {
+void validate_input(const DepthView& depth, const Camera& camera) {
   camera.intrinsics.validate();
   const auto& K = camera.intrinsics;
   VG_CHECK(depth.width == K.width && depth.height == K.height,
@@ -252,7 +252,7 @@ void downsample(const std::vector<Eigen::Vector3d>& pts, double leaf, std::vecto
 
 }  // namespace
 
-PerceptionResult perceive(const DepthImage& depth, const Camera& camera, const PerceptionOptions& o) {
+PerceptionResult perceive(const DepthView& depth, const Camera& camera, const PerceptionOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   o.validate();
   validate_input(depth, camera);
@@ -262,8 +262,8 @@ PerceptionResult perceive(const DepthImage& depth, const Camera& camera, const P
   // 2. Back-projection of the readings in range.
   std::vector<Eigen::Vector3d> points;
   std::vector<int> pixels;
-  points.reserve(depth.depth.size());
-  pixels.reserve(depth.depth.size());
+  points.reserve(depth.size());
+  pixels.reserve(depth.size());
   const double ifx = 1.0 / K.fx, ify = 1.0 / K.fy;
   for (int v = 0; v < depth.height; ++v) {
     for (int u = 0; u < depth.width; ++u) {
@@ -372,7 +372,7 @@ std::vector<Eigen::Vector3d> object_points_in_object_frame(const PerceptionResul
   return transform_points(result.camera_from_object.inverse(), result.object_points);
 }
 
-VoxelGrid perceive_and_voxelize(const DepthImage& depth, const Camera& camera, const PerceptionOptions& options,
+VoxelGrid perceive_and_voxelize(const DepthView& depth, const Camera& camera, const PerceptionOptions& options,
                                 PerceptionResult* result) {
   PerceptionResult r = perceive(depth, camera, options);
   VoxelGrid grid = voxelize_points(object_points_in_object_frame(r), r.size);

@@ -125,14 +125,14 @@ struct PerceptionResult {
 // Perceives the object; throws voxgrasp::Error for bad input ("perception: depth image is
 // 640x480 but the camera is 512x424", NaN depth, no readings), when no table plane is found, and
 // "perception: no object above the table (N points above plane, min cluster size M)".
-PerceptionResult perceive(const DepthImage& depth, const Camera& camera, const PerceptionOptions& options = {});
+PerceptionResult perceive(const DepthView& depth, const Camera& camera, const PerceptionOptions& options = {});
 
 // The object's points in its own frame (metres): object_from_camera * object_points.
 std::vector<Eigen::Vector3d> object_points_in_object_frame(const PerceptionResult& result);
 
 // The planner-facing path: perceive(), then the partial 32³ grid of the object's points in its
 // frame (voxelize_points with the perceived size). `result` (optional) receives the perception.
-VoxelGrid perceive_and_voxelize(const DepthImage& depth, const Camera& camera, const PerceptionOptions& options = {},
+VoxelGrid perceive_and_voxelize(const DepthView& depth, const Camera& camera, const PerceptionOptions& options = {},
                                 PerceptionResult* result = nullptr);
 
 }  // namespace voxgrasp

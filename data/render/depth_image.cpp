@@ -20,14 +20,32 @@ int DepthImage::valid_count() const {
   return n;
 }
 
+DepthView::DepthView(const DepthImage& image) : data(image.depth.data()), width(image.width), height(image.height) {
+  VG_CHECK(image.depth.size() == size_t(image.width) * image.height,
+           "depth image: buffer holds " << image.depth.size() << " values, expected " << image.width << "x"
+                                        << image.height << " = " << size_t(image.width) * image.height);
+}
+
+int DepthView::valid_count() const {
+  int n = 0;
+  for (size_t i = 0; i < size(); ++i) n += data[i] > 0.0f;
+  return n;
+}
+
 void validate_depth(const DepthImage& image, const std::string& what) {
   VG_CHECK(image.width > 0 && image.height > 0,
            what << ": size " << image.width << "x" << image.height << " must be positive");
   VG_CHECK(image.depth.size() == size_t(image.width) * image.height,
            what << ": buffer holds " << image.depth.size() << " values, expected " << image.width << "x" << image.height
                 << " = " << size_t(image.width) * image.height);
-  for (size_t i = 0; i < image.depth.size(); ++i) {
-    const float d = image.depth[i];
+  validate_depth(DepthView(image), what);
+}
+
+void validate_depth(const DepthView& image, const std::string& what) {
+  VG_CHECK(image.width > 0 && image.height > 0,
+           what << ": size " << image.width << "x" << image.height << " must be positive");
+  for (size_t i = 0; i < image.size(); ++i) {
+    const float d = image.data[i];
     VG_CHECK(std::isfinite(d) && d >= 0.0f, what << ": pixel (u " << i % image.width << ", v " << i / image.width
                                                  << ") has depth " << d
                                                  << " (expected finite and >= 0, 0 = no reading)");

@@ -22,9 +22,26 @@ struct DepthImage {
   int valid_count() const;  // pixels with a reading (> 0)
 };
 
+// A read-only view of depth pixels held elsewhere: a DepthImage, or a caller's buffer (the Python
+// module's float32 numpy arrays, read without a copy). Float metres, 0 = none, row-major
+// [height][width]; the buffer must outlive the view.
+struct DepthView {
+  const float* data = nullptr;
+  int width = 0, height = 0;
+
+  DepthView() = default;
+  DepthView(const float* pixels, int w, int h) : data(pixels), width(w), height(h) {}
+  // Throws voxgrasp::Error when the image's buffer disagrees with its size.
+  DepthView(const DepthImage& image);  // NOLINT: implicit, so every DepthImage is a view
+  float at(int u, int v) const { return data[size_t(v) * width + u]; }
+  size_t size() const { return size_t(width) * height; }
+  int valid_count() const;  // pixels with a reading (> 0)
+};
+
 // Throws voxgrasp::Error if the buffer size disagrees with width*height, or if any value is NaN,
 // infinite or negative (names the first bad pixel). `what` names the image in the message.
 void validate_depth(const DepthImage& image, const std::string& what = "depth image");
+void validate_depth(const DepthView& image, const std::string& what = "depth image");
 
 // Reads a 16-bit PNG (millimetres) or a 32-bit float TIFF/EXR (metres). Other 8-bit images are
 // rejected. Throws naming the path on an unreadable file, and on NaN/inf/negative values.

@@ -282,6 +282,14 @@ TEST(DepthImage, PngRoundTripTiffAndNaNRejected) {
   DepthImage wrong(4, 4);
   wrong.depth.pop_back();
   expect_error([&] { validate_depth(wrong); }, {"15", "16"});
+  // A view reads the same pixels without a copy; an image whose buffer disagrees with its size
+  // is refused as a view too.
+  const DepthView view(img);
+  EXPECT_EQ(view.data, img.depth.data());
+  EXPECT_EQ(view.at(3, 2), img.at(3, 2));
+  EXPECT_EQ(view.valid_count(), img.valid_count());
+  expect_error([&] { validate_depth(DepthView(bad.depth.data(), bad.width, bad.height)); }, {"u 3", "v 2"});
+  expect_error([&] { (void)DepthView(wrong); }, {"15", "16"});
   fs::remove_all(dir);
 }
 

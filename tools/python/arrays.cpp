@@ -19,7 +19,7 @@ std::string shape_text(const py::array& a) {
 
 }  // namespace
 
-DepthImage depth_from_array(const py::array& depth, const CameraIntrinsics& camera, const std::string& who) {
+DepthInput depth_from_array(const py::array& depth, const CameraIntrinsics& camera, const std::string& who) {
   const bool mm = py::isinstance<py::array_t<std::uint16_t>>(depth);  // native byte order only
   const bool metres = py::isinstance<py::array_t<float>>(depth);
   if (!mm && !metres)
@@ -37,16 +37,22 @@ DepthImage depth_from_array(const py::array& depth, const CameraIntrinsics& came
        << camera.height;
     throw py::value_error(os.str());
   }
-  DepthImage image(width, height);
-  const size_t n = image.depth.size();
-  if (metres) {
-    std::memcpy(image.depth.data(), depth.data(), n * sizeof(float));
+  constexpr int kNumpyAligned = 0x0100;  // NPY_ARRAY_ALIGNED
+  DepthInput in;
+  if (metres && (depth.flags() & kNumpyAligned)) {
+    in.view = DepthView(static_cast<const float*>(depth.data()), width, height);
+    return in;
+  }
+  in.owned = DepthImage(width, height);
+  const size_t n = in.owned.depth.size();
+  if (metres) {  // a misaligned buffer: copied
+    std::memcpy(in.owned.depth.data(), depth.data(), n * sizeof(float));
   } else {
     const auto* src = static_cast<const std::uint16_t*>(depth.data());
-    for (size_t i = 0; i < n; ++i) image.depth[i] = 0.001f * src[i];  // as read_depth
+    for (size_t i = 0; i < n; ++i) in.owned.depth[i] = 0.001f * src[i];  // as read_depth
   }
-  validate_depth(image, who + ": depth");
-  return image;
+  in.view = DepthView(in.owned);
+  return in;
 }
 
 py::array_t<double> matrix_from_pose(const Eigen::Isometry3d& pose) {

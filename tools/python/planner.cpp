@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <optional>
 
 #include "core/error.h"
 #include "data/hand/grasp_config.h"
@@ -32,12 +31,12 @@ Perception perceive_depth(const py::array& depth, const Camera& camera, const st
   tools::Config cfg = settings_config(settings);
   const PerceptionOptions options = tools::read_perception_options(cfg);
   cfg.check_all_used();
-  const DepthImage image = depth_from_array(depth, camera.intrinsics, "perceive");
+  const DepthInput image = depth_from_array(depth, camera.intrinsics, "perceive");
   Perception p;
   p.camera = camera;
   py::gil_scoped_release nogil;
   const auto t0 = std::chrono::steady_clock::now();
-  p.voxels = perceive_and_voxelize(image, camera, options, &p.result);
+  p.voxels = perceive_and_voxelize(image.view, camera, options, &p.result);
   p.result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return p;
 }
@@ -78,7 +77,7 @@ PlanResult Planner::plan(const py::object& depth, const Camera& camera, const st
   PlanFromDepthOptions options = options_;
   options.planner.type = grasp_type_from_string(grasp_type, "plan: grasp_type is");
   const PriorKind kind = prior_kind_from_string(prior_name);
-  std::optional<DepthImage> image;
+  DepthInput image;
   if (!object) {
     if (depth.is_none()) throw py::value_error("plan: give a depth image, or object= from voxgrasp.perceive");
     if (!py::isinstance<py::array>(depth))
@@ -97,7 +96,7 @@ PlanResult Planner::plan(const py::object& depth, const Camera& camera, const st
     if (object) {
       r.plan = plan_perceived(object->result, object->voxels, camera, *hand_, *classifier_, chosen, options);
     } else {
-      r.plan = plan_from_depth(*image, camera, *hand_, *classifier_, chosen, options);
+      r.plan = plan_from_depth(image.view, camera, *hand_, *classifier_, chosen, options);
     }
     r.call_finished = monotonic_seconds();
     r.call_seconds = r.call_finished - r.call_started;
