@@ -15,6 +15,7 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libhdf5-dev liburdfdom-dev libspdlog-dev libbullet-extras-dev libmujoco-dev
   liblbfgsb-dev libfcl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # Callers add their own (scripts/test.sh: clang-format for the format check).
 read -r -a extra <<<"${EXTRA_PACKAGES:-}"

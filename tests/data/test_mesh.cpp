@@ -282,6 +282,14 @@ TEST(DepthImage, PngRoundTripTiffAndNaNRejected) {
   DepthImage wrong(4, 4);
   wrong.depth.pop_back();
   expect_error([&] { validate_depth(wrong); }, {"15", "16"});
+  // A view reads the same pixels without a copy; an image whose buffer disagrees with its size
+  // is refused as a view too.
+  const DepthView view(img);
+  EXPECT_EQ(view.data, img.depth.data());
+  EXPECT_EQ(view.at(3, 2), img.at(3, 2));
+  EXPECT_EQ(view.valid_count(), img.valid_count());
+  expect_error([&] { validate_depth(DepthView(bad.depth.data(), bad.width, bad.height)); }, {"u 3", "v 2"});
+  expect_error([&] { (void)DepthView(wrong); }, {"15", "16"});
   fs::remove_all(dir);
 }
 
@@ -377,5 +385,9 @@ TEST(SceneFile, YamlRoundTrip) {
   EXPECT_EQ(b.seed, 99);
   const std::string bad = write_text(dir / "bad.yaml", "mesh: x\nworld_from_object: {position: [0, 0, 0]}\n");
   expect_error([&] { load_scene_yaml(bad); }, {"world_from_object.quaternion_xyzw"});
+  // A relative mesh path is relative to the scene YAML's folder, not the current one.
+  s.mesh = "meshes/object.obj";
+  save_scene_yaml(s, (dir / "relative.yaml").string());
+  EXPECT_EQ(load_scene_yaml((dir / "relative.yaml").string()).mesh, (dir / "meshes/object.obj").string());
   fs::remove_all(dir);
 }
