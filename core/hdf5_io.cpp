@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cerrno>
 
 #include <algorithm>
 #include <cstring>
@@ -756,10 +757,13 @@ void File::reserve(std::int64_t bytes) {
   int fd = -1;
   std::uint64_t end = 0;
   VG_CHECK(descriptor(&fd, &end), path_ << ": cannot find the end of the file (" << reason() << ")");
-  const int rc = posix_fallocate(fd, static_cast<off_t>(end), static_cast<off_t>(bytes));
+  // Marked first: a failed fallocate may still have grown the file, and the next flush or the
+  // close trims it back to HDF5's end.
+  reserved_ = true;
+  int rc = EINTR;
+  while (rc == EINTR) rc = posix_fallocate(fd, static_cast<off_t>(end), static_cast<off_t>(bytes));
   VG_CHECK(rc == 0, path_ << ": no room for " << bytes << " more bytes (" << std::strerror(rc)
                           << "); it holds what was written before");
-  reserved_ = true;
 }
 
 }  // namespace voxgrasp::h5

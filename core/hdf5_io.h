@@ -234,8 +234,10 @@ class File : public Object {
   // Makes sure the next `bytes` bytes past the file's end can be written (posix_fallocate from
   // HDF5's end of allocated space), so that appends and the flush after them cannot run out of
   // disk half way, which would leave the file unreadable. Throws "F: no room for N more bytes
-  // (reason); it holds what was written before" when the disk is full or a file size limit is hit.
-  // The next flush() trims the file back to HDF5's end.
+  // (reason); it holds what was written before" when the disk is full (a file size limit raises
+  // SIGXFSZ, which ends the process unless it is ignored; the file stays intact either way). The
+  // next flush() trims the file back to HDF5's end. Copy-on-write file systems (btrfs, ZFS) need
+  // new blocks for HDF5's in-place metadata rewrites as well, which this does not cover.
   void reserve(std::int64_t bytes);
   void close();
 

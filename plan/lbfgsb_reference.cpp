@@ -122,14 +122,14 @@ class ReferenceSolve {
         last_finite_ = finite;
       } else if (starts_with(task, "NEW_X")) {
         if (!last_finite_)  // a guard: the Fortran code accepted a barrier point (see the header)
-          return finish_at_iterate(LbfgsbStatus::kLineSearchFailed, "line search ended on a non-finite cost");
+          return finish_at_best(LbfgsbStatus::kLineSearchFailed, "line search ended on a non-finite cost");
         ++sum_.iterations;
         const double f_old = fk_;
         accept(x_.cwiseMax(lower_).cwiseMin(upper_), f, g_);
         if (sum_.iterations >= options_.max_iterations) return finish_at_iteration_limit(f_old);
       } else if (starts_with(task, "CONV")) {
         const bool pg = task.find("PGTOL") != std::string::npos;
-        return finish_at_iterate(pg ? LbfgsbStatus::kConverged : LbfgsbStatus::kFunctionTolerance, task);
+        return finish_at_best(pg ? LbfgsbStatus::kConverged : LbfgsbStatus::kFunctionTolerance, task);
       } else if (starts_with(task, "ABNO")) {
         return finish_at_best(LbfgsbStatus::kLineSearchFailed, task);
       } else {  // ERROR (inputs the checks above let through) or an unknown task
@@ -149,8 +149,8 @@ class ReferenceSolve {
     return value;
   }
 
-  // x_k: the current iterate (also the best point so far: accepted steps decrease f, or, after a
-  // Fortran warning, are the code's own choice).
+  // x_k: the current iterate. Accepted steps decrease f, except after a Fortran line-search
+  // warning; the best point evaluated is kept apart (remember_best) and is what a solve returns.
   void accept(const Eigen::VectorXd& x, double f, const Eigen::VectorXd& g) {
     xk_ = x;
     fk_ = f;
@@ -187,22 +187,21 @@ class ReferenceSolve {
     *x_inout_ = x;
     return sum_;
   }
-  LbfgsbSummary finish_at_iterate(LbfgsbStatus status, std::string message) {
-    return finish(status, std::move(message), xk_, fk_, gk_);
-  }
   // At an iteration limit: the Fortran code's own stopping tests (it would make them on its next
   // call) decide first, as the own solver makes them before its limit test. f_old: f before x_k.
   LbfgsbSummary finish_at_iteration_limit(double f_old) {
     const double pg = lbfgsb::projected_gradient_norm(xk_, gk_, lower_, upper_);
-    if (pg <= options_.pgtol) return finish_at_iterate(LbfgsbStatus::kConverged, "projected gradient <= pgtol");
+    if (pg <= options_.pgtol) return finish_at_best(LbfgsbStatus::kConverged, "projected gradient <= pgtol");
     const double reduction = (f_old - fk_) / std::max({std::abs(f_old), std::abs(fk_), 1.0});
     if (sum_.iterations > 0 && reduction <= options_.ftol)
-      return finish_at_iterate(LbfgsbStatus::kFunctionTolerance, "relative reduction <= ftol");
-    return finish_at_iterate(LbfgsbStatus::kMaxIterations, "reached max_iterations");
+      return finish_at_best(LbfgsbStatus::kFunctionTolerance, "relative reduction <= ftol");
+    return finish_at_best(LbfgsbStatus::kMaxIterations, "reached max_iterations");
   }
+  // The summary at the best point evaluated: x_k, or a lower trial point when the Fortran code
+  // accepted a worse one after a line-search warning (its iterates need not decrease then).
   LbfgsbSummary finish_at_best(LbfgsbStatus status, std::string message) {
     return best_f_ < fk_ ? finish(status, std::move(message), best_x_, best_f_, best_g_)
-                         : finish_at_iterate(status, std::move(message));
+                         : finish(status, std::move(message), xk_, fk_, gk_);
   }
 
   const LbfgsbObjective& f_;

@@ -114,10 +114,14 @@ bool Config::from_override(const std::string& key) const {
 
 std::string Config::get_config_path(const std::string& key, const std::string& shipped) {
   std::string value = get<std::string>(key, "");
+  namespace fs = std::filesystem;
   if (value.empty()) {
     value = shipped_file(shipped);
-  } else if (!from_override(key) && std::filesystem::path(value).is_relative()) {
-    value = (std::filesystem::path(folder_) / value).lexically_normal().string();
+  } else if (fs::path(value).is_relative()) {
+    // From the file: its folder's; from --set: the current folder's. Made absolute, so the
+    // effective config (--print-config, OUT/config.yaml) means the same file wherever it is read.
+    const fs::path base = from_override(key) ? fs::current_path() : fs::absolute(folder_);
+    value = (base / value).lexically_normal().string();
   }
   set_path(effective_, key, YAML::Node(value));
   return value;

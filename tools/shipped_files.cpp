@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -31,7 +32,10 @@ std::vector<std::string> default_first_roots() {
 std::vector<std::string> shipped_roots() {
   std::lock_guard<std::mutex> lock(roots_mutex);
   std::vector<std::string> roots = roots_set ? first_roots : default_first_roots();
-  roots.push_back(VOXGRASP_SOURCE_DIR);
+  // VOXGRASP_NO_SOURCE_TREE=1: installed files only (the install test, so that a file the install
+  // rules forgot is not found in the checkout).
+  const char* no_source = std::getenv("VOXGRASP_NO_SOURCE_TREE");
+  if (!(no_source && std::string(no_source) == "1")) roots.push_back(VOXGRASP_SOURCE_DIR);
   return roots;
 }
 

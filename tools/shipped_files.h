@@ -2,7 +2,8 @@
 // shipped file is named by its path under the shipped root ("configs/hands/allegro.yaml") and
 // looked up in these roots, in order:
 //   1. <folder of the executable>/../share/voxgrasp   (what `cmake --install` writes)
-//   2. the source tree the binary was built from     (a build folder's binaries)
+//   2. the source tree the binary was built from     (a build folder's binaries; skipped with
+//      VOXGRASP_NO_SOURCE_TREE=1, which the install test sets)
 // The Python module replaces the first root by its own (tools/python/voxgrasp/__init__.py).
 #pragma once
 

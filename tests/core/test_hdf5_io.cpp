@@ -6,7 +6,11 @@
 #include "tests/expect_error.h"
 
 #include <hdf5.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cstdint>
 #include <filesystem>
@@ -97,6 +101,61 @@ TEST(Hdf5Io, ReserveIsTrimmedByTheNextFlush) {
   h5::File f = h5::File::open(path);
   EXPECT_EQ(f.dataset("x").rows(), 6);
   EXPECT_EQ(f.dataset("x").read<float>(5, 1)[0], 7.0f);
+  fs::remove_all(dir);
+}
+
+// The reservation suffices: with exactly the room the bound asks for (a file size limit at the
+// file's end + Σ append_bytes_bound + kReserveSlack), appending incompressible rows to a
+// compressed, chunked dataset and flushing succeeds; with 1 byte less the reservation fails before
+// anything is written and the file keeps its rows. Each case runs in a child process (the limit
+// is per process; SIGXFSZ ignored so that writes fail with EFBIG).
+TEST(Hdf5Io, TheReservationBoundIsEnough) {
+  const fs::path dir = temp_dir("bound");
+  const std::string path = (dir / "grids.h5").string();
+  constexpr std::int64_t kRows = 10, kRowBytes = 16 * 16 * 16;
+  {
+    h5::File f = h5::File::create(path);
+    h5::DatasetOptions opts;
+    opts.chunk_rows = 4;
+    h5::Dataset d = f.create_dataset("grid", h5::DType::kUInt8, {16, 16, 16}, opts);
+    std::vector<std::uint8_t> rows(3 * kRowBytes, 7);
+    d.append(rows.data(), 3);
+    f.flush();
+  }
+  auto run_child = [&](std::int64_t less) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      h5::File f = h5::File::open(path, h5::File::Mode::kReadWrite);
+      h5::Dataset d = f.dataset("grid");
+      const std::int64_t bytes = d.append_bytes_bound(kRows) + h5::kReserveSlack;
+      signal(SIGXFSZ, SIG_IGN);
+      const auto limit = static_cast<rlim_t>(static_cast<std::int64_t>(fs::file_size(path)) + bytes - less);
+      const rlimit r{limit, limit};
+      setrlimit(RLIMIT_FSIZE, &r);
+      try {
+        f.reserve(bytes);
+      } catch (const Error&) {
+        _exit(2);  // no room: nothing written
+      }
+      std::vector<std::uint8_t> rows(kRows * kRowBytes);
+      std::uint32_t x = 12345;
+      for (auto& b : rows) b = static_cast<std::uint8_t>((x = x * 1664525u + 1013904223u) >> 24);  // incompressible
+      try {
+        d.append(rows.data(), kRows);
+        f.flush();
+      } catch (const Error&) {
+        _exit(3);  // the bound was too small
+      }
+      _exit(0);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(run_child(1), 2) << "one byte short: the reservation fails";
+  EXPECT_EQ(h5::File::open(path).dataset("grid").rows(), 3) << "and the file keeps its rows";
+  EXPECT_EQ(run_child(0), 0) << "the bound's room is enough";
+  EXPECT_EQ(h5::File::open(path).dataset("grid").rows(), 3 + kRows);
   fs::remove_all(dir);
 }
 

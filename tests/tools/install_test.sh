@@ -22,6 +22,8 @@ ls "$P"/lib/libvoxgrasp_*.a > /dev/null
 [ -e "$P/include/voxgrasp/plan/planner.h" ] || { echo "install_test: headers were not installed"; exit 1; }
 
 cd "$WORK/run"  # empty: no configs/ here
+# Installed files only: the binary must not fall back to the checkout's configs.
+export VOXGRASP_NO_SOURCE_TREE=1
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 set -x
 # The default config is the installed one, and the paths inside it resolve against its folder.

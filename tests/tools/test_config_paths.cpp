@@ -5,6 +5,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "tests/expect_error.h"
 #include "tools/config.h"
@@ -16,7 +19,7 @@ using voxgrasp::tools::Config;
 namespace {
 
 fs::path write_yaml(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "voxgrasp_test_config_paths" / "sub";
+  const fs::path dir = fs::temp_directory_path() / ("voxgrasp_test_config_paths_" + std::to_string(::getpid())) / "sub";
   fs::create_directories(dir);
   std::ofstream(dir / name) << text;
   return dir / name;
@@ -37,8 +40,25 @@ TEST(ConfigPaths, RelativePathInAFileResolvesAgainstItsFolder) {
 TEST(ConfigPaths, OverrideResolvesAgainstTheCurrentFolder) {
   const fs::path yaml = write_yaml("job2.yaml", "hand: ../hands/h.yaml\nsimulator:\n  physics: p.yaml\n");
   Config c = Config::load(yaml.string(), {"hand=my/hand.yaml", "simulator={physics: q.yaml}"});
-  EXPECT_EQ(c.get_config_path("hand", "configs/hands/allegro.yaml"), "my/hand.yaml");
-  EXPECT_EQ(c.get_config_path("simulator.physics", "configs/sim/physics.yaml"), "q.yaml");
+  EXPECT_EQ(c.get_config_path("hand", "configs/hands/allegro.yaml"), (fs::current_path() / "my/hand.yaml").string());
+  EXPECT_EQ(c.get_config_path("simulator.physics", "configs/sim/physics.yaml"),
+            (fs::current_path() / "q.yaml").string());
+}
+
+// The effective config names absolute paths: saved (--print-config, OUT/config.yaml) and read
+// again from another folder, it names the same files.
+TEST(ConfigPaths, TheEffectiveConfigReadElsewhereNamesTheSameFiles) {
+  const fs::path yaml = write_yaml("job3.yaml", "hand: ../hands/h.yaml\n");
+  Config c = Config::load(yaml.string(), {"sim=s.yaml"});
+  const std::string hand = c.get_config_path("hand", "configs/hands/allegro.yaml");
+  const std::string sim = c.get_config_path("sim", "configs/sim/simulator.yaml");
+  const fs::path saved = yaml.parent_path() / "saved" / "config.yaml";
+  fs::create_directories(saved.parent_path());
+  std::ofstream(saved) << c.dump_effective();
+  Config again = Config::load(saved.string());
+  EXPECT_EQ(again.get_config_path("hand", "configs/hands/allegro.yaml"), hand);
+  EXPECT_EQ(again.get_config_path("sim", "configs/sim/simulator.yaml"), sim);
+  EXPECT_TRUE(fs::path(sim).is_absolute()) << sim;
 }
 
 TEST(ConfigPaths, AbsentKeyIsTheShippedFile) {
@@ -49,7 +69,7 @@ TEST(ConfigPaths, AbsentKeyIsTheShippedFile) {
 }
 
 TEST(ShippedFiles, SearchesTheRootsInOrder) {
-  const fs::path root = fs::temp_directory_path() / "voxgrasp_test_shipped_root";
+  const fs::path root = fs::temp_directory_path() / ("voxgrasp_test_shipped_root_" + std::to_string(::getpid()));
   fs::create_directories(root / "configs/hands");
   std::ofstream(root / "configs/hands/other.yaml") << "name: other_hand\nurdf: x.urdf\n";
   std::ofstream(root / "configs/only_here.yaml") << "a: 1\n";

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,6 +50,7 @@ pid_t spawn(const std::string& args, const std::string& log, rlim_t max_file_byt
                           "/voxgrasp " + args + " > " + log + " 2>&1";
   const pid_t pid = fork();
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // no orphan when the test itself is killed (a ctest timeout)
     if (max_file_bytes > 0) {
       signal(SIGXFSZ, SIG_IGN);
       const rlimit limit{max_file_bytes, max_file_bytes};
@@ -88,7 +90,8 @@ class KillResume : public ::testing::Test {
 
   // Runs `first_args` (then `resume_args` after each kill; `can_resume` false: `first_args` again)
   // until a run exits by itself, killing at most `max_kills` runs. The delays are uniform in
-  // [0, 1.2 · `seconds`] (the uninterrupted run's time), seeded.
+  // [0, 1.2 · `seconds`] (the uninterrupted run's time), seeded; every other one counts from the
+  // moment `watched_file_` exists.
   KillRun run_with_kills(
       const std::string& first_args, const std::string& resume_args, double seconds, unsigned seed, int max_kills,
       const std::function<bool()>& can_resume = [] { return true; }) {
@@ -104,12 +107,18 @@ class KillResume : public ::testing::Test {
       int status = 0;
       bool killed = false;
       if (r.kills < max_kills) {
+        // Every other kill waits for the watched file first (the output, a checkpoint), so that
+        // resuming from it is exercised and not only a fresh start.
+        bool exited = false;
+        if (attempt % 2 == 1 && !watched_file_.empty())
+          while (!fs::exists(watched_file_) && !(exited = waitpid(pid, &status, WNOHANG) == pid))
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
         const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(delay(rng));
-        while (std::chrono::steady_clock::now() < deadline) {
-          if (waitpid(pid, &status, WNOHANG) == pid) break;
+        while (!exited && std::chrono::steady_clock::now() < deadline) {
+          if ((exited = waitpid(pid, &status, WNOHANG) == pid)) break;
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
-        if (waitpid(pid, &status, WNOHANG) == 0) {
+        if (!exited) {
           kill(pid, SIGKILL);
           waitpid(pid, &status, 0);
           killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
@@ -169,6 +178,7 @@ class KillResume : public ::testing::Test {
       if (HasFailure()) return;
     }
     EXPECT_GE(total_kills, kills_per_job());
+    EXPECT_GE(with_file, total_kills / 2) << "kills with the output present, so that resuming it is tested";
     std::cout << "datagen " << kind << ": " << total_kills << " kills (" << with_file
               << " with the output file present) in " << rounds << " resumed runs, uninterrupted run " << seconds
               << " s: every dataset equal\n";
@@ -258,6 +268,8 @@ class KillResumeTrain : public KillResume {
       if (HasFailure()) return;
     }
     EXPECT_GE(total_kills, kills_per_job());
+    if (model != "gmm")  // the GMM's fit keeps no checkpoint
+      EXPECT_GE(with_checkpoint, total_kills / 2) << "kills with a checkpoint present, so that --resume is tested";
     std::cout << "train " << model << ": " << total_kills << " kills (" << with_checkpoint
               << " with a checkpoint present) in " << rounds << " resumed runs, uninterrupted run " << seconds
               << " s: every dataset equal\n";
