@@ -15,6 +15,7 @@ option(VOXGRASP_NATIVE "Compile with -march=native" ON)
 option(VOXGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOXGRASP_BUILD_BENCH "Build voxgrasp_bench (Google Benchmark)" ON)
 option(VOXGRASP_PYTHON "Build the Python module (pybind11; tools/python)" ON)
+option(VOXGRASP_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 include(GNUInstallDirs)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -138,4 +139,9 @@ if(VOXGRASP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+# The fuzz harnesses (tests/fuzz), in a build folder of their own (scripts/fuzz.sh).
+if(VOXGRASP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

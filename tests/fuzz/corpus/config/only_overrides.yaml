@@ -1,0 +1,3 @@
+#--set
+new.key={a: 1, b: [x, y]}
+out=

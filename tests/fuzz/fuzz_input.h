@@ -1,0 +1,28 @@
+// What the fuzz harnesses share: the loaders of files get the fuzzer's bytes through one temporary
+// file per process (reused by every input), named with the suffix the loader may look at.
+#pragma once
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace voxgrasp::fuzz {
+
+// Writes `size` bytes to <temp folder>/voxgrasp_fuzz_<pid><suffix> and returns its path.
+inline std::string write_temp_file(const uint8_t* data, size_t size, const std::string& suffix) {
+  static const std::string path =
+      (std::filesystem::temp_directory_path() / ("voxgrasp_fuzz_" + std::to_string(::getpid()) + suffix)).string();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f || (size > 0 && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0) {
+    std::perror(path.c_str());  // the harness cannot go on without its file
+    std::abort();
+  }
+  return path;
+}
+
+}  // namespace voxgrasp::fuzz
