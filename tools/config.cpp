@@ -38,6 +38,33 @@ void collect_leaves(const YAML::Node& n, const std::string& prefix, std::vector<
   }
 }
 
+// A config's tree, aliases expanded, counts at most this many nodes: the shipped configs hold a few
+// hundred, while a few lines of aliases that repeat each other can stand for billions.
+constexpr long kMaxNodes = 100000;
+
+void check_tree(const YAML::Node& n, const std::string& source, long* nodes) {
+  VG_CHECK(++*nodes <= kMaxNodes, source << ": more than " << kMaxNodes
+                                         << " values once its aliases (*name) are expanded; a config holds far fewer");
+  if (n.IsSequence()) {
+    for (const auto& item : n) check_tree(item, source, nodes);
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) {
+      VG_CHECK(kv.first.IsScalar(), source << ": the key at line " << kv.first.Mark().line + 1 << " is a "
+                                           << (kv.first.IsMap()        ? "map"
+                                               : kv.first.IsSequence() ? "list"
+                                                                       : "null")
+                                           << ", expected a name");
+      check_tree(kv.second, source, nodes);
+    }
+  }
+}
+
+// Throws unless every key of the tree is a plain name and the tree is of a config's size.
+void check_tree(const YAML::Node& root, const std::string& source) {
+  long nodes = 0;
+  check_tree(root, source, &nodes);
+}
+
 }  // namespace
 
 void Config::set_path(YAML::Node root, const std::string& key, const YAML::Node& value) {
@@ -70,6 +97,7 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
     }
     if (c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
     VG_CHECK(c.root_.IsMap(), "config " << path << ": top level must be a map of keys");
+    check_tree(c.root_, c.source_);
   }
   for (const auto& o : overrides) c.apply_override(o);
   return c;
@@ -85,6 +113,7 @@ Config Config::from_yaml_text(const std::string& text, const std::string& source
   }
   if (c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
   VG_CHECK(c.root_.IsMap(), source << ": top level must be a map of keys");
+  check_tree(c.root_, source);
   return c;
 }
 
@@ -100,7 +129,9 @@ void Config::apply_override(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     VG_FAIL("--set " << key << ": value '" << text << "' is not valid YAML");
   }
+  check_tree(value, "--set " + key);
   set_path(root_, key, value);
+  check_tree(root_, source_);
   overridden_.insert(key);
 }
 

@@ -63,4 +63,42 @@ TEST(Config, EffectiveConfigIncludesDefaults) {
   EXPECT_DOUBLE_EQ(back.get<double>("b.c", 0), 0.25);
 }
 
+// Found by fuzz_config (tests/fuzz): a key that is a list or a map ("? [x, y]") made the unknown-key
+// check throw yaml-cpp's "bad conversion", which named neither the file nor the key.
+TEST(Config, KeyThatIsAListOrMapIsOneClearError) {
+  std::string msg =
+      voxgrasp::test::error_message_of([] { Config::from_yaml_text("a:\n  ? [x, y]\n  : 1\n", "config k.yaml"); });
+  EXPECT_NE(msg.find("k.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line 2 is a list"), std::string::npos) << msg;
+  Config c = Config::from_yaml_text("a: 1\n", "config k.yaml");
+  msg = voxgrasp::test::error_message_of([&] { c.apply_override("b={{x: 1}: 2}"); });
+  EXPECT_NE(msg.find("--set b"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("is a map"), std::string::npos) << msg;
+}
+
+// Found by fuzz_config: nine lines of aliases, each map repeating the one before ten times, stand
+// for 10^9 keys, and the unknown-key check walked them all (a hang). Such a tree is rejected on
+// reading, in the file and through --set.
+TEST(Config, AliasesThatExpandToBillionsOfKeysAreRejected) {
+  std::string text = "l0: &l0 {a: 1, b: 1, c: 1, d: 1, e: 1, f: 1, g: 1, h: 1, i: 1, j: 1}\n";
+  for (int k = 1; k < 9; ++k) {
+    const std::string prev = "*l" + std::to_string(k - 1);
+    text += "l" + std::to_string(k) + ": &l" + std::to_string(k) + " {";
+    for (char key = 'a'; key <= 'j'; ++key) text += std::string(key == 'a' ? "" : ", ") + key + ": " + prev;
+    text += "}\n";
+  }
+  std::string msg = voxgrasp::test::error_message_of([&] { Config::from_yaml_text(text, "config laughs.yaml"); });
+  EXPECT_NE(msg.find("laughs.yaml: more than 100000 values once its aliases"), std::string::npos) << msg;
+  Config c;
+  msg = voxgrasp::test::error_message_of([&] { c.apply_override("big=" + text); });
+  EXPECT_NE(msg.find("more than 100000 values"), std::string::npos) << msg;
+  // Aliases of a config's size are fine.
+  Config small = Config::from_yaml_text("a: &a {x: 1, y: 2}\nb: *a\n");
+  EXPECT_EQ(small.get<int>("b.y", 0), 2);
+  small.get<int>("a.x", 0);
+  small.get<int>("a.y", 0);
+  small.get<int>("b.x", 0);
+  EXPECT_NO_THROW(small.check_all_used());
+}
+
 }  // namespace
