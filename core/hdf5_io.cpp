@@ -153,6 +153,33 @@ std::vector<hsize_t> full_dims(std::int64_t rows, const std::vector<std::int64_t
 
 // Reads `n` strings (variable or fixed length, in their stored character set) from an attribute or
 // a dataset into `out`. Returns "" or what failed, worded to follow the object's name in a message.
+// Deflate packs at most about 1032 bytes into one, so a dataset whose shape holds more than
+// kMaxPacking times the bytes the file stores of it (plus kSlackBytes) has a corrupt header: a
+// few KB may claim billions of rows, and reading them would first allocate the claimed memory.
+constexpr double kMaxPacking = 1100.0;
+constexpr double kSlackBytes = 1 << 20;
+
+// "" when the shape of dataset `ds` fits the bytes the file stores of it, else the reason.
+std::string implausible_size(hid_t ds) {
+  Handle space(H5Dget_space(ds));
+  Handle type(H5Dget_type(ds));
+  const int rank = space < 0 ? -1 : H5Sget_simple_extent_ndims(space);
+  if (type < 0 || rank <= 0) return "";  // scalars and unreadable shapes fail where they are read
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  // One row alone as well: with a first dimension of 0 the whole may be 0 bytes and a row not.
+  double row_bytes = static_cast<double>(H5Tget_size(type));
+  for (size_t i = 1; i < dims.size(); ++i) row_bytes *= static_cast<double>(dims[i]);
+  const double bytes = std::max(row_bytes, row_bytes * static_cast<double>(dims[0]));
+  const double stored = static_cast<double>(H5Dget_storage_size(ds));
+  if (bytes <= kMaxPacking * stored + kSlackBytes) return "";
+  std::ostringstream os;
+  os << "has shape [";
+  for (size_t i = 0; i < dims.size(); ++i) os << (i ? "," : "") << dims[i];
+  os << "] (" << bytes << " bytes) but the file stores " << stored << " bytes of it (truncated or corrupt)";
+  return os.str();
+}
+
 std::string read_string_values(hid_t obj, bool is_attr, size_t n, std::vector<std::string>* out) {
   Handle type(is_attr ? H5Aget_type(obj) : H5Dget_type(obj));
   if (type < 0) return ": cannot read its type (" + reason() + ")";
@@ -514,6 +541,8 @@ Dataset File::dataset(const std::string& name) const {
   d.file_ = path_;
   d.id_ = H5Dopen2(id_, name.c_str(), H5P_DEFAULT);
   VG_CHECK(d.id_ >= 0, path_ << ": cannot open dataset '" << name << "' (" << reason() << ")");
+  const std::string implausible = implausible_size(d.id_);
+  VG_CHECK(implausible.empty(), path_ << ": dataset '" << name << "' " << implausible);
   Handle type(H5Dget_type(d.id_));
   d.dtype_ = dtype_of(type, path_ + ": dataset '" + name + "'");
   std::vector<std::int64_t> dims;
@@ -600,6 +629,10 @@ Dataset File::try_open_dataset(const std::string& name) const {
   ds.name_ = name;
   ds.file_ = path_;
   ds.id_ = H5Dopen2(id_, name.c_str(), H5P_DEFAULT);
+  if (ds.id_ >= 0 && !implausible_size(ds.id_).empty()) {  // invalid, as a dataset that cannot be read
+    H5Dclose(ds.id_);
+    ds.id_ = -1;
+  }
   return ds;
 }
 
@@ -647,6 +680,8 @@ std::vector<std::string> File::read_strings(const std::string& name) const {
   VG_CHECK(has_dataset(name), path_ << " has no dataset '" << name << "'");
   Handle ds(H5Dopen2(id_, name.c_str(), H5P_DEFAULT));
   VG_CHECK(ds >= 0, path_ << ": cannot open dataset '" << name << "' (" << reason() << ")");
+  const std::string implausible = implausible_size(ds);
+  VG_CHECK(implausible.empty(), path_ << ": dataset '" << name << "' " << implausible);
   Handle space(H5Dget_space(ds));
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   if (n <= 0) return {};

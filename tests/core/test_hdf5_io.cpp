@@ -223,3 +223,39 @@ TEST(Hdf5Io, RestoresTheCallersErrorPrinting) {
   EXPECT_EQ(after_data, before_data);
   fs::remove_all(dir);
 }
+
+// Found by fuzz_grasps (tests/fuzz): a corrupt header claimed 553,648,130 strings in a 31 KB file,
+// and reading them first allocated 4.4 GB of pointers. A dataset whose shape holds far more bytes
+// than the file stores of it is now refused where it is opened, naming it.
+TEST(Hdf5Io, ShapesThatTheFileCannotHoldAreRejected) {
+  const fs::path dir = temp_dir("claims");
+  const std::string path = (dir / "claims.h5").string();
+  {  // Chunked datasets extended without writing: their chunks are never stored.
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t grid_dims[2] = {hsize_t{1} << 30, 32}, grid_max[2] = {H5S_UNLIMITED, 32}, grid_chunk[2] = {64, 32};
+    const hid_t grid_space = H5Screate_simple(2, grid_dims, grid_max);
+    const hid_t grid_dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(grid_dcpl, 2, grid_chunk);
+    H5Dclose(H5Dcreate2(file, "grids", H5T_NATIVE_UINT8, grid_space, H5P_DEFAULT, grid_dcpl, H5P_DEFAULT));
+    const hsize_t name_dims[1] = {553648130}, name_max[1] = {H5S_UNLIMITED}, name_chunk[1] = {64};
+    const hid_t name_space = H5Screate_simple(1, name_dims, name_max);
+    const hid_t name_dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(name_dcpl, 1, name_chunk);
+    const hid_t str = H5Tcopy(H5T_C_S1);
+    H5Tset_size(str, H5T_VARIABLE);
+    H5Dclose(H5Dcreate2(file, "names", str, name_space, H5P_DEFAULT, name_dcpl, H5P_DEFAULT));
+    for (hid_t id : {grid_space, name_space}) H5Sclose(id);
+    for (hid_t id : {grid_dcpl, name_dcpl}) H5Pclose(id);
+    H5Tclose(str);
+    H5Fclose(file);
+  }
+  h5::File f = h5::File::open(path);
+  expect_error([&] { f.dataset("grids"); }, "dataset 'grids' has shape [1073741824,32]");
+  expect_error([&] { f.dataset("grids"); }, "(truncated or corrupt)");
+  expect_error([&] { f.read_strings("names"); }, "dataset 'names' has shape [553648130]");
+  EXPECT_FALSE(f.try_open_dataset("grids").valid());
+  // What the file does store is read as before.
+  const std::string good = write_sample(dir);
+  EXPECT_EQ(h5::File::open(good).dataset("x").read_all<float>().size(), 30u);
+  fs::remove_all(dir);
+}
