@@ -24,6 +24,7 @@ voxgrasp_fuzzer(config SOURCES ${PROJECT_SOURCE_DIR}/tools/config.cpp ${PROJECT_
                 LIBS voxgrasp::core yaml-cpp CLI11::CLI11)
 voxgrasp_fuzzer(camera LIBS voxgrasp::render)
 voxgrasp_fuzzer(depth LIBS voxgrasp::render)
+voxgrasp_fuzzer(mesh LIBS voxgrasp::render)
 voxgrasp_fuzzer(grasps LIBS voxgrasp::io)
 voxgrasp_fuzzer(reconstruction LIBS voxgrasp::io)
 voxgrasp_fuzzer(checkpoint LIBS voxgrasp::nn)

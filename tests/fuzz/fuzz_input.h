@@ -13,10 +13,12 @@
 
 namespace voxgrasp::fuzz {
 
-// Writes `size` bytes to <temp folder>/voxgrasp_fuzz_<pid><suffix> and returns its path.
+// Writes `size` bytes to <temp folder>/voxgrasp_fuzz_<pid><suffix> (one file per suffix) and
+// returns its path.
 inline std::string write_temp_file(const uint8_t* data, size_t size, const std::string& suffix) {
-  static const std::string path =
-      (std::filesystem::temp_directory_path() / ("voxgrasp_fuzz_" + std::to_string(::getpid()) + suffix)).string();
+  static const std::string prefix =
+      (std::filesystem::temp_directory_path() / ("voxgrasp_fuzz_" + std::to_string(::getpid()))).string();
+  const std::string path = prefix + suffix;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f || (size > 0 && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0) {
     std::perror(path.c_str());  // the harness cannot go on without its file

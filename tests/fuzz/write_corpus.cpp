@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <Eigen/Core>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "core/tensor.h"
+#include "data/geometry/primitives.h"
 #include "data/io/grasp_dataset.h"
 #include "data/io/reconstruction_dataset.h"
 #include "data/render/camera.h"
@@ -40,6 +42,18 @@ void write_depths(const fs::path& dir) {
     for (int u = 0; u < image.width; ++u) image.at(u, v) = (u + v) % 5 == 0 ? 0.0f : 0.5f + 0.01f * (u + 8 * v);
   write_depth_png(image, (dir / "small.png").string());
   write_depth_tiff(image, (dir / "small.tiff").string());
+}
+
+// A box of 12 triangles written by save_obj, behind the byte that makes fuzz_mesh name it .obj.
+void write_meshes(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path obj = dir / "box.obj.tmp";
+  save_obj(make_box({0.1, 0.05, 0.2}, 1), obj.string());
+  std::ifstream in(obj, std::ios::binary);
+  std::ofstream out(dir / "box_obj", std::ios::binary);
+  out << '\0' << in.rdbuf();
+  in.close();
+  fs::remove(obj);
 }
 
 // Three rows of a 4³-grid grasp set (the reader takes any grid size), and one 32³ set of one row.
@@ -112,6 +126,7 @@ int main(int argc, char** argv) {
     const fs::path root = argv[1];
     write_cameras(root / "camera");
     write_depths(root / "depth");
+    write_meshes(root / "mesh");
     write_grasp_sets(root / "grasps");
     write_reconstruction_set(root / "reconstruction");
     write_checkpoints(root / "checkpoint");
