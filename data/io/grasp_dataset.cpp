@@ -2,6 +2,9 @@
 #include "data/io/grasp_dataset.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "core/error.h"
@@ -196,7 +199,10 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   VG_CHECK(meta.grasps_per_view >= 0, "grasp set writer: grasps_per_view " << meta.grasps_per_view << " must be >= 0");
   auto impl = std::make_unique<Impl>();
   impl->grid = meta.grid;
-  impl->file = h5::File::create(path);
+  // Made under a temporary name and moved into place once whole: a kill while HDF5 creates the
+  // file must not leave a half-made file that a resumed job cannot open.
+  const std::string creating = path + ".creating";
+  impl->file = h5::File::create(creating);
   h5::File& f = impl->file;
   const std::int64_t g = meta.grid;
   h5::DatasetOptions grid_opts;
@@ -224,7 +230,10 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   f.set_attribute("simulator", meta.simulator_yaml);
   f.set_attribute("config", meta.config_yaml);
   f.flush();
-  return GraspSetWriter(std::move(impl));
+  impl.reset();  // closed: datasets, then the file
+  VG_CHECK(std::rename(creating.c_str(), path.c_str()) == 0,
+           "cannot move " << creating << " to " << path << " (" << std::strerror(errno) << ")");
+  return open_for_append(path, meta);
 }
 
 GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const GraspSetMeta& meta) {

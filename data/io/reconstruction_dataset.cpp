@@ -2,6 +2,9 @@
 #include "data/io/reconstruction_dataset.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 
 #include "core/error.h"
 #include "core/hdf5_io.h"
@@ -57,7 +60,10 @@ const std::string& ReconstructionWriter::path() const { return impl_->file.path(
 
 ReconstructionWriter ReconstructionWriter::create(const std::string& path, const ReconstructionMeta& meta) {
   auto impl = std::make_unique<Impl>();
-  impl->file = h5::File::create(path);
+  // Made under a temporary name and moved into place once whole: a kill while HDF5 creates the
+  // file must not leave a half-made file that a resumed job cannot open.
+  const std::string creating = path + ".creating";
+  impl->file = h5::File::create(creating);
   h5::File& f = impl->file;
   h5::DatasetOptions grid_opts;
   grid_opts.chunk_rows = 16;
@@ -76,7 +82,10 @@ ReconstructionWriter ReconstructionWriter::create(const std::string& path, const
   f.set_attribute("views_per_object", meta.views_per_object);
   f.set_attribute("config", meta.config_yaml);
   f.flush();
-  return ReconstructionWriter(std::move(impl));
+  impl.reset();  // closed: datasets, then the file
+  VG_CHECK(std::rename(creating.c_str(), path.c_str()) == 0,
+           "cannot move " << creating << " to " << path << " (" << std::strerror(errno) << ")");
+  return open_for_append(path, meta);
 }
 
 ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& path, const ReconstructionMeta& meta) {
