@@ -13,7 +13,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libopencv-dev libpcl-dev libassimp-dev libembree-dev libceres-dev
   libyaml-cpp-dev libcli11-dev libhdf5-dev liburdfdom-dev libspdlog-dev libbullet-extras-dev libmujoco-dev
-  liblbfgsb-dev libfcl-dev
+  liblbfgsb-dev libfcl-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
 )

@@ -32,6 +32,10 @@ if(tools_tests)
   target_compile_definitions(test_tools PRIVATE VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VOXGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(test_tools voxgrasp)
+  # test_datagen_shards runs `mpirun -np 2` when MPI is built in (skipped otherwise).
+  if(MPI_CXX_FOUND)
+    target_compile_definitions(test_tools PRIVATE VOXGRASP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
 

@@ -12,6 +12,11 @@ add_library(voxgrasp::cli ALIAS voxgrasp_cli)
 if(VOXGRASP_PYTHON)  # linked into the Python module too
   set_target_properties(voxgrasp_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
+# MPI when found (CMakeLists.txt): its headers and VOXGRASP_WITH_MPI for mpi_world.cpp alone.
+if(MPI_CXX_FOUND)
+  target_link_libraries(voxgrasp_cli PRIVATE MPI::MPI_CXX)
+  set_property(SOURCE mpi_world.cpp APPEND PROPERTY COMPILE_DEFINITIONS VOXGRASP_WITH_MPI=1)
+endif()
 # The source tree is the last place shipped files are looked for (tools/shipped_files.h).
 set_source_files_properties(shipped_files.cpp PROPERTIES COMPILE_DEFINITIONS VOXGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

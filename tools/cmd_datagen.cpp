@@ -5,20 +5,28 @@
 //                                   [--out FILE] [--meshes DIR] [--max-items N] [--fresh]
 //   voxgrasp datagen grasps --config configs/datagen/grasps.yaml [--set k=v] [--out FILE] [--meshes DIR]
 //                           [--max-items N] [--fresh]
+//   both also take [--shard I/N] (shard I of N into FILE.shard-I-of-N.h5, data/datagen/shards.h)
+//   or [--mpi] (under mpirun/srun: shard rank/size per rank, then rank 0 merges into FILE)
+//   voxgrasp datagen merge --out FILE [SHARD...]   (default: FILE.shard-*-of-*.h5)
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "data/datagen/datagen_grasps.h"
 #include "data/datagen/datagen_reconstruction.h"
+#include "data/datagen/shard_merge.h"
+#include "data/datagen/shards.h"
 #include "data/geometry/primitives.h"
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/data_config.h"
+#include "tools/mpi_world.h"
 #include "tools/sim_config.h"
 
 namespace voxgrasp::tools {
@@ -44,7 +52,73 @@ struct DataJobArgs {
   std::string meshes;  // overrides config `objects.meshes`
   long long max_items = -1;
   bool fresh = false;  // overwrite instead of resuming
+  std::string shard;   // "I/N": make shard I of N only
+  bool mpi = false;    // one shard per MPI rank, rank 0 merges
 };
+
+// Where a run of a job writes: its shard (count 0: the whole job) and whether it draws progress.
+struct JobPart {
+  Shard shard;
+  bool progress = true;
+};
+
+// Sets the job's shard and its file (out → out.shard-I-of-N.h5); returns the job's output path.
+template <typename Options>
+std::string apply_part(const JobPart& part, Options* o) {
+  const std::string out = o->out_path;
+  o->shard = part.shard;
+  o->out_path = shard_path(out, part.shard);
+  if (!part.progress) o->progress = nullptr;
+  return out;
+}
+
+// Runs a datagen command as its flags ask: the whole job, one shard (--shard I/N), or (--mpi) one
+// shard per MPI rank followed by rank 0 merging them into the job's output after every rank is
+// done. run(part) runs the job and returns the job's output path ("" when it only printed the
+// config). A rank that fails throws its own error; rank 0 then ends with one line naming the
+// failed ranks, merges nothing and keeps the shards (complete ones stay complete; rerun resumes).
+void run_data_command(const char* name, const DataJobArgs& args,
+                      const std::function<std::string(const JobPart&)>& run) {
+  std::string launcher;
+  const int launched = launcher_world_size(&launcher);
+  VG_CHECK(!(args.mpi && !args.shard.empty()),
+           name << ": --mpi and --shard exclude each other (under --mpi each rank makes shard rank/size)");
+  VG_CHECK(args.mpi || !args.shard.empty() || launched == 1,
+           name << ": started by an MPI launcher with " << launched << " processes (" << launcher
+                << ") but without --mpi: each would write the whole job into one file; add --mpi"
+                << (mpi_built_in() ? "" : " (MPI is not built in: or start one process per shard with --shard I/N)"));
+  if (!args.mpi) {
+    JobPart part;
+    if (!args.shard.empty()) part.shard = parse_shard(args.shard);
+    run(part);
+    return;
+  }
+  MpiSession mpi;
+  JobPart part;
+  part.shard = Shard{mpi.rank(), mpi.size()};
+  part.progress = mpi.rank() == 0;
+  std::string error, out;
+  try {
+    out = run(part);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  const std::vector<bool> ok = mpi.all_ok(error.empty());  // every rank done: a barrier
+  VG_CHECK(error.empty(), "rank " << mpi.rank() << " of " << mpi.size() << ": " << error);
+  if (mpi.rank() != 0) return;
+  std::string failed;
+  for (size_t r = 0; r < ok.size(); ++r)
+    if (!ok[r]) failed += (failed.empty() ? "" : ", ") + std::to_string(r);
+  VG_CHECK(failed.empty(),
+           name << " --mpi: rank " << failed << " of " << mpi.size()
+                << " failed (see its own error line): nothing merged, the shards are kept; run the same "
+                   "command again to resume them");
+  if (out.empty()) return;
+  std::vector<std::string> shards;
+  for (int i = 0; i < mpi.size(); ++i) shards.push_back(shard_path(out, Shard{i, mpi.size()}));
+  std::printf("%s\n", merge_shards(shards, out).str().c_str());
+  std::fflush(stdout);
+}
 
 // The config keys that name a job's objects, read before the job's own keys.
 struct JobObjects {
@@ -101,26 +175,34 @@ CLI::App* add_job_subcommand(CLI::App* datagen, const std::string& name, const s
                   "Folder of meshes (overrides config 'objects.meshes'; default: generated primitives)");
   cmd->add_option("--max-items", args->max_items, max_items_help);
   cmd->add_flag("--fresh", args->fresh, "Start the output afresh instead of resuming it");
+  cmd->add_option("--shard", args->shard,
+                  "Make only shard I of N (I/N: contiguous ranges of the views) into OUT.shard-I-of-N.h5; join the "
+                  "shards with `voxgrasp datagen merge`");
+  cmd->add_flag("--mpi", args->mpi,
+                "Under mpirun/srun: rank r of n makes shard r/n, then rank 0 merges the shards into OUT");
   return cmd;
 }
 
 // ---- reconstruction ---------------------------------------------------------------------------
 
-void run_reconstruction(const DataJobArgs& args) {
+std::string run_reconstruction(const DataJobArgs& args, const JobPart& part) {
   Config cfg = load_config(args.config);
   ReconstructionJobOptions o;
   const JobObjects objects = read_job_objects(cfg, "runs/datagen/reconstruction.h5", &o);
   o.views_per_object = cfg.get<int>("views_per_object", 10);
   read_job_pipeline(cfg, args, &o);
-  if (finish_config(args.config, cfg)) return;
+  if (finish_config(args.config, cfg)) return "";
   o.config_yaml = cfg.dump_effective();
   resolve_job_output(objects, args, &o);
+  const std::string out = apply_part(part, &o);
   std::printf("datagen reconstruction: %zu objects x %d views -> %s\n", o.mesh_paths.size(), o.views_per_object,
               o.out_path.c_str());
   std::fflush(stdout);
   const ReconstructionJobSummary s = run_reconstruction_job(o);
   std::printf("%s\n", s.str().c_str());
   if (s.skipped > 0) std::printf("first skipped view: %s\n", s.first_skip_reason.c_str());
+  std::fflush(stdout);
+  return out;
 }
 
 void add_reconstruction(CLI::App* datagen) {
@@ -128,12 +210,15 @@ void add_reconstruction(CLI::App* datagen) {
   auto* cmd = add_job_subcommand(
       datagen, "reconstruction", "Partial-view / full-mesh voxel pairs for the autoencoder (reconstruction.h5)",
       "configs/datagen/reconstruction.yaml", "Stop after writing this many new rows (resume later)", args.get());
-  cmd->callback([args] { run_reconstruction(*args); });
+  cmd->callback([args] {
+    run_data_command("datagen reconstruction", *args,
+                     [&](const JobPart& part) { return run_reconstruction(*args, part); });
+  });
 }
 
 // ---- grasps (data/datagen/datagen_grasps.h) -------------------------------------------------------------
 
-void run_grasps(const DataJobArgs& args) {
+std::string run_grasps(const DataJobArgs& args, const JobPart& part) {
   Config cfg = load_config(args.config);
   GraspJobOptions o;
   const JobObjects objects = read_job_objects(cfg, "runs/datagen/grasps.h5", &o);
@@ -146,7 +231,7 @@ void run_grasps(const DataJobArgs& args) {
                                      cfg.source() + ": simulator.judge");
   const std::string physics_yaml = cfg.get_config_path("simulator.physics_config", "configs/sim/physics.yaml");
   read_job_pipeline(cfg, args, &o);
-  if (finish_config(args.config, cfg)) return;
+  if (finish_config(args.config, cfg)) return "";
   o.config_yaml = cfg.dump_effective();
   Config sim_cfg = Config::load(sim_yaml);
   o.simulator = read_simulator_options(sim_cfg, "");
@@ -163,12 +248,15 @@ void run_grasps(const DataJobArgs& args) {
   resolve_job_output(objects, args, &o);
   if (o.judge == JudgeChoice::kMujoco)
     o.physics_cache = (std::filesystem::path(o.out_path).parent_path() / "physics_cache").string();
+  const std::string out = apply_part(part, &o);
   std::printf("datagen grasps: %zu objects x %d views x %d grasps -> %s\n", o.mesh_paths.size(), o.views_per_object,
               o.grasps_per_view, o.out_path.c_str());
   std::fflush(stdout);
   const GraspJobSummary s = run_grasp_job(o);
   std::printf("%s\n", s.str().c_str());
   if (s.skipped > 0) std::printf("first skipped view: %s\n", s.first_skip_reason.c_str());
+  std::fflush(stdout);
+  return out;
 }
 
 void add_grasps(CLI::App* datagen) {
@@ -176,16 +264,38 @@ void add_grasps(CLI::App* datagen) {
   auto* cmd = add_job_subcommand(datagen, "grasps", "Heuristic grasps labelled by the simulator (grasps.h5)",
                                  "configs/datagen/grasps.yaml", "Stop after writing this many new views (resume later)",
                                  args.get());
-  cmd->callback([args] { run_grasps(*args); });
+  cmd->callback([args] {
+    run_data_command("datagen grasps", *args, [&](const JobPart& part) { return run_grasps(*args, part); });
+  });
+}
+
+// ---- merge (data/datagen/shard_merge.h) -------------------------------------------------------
+
+struct MergeArgs {
+  std::string out;
+  std::vector<std::string> shards;
+};
+
+void add_merge(CLI::App* datagen) {
+  auto args = std::make_shared<MergeArgs>();
+  auto* cmd = datagen->add_subcommand(
+      "merge", "Join the shards of a datagen job (--shard / --mpi) into the file one process would have written");
+  cmd->add_option("--out,-o", args->out, "The job's output file (the shards are OUT.shard-I-of-N.h5)")->required();
+  cmd->add_option("shards", args->shards, "Shard files (default: every OUT.shard-*-of-*.h5 beside OUT)");
+  cmd->callback([args] {
+    const std::vector<std::string> shards = args->shards.empty() ? find_shard_files(args->out) : args->shards;
+    std::printf("%s\n", merge_shards(shards, args->out).str().c_str());
+  });
 }
 
 }  // namespace
 
 void setup_datagen(CLI::App& app) {
-  auto* cmd = app.add_subcommand("datagen", "Generate training data (reconstruction, ...)");
+  auto* cmd = app.add_subcommand("datagen", "Generate training data (reconstruction, grasps; merge joins shards)");
   cmd->require_subcommand(1);
   add_reconstruction(cmd);
   add_grasps(cmd);
+  add_merge(cmd);
 }
 
 }  // namespace voxgrasp::tools

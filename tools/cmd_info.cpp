@@ -1,4 +1,4 @@
-// `voxgrasp info`: version, build settings and the thread count the numeric code will use.
+// `voxgrasp info`: version, build settings (MPI included) and the thread count the numeric code will use.
 #include <omp.h>
 #include <CLI/CLI.hpp>
 
@@ -6,6 +6,7 @@
 
 #include "core/version.h"
 #include "tools/commands.h"
+#include "tools/mpi_world.h"
 
 namespace voxgrasp::tools {
 
@@ -30,6 +31,8 @@ void setup_info(CLI::App& app) {
 #else
     std::printf("build: debug\n");
 #endif
+    std::printf("mpi: %s\n", mpi_built_in() ? (mpi_library_version() + " (datagen --mpi)").c_str()
+                                            : "not built in (datagen --shard works, --mpi does not)");
   });
 }
 

@@ -17,6 +17,7 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "data/datagen/scene_objects.h"
+#include "data/datagen/shards.h"
 #include "data/datagen/view_pipeline.h"
 
 namespace voxgrasp {
@@ -72,7 +73,7 @@ int run_item_batches(const ItemBatches& b, Make make, Limit limit, Take take, Af
 
 // The first problem of the options both datagen jobs share ("" when there is none), in the order
 // they are reported: out_path, mesh_paths, mesh_scale, views_per_object, max_items, batch_size,
-// threads, then the view pipeline's scene, noise, render and perception options.
+// threads, shard, then the view pipeline's scene, noise, render and perception options.
 template <typename JobOptions>
 std::string view_job_options_problem(const JobOptions& o) {
   std::ostringstream os;
@@ -84,6 +85,7 @@ std::string view_job_options_problem(const JobOptions& o) {
   else if (o.max_items < -1) os << "max_items must be -1 (all) or >= 0 (got " << o.max_items << ")";
   else if (o.batch_size < 0) os << "batch_size must be >= 0 (got " << o.batch_size << ")";
   else if (o.threads < 0) os << "threads must be >= 0 (got " << o.threads << ")";
+  else if (!o.shard.problem().empty()) os << o.shard.problem();
   else if (!view_options_valid(o.scene, o.noise, o.render, o.perception, &sub)) os << sub;
   return os.str();
 }
@@ -95,12 +97,14 @@ struct ViewJob {
   bool with_sim = false;     // load the simulator's collision meshes with the objects
 };
 
-// One job's loop over views [summary->start_item, summary->total_items), view g of object
-// g / views_per_object. `JobOptions` has the fields both jobs' options share (mesh_paths,
-// mesh_scale, render, scene, views_per_object, threads, batch_size, max_items, progress);
-// `Summary` the counters both summaries share (start_item, total_items, attempted, written,
-// skipped, first_skip_reason, threads_used); `Item` has `bool skipped` and `std::string reason`.
-//   The objects still to do are loaded first, in parallel (load_scene_objects);
+// One job's loop over views [summary->start_item, summary->end_item), view g of object
+// g / views_per_object; the progress counts the job's (or its shard's) items
+// [summary->first_item, summary->end_item). `JobOptions` has the fields both jobs' options share
+// (mesh_paths, mesh_scale, render, scene, views_per_object, threads, batch_size, max_items,
+// progress); `Summary` the counters both summaries share (first_item, start_item, end_item,
+// attempted, written, skipped, first_skip_reason, threads_used); `Item` has `bool skipped` and
+// `std::string reason`.
+//   The objects of the views still to do are loaded first, in parallel (load_scene_objects);
 //   make(object, g) → Item computes view g on a batch's threads (an exception is fatal, see
 //   run_item_batches); write(item) stores a view that was not skipped, on the calling thread, in
 //   view order; status() is the progress line's text ("1200 grasps, 3 skipped"), drawn a last
@@ -110,15 +114,19 @@ void run_view_job(const ViewJob& job, const JobOptions& o, Summary* summary, Mak
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
   const int batch = o.batch_size > 0 ? o.batch_size : job.batch_per_thread * threads;
   std::unique_ptr<Progress> progress;
+  const std::int64_t first = summary->first_item;
   if (o.progress) {
-    progress = std::make_unique<Progress>(job.name, summary->total_items, o.progress);
-    progress->resume_from(summary->start_item);
+    progress = std::make_unique<Progress>(job.name, summary->end_item - first, o.progress);
+    progress->resume_from(summary->start_item - first);
   }
-  const std::int64_t first_object = summary->total_items > 0 ? summary->start_item / o.views_per_object : 0;
-  const std::vector<SceneObject> objects =
-      load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene, job.with_sim, first_object, threads, job.name);
+  const std::int64_t vpo = o.views_per_object;
+  const bool any = summary->start_item < summary->end_item;
+  const std::int64_t first_object = any ? summary->start_item / vpo : 0;
+  const std::int64_t end_object = any ? (summary->end_item + vpo - 1) / vpo : 0;
+  const std::vector<SceneObject> objects = load_scene_objects(
+      o.mesh_paths, o.mesh_scale, o.render, o.scene, job.with_sim, first_object, threads, job.name, end_object);
   const auto limit = [&](std::int64_t begin) {
-    return end_within_max_items(begin, o.max_items, summary->written, summary->total_items);
+    return end_within_max_items(begin, o.max_items, summary->written, summary->end_item);
   };
   const auto take = [&](std::int64_t, const Item& item) {
     ++summary->attempted;
@@ -132,15 +140,15 @@ void run_view_job(const ViewJob& job, const JobOptions& o, Summary* summary, Mak
     return o.max_items < 0 || summary->written < o.max_items;
   };
   const auto after_batch = [&](std::int64_t end) {
-    if (progress && end < summary->total_items) progress->update(end, status());  // finish() draws the last line
+    if (progress && end < summary->end_item) progress->update(end - first, status());  // finish() draws the last line
   };
   const auto make_view_item = [&](std::int64_t g) {
     return make(objects[static_cast<size_t>(g / o.views_per_object)], g);
   };
-  const ItemBatches batches{job.name, summary->start_item, summary->total_items, batch, threads};
+  const ItemBatches batches{job.name, summary->start_item, summary->end_item, batch, threads};
   summary->threads_used = run_item_batches<Item>(batches, make_view_item, limit, take, after_batch);
   if (progress) {
-    progress->update(summary->start_item + summary->attempted, status());
+    progress->update(summary->start_item + summary->attempted - first, status());
     progress->finish();
   }
 }

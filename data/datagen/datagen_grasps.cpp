@@ -45,7 +45,7 @@ void GraspJobOptions::validate() const {
 
 std::string GraspJobSummary::str() const {
   std::ostringstream os;
-  const bool partial = start_item > 0 || !complete;  // this run made only part of the file
+  const bool partial = start_item > first_item || !complete;  // this run made only part of the file
   os << "datagen grasps: " << rows() << " grasps from " << file.scenes << " views (" << file_skipped() << " skipped)";
   if (!partial) os << " in " << format_duration(seconds);
   os << " -> " << out_path;
@@ -53,6 +53,8 @@ std::string GraspJobSummary::str() const {
     os << "\n  this run: " << written_rows << " grasps from " << written << " views (" << skipped << " skipped) in "
        << format_duration(seconds) << ", views [" << start_item << ", " << start_item + attempted << ") of "
        << total_items << (complete ? " (complete)" : " (incomplete: run again to resume)");
+  if (shard.sharded())
+    os << "\n  shard " << shard.str() << ": views [" << first_item << ", " << end_item << ") of " << total_items;
   std::string t = file.table("  ");
   if (!t.empty() && t.back() == '\n') t.pop_back();
   os << "\n" << t;
@@ -161,8 +163,14 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   summary.out_path = o.out_path;
   const std::int64_t num_objects = static_cast<std::int64_t>(o.mesh_paths.size());
   summary.total_items = num_objects * o.views_per_object;
+  const ItemRange range = shard_items(summary.total_items, o.shard);
+  summary.first_item = range.first;
+  summary.end_item = range.end;
+  summary.shard = o.shard;
 
   GraspSetMeta meta;
+  meta.shard_index = o.shard.index;
+  meta.shard_count = o.shard.count;
   meta.object_names = o.mesh_paths;
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
@@ -180,7 +188,7 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   } else {
     writer.emplace(GraspSetWriter::create(o.out_path, meta));
   }
-  summary.start_item = writer->last_scene() + 1;
+  summary.start_item = std::max(range.first, writer->last_scene() + 1);
 
   // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
   std::unique_ptr<PhysicsScenes> physics;
@@ -200,8 +208,9 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   // The objects (with the quasi-static simulator's collision meshes unless MuJoCo labels), 4 views
   // per thread in a batch.
   run_view_job<ItemRows>(ViewJob{"datagen grasps", 4, /*with_sim=*/!physics}, o, &summary, make, write, status);
+  summary.complete = summary.start_item + summary.attempted == summary.end_item;
+  if (summary.complete && o.shard.sharded()) writer->mark_shard_complete();
   writer->close();
-  summary.complete = summary.start_item + summary.attempted == summary.total_items;
   // The whole file, read back: earlier runs' rows count too.
   summary.file = summarize_grasp_set(read_grasp_labels(o.out_path));
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

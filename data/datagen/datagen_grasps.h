@@ -13,7 +13,9 @@
 // append of grasps_per_view rows per view. A view whose perception fails is skipped and counted.
 // With resume, an existing file is continued after its last written view (a partial last view is
 // dropped and made again): interrupted + resumed = uninterrupted, row for row. The closing
-// summary counts the whole file (read back), by grasp type and outcome.
+// summary counts the whole file (read back), by grasp type and outcome. With a shard
+// (data/datagen/shards.h) the job makes only the shard's views, into out_path (the caller names it
+// shard_path(out, shard)), records the shard in the file and marks it complete at the end.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "data/datagen/grasp_set_summary.h"
+#include "data/datagen/shards.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/perception.h"
 #include "data/render/renderer.h"
@@ -58,6 +61,7 @@ struct GraspJobOptions {
   std::int64_t max_items = -1;                    // stop after writing this many new views; -1: run to the end
   int batch_size = 0;                             // views per parallel batch; 0: 4 per thread
   int threads = 0;                                // OpenMP threads; 0: the OpenMP default
+  Shard shard;                                    // the views of one shard; count 0: all of them
   std::string config_yaml;                        // recorded in the file's `config` attribute
   std::FILE* progress = stderr;                   // nullptr: none
 
@@ -67,8 +71,11 @@ struct GraspJobOptions {
 
 struct GraspJobSummary {
   // This run.
-  std::int64_t total_items = 0;   // views to make: objects × views_per_object
-  std::int64_t start_item = 0;    // first view of this run (> 0 when resumed)
+  std::int64_t total_items = 0;  // views of the job: objects × views_per_object
+  std::int64_t first_item = 0;   // the shard's views [first_item, end_item) (all views when not sharded)
+  std::int64_t end_item = 0;
+  Shard shard;
+  std::int64_t start_item = 0;    // first view of this run (> first_item when resumed)
   std::int64_t attempted = 0;     // views processed in this run
   std::int64_t written = 0;       // views written in this run (grasps_per_view rows each)
   std::int64_t skipped = 0;       // views of this run whose perception failed
@@ -82,7 +89,7 @@ struct GraspJobSummary {
   GraspSetSummary file;  // rows by type × outcome, views with rows (file.scenes)
   std::int64_t rows() const { return file.rows(); }
   // Views processed so far but not in the file (perception failed), over all runs.
-  std::int64_t file_skipped() const { return start_item + attempted - file.scenes; }
+  std::int64_t file_skipped() const { return start_item + attempted - first_item - file.scenes; }
 
   // The closing lines: "datagen grasps: R grasps from V views (S skipped) in T -> F" for the whole
   // file (the time moves to a "this run: ..." line when the run was resumed or is incomplete), then

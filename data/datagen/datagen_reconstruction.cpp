@@ -39,7 +39,9 @@ std::string ReconstructionJobSummary::str() const {
   os << "datagen reconstruction: " << written << " rows written, " << skipped << " views skipped of " << attempted
      << " attempted in " << format_duration(seconds) << " (" << (seconds > 0 ? attempted / seconds : 0.0)
      << " views/s, " << threads_used << " threads); file has " << rows << " rows, items " << start_item + attempted
-     << "/" << total_items << (complete ? " (complete)" : " (incomplete: run again to resume)");
+     << "/" << (shard.sharded() ? end_item : total_items)
+     << (complete ? " (complete)" : " (incomplete: run again to resume)");
+  if (shard.sharded()) os << "; shard " << shard.str() << " of items [" << first_item << ", " << end_item << ")";
   return os.str();
 }
 
@@ -92,8 +94,14 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   ReconstructionJobSummary summary;
   const std::int64_t num_objects = static_cast<std::int64_t>(o.mesh_paths.size());
   summary.total_items = num_objects * o.views_per_object;
+  const ItemRange range = shard_items(summary.total_items, o.shard);
+  summary.first_item = range.first;
+  summary.end_item = range.end;
+  summary.shard = o.shard;
 
   ReconstructionMeta meta;
+  meta.shard_index = o.shard.index;
+  meta.shard_count = o.shard.count;
   meta.object_names = o.mesh_paths;
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
@@ -104,7 +112,7 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   } else {
     writer.emplace(ReconstructionWriter::create(o.out_path, meta));
   }
-  summary.start_item = writer->last_view() + 1;
+  summary.start_item = std::max(range.first, writer->last_view() + 1);
   summary.rows = writer->rows();
 
   // A view whose perception fails is skipped (no item, its reason kept); any other error is fatal
@@ -129,7 +137,8 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   // The objects without collision meshes, 8 views per thread in a batch.
   run_view_job<Made>(ViewJob{"datagen reconstruction", 8, /*with_sim=*/false}, o, &summary, make, write, status);
   summary.rows = writer->rows();
-  summary.complete = summary.start_item + summary.attempted == summary.total_items;
+  summary.complete = summary.start_item + summary.attempted == summary.end_item;
+  if (summary.complete && o.shard.sharded()) writer->mark_shard_complete();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

@@ -9,6 +9,9 @@
 // item order by one thread, one flushed row each. A view where perception fails (object occluded
 // or cut off, nothing above the table, ...) is skipped and counted. With resume, an existing file
 // is continued after its last written item: interrupted + resumed = uninterrupted, row for row.
+// With a shard (data/datagen/shards.h) the job makes only the shard's items, into out_path (the
+// caller names it shard_path(out, shard)), records the shard in the file and marks it complete at
+// the end.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "data/datagen/shards.h"
 #include "data/perception/perception.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
@@ -41,6 +45,7 @@ struct ReconstructionJobOptions {
   std::int64_t max_items = -1;   // stop after writing this many new rows; -1: run to the end
   int batch_size = 0;            // items per parallel batch; 0: 8 per thread
   int threads = 0;               // OpenMP threads; 0: the OpenMP default
+  Shard shard;                   // the items of one shard; count 0: all of them
   std::string config_yaml;       // recorded in the file's `config` attribute
   std::FILE* progress = stderr;  // progress bar / lines; nullptr: none
 
@@ -50,12 +55,15 @@ struct ReconstructionJobOptions {
 
 struct ReconstructionJobSummary {
   std::int64_t total_items = 0;  // objects × views
-  std::int64_t start_item = 0;   // first item of this run (> 0 when resumed)
-  std::int64_t attempted = 0;    // items processed in this run
-  std::int64_t written = 0;      // rows written in this run
-  std::int64_t skipped = 0;      // items whose perception failed
-  std::int64_t rows = 0;         // rows in the file at the end
-  bool complete = false;         // every item has been processed
+  std::int64_t first_item = 0;   // the shard's items [first_item, end_item) (all when not sharded)
+  std::int64_t end_item = 0;
+  Shard shard;
+  std::int64_t start_item = 0;  // first item of this run (> first_item when resumed)
+  std::int64_t attempted = 0;   // items processed in this run
+  std::int64_t written = 0;     // rows written in this run
+  std::int64_t skipped = 0;     // items whose perception failed
+  std::int64_t rows = 0;        // rows in the file at the end
+  bool complete = false;        // every item has been processed
   double seconds = 0.0;
   int threads_used = 0;           // OpenMP threads that computed items (max over batches)
   std::string first_skip_reason;  // the error of the first skipped item, for the log

@@ -1,6 +1,7 @@
 // Loading a job's objects once, in parallel; see scene_objects.h.
 #include "data/datagen/scene_objects.h"
 
+#include <algorithm>
 #include <exception>
 
 #include "core/error.h"
@@ -10,12 +11,14 @@ namespace voxgrasp {
 
 std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths, double scale,
                                             const RenderOptions& render, const SceneSamplerOptions& scene,
-                                            bool with_sim, std::int64_t first, int threads, const std::string& who) {
+                                            bool with_sim, std::int64_t first, int threads, const std::string& who,
+                                            std::int64_t end) {
   const std::int64_t n = static_cast<std::int64_t>(mesh_paths.size());
+  const std::int64_t stop = end < 0 ? n : std::min(end, n);
   std::vector<SceneObject> objects(static_cast<size_t>(n));
   std::vector<std::string> errors(objects.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t m = first; m < n; ++m) {
+  for (std::int64_t m = first; m < stop; ++m) {
     try {
       SceneObject& d = objects[static_cast<size_t>(m)];
       d.mesh = load_mesh(mesh_paths[static_cast<size_t>(m)], scale);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iterator>
 #include <map>
+#include <random>
 #include <sstream>
 #include <tuple>
 
@@ -224,9 +225,14 @@ std::vector<std::string> write_primitive_set(const std::string& folder, int coun
   VG_CHECK(!ec && std::filesystem::is_directory(folder),
            "write_primitive_set: cannot create folder '" << folder << "': " << ec.message());
   std::vector<std::string> paths;
+  // Each file is written under a name of its own and renamed into place, so processes that write
+  // the same set at once (the shards of a job) never read a half-written file.
+  std::random_device unique;
+  const std::string tmp_suffix = ".tmp-" + std::to_string(unique()) + std::to_string(unique());
   for (TriangleMesh& m : generate_primitives(count, seed, options)) {
     const std::string path = (std::filesystem::path(folder) / (m.name + ".obj")).string();
-    save_obj(m, path);
+    save_obj(m, path + tmp_suffix);
+    std::filesystem::rename(path + tmp_suffix, path);
     paths.push_back(path);
   }
   return paths;

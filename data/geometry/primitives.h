@@ -39,8 +39,9 @@ struct PrimitiveOptions {
 TriangleMesh generate_primitive(PrimitiveKind kind, Rng& rng, const PrimitiveOptions& options = {});
 // `count` primitives cycling through the kinds; item i uses Rng::stream(seed, i).
 std::vector<TriangleMesh> generate_primitives(int count, std::uint64_t seed, const PrimitiveOptions& options = {});
-// Writes generate_primitives() as OBJ files "<folder>/prim_<iii>_<kind>.obj" (creating the folder)
-// and returns their paths in order.
+// Writes generate_primitives() as OBJ files "<folder>/prim_<iii>_<kind>.obj" (creating the folder;
+// each file renamed into place once written, so concurrent writers of one set are safe) and
+// returns their paths in order.
 std::vector<std::string> write_primitive_set(const std::string& folder, int count, std::uint64_t seed,
                                              const PrimitiveOptions& options = {});
 

@@ -78,23 +78,27 @@ struct Columns {
 // Which columns read_columns reads besides label, type, object, outcome and scene.
 enum class Read { kAll, kAllButGrids, kLabelsOnly };
 
-// Reads the per-row columns of `c` that `what` names and checks their values.
-GraspSet read_columns(const h5::File& f, Columns& c, Read what) {
+// Reads rows [start, start + n) (n < 0: all complete rows) of the per-row columns of `c` that
+// `what` names and checks their values.
+GraspSet read_columns(const h5::File& f, Columns& c, Read what, std::int64_t start = 0, std::int64_t n = -1) {
   GraspSet s;
   s.grid = c.grid;
-  const std::int64_t n = c.complete_rows();
+  const std::int64_t complete = c.complete_rows();
+  if (n < 0) n = complete - start;
+  VG_CHECK(start >= 0 && n >= 0 && start + n <= complete,
+           f.path() << ": rows [" << start << ", " << start + n << ") outside the " << complete << " complete rows");
   s.rows = n;
-  if (what == Read::kAll) s.voxels = c.voxels.read<std::uint8_t>(0, n);
+  if (what == Read::kAll) s.voxels = c.voxels.read<std::uint8_t>(start, n);
   if (what != Read::kLabelsOnly) {
-    s.size = c.size.read<float>(0, n);
-    s.config = c.config.read<float>(0, n);
-    s.quality = c.quality.read<float>(0, n);
+    s.size = c.size.read<float>(start, n);
+    s.config = c.config.read<float>(start, n);
+    s.quality = c.quality.read<float>(start, n);
   }
-  s.label = c.label.read<std::uint8_t>(0, n);
-  s.type = c.type.read<std::int32_t>(0, n);
-  s.object = c.object.read<std::int32_t>(0, n);
-  if (c.outcome.valid()) s.outcome = c.outcome.read<std::uint8_t>(0, n);
-  s.scene = c.scene.read<std::int64_t>(0, n);
+  s.label = c.label.read<std::uint8_t>(start, n);
+  s.type = c.type.read<std::int32_t>(start, n);
+  s.object = c.object.read<std::int32_t>(start, n);
+  if (c.outcome.valid()) s.outcome = c.outcome.read<std::uint8_t>(start, n);
+  s.scene = c.scene.read<std::int64_t>(start, n);
   for (std::int64_t i = 0; i < n; ++i) {
     VG_CHECK(s.label[i] <= 1, f.path() << ": label[" << i << "] is " << int(s.label[i]) << ", expected 0 or 1");
     VG_CHECK(s.type[i] == 0 || s.type[i] == 1,
@@ -110,6 +114,11 @@ GraspSet read_columns(const h5::File& f, Columns& c, Read what) {
   return s;
 }
 
+// "shard 1 of 4" or "not a shard" (count 0).
+std::string shard_name(int index, int count) {
+  return count > 0 ? "shard " + std::to_string(index) + " of " + std::to_string(count) : "not a shard";
+}
+
 GraspSetMeta read_meta(const h5::File& f) {
   GraspSetMeta m;
   if (f.has_dataset("object_names")) m.object_names = f.read_strings("object_names");
@@ -123,6 +132,9 @@ GraspSetMeta read_meta(const h5::File& f) {
   if (f.has_attribute("version")) m.version = f.attribute_string("version");
   if (f.has_dataset("voxels")) m.grid = static_cast<int>(open_voxels(f).row_shape()[0]);
   m.with_outcome = f.has_dataset("outcome");
+  if (f.has_attribute("shard_count")) m.shard_count = static_cast<int>(f.attribute_int("shard_count"));
+  if (f.has_attribute("shard_index")) m.shard_index = static_cast<int>(f.attribute_int("shard_index"));
+  if (f.has_attribute("shard_complete")) m.shard_complete = f.attribute_int("shard_complete") != 0;
   return m;
 }
 
@@ -132,6 +144,12 @@ GraspSet read_grasp_set(const std::string& path) {
   h5::File f = h5::File::open(path, h5::File::Mode::kRead);
   Columns c(f);
   return read_columns(f, c, Read::kAll);
+}
+
+GraspSet read_grasp_set_rows(const std::string& path, std::int64_t start, std::int64_t count) {
+  h5::File f = h5::File::open(path, h5::File::Mode::kRead);
+  Columns c(f);
+  return read_columns(f, c, Read::kAll, start, count);
 }
 
 GraspSet read_grasp_set_without_grids(const std::string& path) {
@@ -223,6 +241,11 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   f.set_attribute("hand_yaml", meta.hand_yaml);
   f.set_attribute("simulator", meta.simulator_yaml);
   f.set_attribute("config", meta.config_yaml);
+  if (meta.shard_count > 0) {
+    f.set_attribute("shard_index", std::int64_t{meta.shard_index});
+    f.set_attribute("shard_count", std::int64_t{meta.shard_count});
+    f.set_attribute("shard_complete", std::int64_t{0});
+  }
   f.flush();
   return GraspSetWriter(std::move(impl));
 }
@@ -260,6 +283,10 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
   VG_CHECK(old.with_outcome == meta.with_outcome,
            path << (old.with_outcome ? " has" : " has no") << " 'outcome' dataset, this run "
                 << (meta.with_outcome ? "records" : "does not record") << " outcomes" << fix);
+  VG_CHECK(old.shard_count == meta.shard_count && old.shard_index == meta.shard_index,
+           path << " is " << shard_name(old.shard_index, old.shard_count) << ", this run writes "
+                << shard_name(meta.shard_index, meta.shard_count) << fix);
+  if (meta.shard_count > 0) f.set_attribute("shard_complete", std::int64_t{0});
 
   Columns c(f);
   impl->grid = c.grid;
@@ -331,6 +358,13 @@ void GraspSetWriter::append(const GraspSet& s) {
   impl_->file.flush();
   rows_ += n;
   last_scene_ = prev;
+}
+
+void GraspSetWriter::mark_shard_complete() {
+  VG_CHECK(impl_ && impl_->file.valid(), "grasp set writer: mark_shard_complete after close");
+  VG_CHECK(impl_->file.has_attribute("shard_count"), path_ << " is not a shard (no shard_count attribute)");
+  impl_->file.set_attribute("shard_complete", std::int64_t{1});
+  impl_->file.flush();
 }
 
 void GraspSetWriter::close() {

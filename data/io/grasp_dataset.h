@@ -16,7 +16,8 @@
 //   object_names [M] strings     mesh paths or names, in object-index order
 // Attributes: format ("voxgrasp.grasps/1"), version (code version), seed, views_per_object,
 // grasps_per_view, hand (the hand's name), hand_yaml (its YAML path), simulator (the simulator
-// settings as YAML), config (the job's YAML).
+// settings as YAML), config (the job's YAML); a shard of a sharded job (data/datagen/shards.h)
+// also has shard_index, shard_count and shard_complete (1 once the shard's last run finished).
 //
 // The reader accepts any numeric storage type per dataset (HDF5 converts on read) and the grid
 // size G found in the file; it throws naming the file and the first missing or misshaped dataset.
@@ -63,12 +64,18 @@ struct GraspSetMeta {
   std::string version;               // filled on create from core/version.h; read back on open
   int grid = 32;                     // voxels are [N, grid, grid, grid]
   bool with_outcome = true;          // rows carry `outcome` (read back from the file)
+  int shard_index = 0;               // shard i of shard_count; shard_count 0: not a shard
+  int shard_count = 0;
+  bool shard_complete = false;  // read back only: the shard's last run finished its items
 };
 
 // Reads every dataset of grasps.h5 (`outcome` when present). Throws "F: no such file",
 // "F has no dataset 'label'", "F: dataset 'config' has row shape [13], expected [14]",
 // "F: outcome[7] is 2 but label[7] is 1", ...
 GraspSet read_grasp_set(const std::string& path);
+// Rows [start, start + count) of every dataset (`outcome` when present); throws when the range is
+// outside the complete rows.
+GraspSet read_grasp_set_rows(const std::string& path, std::int64_t start, std::int64_t count);
 // Every column but the grids: voxels stays empty (grid is set). For jobs that need the grids only
 // to compute encoder features, and read them a batch at a time with GraspGridReader: 288,000
 // grids take 9.4 GB in memory.
@@ -106,8 +113,9 @@ class GraspSetWriter {
   // A new file (replacing any at `path`) with `meta`'s attributes and layout.
   static GraspSetWriter create(const std::string& path, const GraspSetMeta& meta);
   // An existing file to continue: its seed, views_per_object, grasps_per_view, object_names, hand,
-  // grid and `outcome` layout must equal `meta`'s (throws naming the first difference). Rows beyond
-  // the shortest dataset are dropped, and so is a last scene with fewer than grasps_per_view rows.
+  // grid, `outcome` layout and shard must equal `meta`'s (throws naming the first difference). Rows
+  // beyond the shortest dataset are dropped, and so is a last scene with fewer than grasps_per_view
+  // rows. A shard's shard_complete is reset to 0 until mark_shard_complete().
   static GraspSetWriter open_for_append(const std::string& path, const GraspSetMeta& meta);
 
   ~GraspSetWriter();
@@ -117,6 +125,8 @@ class GraspSetWriter {
   // Appends all rows of `set` and flushes. Its grid must be the file's, `outcome` must be filled
   // exactly when the file has it, and its scenes must not go back before last_scene().
   void append(const GraspSet& set);
+  // A shard file: sets shard_complete to 1 (its items are all done).
+  void mark_shard_complete();
   void close();  // closes the file; rows(), last_scene() and path() stay readable
   std::int64_t rows() const { return rows_; }
   // `scene` of the last row, -1 when empty: the job resumes at last_scene() + 1.

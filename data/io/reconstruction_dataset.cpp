@@ -29,6 +29,11 @@ void check_shape(const h5::Dataset& d, h5::DType type, const std::vector<std::in
            << "])");
 }
 
+// "shard 1 of 4" or "not a shard" (count 0).
+std::string shard_name(int index, int count) {
+  return count > 0 ? "shard " + std::to_string(index) + " of " + std::to_string(count) : "not a shard";
+}
+
 ReconstructionMeta read_meta(const h5::File& f) {
   VG_CHECK(f.has_attribute("format") && f.attribute_string("format") == kFormat,
            f.path() << ": not a reconstruction dataset (attribute 'format' is not '" << kFormat << "')");
@@ -38,6 +43,9 @@ ReconstructionMeta read_meta(const h5::File& f) {
   m.views_per_object = f.attribute_int("views_per_object");
   m.config_yaml = f.has_attribute("config") ? f.attribute_string("config") : "";
   m.version = f.has_attribute("version") ? f.attribute_string("version") : "";
+  if (f.has_attribute("shard_count")) m.shard_count = static_cast<int>(f.attribute_int("shard_count"));
+  if (f.has_attribute("shard_index")) m.shard_index = static_cast<int>(f.attribute_int("shard_index"));
+  if (f.has_attribute("shard_complete")) m.shard_complete = f.attribute_int("shard_complete") != 0;
   return m;
 }
 
@@ -75,6 +83,11 @@ ReconstructionWriter ReconstructionWriter::create(const std::string& path, const
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));
   f.set_attribute("views_per_object", meta.views_per_object);
   f.set_attribute("config", meta.config_yaml);
+  if (meta.shard_count > 0) {
+    f.set_attribute("shard_index", std::int64_t{meta.shard_index});
+    f.set_attribute("shard_count", std::int64_t{meta.shard_count});
+    f.set_attribute("shard_complete", std::int64_t{0});
+  }
   f.flush();
   return ReconstructionWriter(std::move(impl));
 }
@@ -96,6 +109,10 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
     VG_CHECK(old.object_names[i] == meta.object_names[i], path << ": object " << i << " was '" << old.object_names[i]
                                                                << "', this run has '" << meta.object_names[i]
                                                                << "'; use the same meshes or another output file");
+  VG_CHECK(old.shard_count == meta.shard_count && old.shard_index == meta.shard_index,
+           path << " is " << shard_name(old.shard_index, old.shard_count) << ", this run writes "
+                << shard_name(meta.shard_index, meta.shard_count) << "; use the same --shard or another output file");
+  if (meta.shard_count > 0) f.set_attribute("shard_complete", std::int64_t{0});
   impl->partial = f.dataset("partial");
   impl->full = f.dataset("full");
   impl->size = f.dataset("size");
@@ -138,6 +155,13 @@ void ReconstructionWriter::append(const ReconstructionItem& item) {
   impl_->file.flush();
   ++rows_;
   last_view_ = item.view;
+}
+
+void ReconstructionWriter::mark_shard_complete() {
+  h5::File& f = impl_->file;
+  VG_CHECK(f.has_attribute("shard_count"), f.path() << " is not a shard (no shard_count attribute)");
+  f.set_attribute("shard_complete", std::int64_t{1});
+  f.flush();
 }
 
 struct ReconstructionReader::Impl {

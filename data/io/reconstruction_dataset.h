@@ -9,8 +9,10 @@
 //                                   so a resumed job continues after the last one
 //   object_names [M] strings        mesh paths or names, in object-index order
 // Attributes: format ("voxgrasp.reconstruction/1"), version (code version), seed,
-// views_per_object, config (the job's YAML). The `view` dataset is appended last for each row,
-// so the number of complete rows is the shortest dataset; open_for_append() drops any partial row.
+// views_per_object, config (the job's YAML); a shard of a sharded job (data/datagen/shards.h) also
+// has shard_index, shard_count and shard_complete (1 once the shard's last run finished). The `view` dataset is
+// appended last for each row, so the number of complete rows is the shortest dataset; open_for_append() drops any
+// partial row.
 #pragma once
 
 #include <Eigen/Core>
@@ -42,6 +44,9 @@ struct ReconstructionMeta {
   std::int64_t views_per_object = 0;
   std::string config_yaml;
   std::string version;  // filled on create from core/version.h; read back on open
+  int shard_index = 0;  // shard i of shard_count; shard_count 0: not a shard
+  int shard_count = 0;
+  bool shard_complete = false;  // read back only: the shard's last run finished its items
 };
 
 // Appends rows to reconstruction.h5 and flushes after each, so an interrupted run keeps every
@@ -50,8 +55,9 @@ class ReconstructionWriter {
  public:
   // A new file (replacing any at `path`).
   static ReconstructionWriter create(const std::string& path, const ReconstructionMeta& meta);
-  // An existing file to continue: its seed, views_per_object and object_names must equal `meta`'s
-  // (throws naming the first difference); rows beyond the shortest dataset are dropped.
+  // An existing file to continue: its seed, views_per_object, object_names and shard must equal
+  // `meta`'s (throws naming the first difference); rows beyond the shortest dataset are dropped. A
+  // shard's shard_complete is reset to 0 until mark_shard_complete().
   static ReconstructionWriter open_for_append(const std::string& path, const ReconstructionMeta& meta);
 
   ReconstructionWriter(ReconstructionWriter&&) noexcept;
@@ -59,6 +65,7 @@ class ReconstructionWriter {
   ~ReconstructionWriter();
 
   void append(const ReconstructionItem& item);  // writes one row and flushes
+  void mark_shard_complete();                   // a shard file: shard_complete = 1
   std::int64_t rows() const { return rows_; }
   // `view` of the last row, -1 when empty: the job resumes at last_view() + 1.
   std::int64_t last_view() const { return last_view_; }
