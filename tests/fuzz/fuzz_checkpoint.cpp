@@ -10,22 +10,10 @@
 #include "nn/gmm.h"
 #include "tests/fuzz/fuzz_input.h"
 
-namespace {
-
-template <typename F>
-void expect_only_errors(F&& f) {
-  try {
-    f();
-  } catch (const voxgrasp::Error&) {
-  }
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = voxgrasp::fuzz::write_temp_file(data, size, ".h5");
-  expect_only_errors([&] { voxgrasp::read_checkpoint_info(path); });
-  expect_only_errors([&] { voxgrasp::load_tensors<float>(path, ""); });
-  expect_only_errors([&] { voxgrasp::load_gmm(path); });
+  voxgrasp::fuzz::expect_only_errors([&] { voxgrasp::read_checkpoint_info(path); });
+  voxgrasp::fuzz::expect_only_errors([&] { voxgrasp::load_tensors<float>(path, ""); });
+  voxgrasp::fuzz::expect_only_errors([&] { voxgrasp::load_gmm(path); });
   return 0;
 }

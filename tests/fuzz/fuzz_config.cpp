@@ -14,18 +14,6 @@
 
 using voxgrasp::tools::Config;
 
-namespace {
-
-template <typename F>
-void expect_only_errors(F&& f) {
-  try {
-    f();
-  } catch (const voxgrasp::Error&) {
-  }
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const std::string marker = "\n#--set\n";
@@ -45,20 +33,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
   }
   const std::string path = voxgrasp::fuzz::write_temp_file(data, at == std::string::npos ? size : at, ".yaml");
-  expect_only_errors([&] {
+  voxgrasp::fuzz::expect_only_errors([&] {
     Config cfg = Config::load(path, overrides);
     for (const std::string& key : keys) {
-      expect_only_errors([&] { cfg.has(key); });
-      expect_only_errors([&] { cfg.get<int>(key, 0); });
-      expect_only_errors([&] { cfg.get<double>(key, 0.0); });
-      expect_only_errors([&] { cfg.get<std::string>(key, ""); });
-      expect_only_errors([&] { cfg.get<std::vector<double>>(key, {}); });
-      expect_only_errors([&] { cfg.node(key); });
-      expect_only_errors([&] {
+      voxgrasp::fuzz::expect_only_errors([&] { cfg.has(key); });
+      voxgrasp::fuzz::expect_only_errors([&] { cfg.get<int>(key, 0); });
+      voxgrasp::fuzz::expect_only_errors([&] { cfg.get<double>(key, 0.0); });
+      voxgrasp::fuzz::expect_only_errors([&] { cfg.get<std::string>(key, ""); });
+      voxgrasp::fuzz::expect_only_errors([&] { cfg.get<std::vector<double>>(key, {}); });
+      voxgrasp::fuzz::expect_only_errors([&] { cfg.node(key); });
+      voxgrasp::fuzz::expect_only_errors([&] {
         if (cfg.has(key)) cfg.get_config_path(key, "");
       });
     }
-    expect_only_errors([&] { cfg.check_all_used(); });
+    voxgrasp::fuzz::expect_only_errors([&] { cfg.check_all_used(); });
     cfg.dump();
     cfg.dump_effective();
   });

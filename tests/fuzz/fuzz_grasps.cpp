@@ -11,25 +11,13 @@
 #include "data/io/grasp_dataset.h"
 #include "tests/fuzz/fuzz_input.h"
 
-namespace {
-
-template <typename F>
-void expect_only_errors(F&& f) {
-  try {
-    f();
-  } catch (const voxgrasp::Error&) {
-  }
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = voxgrasp::fuzz::write_temp_file(data, size, ".h5");
-  expect_only_errors([&] { voxgrasp::read_grasp_set(path); });
-  expect_only_errors([&] { voxgrasp::read_grasp_set_without_grids(path); });
-  expect_only_errors([&] { voxgrasp::read_grasp_labels(path); });
-  expect_only_errors([&] { voxgrasp::read_grasp_set_meta(path); });
-  expect_only_errors([&] {
+  voxgrasp::fuzz::expect_only_errors([&] { voxgrasp::read_grasp_set(path); });
+  voxgrasp::fuzz::expect_only_errors([&] { voxgrasp::read_grasp_set_without_grids(path); });
+  voxgrasp::fuzz::expect_only_errors([&] { voxgrasp::read_grasp_labels(path); });
+  voxgrasp::fuzz::expect_only_errors([&] { voxgrasp::read_grasp_set_meta(path); });
+  voxgrasp::fuzz::expect_only_errors([&] {
     voxgrasp::GraspGridReader grids(path);
     const std::int64_t count = std::min<std::int64_t>(grids.rows(), 2);
     std::vector<std::uint8_t> out(static_cast<size_t>(count) * grids.grid() * grids.grid() * grids.grid());

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <string>
 
+#include "core/error.h"
+
 namespace voxgrasp::fuzz {
 
 // Writes `size` bytes to <temp folder>/voxgrasp_fuzz_<pid><suffix> (one file per suffix) and
@@ -25,6 +27,16 @@ inline std::string write_temp_file(const uint8_t* data, size_t size, const std::
     std::abort();
   }
   return path;
+}
+
+// Runs f; a voxgrasp::Error is the loader rejecting the input (expected). Anything else escapes
+// to libFuzzer as a finding.
+template <typename F>
+void expect_only_errors(F&& f) {
+  try {
+    f();
+  } catch (const voxgrasp::Error&) {
+  }
 }
 
 }  // namespace voxgrasp::fuzz

@@ -2,10 +2,13 @@
 // paths resolve), stdout and stderr captured together.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace voxgrasp::test {
@@ -15,9 +18,9 @@ struct CliResult {
   std::string output;  // stdout and stderr together
 };
 
-inline CliResult run_voxgrasp(const std::string& args) {
-  const std::string cmd =
-      "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + std::string(VOXGRASP_BIN_DIR) + "/voxgrasp " + args + " 2>&1";
+// A shell command from the source root, stdout and stderr together.
+inline CliResult run_shell(const std::string& command) {
+  const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + command + " 2>&1";
   CliResult r{-1, ""};
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -28,5 +31,31 @@ inline CliResult run_voxgrasp(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+inline CliResult run_voxgrasp(const std::string& args) {
+  return run_shell(std::string(VOXGRASP_BIN_DIR) + "/voxgrasp " + args);
+}
+
+// A fixture with a fresh folder per test, /tmp/<prefix>_<test>_<pid>, removed when the test
+// passes (kept for a look when it fails).
+class TempFolderTest : public ::testing::Test {
+ protected:
+  explicit TempFolderTest(std::string prefix) : prefix_(std::move(prefix)) {}
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           (prefix_ + "_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) std::filesystem::remove_all(dir_);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+
+ private:
+  std::string prefix_;
+};
 
 }  // namespace voxgrasp::test

@@ -1,8 +1,9 @@
 // Every dataset of an HDF5 file (any group depth) as its shape and bytes, for tests that compare
-// two files dataset by dataset: numeric data as the file stores it, variable-length strings as
+// two files dataset by dataset (expect_same_datasets): numeric data as the file stores it, variable-length strings as
 // their text. Attributes are left out (they hold run times and versions).
 #pragma once
 
+#include <gtest/gtest.h>
 #include <hdf5.h>
 
 #include <cstdint>
@@ -77,6 +78,22 @@ inline Hdf5Contents read_hdf5_contents(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
   if (status < 0) throw std::runtime_error(path + ": cannot read as HDF5");
   return out;
+}
+
+// Every dataset of `expected_path` is in `actual_path` with the same shape and bytes, and there
+// are no others (GoogleTest assertions).
+inline void expect_same_datasets(const std::string& expected_path, const std::string& actual_path) {
+  const Hdf5Contents expected = read_hdf5_contents(expected_path);
+  Hdf5Contents actual;
+  ASSERT_NO_THROW(actual = read_hdf5_contents(actual_path));
+  ASSERT_FALSE(expected.empty());
+  for (const auto& [name, contents] : expected) {
+    auto it = actual.find(name);
+    ASSERT_NE(it, actual.end()) << actual_path << " lacks dataset " << name;
+    EXPECT_TRUE(it->second == contents) << "dataset " << name << " differs: " << it->second.bytes.size()
+                                        << " bytes against " << contents.bytes.size();
+  }
+  EXPECT_EQ(actual.size(), expected.size());
 }
 
 }  // namespace voxgrasp::test

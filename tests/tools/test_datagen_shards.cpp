@@ -21,25 +21,16 @@ namespace fs = std::filesystem;
 namespace {
 
 using voxgrasp::test::CliResult;
-using voxgrasp::test::Hdf5Contents;
-using voxgrasp::test::read_hdf5_contents;
+using voxgrasp::test::expect_same_datasets;
+using voxgrasp::test::run_shell;
 using voxgrasp::test::run_voxgrasp;
 
 // 3 primitives × 2 views: 6 items, shards of 3 (2 shards) or 2 (3 shards).
 const std::string kTiny = " --set objects.primitives=3 --set views_per_object=2";
 
-class DatagenShards : public ::testing::Test {
+class DatagenShards : public voxgrasp::test::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("vg_shards_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  DatagenShards() : TempFolderTest("vg_shards") {}
 
   // `voxgrasp <args>`, which must succeed.
   std::string ok(const std::string& args) {
@@ -56,20 +47,6 @@ class DatagenShards : public ::testing::Test {
     EXPECT_NE(r.output.find(needle), std::string::npos) << "expected '" << needle << "' in:\n" << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line:\n" << r.output;
     EXPECT_FALSE(fs::exists(out)) << "a failed merge writes no output";
-  }
-
-  void expect_same_datasets(const std::string& expected_path, const std::string& actual_path) {
-    const Hdf5Contents expected = read_hdf5_contents(expected_path);
-    Hdf5Contents actual;
-    ASSERT_NO_THROW(actual = read_hdf5_contents(actual_path));
-    ASSERT_FALSE(expected.empty());
-    for (const auto& [name, contents] : expected) {
-      auto it = actual.find(name);
-      ASSERT_NE(it, actual.end()) << actual_path << " lacks dataset " << name;
-      EXPECT_TRUE(it->second == contents) << "dataset " << name << " differs: " << it->second.bytes.size()
-                                          << " bytes against " << contents.bytes.size();
-    }
-    EXPECT_EQ(actual.size(), expected.size());
   }
 
   // The single-process file, then `shards` shards (shard 1 first stopped after one view and
@@ -94,23 +71,7 @@ class DatagenShards : public ::testing::Test {
     EXPECT_NE(log.find("datagen merge: " + std::to_string(shards) + " " + kind + " shards"), std::string::npos) << log;
     expect_same_datasets(path("whole.h5"), out);
   }
-
-  fs::path dir_;
 };
-
-// A shell command from the source root, stdout and stderr together.
-CliResult run_shell(const std::string& command) {
-  const std::string cmd = "cd " + std::string(VOXGRASP_SOURCE_DIR) + " && " + command + " 2>&1";
-  CliResult r{-1, ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 }  // namespace
 

@@ -33,8 +33,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using voxgrasp::test::Hdf5Contents;
-using voxgrasp::test::read_hdf5_contents;
+using voxgrasp::test::expect_same_datasets;
 using voxgrasp::test::run_voxgrasp;
 
 int kills_per_job() {
@@ -75,18 +74,9 @@ struct KillRun {
   std::string output;                // of that run
 };
 
-class KillResume : public ::testing::Test {
+class KillResume : public voxgrasp::test::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("vg_kill_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  KillResume() : TempFolderTest("vg_kill") {}
 
   // Runs `first_args` (then `resume_args` after each kill; `can_resume` false: `first_args` again)
   // until a run exits by itself, killing at most `max_kills` runs. The delays are uniform in
@@ -151,20 +141,6 @@ class KillResume : public ::testing::Test {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
-  void expect_same_datasets(const std::string& expected_path, const std::string& actual_path) {
-    const Hdf5Contents expected = read_hdf5_contents(expected_path);
-    Hdf5Contents actual;
-    ASSERT_NO_THROW(actual = read_hdf5_contents(actual_path));
-    ASSERT_FALSE(expected.empty());
-    for (const auto& [name, contents] : expected) {
-      auto it = actual.find(name);
-      ASSERT_NE(it, actual.end()) << actual_path << " lacks dataset " << name;
-      EXPECT_TRUE(it->second == contents) << "dataset " << name << " differs: " << it->second.bytes.size()
-                                          << " bytes against " << contents.bytes.size();
-    }
-    EXPECT_EQ(actual.size(), expected.size());
-  }
-
   // Kills the datagen job `kind` with `extra` settings a few times, resumes it, and compares.
   void datagen_job(const std::string& kind, const std::string& extra, unsigned seed) {
     const std::string args = "datagen " + kind + " " + extra + " --out ";
@@ -187,7 +163,6 @@ class KillResume : public ::testing::Test {
               << " s: every dataset equal\n";
   }
 
-  fs::path dir_;
   std::string watched_file_;  // the output whose existence run_with_kills notes at each kill
 };
 
