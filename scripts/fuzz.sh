@@ -7,7 +7,9 @@
 #   scripts/fuzz.sh all 300           # every harness, 300 s each
 #   RUNS=1000000 scripts/fuzz.sh camera 1800   # stop at 10^6 executions or 30 minutes
 #   FUZZ_ARGS="-fork=1 -ignore_crashes=1" scripts/fuzz.sh grasps 300   # go on past crashes (each kept)
-# Seeds come from tests/fuzz/corpus/<name>/; new inputs go to build-fuzz/corpus/<name>/ and a
+# Seeds: the hand-made inputs of tests/fuzz/corpus/<name>/, the shipped configs (config), and small
+# files the project's own writers make into build-fuzz/seeds/<name>/ (tests/fuzz/write_corpus.cpp;
+# generated, never tracked). New inputs go to build-fuzz/corpus/<name>/ and a
 # crashing input to build-fuzz/findings/<name>/ (the run then fails). Leaks count as findings, but
 # for HDF5's own (tests/fuzz/lsan.supp).
 set -euo pipefail
@@ -46,9 +48,14 @@ if [ ! -f "$DIR/build.ninja" ]; then
     -DVOXGRASP_BUILD_TESTS=OFF -DVOXGRASP_BUILD_BENCH=OFF -DVOXGRASP_PYTHON=OFF \
     -DCMAKE_C_FLAGS="$FLAGS" -DCMAKE_CXX_FLAGS="$FLAGS" -DCMAKE_EXE_LINKER_FLAGS="$FLAGS"
 fi
-targets=()
+targets=(--target fuzz_write_corpus)
 for n in $names; do targets+=(--target "fuzz_$n"); done
 cmake --build "$DIR" -j "${JOBS:-$(nproc)}" "${targets[@]}"
+# The generated seeds, and the shipped configs as the config harness's (names flattened).
+rm -rf "$DIR/seeds"
+"$DIR/bin/fuzz_write_corpus" "$DIR/seeds"
+mkdir -p "$DIR/seeds/config"
+find configs -name '*.yaml' | while read -r f; do cp "$f" "$DIR/seeds/config/$(tr / _ <<<"${f#configs/}")"; done
 
 # allocator_may_return_null: HDF5 asks malloc for terabytes on some corrupt headers and handles the
 # NULL, as with glibc's malloc; our own too-large requests still fail (libFuzzer's malloc limit, or
@@ -60,11 +67,13 @@ status=0
 for n in $names; do
   corpus=$DIR/corpus/$n findings=$DIR/findings/$n
   mkdir -p "$corpus" "$findings"
+  seeds=()
+  for d in "$DIR/seeds/$n" "tests/fuzz/corpus/$n"; do [ -d "$d" ] && seeds+=("$d"); done
   log=$DIR/fuzz_$n.log
   echo "fuzz: fuzz_$n for ${SECONDS_EACH}s${RUNS:+ or $RUNS executions} (log: $log)"
   # -timeout: an input taking over 10 s is a hang; -rss_limit_mb: over 2 GiB is a finding too.
   if "$DIR/bin/fuzz_$n" -max_total_time="$SECONDS_EACH" ${RUNS:+-runs="$RUNS"} -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$findings/" ${FUZZ_ARGS:-} "$corpus" "tests/fuzz/corpus/$n" >"$log" 2>&1; then
+    -print_final_stats=1 -artifact_prefix="$findings/" ${FUZZ_ARGS:-} "$corpus" "${seeds[@]}" >"$log" 2>&1; then
     result="no finding"
   else
     result="FINDING (see $log and $findings/)"

@@ -32,7 +32,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMaxDistance = 0.05;            // m, the own queries' cut-off (every drawn gap is below 0.02)
 constexpr double kPenetrationTolerance = 0.001;  // m, the simulator's (configs/sim/simulator.yaml)
-constexpr double kAgree = 1e-6;                  // m, issue 24's tolerance between the two
+constexpr double kAgree = 1e-6;                  // m, the agreement required between the two
 // FCL's GJK stopping tolerance for box distances, metres: its default 1e-6 leaves errors up to
 // 0.17 mm on the YCB queries, 1e-9 up to 3.4 µm (docs/hand_and_simulator.md).
 constexpr double kFclTolerance = 1e-12;
@@ -312,7 +312,7 @@ TEST(FclCollision, AgreesOnYcbScans) {
   if (files.empty()) GTEST_SKIP() << "no .ply files in " << dir;
   const auto hand = allegro();
   // VOXGRASP_FCL_QUERIES queries in all: 10^4 in ctest (about 20 s), 10^5 for the documented
-  // comparison (issue 24; docs/hand_and_simulator.md).
+  // comparison (docs/hand_and_simulator.md).
   const char* queries_env = std::getenv("VOXGRASP_FCL_QUERIES");
   const int queries = queries_env ? std::max(1, std::atoi(queries_env)) : 10000;
   const int per_mesh = (queries + static_cast<int>(files.size()) - 1) / static_cast<int>(files.size());

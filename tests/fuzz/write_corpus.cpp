@@ -1,6 +1,6 @@
-// Writes the seed corpora of the fuzz harnesses with the project's own writers: small files, a few
-// KB each, committed under tests/fuzz/corpus/<name>/. Rerun after a file format changes:
-//   build-fuzz/bin/fuzz_write_corpus tests/fuzz/corpus
+// Writes the generated seed corpora of the fuzz harnesses with the project's own writers: small
+// files, a few KB each, under DIR/<name>/ (scripts/fuzz.sh: build-fuzz/seeds; never tracked):
+//   build-fuzz/bin/fuzz_write_corpus build-fuzz/seeds
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -119,7 +119,7 @@ void write_checkpoints(const fs::path& dir) {
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: %s CORPUS_DIR   (e.g. tests/fuzz/corpus)\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SEEDS_DIR   (e.g. build-fuzz/seeds)\n", argv[0]);
     return 2;
   }
   try {
