@@ -9,8 +9,10 @@
 #include "core/ops_norm.h"
 
 #include <cmath>
+#include <vector>
 
 #include "core/op_util.h"
+#include "core/replicas.h"
 
 namespace voxgrasp {
 namespace {
@@ -38,29 +40,43 @@ void batch_norm_backward(Tape<T>& tape, Node<T>& n) {
   if (has_b) gbeta = detail::grad_if_needed(tape, n, k);
   Tensor<T>* gx = detail::grad_if_needed(tape, n, 0);
   const Index outer = x.dim(0), C = x.dim(1), inner = x.shape().prod(2, x.ndim());
-  const Index M = outer * inner;
   const T* px = x.data();
   const T* g = n.grad.data();
   const T* mean = n.saved[0].data();
   const T* invstd = n.saved[1].data();
+  // Per channel: Σ dy [0, C) and Σ dy·(x − mean) [C, 2C), per-block vector sums in double.
+  std::vector<double> sums(static_cast<size_t>(2 * C));
 #pragma omp parallel for if (x.size() > detail::kParallelGrain)
   for (Index c = 0; c < C; ++c) {
-    const T m = mean[c], is = invstd[c];
-    double dsg = 0, dsgx = 0;  // Σ dy, Σ dy·(x − mean): per-block vector sums, in double across blocks
+    const T m = mean[c];
+    double dsg = 0, dsgx = 0;
     for (Index o = 0; o < outer; ++o) {
       const Index base = (o * C + c) * inner;
       CArr<T> G(g + base, inner), X(px + base, inner);
       dsg += static_cast<double>(G.sum());
       dsgx += static_cast<double>((G * (X - m)).sum());
     }
-    const T sg = static_cast<T>(dsg), sgx = static_cast<T>(dsgx) * is;  // Σ dy·x̂
-    if (ggamma) (*ggamma)[c] += sgx;
-    if (gbeta) (*gbeta)[c] += sg;
-    if (!gx) continue;
+    sums[static_cast<size_t>(c)] = dsg;
+    sums[static_cast<size_t>(C + c)] = dsgx;
+  }
+  // gamma's and beta's gradients are this slice's share (the replicas sum parameter gradients
+  // afterwards); x's gradient needs the whole batch's sums.
+  for (Index c = 0; c < C; ++c) {
+    if (ggamma) (*ggamma)[c] += static_cast<T>(sums[static_cast<size_t>(C + c)]) * invstd[c];
+    if (gbeta) (*gbeta)[c] += static_cast<T>(sums[static_cast<size_t>(c)]);
+  }
+  if (!gx) return;
+  if (training && tape.replicas()) tape.replicas()->sum(sums.data(), sums.size());
+  const double M = n.dattr[0];  // values per channel in the whole batch
+  T* pgx = gx->data();
+#pragma omp parallel for if (x.size() > detail::kParallelGrain)
+  for (Index c = 0; c < C; ++c) {
+    const T m = mean[c], is = invstd[c];
+    const T sg = static_cast<T>(sums[static_cast<size_t>(c)]);
+    const T sgx = static_cast<T>(sums[static_cast<size_t>(C + c)]) * is;  // Σ dy·x̂
     const T gm = gamma ? (*gamma)[c] : T(1);
-    T* pgx = gx->data();
     if (training) {
-      const T a = gm * is, mg = sg / T(M), mgx = sgx / T(M);
+      const T a = gm * is, mg = sg / static_cast<T>(M), mgx = sgx / static_cast<T>(M);
       for (Index o = 0; o < outer; ++o) {
         const Index base = (o * C + c) * inner;
         for (Index i = 0; i < inner; ++i) {
@@ -146,7 +162,8 @@ Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
                "batch_norm: running statistics have shape " << r->shape() << ", expected [" << C << "]");
   }
   if (opt.training) {
-    VG_CHECK(M > 1, "batch_norm: training needs more than one value per channel, input " << x.shape());
+    VG_CHECK(M > 1 || tape.replicas(),
+             "batch_norm: training needs more than one value per channel, input " << x.shape());
   } else {
     VG_CHECK(running_mean && running_var, "batch_norm: eval mode needs running mean and variance");
   }
@@ -167,28 +184,51 @@ Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
   const T* pg = gamma.valid() ? gamma.value().data() : nullptr;
   const T* pb = beta.valid() ? beta.value().data() : nullptr;
   const T eps = static_cast<T>(opt.eps);
+  const Replicas* replicas = opt.training ? tape.replicas() : nullptr;
+  if (opt.training) {
+    // Σ x per channel [0, C) and the values per channel [C]; then Σ (x − mean)² (two-pass
+    // variance). Per-block vector sums in double; summed over the replicas when there are any,
+    // so the statistics are the whole batch's.
+    std::vector<double> s(static_cast<size_t>(C + 1));
+#pragma omp parallel for if (x.size() > detail::kParallelGrain)
+    for (Index c = 0; c < C; ++c) {
+      double sc = 0;
+      for (Index o = 0; o < outer; ++o) sc += static_cast<double>(CArr<T>(px + (o * C + c) * inner, inner).sum());
+      s[static_cast<size_t>(c)] = sc;
+    }
+    s[static_cast<size_t>(C)] = static_cast<double>(M);
+    if (replicas) replicas->sum(s.data(), s.size());
+    const double Mb = s[static_cast<size_t>(C)];
+    VG_CHECK(Mb > 1, "batch_norm: training needs more than one value per channel, input " << x.shape());
+    n.dattr[0] = Mb;
+    std::vector<double> s2(static_cast<size_t>(C));
+#pragma omp parallel for if (x.size() > detail::kParallelGrain)
+    for (Index c = 0; c < C; ++c) {
+      const T m = static_cast<T>(s[static_cast<size_t>(c)] / Mb);
+      mean[c] = m;
+      double sc = 0;
+      for (Index o = 0; o < outer; ++o)
+        sc += static_cast<double>((CArr<T>(px + (o * C + c) * inner, inner) - m).square().sum());
+      s2[static_cast<size_t>(c)] = sc;
+    }
+    if (replicas) replicas->sum(s2.data(), s2.size());
+    const T mom = static_cast<T>(opt.momentum);
+    for (Index c = 0; c < C; ++c) {
+      const double sc = s2[static_cast<size_t>(c)];
+      invstd[c] = T(1) / std::sqrt(static_cast<T>(sc / Mb) + eps);
+      if (running_mean) (*running_mean)[c] = (T(1) - mom) * (*running_mean)[c] + mom * mean[c];
+      if (running_var) (*running_var)[c] = (T(1) - mom) * (*running_var)[c] + mom * static_cast<T>(sc / (Mb - 1));
+    }
+  } else {
+    n.dattr[0] = static_cast<double>(M);
+    for (Index c = 0; c < C; ++c) {
+      mean[c] = (*running_mean)[c];
+      invstd[c] = T(1) / std::sqrt((*running_var)[c] + eps);
+    }
+  }
 #pragma omp parallel for if (x.size() > detail::kParallelGrain)
   for (Index c = 0; c < C; ++c) {
-    T m, v;
-    if (opt.training) {
-      double s = 0;
-      for (Index o = 0; o < outer; ++o) s += static_cast<double>(CArr<T>(px + (o * C + c) * inner, inner).sum());
-      m = static_cast<T>(s / static_cast<double>(M));
-      double s2 = 0;  // two-pass variance
-      for (Index o = 0; o < outer; ++o)
-        s2 += static_cast<double>((CArr<T>(px + (o * C + c) * inner, inner) - m).square().sum());
-      v = static_cast<T>(s2 / static_cast<double>(M));
-      const T mom = static_cast<T>(opt.momentum);
-      if (running_mean) (*running_mean)[c] = (T(1) - mom) * (*running_mean)[c] + mom * m;
-      if (running_var)
-        (*running_var)[c] = (T(1) - mom) * (*running_var)[c] + mom * static_cast<T>(s2 / static_cast<double>(M - 1));
-    } else {
-      m = (*running_mean)[c];
-      v = (*running_var)[c];
-    }
-    const T is = T(1) / std::sqrt(v + eps);
-    mean[c] = m;
-    invstd[c] = is;
+    const T m = mean[c], is = invstd[c];
     const T gm = pg ? pg[c] : T(1), bt = pb ? pb[c] : T(0);
     for (Index o = 0; o < outer; ++o) {
       const Index base = (o * C + c) * inner;

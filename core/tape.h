@@ -43,6 +43,7 @@ template <typename T>
 class Tape;
 template <typename T>
 struct Node;
+class Replicas;  // core/replicas.h
 
 // A node's backward: reads node.grad and accumulates into its inputs' gradient buffers.
 template <typename T>
@@ -124,6 +125,13 @@ class Tape {
   bool grad_enabled() const { return grad_enabled_; }
   void set_grad_enabled(bool on) { grad_enabled_ = on; }
 
+  // ---- data-parallel replicas ----
+  // When set (not owned; kept across clear()), this tape computes one slice of a batch that
+  // `replicas` share: training-mode batch norm sums its statistics over them (core/replicas.h).
+  // Null (the default): the tape's batch is the whole batch.
+  const Replicas* replicas() const { return replicas_; }
+  void set_replicas(const Replicas* replicas) { replicas_ = replicas; }
+
   // ---- backward ----
   // Seeds d(loss)/d(loss) = 1 (loss must have one element) and sweeps backwards. Gradients of
   // non-parameter nodes are reset at the start of each backward(); parameter grads accumulate.
@@ -161,6 +169,7 @@ class Tape {
   int count_ = 0;
   bool grad_enabled_ = true;
   int backward_calls_ = 0;
+  const Replicas* replicas_ = nullptr;
 };
 
 // RAII: disables gradients on a tape for a scope (eval / inference), restoring the old mode.

@@ -1,7 +1,8 @@
-// MPI for `datagen --mpi`; see mpi_world.h. VOXGRASP_WITH_MPI is defined for this file alone
+// MPI for `datagen --mpi` and `train --mpi`; see mpi_world.h. VOXGRASP_WITH_MPI is defined for this file alone
 // when CMake found MPI (tools/CMakeLists.txt).
 #include "tools/mpi_world.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "core/error.h"
@@ -21,6 +22,14 @@ int launcher_world_size(std::string* source) {
     }
   }
   if (source) source->clear();
+  return 1;
+}
+
+int launcher_local_size() {
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"}) {
+    const char* v = std::getenv(name);
+    if (v && std::atoi(v) >= 1) return std::atoi(v);
+  }
   return 1;
 }
 
@@ -55,6 +64,47 @@ std::vector<bool> MpiSession::all_ok(bool ok) const {
   return std::vector<bool>(flags.begin(), flags.end());
 }
 
+void MpiSession::abort(int code) const {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; this keeps [[noreturn]] true
+}
+
+namespace {
+
+// values[0, n) summed onto rank 0, then broadcast: every rank the same bits. MPI counts are
+// ints, so long arrays go in chunks.
+template <typename T>
+void reduce_then_broadcast(T* values, std::size_t n, MPI_Datatype type, int rank) {
+  constexpr std::size_t kChunk = std::size_t{1} << 28;
+  std::vector<T> total;
+  for (std::size_t at = 0; at < n; at += kChunk) {
+    const int count = static_cast<int>(std::min(kChunk, n - at));
+    if (rank == 0) {
+      total.resize(static_cast<std::size_t>(count));
+      MPI_Reduce(values + at, total.data(), count, type, MPI_SUM, 0, MPI_COMM_WORLD);
+      std::copy(total.begin(), total.end(), values + at);
+    } else {
+      MPI_Reduce(values + at, nullptr, count, type, MPI_SUM, 0, MPI_COMM_WORLD);
+    }
+    MPI_Bcast(values + at, count, type, 0, MPI_COMM_WORLD);
+  }
+}
+
+}  // namespace
+
+void MpiReplicas::sum(float* values, std::size_t n) const { reduce_then_broadcast(values, n, MPI_FLOAT, rank_); }
+void MpiReplicas::sum(double* values, std::size_t n) const { reduce_then_broadcast(values, n, MPI_DOUBLE, rank_); }
+
+void MpiReplicas::agree(const std::string& error) const {
+  const int mine = error.empty() ? size_ : rank_;
+  int first = size_;  // the lowest failed rank, size_ when none failed
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == size_) return;
+  if (first == rank_)
+    throw ReplicaFailure("rank " + std::to_string(rank_) + " of " + std::to_string(size_) + ": " + error, false);
+  throw ReplicaFailure("rank " + std::to_string(first) + " failed", true);
+}
+
 #else
 
 bool mpi_built_in() { return false; }
@@ -70,6 +120,15 @@ MpiSession::MpiSession() {
 MpiSession::~MpiSession() = default;
 
 std::vector<bool> MpiSession::all_ok(bool ok) const { return {ok}; }
+
+void MpiSession::abort(int code) const { std::_Exit(code); }
+
+// Never constructed without MPI (MpiSession throws first).
+void MpiReplicas::sum(float*, std::size_t) const {}
+void MpiReplicas::sum(double*, std::size_t) const {}
+void MpiReplicas::agree(const std::string& error) const {
+  if (!error.empty()) throw ReplicaFailure(error, false);
+}
 
 #endif
 

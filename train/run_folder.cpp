@@ -10,8 +10,10 @@ namespace voxgrasp {
 
 namespace fs = std::filesystem;
 
-RunFolder::RunFolder(const std::string& out, const std::string& kind) : out_(out), dir_(out + "/" + kind), kind_(kind) {
+RunFolder::RunFolder(const std::string& out, const std::string& kind, bool writer)
+    : out_(out), dir_(out + "/" + kind), kind_(kind), writer_(writer) {
   VG_CHECK(!out.empty(), "run folder: the output folder (out / --out) is empty");
+  if (!writer) return;
   std::error_code ec;
   fs::create_directories(dir_ + "/checkpoints", ec);
   VG_CHECK(!ec, "run folder: cannot create " << dir_ << "/checkpoints (" << ec.message() << ")");
@@ -34,6 +36,7 @@ void RunFolder::write_text_atomic(const std::string& path, const std::string& te
 }
 
 void RunFolder::log(const std::string& message, bool echo) {
+  if (!writer_) return;
   if (!log_.is_open()) log_.open(file("log.txt"), std::ios::app);
   std::time_t now = std::time(nullptr);
   char stamp[32];

@@ -20,8 +20,12 @@ namespace voxgrasp {
 
 class RunFolder {
  public:
-  // Creates out/ and out/<kind>/checkpoints/ as needed.
-  RunFolder(const std::string& out, const std::string& kind);
+  // Creates out/ and out/<kind>/checkpoints/ as needed. A folder that is not the `writer` (the
+  // data-parallel replicas other than rank 0) creates nothing, and its log() does nothing: it
+  // only names the files rank 0 writes.
+  RunFolder(const std::string& out, const std::string& kind, bool writer = true);
+
+  bool writer() const { return writer_; }
 
   const std::string& out() const { return out_; }
   const std::string& dir() const { return dir_; }
@@ -44,6 +48,7 @@ class RunFolder {
 
  private:
   std::string out_, dir_, kind_;
+  bool writer_ = true;
   std::ofstream log_;
 };
 

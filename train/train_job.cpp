@@ -54,6 +54,7 @@ std::string network_yaml_or_empty_map(const std::string& y) { return y.empty() ?
 DatasetSplit job_split(const TrainJob& job, const RunFolder& run, const std::vector<std::int32_t>& objects,
                        bool resume) {
   DatasetSplit s;
+  if (!run.writer()) return read_split_yaml(run.split_path());  // rank 0's, written before
   if (resume && fs::exists(run.split_path())) s = read_split_yaml(run.split_path());
   else if (!job.split_file.empty()) s = read_split_yaml(job.split_file);
   else s = split_by_object(objects, job.split);
@@ -83,13 +84,18 @@ Tensor<float> job_features(const TrainJob& job, RunFolder& run, VoxelEncoder<flo
                                                        << encoder.config().grid << "³");
   const std::string key = encoder_features_key(job.data, set.rows, encoder);
   bool reused = false;
+  Tensor<float> cached;
+  if (!run.writer() && job.cache_features_on_disk &&
+      load_cached_features(run.features_path(), key, set.rows, encoder.config().latent, &cached))
+    return cached;  // rank 0's, written before
   // The grids are read a batch at a time, and only when the cache misses.
   const GraspGridReader grids(job.data);
   VG_CHECK(grids.rows() == set.rows, "train " << job.model << ": " << job.data << " changed while it was read ("
                                               << set.rows << " rows, then " << grids.rows() << ")");
-  Tensor<float> f =
-      cached_encoder_features(job.cache_features_on_disk ? run.features_path() : "", key, encoder, grid_rows(grids),
-                              set.rows, set.grid, job.feature_batch, &reused, job.loop.progress);
+  // Only rank 0 writes the cache (a replica that finds none computes its own in memory).
+  Tensor<float> f = cached_encoder_features(job.cache_features_on_disk && run.writer() ? run.features_path() : "", key,
+                                            encoder, grid_rows(grids), set.rows, set.grid, job.feature_batch, &reused,
+                                            job.loop.progress && run.writer());
   run.log(std::string(reused ? "reused" : "computed") + " encoder features for " + std::to_string(set.rows) + " grids" +
               (job.cache_features_on_disk ? " (" + run.features_path() + ")" : ""),
           false);
@@ -109,30 +115,31 @@ TrainJobSummary finish(const TrainLoopSummary& s, const RunFolder& run) {
   return out;
 }
 
-}  // namespace
+// What a network's training needs, loaded: the data set, the frozen encoder and its features
+// (classifier, MDN), and the task on them (which refers to the rest).
+struct LoadedTask {
+  ReconstructionSet reconstruction;
+  GraspSet grasps;
+  Encoder encoder;
+  Tensor<float> features;
+  std::unique_ptr<TrainTask> task;
+};
 
-TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomic<bool>* stop) {
-  job.validate();
-  RunFolder run(job.out, job.model);
-  VG_CHECK(
-      resume || !run.has_checkpoint(),
-      "train: " << run.last_checkpoint() << " exists: pass --resume to continue that run, or choose another --out");
-  RunFolder::write_text_atomic(run.config_path(), job.config_yaml);
-  run.log(std::string(resume ? "resume" : "start") + " train " + job.model + ": data " + job.data + ", run folder " +
-              run.dir(),
-          false);
-
+// Reads the data of a network's job (autoencoder, classifier, mdn), splits it and builds its task.
+void load_task(const TrainJob& job, RunFolder& run, bool resume, LoadedTask* out) {
   if (job.model == "autoencoder") {
-    ReconstructionSet set = read_reconstruction_set(job.data);
+    out->reconstruction = read_reconstruction_set(job.data);
+    const ReconstructionSet& set = out->reconstruction;
     DatasetSplit split = job_split(job, run, set.object, resume);
     run.log("split: " + split.str(), false);
-    AutoencoderTrainer task(autoencoder_config_from_yaml(network_yaml_or_empty_map(job.network_yaml)), job.optimizer,
-                            set, split.rows(set.object, SplitPart::kTrain), split.rows(set.object, SplitPart::kVal));
-    return finish(run_train_loop(task, job.loop, *job.optimizer.make_schedule(), run, resume, stop), run);
+    out->task = std::make_unique<AutoencoderTrainer>(
+        autoencoder_config_from_yaml(network_yaml_or_empty_map(job.network_yaml)), job.optimizer, set,
+        split.rows(set.object, SplitPart::kTrain), split.rows(set.object, SplitPart::kVal));
+    return;
   }
-
   // Without the grids: the models train on encoder features (job_features).
-  GraspSet set = read_grasp_set_without_grids(job.data);
+  out->grasps = read_grasp_set_without_grids(job.data);
+  const GraspSet& set = out->grasps;
   DatasetSplit split = job_split(job, run, set.object, resume);
   run.log("split: " + split.str(), false);
   std::vector<std::int64_t> train_rows = split.rows(set.object, SplitPart::kTrain);
@@ -141,42 +148,84 @@ TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomi
     train_rows = positive_rows(set, train_rows);
     val_rows = positive_rows(set, val_rows);
   }
+  out->encoder = load_encoder(job.encoder, job.model);
+  VoxelAutoencoder<float>& ae = *out->encoder.ae;
+  out->features = job_features(job, run, ae.encoder(), set);
+  if (job.model == "classifier") {
+    GraspNetConfig cfg = grasp_net_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
+    cfg.encoder = ae.config().encoder;
+    out->task =
+        std::make_unique<ClassifierTrainer>(cfg, job.optimizer, ae.encoder(), set, out->features, train_rows, val_rows);
+    return;
+  }
+  MdnConfig cfg = mdn_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
+  cfg.encoder = ae.config().encoder;
+  out->task = std::make_unique<MdnTrainer>(cfg, job.optimizer, ae.encoder(), set, out->features, train_rows, val_rows);
+}
+
+// Fits the GMM prior by EM (one process) and writes its model and metrics row.
+TrainJobSummary fit_gmm_job(const TrainJob& job, RunFolder& run, bool resume) {
+  GraspSet set = read_grasp_set_without_grids(job.data);
+  DatasetSplit split = job_split(job, run, set.object, resume);
+  run.log("split: " + split.str(), false);
+  std::vector<std::int64_t> train_rows = split.rows(set.object, SplitPart::kTrain);
+  std::vector<std::int64_t> val_rows = split.rows(set.object, SplitPart::kVal);
+  if (job.positives_only) {
+    train_rows = positive_rows(set, train_rows);
+    val_rows = positive_rows(set, val_rows);
+  }
+  GmmOptions opt = job.gmm;
+  GraspGmmFit fit = fit_grasp_gmm(set, train_rows, val_rows, opt);
+  save_gmm(run.model_path(), fit.gmm, job.config_yaml);
+  std::remove(run.metrics_path().c_str());
+  CsvLog csv(run.metrics_path(), {"train_nll", "val_nll", "iterations", "converged", "train_grasps", "val_grasps"});
+  auto row = csv.row();
+  row.set("train_nll", fit.train_nll)
+      .set("iterations", fit.summary.iterations)
+      .set("converged", fit.summary.converged ? 1 : 0)
+      .set("train_grasps", fit.train_count)
+      .set("val_grasps", fit.val_count);
+  if (std::isfinite(fit.val_nll)) row.set("val_nll", fit.val_nll);
+  row.write();
+  run.log(fit.str(), false);
+  TrainJobSummary out;
+  out.completed = true;
+  out.run_dir = run.dir();
+  out.model_path = run.model_path();
+  out.message = fit.str() + "; wrote " + run.model_path();
+  return out;
+}
+
+}  // namespace
+
+TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomic<bool>* stop,
+                              const Replicas* replicas) {
+  job.validate();
+  const bool writer = !replicas || replicas->rank() == 0;
+  RunFolder run(job.out, job.model, writer);
+  VG_CHECK(
+      resume || !run.has_checkpoint(),
+      "train: " << run.last_checkpoint() << " exists: pass --resume to continue that run, or choose another --out");
+  // Every replica has checked the folder before rank 0 writes into it.
+  run_then_agree(replicas, writer, [&] {
+    RunFolder::write_text_atomic(run.config_path(), job.config_yaml);
+    run.log(std::string(resume ? "resume" : "start") + " train " + job.model + ": data " + job.data + ", run folder " +
+                run.dir() + (replicas ? ", " + std::to_string(replicas->size()) + " replicas" : ""),
+            false);
+  });
 
   if (job.model == "gmm") {
-    GmmOptions opt = job.gmm;
-    GraspGmmFit fit = fit_grasp_gmm(set, train_rows, val_rows, opt);
-    save_gmm(run.model_path(), fit.gmm, job.config_yaml);
-    std::remove(run.metrics_path().c_str());
-    CsvLog csv(run.metrics_path(), {"train_nll", "val_nll", "iterations", "converged", "train_grasps", "val_grasps"});
-    auto row = csv.row();
-    row.set("train_nll", fit.train_nll)
-        .set("iterations", fit.summary.iterations)
-        .set("converged", fit.summary.converged ? 1 : 0)
-        .set("train_grasps", fit.train_count)
-        .set("val_grasps", fit.val_count);
-    if (std::isfinite(fit.val_nll)) row.set("val_nll", fit.val_nll);
-    row.write();
-    run.log(fit.str(), false);
     TrainJobSummary out;
-    out.completed = true;
-    out.run_dir = run.dir();
-    out.model_path = run.model_path();
-    out.message = fit.str() + "; wrote " + run.model_path();
+    run_then_agree(replicas, writer, [&] { out = fit_gmm_job(job, run, resume); });
     return out;
   }
 
-  Encoder enc = load_encoder(job.encoder, job.model);
-  Tensor<float> features = job_features(job, run, enc.ae->encoder(), set);
-  if (job.model == "classifier") {
-    GraspNetConfig cfg = grasp_net_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
-    cfg.encoder = enc.ae->config().encoder;
-    ClassifierTrainer task(cfg, job.optimizer, enc.ae->encoder(), set, features, train_rows, val_rows);
-    return finish(run_train_loop(task, job.loop, *job.optimizer.make_schedule(), run, resume, stop), run);
-  }
-  MdnConfig cfg = mdn_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
-  cfg.encoder = enc.ae->config().encoder;
-  MdnTrainer task(cfg, job.optimizer, enc.ae->encoder(), set, features, train_rows, val_rows);
-  return finish(run_train_loop(task, job.loop, *job.optimizer.make_schedule(), run, resume, stop), run);
+  // Rank 0 loads first (it writes split.yaml and the feature cache), then the others.
+  LoadedTask loaded;
+  run_then_agree(replicas, writer, [&] { load_task(job, run, resume, &loaded); });
+  run_then_agree(replicas, !writer, [&] { load_task(job, run, resume, &loaded); });
+  return finish(run_train_loop(*loaded.task, job.loop, *job.optimizer.make_schedule(), run, resume, stop, replicas),
+                run);
 }
 
 }  // namespace voxgrasp

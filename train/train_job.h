@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/replicas.h"
 #include "nn/gmm.h"
 #include "train/dataset_split.h"
 #include "train/optimizer_settings.h"
@@ -45,6 +46,10 @@ struct TrainJobSummary {
 
 // Runs the job. With `resume`, continues from the run folder's checkpoints/last.h5; without it,
 // a run folder that already has a checkpoint is an error (to protect it). `stop` may be null.
-TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomic<bool>* stop);
+// With `replicas` (data-parallel training, train/train_loop.h) every replica runs the job: rank 0
+// first reads the data and writes config.yaml, split.yaml and the feature cache, then the others
+// read its split and cache; the GMM is fitted on rank 0 alone.
+TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomic<bool>* stop,
+                              const Replicas* replicas = nullptr);
 
 }  // namespace voxgrasp

@@ -69,6 +69,27 @@ namespace {
 
 std::string train_kind(const TrainTask& task) { return "train/" + task.kind(); }
 
+// Whether any replica's flag is set (a collective).
+bool any_replica(const Replicas& replicas, bool flag) {
+  double v = flag ? 1.0 : 0.0;
+  replicas.sum(&v, 1);
+  return v > 0.0;
+}
+
+// Runs rank 0's file writes `write` (alone: just runs it); a failure there (a full disk) ends
+// every replica with rank 0's error.
+template <typename Write>
+void written_by_rank0(const Replicas* replicas, Write&& write) {
+  run_then_agree(replicas, !replicas || replicas->rank() == 0, write);
+}
+
+// An error every replica meets at the same point (their models are equal): rank 0 reports it,
+// the others end quietly.
+[[noreturn]] void fail_together(const Replicas* replicas, const std::string& message) {
+  if (replicas && replicas->rank() != 0) throw ReplicaFailure(message, true);
+  VG_FAIL(message);
+}
+
 // Batches per epoch: full batches plus the remainder when it has at least 2 rows (batch norm).
 std::int64_t batches_per_epoch(std::int64_t n, int batch) {
   std::int64_t b = n / batch;
@@ -76,7 +97,60 @@ std::int64_t batches_per_epoch(std::int64_t n, int batch) {
   return b;
 }
 
+// Refuses replica counts that would leave a replica without rows in some batch.
+void check_replica_rows(const TrainTask& task, const TrainLoopOptions& options, std::int64_t n, int replicas) {
+  const std::int64_t last = n % options.batch_size;
+  VG_CHECK(options.batch_size >= replicas, "train " << task.kind() << ": batch_size " << options.batch_size
+                                                    << " is smaller than the " << replicas
+                                                    << " replicas (every replica computes a slice of each batch)");
+  VG_CHECK(last < 2 || last >= replicas || n < options.batch_size,
+           "train " << task.kind() << ": the last batch of each epoch has " << last << " rows (" << n
+                    << " training examples, batch_size " << options.batch_size << "), fewer than the " << replicas
+                    << " replicas: choose a batch_size that leaves 0, 1 or at least " << replicas << " rows over");
+  VG_CHECK(n >= replicas, "train " << task.kind() << ": " << n << " training examples for " << replicas << " replicas");
+}
+
+// Sums every optimizer parameter's gradient over the replicas (one collective over all of them).
+void sum_gradients(const std::vector<Parameter<float>*>& params, const Replicas& replicas) {
+  size_t total = 0;
+  for (const Parameter<float>* p : params) total += static_cast<size_t>(p->grad.size());
+  std::vector<float> flat(total);
+  size_t at = 0;
+  for (const Parameter<float>* p : params) {
+    std::copy(p->grad.data(), p->grad.data() + p->grad.size(), flat.begin() + static_cast<std::ptrdiff_t>(at));
+    at += static_cast<size_t>(p->grad.size());
+  }
+  replicas.sum(flat.data(), flat.size());
+  at = 0;
+  for (Parameter<float>* p : params) {
+    std::copy(flat.begin() + static_cast<std::ptrdiff_t>(at),
+              flat.begin() + static_cast<std::ptrdiff_t>(at + static_cast<size_t>(p->grad.size())), p->grad.data());
+    at += static_cast<size_t>(p->grad.size());
+  }
+}
+
+// One batch, rows [begin, end) of `order`, on data-parallel replicas: this replica's slice, the
+// gradients summed over the replicas, the same step on every replica. Returns the batch's mean
+// loss (the replicas' slice losses weighted by their rows).
+double replica_step(TrainTask& task, const Replicas& replicas, const std::vector<std::int64_t>& order,
+                    std::int64_t begin, std::int64_t end) {
+  const std::int64_t rows = end - begin, n = replicas.size(), r = replicas.rank();
+  const std::int64_t lo = begin + rows * r / n, hi = begin + rows * (r + 1) / n;
+  const std::vector<std::int64_t> mine(order.begin() + lo, order.begin() + hi);
+  const double weight = static_cast<double>(hi - lo) / static_cast<double>(rows);
+  double loss = weight * task.batch_gradients(mine, weight);
+  replicas.sum(&loss, 1);
+  sum_gradients(task.optimizer().parameters(), replicas);
+  task.optimizer().step();
+  return loss;
+}
+
 }  // namespace
+
+void backward_weighted(Tape<float>& tape, const Var<float>& loss, double weight) {
+  if (weight == 1.0) tape.backward(loss);
+  else tape.backward(loss, Tensor<float>(loss.shape(), static_cast<float>(weight)));
+}
 
 void save_train_checkpoint(const std::string& path, TrainTask& task, const TrainPosition& pos) {
   std::map<std::string, Tensor<float>> tensors;
@@ -191,9 +265,9 @@ std::vector<std::string> metrics_columns(const std::vector<std::string>& val_col
 // Progress over every epoch's examples (batches per epoch × batch size), resumed at pos; null
 // when options.progress is off.
 std::unique_ptr<Progress> make_progress(const TrainTask& task, const TrainLoopOptions& options, std::int64_t per_epoch,
-                                        const TrainPosition& pos) {
+                                        const TrainPosition& pos, bool writer) {
   std::unique_ptr<Progress> progress;
-  if (options.progress) {
+  if (options.progress && writer) {
     progress = std::make_unique<Progress>(task.kind(),
                                           static_cast<std::int64_t>(options.epochs) * per_epoch * options.batch_size);
     progress->resume_from((static_cast<std::int64_t>(pos.epoch) * per_epoch + pos.batch) * options.batch_size);
@@ -207,11 +281,12 @@ struct EpochLoop {
   const TrainLoopOptions& options;
   RunFolder& run;
   const std::atomic<bool>* stop;             // polled between batches; may be null
+  const Replicas* replicas;                  // null when training alone
   std::int64_t n;                            // training examples
   std::int64_t per_epoch;                    // batches per epoch
   const std::vector<std::string>& val_cols;  // validation metrics; empty without validation data
   TrainPosition& pos;                        // where the loop is
-  CsvLog& csv;                               // the metrics, a row per epoch
+  CsvLog* csv;                               // the metrics, a row per epoch; null on replicas but rank 0
   Progress* progress;                        // null when options.progress is off
   std::int64_t batches_this_call = 0;
 };
@@ -230,23 +305,34 @@ bool train_epoch(EpochLoop& loop, int epoch, double lr, const std::vector<std::i
   const TrainLoopOptions& options = loop.options;
   TrainPosition& pos = loop.pos;
   for (std::int64_t b = pos.batch; b < loop.per_epoch; ++b) {
-    if (stop_requested(loop)) {
+    bool stop = stop_requested(loop);
+    if (loop.replicas) stop = any_replica(*loop.replicas, stop);
+    if (stop) {
       pos.epoch = epoch;
       pos.batch = b;
       pos.steps = task.optimizer().steps();
-      save_train_checkpoint(loop.run.last_checkpoint(), task, pos);
+      written_by_rank0(loop.replicas, [&] { save_train_checkpoint(loop.run.last_checkpoint(), task, pos); });
       loop.run.log("interrupted at epoch " + std::to_string(epoch) + ", batch " + std::to_string(b) + "; saved " +
                    loop.run.last_checkpoint());
       return false;
     }
     const std::int64_t begin = b * options.batch_size;
     const std::int64_t end = std::min<std::int64_t>(loop.n, begin + options.batch_size);
-    std::vector<std::int64_t> batch(order.begin() + begin, order.begin() + end);
-    const double loss = task.train_batch(batch);
-    VG_CHECK(std::isfinite(loss), "train " << task.kind() << ": loss is " << loss << " at epoch " << epoch << ", batch "
-                                           << b << " (lower optimizer.lr?)");
-    pos.loss_sum += loss * static_cast<double>(batch.size());
-    pos.loss_rows += static_cast<std::int64_t>(batch.size());
+    double loss = 0.0;
+    if (loop.replicas) {
+      loss = replica_step(task, *loop.replicas, order, begin, end);
+    } else {
+      loss = task.batch_gradients(std::vector<std::int64_t>(order.begin() + begin, order.begin() + end), 1.0);
+      task.optimizer().step();
+    }
+    if (!std::isfinite(loss)) {
+      std::ostringstream m;
+      m << "train " << task.kind() << ": loss is " << loss << " at epoch " << epoch << ", batch " << b
+        << " (lower optimizer.lr?)";
+      fail_together(loop.replicas, m.str());
+    }
+    pos.loss_sum += loss * static_cast<double>(end - begin);
+    pos.loss_rows += end - begin;
     ++loop.batches_this_call;
     if (options.progress) {
       std::ostringstream st;
@@ -279,7 +365,7 @@ std::vector<double> validate_epoch(EpochLoop& loop, int epoch) {
 // Appends `epoch`'s row to the metrics CSV and logs its line (to the console too without a
 // progress bar); secs is the epoch's time in seconds.
 void log_epoch(EpochLoop& loop, int epoch, double lr, double train_loss, const std::vector<double>& val, double secs) {
-  auto row = loop.csv.row();
+  auto row = loop.csv->row();
   row.set("epoch", epoch).set("lr", lr).set("train_loss", train_loss).set("seconds", secs);
   std::ostringstream line;
   line << loop.task.kind() << " epoch " << epoch + 1 << "/" << loop.options.epochs << ": lr " << lr << ", train loss "
@@ -301,6 +387,7 @@ void end_epoch(EpochLoop& loop, int epoch) {
   pos.loss_sum = 0.0;
   pos.loss_rows = 0;
   pos.steps = loop.task.optimizer().steps();
+  if (!loop.run.writer()) return;
   save_train_checkpoint(loop.run.last_checkpoint(), loop.task, pos);
   std::vector<std::string> ys{"train_loss"};
   if (!loop.val_cols.empty()) ys.push_back("val_" + loop.val_cols[0]);
@@ -345,23 +432,30 @@ void write_final_model(TrainTask& task, RunFolder& run, const TrainLoopOptions& 
 }  // namespace
 
 TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options, const LrSchedule& schedule,
-                                RunFolder& run, bool resume, const std::atomic<bool>* stop) {
+                                RunFolder& run, bool resume, const std::atomic<bool>* stop, const Replicas* replicas) {
   options.validate();
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t n = task.train_rows();
   VG_CHECK(n >= 2, "train " << task.kind() << ": " << n << " training examples, need at least 2");
+  if (replicas) check_replica_rows(task, options, n, replicas->size());
+  task.tape().set_replicas(replicas);
+  const bool writer = !replicas || replicas->rank() == 0;
+  VG_CHECK(writer == run.writer(), "train: the run folder's writer must be rank 0 of the replicas");
   const std::int64_t per_epoch = batches_per_epoch(n, options.batch_size);
   const std::vector<std::string> val_cols = task.val_columns();
 
   TrainPosition pos = start_position(task, run, resume);
   std::vector<std::string> columns = metrics_columns(val_cols);
-  if (!resume) std::remove(run.metrics_path().c_str());
-  CsvLog csv(run.metrics_path(), columns);
-  csv.drop_rows_after("epoch", pos.epoch - 1);
-  const std::unique_ptr<Progress> progress = make_progress(task, options, per_epoch, pos);
+  std::unique_ptr<CsvLog> csv;
+  written_by_rank0(replicas, [&] {
+    if (!resume) std::remove(run.metrics_path().c_str());
+    csv = std::make_unique<CsvLog>(run.metrics_path(), columns);
+    csv->drop_rows_after("epoch", pos.epoch - 1);
+  });
+  const std::unique_ptr<Progress> progress = make_progress(task, options, per_epoch, pos, writer);
 
   TrainLoopSummary summary;
-  EpochLoop loop{task, options, run, stop, n, per_epoch, val_cols, pos, csv, progress.get()};
+  EpochLoop loop{task, options, run, stop, replicas, n, per_epoch, val_cols, pos, csv.get(), progress.get()};
   bool stopped = false;
   for (int epoch = pos.epoch; epoch < options.epochs && !stopped; ++epoch) {
     const double lr = schedule.lr(epoch);
@@ -374,18 +468,22 @@ TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options
       break;
     }
     const double train_loss = pos.loss_rows > 0 ? pos.loss_sum / static_cast<double>(pos.loss_rows) : 0.0;
-    const std::vector<double> val = validate_epoch(loop, epoch);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
-    log_epoch(loop, epoch, lr, train_loss, val, secs);
+    // Rank 0 alone validates (the replicas' models are equal) and writes the epoch's files.
+    written_by_rank0(replicas, [&] {
+      const std::vector<double> val = validate_epoch(loop, epoch);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
+      log_epoch(loop, epoch, lr, train_loss, val, secs);
+    });
     summary.last_train_loss = train_loss;
-    end_epoch(loop, epoch);
+    written_by_rank0(replicas, [&] { end_epoch(loop, epoch); });
+    if (!writer) end_epoch(loop, epoch);  // the position only
   }
   summary.epochs_done = pos.epoch;
   summary.best_val_loss = pos.best_val_loss;
   summary.best_epoch = pos.best_epoch;
   summary.interrupted = stopped;
   summary.completed = !stopped && pos.epoch >= options.epochs;
-  if (summary.completed) write_final_model(task, run, options, pos, &summary);
+  if (summary.completed) written_by_rank0(replicas, [&] { write_final_model(task, run, options, pos, &summary); });
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) progress->finish(summary.str());
   return summary;

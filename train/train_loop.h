@@ -9,6 +9,15 @@
 // buffer as "model:<name>", the optimizer state as "optim:0000", ..., and in its config_yaml the
 // loop position (epoch, batch), the optimizer step count, the partial epoch loss, the best
 // validation loss and the model's own config.
+//
+// Data parallel (`replicas`: MPI ranks under `train --mpi`): every replica runs this loop on the
+// same model; replica r of n computes the rows [⌊r·b/n⌋, ⌊(r+1)·b/n⌋) of each batch of b rows,
+// the gradients of (its rows / b) × its mean loss are summed over the replicas (so they are the
+// gradients of the whole batch's mean loss) and every replica takes the same optimizer step.
+// Batch norm's statistics are the whole batch's (the tape sums them over the replicas). Rank 0
+// validates and writes every file (checkpoints, metrics, curves, model, log); the checkpoint
+// holds nothing of the replica count, so a run resumes at any count. Every batch must give every
+// replica a row.
 #pragma once
 
 #include <atomic>
@@ -16,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "core/replicas.h"
+#include "core/tape.h"
 #include "nn/module.h"
 #include "nn/schedule.h"
 #include "train/optimizer_settings.h"
@@ -54,9 +65,13 @@ class TrainTask {
   virtual Module<float>& model() = 0;
   virtual Optimizer<float>& optimizer() = 0;
   virtual std::string model_config_yaml() const = 0;
-  // One optimizer step on training examples `batch` (indices in [0, train_rows())), model in
-  // training mode; returns the batch's mean loss.
-  virtual double train_batch(const std::vector<std::int64_t>& batch) = 0;
+  // The parameter gradients (zeroed first) of weight × the mean loss over training examples
+  // `batch` (indices in [0, train_rows())), model in training mode, on tape(); returns the mean
+  // loss (unweighted). The loop then steps optimizer(). weight is 1 for a whole batch, the
+  // slice's share of the batch (rows / batch rows) for one data-parallel replica.
+  virtual double batch_gradients(const std::vector<std::int64_t>& batch, double weight) = 0;
+  // The tape batch_gradients records on (the loop gives it the replicas, if any).
+  virtual Tape<float>& tape() = 0;
   // Validation metric names; the first is a loss (lower is better) that picks best.h5. Empty when
   // there is no validation data.
   virtual std::vector<std::string> val_columns() const = 0;
@@ -80,9 +95,14 @@ struct TrainLoopSummary {
 // Runs (or, with resume, continues from run.last_checkpoint()) the loop. On completion writes the
 // model chosen by options.select to run.model_path(), logs the choice and records it in
 // run.file("model.yaml") (select, epoch, epochs, val_loss). `stop` (may be null) is polled between
-// batches.
+// batches (with replicas: any replica's stop stops them all at the same batch). `replicas` null:
+// this process trains alone.
 TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options, const LrSchedule& schedule,
-                                RunFolder& run, bool resume, const std::atomic<bool>* stop);
+                                RunFolder& run, bool resume, const std::atomic<bool>* stop,
+                                const Replicas* replicas = nullptr);
+
+// tape.backward(loss) seeded with `weight` instead of 1 (exactly backward(loss) for weight 1).
+void backward_weighted(Tape<float>& tape, const Var<float>& loss, double weight);
 
 // Saves / loads the loop checkpoint format described above (kind "train/<task kind>").
 struct TrainPosition {

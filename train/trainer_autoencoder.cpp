@@ -16,7 +16,7 @@ AutoencoderTrainer::AutoencoderTrainer(const AutoencoderConfig& config, const Op
   opt_ = make_training_optimizer(optimizer, ae_->parameters());
 }
 
-double AutoencoderTrainer::train_batch(const std::vector<std::int64_t>& batch) {
+double AutoencoderTrainer::batch_gradients(const std::vector<std::int64_t>& batch, double weight) {
   std::vector<std::int64_t> rows(batch.size());
   for (size_t i = 0; i < batch.size(); ++i) rows[i] = train_[static_cast<size_t>(batch[i])];
   opt_->zero_grad();
@@ -24,8 +24,7 @@ double AutoencoderTrainer::train_batch(const std::vector<std::int64_t>& batch) {
   Var<float> loss = ae_->loss(tape_.constant(gather_grids(set_.partial, set_.grid, rows)),
                               tape_.constant(gather_grids(set_.full, set_.grid, rows)));
   const double value = loss.item();
-  tape_.backward(loss);
-  opt_->step();
+  backward_weighted(tape_, loss, weight);
   return value;
 }
 

@@ -25,7 +25,8 @@ class AutoencoderTrainer : public TrainTask {
   Module<float>& model() override { return *ae_; }
   Optimizer<float>& optimizer() override { return *opt_; }
   std::string model_config_yaml() const override { return ae_->config_yaml(); }
-  double train_batch(const std::vector<std::int64_t>& batch) override;
+  double batch_gradients(const std::vector<std::int64_t>& batch, double weight) override;
+  Tape<float>& tape() override { return tape_; }
   std::vector<std::string> val_columns() const override;
   std::vector<double> validate() override;
 

@@ -25,7 +25,7 @@ ClassifierTrainer::ClassifierTrainer(const GraspNetConfig& config, const Optimiz
   opt_ = make_training_optimizer(optimizer, net_->trainable_parameters());
 }
 
-double ClassifierTrainer::train_batch(const std::vector<std::int64_t>& batch) {
+double ClassifierTrainer::batch_gradients(const std::vector<std::int64_t>& batch, double weight) {
   std::vector<std::int64_t> rows(batch.size());
   for (size_t i = 0; i < batch.size(); ++i) rows[i] = train_[static_cast<size_t>(batch[i])];
   opt_->zero_grad();
@@ -35,8 +35,7 @@ double ClassifierTrainer::train_batch(const std::vector<std::int64_t>& batch) {
                                              tape_.constant(gather_rows(set_.config, kGraspConfigDim, rows)));
   Var<float> loss = net_->loss(logits, tape_.constant(gather_labels(set_.label, rows)));
   const double value = loss.item();
-  tape_.backward(loss);
-  opt_->step();
+  backward_weighted(tape_, loss, weight);
   return value;
 }
 

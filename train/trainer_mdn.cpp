@@ -24,7 +24,7 @@ MdnTrainer::MdnTrainer(const MdnConfig& config, const OptimizerSettings& optimiz
   opt_ = make_training_optimizer(optimizer, mdn_->trainable_parameters());
 }
 
-double MdnTrainer::train_batch(const std::vector<std::int64_t>& batch) {
+double MdnTrainer::batch_gradients(const std::vector<std::int64_t>& batch, double weight) {
   std::vector<std::int64_t> rows(batch.size());
   for (size_t i = 0; i < batch.size(); ++i) rows[i] = train_[static_cast<size_t>(batch[i])];
   opt_->zero_grad();
@@ -33,8 +33,7 @@ double MdnTrainer::train_batch(const std::vector<std::int64_t>& batch) {
                                                 tape_.constant(gather_rows(set_.size, 3, rows)));
   Var<float> loss = mdn_->nll(out, tape_.constant(gather_rows(set_.config, kGraspConfigDim, rows)));
   const double value = loss.item();
-  tape_.backward(loss);
-  opt_->step();
+  backward_weighted(tape_, loss, weight);
   return value;
 }
 

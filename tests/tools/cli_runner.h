@@ -36,6 +36,16 @@ inline CliResult run_voxgrasp(const std::string& args) {
   return run_shell(std::string(VOXGRASP_BIN_DIR) + "/voxgrasp " + args);
 }
 
+#ifdef VOXGRASP_MPIEXEC
+// "mpirun --oversubscribe -np N [--allow-run-as-root] .../voxgrasp ": mpirun as root needs
+// --allow-run-as-root; --oversubscribe lets N ranks start on fewer cores.
+inline std::string mpirun_voxgrasp(int ranks) {
+  std::string cmd = std::string(VOXGRASP_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks);
+  if (::geteuid() == 0) cmd += " --allow-run-as-root";
+  return cmd + " " + std::string(VOXGRASP_BIN_DIR) + "/voxgrasp ";
+}
+#endif
+
 // A fixture with a fresh folder per test, /tmp/<prefix>_<test>_<pid>, removed when the test
 // passes (kept for a look when it fails).
 class TempFolderTest : public ::testing::Test {

@@ -124,12 +124,7 @@ TEST_F(DatagenShards, BadShardFlagsGiveOneClearError) {
 }
 
 #ifdef VOXGRASP_MPIEXEC
-// mpirun as root needs --allow-run-as-root; --oversubscribe lets 2 ranks start on fewer cores.
-std::string mpirun(int ranks) {
-  std::string cmd = std::string(VOXGRASP_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks);
-  if (::geteuid() == 0) cmd += " --allow-run-as-root";
-  return cmd + " " + std::string(VOXGRASP_BIN_DIR) + "/voxgrasp ";
-}
+std::string mpirun(int ranks) { return voxgrasp::test::mpirun_voxgrasp(ranks); }
 
 TEST_F(DatagenShards, MpiTwoRanksWriteTheSingleProcessFile) {
   for (const std::string kind : {"grasps", "reconstruction"}) {

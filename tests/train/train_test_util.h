@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -91,6 +93,36 @@ inline ::testing::AssertionResult same_tensors(const std::string& a, const std::
         std::memcmp(it->second.data(), t.data(), sizeof(float) * static_cast<size_t>(t.size())) != 0)
       return ::testing::AssertionFailure() << "tensor '" << name << "' differs between " << a << " and " << b;
   }
+  return ::testing::AssertionSuccess();
+}
+
+// Every tensor of two checkpoint files within `tol` relative (|a − b| ≤ tol · max(1, |a|)); the
+// largest relative difference goes to *max_diff when given.
+inline ::testing::AssertionResult close_tensors(const std::string& a, const std::string& b, double tol,
+                                                double* max_diff = nullptr) {
+  auto ta = load_tensors<float>(a, "");
+  auto tb = load_tensors<float>(b, "");
+  if (ta.size() != tb.size())
+    return ::testing::AssertionFailure() << a << " has " << ta.size() << " tensors, " << b << " has " << tb.size();
+  double worst = 0.0;
+  std::string worst_name;
+  for (const auto& [name, t] : ta) {
+    auto it = tb.find(name);
+    if (it == tb.end()) return ::testing::AssertionFailure() << b << " lacks '" << name << "'";
+    if (it->second.shape() != t.shape())
+      return ::testing::AssertionFailure() << "tensor '" << name << "' shapes differ";
+    for (Index i = 0; i < t.size(); ++i) {
+      const double d = std::abs(static_cast<double>(t[i]) - it->second[i]) / std::max(1.0, std::abs(double(t[i])));
+      if (!(d <= worst)) {
+        worst = d;
+        worst_name = name;
+      }
+    }
+  }
+  if (max_diff) *max_diff = worst;
+  if (!(worst <= tol))
+    return ::testing::AssertionFailure() << "tensor '" << worst_name << "' differs by " << worst << " (relative) > "
+                                         << tol << " between " << a << " and " << b;
   return ::testing::AssertionSuccess();
 }
 
