@@ -63,16 +63,16 @@ find_package(urdfdom REQUIRED)
 find_package(mujoco 2.2 REQUIRED)  # the physics judge (data/sim/physics_judge.cpp)
 find_package(fcl 0.7 REQUIRED)  # the reference collision queries (data/hand/fcl_collision.cpp)
 find_package(PCL REQUIRED COMPONENTS common sample_consensus segmentation filters search kdtree)
-# MPI for `datagen --mpi` (tools/mpi_world.cpp), optional: without it the build goes on and the
-# commands say MPI is not built in. -DVOXGRASP_MPI=OFF leaves it out even when installed.
-option(VOXGRASP_MPI "Build in MPI (datagen --mpi) when find_package(MPI) finds it" ON)
+# MPI for `datagen --mpi` and `train --mpi` (tools/mpi_world.cpp), optional: without it the
+# build goes on and the commands say MPI is not built in. -DVOXGRASP_MPI=OFF leaves it out even when installed.
+option(VOXGRASP_MPI "Build in MPI (datagen --mpi, train --mpi) when find_package(MPI) finds it" ON)
 if(VOXGRASP_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()
 if(MPI_CXX_FOUND)
   message(STATUS "voxgrasp: MPI built in (${MPIEXEC_EXECUTABLE}, MPI ${MPI_CXX_VERSION})")
 else()
-  message(STATUS "voxgrasp: MPI not built in (datagen --mpi unavailable; --shard works)")
+  message(STATUS "voxgrasp: MPI not built in (datagen --mpi and train --mpi unavailable; --shard works)")
 endif()
 # The Python module (tools/python): Debian's python3 (/usr/bin/python3) unless -DPython_EXECUTABLE=
 # names another; its numpy and pybind11 are the Debian packages scripts/setup.sh installs (a pyenv
