@@ -32,7 +32,7 @@ void setup_info(CLI::App& app) {
     std::printf("build: debug\n");
 #endif
     std::printf("mpi: %s\n", mpi_built_in() ? (mpi_library_version() + " (datagen --mpi)").c_str()
-                                            : "not built in (datagen --shard works, --mpi does not)");
+                                            : "not built in (datagen --shard works; datagen --mpi and train --mpi do not)");
   });
 }
 
