@@ -31,8 +31,9 @@ void setup_info(CLI::App& app) {
 #else
     std::printf("build: debug\n");
 #endif
-    std::printf("mpi: %s\n", mpi_built_in() ? (mpi_library_version() + " (datagen --mpi)").c_str()
-                                            : "not built in (datagen --shard works; datagen --mpi and train --mpi do not)");
+    std::printf("mpi: %s\n", mpi_built_in()
+                                 ? (mpi_library_version() + " (datagen --mpi, train --mpi)").c_str()
+                                 : "not built in (datagen --shard works; datagen --mpi and train --mpi do not)");
   });
 }
 

@@ -25,8 +25,8 @@ Tensor<double> rows_of(const Tensor<double>& t, Index begin, Index end) {
 }
 
 struct BatchNormResult {
-  Tensor<double> y, gx;                     // the slice's rows
-  Tensor<double> ggamma, gbeta;             // after summing over the replicas
+  Tensor<double> y, gx;                      // the slice's rows
+  Tensor<double> ggamma, gbeta;              // after summing over the replicas
   Tensor<double> running_mean, running_var;  // after one training step
 };
 
@@ -77,7 +77,9 @@ void expect_replicas_match_one_tape(const Shape& shape, const std::vector<Index>
   }
 }
 
-TEST(BatchNormReplicas, TwoEqualSlicesOfFeaturesMatchOneTape) { expect_replicas_match_one_tape(Shape{8, 3}, {0, 4, 8}); }
+TEST(BatchNormReplicas, TwoEqualSlicesOfFeaturesMatchOneTape) {
+  expect_replicas_match_one_tape(Shape{8, 3}, {0, 4, 8});
+}
 
 TEST(BatchNormReplicas, UnequalSlicesMatchOneTape) { expect_replicas_match_one_tape(Shape{9, 4}, {0, 1, 3, 9}); }
 

@@ -3,9 +3,9 @@
 // n threads. Sums accumulate in double in rank order, so every replica gets the same bits.
 #pragma once
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstddef>
-#include <algorithm>
 #include <exception>
 #include <functional>
 #include <mutex>

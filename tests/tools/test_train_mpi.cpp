@@ -71,8 +71,8 @@ TEST_F(TrainMpi, TwoRanksTrainTheModelOfOneProcess) {
     for (const std::string line : {model + " epoch 1/", model + ": completed after"})
       EXPECT_EQ(count(two.output, line), 1u) << "'" << line << "' once:\n" << two.output;
     double diff = 0.0;
-    EXPECT_TRUE(voxgrasp::test::close_tensors(path("one/" + model + ".h5"), path("two/" + model + ".h5"), kSumOrder,
-                                              &diff));
+    EXPECT_TRUE(
+        voxgrasp::test::close_tensors(path("one/" + model + ".h5"), path("two/" + model + ".h5"), kSumOrder, &diff));
     std::cout << model << ": mpirun -np 2 against one process, largest relative difference " << diff << "\n";
     std::ifstream log(path("two/" + model + "/log.txt"));
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
