@@ -1,6 +1,10 @@
 // Config → PlannerOptions; see plan_config.h.
 #include "tools/plan_config.h"
 
+#include <type_traits>
+
+#include "core/error.h"
+
 namespace voxgrasp::tools {
 
 PlannerOptions read_planner_options(Config& c, const std::string& p, const PlannerOptions& defaults) {
@@ -20,6 +24,39 @@ PlannerOptions read_planner_options(Config& c, const std::string& p, const Plann
   o.scene.box_margin = c.get<double>(key("box_margin"), o.scene.box_margin);
   o.lbfgsb.max_iterations = c.get<int>(key("max_iterations"), o.lbfgsb.max_iterations);
   o.lbfgsb.solver = lbfgsb_solver_from_string(c.get<std::string>(key("optimizer"), to_string(o.lbfgsb.solver)));
+  return o;
+}
+
+SceneOptions read_scene_perception_options(Config& c, const PerceptionOptions& perception, const std::string& p) {
+  SceneOptions o;
+  o.perception = perception;
+  const auto get = [&](const std::string& name, auto& value) {
+    value = c.get<std::remove_reference_t<decltype(value)>>(p + "." + name, value);
+  };
+  get("link_distance", o.link_distance);
+  get("link_radius", o.link_radius);
+  get("min_object_pixels", o.min_object_pixels);
+  get("filters.flying_pixel_ratio", o.filters.flying_pixel_ratio);
+  get("filters.speckle_max_pixels", o.filters.speckle_max_pixels);
+  get("filters.speckle_step_ratio", o.filters.speckle_step_ratio);
+  get("plane.stride", o.plane.stride);
+  get("plane.max_planes", o.plane.max_planes);
+  get("plane.min_fraction", o.plane.min_fraction);
+  get("plane.iterations", o.plane.iterations);
+  get("plane.inlier_distance", o.plane.inlier_distance);
+  get("plane.quantisation", o.plane.quantisation);
+  get("plane.min_upness", o.plane.min_upness);
+  get("plane.max_tilt_deg", o.plane.max_tilt_deg);
+  get("plane.max_distance", o.plane.max_distance);
+  get("plane.parallel_deg", o.plane.parallel_deg);
+  get("graspable.max_extent", o.graspable.max_extent);
+  get("graspable.max_width", o.graspable.max_width);
+  get("graspable.min_extent", o.graspable.min_extent);
+  get("graspable.max_distance", o.graspable.max_distance);
+  get("graspable.border_margin", o.graspable.border_margin);
+  get("graspable.max_gap", o.graspable.max_gap);
+  std::string why;
+  VG_CHECK(o.IsValid(&why), c.source() << ": " << p << ": " << why);
   return o;
 }
 

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "data/perception/scene_objects.h"
 #include "plan/planner.h"
 #include "tools/config.h"
 
@@ -16,5 +17,14 @@ namespace voxgrasp::tools {
 // `defaults` gives the fallback for every key that is absent.
 PlannerOptions read_planner_options(Config& config, const std::string& prefix = "plan",
                                     const PlannerOptions& defaults = {});
+
+// Scene perception of `plan` (data/perception/scene_objects.h), keys under `prefix` (default
+// "objects"): link_distance, link_radius, min_object_pixels; filters.{flying_pixel_ratio,
+// speckle_max_pixels, speckle_step_ratio}; plane.{stride, max_planes, min_fraction, iterations,
+// inlier_distance, quantisation, min_upness, max_tilt_deg, max_distance, parallel_deg};
+// graspable.{max_extent, max_width, min_extent, max_distance, border_margin, max_gap}.
+// `perception` (the `perception` section, as datagen reads it) fills SceneOptions::perception.
+SceneOptions read_scene_perception_options(Config& config, const PerceptionOptions& perception,
+                                           const std::string& prefix = "objects");
 
 }  // namespace voxgrasp::tools

@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -359,6 +360,41 @@ PerceptionResult perceive(const DepthView& depth, const Camera& camera, const Pe
   r.object_points.reserve(above.size());
   for (size_t n = 0; n < above.size(); ++n)
     if (keep_leaf[static_cast<size_t>(leaf_of[n])]) r.object_points.push_back(above[n]);
+  VG_CHECK(r.object_points.size() >= 3,
+           "perception: the object cluster kept " << r.object_points.size() << " points after outlier removal");
+  r.frame = compute_object_frame(r.object_points, table, o.frame);
+  r.camera_from_object = r.frame.camera_from_object;
+  r.size = r.frame.size;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+PerceptionResult perceive_cluster(const std::vector<Eigen::Vector3d>& points, const TablePlane& table,
+                                  const PerceptionOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  o.validate();
+  PerceptionResult r;
+  r.table = table;
+  r.above_table = static_cast<int>(points.size());
+  std::vector<Eigen::Vector3d> cloud;
+  std::vector<int> leaf_of;
+  downsample(points, o.voxel_leaf, cloud, leaf_of);
+  r.downsampled = r.cluster_points = static_cast<int>(cloud.size());
+  r.clusters = 1;
+  std::vector<char> keep_leaf(cloud.size(), 1);
+  if (o.outlier_mean_k > 0) {
+    std::fill(keep_leaf.begin(), keep_leaf.end(), 0);
+    const double spacing = o.voxel_leaf > 0.0 ? o.voxel_leaf : 0.003;  // as in perceive()
+    const double cell = 0.9 * spacing * std::sqrt(std::max(1.0, o.outlier_mean_k / M_PI));
+    const std::vector<int> kept = o.cluster_method == ClusterMethod::kPcl
+                                      ? pcl_backend::statistical_inliers(cloud, o.outlier_mean_k, o.outlier_stddev)
+                                      : statistical_inliers(cloud, o.outlier_mean_k, o.outlier_stddev, cell);
+    for (int k : kept) keep_leaf[static_cast<size_t>(k)] = 1;
+    r.outliers_removed = static_cast<int>(cloud.size() - kept.size());
+  }
+  r.object_points.reserve(points.size());
+  for (size_t n = 0; n < points.size(); ++n)
+    if (keep_leaf[static_cast<size_t>(leaf_of[n])]) r.object_points.push_back(points[n]);
   VG_CHECK(r.object_points.size() >= 3,
            "perception: the object cluster kept " << r.object_points.size() << " points after outlier removal");
   r.frame = compute_object_frame(r.object_points, table, o.frame);

@@ -127,6 +127,13 @@ struct PerceptionResult {
 // "perception: no object above the table (N points above plane, min cluster size M)".
 PerceptionResult perceive(const DepthView& depth, const Camera& camera, const PerceptionOptions& options = {});
 
+// Steps 5 (downsampling only), 6 and 7 for one cluster found elsewhere (scene_objects.h): the
+// cluster's full-resolution points above `table` (camera frame, metres) → voxel_leaf leaves →
+// statistical outlier removal → the points whose leaf survives → the object frame. The counts
+// about the table and clusters are left 0. Throws when fewer than 3 points remain.
+PerceptionResult perceive_cluster(const std::vector<Eigen::Vector3d>& points, const TablePlane& table,
+                                  const PerceptionOptions& options = {});
+
 // The object's points in its own frame (metres): object_from_camera * object_points.
 std::vector<Eigen::Vector3d> object_points_in_object_frame(const PerceptionResult& result);
 

@@ -52,7 +52,11 @@ void validate_depth(const DepthView& image, const std::string& what) {
   }
 }
 
-DepthImage read_depth(const std::string& path) {
+DepthImage read_depth(const std::string& path) { return read_depth(path, 1000.0); }
+
+DepthImage read_depth(const std::string& path, double depth_scale) {
+  VG_CHECK(depth_scale > 0.0 && std::isfinite(depth_scale),
+           "read_depth: depth scale " << depth_scale << " (values per metre) must be > 0");
   std::error_code ec;
   VG_CHECK(std::filesystem::is_regular_file(path, ec), "read_depth: file '" << path << "' does not exist");
   cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
@@ -62,8 +66,11 @@ DepthImage read_depth(const std::string& path) {
            "read_depth: '" << path << "' has " << m.channels() << " channels, expected a single-channel depth image");
   DepthImage img(m.cols, m.rows);
   if (m.depth() == CV_16U) {
+    const bool mm = depth_scale == 1000.0;  // millimetres: the float product of earlier files, bit for bit
     for (int v = 0; v < m.rows; ++v)
-      for (int u = 0; u < m.cols; ++u) img.at(u, v) = 0.001f * m.at<std::uint16_t>(v, u);
+      for (int u = 0; u < m.cols; ++u)
+        img.at(u, v) =
+            mm ? 0.001f * m.at<std::uint16_t>(v, u) : static_cast<float>(m.at<std::uint16_t>(v, u) / depth_scale);
   } else if (m.depth() == CV_32F) {
     for (int v = 0; v < m.rows; ++v)
       for (int u = 0; u < m.cols; ++u) img.at(u, v) = m.at<float>(v, u);

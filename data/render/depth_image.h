@@ -46,6 +46,10 @@ void validate_depth(const DepthView& image, const std::string& what = "depth ima
 // Reads a 16-bit PNG (millimetres) or a 32-bit float TIFF/EXR (metres). Other 8-bit images are
 // rejected. Throws naming the path on an unreadable file, and on NaN/inf/negative values.
 DepthImage read_depth(const std::string& path);
+// The same, with a 16-bit PNG's units given: metres = value / depth_scale (1000 = millimetres;
+// TUM RGB-D stores 5000 per metre). Float images are metres whatever the scale. Throws for a
+// depth_scale that is not > 0.
+DepthImage read_depth(const std::string& path, double depth_scale);
 // 16-bit PNG, millimetres, rounded; depths beyond 65.535 m are written as 0 (no reading).
 void write_depth_png(const DepthImage& image, const std::string& path);
 // 32-bit float TIFF, metres (lossless).
