@@ -54,15 +54,15 @@ DepthFilterStats filter_depth(const DepthView& in, DepthImage& out, const DepthF
   stats.flying_pixels = flying;
   if (o.speckle_max_pixels == 0) return stats;
   // Speckle: flood fill of 4-connected regions; small ones are cleared.
-  thread_local std::vector<int> region, stack, members;  // kept between calls (page faults)
-  region.assign(static_cast<size_t>(w) * h, -1);
+  thread_local std::vector<char> seen;  // kept between calls (page faults)
+  thread_local std::vector<int> stack, members;
+  seen.assign(static_cast<size_t>(w) * h, 0);
   const float step = static_cast<float>(o.speckle_step_ratio);
-  int next = 0;
   for (int start = 0; start < w * h; ++start) {
-    if (region[static_cast<size_t>(start)] >= 0 || !(out.depth[static_cast<size_t>(start)] > 0.0f)) continue;
+    if (seen[static_cast<size_t>(start)] || !(out.depth[static_cast<size_t>(start)] > 0.0f)) continue;
     members.clear();
     stack.assign(1, start);
-    region[static_cast<size_t>(start)] = next;
+    seen[static_cast<size_t>(start)] = 1;
     while (!stack.empty()) {
       const int p = stack.back();
       stack.pop_back();
@@ -72,15 +72,14 @@ DepthFilterStats filter_depth(const DepthView& in, DepthImage& out, const DepthF
       const float t = step * z;
       const int nb[4] = {u > 0 ? p - 1 : -1, u + 1 < w ? p + 1 : -1, v > 0 ? p - w : -1, v + 1 < h ? p + w : -1};
       for (int q : nb) {
-        if (q < 0 || region[static_cast<size_t>(q)] >= 0) continue;
+        if (q < 0 || seen[static_cast<size_t>(q)]) continue;
         const float zq = out.depth[static_cast<size_t>(q)];
         if (zq > 0.0f && std::abs(zq - z) <= t) {
-          region[static_cast<size_t>(q)] = next;
+          seen[static_cast<size_t>(q)] = 1;
           stack.push_back(q);
         }
       }
     }
-    ++next;
     if (static_cast<int>(members.size()) <= o.speckle_max_pixels) {
       for (int p : members) out.depth[static_cast<size_t>(p)] = 0.0f;
       stats.speckle_pixels += static_cast<int>(members.size());

@@ -8,7 +8,10 @@
 //     removed (both neighbours must have readings; a pixel next to a hole is kept).
 //   - speckle: small islands of readings (matching noise of stereo, multipath of structured
 //     light). 4-connected regions whose neighbours differ by at most speckle_step_ratio · z, of at
-//     most speckle_max_pixels pixels, are removed.
+//     most speckle_max_pixels pixels, are removed. Off by default: an island above the plane is
+//     a region of its own in scene perception's clustering and is dropped below
+//     min_object_pixels, and islands on the plane do not move RANSAC; on both real captures the
+//     object list is the same with speckle_max_pixels 30, which costs 2-3 ms per 640x480 image.
 //   - holes (no reading, 0) are not filled: filling would invent geometry; perception links object
 //     pixels across gaps of one pixel instead (scene_objects.h).
 //   - quantisation: the depth step of a disparity sensor grows as z²; perception's plane and
@@ -23,7 +26,9 @@ namespace voxgrasp {
 
 struct DepthFilterOptions {
   double flying_pixel_ratio = 0.03;  // relative depth jump to both neighbours; 0 = off
-  int speckle_max_pixels = 30;       // regions of at most this many pixels are removed; 0 = off
+  int speckle_max_pixels = 0;        // regions of at most this many pixels are removed; 0 = off
+                                     // (default: scene perception drops regions below
+                                     // min_object_pixels instead, see scene_objects.h)
   double speckle_step_ratio = 0.03;  // relative depth step that links 4-neighbours into a region
   bool IsValid(std::string* why) const;
 };

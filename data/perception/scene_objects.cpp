@@ -84,10 +84,10 @@ std::string ScenePerception::str() const {
   int graspable = 0;
   for (const auto& o : objects) graspable += o.graspable();
   os << "scene: " << valid_pixels << " readings (" << filtered.flying_pixels << " flying, " << filtered.speckle_pixels
-     << " speckle removed), " << support.candidates.size() << " planes, supporting plane " << support.chosen << " (n "
-     << plane().normal.x() << " " << plane().normal.y() << " " << plane().normal.z() << ", " << plane().offset
-     << " m from the camera), " << above_pixels << " pixels above, " << objects.size() << " objects, " << graspable
-     << " graspable, " << seconds * 1e3 << " ms";
+     << " speckle removed), " << support.candidates.size() << " plane" << (support.candidates.size() == 1 ? "" : "s")
+     << " found, supporting plane " << support.chosen << " (n " << plane().normal.x() << " " << plane().normal.y()
+     << " " << plane().normal.z() << ", " << plane().offset << " m from the camera), " << above_pixels
+     << " pixels above, " << objects.size() << " objects, " << graspable << " graspable, " << seconds * 1e3 << " ms";
   return os.str();
 }
 
@@ -126,7 +126,7 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
   // Readings in range, as camera-frame points (float: 640x480 of them); samples for the plane.
   thread_local Scratch scratch;
   std::vector<Eigen::Vector3f>& point = scratch.point;
-  point.assign(static_cast<size_t>(w) * h, Eigen::Vector3f::Zero());
+  point.resize(static_cast<size_t>(w) * h);  // every pixel written below
   std::vector<Eigen::Vector3d> samples;
   const double ifx = 1.0 / K.fx, ify = 1.0 / K.fy;
   int valid_pixels = 0;
@@ -134,8 +134,11 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const double z = s.depth.at(u, v);
-      if (!(z > 0.0) || z < po.min_depth || z > po.max_depth) continue;
       const size_t i = static_cast<size_t>(v) * w + u;
+      if (!(z > 0.0) || z < po.min_depth || z > po.max_depth) {
+        point[i] = Eigen::Vector3f::Zero();
+        continue;
+      }
       point[i] = Eigen::Vector3d((u - K.cx) * z * ifx, (v - K.cy) * z * ify, z).cast<float>();
       ++valid_pixels;
     }
@@ -174,9 +177,11 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
   s.above_pixels = above_pixels;
 
   // Image-space Euclidean clustering of the above pixels (forward half of the window).
+  // Only the entries of above pixels are initialised and read.
   std::vector<int>& parent = scratch.parent;
   parent.resize(point.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  for (long i = 0; i < n_pixels; ++i)
+    if (above[static_cast<size_t>(i)]) parent[static_cast<size_t>(i)] = static_cast<int>(i);
   // Link distance grows with the depth step between neighbours (quantisation · z²).
   const float link0 = static_cast<float>(o.link_distance), q = static_cast<float>(o.plane.quantisation);
   const int r = o.link_radius;
@@ -200,7 +205,9 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
     }
   // Regions by root; those large enough are objects, by size (ties: first pixel).
   std::vector<int>& count = scratch.count;
-  count.assign(point.size(), 0);
+  count.resize(point.size());
+  for (size_t i = 0; i < point.size(); ++i)
+    if (above[i]) count[i] = 0;
   for (size_t i = 0; i < point.size(); ++i)
     if (above[i]) ++count[static_cast<size_t>(find_root(parent, static_cast<int>(i)))];
   std::vector<int> roots;
@@ -210,7 +217,9 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
   std::stable_sort(roots.begin(), roots.end(),
                    [&](int a, int b) { return count[static_cast<size_t>(a)] > count[static_cast<size_t>(b)]; });
   std::vector<int>& id_of_root = scratch.id_of_root;
-  id_of_root.assign(point.size(), -1);
+  id_of_root.resize(point.size());
+  for (size_t i = 0; i < point.size(); ++i)
+    if (above[i] && parent[i] == static_cast<int>(i)) id_of_root[i] = -1;
   for (size_t k = 0; k < roots.size(); ++k) id_of_root[static_cast<size_t>(roots[k])] = static_cast<int>(k);
   s.object_pixels.assign(roots.size(), {});
   for (size_t k = 0; k < roots.size(); ++k)

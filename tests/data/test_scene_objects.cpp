@@ -52,7 +52,9 @@ TEST(DepthFilters, RemoveFlyingPixelsAndSpeckleKeepSurfaces) {
   for (int v = 5; v < 8; ++v)
     for (int u = 30; u < 33; ++u) d.at(u, v) = 1.3f;
   DepthImage out;
-  const DepthFilterStats st = filter_depth(d, out);
+  DepthFilterOptions on;
+  on.speckle_max_pixels = 30;
+  const DepthFilterStats st = filter_depth(d, out, on);
   EXPECT_EQ(st.flying_pixels, 28);  // rows 1..28 (the first and last rows have no column neighbours)
   EXPECT_EQ(out.at(20, 10), 0.0f);
   EXPECT_EQ(out.at(19, 10), 0.8f);  // both surfaces keep their edge pixels

@@ -6,6 +6,11 @@
 //                                    SACSegmentation; cluster 0 = our hash grid, 1 = PCL's
 //                                    EuclideanClusterExtraction + StatisticalOutlierRemoval;
 //   BM_PerceiveNoPose                the default options without a camera pose (plain plane model);
+//   BM_PerceiveRealCapture           a real Kinect-class capture (640x480, tests/data/real_depth:
+//                                    laptop and box on a floor) through plan's scene perception:
+//                                    filters, supporting plane, objects and verdicts, the default
+//                                    choice (the box), its points and frame, its 32³ grid
+//                                    (data/perception/scene_objects.h). Target <= 20 ms, 2 threads;
 //   BM_ClusterStep/method/step       steps 5 and 6 alone on the scene's downsampled points above
 //                                    the table: method 0 = grid, 1 = PCL; step 0 = Euclidean
 //                                    clusters, 1 = statistical outlier removal.
@@ -16,14 +21,17 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "core/random.h"
 #include "data/geometry/primitives.h"
+#include "data/geometry/voxelize.h"
 #include "data/perception/pcl_backend.h"
 #include "data/perception/perception.h"
 #include "data/perception/point_clusters.h"
+#include "data/perception/scene_objects.h"
 #include "data/render/camera.h"
 #include "data/render/renderer.h"
 #include "data/render/sensor_noise.h"
@@ -128,6 +136,26 @@ BENCHMARK(BM_ClusterStep)
     ->Args({0, 1})
     ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
+
+void BM_PerceiveRealCapture(benchmark::State& state) {
+  const std::string dir = bench::source_dir() + "/tests/data/real_depth/";
+  const Camera cam = load_camera_yaml(dir + "laptop_box_floor_camera.yaml");
+  const DepthImage depth = read_depth(dir + "laptop_box_floor_depth.png");
+  const SceneOptions opts;
+  int objects = 0, points = 0;
+  for (auto _ : state) {
+    const ScenePerception scene = perceive_scene(depth, cam, opts);
+    const PerceptionResult r = object_perception(scene, choose_object(scene, ObjectQuery{}), opts);
+    VoxelGrid g = voxelize_points(object_points_in_object_frame(r), r.size);
+    benchmark::DoNotOptimize(g.cells.data());
+    objects = static_cast<int>(scene.objects.size());
+    points = static_cast<int>(r.object_points.size());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["objects"] = objects;
+  state.counters["object_points"] = points;
+}
+BENCHMARK(BM_PerceiveRealCapture)->Unit(benchmark::kMillisecond);
 
 void BM_PerceiveNoPose(benchmark::State& state) {
   const BoxScene& s = box_scene();
