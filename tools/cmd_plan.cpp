@@ -93,7 +93,7 @@ void write_one_plan(const DepthPlan& plan, const HandModel& hand, const Camera& 
                 s.initial_probability, s.success_probability, s ? "" : " (collides)");
   write_plan_png(png, depth, camera.intrinsics, hand, plan.camera_from_palm, plan.joints, plan.perception.object_points,
                  title);
-  std::printf("perception: %s\n", plan.perception.str().c_str());
+  std::printf("%s\n", plan.perception.str().c_str());
   std::printf("%s\n", s.str().c_str());
   std::printf("time: perception %.1f ms, encoder %.1f ms, planning %.1f ms, total %.1f ms\n",
               plan.perception_seconds * 1e3, plan.encoder_seconds * 1e3, s.seconds * 1e3, plan.total_seconds * 1e3);

@@ -252,11 +252,14 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
     ob.pixels = static_cast<int>(px.size());
     ob.u_min = w, ob.v_min = h, ob.u_max = -1, ob.v_max = -1;
     ob.lowest = std::numeric_limits<double>::infinity();
+    double highest = 0.0;
     for (int i : px) {
       const int u = i % w, v = i / w;
       ob.u_min = std::min(ob.u_min, u), ob.u_max = std::max(ob.u_max, u);
       ob.v_min = std::min(ob.v_min, v), ob.v_max = std::max(ob.v_max, v);
-      ob.lowest = std::min(ob.lowest, plane.height(point[static_cast<size_t>(i)].cast<double>()));
+      const double hgt = plane.height(point[static_cast<size_t>(i)].cast<double>());
+      ob.lowest = std::min(ob.lowest, hgt);
+      highest = std::max(highest, hgt);
     }
     const size_t stride = std::max<size_t>(1, px.size() / kVerdictPoints);
     std::vector<Eigen::Vector3d> pts;
@@ -271,9 +274,10 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
     std::ostringstream why;
     why.precision(3);
     const int bm = g.border_margin;
-    if (ob.lowest > g.max_gap) {
+    if (ob.lowest > g.max_gap && ob.lowest > 0.5 * highest) {
       ob.verdict = ObjectVerdict::kNotOnPlane;
-      why << " (lowest point " << ob.lowest << " m above it > " << g.max_gap << ")";
+      why << " (lowest point " << ob.lowest << " m above it > " << g.max_gap << " m and > half its top's " << highest
+          << " m)";
     } else if (ob.u_min - field_u0 < bm || ob.v_min - field_v0 < bm || field_u1 - ob.u_max < bm ||
                field_v1 - ob.v_max < bm) {
       ob.verdict = ObjectVerdict::kTouchesBorder;

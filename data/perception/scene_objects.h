@@ -11,7 +11,9 @@
 // least min_object_pixels are objects, numbered by size (id 0 = most pixels).
 //
 // Verdicts, the first that applies:
-//   not on the plane     its lowest point is more than graspable.max_gap above the plane;
+//   not on the plane     its lowest point is more than graspable.max_gap above the plane and
+//                        higher than half its highest point (a camera looking down misses at
+//                        most the lower half of a round object resting on the plane);
 //   touching the border  its pixels come within graspable.border_margin of the edge of the
 //                        sensor's field (the bounding box of the image's readings; only part of
 //                        the object is seen);
@@ -42,12 +44,11 @@ const char* object_verdict_name(ObjectVerdict v);  // "graspable", "not on the p
 
 struct GraspableOptions {
   double max_extent = 0.30;   // metres: largest extent the hand can hold
-  double max_width = 0.20;    // metres: smaller horizontal extent, the hand's opening
+  double max_width = 0.25;    // metres: smaller horizontal extent, the hand's opening
   double min_extent = 0.02;   // metres: largest extent below this is too small
   double max_distance = 1.5;  // metres: camera to the object's box centre (the arm's reach)
   int border_margin = 4;      // pixels from the edge of the sensor's field
   double max_gap = 0.10;      // metres: lowest point above the plane for an object standing on it
-                              // (a camera looking down misses up to half a round object's height)
   bool IsValid(std::string* why) const;
 };
 
