@@ -1,6 +1,7 @@
 // `voxgrasp plan`: a grasp from one depth image by MAP inference in the trained networks.
 //
-//   voxgrasp plan --depth D.png --camera C.yaml --models DIR --prior {mdn,gmm,uniform}
+//   voxgrasp plan {--depth D.png --camera C.yaml | --cloud S.pcd [--camera C.yaml]} --models DIR
+//                 --prior {mdn,gmm,uniform}
 //                 --type {side,overhead} [--out DIR] [--hand H.yaml] [--starts N] [--seed S]
 //                 [--depth-scale S] [--list-objects | --object ID | --pixel U,V | --roi X,Y,W,H |
 //                  --all-objects] [--config FILE] [--set k=v] [--print-config]
@@ -8,12 +9,12 @@
 // Perception of the scene (data/perception/scene_objects.h): depth filters, the supporting plane,
 // the objects on it with a verdict each (graspable or why not). --list-objects prints them and
 // writes DIR/objects.png (ids over the image) without planning (no models needed). The object:
-// --object, --pixel, --roi, or by default the graspable object nearest the image centre; no
-// graspable object is one error. Writes DIR/plan.json (DESIGN.md "Plans (JSON)") and
-// DIR/plan.png (the planned hand over the depth image); --all-objects writes
-// DIR/plan_<id>.{json,png} for every graspable object. Config keys (all optional): plan.*
-// (tools/plan_config.h) and plan.seed, perception.* (as datagen: tools/data_config.h),
-// objects.* (scene perception: tools/plan_config.h).
+// An organized PCD (--cloud) gives the depth, and the intrinsics fitted to its points when no
+// --camera is given (data/perception/pcd_input.h). --object, --pixel, --roi, or by default the graspable object nearest
+// the image centre; no graspable object is one error. Writes DIR/plan.json (DESIGN.md "Plans (JSON)") and DIR/plan.png
+// (the planned hand over the depth image); --all-objects writes DIR/plan_<id>.{json,png} for every graspable object.
+// Config keys (all optional): plan.* (tools/plan_config.h) and plan.seed, perception.* (as datagen:
+// tools/data_config.h), objects.* (scene perception: tools/plan_config.h).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -28,6 +29,7 @@
 #include "data/hand/grasp_config.h"
 #include "data/hand/hand_model.h"
 #include "data/hand/heuristic_planner.h"
+#include "data/perception/pcd_input.h"
 #include "data/perception/scene_objects.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
@@ -47,7 +49,7 @@ namespace fs = std::filesystem;
 
 struct PlanArgs {
   ConfigArgs config;
-  std::string depth, camera, models, prior = "mdn", type = "side", out = "runs/plan";
+  std::string depth, cloud, camera, models, prior = "mdn", type = "side", out = "runs/plan";
   std::string hand;  // default: the shipped configs/hands/allegro.yaml
   int starts = -1;
   long long seed = -1;
@@ -116,7 +118,9 @@ void run_plan(const PlanArgs& args) {
 
   po.type = grasp_type_from_string(args.type, "plan: --type is");
   const PriorKind prior = prior_kind_from_string(args.prior);
-  VG_CHECK(!args.depth.empty() && !args.camera.empty(), "plan: --depth and --camera are required");
+  VG_CHECK(args.depth.empty() || args.cloud.empty(), "plan: give --depth or --cloud, not both");
+  VG_CHECK(!args.cloud.empty() || (!args.depth.empty() && !args.camera.empty()),
+           "plan: --depth and --camera are required (or --cloud)");
   VG_CHECK(args.list_objects || !args.models.empty(), "plan: --models is required (except with --list-objects)");
   const int picks = (args.object >= 0) + !args.pixel.empty() + !args.roi.empty() + args.all_objects;
   VG_CHECK(picks <= 1, "plan: give at most one of --object, --pixel, --roi and --all-objects");
@@ -131,10 +135,26 @@ void run_plan(const PlanArgs& args) {
     query.kind = ObjectQuery::Kind::kRoi, query.x = r[0], query.y = r[1], query.w = r[2], query.h = r[3];
   }
 
-  const Camera camera = load_camera_yaml(args.camera);
-  const DepthImage depth = read_depth(args.depth, args.depth_scale);
+  Camera camera;
+  DepthImage depth;
+  if (!args.cloud.empty()) {
+    OrganizedCloud cloud = read_organized_pcd(args.cloud);
+    if (args.camera.empty()) {
+      camera.intrinsics = cloud.intrinsics;
+      std::printf("camera: intrinsics fitted to %d points of %s: fx %.2f, fy %.2f, cx %.2f, cy %.2f (rms %.3g px)\n",
+                  cloud.points, args.cloud.c_str(), cloud.intrinsics.fx, cloud.intrinsics.fy, cloud.intrinsics.cx,
+                  cloud.intrinsics.cy, cloud.rms_px);
+    } else {
+      camera = load_camera_yaml(args.camera);
+    }
+    depth = std::move(cloud.depth);
+  } else {
+    camera = load_camera_yaml(args.camera);
+    depth = read_depth(args.depth, args.depth_scale);
+  }
+  const std::string& image = args.cloud.empty() ? args.depth : args.cloud;
   VG_CHECK(depth.width == camera.intrinsics.width && depth.height == camera.intrinsics.height,
-           "plan: depth image " << args.depth << " is " << depth.width << "x" << depth.height << " but camera "
+           "plan: depth image " << image << " is " << depth.width << "x" << depth.height << " but camera "
                                 << args.camera << " is " << camera.intrinsics.width << "x" << camera.intrinsics.height);
   const ScenePerception scene = perceive_scene(depth, camera, scene_options);
   std::error_code ec;
@@ -205,7 +225,9 @@ void setup_plan(CLI::App& app) {
   auto* cmd = app.add_subcommand("plan", "Plan a grasp from one depth image (MAP inference in the trained networks)");
   cmd->add_option("--depth", args->depth,
                   "Depth image: 16-bit PNG (--depth-scale per metre) or float TIFF/EXR (m); required");
-  cmd->add_option("--camera", args->camera, "Camera YAML (ROS camera_info layout); required");
+  cmd->add_option("--cloud", args->cloud,
+                  "Organized PCD (x y z, metres, camera frame) instead of --depth; intrinsics fitted when no --camera");
+  cmd->add_option("--camera", args->camera, "Camera YAML (ROS camera_info layout); required with --depth");
   cmd->add_option("--models", args->models, "Models folder: classifier.h5, mdn.h5, gmm.h5; required to plan");
   cmd->add_option("--prior", args->prior, "Prior: mdn, gmm or uniform")->capture_default_str();
   cmd->add_option("--type", args->type, "Grasp type: side or overhead")->capture_default_str();

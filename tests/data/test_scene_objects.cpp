@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "data/perception/depth_filters.h"
+#include "data/perception/pcd_input.h"
 #include "data/perception/scene_objects.h"
 #include "data/perception/supporting_plane.h"
 #include "data/render/camera.h"
@@ -228,6 +229,27 @@ TEST(SceneObjects, ClutterScenesHoldTwoToFiveObjectsApart) {
   bad.objects = 6;
   Rng rng(1);
   expect_error([&] { sample_clutter_scene(rng, bad); }, "clutter scene: objects must be in 2..5 (got 6)");
+}
+
+TEST(PcdInput, IntrinsicsFittedToOrganizedPoints) {
+  // The points of the laptop capture back-projected with its camera: the fit returns that camera.
+  const Camera cam = load_camera_yaml(real("laptop_box_floor_camera.yaml"));
+  const DepthImage depth = read_depth(real("laptop_box_floor_depth.png"));
+  std::vector<int> pixels;
+  const std::vector<Eigen::Vector3d> pts = backproject_depth(depth, cam.intrinsics, &pixels);
+  double rms = 1.0;
+  const CameraIntrinsics k = fit_intrinsics(pts, pixels, 640, 480, &rms);
+  EXPECT_NEAR(k.fx, 525.0, 1e-6);
+  EXPECT_NEAR(k.fy, 525.0, 1e-6);
+  EXPECT_NEAR(k.cx, 320.0, 1e-6);
+  EXPECT_NEAR(k.cy, 240.0, 1e-6);
+  EXPECT_LT(rms, 1e-6);
+  // One row of points does not determine fy.
+  std::vector<Eigen::Vector3d> row;
+  std::vector<int> row_pixels;
+  for (int u = 0; u < 640; ++u)
+    row.push_back(backproject(cam.intrinsics, u, 100, 1.0)), row_pixels.push_back(100 * 640 + u);
+  expect_error([&] { fit_intrinsics(row, row_pixels, 640, 480); }, "do not span enough columns and rows");
 }
 
 TEST(SceneObjects, BadInputGivesOneClearError) {

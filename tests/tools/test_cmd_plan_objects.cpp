@@ -7,7 +7,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "data/perception/pcd_input.h"
+#include "data/render/camera.h"
+#include "data/render/depth_image.h"
 #include "tests/plan/random_models.h"
 #include "tests/tools/cli_runner.h"
 
@@ -119,4 +124,33 @@ TEST_F(CmdPlanObjects, BadFlagsGiveOneClearError) {
   fails_with("--object 99", "object 99 does not exist");
   fails_with("--object 1 --pixel 3,4", "plan: give at most one of --object, --pixel, --roi and --all-objects");
   fails_with("--depth-scale 0", "depth scale 0 (values per metre) must be > 0");
+}
+
+TEST_F(CmdPlanObjects, OrganizedCloudPlansWithFittedIntrinsics) {
+  // The laptop capture as an organized PCD (NaN = no reading), without a camera YAML.
+  const voxgrasp::Camera cam = voxgrasp::load_camera_yaml(kReal + "laptop_box_floor_camera.yaml");
+  voxgrasp::write_organized_pcd(voxgrasp::read_depth(kReal + "laptop_box_floor_depth.png"), cam.intrinsics,
+                                path("scene.pcd"));
+  const CliResult r = run_voxgrasp("plan --cloud " + path("scene.pcd") + " --list-objects --out " + path("o"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fx 525.00, fy 525.00, cx 320.00, cy 240.00"), std::string::npos) << r.output;
+  const CliResult png = run_voxgrasp("plan " + capture("laptop_box_floor") + " --list-objects --out " + path("p"));
+  EXPECT_EQ(line_starting(r.output, "default object: "), line_starting(png.output, "default object: "));
+  // Not organized, not a PCD, or both inputs: one line each.
+  {
+    std::ofstream f(path("flat.pcd"));
+    f << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+         "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n0 0 1\n0.1 0 1\n0 0.1 1\n";
+  }
+  { std::ofstream(path("junk.pcd")) << "not a point cloud\n"; }
+  for (const auto& [flags, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"--cloud " + path("flat.pcd"), "is not organized (width 3, height 1)"},
+           {"--cloud " + path("junk.pcd"), "is not a readable PCD file"},
+           {"--cloud " + path("scene.pcd") + " " + capture("laptop_box_floor"),
+            "plan: give --depth or --cloud, not both"}}) {
+    const CliResult bad = run_voxgrasp("plan " + flags + " --list-objects --out " + path("x"));
+    EXPECT_NE(bad.exit_code, 0) << flags;
+    EXPECT_EQ(count_lines(bad.output), 1) << bad.output;
+    EXPECT_NE(bad.output.find(needle), std::string::npos) << bad.output;
+  }
 }
