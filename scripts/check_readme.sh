@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every command of the README's command-line examples (the lines starting with `$V `, with
 # their continuation lines) in order from the repository root, and fails on the first that fails.
-# They run in a fresh scratch folder that links configs/ and build/, so runs/ and models/ of the
+# They run in a fresh scratch folder that links configs/, build/ and tests/, so runs/ and models/ of the
 # checkout are left alone. Takes a few minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,6 +11,7 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/voxgrasp_readme.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 ln -s "$ROOT/configs" "$WORK/configs"
 ln -s "$ROOT/build" "$WORK/build"
+ln -s "$ROOT/tests" "$WORK/tests"   # the real captures of tests/data/real_depth
 cp "$ROOT/README.md" "$WORK/README.md"
 cd "$WORK"
 V=build/bin/voxgrasp
