@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "data/perception/scene_objects.h"
+#include "data/perception/scene_perception.h"
 
 namespace voxgrasp {
 

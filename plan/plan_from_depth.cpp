@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "data/geometry/voxelize.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
 #include "nn/model_config.h"
@@ -91,7 +92,22 @@ EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid&
                        PerceivedScene(voxels, perception.size, perception.table_in_object_frame(), scene), seconds};
 }
 
-bool PlanFromDepthOptions::IsValid(std::string* why) const { return perception.IsValid(why) && planner.IsValid(why); }
+bool PlanFromDepthOptions::IsValid(std::string* why) const {
+  SceneOptions scene = objects;
+  scene.perception = perception;
+  return scene.IsValid(why) && planner.IsValid(why);
+}
+
+VoxelGrid perceive_object(const DepthView& depth, const Camera& camera, const PlanFromDepthOptions& options,
+                          PerceptionResult* result) {
+  SceneOptions scene_options = options.objects;
+  scene_options.perception = options.perception;
+  const ScenePerception scene = perceive_scene(depth, camera, scene_options);
+  PerceptionResult r = object_perception(scene, choose_object(scene, options.object), scene_options);
+  VoxelGrid grid = voxelize_points(object_points_in_object_frame(r), r.size);
+  if (result) *result = std::move(r);
+  return grid;
+}
 
 DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
                           const PlanFromDepthOptions& options) {
@@ -108,7 +124,7 @@ DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const Ha
   VG_CHECK(options.IsValid(&why), why);
   const auto t0 = std::chrono::steady_clock::now();
   PerceptionResult perception;
-  VoxelGrid voxels = perceive_and_voxelize(depth, camera, options.perception, &perception);
+  VoxelGrid voxels = perceive_object(depth, camera, options, &perception);
   const double perception_seconds = seconds_since(t0);
   DepthPlan out = plan_perceived(std::move(perception), std::move(voxels), camera, hand, classifier, prior, options);
   out.perception_seconds = perception_seconds;  // with the voxelization

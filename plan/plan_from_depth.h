@@ -18,6 +18,7 @@
 
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/perception.h"
+#include "data/perception/scene_perception.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
 #include "nn/grasp_net.h"
@@ -63,10 +64,19 @@ EncodedObject encode_object(GraspSuccessNet<float>& classifier, const VoxelGrid&
                             const std::string& who);
 
 struct PlanFromDepthOptions {
-  PerceptionOptions perception;
+  PerceptionOptions perception;  // also objects.perception: this one is used
+  SceneOptions objects;          // the scene perception that finds the object (scene_perception.h)
+  ObjectQuery object;            // which object; default: the graspable one nearest the image centre
   PlannerOptions planner;
   bool IsValid(std::string* why) const;
 };
+
+// The object `plan` perceives in a depth image: perceive_scene (options.objects with
+// options.perception), the object of options.object, its points through perceive()'s steps 5-7
+// (object_perception) and its partial 32³ grid. `result` (optional) receives the perception.
+// Throws the errors of perceive_scene and choose_object ("no graspable object: ...").
+VoxelGrid perceive_object(const DepthView& depth, const Camera& camera, const PlanFromDepthOptions& options,
+                          PerceptionResult* result = nullptr);
 
 struct DepthPlan {
   PerceptionResult perception;
@@ -79,8 +89,8 @@ struct DepthPlan {
   double perception_seconds = 0.0, encoder_seconds = 0.0, total_seconds = 0.0;
 };
 
-// The whole pipeline. Throws voxgrasp::Error for bad input (from perception: image/camera size
-// mismatch, no table, no object above the table).
+// The whole pipeline: perceive_object, then plan_perceived. Throws voxgrasp::Error for bad input
+// (from perception: image/camera size mismatch, no supporting plane, no graspable object).
 DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand, PlanModels& models,
                           const PlanFromDepthOptions& options = {});
 // The same with the classifier and the prior given apart (the Python module keeps one classifier

@@ -6,7 +6,7 @@
 //                 [--depth-scale S] [--list-objects | --object ID | --pixel U,V | --roi X,Y,W,H |
 //                  --all-objects] [--config FILE] [--set k=v] [--print-config]
 //
-// Perception of the scene (data/perception/scene_objects.h): depth filters, the supporting plane,
+// Perception of the scene (data/perception/scene_perception.h): depth filters, the supporting plane,
 // the objects on it with a verdict each (graspable or why not). --list-objects prints them and
 // writes DIR/objects.png (ids over the image) without planning (no models needed). The object:
 // An organized PCD (--cloud) gives the depth, and the intrinsics fitted to its points when no
@@ -30,7 +30,7 @@
 #include "data/hand/hand_model.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/pcd_input.h"
-#include "data/perception/scene_objects.h"
+#include "data/perception/scene_perception.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
 #include "plan/objects_picture.h"
@@ -196,7 +196,7 @@ void run_plan(const PlanArgs& args) {
   write_objects_png(objects_png, scene, targets.size() == 1 ? targets[0] : -1);
   std::printf("%s\n", scene.str().c_str());
   for (int id : targets) {
-    const SceneObject& o = scene.objects[static_cast<size_t>(id)];
+    const PlaneObject& o = scene.objects[static_cast<size_t>(id)];
     std::printf("object %d: %d pixels, size [%.3f, %.3f, %.3f] m, %.3f m away: %s\n", id, o.pixels, o.size.x(),
                 o.size.y(), o.size.z(), o.distance, o.reason.c_str());
     if (!o.graspable()) std::printf("warning: object %d is %s; planning on it as asked\n", id, o.reason.c_str());

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "data/perception/scene_objects.h"
+#include "data/perception/scene_perception.h"
 #include "plan/planner.h"
 #include "tools/config.h"
 
@@ -18,7 +18,7 @@ namespace voxgrasp::tools {
 PlannerOptions read_planner_options(Config& config, const std::string& prefix = "plan",
                                     const PlannerOptions& defaults = {});
 
-// Scene perception of `plan` (data/perception/scene_objects.h), keys under `prefix` (default
+// Scene perception of `plan` (data/perception/scene_perception.h), keys under `prefix` (default
 // "objects"): link_distance, link_radius, min_object_pixels; filters.{flying_pixel_ratio,
 // speckle_max_pixels, speckle_step_ratio}; plane.{stride, max_planes, min_fraction, iterations,
 // inlier_distance, quantisation, min_upness, max_tilt_deg, max_distance, parallel_deg};

@@ -13,7 +13,7 @@
 //     min_object_pixels, and islands on the plane do not move RANSAC; on both real captures the
 //     object list is the same with speckle_max_pixels 30, which costs 2-3 ms per 640x480 image.
 //   - holes (no reading, 0) are not filled: filling would invent geometry; perception links object
-//     pixels across gaps of one pixel instead (scene_objects.h).
+//     pixels across gaps of one pixel instead (scene_perception.h).
 //   - quantisation: the depth step of a disparity sensor grows as z²; perception's plane and
 //     height thresholds grow with it (supporting_plane.h, `quantisation`).
 #pragma once
@@ -28,7 +28,7 @@ struct DepthFilterOptions {
   double flying_pixel_ratio = 0.03;  // relative depth jump to both neighbours; 0 = off
   int speckle_max_pixels = 0;        // regions of at most this many pixels are removed; 0 = off
                                      // (default: scene perception drops regions below
-                                     // min_object_pixels instead, see scene_objects.h)
+                                     // min_object_pixels instead, see scene_perception.h)
   double speckle_step_ratio = 0.03;  // relative depth step that links 4-neighbours into a region
   bool IsValid(std::string* why) const;
 };

@@ -127,7 +127,7 @@ struct PerceptionResult {
 // "perception: no object above the table (N points above plane, min cluster size M)".
 PerceptionResult perceive(const DepthView& depth, const Camera& camera, const PerceptionOptions& options = {});
 
-// Steps 5 (downsampling only), 6 and 7 for one cluster found elsewhere (scene_objects.h): the
+// Steps 5 (downsampling only), 6 and 7 for one cluster found elsewhere (scene_perception.h): the
 // cluster's full-resolution points above `table` (camera frame, metres) → voxel_leaf leaves →
 // statistical outlier removal → the points whose leaf survives → the object frame. The counts
 // about the table and clusters are left 0. Throws when fewer than 3 points remain.

@@ -11,7 +11,7 @@
 #include "core/random.h"
 #include "data/perception/depth_filters.h"
 #include "data/perception/pcd_input.h"
-#include "data/perception/scene_objects.h"
+#include "data/perception/scene_perception.h"
 #include "data/perception/supporting_plane.h"
 #include "data/render/camera.h"
 #include "data/render/clutter_scene.h"

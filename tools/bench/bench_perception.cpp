@@ -10,7 +10,7 @@
 //                                    laptop and box on a floor) through plan's scene perception:
 //                                    filters, supporting plane, objects and verdicts, the default
 //                                    choice (the box), its points and frame, its 32³ grid
-//                                    (data/perception/scene_objects.h). Target <= 20 ms, 2 threads;
+//                                    (data/perception/scene_perception.h). Target <= 20 ms, 2 threads;
 //   BM_ClusterStep/method/step       steps 5 and 6 alone on the scene's downsampled points above
 //                                    the table: method 0 = grid, 1 = PCL; step 0 = Euclidean
 //                                    clusters, 1 = statistical outlier removal.
@@ -31,7 +31,7 @@
 #include "data/perception/pcl_backend.h"
 #include "data/perception/perception.h"
 #include "data/perception/point_clusters.h"
-#include "data/perception/scene_objects.h"
+#include "data/perception/scene_perception.h"
 #include "data/render/camera.h"
 #include "data/render/renderer.h"
 #include "data/render/sensor_noise.h"

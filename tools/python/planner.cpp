@@ -29,14 +29,16 @@ tools::Config settings_config(const std::vector<std::string>& settings) {
 
 Perception perceive_depth(const py::array& depth, const Camera& camera, const std::vector<std::string>& settings) {
   tools::Config cfg = settings_config(settings);
-  const PerceptionOptions options = tools::read_perception_options(cfg);
+  PlanFromDepthOptions options;
+  options.perception = tools::read_perception_options(cfg);
+  options.objects = tools::read_scene_perception_options(cfg, options.perception);
   cfg.check_all_used();
   const DepthInput image = depth_from_array(depth, camera.intrinsics, "perceive");
   Perception p;
   p.camera = camera;
   py::gil_scoped_release nogil;
   const auto t0 = std::chrono::steady_clock::now();
-  p.voxels = perceive_and_voxelize(image.view, camera, options, &p.result);
+  p.voxels = perceive_object(image.view, camera, options, &p.result);  // what plan() perceives
   p.result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return p;
 }
@@ -47,6 +49,7 @@ Planner::Planner(const std::string& models_dir, const std::string& hand_yaml, co
   tools::Config cfg = settings_config(settings);
   options_.planner = tools::read_planner_options(cfg);
   options_.perception = tools::read_perception_options(cfg);
+  options_.objects = tools::read_scene_perception_options(cfg, options_.perception);
   const long long seed = cfg.get<long long>("plan.seed", 0);
   VG_CHECK(seed >= 0, "Planner: seed must be >= 0 (got " << seed << ")");
   options_.planner.seed = static_cast<std::uint64_t>(seed);

@@ -51,9 +51,11 @@ def _hand_yaml(hand):
 
 
 def perceive(depth, camera, **perception_settings):
-    """The object in a depth image: object frame (camera_from_object, world_from_object), size
-    (metres), the partial 32^3 voxel grid (uint8, index i, j, k along object x, y, z), its points.
-    Settings are the `perception:` keys of the configs (e.g. choice="nearest_center")."""
+    """The object `voxgrasp plan` takes in a depth image (the graspable object on the supporting
+    plane nearest the image centre; docs/perception.md "Scenes"): object frame
+    (camera_from_object, world_from_object), size (metres), the partial 32^3 voxel grid (uint8,
+    index i, j, k along object x, y, z), its points. Settings are the `perception:` keys of the
+    configs (e.g. above_table_margin=0.008)."""
     return _voxgrasp._perceive(depth, camera, _settings(perception_settings, "perception."))
 
 

@@ -64,7 +64,7 @@ struct SceneOptions {
   void validate() const;  // throws "scene options: ..."
 };
 
-struct SceneObject {
+struct PlaneObject {
   int id = 0;
   int pixels = 0;                                          // full-resolution pixels
   int u_min = 0, v_min = 0, u_max = 0, v_max = 0;          // pixel bounding box (inclusive)
@@ -85,7 +85,7 @@ struct ScenePerception {
   CameraIntrinsics intrinsics;
   SupportingPlane support;                      // candidates and the chosen plane, camera frame
   std::vector<int> labels;                      // [H*W]
-  std::vector<SceneObject> objects;             // by id
+  std::vector<PlaneObject> objects;             // by id
   std::vector<std::vector<int>> object_pixels;  // [objects][pixels] pixel indices v * W + u
   DepthFilterStats filtered;
   int valid_pixels = 0, above_pixels = 0;

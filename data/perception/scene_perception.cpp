@@ -1,5 +1,5 @@
-// Objects on the supporting plane, their verdicts and the choice of one; see scene_objects.h.
-#include "data/perception/scene_objects.h"
+// Objects on the supporting plane, their verdicts and the choice of one; see scene_perception.h.
+#include "data/perception/scene_perception.h"
 
 #include <algorithm>
 #include <chrono>
@@ -246,7 +246,7 @@ ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, con
   const GraspableOptions& g = o.graspable;
   s.objects.resize(roots.size());
   for (size_t k = 0; k < roots.size(); ++k) {
-    SceneObject& ob = s.objects[k];
+    PlaneObject& ob = s.objects[k];
     const std::vector<int>& px = s.object_pixels[k];
     ob.id = static_cast<int>(k);
     ob.pixels = static_cast<int>(px.size());
@@ -314,7 +314,7 @@ int choose_object(const ScenePerception& s, const ObjectQuery& q) {
       }
       if (best >= 0) return best;
       if (s.objects.empty())
-        VG_FAIL("no graspable object: nothing stands on the supporting plane ("
+        VG_FAIL("no graspable object: no object stands on the supporting plane ("
                 << s.above_pixels << " pixels above it, none in a region of at least the minimum object size)");
       int counts[6] = {0, 0, 0, 0, 0, 0};
       for (const auto& o : s.objects) ++counts[static_cast<int>(o.verdict)];
