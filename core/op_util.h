@@ -1,6 +1,8 @@
 // Helpers shared by the op implementations (core/ops_*.cpp); not needed by users of the ops.
 #pragma once
 
+#include <omp.h>
+
 #include <string>
 
 #include "core/error.h"
@@ -39,5 +41,31 @@ Tensor<T>* grad_if_needed(Tape<T>& tape, const Node<T>& n, size_t k) {
   int id = n.in[k];
   return tape.needs_grad(id) ? &tape.grad_buffer(id) : nullptr;
 }
+
+// Products below this many multiply-adds run on the calling thread only. Eigen's OpenMP GEMM
+// otherwise splits any product above ~50k multiply-adds; on a loaded machine waking (and then
+// waiting for) a second thread costs far more than a 64×128×100 product itself.
+inline constexpr double kSerialGemmMacs = double(1 << 22);
+
+// RAII: limits Eigen's GEMM to the calling thread (Eigen reads omp_get_max_threads(), a per-thread
+// setting) for a product of m×k by k×n when it is small.
+class GemmThreads {
+ public:
+  GemmThreads(Index m, Index n, Index k) {
+    if (static_cast<double>(m) * static_cast<double>(n) * static_cast<double>(k) < kSerialGemmMacs &&
+        omp_get_max_threads() > 1) {
+      old_ = omp_get_max_threads();
+      omp_set_num_threads(1);
+    }
+  }
+  ~GemmThreads() {
+    if (old_ > 0) omp_set_num_threads(old_);
+  }
+  GemmThreads(const GemmThreads&) = delete;
+  GemmThreads& operator=(const GemmThreads&) = delete;
+
+ private:
+  int old_ = 0;
+};
 
 }  // namespace voxgrasp::detail

@@ -3,6 +3,7 @@
 
 #include "core/ops_conv.h"
 #include "core/ops_elementwise.h"
+#include "core/ops_fused.h"
 #include "core/ops_linalg.h"
 #include "core/ops_loss.h"
 #include "core/ops_norm.h"

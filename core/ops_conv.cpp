@@ -179,6 +179,11 @@ void conv3d_backward(Tape<T>& tape, Node<T>& n) {
 }
 
 template <typename T>
+void conv3d_forward(Tape<T>& tape, Node<T>& n);
+template <typename T>
+void convt3d_forward(Tape<T>& tape, Node<T>& n);
+
+template <typename T>
 Var<T> conv3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const Conv3dOptions& opt) {
   Tape<T>& tape = detail::same_tape("conv3d", x, w);
   VG_CHECK(x.ndim() == 5,
@@ -197,20 +202,30 @@ Var<T> conv3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const C
   ConvDim dw = conv_output_dim(x.dim(4), w.dim(4), opt);
   VG_CHECK(dd.out > 0 && dh.out > 0 && dw.out > 0,
            "conv3d: input " << x.shape() << " is smaller than kernel " << w.shape());
-  Var<T> out = bias ? tape.record("conv3d", &conv3d_backward<T>, {x, w, *bias})
-                    : tape.record("conv3d", &conv3d_backward<T>, {x, w});
+  Var<T> out = bias ? tape.record("conv3d", &conv3d_forward<T>, &conv3d_backward<T>, {x, w, *bias})
+                    : tape.record("conv3d", &conv3d_forward<T>, &conv3d_backward<T>, {x, w});
   Node<T>& n = tape.node(out);
-  const Index B = x.dim(0), Cin = x.dim(1), Cout = w.dim(0);
   n.iattr[0] = opt.stride;
   n.iattr[1] = dd.pad_before;
   n.iattr[2] = dh.pad_before;
   n.iattr[3] = dw.pad_before;
-  n.value.resize(Shape{B, Cout, dd.out, dh.out, dw.out});
-  const ConvGeometry g = geometry(Cin, x.shape(), w.shape(), n.value.shape(), n.iattr);
+  n.value.resize(Shape{x.dim(0), w.dim(0), dd.out, dh.out, dw.out});
+  conv3d_forward<T>(tape, n);
+  return out;
+}
+
+// iattr: stride, pad before along D, H, W.
+template <typename T>
+void conv3d_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& xv = tape.node(n.in[0]).val();
+  const Tensor<T>& wv = tape.node(n.in[1]).val();
+  const Tensor<T>* bias = n.in.size() > 2 ? &tape.node(n.in[2]).val() : nullptr;
+  const Index B = xv.dim(0), Cin = xv.dim(1), Cout = wv.dim(0);
+  const ConvGeometry g = geometry(Cin, xv.shape(), wv.shape(), n.value.shape(), n.iattr);
   const Index K = g.rows(), P = g.cols(), V = g.volume();
-  const T* px = x.value().data();
+  const T* px = xv.data();
   T* py = n.value.data();
-  CMapM<T> Wm(w.value().data(), Cout, K);
+  CMapM<T> Wm(wv.data(), Cout, K);
   if (detail::conv_direct_applies(g, Cout)) {
     // One output channel: direct kernel, parallel over samples.
     const Index items = B * Cout;
@@ -218,10 +233,10 @@ Var<T> conv3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const C
 #pragma omp parallel for schedule(static) if (dpar)
     for (Index item = 0; item < items; ++item) {
       const Index b = item / Cout, co = item % Cout;
-      detail::conv_direct_forward(g, Cout, w.value().data(), px + b * V, py + b * Cout * P, co, co + 1);
+      detail::conv_direct_forward(g, Cout, wv.data(), px + b * V, py + b * Cout * P, co, co + 1);
     }
-    if (bias) add_bias_forward(n.value, bias->value());
-    return out;
+    if (bias) add_bias_forward(n.value, *bias);
+    return;
   }
   const Index HW = g.Ho * g.Wo, slab = slab_depth(K, HW, g.Do);
   const Index nslab = (g.Do + slab - 1) / slab;
@@ -238,8 +253,7 @@ Var<T> conv3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const C
           Wm * CMapM<T>(col, K, Pc);
     }
   }
-  if (bias) add_bias_forward(n.value, bias->value());
-  return out;
+  if (bias) add_bias_forward(n.value, *bias);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -300,24 +314,35 @@ Var<T> convt3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const 
     VG_CHECK(bias->ndim() == 1 && bias->dim(0) == w.dim(1),
              "conv_transpose3d: bias has shape " << bias->shape() << ", expected [" << w.dim(1) << "]");
   }
-  const Index B = x.dim(0), Cin = x.dim(1), Cout = w.dim(1);
+  const Index B = x.dim(0), Cout = w.dim(1);
   Index od[3];
   for (int i = 0; i < 3; ++i) {
     od[i] = (x.dim(2 + i) - 1) * opt.stride + w.dim(2 + i) - 2 * opt.pad;
     VG_CHECK(od[i] > 0, "conv_transpose3d: input " << x.shape() << " with weight " << w.shape() << ", stride "
                                                    << opt.stride << ", pad " << opt.pad << " gives an empty output");
   }
-  Var<T> out = bias ? tape.record("conv_transpose3d", &convt3d_backward<T>, {x, w, *bias})
-                    : tape.record("conv_transpose3d", &convt3d_backward<T>, {x, w});
+  Var<T> out = bias ? tape.record("conv_transpose3d", &convt3d_forward<T>, &convt3d_backward<T>, {x, w, *bias})
+                    : tape.record("conv_transpose3d", &convt3d_forward<T>, &convt3d_backward<T>, {x, w});
   Node<T>& n = tape.node(out);
   n.iattr[0] = opt.stride;
   n.iattr[1] = n.iattr[2] = n.iattr[3] = opt.pad;
   n.value.resize(Shape{B, Cout, od[0], od[1], od[2]});
+  convt3d_forward<T>(tape, n);
+  return out;
+}
+
+// iattr: stride, crop pad (three times).
+template <typename T>
+void convt3d_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& xv = tape.node(n.in[0]).val();
+  const Tensor<T>& wv = tape.node(n.in[1]).val();
+  const Tensor<T>* bias = n.in.size() > 2 ? &tape.node(n.in[2]).val() : nullptr;
+  const Index B = xv.dim(0), Cin = xv.dim(1), Cout = wv.dim(1);
   n.value.set_zero();
-  const ConvGeometry g = geometry(Cout, n.value.shape(), w.shape(), x.shape(), n.iattr);
+  const ConvGeometry g = geometry(Cout, n.value.shape(), wv.shape(), xv.shape(), n.iattr);
   const Index K = g.rows(), P = g.cols(), V = g.volume();
-  CMapM<T> Wm(w.value().data(), Cin, K);
-  const T* px = x.value().data();
+  CMapM<T> Wm(wv.data(), Cin, K);
+  const T* px = xv.data();
   T* py = n.value.data();
   const bool par = batch_parallel(B, B * Cin * K * P);
 #pragma omp parallel if (par)
@@ -334,8 +359,7 @@ Var<T> convt3d_impl(const Var<T>& x, const Var<T>& w, const Var<T>* bias, const 
       }
     }
   }
-  if (bias) add_bias_forward(n.value, bias->value());
-  return out;
+  if (bias) add_bias_forward(n.value, *bias);
 }
 
 }  // namespace

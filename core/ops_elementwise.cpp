@@ -147,22 +147,30 @@ void binary_backward(Tape<T>& tape, Node<T>& n) {
 }
 
 template <typename T, typename Op>
-Var<T> binary(const Var<T>& a, const Var<T>& b) {
-  Tape<T>& tape = detail::same_tape(Op::name, a, b);
-  Broadcast bc = make_broadcast(Op::name, a.shape(), b.shape());
-  Var<T> out = tape.record(Op::name, &binary_backward<T, Op>, {a, b});
-  Node<T>& n = tape.node(out);
-  n.value.resize(bc.out);
-  const T* pa = a.value().data();
-  const T* pb = b.value().data();
+void binary_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& a = tape.node(n.in[0]).val();
+  const Tensor<T>& b = tape.node(n.in[1]).val();
+  const T* pa = a.data();
+  const T* pb = b.data();
   T* py = n.value.data();
-  if (bc.same) {
+  if (a.shape() == b.shape()) {
     const Index N = n.value.size();
 #pragma omp parallel for simd if (N > kParallelGrain)
     for (Index i = 0; i < N; ++i) py[i] = Op::f(pa[i], pb[i]);
   } else {
+    Broadcast bc = make_broadcast(Op::name, a.shape(), b.shape());
     for_each_broadcast(bc, [&](Index o, Index ia, Index ib) { py[o] = Op::f(pa[ia], pb[ib]); });
   }
+}
+
+template <typename T, typename Op>
+Var<T> binary(const Var<T>& a, const Var<T>& b) {
+  Tape<T>& tape = detail::same_tape(Op::name, a, b);
+  Broadcast bc = make_broadcast(Op::name, a.shape(), b.shape());
+  Var<T> out = tape.record(Op::name, &binary_forward<T, Op>, &binary_backward<T, Op>, {a, b});
+  Node<T>& n = tape.node(out);
+  n.value.resize(bc.out);
+  binary_forward<T, Op>(tape, n);
   return out;
 }
 
@@ -318,15 +326,21 @@ void unary_backward(Tape<T>& tape, Node<T>& n) {
 }
 
 template <typename T, typename Op>
+void unary_forward(Tape<T>& tape, Node<T>& n) {
+  const T* px = tape.node(n.in[0]).val().data();
+  T* py = n.value.data();
+  const double attr = n.dattr[0];
+  for_chunks(n.value.size(), [&](Index b, Index len) { Op::template fwd<T>(px + b, py + b, len, attr); });
+}
+
+template <typename T, typename Op>
 Var<T> unary(const Var<T>& x, double attr) {
   Tape<T>& tape = detail::tape_of(Op::name, x);
-  Var<T> out = tape.record(Op::name, &unary_backward<T, Op>, {x});
+  Var<T> out = tape.record(Op::name, &unary_forward<T, Op>, &unary_backward<T, Op>, {x});
   Node<T>& n = tape.node(out);
   n.dattr[0] = attr;
   n.value.resize(x.shape());
-  const T* px = x.value().data();
-  T* py = n.value.data();
-  for_chunks(n.value.size(), [&](Index b, Index len) { Op::template fwd<T>(px + b, py + b, len, attr); });
+  unary_forward<T, Op>(tape, n);
   return out;
 }
 

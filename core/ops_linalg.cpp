@@ -17,31 +17,7 @@
 namespace voxgrasp {
 namespace {
 
-// Products below this many multiply-adds run on the calling thread only. Eigen's OpenMP GEMM
-// otherwise splits any product above ~50k multiply-adds; on a loaded machine waking (and then
-// waiting for) a second thread costs far more than a 64×128×100 product itself.
-constexpr double kSerialGemmMacs = double(1 << 22);
-
-// RAII: limits Eigen's GEMM to the calling thread (Eigen reads omp_get_max_threads(), a per-thread
-// setting) for a product of m×k by k×n when it is small.
-class GemmThreads {
- public:
-  GemmThreads(Index m, Index n, Index k) {
-    if (static_cast<double>(m) * static_cast<double>(n) * static_cast<double>(k) < kSerialGemmMacs &&
-        omp_get_max_threads() > 1) {
-      old_ = omp_get_max_threads();
-      omp_set_num_threads(1);
-    }
-  }
-  ~GemmThreads() {
-    if (old_ > 0) omp_set_num_threads(old_);
-  }
-  GemmThreads(const GemmThreads&) = delete;
-  GemmThreads& operator=(const GemmThreads&) = delete;
-
- private:
-  int old_ = 0;
-};
+using detail::GemmThreads;
 
 // Y[N, out] = X[N, in] · W[out, in]ᵀ. Eigen never threads a matrix-vector product, so for a few
 // rows and a large weight (the encoder's 21952 → 343 at batch 1 streams 30 MB of weights) the
@@ -89,6 +65,25 @@ void linear_backward(Tape<T>& tape, Node<T>& n) {
   if (Tensor<T>* gb = detail::grad_if_needed(tape, n, 2)) gb->matrix() += G.colwise().sum();
 }
 
+// Inputs: x [N,in], w [out,in], optional bias [out].
+template <typename T>
+void linear_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  const Tensor<T>& w = tape.node(n.in[1]).val();
+  auto Y = n.value.matrix();
+  linear_forward_product<T>(Y, x.matrix(), w.matrix());
+  if (n.in.size() > 2)
+    Y.rowwise() += Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(tape.node(n.in[2]).val().data(), w.dim(0));
+}
+
+template <typename T>
+void matmul_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& a = tape.node(n.in[0]).val();
+  const Tensor<T>& b = tape.node(n.in[1]).val();
+  GemmThreads gt(a.dim(0), b.dim(1), a.dim(1));
+  n.value.matrix().noalias() = a.matrix() * b.matrix();
+}
+
 template <typename T>
 Var<T> linear_impl(const Var<T>& x, const Var<T>& w, const Var<T>* b) {
   Tape<T>& tape = detail::same_tape("linear", x, w);
@@ -100,13 +95,11 @@ Var<T> linear_impl(const Var<T>& x, const Var<T>& w, const Var<T>* b) {
     VG_CHECK(b->ndim() == 1 && b->dim(0) == w.dim(0),
              "linear: bias has shape " << b->shape() << ", expected [" << w.dim(0) << "]");
   }
-  Var<T> out =
-      b ? tape.record("linear", &linear_backward<T>, {x, w, *b}) : tape.record("linear", &linear_backward<T>, {x, w});
+  Var<T> out = b ? tape.record("linear", &linear_forward<T>, &linear_backward<T>, {x, w, *b})
+                 : tape.record("linear", &linear_forward<T>, &linear_backward<T>, {x, w});
   Node<T>& n = tape.node(out);
   n.value.resize(Shape{x.dim(0), w.dim(0)});
-  auto Y = n.value.matrix();
-  linear_forward_product<T>(Y, x.value().matrix(), w.value().matrix());
-  if (b) Y.rowwise() += Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(b->value().data(), w.dim(0));
+  linear_forward<T>(tape, n);
   return out;
 }
 
@@ -117,11 +110,10 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
   Tape<T>& tape = detail::same_tape("matmul", a, b);
   VG_CHECK(a.ndim() == 2 && b.ndim() == 2 && a.dim(1) == b.dim(0),
            "matmul: shapes " << a.shape() << " and " << b.shape() << " do not multiply ([M,K] x [K,N])");
-  Var<T> out = tape.record("matmul", &matmul_backward<T>, {a, b});
+  Var<T> out = tape.record("matmul", &matmul_forward<T>, &matmul_backward<T>, {a, b});
   Node<T>& n = tape.node(out);
   n.value.resize(Shape{a.dim(0), b.dim(1)});
-  GemmThreads gt(a.dim(0), b.dim(1), a.dim(1));
-  n.value.matrix().noalias() = a.value().matrix() * b.value().matrix();
+  matmul_forward<T>(tape, n);
   return out;
 }
 

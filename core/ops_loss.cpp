@@ -180,6 +180,14 @@ void gfull_backward(Tape<T>& tape, Node<T>& n) {
   }
 }
 
+template <typename T>
+void sce_forward(Tape<T>& tape, Node<T>& n);
+template <typename T>
+void sqerr_forward(Tape<T>& tape, Node<T>& n);
+template <typename T>
+void gdiag_forward(Tape<T>& tape, Node<T>& n);
+template <typename T>
+void gfull_forward(Tape<T>& tape, Node<T>& n);
 }  // namespace
 
 template <typename T>
@@ -188,16 +196,23 @@ Var<T> sigmoid_cross_entropy(const Var<T>& logits, const Var<T>& targets, Reduct
   VG_CHECK(logits.shape() == targets.shape(),
            "sigmoid_cross_entropy: logits have shape " << logits.shape() << ", targets have " << targets.shape());
   VG_CHECK(pos_weight > 0, "sigmoid_cross_entropy: pos_weight " << pos_weight << " must be positive");
-  Var<T> out = tape.record("sigmoid_cross_entropy", &sce_backward<T>, {logits, targets});
+  Var<T> out = tape.record("sigmoid_cross_entropy", &sce_forward<T>, &sce_backward<T>, {logits, targets});
   Node<T>& n = tape.node(out);
   n.dattr[0] = pos_weight;
   setup_reduction(n, logits.shape(), reduction);
-  const Tensor<T>& x = logits.value();
-  const Tensor<T>& z = targets.value();
-  const T w = static_cast<T>(pos_weight);
+  sce_forward<T>(tape, n);
+  return out;
+}
+
+namespace {
+template <typename T>
+void sce_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  const Tensor<T>& z = tape.node(n.in[1]).val();
+  const T w = static_cast<T>(n.dattr[0]);
   const Index N = x.size();
   const Index chunks = (N + kChunk - 1) / kChunk;
-  const bool none = reduction == Reduction::None;
+  const bool none = n.iattr[0] == 0;
   double s = 0;  // chunk sums accumulated in double
 #pragma omp parallel for schedule(static) reduction(+ : s) if (N > detail::kParallelGrain)
   for (Index c = 0; c < chunks; ++c) {
@@ -210,27 +225,34 @@ Var<T> sigmoid_cross_entropy(const Var<T>& logits, const Var<T>& targets, Reduct
     }
   }
   if (!none) n.value[0] = static_cast<T>(s * n.dattr[1]);
-  return out;
 }
+}  // namespace
 
 template <typename T>
 Var<T> squared_error(const Var<T>& a, const Var<T>& b, Reduction reduction) {
   Tape<T>& tape = detail::same_tape("squared_error", a, b);
   VG_CHECK(a.shape() == b.shape(), "squared_error: shapes " << a.shape() << " and " << b.shape() << " differ");
-  Var<T> out = tape.record("squared_error", &sqerr_backward<T>, {a, b});
+  Var<T> out = tape.record("squared_error", &sqerr_forward<T>, &sqerr_backward<T>, {a, b});
   Node<T>& n = tape.node(out);
   setup_reduction(n, a.shape(), reduction);
-  const Tensor<T>& pa = a.value();
-  const Tensor<T>& pb = b.value();
-  if (reduction == Reduction::None) {
+  sqerr_forward<T>(tape, n);
+  return out;
+}
+
+namespace {
+template <typename T>
+void sqerr_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& pa = tape.node(n.in[0]).val();
+  const Tensor<T>& pb = tape.node(n.in[1]).val();
+  if (n.iattr[0] == 0) {
     for (Index i = 0; i < pa.size(); ++i) n.value[i] = (pa[i] - pb[i]) * (pa[i] - pb[i]);
   } else {
     double s = 0;
     for (Index i = 0; i < pa.size(); ++i) s += (pa[i] - pb[i]) * (pa[i] - pb[i]);
     n.value[0] = static_cast<T>(s * n.dattr[1]);
   }
-  return out;
 }
+}  // namespace
 
 template <typename T>
 Var<T> gaussian_diag_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>& log_scale) {
@@ -238,13 +260,24 @@ Var<T> gaussian_diag_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>
   Tape<T>& tape = detail::same_tape(op, x, mu);
   detail::same_tape(op, x, log_scale);
   const RowLayout L = row_layout<T>(op, {&x, &mu, &log_scale}, {"x", "mu", "log_scale"});
-  Var<T> out = tape.record(op, &gdiag_backward<T>, {x, mu, log_scale});
+  Var<T> out = tape.record(op, &gdiag_forward<T>, &gdiag_backward<T>, {x, mu, log_scale});
   Node<T>& n = tape.node(out);
   n.iattr[0] = L.D;
   n.value.resize(Shape{L.N});
-  const Tensor<T>& px = x.value();
-  const Tensor<T>& pm = mu.value();
-  const Tensor<T>& pl = log_scale.value();
+  gdiag_forward<T>(tape, n);
+  return out;
+}
+
+namespace {
+// iattr[0]: D. Output [N].
+template <typename T>
+void gdiag_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& px = tape.node(n.in[0]).val();
+  const Tensor<T>& pm = tape.node(n.in[1]).val();
+  const Tensor<T>& pl = tape.node(n.in[2]).val();
+  struct {
+    Index N, D;
+  } L{n.value.size(), n.iattr[0]};
   const Index sx = row_stride(px.shape(), L.D), sm = row_stride(pm.shape(), L.D), sl = row_stride(pl.shape(), L.D);
   for (Index r = 0; r < L.N; ++r) {
     T s = 0;
@@ -255,12 +288,11 @@ Var<T> gaussian_diag_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>
     }
     n.value[r] = s - T(0.5 * kLog2Pi) * static_cast<T>(L.D);
   }
-  return out;
 }
+}  // namespace
 
 template <typename T>
 Var<T> gaussian_full_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>& Lv) {
-  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   const char* op = "gaussian_full_log_density";
   Tape<T>& tape = detail::same_tape(op, x, mu);
   detail::same_tape(op, x, Lv);
@@ -268,19 +300,30 @@ Var<T> gaussian_full_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>
   const Index D = R.D, N = R.N;
   VG_CHECK(Lv.ndim() == 2 && Lv.dim(0) == D && Lv.dim(1) == D,
            op << ": L has shape " << Lv.shape() << ", expected [" << D << "," << D << "] for x " << x.shape());
-  const Mat L = Lv.value().matrix(D, D);
-  T logdet = 0;
+  const Tensor<T>& Lval = Lv.value();
   for (Index i = 0; i < D; ++i) {
-    VG_CHECK(L(i, i) > T(0),
-             op << ": L[" << i << "," << i << "] = " << L(i, i) << ", the Cholesky factor needs a positive diagonal");
-    logdet += std::log(L(i, i));
+    VG_CHECK(Lval[i * D + i] > T(0), op << ": L[" << i << "," << i << "] = " << Lval[i * D + i]
+                                        << ", the Cholesky factor needs a positive diagonal");
   }
-  Var<T> out = tape.record(op, &gfull_backward<T>, {x, mu, Lv});
+  Var<T> out = tape.record(op, &gfull_forward<T>, &gfull_backward<T>, {x, mu, Lv});
   Node<T>& n = tape.node(out);
   n.iattr[0] = D;
   n.value.resize(Shape{N});
-  const Tensor<T>& px = x.value();
-  const Tensor<T>& pm = mu.value();
+  gfull_forward<T>(tape, n);
+  return out;
+}
+
+namespace {
+// iattr[0]: D. Output [N]; saved[0]: Z [N, D] when a gradient is needed.
+template <typename T>
+void gfull_forward(Tape<T>& tape, Node<T>& n) {
+  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  const Tensor<T>& px = tape.node(n.in[0]).val();
+  const Tensor<T>& pm = tape.node(n.in[1]).val();
+  const Index D = n.iattr[0], N = n.value.size();
+  const Mat L = tape.node(n.in[2]).val().matrix(D, D);
+  T logdet = 0;
+  for (Index i = 0; i < D; ++i) logdet += std::log(L(i, i));
   const Index sx = row_stride(px.shape(), D), sm = row_stride(pm.shape(), D);
   Mat Rt(D, N);
   for (Index r = 0; r < N; ++r)
@@ -292,8 +335,8 @@ Var<T> gaussian_full_log_density(const Var<T>& x, const Var<T>& mu, const Var<T>
     n.saved[0].resize(Shape{N, D});
     n.saved[0].matrix(N, D) = Zt.transpose();
   }
-  return out;
 }
+}  // namespace
 
 #define VG_INSTANTIATE(T)                                                                    \
   template Var<T> sigmoid_cross_entropy<T>(const Var<T>&, const Var<T>&, Reduction, double); \

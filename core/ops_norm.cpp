@@ -121,6 +121,11 @@ void layer_norm_backward(Tape<T>& tape, Node<T>& n) {
   }
 }
 
+template <typename T>
+void batch_norm_forward(Tape<T>& tape, Node<T>& n);
+template <typename T>
+void layer_norm_forward(Tape<T>& tape, Node<T>& n);
+
 }  // namespace
 
 template <typename T>
@@ -152,25 +157,44 @@ Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
   }
   VG_CHECK(opt.eps > 0 && opt.momentum >= 0 && opt.momentum <= 1,
            "batch_norm: eps " << opt.eps << " / momentum " << opt.momentum << " invalid");
-  Var<T> out = tape.record("batch_norm", &batch_norm_backward<T>, ins);
+  Var<T> out = tape.record("batch_norm", &batch_norm_forward<T>, &batch_norm_backward<T>, ins);
   Node<T>& n = tape.node(out);
   n.iattr[0] = opt.training ? 1 : 0;
   n.iattr[1] = gamma.valid() ? 1 : 0;
   n.iattr[2] = beta.valid() ? 1 : 0;
-  Tensor<T>& mean = n.saved[0];
-  Tensor<T>& invstd = n.saved[1];
-  mean.resize(Shape{C});
-  invstd.resize(Shape{C});
+  n.dattr[0] = opt.eps;
+  n.dattr[1] = opt.momentum;
+  n.ext = {running_mean, running_var};
+  n.saved[0].resize(Shape{C});
+  n.saved[1].resize(Shape{C});
   n.value.resize(x.shape());
-  const T* px = x.value().data();
+  batch_norm_forward<T>(tape, n);
+  return out;
+}
+
+namespace {
+// iattr: training, has gamma, has beta; dattr: eps, momentum; ext: running mean, running var.
+template <typename T>
+void batch_norm_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  const bool training = n.iattr[0] != 0;
+  size_t k = 1;
+  const T* pg = n.iattr[1] ? tape.node(n.in[k++]).val().data() : nullptr;
+  const T* pb = n.iattr[2] ? tape.node(n.in[k]).val().data() : nullptr;
+  Tensor<T>* running_mean = n.ext[0];
+  Tensor<T>* running_var = n.ext[1];
+  const Index outer = x.dim(0), C = x.dim(1), inner = x.shape().prod(2, x.ndim());
+  const Index M = outer * inner;
+  T* mean = n.saved[0].data();
+  T* invstd = n.saved[1].data();
+  const T* px = x.data();
   T* py = n.value.data();
-  const T* pg = gamma.valid() ? gamma.value().data() : nullptr;
-  const T* pb = beta.valid() ? beta.value().data() : nullptr;
-  const T eps = static_cast<T>(opt.eps);
+  const T eps = static_cast<T>(n.dattr[0]);
+  const double momentum = n.dattr[1];
 #pragma omp parallel for if (x.size() > detail::kParallelGrain)
   for (Index c = 0; c < C; ++c) {
     T m, v;
-    if (opt.training) {
+    if (training) {
       double s = 0;
       for (Index o = 0; o < outer; ++o) s += static_cast<double>(CArr<T>(px + (o * C + c) * inner, inner).sum());
       m = static_cast<T>(s / static_cast<double>(M));
@@ -178,7 +202,7 @@ Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
       for (Index o = 0; o < outer; ++o)
         s2 += static_cast<double>((CArr<T>(px + (o * C + c) * inner, inner) - m).square().sum());
       v = static_cast<T>(s2 / static_cast<double>(M));
-      const T mom = static_cast<T>(opt.momentum);
+      const T mom = static_cast<T>(momentum);
       if (running_mean) (*running_mean)[c] = (T(1) - mom) * (*running_mean)[c] + mom * m;
       if (running_var)
         (*running_var)[c] = (T(1) - mom) * (*running_var)[c] + mom * static_cast<T>(s2 / static_cast<double>(M - 1));
@@ -195,8 +219,8 @@ Var<T> batch_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
       for (Index i = 0; i < inner; ++i) py[base + i] = gm * (px[base + i] - m) * is + bt;
     }
   }
-  return out;
 }
+}  // namespace
 
 template <typename T>
 Var<T> layer_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta, double eps) {
@@ -213,17 +237,30 @@ Var<T> layer_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta, doub
                                             << ", expected " << F << " values for input " << x.shape());
     ins.push_back(*p);
   }
-  Var<T> out = tape.record("layer_norm", &layer_norm_backward<T>, ins);
+  Var<T> out = tape.record("layer_norm", &layer_norm_forward<T>, &layer_norm_backward<T>, ins);
   Node<T>& n = tape.node(out);
   n.iattr[1] = gamma.valid() ? 1 : 0;
   n.iattr[2] = beta.valid() ? 1 : 0;
+  n.dattr[0] = eps;
   n.saved[0].resize(Shape{N});
   n.saved[1].resize(Shape{N});
   n.value.resize(x.shape());
-  const T* px = x.value().data();
+  layer_norm_forward<T>(tape, n);
+  return out;
+}
+
+namespace {
+// iattr: -, has gamma, has beta; dattr[0]: eps.
+template <typename T>
+void layer_norm_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  size_t k = 1;
+  const T* pg = n.iattr[1] ? tape.node(n.in[k++]).val().data() : nullptr;
+  const T* pb = n.iattr[2] ? tape.node(n.in[k]).val().data() : nullptr;
+  const double eps = n.dattr[0];
+  const Index N = x.dim(0), F = x.shape().prod(1, x.ndim());
+  const T* px = x.data();
   T* py = n.value.data();
-  const T* pg = gamma.valid() ? gamma.value().data() : nullptr;
-  const T* pb = beta.valid() ? beta.value().data() : nullptr;
   for (Index r = 0; r < N; ++r) {
     const T* xr = px + r * F;
     double s = 0;
@@ -237,8 +274,8 @@ Var<T> layer_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta, doub
     T* yr = py + r * F;
     for (Index j = 0; j < F; ++j) yr[j] = (pg ? pg[j] : T(1)) * (xr[j] - m) * is + (pb ? pb[j] : T(0));
   }
-  return out;
 }
+}  // namespace
 
 #define VG_INSTANTIATE(T)                                                                            \
   template Var<T> batch_norm<T>(const Var<T>&, const Var<T>&, const Var<T>&, Tensor<T>*, Tensor<T>*, \

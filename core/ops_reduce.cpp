@@ -33,19 +33,26 @@ void sum_all_backward(Tape<T>& tape, Node<T>& n) {
   gx->vec().array() += g;
 }
 
+// dattr[0]: 1 (sum) or 1/N (mean); the sum runs in double.
+template <typename T>
+void sum_all_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  double s = 0;
+  const T* p = x.data();
+  for (Index i = 0; i < x.size(); ++i) s += static_cast<double>(p[i]);
+  n.value[0] = static_cast<T>(s * n.dattr[0]);
+}
+
 template <typename T>
 Var<T> reduce_all(const Var<T>& x, bool is_mean) {
   const char* name = is_mean ? "mean" : "sum";
   Tape<T>& tape = detail::tape_of(name, x);
   VG_CHECK(x.size() > 0, name << ": input of shape " << x.shape() << " is empty");
-  Var<T> out = tape.record(name, &sum_all_backward<T>, {x});
+  Var<T> out = tape.record(name, &sum_all_forward<T>, &sum_all_backward<T>, {x});
   Node<T>& n = tape.node(out);
   n.value.resize(Shape{});
-  double s = 0;
-  const T* p = x.value().data();
-  for (Index i = 0; i < x.size(); ++i) s += static_cast<double>(p[i]);
   n.dattr[0] = is_mean ? 1.0 / static_cast<double>(x.size()) : 1.0;
-  n.value[0] = static_cast<T>(s * n.dattr[0]);
+  sum_all_forward<T>(tape, n);
   return out;
 }
 
@@ -64,19 +71,30 @@ void sum_axis_backward(Tape<T>& tape, Node<T>& n) {
 }
 
 template <typename T>
+void sum_axis_forward(Tape<T>& tape, Node<T>& n);
+
+template <typename T>
 Var<T> reduce_axis(const Var<T>& x, int axis, bool keepdim, bool is_mean) {
   const char* name = is_mean ? "mean" : "sum";
   Tape<T>& tape = detail::tape_of(name, x);
   const int ax = detail::norm_axis(name, axis, x.ndim(), x.shape());
   const AxisView v = axis_view(x.shape(), ax);
   VG_CHECK(v.A > 0, name << ": axis " << axis << " of shape " << x.shape() << " is empty");
-  Var<T> out = tape.record(name, &sum_axis_backward<T>, {x});
+  Var<T> out = tape.record(name, &sum_axis_forward<T>, &sum_axis_backward<T>, {x});
   Node<T>& n = tape.node(out);
   n.iattr[0] = ax;
   n.dattr[0] = is_mean ? 1.0 / static_cast<double>(v.A) : 1.0;
   n.value.resize(reduced_shape(x.shape(), ax, keepdim));
+  sum_axis_forward<T>(tape, n);
+  return out;
+}
+
+template <typename T>
+void sum_axis_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  const AxisView v = axis_view(x.shape(), static_cast<int>(n.iattr[0]));
   const T scale = static_cast<T>(n.dattr[0]);
-  const T* px = x.value().data();
+  const T* px = x.data();
   T* py = n.value.data();
   for (Index o = 0; o < v.outer; ++o)
     for (Index i = 0; i < v.inner; ++i) {
@@ -84,7 +102,6 @@ Var<T> reduce_axis(const Var<T>& x, int axis, bool keepdim, bool is_mean) {
       for (Index a = 0; a < v.A; ++a) s += px[(o * v.A + a) * v.inner + i];
       py[o * v.inner + i] = s * scale;
     }
-  return out;
 }
 
 template <typename T>
@@ -106,6 +123,8 @@ void logsumexp_backward(Tape<T>& tape, Node<T>& n) {
       }
 }
 
+template <typename T>
+void logsumexp_forward(Tape<T>& tape, Node<T>& n);
 }  // namespace
 
 template <typename T>
@@ -131,11 +150,20 @@ Var<T> logsumexp(const Var<T>& x, int axis, bool keepdim) {
   const int ax = detail::norm_axis("logsumexp", axis, x.ndim(), x.shape());
   const AxisView v = axis_view(x.shape(), ax);
   VG_CHECK(v.A > 0, "logsumexp: axis " << axis << " of shape " << x.shape() << " is empty");
-  Var<T> out = tape.record("logsumexp", &logsumexp_backward<T>, {x});
+  Var<T> out = tape.record("logsumexp", &logsumexp_forward<T>, &logsumexp_backward<T>, {x});
   Node<T>& n = tape.node(out);
   n.iattr[0] = ax;
   n.value.resize(reduced_shape(x.shape(), ax, keepdim));
-  const T* px = x.value().data();
+  logsumexp_forward<T>(tape, n);
+  return out;
+}
+
+namespace {
+template <typename T>
+void logsumexp_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  const AxisView v = axis_view(x.shape(), static_cast<int>(n.iattr[0]));
+  const T* px = x.data();
   T* py = n.value.data();
   for (Index o = 0; o < v.outer; ++o)
     for (Index i = 0; i < v.inner; ++i) {
@@ -149,8 +177,8 @@ Var<T> logsumexp(const Var<T>& x, int axis, bool keepdim) {
         py[o * v.inner + i] = m;
       }
     }
-  return out;
 }
+}  // namespace
 
 #define VG_INSTANTIATE(T)                            \
   template Var<T> sum<T>(const Var<T>&);             \

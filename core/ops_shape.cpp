@@ -48,6 +48,45 @@ void slice_backward(Tape<T>& tape, Node<T>& n) {
     for (Index j = 0; j < L * inner; ++j) px[(o * A + start) * inner + j] += g[o * L * inner + j];
 }
 
+template <typename T>
+void reshape_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  std::copy(x.data(), x.data() + x.size(), n.value.data());
+}
+
+// iattr[0] = axis.
+template <typename T>
+void concat_forward(Tape<T>& tape, Node<T>& n) {
+  const int ax = static_cast<int>(n.iattr[0]);
+  const Shape& os = n.value.shape();
+  const Index outer = os.prod(0, ax), inner = os.prod(ax + 1, os.ndim()), total = os[ax];
+  Index offset = 0;
+  T* py = n.value.data();
+  for (int id : n.in) {
+    const Tensor<T>& x = tape.node(id).val();
+    const Index A = x.shape()[ax];
+    const T* px = x.data();
+    for (Index o = 0; o < outer; ++o)
+      std::copy(px + o * A * inner, px + (o + 1) * A * inner, py + (o * total + offset) * inner);
+    offset += A;
+  }
+}
+
+// iattr: axis, start.
+template <typename T>
+void slice_forward(Tape<T>& tape, Node<T>& n) {
+  const Tensor<T>& x = tape.node(n.in[0]).val();
+  const int ax = static_cast<int>(n.iattr[0]);
+  const Index start = n.iattr[1];
+  const Shape& xs = x.shape();
+  const Index outer = xs.prod(0, ax), inner = xs.prod(ax + 1, xs.ndim()), A = xs[ax];
+  const Index length = n.value.shape()[ax];
+  const T* px = x.data();
+  T* py = n.value.data();
+  for (Index o = 0; o < outer; ++o)
+    std::copy(px + (o * A + start) * inner, px + (o * A + start + length) * inner, py + o * length * inner);
+}
+
 }  // namespace
 
 template <typename T>
@@ -72,10 +111,10 @@ Var<T> reshape(const Var<T>& x, const Shape& shape) {
     VG_CHECK(s.numel() == x.size(),
              "reshape: cannot reshape " << x.shape() << " (" << x.size() << " elements) to " << shape);
   }
-  Var<T> out = tape.record("reshape", &reshape_backward<T>, {x});
+  Var<T> out = tape.record("reshape", &reshape_forward<T>, &reshape_backward<T>, {x});
   Node<T>& n = tape.node(out);
   n.value.resize(s);
-  std::copy(x.value().data(), x.value().data() + x.size(), n.value.data());
+  reshape_forward<T>(tape, n);
   return out;
 }
 
@@ -102,20 +141,11 @@ Var<T> concat(const std::vector<Var<T>>& xs, int axis) {
   }
   Shape os = s0;
   os[ax] = total;
-  Var<T> out = tape.record("concat", &concat_backward<T>, xs);
+  Var<T> out = tape.record("concat", &concat_forward<T>, &concat_backward<T>, xs);
   Node<T>& n = tape.node(out);
   n.iattr[0] = ax;
   n.value.resize(os);
-  const Index outer = os.prod(0, ax), inner = os.prod(ax + 1, os.ndim());
-  Index offset = 0;
-  T* py = n.value.data();
-  for (const Var<T>& v : xs) {
-    const Index A = v.shape()[ax];
-    const T* px = v.value().data();
-    for (Index o = 0; o < outer; ++o)
-      std::copy(px + o * A * inner, px + (o + 1) * A * inner, py + (o * total + offset) * inner);
-    offset += A;
-  }
+  concat_forward<T>(tape, n);
   return out;
 }
 
@@ -128,16 +158,12 @@ Var<T> slice(const Var<T>& x, int axis, Index start, Index length) {
            "slice: [" << start << ", " << start + length << ") out of range for axis " << ax << " of shape " << xs);
   Shape os = xs;
   os[ax] = length;
-  Var<T> out = tape.record("slice", &slice_backward<T>, {x});
+  Var<T> out = tape.record("slice", &slice_forward<T>, &slice_backward<T>, {x});
   Node<T>& n = tape.node(out);
   n.iattr[0] = ax;
   n.iattr[1] = start;
   n.value.resize(os);
-  const Index outer = xs.prod(0, ax), inner = xs.prod(ax + 1, xs.ndim()), A = xs[ax];
-  const T* px = x.value().data();
-  T* py = n.value.data();
-  for (Index o = 0; o < outer; ++o)
-    std::copy(px + (o * A + start) * inner, px + (o * A + start + length) * inner, py + o * length * inner);
+  slice_forward<T>(tape, n);
   return out;
 }
 

@@ -16,12 +16,14 @@ Node<T>& Tape<T>::new_node(const char* op) {
   Node<T>& n = *nodes_[static_cast<size_t>(count_)];
   ++count_;
   n.op = op;
+  n.forward = nullptr;
   n.backward = nullptr;
   n.in.clear();
   n.requires_grad = false;
   n.grad_ready = false;
   n.ref = nullptr;
   n.param = nullptr;
+  n.ext = {nullptr, nullptr};
   return n;
 }
 
@@ -54,8 +56,9 @@ Var<T> Tape<T>::param(Parameter<T>& p) {
 // Fills a freshly appended node (the tape's last) with its backward and inputs; shared by both
 // record() overloads, for any range of Vars.
 template <typename T, typename Inputs>
-Var<T> link_inputs(Tape<T>& tape, Node<T>& n, BackwardFn<T> backward, const Inputs& inputs) {
+Var<T> link_inputs(Tape<T>& tape, Node<T>& n, ForwardFn<T> forward, BackwardFn<T> backward, const Inputs& inputs) {
   const int id = tape.size() - 1;
+  n.forward = forward;
   n.backward = backward;
   bool rg = false;
   for (const Var<T>& v : inputs) {
@@ -69,13 +72,47 @@ Var<T> link_inputs(Tape<T>& tape, Node<T>& n, BackwardFn<T> backward, const Inpu
 }
 
 template <typename T>
-Var<T> Tape<T>::record(const char* op, BackwardFn<T> backward, std::initializer_list<Var<T>> inputs) {
-  return link_inputs(*this, new_node(op), backward, inputs);
+Var<T> Tape<T>::record(const char* op, ForwardFn<T> forward, BackwardFn<T> backward,
+                       std::initializer_list<Var<T>> inputs) {
+  return link_inputs(*this, new_node(op), forward, backward, inputs);
 }
 
 template <typename T>
-Var<T> Tape<T>::record(const char* op, BackwardFn<T> backward, const std::vector<Var<T>>& inputs) {
-  return link_inputs(*this, new_node(op), backward, inputs);
+Var<T> Tape<T>::record(const char* op, ForwardFn<T> forward, BackwardFn<T> backward,
+                       const std::vector<Var<T>>& inputs) {
+  return link_inputs(*this, new_node(op), forward, backward, inputs);
+}
+
+template <typename T>
+void Tape<T>::set_value(const Var<T>& leaf, const T* data, Index count) {
+  VG_CHECK(leaf.valid() && leaf.tape_ptr() == this, "set_value: value is not of this tape");
+  Node<T>& n = node(leaf.id());
+  VG_CHECK(n.in.empty() && !n.forward && !n.ref,
+           "set_value: node " << leaf.id() << " (" << n.op << ") is not a constant() or input() leaf");
+  VG_CHECK(count == n.value.size(), "set_value: " << count << " values for a leaf of shape " << n.value.shape()
+                                                  << " (a new shape needs a new recording)");
+  std::copy(data, data + count, n.value.data());
+}
+
+template <typename T>
+void Tape<T>::set_value(const Var<T>& leaf, const Tensor<T>& value) {
+  VG_CHECK(leaf.valid() && leaf.tape_ptr() == this, "set_value: value is not of this tape");
+  VG_CHECK(value.shape() == node(leaf.id()).value.shape(),
+           "set_value: value has shape " << value.shape() << ", the leaf was recorded with "
+                                         << node(leaf.id()).value.shape() << " (a new shape needs a new recording)");
+  set_value(leaf, value.data(), value.size());
+}
+
+template <typename T>
+void Tape<T>::replay() {
+  for (int i = 0; i < count_; ++i) {
+    Node<T>& n = *nodes_[static_cast<size_t>(i)];
+    if (n.forward) {
+      n.forward(*this, n);
+    } else {
+      VG_CHECK(n.in.empty(), "replay: node " << i << " (" << n.op << ") was recorded without a forward function");
+    }
+  }
 }
 
 template <typename T>
@@ -98,8 +135,7 @@ template <typename T>
 void Tape<T>::backward(const Var<T>& loss) {
   VG_CHECK(loss.valid() && loss.tape_ptr() == this, "backward: loss is not a value of this tape");
   VG_CHECK(loss.size() == 1, "backward: loss has shape " << loss.shape() << ", expected one element (or pass a seed)");
-  Tensor<T> seed(loss.shape(), T(1));
-  backward(loss, seed);
+  sweep(loss, nullptr);
 }
 
 template <typename T>
@@ -107,10 +143,21 @@ void Tape<T>::backward(const Var<T>& out, const Tensor<T>& seed) {
   VG_CHECK(out.valid() && out.tape_ptr() == this, "backward: output is not a value of this tape");
   VG_CHECK(grad_enabled_, "backward: the tape is in no-grad mode (nothing was recorded)");
   VG_CHECK(seed.shape() == out.shape(), "backward: seed has shape " << seed.shape() << ", output has " << out.shape());
+  sweep(out, &seed);
+}
+
+template <typename T>
+void Tape<T>::sweep(const Var<T>& out, const Tensor<T>* seed) {
+  VG_CHECK(grad_enabled_, "backward: the tape is in no-grad mode (nothing was recorded)");
   for (int i = 0; i < count_; ++i) nodes_[static_cast<size_t>(i)]->grad_ready = false;
   backward_calls_ = 0;
   if (!needs_grad(out.id())) return;
-  grad_buffer(out.id()).add_(seed);
+  Tensor<T>& g0 = grad_buffer(out.id());
+  if (seed) {
+    g0.add_(*seed);
+  } else {
+    g0[0] += T(1);  // d loss / d loss for a one-element loss, without a seed tensor
+  }
   for (int i = out.id(); i >= 0; --i) {
     Node<T>& n = *nodes_[static_cast<size_t>(i)];
     if (!n.requires_grad || !n.backward || !n.grad_ready) continue;

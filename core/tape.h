@@ -23,10 +23,30 @@
 // Leaves: constant() and input() copy the tensor into the tape's own (reused) buffer; param()
 // references the parameter's value without copying, so a parameter must outlive the tape's use.
 //
-// Writing an op (see core/ops_*.cpp): record a node with its backward function pointer, compute
-// node.value, save what the backward needs into node.saved / node.iattr / node.dattr *only* when
+// Writing an op (see core/ops_*.cpp): record a node with its forward and backward function
+// pointers, set its attributes (node.iattr / node.dattr) and its value's shape, then run its forward.
+// The forward computes node.value from the inputs' values and the attributes only (so that a replay
+// can run it again), and saves what the backward needs into node.saved *only* when
 // node.requires_grad. In the backward, for each input k with tape.needs_grad(node.in[k]), add into
 // tape.grad_buffer(node.in[k]). node.grad holds the incoming gradient (same shape as the value).
+//
+// Record once, replay (the planner's objective, any fixed-shape step): record the graph as usual,
+// then for each new evaluation set the leaves' new values and replay it:
+//
+//   auto theta = tape.input(theta0);  auto loss = f(theta);     // recorded once
+//   for (each evaluation) {
+//     tape.set_value(theta, theta_k);                  // same shape as recorded, else it throws
+//     tape.replay();                                   // every node's forward, in order
+//     tape.backward(loss);                             // the usual reverse sweep
+//   }
+//
+// A replay runs each recorded node's forward function into the buffers it already has: no
+// allocation, no shape logic, no dispatch beyond one loop over the nodes. It gives bit for bit the
+// values and gradients of a fresh recording on the same leaf values. param() leaves are read
+// through their reference, so a replay sees the parameters' current values; constant() and input()
+// leaves keep the recorded value until set_value(). A recording is invalid (record it again) when a
+// leaf's shape changes, when the set of parameters (or which of them need gradients) changes, and
+// when a value that decided the graph's structure changes (an op recorded under a branch).
 #pragma once
 
 #include <array>
@@ -47,12 +67,16 @@ struct Node;
 // A node's backward: reads node.grad and accumulates into its inputs' gradient buffers.
 template <typename T>
 using BackwardFn = void (*)(Tape<T>& tape, Node<T>& node);
+// A node's forward: computes node.value (already of its shape) from its inputs and attributes.
+template <typename T>
+using ForwardFn = void (*)(Tape<T>& tape, Node<T>& node);
 
 // One entry of the Wengert list. Nodes are kept in an arena and reused after Tape::clear(), so
 // their tensors keep their capacity.
 template <typename T>
 struct Node {
   const char* op = "";               // op name ("conv3d", "input", ...) for messages
+  ForwardFn<T> forward = nullptr;    // null for leaves (and for ops that cannot be replayed)
   BackwardFn<T> backward = nullptr;  // null for leaves
   std::vector<int> in;               // input node ids (all smaller than this node's id)
   bool requires_grad = false;        // some input (transitively) needs a gradient
@@ -61,9 +85,10 @@ struct Node {
   const Tensor<T>* ref = nullptr;    // leaf whose value lives elsewhere (a parameter)
   Parameter<T>* param = nullptr;     // parameter leaf: gradient goes into param->grad
   Tensor<T> grad;                    // d(output)/d(this value), same shape as the value
-  std::array<Tensor<T>, 3> saved;    // tensors an op saves for its backward
+  std::array<Tensor<T>, 4> saved;    // tensors an op saves for its backward (or its workspaces)
   std::array<Index, 16> iattr{};     // integer attributes (strides, pads, axes, ...)
   std::array<double, 4> dattr{};     // real attributes (scalars, eps, weights, ...)
+  std::array<Tensor<T>*, 2> ext{};   // tensors outside the tape an op reads or updates (running stats)
 
   const Tensor<T>& val() const { return ref ? *ref : value; }
 };
@@ -139,13 +164,26 @@ class Tape {
   // Number of node backward functions run by the last backward() (constants run none).
   int backward_calls() const { return backward_calls_; }
 
+  // ---- record once, replay ----
+  // New value for a constant() or input() leaf, of the recorded shape (throws otherwise: a new
+  // shape needs a new recording). Copied into the leaf's buffer, no allocation.
+  void set_value(const Var<T>& leaf, const Tensor<T>& value);
+  void set_value(const Var<T>& leaf, const T* data, Index count);
+  // Runs every recorded node's forward again, in order, on the leaves' current values (throws
+  // naming the op if a node was recorded without a forward function).
+  void replay();
+
   const Tensor<T>& value(const Var<T>& v) const { return node(v.id()).val(); }
 
   // ---- for op implementations ----
   // Appends a node for `op` with the given inputs (all from this tape). Its requires_grad is
   // grad_enabled() && any input requires a gradient; backward is only called when it is true.
-  Var<T> record(const char* op, BackwardFn<T> backward, std::initializer_list<Var<T>> inputs);
-  Var<T> record(const char* op, BackwardFn<T> backward, const std::vector<Var<T>>& inputs);
+  Var<T> record(const char* op, ForwardFn<T> forward, BackwardFn<T> backward, std::initializer_list<Var<T>> inputs);
+  Var<T> record(const char* op, ForwardFn<T> forward, BackwardFn<T> backward, const std::vector<Var<T>>& inputs);
+  // An op whose forward is computed by the caller only: recorded, but not replayable.
+  Var<T> record(const char* op, BackwardFn<T> backward, std::initializer_list<Var<T>> inputs) {
+    return record(op, nullptr, backward, inputs);
+  }
   Node<T>& node(int id) { return *nodes_[static_cast<size_t>(id)]; }
   const Node<T>& node(int id) const { return *nodes_[static_cast<size_t>(id)]; }
   Node<T>& node(const Var<T>& v) { return node(v.id()); }
@@ -156,6 +194,8 @@ class Tape {
 
  private:
   Node<T>& new_node(const char* op);
+  // The reverse sweep from out, seeded with *seed (or 1 for a one-element out when null).
+  void sweep(const Var<T>& out, const Tensor<T>* seed);
 
   std::vector<std::unique_ptr<Node<T>>> nodes_;
   int count_ = 0;
