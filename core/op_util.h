@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <string>
 
 #include "core/error.h"
@@ -12,6 +13,22 @@ namespace voxgrasp::detail {
 
 // Element count above which elementwise loops use OpenMP threads.
 constexpr Index kParallelGrain = 1 << 15;
+
+// Runs body(begin, end) over [0, n): at or below kParallelGrain once on the calling thread (no
+// OpenMP region: entering one, even with a false if clause, cost microseconds per op on small
+// graphs), above it in blocks of 16k elements over the threads. For elementwise loops, whose bits do
+// not depend on the split.
+template <typename F>
+void split_range(Index n, F&& body) {
+  if (n <= kParallelGrain) {
+    body(Index(0), n);
+    return;
+  }
+  constexpr Index kBlock = Index(1) << 14;
+  const Index blocks = (n + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static)
+  for (Index b = 0; b < blocks; ++b) body(b * kBlock, std::min(n, (b + 1) * kBlock));
+}
 
 // Both values live on the same tape (returns it).
 template <typename T>

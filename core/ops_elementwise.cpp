@@ -40,7 +40,8 @@ void aligned_dims(const Shape& s, const Shape& other, Index* d) {
   for (int i = 0; i < s.ndim(); ++i) d[5 - s.ndim() + i] = s[i];
 }
 
-Broadcast make_broadcast(const char* op, const Shape& a, const Shape& b) {
+// with_shape = false skips the output shape (strides only: no allocation, for replays).
+Broadcast make_broadcast(const char* op, const Shape& a, const Shape& b, bool with_shape = true) {
   Broadcast bc;
   if (a == b) {
     bc.out = a;
@@ -55,9 +56,9 @@ Broadcast make_broadcast(const char* op, const Shape& a, const Shape& b) {
   for (int i = 0; i < 5; ++i) {
     VG_CHECK(da[i] == db[i] || da[i] == 1 || db[i] == 1, op << ": shapes " << a << " and " << b << " do not broadcast");
     bc.od[i] = std::max(da[i], db[i]);
-    if (i >= 5 - nd) out.push_back(bc.od[i]);
+    if (with_shape && i >= 5 - nd) out.push_back(bc.od[i]);
   }
-  bc.out = Shape(out);
+  if (with_shape) bc.out = Shape(out);
   Index ra = 1, rb = 1;
   for (int i = 4; i >= 0; --i) {
     bc.sa[i] = da[i] == 1 ? 0 : ra;
@@ -125,17 +126,21 @@ void binary_backward(Tape<T>& tape, Node<T>& n) {
     // One loop per gradient (restrict, simd): ga and gb may be the same buffer (x·x).
     if (ga) {
       T* __restrict pga = ga->data();
-#pragma omp parallel for simd if (N > kParallelGrain)
-      for (Index i = 0; i < N; ++i) pga[i] += g[i] * Op::da(pa[i], pb[i], y[i]);
+      detail::split_range(N, [&](Index i0, Index i1) {
+#pragma omp simd
+        for (Index i = i0; i < i1; ++i) pga[i] += g[i] * Op::da(pa[i], pb[i], y[i]);
+      });
     }
     if (gb) {
       T* __restrict pgb = gb->data();
-#pragma omp parallel for simd if (N > kParallelGrain)
-      for (Index i = 0; i < N; ++i) pgb[i] += g[i] * Op::db(pa[i], pb[i], y[i]);
+      detail::split_range(N, [&](Index i0, Index i1) {
+#pragma omp simd
+        for (Index i = i0; i < i1; ++i) pgb[i] += g[i] * Op::db(pa[i], pb[i], y[i]);
+      });
     }
     return;
   }
-  Broadcast bc = make_broadcast(Op::name, a.shape(), b.shape());
+  Broadcast bc = make_broadcast(Op::name, a.shape(), b.shape(), false);
   const T* pa = a.data();
   const T* pb = b.data();
   T* pga = ga ? ga->data() : nullptr;
@@ -154,11 +159,12 @@ void binary_forward(Tape<T>& tape, Node<T>& n) {
   const T* pb = b.data();
   T* py = n.value.data();
   if (a.shape() == b.shape()) {
-    const Index N = n.value.size();
-#pragma omp parallel for simd if (N > kParallelGrain)
-    for (Index i = 0; i < N; ++i) py[i] = Op::f(pa[i], pb[i]);
+    detail::split_range(n.value.size(), [&](Index i0, Index i1) {
+#pragma omp simd
+      for (Index i = i0; i < i1; ++i) py[i] = Op::f(pa[i], pb[i]);
+    });
   } else {
-    Broadcast bc = make_broadcast(Op::name, a.shape(), b.shape());
+    Broadcast bc = make_broadcast(Op::name, a.shape(), b.shape(), false);
     for_each_broadcast(bc, [&](Index o, Index ia, Index ib) { py[o] = Op::f(pa[ia], pb[ib]); });
   }
 }
@@ -307,10 +313,7 @@ struct LogOp : Loop<LogOp> {
 // Runs body(begin, count) over [0, N) in chunks, in parallel for large N.
 template <typename F>
 void for_chunks(Index N, F&& body) {
-  constexpr Index kChunk = 1 << 14;
-  const Index chunks = (N + kChunk - 1) / kChunk;
-#pragma omp parallel for schedule(static) if (N > kParallelGrain)
-  for (Index c = 0; c < chunks; ++c) body(c * kChunk, std::min(kChunk, N - c * kChunk));
+  detail::split_range(N, [&](Index b, Index e) { body(b, e - b); });
 }
 
 template <typename T, typename Op>

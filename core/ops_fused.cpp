@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -54,7 +55,9 @@ void act_forward(Act act, double alpha, const T* u, T* y, Index n) {
     case Act::Relu:
       for (Index i = 0; i < n; ++i) y[i] = u[i] > T(0) ? u[i] : T(0);
       break;
-    case Act::Elu: Y = U.max(T(0)) + T(alpha) * U.min(T(0)).expm1(); break;
+    case Act::Elu:  // expm1 only where it is used (same bits as max(u, 0) + alpha·expm1(min(u, 0)))
+      for (Index i = 0; i < n; ++i) y[i] = u[i] > T(0) ? u[i] : T(0) + T(alpha) * std::expm1(u[i]);
+      break;
     case Act::Sigmoid: Y = U.min(T(0)).exp() / (T(1) + (-U.abs()).exp()); break;
     case Act::Tanh: Y = U.tanh(); break;
     case Act::Softplus: Y = U.max(T(0)) + (-U.abs()).exp().log1p(); break;
@@ -96,7 +99,8 @@ void act_backward(Act act, double alpha, const T* u, const T* y, const T* g, T* 
 // ---------------------------------------------------------------------------------------------
 // linear_bn_act. Inputs: x, w, then b if iattr[0], gamma if iattr[1], beta if iattr[2].
 // iattr[3]: batch norm (ext: running mean, running var); iattr[4]: Act. dattr: alpha, eps.
-// saved[0]: u = pre-activation [N, out] (when act is not the identity); saved[1]: invstd [out];
+// saved[0]: u = pre-activation [N, out] (when act is not the identity); saved[1]: invstd [out]
+// then the running variance it was computed from [out] (recomputed only when that changes);
 // saved[2]: z = x·wᵀ + b [N, out] (with batch norm); saved[3]: backward workspace [N, out].
 struct LbaInputs {
   int b = -1, gamma = -1, beta = -1;
@@ -109,6 +113,15 @@ LbaInputs lba_inputs(const Node<T>& n) {
   if (n.iattr[1]) in.gamma = k++;
   if (n.iattr[2]) in.beta = k++;
   return in;
+}
+
+// Whether src [n] differs (bitwise) from the copy it was last seen as; if so, updates the copy.
+// Lets a forward skip work that depends only on slowly changing inputs with the same bits.
+template <typename T>
+bool refresh(const T* src, T* copy, Index n) {
+  if (std::memcmp(src, copy, sizeof(T) * static_cast<size_t>(n)) == 0) return false;
+  std::copy(src, src + n, copy);
+  return true;
 }
 
 template <typename T>
@@ -135,7 +148,8 @@ void lba_forward(Tape<T>& tape, Node<T>& n) {
     const T* pb = ins.beta >= 0 ? tape.node(n.in[ins.beta]).val().data() : nullptr;
     const T eps = static_cast<T>(n.dattr[1]);
     T* is = n.saved[1].data();
-    for (Index c = 0; c < out; ++c) is[c] = T(1) / std::sqrt(var[c] + eps);
+    if (refresh(var, is + out, out))
+      for (Index c = 0; c < out; ++c) is[c] = T(1) / std::sqrt(var[c] + eps);
     const T* pz = z.data();
     T* pu = u.data();
     for (Index r = 0; r < N; ++r)
@@ -166,14 +180,16 @@ void lba_backward(Tape<T>& tape, Node<T>& n) {
     Tensor<T>* ggamma = ins.gamma >= 0 ? detail::grad_if_needed(tape, n, static_cast<size_t>(ins.gamma)) : nullptr;
     Tensor<T>* gbeta = ins.beta >= 0 ? detail::grad_if_needed(tape, n, static_cast<size_t>(ins.beta)) : nullptr;
     for (Index c = 0; c < out; ++c) {
-      T sg = 0, sgx = 0;  // Σ du, Σ du·x̂ over the rows
-      for (Index r = 0; r < N; ++r) {
-        const Index i = r * out + c;
-        sg += d[i];
-        sgx += d[i] * (pz[i] - mean[c]) * is[c];
+      if (ggamma || gbeta) {
+        T sg = 0, sgx = 0;  // Σ du, Σ du·x̂ over the rows
+        for (Index r = 0; r < N; ++r) {
+          const Index i = r * out + c;
+          sg += d[i];
+          sgx += d[i] * (pz[i] - mean[c]) * is[c];
+        }
+        if (ggamma) (*ggamma)[c] += sgx;
+        if (gbeta) (*gbeta)[c] += sg;
       }
-      if (ggamma) (*ggamma)[c] += sgx;
-      if (gbeta) (*gbeta)[c] += sg;
       const T a = (pg ? pg[c] : T(1)) * is[c];
       for (Index r = 0; r < N; ++r) d[r * out + c] *= a;
     }
@@ -182,9 +198,9 @@ void lba_backward(Tape<T>& tape, Node<T>& n) {
   if (ins.b >= 0) {
     if (Tensor<T>* gb = detail::grad_if_needed(tape, n, static_cast<size_t>(ins.b))) gb->matrix() += D.colwise().sum();
   }
+  Tensor<T>* gx = detail::grad_if_needed(tape, n, 0);
   ProductThreads pt(N, out, in);
-  if (Tensor<T>* gx = detail::grad_if_needed(tape, n, 0))
-    MapM<T>(gx->data(), N, in).noalias() += D * CMapM<T>(w.data(), out, in);
+  if (gx) MapM<T>(gx->data(), N, in).noalias() += D * CMapM<T>(w.data(), out, in);
   if (Tensor<T>* gw = detail::grad_if_needed(tape, n, 1))
     MapM<T>(gw->data(), out, in).noalias() += D.transpose() * CMapM<T>(x.data(), N, in);
 }
@@ -192,7 +208,8 @@ void lba_backward(Tape<T>& tape, Node<T>& n) {
 // ---------------------------------------------------------------------------------------------
 // Diagonal mixture. Inputs x [N,D], logits, means, log_scales. iattr: K, D, row strides of logits,
 // means and log_scales (0 = one shared row). saved[0]: responsibilities [N, K], saved[1]: softmax
-// of the logits [N, K] (when a gradient is needed).
+// of the logits [N, K] (when a gradient is needed); saved[2]: exp(−log_scales) and saved[3] the
+// log_scales it came from (recomputed only when they change).
 template <typename T>
 void gmd_forward(Tape<T>& tape, Node<T>& n) {
   const T* x = tape.node(n.in[0]).val().data();
@@ -202,6 +219,10 @@ void gmd_forward(Tape<T>& tape, Node<T>& n) {
   const Index K = n.iattr[0], D = n.iattr[1], sl = n.iattr[2], sm = n.iattr[3], ss = n.iattr[4];
   const Index N = n.value.size();
   const T c0 = T(0.5 * kLog2Pi) * static_cast<T>(D);
+  T* inv = n.saved[2].data();
+  const Index n_ls = n.saved[2].size();
+  if (refresh(ls, n.saved[3].data(), n_ls))
+    for (Index i = 0; i < n_ls; ++i) inv[i] = std::exp(-ls[i]);
   T lp[kMaxComponents];
   for (Index r = 0; r < N; ++r) {
     const T* xr = x + r * D;
@@ -215,9 +236,10 @@ void gmd_forward(Tape<T>& tape, Node<T>& n) {
     for (Index k = 0; k < K; ++k) {
       const T* mk = mu + r * sm + k * D;
       const T* sk = ls + r * ss + k * D;
+      const T* ik = inv + r * ss + k * D;
       T s = 0;
       for (Index j = 0; j < D; ++j) {
-        const T zz = (xr[j] - mk[j]) * std::exp(-sk[j]);
+        const T zz = (xr[j] - mk[j]) * ik[j];
         s += T(-0.5) * zz * zz - sk[j];
       }
       lp[k] = (lr[k] - lse_logits) + s - c0;
@@ -240,7 +262,7 @@ template <typename T>
 void gmd_backward(Tape<T>& tape, Node<T>& n) {
   const T* x = tape.node(n.in[0]).val().data();
   const T* mu = tape.node(n.in[2]).val().data();
-  const T* ls = tape.node(n.in[3]).val().data();
+  const T* inv = n.saved[2].data();  // exp(−log_scales)
   Tensor<T>* gx = detail::grad_if_needed(tape, n, 0);
   Tensor<T>* glg = detail::grad_if_needed(tape, n, 1);
   Tensor<T>* gmu = detail::grad_if_needed(tape, n, 2);
@@ -256,7 +278,7 @@ void gmd_backward(Tape<T>& tape, Node<T>& n) {
       const T gk = g * rk;
       const Index om = r * sm + k * D, os = r * ss + k * D;
       for (Index j = 0; j < D; ++j) {
-        const T iv = std::exp(-ls[os + j]);
+        const T iv = inv[os + j];
         const T zz = (xr[j] - mu[om + j]) * iv;
         if (gx) (*gx)[r * D + j] -= gk * zz * iv;
         if (gmu) (*gmu)[om + j] += gk * zz * iv;
@@ -269,7 +291,8 @@ void gmd_backward(Tape<T>& tape, Node<T>& n) {
 // ---------------------------------------------------------------------------------------------
 // Full-covariance mixture. Inputs x [N,D], log_weights [K], means [K,D], L [K,D,D]. iattr: K, D.
 // saved[0]: responsibilities [N, K] (with a gradient); saved[1]: workspace [D]; saved[2]:
-// Z [N, K, D] with L_k z = x − mean_k.
+// Z [N, K, D] with L_k z = x − mean_k; saved[3]: Σ_i log L_kii [K], the inverse factors L_k⁻¹
+// [K, D, D] and the L they came from (recomputed only when L changes).
 template <typename T>
 void gmf_forward(Tape<T>& tape, Node<T>& n) {
   const T* x = tape.node(n.in[0]).val().data();
@@ -278,24 +301,38 @@ void gmf_forward(Tape<T>& tape, Node<T>& n) {
   const T* L = tape.node(n.in[3]).val().data();
   const Index K = n.iattr[0], D = n.iattr[1], N = n.value.size();
   const T c0 = T(0.5 * kLog2Pi) * static_cast<T>(D);
-  T logdet[kMaxComponents];
-  for (Index k = 0; k < K; ++k) {
-    T s = 0;
-    for (Index i = 0; i < D; ++i) s += std::log(L[(k * D + i) * D + i]);
-    logdet[k] = s;
+  T* logdet = n.saved[3].data();
+  T* Linv = logdet + K;
+  if (refresh(L, Linv + K * D * D, K * D * D)) {
+    for (Index k = 0; k < K; ++k) {
+      T s = 0;
+      for (Index i = 0; i < D; ++i) s += std::log(L[(k * D + i) * D + i]);
+      logdet[k] = s;
+      // Column j of L_k⁻¹ by forward substitution on e_j (lower triangular, zeros above).
+      const T* Lk = L + k * D * D;
+      T* Ik = Linv + k * D * D;
+      for (Index j = 0; j < D; ++j)
+        for (Index i = 0; i < D; ++i) {
+          T v = i == j ? T(1) : T(0);
+          for (Index m = j; m < i; ++m) v -= Lk[i * D + m] * Ik[m * D + j];
+          Ik[i * D + j] = i < j ? T(0) : v / Lk[i * D + i];
+        }
+    }
   }
   T lp[kMaxComponents];
   for (Index r = 0; r < N; ++r) {
     T m = -std::numeric_limits<T>::infinity();
+    T* delta = n.saved[1].data();
     for (Index k = 0; k < K; ++k) {
-      const T* Lk = L + k * D * D;
+      const T* Ik = Linv + k * D * D;
       T* z = n.saved[2].data() + (r * K + k) * D;
+      for (Index i = 0; i < D; ++i) delta[i] = x[r * D + i] - mu[k * D + i];
       T q = 0;
-      for (Index i = 0; i < D; ++i) {  // forward substitution: L_k z = x − mean_k
-        T v = x[r * D + i] - mu[k * D + i];
-        for (Index j = 0; j < i; ++j) v -= Lk[i * D + j] * z[j];
-        z[i] = v / Lk[i * D + i];
-        q += z[i] * z[i];
+      for (Index i = 0; i < D; ++i) {  // z = L_k⁻¹ (x − mean_k)
+        T v = 0;
+        for (Index j = 0; j <= i; ++j) v += Ik[i * D + j] * delta[j];
+        z[i] = v;
+        q += v * v;
       }
       lp[k] = lw[k] - logdet[k] - T(0.5) * q - c0;
       m = std::max(m, lp[k]);
@@ -311,11 +348,11 @@ void gmf_forward(Tape<T>& tape, Node<T>& n) {
 
 template <typename T>
 void gmf_backward(Tape<T>& tape, Node<T>& n) {
-  const T* L = tape.node(n.in[3]).val().data();
   Tensor<T>* gx = detail::grad_if_needed(tape, n, 0);
   Tensor<T>* glw = detail::grad_if_needed(tape, n, 1);
   Tensor<T>* gmu = detail::grad_if_needed(tape, n, 2);
   const Index K = n.iattr[0], D = n.iattr[1], N = n.value.size();
+  const T* Linv = n.saved[3].data() + K;
   T* v = n.saved[1].data();
   for (Index r = 0; r < N; ++r) {
     const T g = n.grad[r];
@@ -323,13 +360,11 @@ void gmf_backward(Tape<T>& tape, Node<T>& n) {
       const T gk = g * n.saved[0][r * K + k];
       if (glw) (*glw)[k] += gk;
       if (!gx && !gmu) continue;
-      const T* Lk = L + k * D * D;
+      const T* Ik = Linv + k * D * D;
       const T* z = n.saved[2].data() + (r * K + k) * D;
-      for (Index i = D; i-- > 0;) {  // back substitution: L_kᵀ v = z, v = Σ_k⁻¹ (x − mean_k)
-        T s = z[i];
-        for (Index j = i + 1; j < D; ++j) s -= Lk[j * D + i] * v[j];
-        v[i] = s / Lk[i * D + i];
-      }
+      for (Index i = 0; i < D; ++i) v[i] = 0;  // v = L_k⁻ᵀ z = Σ_k⁻¹ (x − mean_k)
+      for (Index j = 0; j < D; ++j)
+        for (Index i = 0; i <= j; ++i) v[i] += Ik[j * D + i] * z[j];
       for (Index i = 0; i < D; ++i) {
         if (gx) (*gx)[r * D + i] -= gk * v[i];
         if (gmu) (*gmu)[k * D + i] += gk * v[i];
@@ -384,7 +419,8 @@ Var<T> linear_bn_act(const Var<T>& x, const Var<T>& w, const Var<T>& b, const Va
   n.value.resize(Shape{N, out});
   if (opt.act != Act::Identity) n.saved[0].resize(Shape{N, out});
   if (bn) {
-    n.saved[1].resize(Shape{out});
+    n.saved[1].resize(Shape{2 * out});
+    n.saved[1].fill(std::numeric_limits<T>::quiet_NaN());
     n.saved[2].resize(Shape{N, out});
   }
   if (n.requires_grad) n.saved[3].resize(Shape{N, out});
@@ -422,6 +458,9 @@ Var<T> gaussian_mixture_diag_log_density(const Var<T>& x, const Var<T>& logits, 
     n.saved[0].resize(Shape{N, K});
     n.saved[1].resize(Shape{N, K});
   }
+  n.saved[2].resize(log_scales.shape());
+  n.saved[3].resize(log_scales.shape());
+  n.saved[3].fill(std::numeric_limits<T>::quiet_NaN());
   gmd_forward<T>(tape, n);
   return y;
 }
@@ -457,6 +496,8 @@ Var<T> gaussian_mixture_full_log_density(const Var<T>& x, const Var<T>& log_weig
   n.value.resize(Shape{N});
   n.saved[1].resize(Shape{D});
   n.saved[2].resize(Shape{N, K, D});
+  n.saved[3].resize(Shape{K + 2 * K * D * D});
+  n.saved[3].fill(std::numeric_limits<T>::quiet_NaN());
   if (n.requires_grad) n.saved[0].resize(Shape{N, K});
   gmf_forward<T>(tape, n);
   return y;

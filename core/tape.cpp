@@ -1,5 +1,7 @@
 #include "core/tape.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 
 namespace voxgrasp {
@@ -173,6 +175,19 @@ Tensor<T> Tape<T>::grad(const Var<T>& v) const {
   if (n.param) return n.param->grad;
   if (n.grad_ready) return n.grad;
   return Tensor<T>::zeros(n.val().shape());
+}
+
+template <typename T>
+void Tape<T>::copy_grad(const Var<T>& v, T* out, Index count) const {
+  VG_CHECK(v.valid() && v.tape_ptr() == this, "copy_grad: value is not of this tape");
+  const Node<T>& n = node(v.id());
+  VG_CHECK(count == n.val().size(), "copy_grad: room for " << count << " values, the gradient has " << n.val().size());
+  const Tensor<T>* g = n.param ? &n.param->grad : (n.grad_ready ? &n.grad : nullptr);
+  if (g && g->size() == count) {
+    std::copy(g->data(), g->data() + count, out);
+  } else {
+    std::fill(out, out + count, T(0));
+  }
 }
 
 template <typename T>

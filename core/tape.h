@@ -159,6 +159,9 @@ class Tape {
   // Gradient of v after backward, as a copy (zeros of v's shape if backward did not reach v):
   // nothing the tape keeps is handed out, so concurrent readers of a const tape share no buffer.
   Tensor<T> grad(const Var<T>& v) const;
+  // Copies v's gradient after backward into out[0, count) (count = v's size; zeros when backward
+  // did not reach v), without allocating: the replay loop's read-out.
+  void copy_grad(const Var<T>& v, T* out, Index count) const;
   // Whether backward allocated a gradient for v (false for constants, by design).
   bool has_grad(const Var<T>& v) const;
   // Number of node backward functions run by the last backward() (constants run none).

@@ -351,19 +351,6 @@ MatrixXd Gmm::responsibilities(const MatrixXd& x) const {
   return lp;
 }
 
-VectorXd Gmm::log_density_gradient(const VectorXd& x) const {
-  VG_CHECK(x.size() == dim(), "gmm: point has " << x.size() << " dims, expected " << dim());
-  const MatrixXd r = responsibilities(MatrixXd(x.transpose()));
-  VectorXd g = VectorXd::Zero(dim());
-  for (int k = 0; k < components(); ++k) {
-    VectorXd diff = x - means_.row(k).transpose();
-    cholesky_[k].triangularView<Eigen::Lower>().solveInPlace(diff);
-    cholesky_[k].triangularView<Eigen::Lower>().transpose().solveInPlace(diff);
-    g -= r(0, k) * diff;
-  }
-  return g;
-}
-
 VectorXd Gmm::sample(int component, Rng& rng) const {
   VG_CHECK(component >= 0 && component < components(),
            "gmm: component " << component << " out of range [0, " << components() << ")");

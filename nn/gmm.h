@@ -11,7 +11,8 @@
 //   Eigen::VectorXd lp = gmm.log_density(X);                      // [N]
 //   Eigen::VectorXd theta = gmm.sample(gmm.overhead_component(), rng);
 //
-// Numeric work is in double. The tape-side log-density (for MAP inference) is in nn/gmm_tape.h.
+// Numeric work is in double. The log-density as a tape function (for MAP inference, with its
+// gradient from the tape) is in nn/gmm_tape.h.
 #pragma once
 
 #include <Eigen/Core>
@@ -76,8 +77,6 @@ class Gmm {
   // log p(x) for each row of x ([N, D]) → [N].
   Eigen::VectorXd log_density(const Eigen::MatrixXd& x) const;
   double log_density(const Eigen::VectorXd& x) const;
-  // d log p(x) / dx for one point x [D].
-  Eigen::VectorXd log_density_gradient(const Eigen::VectorXd& x) const;
   // Mean of log p(x) over the rows of x.
   double mean_log_likelihood(const Eigen::MatrixXd& x) const;
   // Posterior component probabilities p(k | x) → [N, K], rows sum to 1.

@@ -85,6 +85,11 @@ class BatchNorm : public Layer<T> {
  public:
   explicit BatchNorm(Index channels, double momentum = 0.1, double eps = 1e-5);
   Var<T> forward(const Var<T>& x) override;
+  const Parameter<T>& gamma() const { return *gamma_; }
+  const Parameter<T>& beta() const { return *beta_; }
+  const Tensor<T>& running_mean() const { return running_mean_->value; }
+  const Tensor<T>& running_var() const { return running_var_->value; }
+  double eps() const { return eps_; }
 
  private:
   Index channels_;

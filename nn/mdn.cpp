@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/ops_elementwise.h"
+#include "core/ops_fused.h"
 #include "core/ops_loss.h"
 #include "core/ops_reduce.h"
 #include "core/ops_shape.h"
@@ -148,15 +149,10 @@ Var<T> Mdn<T>::log_density(const MdnOutput<T>& out, const Var<T>& theta) {
   const Index b = out.logits.dim(0);
   VG_CHECK(theta.ndim() == 2 && theta.dim(0) == b && theta.dim(1) == d,
            "mdn: theta " << theta.shape() << ", expected [" << b << "," << d << "]");
-  std::vector<Var<T>> comps;
-  for (Index k = 0; k < k_count; ++k) {
-    Var<T> mu = slice_cols(out.means, k * d, d);
-    Var<T> ls = slice_cols(out.log_scales, k * d, d);
-    comps.push_back(reshape(gaussian_diag_log_density(theta, mu, ls), Shape{b, 1}));
-  }
-  Var<T> lp = k_count == 1 ? comps[0] : concat<T>(comps, 1);   // [B, K]
-  Var<T> log_w = out.logits - logsumexp(out.logits, 1, true);  // [B, K]
-  return logsumexp(lp + log_w, 1);                             // [B]
+  VG_CHECK(out.means.dim(1) == k_count * d && out.log_scales.dim(1) == k_count * d,
+           "mdn: means " << out.means.shape() << " / log_scales " << out.log_scales.shape() << ", expected [" << b
+                         << "," << k_count * d << "]");
+  return gaussian_mixture_diag_log_density(theta, out.logits, out.means, out.log_scales);  // [B]
 }
 
 template <typename T>

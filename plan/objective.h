@@ -5,19 +5,19 @@
 // where logit is the grasp success net's output for θ (object frame, metres / radians) and z the
 // object (encoder features and size). The encoder runs once per object, outside (set_object takes
 // its features); set_object also evaluates the classifier's object branch once and caches it, so
-// an evaluation runs only the config branch, the head and the prior, on a dedicated tape reused
-// from call to call (its nodes and buffers keep their capacity). The net must be in eval mode and
+// an evaluation runs only the config branch, the head and the prior. The net must be in eval mode and
 // frozen (the constructor does both); several objectives on several threads may share one net and
 // one prior, each objective used by one thread.
 //
-// Two evaluation paths compute the same function:
-//   * cost(Var) builds it on a tape from the network's own layers (gradient-checked in double);
-//   * evaluate() (the optimiser's path) runs a fused copy of the config branch and head: the
-//     eval-mode batch norms folded into the linear layers, the object branch's contribution to
-//     the head's first layer folded into its bias, forward and backward by hand in preallocated
-//     buffers, and the prior's analytic gradient (GraspPrior::log_density_gradient). set_object()
-//     checks the fused path against the tape at a probe θ and falls back to the tape (same
-//     results, slower) for networks it cannot fuse (layer norm, unknown layers) or on mismatch.
+// The optimiser's path, evaluate(), replays a recorded tape (core/tape.h, "Record once, replay"):
+// set_object() records cost(θ) once for the object, and each evaluation sets θ, replays the
+// forward and runs the backward sweep, with no allocation. Gradients come from the tape only. The
+// recording is, when the net's structure allows (plan/classifier_graph.h), the fused double graph:
+// the config branch and head as linear_bn_act nodes, the object branch's contribution in the head's
+// first bias, the prior as one mixture node (GraspPrior::planning_log_density); otherwise (layer
+// norm, other layers) cost(Var) on the network's own layers on a tape of T. cost(Var) also serves
+// gradient checks and composition, and evaluate_on_tape() evaluates it on a fresh recording (the
+// reference the replayed graph is tested against).
 //
 //   PlanningObjective<float> f(net, prior);
 //   f.set_object(features, size);                   // features [1, latent], size metres
@@ -32,6 +32,7 @@
 
 #include "core/tape.h"
 #include "nn/grasp_net.h"
+#include "plan/classifier_graph.h"
 #include "plan/priors.h"
 
 namespace voxgrasp {
@@ -45,10 +46,12 @@ template <typename T>
 class PlanningObjective {
  public:
   // `net` and `prior` must outlive the objective; the prior's set_object() is the caller's job
-  // (it is shared between objectives).
+  // (it is shared between objectives) and comes first: set_object() records the prior's current
+  // object into the objective's graph.
   PlanningObjective(GraspSuccessNet<T>& net, const GraspPrior<T>& prior, const ObjectiveOptions& options = {});
 
-  // features [1, latent] (encoder output), size [3] or [1, 3] (object extent, metres).
+  // features [1, latent] (encoder output), size [3] or [1, 3] (object extent, metres). Records the
+  // cost's graph for this object (the net's and the prior's current values).
   void set_object(const Tensor<T>& features, const Tensor<T>& size);
   bool has_object() const { return ready_; }
 
@@ -64,10 +67,11 @@ class PlanningObjective {
   double success_probability(const Eigen::VectorXd& theta);
   double prior_log_density(const Eigen::VectorXd& theta) const { return prior_->log_density(theta); }
 
-  // Same as evaluate() but always on the tape (the reference for the fused path).
+  // cost(Var) on a fresh recording of the network's own layers (the reference for evaluate()).
   double evaluate_on_tape(const Eigen::VectorXd& theta, Eigen::VectorXd* grad);
-  // Whether evaluate() runs the fused path for the current object.
-  bool fused() const { return fused_ok_; }
+  // Whether evaluate() replays the fused double graph (else the network's own layers) for the
+  // current object.
+  bool fused() const { return fused_; }
 
   int dims() const { return dims_; }
   long evaluations() const { return evaluations_; }
@@ -75,23 +79,17 @@ class PlanningObjective {
 
  private:
   void load_theta(const Eigen::VectorXd& theta);
-  bool build_fused();
-  double fused_logit(const Eigen::VectorXd& theta, Eigen::VectorXd* dlogit);
+  void record();
+  // Replays the recording at θ; with grad, also runs the backward sweep and copies d cost / dθ.
+  void replay(const Eigen::VectorXd& theta, Eigen::VectorXd* grad);
 
-  // One fused layer: z = W x + b, a = act(z).
-  struct FusedLayer {
-    Eigen::MatrixXd w;
-    Eigen::VectorXd b;
-    ActivationKind act = ActivationKind::Identity;
-    Eigen::VectorXd z, a, g;  // workspaces
-  };
-  std::vector<FusedLayer> fused_;  // config branch, then head (first head layer: cfg columns)
-  int config_layers_ = 0;
-  Eigen::VectorXd head_object_bias_;  // W_obj · object_out added to the first head layer
-  Eigen::MatrixXd head_first_obj_w_;  // [out, object width] object columns of that layer
-  bool fusable_ = false;
-  bool fused_ok_ = false;
-  Eigen::VectorXd prior_grad_, dlogit_;
+  // The recording: the fused double graph (graph_*) or the network's own layers (tape_*).
+  bool fused_ = false;
+  ClassifierGraph<T> classifier_graph_;
+  Tape<double> graph_;
+  Var<double> graph_theta_, graph_logit_, graph_cost_;
+  Tensor<double> graph_theta_value_;  // [1, D] reused
+  Var<T> tape_theta_, tape_logit_, tape_cost_;
 
   GraspSuccessNet<T>* net_;
   const GraspPrior<T>* prior_;
@@ -103,7 +101,8 @@ class PlanningObjective {
   bool ready_ = false;
   Tensor<T> object_out_;  // [1, object width] cached object-branch output
   Tensor<T> theta_;       // [1, D] reused
-  Tape<T> tape_;
+  Tape<T> tape_;          // the recording on the network's own layers (when not fused)
+  Tape<T> reference_;     // evaluate_on_tape()'s fresh recordings
   long evaluations_ = 0;
 };
 

@@ -9,6 +9,7 @@
 #include "core/enum_names.h"
 #include "core/error.h"
 #include "core/ops_elementwise.h"
+#include "core/ops_fused.h"
 #include "core/ops_loss.h"
 #include "core/ops_reduce.h"
 #include "core/ops_shape.h"
@@ -75,6 +76,13 @@ Var<T> UniformPrior<T>::log_density(const Var<T>& theta) const {
 }
 
 template <typename T>
+Var<double> UniformPrior<T>::planning_log_density(const Var<double>& theta) const {
+  VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == dims_,
+           "uniform prior: theta " << theta.shape() << ", expected [1," << dims_ << "]");
+  return theta.tape().constant(Tensor<double>(Shape{1}, log_constant_));
+}
+
+template <typename T>
 Eigen::VectorXd UniformPrior<T>::sample(GraspType type, Rng& rng) const {
   VG_CHECK(size_.minCoeff() > 0.0, "uniform prior: set_object() was not called");
   return planner_.sample(size_, rng, static_cast<int>(type)).theta;
@@ -96,38 +104,13 @@ void UniformPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lo
 template <typename T>
 GmmPrior<T>::GmmPrior(Gmm gmm) : gmm_(std::move(gmm)) {
   VG_CHECK(!gmm_.empty(), "gmm prior: empty mixture");
-  const int k_count = gmm_.components(), d = gmm_.dim();
-  log_norm_.resize(k_count);
-  for (int k = 0; k < k_count; ++k) {
-    const Eigen::MatrixXd& l = gmm_.cholesky_factors()[static_cast<size_t>(k)];
-    Eigen::MatrixXd linv = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(d, d));
-    precisions_.push_back(linv.transpose() * linv);
-    log_norm_[k] = std::log(gmm_.weights()[k]) - l.diagonal().array().log().sum() - 0.5 * d * std::log(2.0 * M_PI);
-  }
 }
 
 template <typename T>
-double GmmPrior<T>::log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const {
-  const int k_count = gmm_.components(), d = gmm_.dim();
-  VG_CHECK(theta.size() == d, "gmm prior: theta has " << theta.size() << " values, expected " << d);
-  // log p = logsumexp_k (log_norm_k − ½ δ_kᵀ P_k δ_k); d/dθ = −Σ_k r_k P_k δ_k.
-  constexpr int kMax = 8;
-  VG_CHECK(k_count <= kMax, "gmm prior: " << k_count << " components, at most " << kMax);
-  double lp[kMax];
-  Eigen::VectorXd pd[kMax];
-  double m = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < k_count; ++k) {
-    Eigen::VectorXd delta = theta - gmm_.means().row(k).transpose();
-    pd[k] = precisions_[static_cast<size_t>(k)] * delta;
-    lp[k] = log_norm_[k] - 0.5 * delta.dot(pd[k]);
-    m = std::max(m, lp[k]);
-  }
-  double s = 0.0;
-  for (int k = 0; k < k_count; ++k) s += std::exp(lp[k] - m);
-  const double out = m + std::log(s);
-  grad->setZero(d);
-  for (int k = 0; k < k_count; ++k) *grad -= std::exp(lp[k] - out) * pd[k];
-  return out;
+Var<double> GmmPrior<T>::planning_log_density(const Var<double>& theta) const {
+  VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == gmm_.dim(),
+           "gmm prior: theta " << theta.shape() << ", expected [1," << gmm_.dim() << "]");
+  return gmm_log_density(gmm_, theta);
 }
 
 template <typename T>
@@ -195,39 +178,17 @@ double MdnPrior<T>::log_density(const Eigen::VectorXd& theta) const {
 }
 
 template <typename T>
-double MdnPrior<T>::log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const {
+Var<double> MdnPrior<T>::planning_log_density(const Var<double>& theta) const {
   VG_CHECK(ready_, "mdn prior: set_object() was not called");
-  const DiagonalMixture& mx = mixture_;
-  const int k_count = mx.components();
-  const Eigen::Index d = mx.means.cols();
-  VG_CHECK(theta.size() == d, "mdn prior: theta has " << theta.size() << " values, expected " << d);
-  constexpr int kMax = 16;
-  VG_CHECK(k_count <= kMax, "mdn prior: " << k_count << " components, at most " << kMax);
-  double lp[kMax];
-  double m = -std::numeric_limits<double>::infinity();
-  const double c = 0.5 * std::log(2.0 * M_PI) * static_cast<double>(d);
-  for (int k = 0; k < k_count; ++k) {
-    double q = 0.0, ls = 0.0;
-    for (Eigen::Index i = 0; i < d; ++i) {
-      const double z = (theta[i] - mx.means(k, i)) / mx.scales(k, i);
-      q += z * z;
-      ls += std::log(mx.scales(k, i));
-    }
-    lp[k] = std::log(mx.weights[k]) - 0.5 * q - ls - c;
-    m = std::max(m, lp[k]);
-  }
-  double s = 0.0;
-  for (int k = 0; k < k_count; ++k) s += std::exp(lp[k] - m);
-  const double out = m + std::log(s);
-  grad->setZero(d);
-  for (int k = 0; k < k_count; ++k) {
-    const double r = std::exp(lp[k] - out);
-    for (Eigen::Index i = 0; i < d; ++i) {
-      const double sc = mx.scales(k, i);
-      (*grad)[i] -= r * (theta[i] - mx.means(k, i)) / (sc * sc);
-    }
-  }
-  return out;
+  VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == mdn_->config().theta_dim,
+           "mdn prior: theta " << theta.shape() << ", expected [1," << mdn_->config().theta_dim << "]");
+  Tape<double>& tape = theta.tape();
+  auto constant = [&](const Tensor<T>& t) {
+    Tensor<double> d(t.shape());
+    for (Index i = 0; i < t.size(); ++i) d[i] = static_cast<double>(t[i]);
+    return tape.constant(d);
+  };
+  return gaussian_mixture_diag_log_density(theta, constant(logits_), constant(means_), constant(log_scales_));
 }
 
 template <typename T>

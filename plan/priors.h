@@ -1,8 +1,9 @@
 // Grasp priors p(θ | z) for MAP inference (DESIGN.md "Inference"): uniform, GMM and MDN.
 //
 // Each prior gives, for the current object,
-//   * log p(θ | z) on the tape for θ [1, D] (a one-element Var, differentiable in θ), and in
-//     plain double;
+//   * log p(θ | z) as a tape function of θ [1, D] (a one-element Var, differentiable in θ): on a
+//     tape of the prior's scalar, and on a double tape (planning_log_density, the planning
+//     objective's recorded graph: one fused mixture node); and in plain double;
 //   * an initial θ drawn from its side or overhead component (the MDN: a component of the side
 //     or overhead group, by weight, nn/mdn.h DiagonalMixture::draw_component);
 //   * the box its support imposes around a start (the uniform prior only; others: unbounded).
@@ -48,8 +49,9 @@ class GraspPrior {
   // log p(θ | z) for theta [1, D] on theta's tape -> [1].
   virtual Var<T> log_density(const Var<T>& theta) const = 0;
   virtual double log_density(const Eigen::VectorXd& theta) const = 0;
-  // log p(θ | z) and its gradient d/dθ into *grad (resized to D), analytically in double.
-  virtual double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const = 0;
+  // log p(θ | z) for theta [1, D] on a double tape -> [1]: the prior's parameters enter as
+  // constants (copied to double), so a recording holds the current object's prior.
+  virtual Var<double> planning_log_density(const Var<double>& theta) const = 0;
   // One initial θ [D] from the component of `type`.
   virtual Eigen::VectorXd sample(GraspType type, Rng& rng) const = 0;
   // Box of the prior's support around the start θ0 (±infinity when unbounded).
@@ -71,10 +73,7 @@ class UniformPrior : public GraspPrior<T> {
   void set_object(const Tensor<T>& features, const Tensor<T>& size) override;
   Var<T> log_density(const Var<T>& theta) const override;
   double log_density(const Eigen::VectorXd& theta) const override { return log_constant_; }
-  double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const override {
-    grad->setZero(theta.size());
-    return log_constant_;
-  }
+  Var<double> planning_log_density(const Var<double>& theta) const override;
   Eigen::VectorXd sample(GraspType type, Rng& rng) const override;
   void support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override;
 
@@ -97,14 +96,12 @@ class GmmPrior : public GraspPrior<T> {
   void set_object(const Tensor<T>&, const Tensor<T>&) override {}
   Var<T> log_density(const Var<T>& theta) const override;
   double log_density(const Eigen::VectorXd& theta) const override { return gmm_.log_density(theta); }
-  double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const override;
+  Var<double> planning_log_density(const Var<double>& theta) const override;
   Eigen::VectorXd sample(GraspType type, Rng& rng) const override;
   const Gmm& gmm() const { return gmm_; }
 
  private:
   Gmm gmm_;
-  std::vector<Eigen::MatrixXd> precisions_;  // Σ_k⁻¹
-  Eigen::VectorXd log_norm_;                 // log w_k − ½ log det(2π Σ_k)
 };
 
 // The MDN prior: the mixture is computed once per object in set_object() and enters the tape as
@@ -122,7 +119,7 @@ class MdnPrior : public GraspPrior<T> {
   void set_object(const Tensor<T>& features, const Tensor<T>& size) override;
   Var<T> log_density(const Var<T>& theta) const override;
   double log_density(const Eigen::VectorXd& theta) const override;
-  double log_density_gradient(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) const override;
+  Var<double> planning_log_density(const Var<double>& theta) const override;
   Eigen::VectorXd sample(GraspType type, Rng& rng) const override;
   const DiagonalMixture& mixture() const { return mixture_; }
 

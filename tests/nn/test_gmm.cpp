@@ -7,8 +7,10 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/ops_reduce.h"
 #include "core/random.h"
 #include "nn/gmm.h"
+#include "nn/gmm_tape.h"
 
 namespace voxgrasp {
 namespace {
@@ -171,12 +173,21 @@ TEST(Gmm, LogDensityMatchesDirectFormula) {
   EXPECT_GT(r(0, 0), r(0, 1));
 }
 
-TEST(Gmm, GradientMatchesFiniteDifferences) {
+// The gradient of the tape-side log-density (nn/gmm_tape.h) against central differences of the
+// plain log-density.
+TEST(Gmm, TapeGradientMatchesFiniteDifferences) {
   const Truth t = make_truth();
   const Gmm g(t.weights, t.means, t.cov);
   // A point between the components, where both responsibilities matter.
   Eigen::VectorXd x = 0.5 * (t.means.row(0) + t.means.row(1)).transpose();
-  const Eigen::VectorXd grad = g.log_density_gradient(x);
+  TapeD tape;
+  TensorD xt(Shape{1, kDim});
+  for (int i = 0; i < kDim; ++i) xt[i] = x[i];
+  VarD xv = tape.input(xt);
+  VarD lp = gmm_log_density(g, xv);
+  EXPECT_NEAR(lp.value()[0], g.log_density(x), 1e-10);
+  tape.backward(sum(lp));
+  const TensorD grad = tape.grad(xv);
   const double h = 1e-6;
   for (int i = 0; i < kDim; ++i) {
     Eigen::VectorXd a = x, b = x;

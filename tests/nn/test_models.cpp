@@ -322,8 +322,14 @@ TEST(Gradcheck, GmmLogDensityOnTape) {
   const Eigen::VectorXd expected = gmm.log_density(x);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(lp.value()[i], expected[i], 1e-9);
-    const Eigen::VectorXd g = gmm.log_density_gradient(x.row(i).transpose());
-    for (int j = 0; j < d; ++j) EXPECT_NEAR(tape.grad(th)[i * d + j], g[j], 1e-7);
+    // Central differences of the plain log-density.
+    for (int j = 0; j < d; ++j) {
+      Eigen::VectorXd a = x.row(i).transpose(), b = a;
+      a[j] += 1e-6;
+      b[j] -= 1e-6;
+      const double num = (gmm.log_density(a) - gmm.log_density(b)) / 2e-6;
+      EXPECT_NEAR(tape.grad(th)[i * d + j], num, 1e-6 * std::max(1.0, std::abs(num)));
+    }
   }
 }
 

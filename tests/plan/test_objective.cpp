@@ -148,9 +148,10 @@ TEST(PlanObjective, MatchesFullNetworkAndPriorDensity) {
   EXPECT_EQ(obj.evaluations(), 8);
 }
 
-// The fused evaluation path (the optimiser's) equals the gradient-checked tape path, for every
-// prior, with batch norm and input statistics that are not the identity.
-TEST(PlanObjective, FusedPathEqualsTape) {
+// The optimiser's path (the replayed fused double graph) equals the gradient-checked tape of the
+// network's own layers, for every prior, with batch norm and input statistics that are not the
+// identity; and an evaluation does not depend on the evaluations before it (bit for bit).
+TEST(PlanObjective, ReplayedGraphEqualsTape) {
   SmallModels m;
   Rng rng(21);
   ASSERT_NE(m.net.find_buffer("config.input.std"), nullptr);
@@ -182,11 +183,18 @@ TEST(PlanObjective, FusedPathEqualsTape) {
           << g_fused.transpose() << "\n"
           << g_tape.transpose();
       EXPECT_NEAR(obj.evaluate(theta, nullptr), c_tape, 1e-9 * (1 + std::abs(c_tape)));
+      // A second objective that evaluates only this θ gives the same bits.
+      PlanningObjective<double> other(m.net, *prior);
+      other.set_object(m.features, m.size);
+      Eigen::VectorXd g_other;
+      EXPECT_EQ(other.evaluate(theta, &g_other), c_fused);
+      EXPECT_EQ(g_other, g_fused);
     }
   }
 }
 
-// A layer-norm classifier cannot be fused: evaluate() falls back to the tape, same values.
+// A layer-norm classifier cannot be fused: evaluate() replays the network's own layers, which
+// gives the bits of a fresh recording.
 TEST(PlanObjective, LayerNormFallsBackToTape) {
   GraspNetConfig cfg = GraspNetConfig::small();
   cfg.norm = NormKind::Layer;

@@ -138,3 +138,52 @@ BENCHMARK_CAPTURE(BM_ConvTranspose3dForward, dec1_64to32_k3s2, kDec1)->Unit(benc
 BENCHMARK_CAPTURE(BM_ConvTranspose3dForward, dec2_16to8_k4s2, kDec2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_ConvTranspose3dBackward, dec1_64to32_k3s2, kDec1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_ConvTranspose3dBackward, dec2_16to8_k4s2, kDec2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Per-node cost of the tape: a chain of 1,000 scalar adds y ← y + x ([1] values) with its
+// backward, either recorded afresh every iteration (clear, record, backward) or recorded once and
+// replayed (set_value, replay, backward). The ns_per_node counter is time / 1,000 nodes.
+namespace {
+constexpr int kChainNodes = 1000;
+
+voxgrasp::VarF add_chain(voxgrasp::VarF x) {
+  voxgrasp::VarF y = x;
+  for (int i = 0; i < kChainNodes; ++i) y = y + x;
+  return y;
+}
+
+void set_ns_per_node(benchmark::State& state) {
+  state.counters["ns_per_node"] = benchmark::Counter(
+      1e-9 * kChainNodes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+}  // namespace
+
+void BM_TapeChainRecord(benchmark::State& state) {
+  voxgrasp::TapeF tape;
+  voxgrasp::TensorF x0(voxgrasp::Shape{1}, 0.5f);
+  for (auto _ : state) {
+    tape.clear();
+    voxgrasp::VarF x = tape.input(x0);
+    voxgrasp::VarF y = add_chain(x);
+    tape.backward(y);
+    benchmark::DoNotOptimize(tape.value(y).data());
+  }
+  set_ns_per_node(state);
+}
+BENCHMARK(BM_TapeChainRecord)->Unit(benchmark::kMicrosecond);
+
+void BM_TapeChainReplay(benchmark::State& state) {
+  voxgrasp::TapeF tape;
+  voxgrasp::TensorF x0(voxgrasp::Shape{1}, 0.5f);
+  voxgrasp::VarF x = tape.input(x0);
+  voxgrasp::VarF y = add_chain(x);
+  float v = 0.5f;
+  for (auto _ : state) {
+    v += 1e-6f;
+    tape.set_value(x, &v, 1);
+    tape.replay();
+    tape.backward(y);
+    benchmark::DoNotOptimize(tape.value(y).data());
+  }
+  set_ns_per_node(state);
+}
+BENCHMARK(BM_TapeChainReplay)->Unit(benchmark::kMicrosecond);

@@ -1,0 +1,154 @@
+// The grasp success net's config branch and head recorded as fused ops on a double tape.
+#include "plan/classifier_graph.h"
+
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/ops_elementwise.h"
+#include "core/ops_fused.h"
+#include "nn/activation.h"
+#include "nn/layers.h"
+
+namespace voxgrasp {
+
+namespace {
+
+template <typename T>
+Sequential<T>* child_sequential(Module<T>& m, const std::string& name) {
+  for (auto& [n, child] : m.children())
+    if (n == name) return dynamic_cast<Sequential<T>*>(child.get());
+  return nullptr;
+}
+
+template <typename T>
+Tensor<double> to_double(const Tensor<T>& t) {
+  Tensor<double> d(t.shape());
+  for (Index i = 0; i < t.size(); ++i) d[i] = static_cast<double>(t[i]);
+  return d;
+}
+
+Act fused_act(ActivationKind k) {
+  switch (k) {
+    case ActivationKind::Elu: return Act::Elu;
+    case ActivationKind::Relu: return Act::Relu;
+    case ActivationKind::Sigmoid: return Act::Sigmoid;
+    case ActivationKind::Tanh: return Act::Tanh;
+    case ActivationKind::Softplus: return Act::Softplus;
+    case ActivationKind::Identity: return Act::Identity;
+  }
+  return Act::Identity;
+}
+
+// One run Linear [BatchNorm] [Activation] of a Sequential.
+template <typename T>
+struct Run {
+  Linear<T>* linear = nullptr;
+  BatchNorm<T>* norm = nullptr;
+  Activation<T>* act = nullptr;
+};
+
+// A Sequential as [Standardize] + runs; false for anything else.
+template <typename T>
+bool parse(Sequential<T>& seq, Standardize<T>** input, std::vector<Run<T>>* runs) {
+  *input = nullptr;
+  runs->clear();
+  for (size_t i = 0; i < seq.size(); ++i) {
+    Layer<T>* l = &seq[i];
+    if (auto* st = dynamic_cast<Standardize<T>*>(l)) {
+      if (i != 0) return false;
+      *input = st;
+    } else if (auto* lin = dynamic_cast<Linear<T>*>(l)) {
+      runs->push_back(Run<T>{lin});
+    } else if (auto* bn = dynamic_cast<BatchNorm<T>*>(l)) {
+      if (runs->empty() || runs->back().norm || runs->back().act) return false;
+      runs->back().norm = bn;
+    } else if (auto* act = dynamic_cast<Activation<T>*>(l)) {
+      if (runs->empty() || runs->back().act) return false;
+      runs->back().act = act;
+    } else {
+      return false;
+    }
+  }
+  return !runs->empty();
+}
+
+}  // namespace
+
+template <typename T>
+bool ClassifierGraph<T>::supports(GraspSuccessNet<T>& net) {
+  Sequential<T>* cfg = child_sequential(net, "config");
+  Sequential<T>* head = child_sequential(net, "head");
+  if (!cfg || !head) return false;
+  Standardize<T>* in = nullptr;
+  std::vector<Run<T>> runs;
+  if (!parse(*cfg, &in, &runs)) return false;
+  const Index cfg_out = runs.back().linear->out_features();
+  if (!parse(*head, &in, &runs) || in) return false;
+  return runs.front().linear->in_features() > cfg_out && runs.back().linear->out_features() == 1;
+}
+
+template <typename T>
+Var<double> ClassifierGraph<T>::record(GraspSuccessNet<T>& net, const Tensor<T>& object_out, const Var<double>& theta) {
+  if (!supports(net)) return Var<double>();
+  Tape<double>& tape = theta.tape();
+  stats_.clear();
+  auto run_node = [&](const Var<double>& x, const Run<T>& r, const Var<double>& bias, const Tensor<double>& w) {
+    LinearBnActOptions opt;
+    opt.act = r.act ? fused_act(r.act->kind()) : Act::Identity;
+    Var<double> gamma, beta;
+    const Tensor<double>* rm = nullptr;
+    const Tensor<double>* rv = nullptr;
+    if (r.norm) {
+      gamma = tape.constant(to_double(r.norm->gamma().value));
+      beta = tape.constant(to_double(r.norm->beta().value));
+      stats_.push_back(to_double(r.norm->running_mean()));
+      rm = &stats_.back();
+      stats_.push_back(to_double(r.norm->running_var()));
+      rv = &stats_.back();
+      opt.eps = r.norm->eps();
+    }
+    return linear_bn_act(x, tape.constant(w), bias, gamma, beta, rm, rv, opt);
+  };
+  auto bias_of = [&](Linear<T>& lin) {
+    return lin.bias() ? tape.constant(to_double(lin.bias()->value)) : Var<double>();
+  };
+
+  // Config branch.
+  Standardize<T>* input = nullptr;
+  std::vector<Run<T>> runs;
+  parse(*child_sequential(net, "config"), &input, &runs);
+  Var<double> x = theta;
+  if (input) {
+    // [1, D] like θ, so that the elementwise ops take their same-shape path.
+    Tensor<double> mean = to_double(input->mean()), stddev = to_double(input->std());
+    mean.reshape(Shape{1, mean.size()});
+    stddev.reshape(Shape{1, stddev.size()});
+    x = (x - tape.constant(mean)) / tape.constant(stddev);
+  }
+  for (const Run<T>& r : runs) x = run_node(x, r, bias_of(*r.linear), to_double(r.linear->weight().value));
+
+  // Head: the first layer's object columns fold into its bias, once per recording.
+  parse(*child_sequential(net, "head"), &input, &runs);
+  Linear<T>& first = *runs.front().linear;
+  const Index out = first.out_features(), in = first.in_features(), obj = object_out.size();
+  VG_CHECK(obj + x.dim(1) == in,
+           "classifier graph: head input " << in << " != object " << obj << " + config " << x.dim(1));
+  const Tensor<T>& w = first.weight().value;  // [out, in], object columns first
+  Tensor<double> w_cfg(Shape{out, in - obj}), bias(Shape{out});
+  for (Index r = 0; r < out; ++r) {
+    double s = first.bias() ? static_cast<double>(first.bias()->value[r]) : 0.0;
+    for (Index c = 0; c < obj; ++c) s += static_cast<double>(w[r * in + c]) * static_cast<double>(object_out[c]);
+    bias[r] = s;
+    for (Index c = obj; c < in; ++c) w_cfg[r * (in - obj) + (c - obj)] = static_cast<double>(w[r * in + c]);
+  }
+  x = run_node(x, runs.front(), tape.constant(bias), w_cfg);
+  for (size_t i = 1; i < runs.size(); ++i)
+    x = run_node(x, runs[i], bias_of(*runs[i].linear), to_double(runs[i].linear->weight().value));
+  return x;
+}
+
+template class ClassifierGraph<float>;
+template class ClassifierGraph<double>;
+
+}  // namespace voxgrasp
