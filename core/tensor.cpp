@@ -126,6 +126,7 @@ T Tensor<T>::item() const {
 
 template <typename T>
 void Tensor<T>::resize(const Shape& shape) {
+  if (shape == shape_) return;  // the common case in a reused tape: nothing to do
   check_dims(shape);
   shape_ = shape;
   data_.resize(static_cast<size_t>(shape.numel()));

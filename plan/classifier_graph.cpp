@@ -119,14 +119,27 @@ Var<double> ClassifierGraph<T>::record(GraspSuccessNet<T>& net, const Tensor<T>&
   std::vector<Run<T>> runs;
   parse(*child_sequential(net, "config"), &input, &runs);
   Var<double> x = theta;
-  if (input) {
-    // [1, D] like θ, so that the elementwise ops take their same-shape path.
-    Tensor<double> mean = to_double(input->mean()), stddev = to_double(input->std());
-    mean.reshape(Shape{1, mean.size()});
-    stddev.reshape(Shape{1, stddev.size()});
-    x = (x - tape.constant(mean)) / tape.constant(stddev);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    Tensor<double> w = to_double(runs[i].linear->weight().value);
+    Var<double> bias = bias_of(*runs[i].linear);
+    if (i == 0 && input) {
+      // The input standardisation folded into the first weights, once per recording (constants):
+      // W·((x − m) / s) + b = (W·diag(1/s))·x + (b − W·diag(1/s)·m).
+      const Index out = w.dim(0), in = w.dim(1);
+      Tensor<double> b(Shape{out});
+      for (Index r = 0; r < out; ++r)
+        b[r] = runs[i].linear->bias() ? static_cast<double>(runs[i].linear->bias()->value[r]) : 0.0;
+      for (Index c = 0; c < in; ++c) {
+        const double inv = 1.0 / static_cast<double>(input->std()[c]);
+        for (Index r = 0; r < out; ++r) {
+          w[r * in + c] *= inv;
+          b[r] -= w[r * in + c] * static_cast<double>(input->mean()[c]);
+        }
+      }
+      bias = tape.constant(b);
+    }
+    x = run_node(x, runs[i], bias, w);
   }
-  for (const Run<T>& r : runs) x = run_node(x, r, bias_of(*r.linear), to_double(r.linear->weight().value));
 
   // Head: the first layer's object columns fold into its bias, once per recording.
   parse(*child_sequential(net, "head"), &input, &runs);

@@ -6,7 +6,8 @@
 // The head's first linear layer sees concat(object branch output, config branch output); the
 // object part is the same for every θ of an object, so its product with the weight's object
 // columns enters the node as its bias [out] (b + W_obj · object_out), and the node multiplies
-// only the config columns. Weights and statistics are copied into double when recorded: a recording
+// only the config columns. A leading Standardize folds into the first run's weight and bias the same
+// way (W·diag(1/s), b − W·diag(1/s)·m). Weights and statistics are copied into double when recorded: a recording
 // holds the net's values at that time (record again after changing the net).
 //
 //   ClassifierGraph<float> g;
