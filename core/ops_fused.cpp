@@ -327,13 +327,10 @@ void gmf_forward(Tape<T>& tape, Node<T>& n) {
       const T* Ik = Linv + k * D * D;
       T* z = n.saved[2].data() + (r * K + k) * D;
       for (Index i = 0; i < D; ++i) delta[i] = x[r * D + i] - mu[k * D + i];
-      T q = 0;
-      for (Index i = 0; i < D; ++i) {  // z = L_k⁻¹ (x − mean_k)
-        T v = 0;
-        for (Index j = 0; j <= i; ++j) v += Ik[i * D + j] * delta[j];
-        z[i] = v;
-        q += v * v;
-      }
+      // z = L_k⁻¹ (x − mean_k): a dense product (zeros above the diagonal), which vectorises.
+      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> Z(z, D);
+      Z.noalias() = CMapM<T>(Ik, D, D) * Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(delta, D);
+      const T q = Z.squaredNorm();
       lp[k] = lw[k] - logdet[k] - T(0.5) * q - c0;
       m = std::max(m, lp[k]);
     }
@@ -362,9 +359,9 @@ void gmf_backward(Tape<T>& tape, Node<T>& n) {
       if (!gx && !gmu) continue;
       const T* Ik = Linv + k * D * D;
       const T* z = n.saved[2].data() + (r * K + k) * D;
-      for (Index i = 0; i < D; ++i) v[i] = 0;  // v = L_k⁻ᵀ z = Σ_k⁻¹ (x − mean_k)
-      for (Index j = 0; j < D; ++j)
-        for (Index i = 0; i <= j; ++i) v[i] += Ik[j * D + i] * z[j];
+      // v = L_k⁻ᵀ z = Σ_k⁻¹ (x − mean_k)
+      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>>(v, D).noalias() =
+          CMapM<T>(Ik, D, D).transpose() * Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(z, D);
       for (Index i = 0; i < D; ++i) {
         if (gx) (*gx)[r * D + i] -= gk * v[i];
         if (gmu) (*gmu)[k * D + i] += gk * v[i];

@@ -78,8 +78,14 @@ void PlanningObjective<T>::record() {
   if (fused_) {
     // Few nodes of one shape [1]: −log σ(logit) − λ · log p(θ | z).
     Var<double> nll = softplus(neg(reshape(graph_logit_, Shape{1})));
+    if (options_.prior_weight == 0.0) {
+      graph_cost_ = nll;
+      return;
+    }
+    Var<double> lp = prior_->planning_log_density(graph_theta_);
+    // A prior that does not depend on θ (uniform) folds into one constant offset.
     graph_cost_ =
-        options_.prior_weight == 0.0 ? nll : nll - prior_->planning_log_density(graph_theta_) * options_.prior_weight;
+        lp.requires_grad() ? nll - lp * options_.prior_weight : add_scalar(nll, -options_.prior_weight * lp.item());
     return;
   }
   graph_.clear();
