@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Training epochs at 1 and 2 processes: each model of the small configs trained for a few epochs
-# alone (threads: 2) and under `mpirun -np 2 ... --mpi` (threads: 1 per rank), REPS times each;
-# prints every epoch's seconds (metrics.csv) and the mean speed-up (docs/scaling.md, "Measured").
+# Training epochs at 1 and 2 ranks: each model of the small configs trained for a few epochs in one
+# process with 1 thread, in one process with 2 threads, and under `mpirun -np 2 ... --mpi` with 1
+# thread per rank, REPS times each; prints every epoch's seconds (metrics.csv) and the speed-ups
+# over one process with 1 thread (docs/scaling.md, "Measured on this machine").
 # The data and the encoder come from a quickstart run (scripts/quickstart.sh).
 #   scripts/train_scaling.sh [QUICKSTART_RUN] [OUT]   # defaults runs/quickstart, runs/train_scaling
 set -euo pipefail
@@ -26,7 +27,9 @@ for j in "${jobs[@]}"; do
   common=(train -q --config "configs/train/small/$model.yaml" --set "data=$data" --set "epochs=$epochs")
   [ "$model" = autoencoder ] || common+=(--set "encoder=$RUN/models/autoencoder.h5")
   for rep in $(seq "$REPS"); do
-    echo "train_scaling: $model rep $rep: 1 process"
+    echo "train_scaling: $model rep $rep: 1 process, 1 thread"
+    "$V" "${common[@]}" --out "$OUT/single_$rep" --set threads=1 >/dev/null
+    echo "train_scaling: $model rep $rep: 1 process, 2 threads"
     "$V" "${common[@]}" --out "$OUT/one_$rep" --set threads=2 >/dev/null
     echo "train_scaling: $model rep $rep: mpirun -np 2"
     mpirun "${root[@]}" -np 2 "$V" "${common[@]}" --out "$OUT/two_$rep" --set threads=1 --mpi >/dev/null
@@ -35,18 +38,21 @@ done
 python3 - "$OUT" "$REPS" <<'PY'
 import csv, sys
 out, reps = sys.argv[1], int(sys.argv[2])
-print("| model | epochs | 1 process (s per epoch) | mpirun -np 2 (s per epoch) | speed-up |")
-print("|---|---|---|---|---|")
+runs = [("single", "1 process, 1 thread"), ("one", "1 process, 2 threads"), ("two", "mpirun -np 2, 1 thread each")]
+print("| model | epochs | " + " | ".join(f"{name} (s per epoch, mean)" for _, name in runs) +
+      " | speed-up 2 threads | speed-up 2 ranks |")
+print("|---|---|" + "---|" * (len(runs) + 2))
 for model in ["autoencoder", "classifier", "mdn"]:
-    t = {}
-    for kind in ["one", "two"]:
+    mean = {}
+    cells = []
+    for kind, _ in runs:
         secs = []
         for rep in range(1, reps + 1):
             with open(f"{out}/{kind}_{rep}/{model}/metrics.csv") as f:
                 secs += [float(r["seconds"]) for r in csv.DictReader(f)]
-        t[kind] = secs
-    m1, m2 = sum(t["one"]) / len(t["one"]), sum(t["two"]) / len(t["two"])
-    fmt = lambda v: " / ".join(f"{x:.2f}" for x in v)
-    print(f"| {model} | {len(t['one']) // reps} x {reps} | {fmt(t['one'])} (mean {m1:.2f}) | "
-          f"{fmt(t['two'])} (mean {m2:.2f}) | {m1 / m2:.2f} |")
+        mean[kind] = sum(secs) / len(secs)
+        cells.append(" / ".join(f"{x:.2f}" for x in secs) + f" ({mean[kind]:.2f})")
+    n = len(secs) // reps
+    print(f"| {model} | {n} x {reps} | " + " | ".join(cells) +
+          f" | {mean['single'] / mean['one']:.2f} | {mean['single'] / mean['two']:.2f} |")
 PY
