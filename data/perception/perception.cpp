@@ -97,9 +97,7 @@ std::string PerceptionResult::str() const {
   return os.str();
 }
 
-namespace {
-
-void validate_input(const DepthView& depth, const Camera& camera) {
+void validate_depth_and_camera(const DepthView& depth, const Camera& camera) {
   camera.intrinsics.validate();
   const auto& K = camera.intrinsics;
   VG_CHECK(depth.width == K.width && depth.height == K.height,
@@ -109,6 +107,8 @@ void validate_input(const DepthView& depth, const Camera& camera) {
   VG_CHECK(depth.valid_count() > 0,
            "perception: depth image (" << depth.width << "x" << depth.height << ") has no readings (all zero)");
 }
+
+namespace {
 
 // The plane through 3 points as (unit normal, offset); false when they are (nearly) collinear.
 bool plane_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, Eigen::Vector3d* n,
@@ -253,10 +253,38 @@ void downsample(const std::vector<Eigen::Vector3d>& pts, double leaf, std::vecto
 
 }  // namespace
 
+namespace {
+
+// The statistical outlier filter's grid cell: ~ 0.9 x the distance to the k-th neighbour on a
+// surface sampled every voxel_leaf (fastest in a sweep: smaller cells need a second ring of hash
+// lookups, larger ones hold more candidates).
+double outlier_grid_cell(const PerceptionOptions& o) {
+  const double spacing = o.voxel_leaf > 0.0 ? o.voxel_leaf : 0.003;
+  return 0.9 * spacing * std::sqrt(std::max(1.0, o.outlier_mean_k / M_PI));
+}
+
+// Step 7: the full-resolution points [n] whose leaf (leaf_of [n]) was kept, the object frame on
+// `table`, and the time since t0, into r. Throws when fewer than 3 points remain.
+void finish_object(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& leaf_of,
+                   const std::vector<char>& keep_leaf, const TablePlane& table, const PerceptionOptions& o,
+                   std::chrono::steady_clock::time_point t0, PerceptionResult& r) {
+  r.object_points.reserve(points.size());
+  for (size_t n = 0; n < points.size(); ++n)
+    if (keep_leaf[static_cast<size_t>(leaf_of[n])]) r.object_points.push_back(points[n]);
+  VG_CHECK(r.object_points.size() >= 3,
+           "perception: the object cluster kept " << r.object_points.size() << " points after outlier removal");
+  r.frame = compute_object_frame(r.object_points, table, o.frame);
+  r.camera_from_object = r.frame.camera_from_object;
+  r.size = r.frame.size;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
 PerceptionResult perceive(const DepthView& depth, const Camera& camera, const PerceptionOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   o.validate();
-  validate_input(depth, camera);
+  validate_depth_and_camera(depth, camera);
   PerceptionResult r;
   const auto& K = camera.intrinsics;
 
@@ -342,14 +370,9 @@ PerceptionResult perceive(const DepthView& depth, const Camera& camera, const Pe
     std::vector<Eigen::Vector3d> sub;
     sub.reserve(chosen.size());
     for (int i : chosen) sub.push_back(cloud[static_cast<size_t>(i)]);
-    // Grid cell ~ 0.9 x the distance to the k-th neighbour on a surface sampled every voxel_leaf
-    // (fastest in a sweep: smaller cells need a second ring of hash lookups, larger ones hold
-    // more candidates).
-    const double spacing = o.voxel_leaf > 0.0 ? o.voxel_leaf : 0.003;
-    const double cell = 0.9 * spacing * std::sqrt(std::max(1.0, o.outlier_mean_k / M_PI));
-    const std::vector<int> kept = pcl_clusters
-                                      ? pcl_backend::statistical_inliers(sub, o.outlier_mean_k, o.outlier_stddev)
-                                      : statistical_inliers(sub, o.outlier_mean_k, o.outlier_stddev, cell);
+    const std::vector<int> kept =
+        pcl_clusters ? pcl_backend::statistical_inliers(sub, o.outlier_mean_k, o.outlier_stddev)
+                     : statistical_inliers(sub, o.outlier_mean_k, o.outlier_stddev, outlier_grid_cell(o));
     for (int k : kept) keep_leaf[static_cast<size_t>(chosen[static_cast<size_t>(k)])] = 1;
     r.outliers_removed = static_cast<int>(chosen.size() - kept.size());
   } else {
@@ -357,15 +380,7 @@ PerceptionResult perceive(const DepthView& depth, const Camera& camera, const Pe
   }
 
   // 7. Full-resolution object points and the object frame.
-  r.object_points.reserve(above.size());
-  for (size_t n = 0; n < above.size(); ++n)
-    if (keep_leaf[static_cast<size_t>(leaf_of[n])]) r.object_points.push_back(above[n]);
-  VG_CHECK(r.object_points.size() >= 3,
-           "perception: the object cluster kept " << r.object_points.size() << " points after outlier removal");
-  r.frame = compute_object_frame(r.object_points, table, o.frame);
-  r.camera_from_object = r.frame.camera_from_object;
-  r.size = r.frame.size;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  finish_object(above, leaf_of, keep_leaf, table, o, t0, r);
   return r;
 }
 
@@ -384,23 +399,14 @@ PerceptionResult perceive_cluster(const std::vector<Eigen::Vector3d>& points, co
   std::vector<char> keep_leaf(cloud.size(), 1);
   if (o.outlier_mean_k > 0) {
     std::fill(keep_leaf.begin(), keep_leaf.end(), 0);
-    const double spacing = o.voxel_leaf > 0.0 ? o.voxel_leaf : 0.003;  // as in perceive()
-    const double cell = 0.9 * spacing * std::sqrt(std::max(1.0, o.outlier_mean_k / M_PI));
-    const std::vector<int> kept = o.cluster_method == ClusterMethod::kPcl
-                                      ? pcl_backend::statistical_inliers(cloud, o.outlier_mean_k, o.outlier_stddev)
-                                      : statistical_inliers(cloud, o.outlier_mean_k, o.outlier_stddev, cell);
+    const std::vector<int> kept =
+        o.cluster_method == ClusterMethod::kPcl
+            ? pcl_backend::statistical_inliers(cloud, o.outlier_mean_k, o.outlier_stddev)
+            : statistical_inliers(cloud, o.outlier_mean_k, o.outlier_stddev, outlier_grid_cell(o));
     for (int k : kept) keep_leaf[static_cast<size_t>(k)] = 1;
     r.outliers_removed = static_cast<int>(cloud.size() - kept.size());
   }
-  r.object_points.reserve(points.size());
-  for (size_t n = 0; n < points.size(); ++n)
-    if (keep_leaf[static_cast<size_t>(leaf_of[n])]) r.object_points.push_back(points[n]);
-  VG_CHECK(r.object_points.size() >= 3,
-           "perception: the object cluster kept " << r.object_points.size() << " points after outlier removal");
-  r.frame = compute_object_frame(r.object_points, table, o.frame);
-  r.camera_from_object = r.frame.camera_from_object;
-  r.size = r.frame.size;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  finish_object(points, leaf_of, keep_leaf, table, o, t0, r);
   return r;
 }
 

@@ -127,6 +127,11 @@ struct PerceptionResult {
 // "perception: no object above the table (N points above plane, min cluster size M)".
 PerceptionResult perceive(const DepthView& depth, const Camera& camera, const PerceptionOptions& options = {});
 
+// The checks every perception of a depth image starts with: the camera's intrinsics valid, the
+// image of the camera's size, finite non-negative depths, at least one reading. Throws
+// "perception: ..." naming what is wrong.
+void validate_depth_and_camera(const DepthView& depth, const Camera& camera);
+
 // Steps 5 (downsampling only), 6 and 7 for one cluster found elsewhere (scene_perception.h): the
 // cluster's full-resolution points above `table` (camera frame, metres) → voxel_leaf leaves →
 // statistical outlier removal → the points whose leaf survives → the object frame. The counts

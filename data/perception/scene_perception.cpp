@@ -109,14 +109,8 @@ std::string ScenePerception::table() const {
 ScenePerception perceive_scene(const DepthView& depth, const Camera& camera, const SceneOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   o.validate();
-  camera.intrinsics.validate();
+  validate_depth_and_camera(depth, camera);
   const CameraIntrinsics& K = camera.intrinsics;
-  VG_CHECK(depth.width == K.width && depth.height == K.height,
-           "perception: depth image is " << depth.width << "x" << depth.height << " but the camera is " << K.width
-                                         << "x" << K.height);
-  validate_depth(depth, "perception: depth image");
-  VG_CHECK(depth.valid_count() > 0,
-           "perception: depth image (" << depth.width << "x" << depth.height << ") has no readings (all zero)");
   ScenePerception s;
   s.intrinsics = K;
   s.filtered = filter_depth(depth, s.depth, o.filters);
