@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/gradcheck.h"
 #include "core/ops.h"
+#include "gradcheck_expect.h"
 #include "test_util.h"
 
 namespace voxgrasp {
@@ -15,13 +16,6 @@ namespace {
 using test::away_from_zero;
 using test::uniform;
 using Ins = std::vector<VarD>;
-
-#define EXPECT_GRADCHECK(report)          \
-  do {                                    \
-    const GradcheckReport r_ = (report);  \
-    EXPECT_TRUE(r_.ok) << r_.str();       \
-    EXPECT_GT(r_.checked, 0) << r_.str(); \
-  } while (0)
 
 const Act kActs[] = {Act::Identity, Act::Relu, Act::Elu, Act::Sigmoid, Act::Tanh, Act::Softplus};
 

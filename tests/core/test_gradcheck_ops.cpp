@@ -4,6 +4,7 @@
 
 #include "core/gradcheck.h"
 #include "core/ops.h"
+#include "gradcheck_expect.h"
 #include "test_util.h"
 
 namespace voxgrasp {
@@ -12,13 +13,6 @@ namespace {
 using test::away_from_zero;
 using test::uniform;
 using Ins = std::vector<VarD>;
-
-#define EXPECT_GRADCHECK(report)          \
-  do {                                    \
-    const GradcheckReport r_ = (report);  \
-    EXPECT_TRUE(r_.ok) << r_.str();       \
-    EXPECT_GT(r_.checked, 0) << r_.str(); \
-  } while (0)
 
 // ---- elementwise binary with broadcasting ----
 template <typename F>
