@@ -28,7 +28,10 @@ voxgrasp_fuzzer(mesh LIBS voxgrasp::render)
 voxgrasp_fuzzer(grasps LIBS voxgrasp::io)
 voxgrasp_fuzzer(reconstruction LIBS voxgrasp::io)
 voxgrasp_fuzzer(checkpoint LIBS voxgrasp::nn)
+# The PCD reader alone (it needs Eigen and the render types, not PCL).
+voxgrasp_fuzzer(pcd SOURCES ${PROJECT_SOURCE_DIR}/data/perception/pcd_input.cpp LIBS voxgrasp::render)
 
 # The seed corpora's writer (a normal program on the project's writers; write_corpus.cpp).
 add_executable(fuzz_write_corpus write_corpus.cpp)
 target_link_libraries(fuzz_write_corpus PRIVATE voxgrasp::render voxgrasp::io voxgrasp::nn voxgrasp_warnings)
+target_sources(fuzz_write_corpus PRIVATE ${PROJECT_SOURCE_DIR}/data/perception/pcd_input.cpp)

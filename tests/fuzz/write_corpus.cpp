@@ -17,6 +17,7 @@
 #include "data/io/reconstruction_dataset.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
+#include "data/perception/pcd_input.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
 
@@ -42,6 +43,26 @@ void write_depths(const fs::path& dir) {
     for (int u = 0; u < image.width; ++u) image.at(u, v) = (u + v) % 5 == 0 ? 0.0f : 0.5f + 0.01f * (u + 8 * v);
   write_depth_png(image, (dir / "small.png").string());
   write_depth_tiff(image, (dir / "small.tiff").string());
+}
+
+// A 16 x 12 organized cloud as binary (write_organized_pcd) and as ascii PCD, every 7th point
+// NaN (no reading).
+void write_pcds(const fs::path& dir) {
+  fs::create_directories(dir);
+  DepthImage image(16, 12);
+  for (int v = 0; v < image.height; ++v)
+    for (int u = 0; u < image.width; ++u) image.at(u, v) = (u + v) % 7 == 0 ? 0.0f : 0.6f + 0.005f * (u + v);
+  const CameraIntrinsics K{16, 12, 20.0, 20.0, 7.5, 5.5};
+  write_organized_pcd(image, K, (dir / "binary.pcd").string());
+  std::ofstream f(dir / "ascii.pcd");
+  f << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+       "COUNT 1 1 1\nWIDTH 16\nHEIGHT 12\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 192\nDATA ascii\n";
+  for (int v = 0; v < image.height; ++v)
+    for (int u = 0; u < image.width; ++u) {
+      const float z = image.at(u, v);
+      if (z <= 0.0f) f << "nan nan nan\n";
+      else f << (u - K.cx) * z / K.fx << " " << (v - K.cy) * z / K.fy << " " << z << "\n";
+    }
 }
 
 // A box of 12 triangles written by save_obj, behind the byte that makes fuzz_mesh name it .obj.
@@ -127,6 +148,7 @@ int main(int argc, char** argv) {
     write_cameras(root / "camera");
     write_depths(root / "depth");
     write_meshes(root / "mesh");
+    write_pcds(root / "pcd");
     write_grasp_sets(root / "grasps");
     write_reconstruction_set(root / "reconstruction");
     write_checkpoints(root / "checkpoint");
