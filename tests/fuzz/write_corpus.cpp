@@ -15,9 +15,9 @@
 #include "data/geometry/primitives.h"
 #include "data/io/grasp_dataset.h"
 #include "data/io/reconstruction_dataset.h"
+#include "data/perception/pcd_input.h"
 #include "data/render/camera.h"
 #include "data/render/depth_image.h"
-#include "data/perception/pcd_input.h"
 #include "nn/checkpoint.h"
 #include "nn/gmm.h"
 
