@@ -22,6 +22,15 @@ namespace {
 template <typename T>
 using CArr = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
 
+// Per-channel sums in double, `n` of them, in a per-thread buffer kept between calls, so that a
+// replayed batch norm allocates nothing once warm. One user at a time per thread (batch norm's
+// forward or backward; they do not nest).
+double* channel_sums(size_t n) {
+  thread_local std::vector<double> buffer;
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.data();
+}
+
 // Inputs: x, then gamma if iattr[1], then beta if iattr[2]. iattr[0]: training.
 // saved[0]: mean [C], saved[1]: invstd [C] (batch statistics in training, running in eval).
 template <typename T>
@@ -45,7 +54,7 @@ void batch_norm_backward(Tape<T>& tape, Node<T>& n) {
   const T* mean = n.saved[0].data();
   const T* invstd = n.saved[1].data();
   // Per channel: Σ dy [0, C) and Σ dy·(x − mean) [C, 2C), per-block vector sums in double.
-  std::vector<double> sums(static_cast<size_t>(2 * C));
+  double* sums = channel_sums(static_cast<size_t>(2 * C));
 #pragma omp parallel for if (x.size() > detail::kParallelGrain)
   for (Index c = 0; c < C; ++c) {
     const T m = mean[c];
@@ -66,7 +75,7 @@ void batch_norm_backward(Tape<T>& tape, Node<T>& n) {
     if (gbeta) (*gbeta)[c] += static_cast<T>(sums[static_cast<size_t>(c)]);
   }
   if (!gx) return;
-  if (training && tape.replicas()) tape.replicas()->sum(sums.data(), sums.size());
+  if (training && tape.replicas()) tape.replicas()->sum(sums, static_cast<size_t>(2 * C));
   const double M = n.dattr[2];  // values per channel in the whole batch
   T* pgx = gx->data();
 #pragma omp parallel for if (x.size() > detail::kParallelGrain)
@@ -214,7 +223,8 @@ void batch_norm_forward(Tape<T>& tape, Node<T>& n) {
     // Σ x per channel [0, C) and the values per channel [C]; then Σ (x − mean)² (two-pass
     // variance). Per-block vector sums in double; summed over the replicas when there are any,
     // so the statistics are the whole batch's.
-    std::vector<double> s(static_cast<size_t>(C + 1));
+    // s: [0, C] the first pass, then [C + 1, 2C + 1) the second.
+    double* s = channel_sums(static_cast<size_t>(2 * C + 1));
 #pragma omp parallel for if (x.size() > detail::kParallelGrain)
     for (Index c = 0; c < C; ++c) {
       double sc = 0;
@@ -222,11 +232,11 @@ void batch_norm_forward(Tape<T>& tape, Node<T>& n) {
       s[static_cast<size_t>(c)] = sc;
     }
     s[static_cast<size_t>(C)] = static_cast<double>(M);
-    if (replicas) replicas->sum(s.data(), s.size());
+    if (replicas) replicas->sum(s, static_cast<size_t>(C + 1));
     const double Mb = s[static_cast<size_t>(C)];
     VG_CHECK(Mb > 1, "batch_norm: training needs more than one value per channel, input " << x.shape());
     n.dattr[2] = Mb;
-    std::vector<double> s2(static_cast<size_t>(C));
+    double* s2 = s + C + 1;
 #pragma omp parallel for if (x.size() > detail::kParallelGrain)
     for (Index c = 0; c < C; ++c) {
       const T m = static_cast<T>(s[static_cast<size_t>(c)] / Mb);
@@ -236,7 +246,7 @@ void batch_norm_forward(Tape<T>& tape, Node<T>& n) {
         sc += static_cast<double>((CArr<T>(px + (o * C + c) * inner, inner) - m).square().sum());
       s2[static_cast<size_t>(c)] = sc;
     }
-    if (replicas) replicas->sum(s2.data(), s2.size());
+    if (replicas) replicas->sum(s2, static_cast<size_t>(C));
     const T mom = static_cast<T>(momentum);
     for (Index c = 0; c < C; ++c) {
       const double sc = s2[static_cast<size_t>(c)];

@@ -110,11 +110,12 @@ void check_replica_rows(const TrainTask& task, const TrainLoopOptions& options, 
   VG_CHECK(n >= replicas, "train " << task.kind() << ": " << n << " training examples for " << replicas << " replicas");
 }
 
-// Sums every optimizer parameter's gradient over the replicas (one collective over all of them).
-void sum_gradients(const std::vector<Parameter<float>*>& params, const Replicas& replicas) {
+// Sums every optimizer parameter's gradient over the replicas (one collective over all of them,
+// packed into `flat`, kept by the caller between batches).
+void sum_gradients(const std::vector<Parameter<float>*>& params, const Replicas& replicas, std::vector<float>& flat) {
   size_t total = 0;
   for (const Parameter<float>* p : params) total += static_cast<size_t>(p->grad.size());
-  std::vector<float> flat(total);
+  flat.resize(total);
   size_t at = 0;
   for (const Parameter<float>* p : params) {
     std::copy(p->grad.data(), p->grad.data() + p->grad.size(), flat.begin() + static_cast<std::ptrdiff_t>(at));
@@ -133,14 +134,14 @@ void sum_gradients(const std::vector<Parameter<float>*>& params, const Replicas&
 // gradients summed over the replicas, the same step on every replica. Returns the batch's mean
 // loss (the replicas' slice losses weighted by their rows).
 double replica_step(TrainTask& task, const Replicas& replicas, const std::vector<std::int64_t>& order,
-                    std::int64_t begin, std::int64_t end) {
+                    std::int64_t begin, std::int64_t end, std::vector<float>& gradients) {
   const std::int64_t rows = end - begin, n = replicas.size(), r = replicas.rank();
   const std::int64_t lo = begin + rows * r / n, hi = begin + rows * (r + 1) / n;
   const std::vector<std::int64_t> mine(order.begin() + lo, order.begin() + hi);
   const double weight = static_cast<double>(hi - lo) / static_cast<double>(rows);
   double loss = weight * task.batch_gradients(mine, weight);
   replicas.sum(&loss, 1);
-  sum_gradients(task.optimizer().parameters(), replicas);
+  sum_gradients(task.optimizer().parameters(), replicas, gradients);
   task.optimizer().step();
   return loss;
 }
@@ -289,6 +290,7 @@ struct EpochLoop {
   CsvLog* csv;                               // the metrics, a row per epoch; null on replicas but rank 0
   Progress* progress;                        // null when options.progress is off
   std::int64_t batches_this_call = 0;
+  std::vector<float> gradients;  // the packed gradients summed over the replicas
 };
 
 // Whether to stop before the next batch: `stop` is set, or this call ran stop_after_batches.
@@ -320,7 +322,7 @@ bool train_epoch(EpochLoop& loop, int epoch, double lr, const std::vector<std::i
     const std::int64_t end = std::min<std::int64_t>(loop.n, begin + options.batch_size);
     double loss = 0.0;
     if (loop.replicas) {
-      loss = replica_step(task, *loop.replicas, order, begin, end);
+      loss = replica_step(task, *loop.replicas, order, begin, end, loop.gradients);
     } else {
       loss = task.batch_gradients(std::vector<std::int64_t>(order.begin() + begin, order.begin() + end), 1.0);
       task.optimizer().step();
@@ -378,17 +380,19 @@ void log_epoch(EpochLoop& loop, int epoch, double lr, double train_loss, const s
   loop.run.log(line.str(), !loop.options.progress);
 }
 
-// Moves pos to the start of the epoch after `epoch`, saves the last checkpoint and redraws the
-// loss curves from the metrics CSV.
-void end_epoch(EpochLoop& loop, int epoch) {
+// Moves pos to the start of the epoch after `epoch`.
+void next_epoch(EpochLoop& loop, int epoch) {
   TrainPosition& pos = loop.pos;
   pos.epoch = epoch + 1;
   pos.batch = 0;
   pos.loss_sum = 0.0;
   pos.loss_rows = 0;
   pos.steps = loop.task.optimizer().steps();
-  if (!loop.run.writer()) return;
-  save_train_checkpoint(loop.run.last_checkpoint(), loop.task, pos);
+}
+
+// Saves the last checkpoint (at pos) and redraws the loss curves from the metrics CSV.
+void save_epoch(EpochLoop& loop) {
+  save_train_checkpoint(loop.run.last_checkpoint(), loop.task, loop.pos);
   std::vector<std::string> ys{"train_loss"};
   if (!loop.val_cols.empty()) ys.push_back("val_" + loop.val_cols[0]);
   write_csv_curves_png(loop.run.metrics_path(), loop.run.curves_path(), loop.task.kind() + " loss", "epoch", ys);
@@ -468,15 +472,15 @@ TrainLoopSummary run_train_loop(TrainTask& task, const TrainLoopOptions& options
       break;
     }
     const double train_loss = pos.loss_rows > 0 ? pos.loss_sum / static_cast<double>(pos.loss_rows) : 0.0;
+    summary.last_train_loss = train_loss;
+    next_epoch(loop, epoch);
     // Rank 0 alone validates (the replicas' models are equal) and writes the epoch's files.
     written_by_rank0(replicas, [&] {
       const std::vector<double> val = validate_epoch(loop, epoch);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
       log_epoch(loop, epoch, lr, train_loss, val, secs);
+      save_epoch(loop);
     });
-    summary.last_train_loss = train_loss;
-    written_by_rank0(replicas, [&] { end_epoch(loop, epoch); });
-    if (!writer) end_epoch(loop, epoch);  // the position only
   }
   summary.epochs_done = pos.epoch;
   summary.best_val_loss = pos.best_val_loss;
