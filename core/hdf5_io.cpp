@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/hdf5_format.h"
 
 namespace voxgrasp::h5 {
 
@@ -185,31 +186,16 @@ std::string read_string_values(hid_t obj, bool is_attr, size_t n, std::vector<st
   Handle type(is_attr ? H5Aget_type(obj) : H5Dget_type(obj));
   if (type < 0) return ": cannot read its type (" + reason() + ")";
   if (H5Tget_class(type) != H5T_STRING) return " is not a string";
-  if (H5Tis_variable_str(type) > 0) {
-    Handle mem(H5Tcopy(H5T_C_S1));
-    H5Tset_size(mem, H5T_VARIABLE);
-    H5Tset_cset(mem, H5Tget_cset(type));
-    std::vector<char*> ptrs(n, nullptr);
-    herr_t st =
-        is_attr ? H5Aread(obj, mem, ptrs.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data());
-    if (st < 0) return ": cannot read (" + reason() + ")";
-    for (char* p : ptrs) out->emplace_back(p ? p : "");
-    Handle space(is_attr ? H5Aget_space(obj) : H5Dget_space(obj));
-#if H5_VERSION_GE(1, 12, 0)
-    H5Treclaim(mem, space, H5P_DEFAULT, ptrs.data());
-#else
-    H5Dvlen_reclaim(mem, space, H5P_DEFAULT, ptrs.data());
-#endif
-  } else {
-    const size_t len = H5Tget_size(type);
-    std::vector<char> buf(len * n + 1, '\0');
-    Handle mem(H5Tcopy(type));
-    herr_t st = is_attr ? H5Aread(obj, mem, buf.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
-    if (st < 0) return ": cannot read (" + reason() + ")";
-    for (size_t i = 0; i < n; ++i) {
-      const char* s = buf.data() + i * len;
-      out->emplace_back(s, strnlen(s, len));
-    }
+  if (H5Tis_variable_str(type) > 0)  // kept in the global heap, which has no checksum (hdf5_format.h)
+    return " holds variable-length strings; voxgrasp writes and reads fixed-length ones";
+  const size_t len = H5Tget_size(type);
+  std::vector<char> buf(len * n + 1, '\0');
+  Handle mem(H5Tcopy(type));
+  herr_t st = is_attr ? H5Aread(obj, mem, buf.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+  if (st < 0) return ": cannot read (" + reason() + ")";
+  for (size_t i = 0; i < n; ++i) {
+    const char* s = buf.data() + i * len;
+    out->emplace_back(s, strnlen(s, len));
   }
   return "";
 }
@@ -238,12 +224,7 @@ AttributeWrite write_attr(hid_t obj, const std::string& name, hid_t type, hid_t 
 AttributeWrite write_string_attr(hid_t obj, const std::string& name, const std::string& value, StringType string_type,
                                  std::string* why) {
   Handle type(H5Tcopy(H5T_C_S1));
-  if (string_type == StringType::kVariableUtf8) {
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5T_CSET_UTF8);
-    const char* p = value.c_str();
-    return write_attr(obj, name, type, type, &p, why);
-  }
+  if (string_type == StringType::kUtf8) H5Tset_cset(type, H5T_CSET_UTF8);
   H5Tset_size(type, std::max<size_t>(value.size(), 1));
   H5Tset_strpad(type, H5T_STR_NULLPAD);
   const std::string buf = value.empty() ? std::string(1, '\0') : value;
@@ -256,9 +237,50 @@ void check_attr_write(AttributeWrite w, const std::string& why, const std::strin
   VG_CHECK(w != AttributeWrite::kNotWritten, path << ": cannot write attribute '" << name << "' (" << why << ")");
 }
 
-// Opens `path` with H5Fopen; a negative id on failure.
-hid_t open_file(const std::string& path, File::Mode mode) {
-  return H5Fopen(path.c_str(), mode == File::Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+// New objects in the 1.10 format: version 2 headers, checksummed chunk indexes (hdf5_format.h).
+bool use_checksummed_objects(hid_t file) { return H5Fset_libver_bounds(file, H5F_LIBVER_V110, H5F_LIBVER_V110) >= 0; }
+
+// Creates (truncating) `path` with a version 2 superblock; a negative id on failure.
+hid_t create_file(const std::string& path) {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  if (fapl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) return -1;
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  if (id >= 0 && !use_checksummed_objects(id)) {
+    H5Fclose(id);
+    return -1;
+  }
+  return id;
+}
+
+// Opens `path` with H5Fopen after check_file_format; a negative id on failure, with the format's
+// problem in *problem when that is the cause.
+hid_t open_file(const std::string& path, File::Mode mode, std::string* problem) {
+  *problem = check_file_format(path);
+  if (!problem->empty()) return -1;
+  const hid_t id = H5Fopen(path.c_str(), mode == File::Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+  if (id < 0) return -1;
+  *problem = check_object_headers(id, path);
+  if (problem->empty() && mode == File::Mode::kReadWrite && !use_checksummed_objects(id))
+    *problem = "cannot set it to write checksummed objects (" + reason() + ")";
+  if (!problem->empty()) {
+    H5Fclose(id);
+    return -1;
+  }
+  return id;
+}
+
+// A dataset creation property list for a dataset of fixed shape `dims` whose elements take
+// `element_bytes`: one chunk holding all of it, checked by Fletcher-32, when it has elements and
+// fits HDF5's 4 GiB chunk limit; else the default (contiguous) layout.
+hid_t whole_chunk_layout(const std::vector<hsize_t>& dims, size_t element_bytes) {
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  double bytes = static_cast<double>(element_bytes);
+  for (hsize_t d : dims) bytes *= static_cast<double>(d);
+  if (dcpl >= 0 && !dims.empty() && bytes > 0 && bytes < 4.0e9) {
+    H5Pset_chunk(dcpl, static_cast<int>(dims.size()), dims.data());
+    H5Pset_fletcher32(dcpl);
+  }
+  return dcpl;
 }
 
 }  // namespace
@@ -483,7 +505,7 @@ File File::create(const std::string& path) {
   const QuietErrors quiet;
   File f;
   f.path_ = path;
-  f.id_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  f.id_ = create_file(path);
   VG_CHECK(f.id_ >= 0, path << ": cannot create HDF5 file (" << reason() << ")");
   return f;
 }
@@ -491,12 +513,11 @@ File File::create(const std::string& path) {
 File File::open(const std::string& path, Mode mode) {
   const QuietErrors quiet;
   VG_CHECK(file_exists(path), path << ": no such file");
-  const htri_t is = H5Fis_hdf5(path.c_str());
-  if (is <= 0) H5Eclear2(H5E_DEFAULT);
-  VG_CHECK(is > 0, path << ": not an HDF5 file");
   File f;
   f.path_ = path;
-  f.id_ = open_file(path, mode);
+  std::string problem;
+  f.id_ = open_file(path, mode, &problem);
+  VG_CHECK(problem.empty(), path << ": " << problem);
   VG_CHECK(f.id_ >= 0, path << ": cannot open HDF5 file, corrupt or truncated? (" << reason() << ")");
   return f;
 }
@@ -505,7 +526,7 @@ File File::try_create(const std::string& path) {
   const QuietErrors quiet;
   File f;
   f.path_ = path;
-  f.id_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  f.id_ = create_file(path);
   return f;
 }
 
@@ -513,7 +534,8 @@ File File::try_open(const std::string& path, Mode mode) {
   const QuietErrors quiet;
   File f;
   f.path_ = path;
-  f.id_ = open_file(path, mode);
+  std::string problem;
+  f.id_ = open_file(path, mode, &problem);
   return f;
 }
 
@@ -588,6 +610,7 @@ Dataset File::create_dataset(const std::string& name, DType type, const std::vec
     if (options.shuffle) H5Pset_shuffle(dcpl);
     H5Pset_deflate(dcpl, static_cast<unsigned>(options.compression));
   }
+  H5Pset_fletcher32(dcpl);  // last: the checksum covers the stored (compressed) bytes
   d.id_ = H5Dcreate2(id_, name.c_str(), file_type(type), space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   VG_CHECK(d.id_ >= 0, path_ << ": cannot create dataset '" << name << "' (" << reason() << ")");
   return d;
@@ -616,11 +639,12 @@ Dataset File::try_create_fixed_dataset(const std::string& name, DType type, cons
   const QuietErrors quiet;
   const std::vector<hsize_t> d(dims.begin(), dims.end());
   Handle space(d.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr));
+  Handle dcpl(whole_chunk_layout(d, dtype_size(type)));
   Dataset ds;
   ds.name_ = name;
   ds.file_ = path_;
   ds.dtype_ = type;
-  ds.id_ = H5Dcreate2(id_, name.c_str(), file_type(type), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ds.id_ = H5Dcreate2(id_, name.c_str(), file_type(type), space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   return ds;
 }
 
@@ -661,17 +685,21 @@ void File::write_strings(const std::string& name, const std::vector<std::string>
   VG_CHECK(id_ >= 0, "h5: write_strings on a closed file");
   if (H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(id_, name.c_str(), H5P_DEFAULT);
   H5Eclear2(H5E_DEFAULT);
+  size_t len = 1;  // fixed-length, null-padded: the longest value's bytes
+  for (const auto& v : values) len = std::max(len, v.size());
   Handle type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_size(type, len);
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
   H5Tset_cset(type, H5T_CSET_UTF8);
   hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr));
-  Handle ds(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  Handle dcpl(whole_chunk_layout({n}, len));
+  Handle ds(H5Dcreate2(id_, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT));
   VG_CHECK(ds >= 0, path_ << ": cannot create string dataset '" << name << "' (" << reason() << ")");
-  std::vector<const char*> ptrs;
-  for (const auto& v : values) ptrs.push_back(v.c_str());
+  std::vector<char> packed(len * values.size(), '\0');
+  for (size_t i = 0; i < values.size(); ++i) std::memcpy(packed.data() + i * len, values[i].data(), values[i].size());
   if (n > 0)
-    VG_CHECK(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) >= 0,
+    VG_CHECK(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()) >= 0,
              path_ << ": cannot write string dataset '" << name << "' (" << reason() << ")");
 }
 
@@ -696,7 +724,7 @@ void File::set_attribute(const std::string& name, const std::string& value) {
   const QuietErrors quiet;
   VG_CHECK(id_ >= 0, "h5: set_attribute on a closed file");
   std::string why;
-  check_attr_write(write_string_attr(id_, name, value, StringType::kVariableUtf8, &why), why, path_, name);
+  check_attr_write(write_string_attr(id_, name, value, StringType::kUtf8, &why), why, path_, name);
 }
 
 void File::set_attribute(const std::string& name, std::int64_t value) {

@@ -66,10 +66,11 @@ struct DatasetOptions {
 // append changes (chunk index, object headers) and deflate's worst-case growth.
 constexpr std::int64_t kReserveSlack = 256 * 1024;
 
-// How a string attribute is stored.
+// How a string attribute is stored. Strings are fixed-length (hdf5_format.h): h5py reads them
+// as bytes.
 enum class StringType {
-  kVariableUtf8,  // variable-length UTF-8 (the datasets; h5py reads str)
-  kFixedAscii,    // fixed-length ASCII of the string's length (at least 1), null-padded (checkpoints)
+  kUtf8,        // UTF-8 of the string's length (at least 1), null-padded (the datasets)
+  kFixedAscii,  // ASCII of the string's length (at least 1), null-padded (checkpoints)
 };
 
 // How a try_set_attribute call ended.
@@ -187,8 +188,9 @@ class File : public Object {
 
   // Creates (truncating) `path`; its folder must exist. Throws naming the path.
   static File create(const std::string& path);
-  // Opens an existing HDF5 file; throws "F: no such file", "F: not an HDF5 file" or the HDF5
-  // reason (e.g. a truncated file).
+  // Opens an existing HDF5 file in the checksummed format this layer writes (hdf5_format.h);
+  // throws "F: no such file", "F: not an HDF5 file", "F: written without metadata checksums
+  // ..." or the HDF5 reason (e.g. a truncated file).
   static File open(const std::string& path, Mode mode = Mode::kRead);
   static bool exists(const std::string& path);
   // The same without the checks and messages: an invalid File on failure.
@@ -204,7 +206,8 @@ class File : public Object {
   Dataset create_dataset(const std::string& name, DType type, const std::vector<std::int64_t>& row_shape,
                          const DatasetOptions& options = {});
   std::vector<std::string> dataset_names() const;
-  // A new dataset of fixed shape `dims` ({} = a scalar), contiguous and uncompressed; any
+  // A new dataset of fixed shape `dims` ({} = a scalar), uncompressed, one chunk checked by
+  // Fletcher-32 (contiguous when it has no elements); any
   // existing dataset opened for whole reads. Invalid on failure.
   Dataset try_create_fixed_dataset(const std::string& name, DType type, const std::vector<std::int64_t>& dims);
   Dataset try_open_dataset(const std::string& name) const;
@@ -213,11 +216,11 @@ class File : public Object {
   std::int64_t try_link_count() const;
   bool try_link_name(std::int64_t index, std::string* name) const;
 
-  // A 1-D dataset of variable-length UTF-8 strings (h5py reads it as a list of str/bytes).
+  // A 1-D dataset of fixed-length UTF-8 strings, null-padded to the longest (h5py reads bytes).
   void write_strings(const std::string& name, const std::vector<std::string>& values);
   std::vector<std::string> read_strings(const std::string& name) const;
 
-  // File-level attributes (scalars; strings are variable-length UTF-8). Setting replaces.
+  // File-level attributes (scalars; strings are fixed-length UTF-8). Setting replaces.
   void set_attribute(const std::string& name, const std::string& value);
   void set_attribute(const std::string& name, const char* value) { set_attribute(name, std::string(value)); }
   void set_attribute(const std::string& name, std::int64_t value);

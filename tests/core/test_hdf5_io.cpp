@@ -290,7 +290,12 @@ TEST(Hdf5Io, ShapesThatTheFileCannotHoldAreRejected) {
   const fs::path dir = temp_dir("claims");
   const std::string path = (dir / "claims.h5").string();
   {  // Chunked datasets extended without writing: their chunks are never stored.
-    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // In the checksummed format the layer reads (core/hdf5_format.h).
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    H5Fset_libver_bounds(file, H5F_LIBVER_V110, H5F_LIBVER_V110);
     const hsize_t grid_dims[2] = {hsize_t{1} << 30, 32}, grid_max[2] = {H5S_UNLIMITED, 32}, grid_chunk[2] = {64, 32};
     const hid_t grid_space = H5Screate_simple(2, grid_dims, grid_max);
     const hid_t grid_dcpl = H5Pcreate(H5P_DATASET_CREATE);

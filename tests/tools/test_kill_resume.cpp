@@ -184,7 +184,11 @@ TEST_F(KillResume, DatagenGraspsOnAFullDisk) {
   auto r = run_voxgrasp(args + out + " --max-items 3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   fs::copy_file(out, path("before.h5"));
-  const auto limit = static_cast<rlim_t>(fs::file_size(out) + 4096);
+  // Above the meshes the job writes again as well (primitives/), so that the grasps file meets it.
+  std::uintmax_t largest = fs::file_size(out);
+  for (const auto& e : fs::recursive_directory_iterator(path("primitives")))
+    if (e.is_regular_file()) largest = std::max(largest, e.file_size());
+  const auto limit = static_cast<rlim_t>(largest + 4096);
   const pid_t pid = spawn(args + out, path("full.log"), limit);
   int status = 0;
   waitpid(pid, &status, 0);
