@@ -8,8 +8,9 @@
 #   RUNS=1000000 scripts/fuzz.sh camera 1800   # stop at 10^6 executions or 30 minutes
 #   FUZZ_ARGS="-fork=1 -ignore_crashes=1" scripts/fuzz.sh grasps 300   # go on past crashes (each kept)
 # Seeds: the hand-made inputs of tests/fuzz/corpus/<name>/, the shipped configs (config), and small
-# files the project's own writers make into build-fuzz/seeds/<name>/ (tests/fuzz/write_corpus.cpp;
-# generated, never tracked). New inputs go to build-fuzz/corpus/<name>/ and a
+# files the project's own writers make into build-fuzz/seeds.<pid>/<name>/ (tests/fuzz/write_corpus.cpp;
+# generated for each run and removed after it, never tracked). Several runs may go at once (one per
+# harness): the build is locked, the seeds are each run's own. New inputs go to build-fuzz/corpus/<name>/ and a
 # crashing input to build-fuzz/findings/<name>/ (the run then fails). Leaks count as findings, but
 # for HDF5's own (tests/fuzz/lsan.supp).
 set -euo pipefail
@@ -43,19 +44,27 @@ fi
 
 FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g"
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache} CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
-if [ ! -f "$DIR/build.ninja" ]; then
-  CC=clang CXX=clang++ cmake -S . -B "$DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVOXGRASP_FUZZ=ON \
-    -DVOXGRASP_BUILD_TESTS=OFF -DVOXGRASP_BUILD_BENCH=OFF -DVOXGRASP_PYTHON=OFF \
-    -DCMAKE_C_FLAGS="$FLAGS" -DCMAKE_CXX_FLAGS="$FLAGS" -DCMAKE_EXE_LINKER_FLAGS="$FLAGS"
-fi
-targets=(--target fuzz_write_corpus)
-for n in $names; do targets+=(--target "fuzz_$n"); done
-cmake --build "$DIR" -j "${JOBS:-$(nproc)}" "${targets[@]}"
+mkdir -p "$DIR"
+SEEDS=$DIR/seeds.$$
+trap 'rm -rf "$SEEDS"' EXIT
+(
+  flock 9  # one configure and build at a time
+  if [ ! -f "$DIR/build.ninja" ]; then
+    CC=clang CXX=clang++ cmake -S . -B "$DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVOXGRASP_FUZZ=ON \
+      -DVOXGRASP_BUILD_TESTS=OFF -DVOXGRASP_BUILD_BENCH=OFF -DVOXGRASP_PYTHON=OFF \
+      -DCMAKE_C_FLAGS="$FLAGS" -DCMAKE_CXX_FLAGS="$FLAGS" -DCMAKE_EXE_LINKER_FLAGS="$FLAGS"
+  fi
+  targets=(--target fuzz_write_corpus)
+  for n in $names; do targets+=(--target "fuzz_$n"); done
+  cmake --build "$DIR" -j "${JOBS:-$(nproc)}" "${targets[@]}"
+) 9>"$DIR/.build.lock"
 # The generated seeds, and the shipped configs as the config harness's (names flattened).
-rm -rf "$DIR/seeds"
-"$DIR/bin/fuzz_write_corpus" "$DIR/seeds"
-mkdir -p "$DIR/seeds/config"
-find configs -name '*.yaml' | while read -r f; do cp "$f" "$DIR/seeds/config/$(tr / _ <<<"${f#configs/}")"; done
+"$DIR/bin/fuzz_write_corpus" "$SEEDS"
+mkdir -p "$SEEDS/config"
+find configs -name '*.yaml' | while read -r f; do cp "$f" "$SEEDS/config/$(tr / _ <<<"${f#configs/}")"; done
+# The shipped hand as the hand harness's seed: its URDF, the separator line, its YAML.
+mkdir -p "$SEEDS/hand"
+{ cat configs/hands/allegro_right.urdf; printf '\n#--hand-yaml\n'; cat configs/hands/allegro.yaml; } >"$SEEDS/hand/allegro"
 
 # allocator_may_return_null: HDF5 asks malloc for terabytes on some corrupt headers and handles the
 # NULL, as with glibc's malloc; our own too-large requests still fail (libFuzzer's malloc limit, or
@@ -68,7 +77,7 @@ for n in $names; do
   corpus=$DIR/corpus/$n findings=$DIR/findings/$n
   mkdir -p "$corpus" "$findings"
   seeds=()
-  for d in "$DIR/seeds/$n" "tests/fuzz/corpus/$n"; do [ -d "$d" ] && seeds+=("$d"); done
+  for d in "$SEEDS/$n" "tests/fuzz/corpus/$n"; do [ -d "$d" ] && seeds+=("$d"); done
   log=$DIR/fuzz_$n.log
   echo "fuzz: fuzz_$n for ${SECONDS_EACH}s${RUNS:+ or $RUNS executions} (log: $log)"
   # -timeout: an input taking over 10 s is a hang; -rss_limit_mb: over 2 GiB is a finding too.

@@ -13,6 +13,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "core/error.h"
 
@@ -44,21 +45,44 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
 Eigen::Vector3d yaml_vec3(const YAML::Node& n, const std::string& key, const std::string& source) {
   VG_CHECK(n && n.IsSequence() && n.size() == 3,
            "hand YAML " << source << ": '" << key << "' must be a list of 3 numbers");
+  Eigen::Vector3d v;
   try {
-    return Eigen::Vector3d(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
+    v = Eigen::Vector3d(n[0].as<double>(), n[1].as<double>(), n[2].as<double>());
   } catch (const YAML::Exception&) {
     VG_FAIL("hand YAML " << source << ": '" << key << "' must be a list of 3 numbers");
   }
+  VG_CHECK(v.allFinite(), "hand YAML " << source << ": '" << key << "' must be finite");
+  return v;
 }
 
 template <typename T>
 T yaml_get(const YAML::Node& n, const std::string& key, const std::string& source) {
   VG_CHECK(n && !n.IsNull(), "hand YAML " << source << ": missing key '" << key << "'");
+  T value;
   try {
-    return n.as<T>();
+    value = n.as<T>();
   } catch (const YAML::Exception&) {
     VG_FAIL("hand YAML " << source << ": key '" << key << "' has the wrong type");
   }
+  if constexpr (std::is_floating_point_v<T>)
+    VG_CHECK(std::isfinite(value), "hand YAML " << source << ": key '" << key << "' must be finite");
+  return value;
+}
+
+// A unit direction from the 3-vector at `key` (which must not be zero).
+Eigen::Vector3d yaml_direction(const YAML::Node& n, const std::string& key, const std::string& source) {
+  const Eigen::Vector3d v = yaml_vec3(n, key, source);
+  VG_CHECK(v.norm() > 1e-9, "hand YAML " << source << ": '" << key << "' must not be zero");
+  return v.normalized();
+}
+
+// Throws naming the URDF element unless every number of pose p is finite.
+void check_finite_pose(const urdf::Pose& p, const std::string& what, const std::string& source) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  VG_CHECK(std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z) &&
+               std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(w),
+           "hand URDF of " << source << ": " << what << " has a non-finite origin");
 }
 
 // ---- parsing ----
@@ -104,10 +128,12 @@ void read_parent_joint(const urdf::LinkConstSharedPtr& l, const std::string& sou
   VG_CHECK(index->link_of.count(j.parent_link_name),
            "hand URDF of " << source << ": link '" << l->name << "' has unknown parent");
   link->parent = index->link_of.at(j.parent_link_name);
+  check_finite_pose(j.parent_to_joint_origin_transform, "joint '" + j.name + "'", source);
   link->parent_from_joint = to_isometry(j.parent_to_joint_origin_transform);
   if (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS) {
     Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-    VG_CHECK(axis.norm() > 1e-9, "hand URDF of " << source << ": joint '" << j.name << "' has a zero axis");
+    VG_CHECK(axis.allFinite() && axis.norm() > 1e-9,
+             "hand URDF of " << source << ": joint '" << j.name << "' has a zero axis");
     link->axis = axis.normalized();
     index->revolute[j.name] = l->parent_joint;
   } else {
@@ -127,16 +153,23 @@ void read_collision_shapes(const urdf::Link& l, int index, const std::string& so
     if (!c || !c->geometry) continue;
     HandShape s;
     s.link = index;
+    check_finite_pose(c->origin, "a collision of link '" + l.name + "'", source);
     s.link_from_shape = to_isometry(c->origin);
     if (c->geometry->type == urdf::Geometry::BOX) {
       const auto& b = static_cast<const urdf::Box&>(*c->geometry);
       s.kind = HandShape::Kind::kBox;
       s.half_extents = 0.5 * Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+      VG_CHECK(s.half_extents.allFinite() && (s.half_extents.array() >= 0).all(),
+               "hand URDF of " << source << ": link '" << l.name << "' has a box of size " << b.dim.x << " " << b.dim.y
+                               << " " << b.dim.z << ", expected finite sizes >= 0");
       s.bounding_radius = s.half_extents.norm();
     } else if (c->geometry->type == urdf::Geometry::SPHERE) {
       const auto& sp = static_cast<const urdf::Sphere&>(*c->geometry);
       s.kind = HandShape::Kind::kSphere;
       s.radius = sp.radius;
+      VG_CHECK(std::isfinite(s.radius) && s.radius >= 0, "hand URDF of " << source << ": link '" << l.name
+                                                                         << "' has a sphere of radius " << sp.radius
+                                                                         << ", expected a finite radius >= 0");
       s.bounding_radius = sp.radius;
     } else {
       VG_FAIL("hand URDF of " << source << ": link '" << l.name
@@ -184,9 +217,9 @@ PalmFrame read_palm(YAML::Node palm, const UrdfIndex& index, const std::vector<H
                                                           << "')");
   PalmFrame p;
   p.link = 0;
-  p.normal = yaml_vec3(palm["normal"], "palm.normal", source).normalized();
-  p.fingers = yaml_vec3(palm["fingers"], "palm.fingers", source).normalized();
-  p.thumb = yaml_vec3(palm["thumb"], "palm.thumb", source).normalized();
+  p.normal = yaml_direction(palm["normal"], "palm.normal", source);
+  p.fingers = yaml_direction(palm["fingers"], "palm.fingers", source);
+  p.thumb = yaml_direction(palm["thumb"], "palm.thumb", source);
   p.center = palm["center"] ? yaml_vec3(palm["center"], "palm.center", source) : Eigen::Vector3d::Zero();
   VG_CHECK(std::abs(p.normal.dot(p.fingers)) < 1e-6,
            "hand YAML " << source << ": palm.normal and palm.fingers must be perpendicular");
@@ -225,6 +258,9 @@ class JointOrder {
       hj.upper = j.limits->upper;
       hj.effort = j.limits->effort;
     }
+    VG_CHECK(std::isfinite(hj.lower) && std::isfinite(hj.upper) && std::isfinite(hj.effort) && hj.effort >= 0,
+             "hand URDF of " << source_ << ": joint '" << jname << "' has limits " << hj.lower << ".." << hj.upper
+                             << " and effort " << hj.effort << ", expected finite numbers and effort >= 0");
     VG_CHECK(hj.lower <= hj.upper, "hand URDF of " << source_ << ": joint '" << jname << "' has lower limit "
                                                    << hj.lower << " > upper " << hj.upper);
     int idx = static_cast<int>(joints_.size());
@@ -255,12 +291,12 @@ void read_closing(YAML::Node cl, const std::string& source, const JointOrder& jo
     const std::string& jname = joints.joints()[ji].name;
     if (cl[jname]) {
       f->closing.push_back(ji);
-      f->speeds.push_back(cl[jname].as<double>());
+      f->speeds.push_back(yaml_get<double>(cl[jname], "closing speed of '" + jname + "'", source));
       VG_CHECK(f->speeds.back() > 0, "hand YAML " << source << ": closing speed of '" << jname << "' must be > 0");
     }
   }
   for (const auto& kv : cl) {
-    std::string jname = kv.first.as<std::string>();
+    const std::string jname = yaml_get<std::string>(kv.first, "closing of finger '" + f->name + "'", source);
     joints.require_revolute(jname, "closing of finger '" + f->name + "'");
     VG_CHECK(
         std::find(f->joints.begin(), f->joints.end(), joints.index(jname)) != f->joints.end(),
@@ -280,7 +316,7 @@ std::vector<Finger> read_fingers(YAML::Node fingers, const std::string& source, 
     VG_CHECK(js && js.IsSequence() && js.size() > 0,
              "hand YAML " << source << ": finger '" << f.name << "' has no 'joints' list");
     for (const auto& jn : js) {
-      std::string jname = jn.as<std::string>();
+      const std::string jname = yaml_get<std::string>(jn, "fingers[].joints[]", source);
       joints->require_revolute(jname, "finger '" + f.name + "'");
       f.joints.push_back(joints->add(jname));
     }
@@ -378,16 +414,20 @@ std::shared_ptr<const HandModel> HandModel::from_strings(const std::string& urdf
 
   std::shared_ptr<HandModel> model(new HandModel());
   HandModel& m = *model;
-  m.name_ = y["name"] ? y["name"].as<std::string>() : urdf_model->getName();
-  UrdfIndex urdf_index;
-  read_links(*urdf_model, source, &urdf_index, &m.links_, &m.shapes_);
-  m.palm_ = read_palm(y["palm"], urdf_index, m.links_, source);
-  JointOrder joints(urdf_index, source, &m.joints_, &m.links_);
-  m.fingers_ = read_fingers(y["fingers"], source, &joints);
-  add_remaining_joints(m.links_, urdf_index, &joints);
-  set_ancestors(&m.links_);
-  assign_finger_links(m.joints_, source, &m.fingers_, &m.links_);
-  m.preshape_ = read_preshape(y["preshape"], source, &joints);
+  try {  // yaml-cpp's own errors where the YAML's shape is not the expected one (a scalar indexed)
+    m.name_ = y["name"] ? yaml_get<std::string>(y["name"], "name", source) : urdf_model->getName();
+    UrdfIndex urdf_index;
+    read_links(*urdf_model, source, &urdf_index, &m.links_, &m.shapes_);
+    m.palm_ = read_palm(y["palm"], urdf_index, m.links_, source);
+    JointOrder joints(urdf_index, source, &m.joints_, &m.links_);
+    m.fingers_ = read_fingers(y["fingers"], source, &joints);
+    add_remaining_joints(m.links_, urdf_index, &joints);
+    set_ancestors(&m.links_);
+    assign_finger_links(m.joints_, source, &m.fingers_, &m.links_);
+    m.preshape_ = read_preshape(y["preshape"], source, &joints);
+  } catch (const YAML::Exception& e) {
+    VG_FAIL("hand YAML " << source << ": " << e.what());
+  }
   return model;
 }
 

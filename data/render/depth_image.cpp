@@ -59,8 +59,13 @@ DepthImage read_depth(const std::string& path, double depth_scale) {
            "read_depth: depth scale " << depth_scale << " (values per metre) must be > 0");
   std::error_code ec;
   VG_CHECK(std::filesystem::is_regular_file(path, ec), "read_depth: file '" << path << "' does not exist");
-  cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
-  if (m.empty()) m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  cv::Mat m;
+  try {  // OpenCV throws for some files it refuses (a header claiming more pixels than it reads)
+    m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+    if (m.empty()) m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    VG_FAIL("read_depth: cannot read image '" << path << "' (OpenCV: " << e.err << ")");
+  }
   VG_CHECK(!m.empty(), "read_depth: cannot read image '" << path << "'");
   VG_CHECK(m.channels() == 1,
            "read_depth: '" << path << "' has " << m.channels() << " channels, expected a single-channel depth image");

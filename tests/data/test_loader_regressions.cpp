@@ -4,8 +4,12 @@
 
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "data/hand/hand_model.h"
 #include "data/io/grasp_dataset.h"
+#include "data/render/depth_image.h"
 #include "tests/expect_error.h"
 
 using namespace voxgrasp;
@@ -27,6 +31,74 @@ TEST(LoaderRegressions, GraspSetWhoseNamesClaimHalfABillionStrings) {
     const std::string msg = test::error_message_of(read);
     EXPECT_NE(msg.find(path + ": written without metadata checksums (HDF5 superblock version 0)"), std::string::npos)
         << msg;
+  }
+}
+
+// fuzz_depth: a 337-byte TIFF whose header claims more pixels than OpenCV's limit; imread threw
+// cv::Exception past read_depth, which ended the program (std::terminate under the harness).
+TEST(LoaderRegressions, DepthImageClaimingTooManyPixels) {
+  const std::string path = fuzz_input("depth_claims_too_many_pixels.tiff");
+  const std::string msg = test::error_message_of([&] { read_depth(path); });
+  EXPECT_NE(msg.find("read_depth: cannot read image '" + path + "' (OpenCV: "), std::string::npos) << msg;
+}
+
+// fuzz_hand: the hand description (URDF + hand YAML). A small two-finger hand, then each damage
+// the harness found or checks for: every one must be one voxgrasp::Error naming what is wrong.
+const std::string kPinchUrdf = R"(<robot name="pinch">
+  <link name="palm"><collision><geometry><box size="0.02 0.08 0.08"/></geometry></collision></link>
+  <link name="a1"><collision><origin xyz="0 0 0.02"/><geometry><sphere radius="0.01"/></geometry></collision></link>
+  <link name="b1"><collision><origin xyz="0 0 0.02"/><geometry><box size="0.01 0.01 0.04"/></geometry></collision></link>
+  <joint name="ja" type="revolute"><parent link="palm"/><child link="a1"/><origin xyz="0.01 0.03 0.04"/>
+    <axis xyz="0 1 0"/><limit lower="-0.5" upper="1.5" effort="0.7" velocity="1"/></joint>
+  <joint name="jb" type="revolute"><parent link="palm"/><child link="b1"/><origin xyz="0.01 -0.03 0.04"/>
+    <axis xyz="0 -1 0"/><limit lower="-0.5" upper="1.5" effort="0.7" velocity="1"/></joint>
+</robot>)";
+const std::string kPinchYaml = R"(name: pinch
+palm: {link: palm, normal: [1, 0, 0], fingers: [0, 0, 1], thumb: [0, 1, 0], center: [0.01, 0, 0]}
+preshape:
+  - {name: a, joint: ja, lower: -0.2, upper: 0.5}
+fingers:
+  - {name: a, joints: [ja], closing: {ja: 1.0}}
+  - {name: b, joints: [jb], closing: {jb: 0.5}}
+)";
+
+// `text` with its first `from` replaced by `to` (which must be there).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(LoaderRegressions, HandYamlWithWrongTypesOrNonFiniteNumbers) {
+  ASSERT_NO_THROW(HandModel::from_strings(kPinchUrdf, kPinchYaml, "pinch"));
+  const std::vector<std::pair<std::string, std::string>> yaml_damage = {
+      // The harness's first finding: a closing speed yaml-cpp cannot convert escaped as
+      // YAML::TypedBadConversion<double>.
+      {replaced(kPinchYaml, "{ja: 1.0}", "{ja: fast}"), "closing speed of 'ja'' has the wrong type"},
+      {replaced(kPinchYaml, "joints: [ja]", "joints: [{x: 1}]"), "'fingers[].joints[]' has the wrong type"},
+      {replaced(kPinchYaml, "closing: {ja: 1.0}", "closing: {[ja]: 1.0}"), "closing of finger 'a'' has the wrong type"},
+      {replaced(kPinchYaml, "name: pinch", "name: [pinch]"), "key 'name' has the wrong type"},
+      {replaced(kPinchYaml, "- {name: b, joints: [jb], closing: {jb: 0.5}}", "- 3"), "hand YAML pinch: "},
+      {replaced(kPinchYaml, "{ja: 1.0}", "{ja: .inf}"), "closing speed of 'ja'' must be finite"},
+      {replaced(kPinchYaml, "lower: -0.2", "lower: .nan"), "'preshape[].lower' must be finite"},
+      {replaced(kPinchYaml, "normal: [1, 0, 0]", "normal: [0, 0, 0]"), "'palm.normal' must not be zero"},
+      {replaced(kPinchYaml, "center: [0.01, 0, 0]", "center: [.inf, 0, 0]"), "'palm.center' must be finite"},
+  };
+  for (const auto& [yaml, expected] : yaml_damage) {
+    const std::string msg = test::error_message_of([&] { HandModel::from_strings(kPinchUrdf, yaml, "pinch"); });
+    EXPECT_NE(msg.find(expected), std::string::npos) << "expected '" << expected << "' in: " << msg;
+  }
+  const std::vector<std::pair<std::string, std::string>> urdf_damage = {
+      // urdfdom itself refuses non-finite numbers (its own message is printed above ours).
+      {replaced(kPinchUrdf, "<origin xyz=\"0.01 0.03 0.04\"/>", "<origin xyz=\"nan 0.03 0.04\"/>"),
+       "hand URDF of pinch: does not parse"},
+      {replaced(kPinchUrdf, "radius=\"0.01\"", "radius=\"-0.01\""), "link 'a1' has a sphere of radius -0.01"},
+      {replaced(kPinchUrdf, "size=\"0.01 0.01 0.04\"", "size=\"0.01 -1 0.04\""), "link 'b1' has a box of size"},
+      {replaced(kPinchUrdf, "effort=\"0.7\"", "effort=\"-1\""), "effort >= 0"},
+  };
+  for (const auto& [urdf, expected] : urdf_damage) {
+    const std::string msg = test::error_message_of([&] { HandModel::from_strings(urdf, kPinchYaml, "pinch"); });
+    EXPECT_NE(msg.find(expected), std::string::npos) << "expected '" << expected << "' in: " << msg;
   }
 }
 

@@ -28,6 +28,9 @@ voxgrasp_fuzzer(mesh LIBS voxgrasp::render)
 voxgrasp_fuzzer(grasps LIBS voxgrasp::io)
 voxgrasp_fuzzer(reconstruction LIBS voxgrasp::io)
 voxgrasp_fuzzer(checkpoint LIBS voxgrasp::nn)
+# The hand model (URDF through urdfdom, the hand YAML); console_bridge to silence urdfdom's messages.
+find_package(console_bridge REQUIRED)
+voxgrasp_fuzzer(hand LIBS voxgrasp::hand console_bridge::console_bridge)
 # The PCD reader alone (it needs Eigen and the render types, not PCL).
 voxgrasp_fuzzer(pcd SOURCES ${PROJECT_SOURCE_DIR}/data/perception/pcd_input.cpp LIBS voxgrasp::render)
 
