@@ -270,8 +270,11 @@ class JointOrder {
     return idx;
   }
 
-  // Index of a joint already added.
-  int index(const std::string& jname) const { return joint_of_.at(jname); }
+  // Index of joint `jname` among the actuated joints, -1 when it has not been added.
+  int index(const std::string& jname) const {
+    const auto it = joint_of_.find(jname);
+    return it == joint_of_.end() ? -1 : it->second;
+  }
   const std::vector<HandJoint>& joints() const { return joints_; }
 
  private:

@@ -78,6 +78,9 @@ TEST(LoaderRegressions, HandYamlWithWrongTypesOrNonFiniteNumbers) {
       {replaced(kPinchYaml, "joints: [ja]", "joints: [{x: 1}]"), "'fingers[].joints[]' has the wrong type"},
       {replaced(kPinchYaml, "closing: {ja: 1.0}", "closing: {[ja]: 1.0}"), "closing of finger 'a'' has the wrong type"},
       {replaced(kPinchYaml, "name: pinch", "name: [pinch]"), "key 'name' has the wrong type"},
+      // A closing joint of a finger not read yet: std::out_of_range from a map lookup escaped.
+      {replaced(kPinchYaml, "closing: {ja: 1.0}", "closing: {ja: 1.0, jb: 1.0}"),
+       "closing joint 'jb' is not among finger 'a''s joints"},
       {replaced(kPinchYaml, "- {name: b, joints: [jb], closing: {jb: 0.5}}", "- 3"), "hand YAML pinch: "},
       {replaced(kPinchYaml, "{ja: 1.0}", "{ja: .inf}"), "closing speed of 'ja'' must be finite"},
       {replaced(kPinchYaml, "lower: -0.2", "lower: .nan"), "'preshape[].lower' must be finite"},
