@@ -134,7 +134,7 @@ herr_t visit_link(hid_t group, const char* name, const LinkInfo* info, void* dat
     return 1;
   }
   const hid_t object = H5Oopen(group, name, H5P_DEFAULT);  // its header is checksummed: safe to parse
-  if (object < 0) return 0;  // read where it is used, with that reader's message
+  if (object < 0) return 0;                                // read where it is used, with that reader's message
   bool ok = true;
   if (H5Iget_type(object) == H5I_GROUP) ok = walk_group(object, path + "/", walk);
   H5Oclose(object);

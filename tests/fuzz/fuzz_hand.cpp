@@ -60,8 +60,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const Eigen::Vector3d& v : {palm.normal, palm.fingers, palm.thumb})
       if (!v.allFinite() || std::abs(v.norm() - 1.0) > 1e-9) std::abort();
     if (!palm.center.allFinite()) std::abort();
-    const std::string path = voxgrasp::fuzz::write_temp_file(reinterpret_cast<const uint8_t*>(yaml.data()),
-                                                             yaml.size(), ".yaml");
+    const std::string path =
+        voxgrasp::fuzz::write_temp_file(reinterpret_cast<const uint8_t*>(yaml.data()), yaml.size(), ".yaml");
     voxgrasp::load_heuristic_planner_options(path, *hand);
   } catch (const voxgrasp::Error&) {
   }
