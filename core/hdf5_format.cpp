@@ -143,6 +143,8 @@ herr_t visit_link(hid_t group, const char* name, const LinkInfo* info, void* dat
 
 }  // namespace
 
+const char kOldFormatProblem[] = "written without metadata checksums";
+
 std::string check_file_format(const std::string& path) {
   const RawFile file(path);
   if (!file.ok()) return "cannot open it for reading (" + std::string(std::strerror(errno)) + ")";
@@ -154,7 +156,7 @@ std::string check_file_format(const std::string& path) {
   if (!file.read(0, b, 9) || std::memcmp(b, kSignature, 8) != 0) return "not an HDF5 file";
   std::ostringstream os;
   if (b[8] < 2 || b[8] > 3) {
-    os << "written without metadata checksums (HDF5 superblock version " << int(b[8])
+    os << kOldFormatProblem << " (HDF5 superblock version " << int(b[8])
        << ") by an older voxgrasp or another program; voxgrasp reads only the checksummed files it writes, "
           "so write it again with this version";
     return os.str();

@@ -23,6 +23,10 @@
 
 namespace voxgrasp::h5 {
 
+// How check_file_format's answer starts for a file in HDF5's older format (superblock version 0
+// or 1, as earlier voxgrasp versions wrote): such a file can be converted (hdf5_upgrade.h).
+extern const char kOldFormatProblem[];
+
 // "" when the file at `path` starts with the HDF5 signature and a version 2 or 3 superblock with
 // 8-byte addresses and lengths, whose root object header is a version 2 header inside the file;
 // otherwise what is wrong, worded to follow "path: " ("not an HDF5 file", "written without ...").

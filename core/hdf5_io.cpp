@@ -311,6 +311,18 @@ AttributeWrite Object::try_set_attribute(const std::string& name, std::int32_t v
   return write_attr(id_, name, H5T_STD_I32LE, H5T_NATIVE_INT, &value, &why);
 }
 
+AttributeWrite Object::try_set_attribute(const std::string& name, std::int64_t value) {
+  const QuietErrors quiet;
+  std::string why;
+  return write_attr(id_, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value, &why);
+}
+
+AttributeWrite Object::try_set_attribute(const std::string& name, double value) {
+  const QuietErrors quiet;
+  std::string why;
+  return write_attr(id_, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, &why);
+}
+
 bool Object::try_get_attribute(const std::string& name, std::string* value) const {
   const QuietErrors quiet;
   if (H5Aexists(id_, name.c_str()) <= 0) return false;

@@ -85,6 +85,9 @@ class Object {
   AttributeWrite try_set_attribute(const std::string& name, const std::string& value, StringType type);
   // Replaces attribute `name` with a scalar 32-bit little-endian integer.
   AttributeWrite try_set_attribute(const std::string& name, std::int32_t value);
+  // The same with a 64-bit little-endian integer, or a little-endian IEEE double.
+  AttributeWrite try_set_attribute(const std::string& name, std::int64_t value);
+  AttributeWrite try_set_attribute(const std::string& name, double value);
   // A scalar string attribute (fixed or variable length, any character set) or one converted to
   // int; false, leaving `value` as it was, when it is absent or unreadable.
   bool try_get_attribute(const std::string& name, std::string* value) const;
