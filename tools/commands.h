@@ -17,5 +17,6 @@ void setup_evaluate(CLI::App& app);
 void setup_plan(CLI::App& app);
 void setup_benchmark(CLI::App& app);
 void setup_agreement(CLI::App& app);
+void setup_upgrade_h5(CLI::App& app);
 
 }  // namespace voxgrasp::tools

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   voxgrasp::tools::setup_plan(app);
   voxgrasp::tools::setup_benchmark(app);
   voxgrasp::tools::setup_agreement(app);
+  voxgrasp::tools::setup_upgrade_h5(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
