@@ -155,10 +155,15 @@ std::string check_file_format(const std::string& path) {
   static const unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   if (!file.read(0, b, 9) || std::memcmp(b, kSignature, 8) != 0) return "not an HDF5 file";
   std::ostringstream os;
-  if (b[8] < 2 || b[8] > 3) {
+  if (b[8] < 2) {
     os << kOldFormatProblem << " (HDF5 superblock version " << int(b[8])
-       << ") by an older voxgrasp or another program; voxgrasp reads only the checksummed files it writes, "
-          "so write it again with this version";
+       << ") by an older voxgrasp or another program; voxgrasp reads only the checksummed files it writes: "
+          "convert it with `voxgrasp upgrade-h5 "
+       << path << "` (docs/perception.md, \"HDF5 layer\")";
+    return os.str();
+  }
+  if (b[8] > 3) {
+    os << "HDF5 superblock version " << int(b[8]) << ", which voxgrasp does not write (another program's, or corrupt)";
     return os.str();
   }
   if (!file.read(0, b, sizeof(b))) return "an HDF5 file cut off inside its superblock (truncated)";

@@ -185,8 +185,10 @@ TEST(Hdf5Format, ReopenedForAppendsTheFileStaysChecksummed) {
 TEST(Hdf5Format, FilesWithoutChecksumsAreRefusedBeforeHdf5ReadsThem) {
   const fs::path dir = temp_dir("old");
   const std::string path = write_old_format(dir);
-  expect_error([&] { h5::File::open(path); }, path + ": written without metadata checksums (HDF5 superblock version 0)");
-  expect_error([&] { h5::File::open(path, h5::File::Mode::kReadWrite); }, "write it again with this version");
+  expect_error([&] { h5::File::open(path); },
+               path + ": written without metadata checksums (HDF5 superblock version 0)");
+  expect_error([&] { h5::File::open(path, h5::File::Mode::kReadWrite); },
+               "convert it with `voxgrasp upgrade-h5 " + path + "`");
   EXPECT_FALSE(h5::File::try_open(path).valid());
   fs::remove_all(dir);
 }

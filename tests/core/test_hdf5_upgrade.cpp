@@ -232,6 +232,7 @@ AttrType attr_type(const std::string& path, const std::string& object, const std
 TEST(Hdf5Upgrade, OldFileConvertsWithEveryValueBitForBit) {
   const fs::path dir = temp_dir("convert");
   const std::string in = write_old_file(dir);
+  expect_error([&] { h5::File::open(in); }, "voxgrasp upgrade-h5 " + in);  // the refusal names the fix
   const std::string out = (dir / "new.h5").string();
   const h5::UpgradeResult r = h5::upgrade_file(in, out);
   EXPECT_FALSE(r.already_current);
