@@ -62,6 +62,9 @@ case "$SCALE" in
     ;;
 esac
 MODELS=$RUN/models
+# Files a previous run wrote with an older voxgrasp (HDF5 without checksums) are converted in
+# place, the old ones kept as NAME.h5.old; current files are skipped (docs/perception.md, "HDF5 layer").
+if [ -d "$RUN" ]; then "$VG" upgrade-h5 --quiet "$RUN"; fi
 mkdir -p "$RUN" "$MODELS"
 START=$(date +%s)
 TIMES=$RUN/step_times.txt  # one line per step that ran, appended (a rerun keeps the earlier lines)
