@@ -134,7 +134,7 @@ herr_t visit_link(hid_t group, const char* name, const LinkInfo* info, void* dat
     return 1;
   }
   const hid_t object = H5Oopen(group, name, H5P_DEFAULT);  // its header is checksummed: safe to parse
-  if (object < 0) return 0;  // read where it is used, with that reader's message
+  if (object < 0) return 0;                                // read where it is used, with that reader's message
   bool ok = true;
   if (H5Iget_type(object) == H5I_GROUP) ok = walk_group(object, path + "/", walk);
   H5Oclose(object);
@@ -142,6 +142,8 @@ herr_t visit_link(hid_t group, const char* name, const LinkInfo* info, void* dat
 }
 
 }  // namespace
+
+const char kOldFormatProblem[] = "written without metadata checksums";
 
 std::string check_file_format(const std::string& path) {
   const RawFile file(path);
@@ -153,10 +155,15 @@ std::string check_file_format(const std::string& path) {
   static const unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   if (!file.read(0, b, 9) || std::memcmp(b, kSignature, 8) != 0) return "not an HDF5 file";
   std::ostringstream os;
-  if (b[8] < 2 || b[8] > 3) {
-    os << "written without metadata checksums (HDF5 superblock version " << int(b[8])
-       << ") by an older voxgrasp or another program; voxgrasp reads only the checksummed files it writes, "
-          "so write it again with this version";
+  if (b[8] < 2) {
+    os << kOldFormatProblem << " (HDF5 superblock version " << int(b[8])
+       << ") by an older voxgrasp or another program; voxgrasp reads only the checksummed files it writes: "
+          "convert it with `voxgrasp upgrade-h5 "
+       << path << "` (docs/perception.md, \"HDF5 layer\")";
+    return os.str();
+  }
+  if (b[8] > 3) {
+    os << "HDF5 superblock version " << int(b[8]) << ", which voxgrasp does not write (another program's, or corrupt)";
     return os.str();
   }
   if (!file.read(0, b, sizeof(b))) return "an HDF5 file cut off inside its superblock (truncated)";
