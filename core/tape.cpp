@@ -10,6 +10,8 @@ template <typename T>
 void Tape<T>::clear() {
   count_ = 0;
   backward_calls_ = 0;
+  ops_.clear();
+  touched_.clear();
 }
 
 template <typename T>
@@ -76,12 +78,14 @@ Var<T> link_inputs(Tape<T>& tape, Node<T>& n, ForwardFn<T> forward, BackwardFn<T
 template <typename T>
 Var<T> Tape<T>::record(const char* op, ForwardFn<T> forward, BackwardFn<T> backward,
                        std::initializer_list<Var<T>> inputs) {
+  ops_.push_back(count_);
   return link_inputs(*this, new_node(op), forward, backward, inputs);
 }
 
 template <typename T>
 Var<T> Tape<T>::record(const char* op, ForwardFn<T> forward, BackwardFn<T> backward,
                        const std::vector<Var<T>>& inputs) {
+  ops_.push_back(count_);
   return link_inputs(*this, new_node(op), forward, backward, inputs);
 }
 
@@ -107,13 +111,10 @@ void Tape<T>::set_value(const Var<T>& leaf, const Tensor<T>& value) {
 
 template <typename T>
 void Tape<T>::replay() {
-  for (int i = 0; i < count_; ++i) {
+  for (const int i : ops_) {  // the leaves have nothing to run
     Node<T>& n = *nodes_[static_cast<size_t>(i)];
-    if (n.forward) {
-      n.forward(*this, n);
-    } else {
-      VG_CHECK(n.in.empty(), "replay: node " << i << " (" << n.op << ") was recorded without a forward function");
-    }
+    VG_CHECK(n.forward, "replay: node " << i << " (" << n.op << ") was recorded without a forward function");
+    n.forward(*this, n);
   }
 }
 
@@ -129,6 +130,7 @@ Tensor<T>& Tape<T>::grad_buffer(int id) {
     n.grad.resize(n.val().shape());
     n.grad.set_zero();
     n.grad_ready = true;
+    touched_.push_back(id);
   }
   return n.grad;
 }
@@ -151,7 +153,8 @@ void Tape<T>::backward(const Var<T>& out, const Tensor<T>& seed) {
 template <typename T>
 void Tape<T>::sweep(const Var<T>& out, const Tensor<T>* seed) {
   VG_CHECK(grad_enabled_, "backward: the tape is in no-grad mode (nothing was recorded)");
-  for (int i = 0; i < count_; ++i) nodes_[static_cast<size_t>(i)]->grad_ready = false;
+  for (const int i : touched_) nodes_[static_cast<size_t>(i)]->grad_ready = false;  // the last sweep's
+  touched_.clear();
   backward_calls_ = 0;
   if (!needs_grad(out.id())) return;
   Tensor<T>& g0 = grad_buffer(out.id());
@@ -160,8 +163,9 @@ void Tape<T>::sweep(const Var<T>& out, const Tensor<T>* seed) {
   } else {
     g0[0] += T(1);  // d loss / d loss for a one-element loss, without a seed tensor
   }
-  for (int i = out.id(); i >= 0; --i) {
-    Node<T>& n = *nodes_[static_cast<size_t>(i)];
+  for (auto it = ops_.rbegin(); it != ops_.rend(); ++it) {  // leaves have no backward
+    if (*it > out.id()) continue;
+    Node<T>& n = *nodes_[static_cast<size_t>(*it)];
     if (!n.requires_grad || !n.backward || !n.grad_ready) continue;
     n.backward(*this, n);
     ++backward_calls_;

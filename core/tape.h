@@ -210,6 +210,8 @@ class Tape {
 
   std::vector<std::unique_ptr<Node<T>>> nodes_;
   int count_ = 0;
+  std::vector<int> ops_;      // ids of the recorded ops (not leaves), in order: replay's and sweep's
+  std::vector<int> touched_;  // ids whose gradient buffer the last sweep initialised
   bool grad_enabled_ = true;
   int backward_calls_ = 0;
   const Replicas* replicas_ = nullptr;
