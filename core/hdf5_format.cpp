@@ -107,8 +107,48 @@ struct Walk {
 
 herr_t visit_link(hid_t group, const char* name, const LinkInfo* info, void* data);
 
+// "" when `object`'s attributes are stored in its header (compact), else the reason. Dense
+// storage (a fractal heap and a B-tree, used past 8 attributes by default) is never written by the
+// layer, and HDF5 1.10 crashes on some damaged ones while cleaning up after the checksum failure.
+std::string attribute_storage_problem(hid_t object) {
+#if H5_VERSION_GE(1, 12, 0)
+  H5O_info2_t info;
+  H5O_native_info_t native;
+  if (H5Oget_info3(object, &info, H5O_INFO_NUM_ATTRS) < 0 ||
+      H5Oget_native_info(object, &native, H5O_NATIVE_INFO_HDR) < 0)
+    return "an object whose header cannot be read (corrupt)";
+  const std::uint64_t present = native.hdr.mesg.present;
+#else
+  H5O_info_t info;
+  if (H5Oget_info2(object, &info, H5O_INFO_HDR | H5O_INFO_NUM_ATTRS) < 0)
+    return "an object whose header cannot be read (corrupt)";
+  const std::uint64_t present = info.hdr.mesg.present;
+#endif
+  constexpr std::uint64_t kAttributeMessage = std::uint64_t{1} << 0x0C;  // message type 12
+  if (info.num_attrs > 0 && !(present & kAttributeMessage))
+    return "attributes in dense storage (voxgrasp keeps them in the object header)";
+  return "";
+}
+
+// "" when `group` keeps its links in its header (compact), else the reason (dense storage, as
+// for attributes above, or the version 1 symbol table, which has no checksum).
+std::string link_storage_problem(hid_t group) {
+  H5G_info_t info;
+  if (H5Gget_info(group, &info) < 0) return "a group whose links cannot be read (corrupt)";
+  if (info.storage_type != H5G_STORAGE_TYPE_COMPACT)
+    return "a group with links outside its header (voxgrasp keeps them in the header)";
+  return "";
+}
+
 // Lists the links of `group` (path `prefix`) into walk; false when a problem stopped it.
 bool walk_group(hid_t group, const std::string& prefix, Walk* walk) {
+  for (const std::string& problem : {link_storage_problem(group), attribute_storage_problem(group)}) {
+    if (!problem.empty()) {
+      walk->problem = (prefix.empty() ? std::string("root group") : "'" + prefix.substr(0, prefix.size() - 1) + "'") +
+                      ": " + problem;
+      return false;
+    }
+  }
   const std::string outer = walk->prefix;
   walk->prefix = prefix;
   hsize_t index = 0;
@@ -136,7 +176,15 @@ herr_t visit_link(hid_t group, const char* name, const LinkInfo* info, void* dat
   const hid_t object = H5Oopen(group, name, H5P_DEFAULT);  // its header is checksummed: safe to parse
   if (object < 0) return 0;                                // read where it is used, with that reader's message
   bool ok = true;
-  if (H5Iget_type(object) == H5I_GROUP) ok = walk_group(object, path + "/", walk);
+  if (H5Iget_type(object) == H5I_GROUP) {
+    ok = walk_group(object, path + "/", walk);
+  } else {
+    const std::string attributes = attribute_storage_problem(object);
+    if (!attributes.empty()) {
+      walk->problem = "'" + path + "': " + attributes;
+      ok = false;
+    }
+  }
   H5Oclose(object);
   return ok ? 0 : 1;
 }

@@ -200,6 +200,12 @@ std::string read_string_values(hid_t obj, bool is_attr, size_t n, std::vector<st
   return "";
 }
 
+// Links and attributes stay in their object's (checksummed) header up to this many, never in
+// dense storage (hdf5_format.h); HDF5's largest setting.
+constexpr unsigned kMaxCompact = 65535;
+// An attribute larger than one header message (64 KiB) would go to dense storage regardless.
+constexpr size_t kMaxAttributeBytes = 60000;
+
 // Replaces attribute `name` of `obj` with a scalar stored as `type`, written from `value` in memory
 // type `mem`. On failure `why` gets HDF5's reason, read while the handles are open (closing them
 // clears HDF5's error stack).
@@ -223,6 +229,11 @@ AttributeWrite write_attr(hid_t obj, const std::string& name, hid_t type, hid_t 
 // The same for a string stored as `string_type`.
 AttributeWrite write_string_attr(hid_t obj, const std::string& name, const std::string& value, StringType string_type,
                                  std::string* why) {
+  if (value.size() > kMaxAttributeBytes) {
+    *why = "a string attribute of " + std::to_string(value.size()) + " bytes, over the " +
+           std::to_string(kMaxAttributeBytes) + " an object header holds";
+    return AttributeWrite::kNotCreated;
+  }
   Handle type(H5Tcopy(H5T_C_S1));
   if (string_type == StringType::kUtf8) H5Tset_cset(type, H5T_CSET_UTF8);
   H5Tset_size(type, std::max<size_t>(value.size(), 1));
@@ -244,7 +255,11 @@ bool use_checksummed_objects(hid_t file) { return H5Fset_libver_bounds(file, H5F
 hid_t create_file(const std::string& path) {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   if (fapl < 0 || H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) return -1;
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE));  // the root group's links and attributes in its header
+  if (fcpl < 0 || H5Pset_link_phase_change(fcpl, kMaxCompact, kMaxCompact - 1) < 0 ||
+      H5Pset_attr_phase_change(fcpl, kMaxCompact, kMaxCompact - 1) < 0)
+    return -1;
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
   if (id >= 0 && !use_checksummed_objects(id)) {
     H5Fclose(id);
     return -1;
@@ -274,6 +289,7 @@ hid_t open_file(const std::string& path, File::Mode mode, std::string* problem) 
 // fits HDF5's 4 GiB chunk limit; else the default (contiguous) layout.
 hid_t whole_chunk_layout(const std::vector<hsize_t>& dims, size_t element_bytes) {
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_attr_phase_change(dcpl, kMaxCompact, kMaxCompact - 1);
   double bytes = static_cast<double>(element_bytes);
   for (hsize_t d : dims) bytes *= static_cast<double>(d);
   if (dcpl >= 0 && !dims.empty() && bytes > 0 && bytes < 4.0e9) {
@@ -617,6 +633,7 @@ Dataset File::create_dataset(const std::string& name, DType type, const std::vec
   std::vector<hsize_t> chunk = full_dims(chunk_rows, row_shape);
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()));
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_attr_phase_change(dcpl, kMaxCompact, kMaxCompact - 1);
   H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
   if (options.compression > 0) {
     if (options.shuffle) H5Pset_shuffle(dcpl);

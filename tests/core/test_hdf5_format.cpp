@@ -248,3 +248,66 @@ TEST(Hdf5Format, AnyChangedByteReadsAsBeforeOrGivesOneError) {
   EXPECT_GT(refused, 0);
   fs::remove_all(dir);
 }
+
+// Past 8 links or attributes HDF5 moves them to dense storage (a fractal heap and B-trees); a
+// damaged one crashed HDF5 1.10.8 while it cleaned up after the checksum failure (fuzz_grasps).
+// The layer keeps every link and attribute in the object's header and refuses dense storage.
+TEST(Hdf5Format, ManyLinksAndAttributesStayInTheHeaderAndDenseStorageIsRefused) {
+  const fs::path dir = temp_dir("dense");
+  const std::string path = (dir / "many.h5").string();
+  {
+    h5::File f = h5::File::create(path);
+    for (int i = 0; i < 40; ++i) {
+      h5::Dataset d = f.create_dataset("d" + std::to_string(i), h5::DType::kInt32, {});
+      for (int a = 0; a < 12; ++a)
+        ASSERT_EQ(d.try_set_attribute("a" + std::to_string(a), a), h5::AttributeWrite::kDone);
+      f.set_attribute("attribute_" + std::to_string(i), std::int64_t{i});
+    }
+    f.flush();
+  }
+  const std::vector<char> bytes = read_bytes(path);
+  const std::string text(bytes.begin(), bytes.end());
+  for (const char* signature : {"FRHP", "BTHD"}) EXPECT_EQ(text.find(signature), std::string::npos) << signature;
+  h5::File f = h5::File::open(path);
+  EXPECT_EQ(f.dataset_names().size(), 40u);
+  EXPECT_EQ(f.attribute_int("attribute_39"), 39);
+  int a11 = 0;
+  EXPECT_TRUE(f.dataset("d39").try_get_attribute("a11", &a11));
+  EXPECT_EQ(a11, 11);
+
+  const std::string dense_links = write_checksummed_with(dir, "dense_links.h5", [](hid_t file) {
+    const hid_t space = H5Screate(H5S_SCALAR);
+    for (int i = 0; i < 20; ++i)
+      H5Dclose(H5Dcreate2(file, ("d" + std::to_string(i)).c_str(), H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT));
+    H5Sclose(space);
+  });
+  expect_error([&] { h5::File::open(dense_links); },
+               dense_links + ": root group: a group with links outside its header");
+  const std::string dense_attributes = write_checksummed_with(dir, "dense_attributes.h5", [](hid_t file) {
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t ds = H5Dcreate2(file, "x", H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    for (int i = 0; i < 20; ++i) {
+      const hid_t attr =
+          H5Acreate2(ds, ("a" + std::to_string(i)).c_str(), H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT);
+      H5Awrite(attr, H5T_NATIVE_INT, &i);
+      H5Aclose(attr);
+    }
+    H5Dclose(ds);
+    H5Sclose(space);
+  });
+  expect_error([&] { h5::File::open(dense_attributes); }, dense_attributes + ": 'x': attributes in dense storage");
+  fs::remove_all(dir);
+}
+
+TEST(Hdf5Format, AStringAttributeTooLargeForAHeaderIsOneClearError) {
+  const fs::path dir = temp_dir("long_attribute");
+  const std::string path = (dir / "long.h5").string();
+  h5::File f = h5::File::create(path);
+  expect_error([&] { f.set_attribute("config", std::string(70000, 'x')); },
+               "cannot create attribute 'config' (a string attribute of 70000 bytes, over the 60000");
+  f.set_attribute("config", std::string(50000, 'y'));  // fits
+  f.close();
+  EXPECT_EQ(h5::File::open(path).attribute_string("config").size(), 50000u);
+  fs::remove_all(dir);
+}
