@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/hdf5_detail.h"
 #include "core/hdf5_format.h"
 #include "core/hdf5_io.h"
 
@@ -26,69 +27,10 @@ namespace {
 // Bytes copied per block of an extendible dataset: a whole number of chunks (at least one).
 constexpr double kBlockBytes = 8.0 * 1024 * 1024;
 
-// Silences HDF5's error printing for a scope, restoring the caller's handler (as in hdf5_io.cpp).
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-herr_t collect_error(unsigned, const H5E_error2_t* err, void* data) {
-  if (err->desc && *err->desc) static_cast<std::vector<std::string>*>(data)->push_back(err->desc);
-  return 0;
-}
-
-// HDF5's reason for the last failure: the innermost description of its error stack.
-std::string reason() {
-  std::vector<std::string> descs;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &descs);
-  H5Eclear2(H5E_DEFAULT);
-  std::string r = descs.empty() ? "unknown HDF5 error" : descs[0];
-  std::replace(r.begin(), r.end(), '\n', ' ');
-  return r;
-}
-
-// Closes an HDF5 handle of any kind at scope exit.
-struct Handle {
-  hid_t id;
-  explicit Handle(hid_t i = -1) : id(i) {}
-  ~Handle() {
-    if (id < 0) return;
-    switch (H5Iget_type(id)) {
-      case H5I_FILE: H5Fclose(id); break;
-      case H5I_DATASPACE: H5Sclose(id); break;
-      case H5I_DATATYPE: H5Tclose(id); break;
-      case H5I_GENPROP_LST: H5Pclose(id); break;
-      case H5I_ATTR: H5Aclose(id); break;
-      case H5I_DATASET: H5Dclose(id); break;
-      case H5I_GROUP: H5Gclose(id); break;
-      default: break;
-    }
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  operator hid_t() const { return id; }
-};
-
-hid_t native_type(DType t) {
-  switch (t) {
-    case DType::kUInt8: return H5T_NATIVE_UINT8;
-    case DType::kInt32: return H5T_NATIVE_INT32;
-    case DType::kInt64: return H5T_NATIVE_INT64;
-    case DType::kFloat32: return H5T_NATIVE_FLOAT;
-    case DType::kFloat64: return H5T_NATIVE_DOUBLE;
-  }
-  return H5T_NATIVE_UINT8;
-}
+using detail::Handle;
+using detail::native_type;
+using detail::QuietErrors;
+using detail::reason;
 
 // Our DType for a stored numeric type; false for anything else.
 bool dtype_of(hid_t type, DType* out) {

@@ -302,23 +302,21 @@ void gmf_forward(Tape<T>& tape, Node<T>& n) {
   const Index K = n.iattr[0], D = n.iattr[1], N = n.value.size();
   const T c0 = T(0.5 * kLog2Pi) * static_cast<T>(D);
   T* logdet = n.saved[3].data();
-  T* P = logdet + K;  // [K, D, D] precision matrices Σ_k⁻¹ = L_k⁻ᵀ L_k⁻¹
-  if (refresh(L, P + K * D * D, K * D * D)) {
-    std::vector<T> inv(static_cast<size_t>(D * D));  // L_k⁻¹; only when L changed, not on every replay
+  T* Linv = logdet + K;
+  if (refresh(L, Linv + K * D * D, K * D * D)) {
     for (Index k = 0; k < K; ++k) {
       T s = 0;
       for (Index i = 0; i < D; ++i) s += std::log(L[(k * D + i) * D + i]);
       logdet[k] = s;
       // Column j of L_k⁻¹ by forward substitution on e_j (lower triangular, zeros above).
       const T* Lk = L + k * D * D;
+      T* Ik = Linv + k * D * D;
       for (Index j = 0; j < D; ++j)
         for (Index i = 0; i < D; ++i) {
           T v = i == j ? T(1) : T(0);
-          for (Index m = j; m < i; ++m) v -= Lk[i * D + m] * inv[static_cast<size_t>(m * D + j)];
-          inv[static_cast<size_t>(i * D + j)] = i < j ? T(0) : v / Lk[i * D + i];
+          for (Index m = j; m < i; ++m) v -= Lk[i * D + m] * Ik[m * D + j];
+          Ik[i * D + j] = i < j ? T(0) : v / Lk[i * D + i];
         }
-      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(P + k * D * D, D, D).noalias() =
-          CMapM<T>(inv.data(), D, D).transpose() * CMapM<T>(inv.data(), D, D);
     }
   }
   T lp[kMaxComponents];
@@ -326,20 +324,13 @@ void gmf_forward(Tape<T>& tape, Node<T>& n) {
     T m = -std::numeric_limits<T>::infinity();
     T* delta = n.saved[1].data();
     for (Index k = 0; k < K; ++k) {
-      T* v = n.saved[2].data() + (r * K + k) * D;
+      const T* Ik = Linv + k * D * D;
+      T* z = n.saved[2].data() + (r * K + k) * D;
       for (Index i = 0; i < D; ++i) delta[i] = x[r * D + i] - mu[k * D + i];
-      // v = Σ_k⁻¹ (x − mean_k), q = (x − mean_k)ᵀ v; v is the backward's too. Σ_k⁻¹ is symmetric,
-      // so v accumulates its rows scaled by δ_j (contiguous, vectorised; D is small, a plain loop
-      // beats a general matrix-vector product's set-up).
-      const T* Pk = P + k * D * D;
-      for (Index i = 0; i < D; ++i) v[i] = 0;
-      for (Index j = 0; j < D; ++j) {
-        const T dj = delta[j];
-        const T* row = Pk + j * D;
-        for (Index i = 0; i < D; ++i) v[i] += row[i] * dj;
-      }
-      T q = 0;
-      for (Index i = 0; i < D; ++i) q += delta[i] * v[i];
+      // z = L_k⁻¹ (x − mean_k): a dense product (zeros above the diagonal), which vectorises.
+      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> Z(z, D);
+      Z.noalias() = CMapM<T>(Ik, D, D) * Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(delta, D);
+      const T q = Z.squaredNorm();
       lp[k] = lw[k] - logdet[k] - T(0.5) * q - c0;
       m = std::max(m, lp[k]);
     }
@@ -358,16 +349,23 @@ void gmf_backward(Tape<T>& tape, Node<T>& n) {
   Tensor<T>* glw = detail::grad_if_needed(tape, n, 1);
   Tensor<T>* gmu = detail::grad_if_needed(tape, n, 2);
   const Index K = n.iattr[0], D = n.iattr[1], N = n.value.size();
+  const T* Linv = n.saved[3].data() + K;
+  T* v = n.saved[1].data();
   for (Index r = 0; r < N; ++r) {
     const T g = n.grad[r];
     for (Index k = 0; k < K; ++k) {
       const T gk = g * n.saved[0][r * K + k];
       if (glw) (*glw)[k] += gk;
-      const T* v = n.saved[2].data() + (r * K + k) * D;  // Σ_k⁻¹ (x − mean_k), from the forward
-      if (gx)
-        for (Index i = 0; i < D; ++i) (*gx)[r * D + i] -= gk * v[i];
-      if (gmu)
-        for (Index i = 0; i < D; ++i) (*gmu)[k * D + i] += gk * v[i];
+      if (!gx && !gmu) continue;
+      const T* Ik = Linv + k * D * D;
+      const T* z = n.saved[2].data() + (r * K + k) * D;
+      // v = L_k⁻ᵀ z = Σ_k⁻¹ (x − mean_k)
+      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>>(v, D).noalias() =
+          CMapM<T>(Ik, D, D).transpose() * Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(z, D);
+      for (Index i = 0; i < D; ++i) {
+        if (gx) (*gx)[r * D + i] -= gk * v[i];
+        if (gmu) (*gmu)[k * D + i] += gk * v[i];
+      }
     }
   }
 }

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/hdf5_io.h"
+#include "tests/core/hdf5_test_files.h"
 #include "tests/expect_error.h"
 
 namespace fs = std::filesystem;
@@ -23,17 +24,8 @@ using test::expect_error;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("voxgrasp_test_h5format_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::vector<char> read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+fs::path temp_dir(const std::string& name) { return test::fresh_temp_dir("voxgrasp_test_h5format", name); }
+using test::read_bytes;
 
 void write_bytes(const std::string& path, const std::vector<char>& bytes) {
   std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

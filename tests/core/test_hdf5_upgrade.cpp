@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "core/hdf5_io.h"
 #include "core/hdf5_upgrade.h"
+#include "tests/core/hdf5_test_files.h"
 #include "tests/expect_error.h"
 
 namespace fs = std::filesystem;
@@ -28,17 +29,8 @@ using test::expect_error;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("voxgrasp_test_h5upgrade_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::vector<char> read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+fs::path temp_dir(const std::string& name) { return test::fresh_temp_dir("voxgrasp_test_h5upgrade", name); }
+using test::read_bytes;
 
 template <typename T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
@@ -71,18 +63,6 @@ void vlen_string_attr(hid_t obj, const char* name, const char* value) {
   const hid_t space = H5Screate(H5S_SCALAR);
   const hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
   H5Awrite(attr, type, &value);
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
-void fixed_ascii_attr(hid_t obj, const char* name, const std::string& value) {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size());
-  H5Tset_strpad(type, H5T_STR_NULLPAD);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, type, value.data());
   H5Aclose(attr);
   H5Sclose(space);
   H5Tclose(type);
@@ -158,7 +138,7 @@ std::string write_old_file(const fs::path& dir) {
   H5Tclose(str);
 
   vlen_string_attr(file, "note", "written by an older voxgrasp");
-  fixed_ascii_attr(file, "kind", "classifier");
+  test::write_fixed_ascii_attribute(file, "kind", "classifier");
   const std::int64_t seed = std::int64_t{1} << 50;
   scalar_attr(file, "seed", H5T_STD_I64LE, H5T_NATIVE_INT64, &seed);
   const double scale = 0.1;

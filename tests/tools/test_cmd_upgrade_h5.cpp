@@ -6,6 +6,7 @@
 
 #include <hdf5.h>
 
+#include "tests/core/hdf5_test_files.h"
 #include "tests/tools/cli_runner.h"
 
 #include <filesystem>
@@ -30,25 +31,14 @@ class UpgradeH5Cli : public voxgrasp::test::TempFolderTest {
   UpgradeH5Cli() : TempFolderTest("voxgrasp_test_cli_upgrade_h5") {}
 };
 
-void fixed_ascii_attr(hid_t obj, const char* name, const std::string& value) {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size());
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, type, value.data());
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
 const std::vector<float> kWeights{1, -2, 3.5f, 0.25f, -0.0f, 6};
 
 // A checkpoint as earlier voxgrasp versions wrote it: HDF5's default (oldest) format, attributes
 // kind, config_yaml (fixed ASCII) and format_version (int32), one tensor [2, 3] with its role.
 void write_old_checkpoint(const std::string& path) {
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  fixed_ascii_attr(file, "kind", "gmm");
-  fixed_ascii_attr(file, "config_yaml", "components: 2\n");
+  voxgrasp::test::write_fixed_ascii_attribute(file, "kind", "gmm");
+  voxgrasp::test::write_fixed_ascii_attribute(file, "config_yaml", "components: 2\n");
   const int version = 1;
   const hid_t space = H5Screate(H5S_SCALAR);
   const hid_t attr = H5Acreate2(file, "format_version", H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT);
@@ -59,7 +49,7 @@ void write_old_checkpoint(const std::string& path) {
   const hid_t tspace = H5Screate_simple(2, dims, nullptr);
   const hid_t ds = H5Dcreate2(file, "means", H5T_IEEE_F32LE, tspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Dwrite(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, kWeights.data());
-  fixed_ascii_attr(ds, "role", "parameter");
+  voxgrasp::test::write_fixed_ascii_attribute(ds, "role", "parameter");
   H5Dclose(ds);
   H5Sclose(tspace);
   H5Fclose(file);
