@@ -18,6 +18,7 @@
 #include "data/geometry/voxelize.h"
 #include "data/perception/pcl_backend.h"
 #include "data/perception/point_clusters.h"
+#include "data/perception/ransac_trials.h"
 
 namespace voxgrasp {
 
@@ -168,9 +169,7 @@ int ransac_plane(const std::vector<Eigen::Vector3d>& pts, const PerceptionOption
       best = count;
       *best_n = nn;
       *best_d = dd;
-      const double w = static_cast<double>(count) / n;
-      const double p_good = w * w * w;
-      needed = p_good >= 1.0 ? 0.0 : std::log(0.01) / std::log(std::max(1e-12, 1.0 - p_good));
+      needed = ransac_trials_needed(count, n);
     }
   }
   if (best < 3) return best;

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "data/perception/ransac_trials.h"
 
 namespace voxgrasp {
 
@@ -83,9 +84,7 @@ int ransac(const std::vector<Sample>& pts, const std::vector<int>& active, int i
       best = count;
       *best_n = m;
       *best_d = d;
-      const double w = static_cast<double>(count) / n;
-      const double p_good = w * w * w;
-      needed = p_good >= 1.0 ? 0.0 : std::log(0.01) / std::log(std::max(1e-12, 1.0 - p_good));
+      needed = ransac_trials_needed(count, n);
     }
   }
   if (best < 3) return best;

@@ -87,10 +87,12 @@ TEST(LoaderRegressions, HandYamlWithWrongTypesOrNonFiniteNumbers) {
       {replaced(kPinchYaml, "normal: [1, 0, 0]", "normal: [0, 0, 0]"), "'palm.normal' must not be zero"},
       {replaced(kPinchYaml, "center: [0.01, 0, 0]", "center: [.inf, 0, 0]"), "'palm.center' must be finite"},
   };
-  for (const auto& [yaml, expected] : yaml_damage) {
-    const std::string msg = test::error_message_of([&] { HandModel::from_strings(kPinchUrdf, yaml, "pinch"); });
+  // Each (URDF, hand YAML) must give an error holding `expected`.
+  const auto expect_refused = [](const std::string& urdf, const std::string& yaml, const std::string& expected) {
+    const std::string msg = test::error_message_of([&] { HandModel::from_strings(urdf, yaml, "pinch"); });
     EXPECT_NE(msg.find(expected), std::string::npos) << "expected '" << expected << "' in: " << msg;
-  }
+  };
+  for (const auto& [yaml, expected] : yaml_damage) expect_refused(kPinchUrdf, yaml, expected);
   const std::vector<std::pair<std::string, std::string>> urdf_damage = {
       // urdfdom itself refuses non-finite numbers (its own message is printed above ours).
       {replaced(kPinchUrdf, "<origin xyz=\"0.01 0.03 0.04\"/>", "<origin xyz=\"nan 0.03 0.04\"/>"),
@@ -99,10 +101,7 @@ TEST(LoaderRegressions, HandYamlWithWrongTypesOrNonFiniteNumbers) {
       {replaced(kPinchUrdf, "size=\"0.01 0.01 0.04\"", "size=\"0.01 -1 0.04\""), "link 'b1' has a box of size"},
       {replaced(kPinchUrdf, "effort=\"0.7\"", "effort=\"-1\""), "effort >= 0"},
   };
-  for (const auto& [urdf, expected] : urdf_damage) {
-    const std::string msg = test::error_message_of([&] { HandModel::from_strings(urdf, kPinchYaml, "pinch"); });
-    EXPECT_NE(msg.find(expected), std::string::npos) << "expected '" << expected << "' in: " << msg;
-  }
+  for (const auto& [urdf, expected] : urdf_damage) expect_refused(urdf, kPinchYaml, expected);
 }
 
 }  // namespace
