@@ -12,7 +12,7 @@
 # generated for each run and removed after it, never tracked). Several runs may go at once (one per
 # harness): the build is locked, the seeds are each run's own. New inputs go to build-fuzz/corpus/<name>/ and a
 # crashing input to build-fuzz/findings/<name>/ (the run then fails). Leaks count as findings, but
-# for HDF5's own (tests/fuzz/lsan.supp).
+# for third-party code's own (scripts/lsan.supp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ $# -ne 2 ]; then
@@ -68,9 +68,9 @@ mkdir -p "$SEEDS/hand"
 
 # allocator_may_return_null: HDF5 asks malloc for terabytes on some corrupt headers and handles the
 # NULL, as with glibc's malloc; our own too-large requests still fail (libFuzzer's malloc limit, or
-# std::bad_alloc escaping). tests/fuzz/lsan.supp: HDF5's own leaks (explained there).
+# std::bad_alloc escaping). scripts/lsan.supp: third-party leaks (each explained there).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
-export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 status=0
 for n in $names; do

@@ -7,8 +7,8 @@
 # Any report fails the test that triggered it (halt_on_error); third-party code is not instrumented.
 # ThreadSanitizer is built with clang and LLVM's OpenMP runtime, whose Archer tool
 # (OMP_TOOL_LIBRARIES) tells TSan about OpenMP's barriers and tasks; GCC's libgomp is invisible to
-# TSan and would make every parallel loop a false report. Suppressions: scripts/tsan.supp, each
-# entry explained there.
+# TSan and would make every parallel loop a false report. Suppressions: scripts/tsan.supp (TSan) and
+# scripts/lsan.supp (LeakSanitizer), third-party code only, each entry explained there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache} CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
@@ -47,5 +47,7 @@ fi
 cmake --build "$DIR" -j "${JOBS:-$(nproc)}"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+# LeakSanitizer: third-party code's own leaks only (scripts/lsan.supp, each rule explained there).
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
 cd "$DIR"
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" "$@"

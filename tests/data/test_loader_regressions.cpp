@@ -10,6 +10,7 @@
 #include "data/hand/hand_model.h"
 #include "data/io/grasp_dataset.h"
 #include "data/render/depth_image.h"
+#include "data/render/mesh_file.h"
 #include "tests/expect_error.h"
 
 using namespace voxgrasp;
@@ -40,6 +41,15 @@ TEST(LoaderRegressions, DepthImageClaimingTooManyPixels) {
   const std::string path = fuzz_input("depth_claims_too_many_pixels.tiff");
   const std::string msg = test::error_message_of([&] { read_depth(path); });
   EXPECT_NE(msg.find("read_depth: cannot read image '" + path + "' (OpenCV: "), std::string::npos) << msg;
+}
+
+// fuzz_mesh: an OBJ whose second group has a face naming vertex 9 of 3. assimp 5.2 refuses it and
+// leaks the group's half-built mesh (its own allocation, suppressed in scripts/lsan.supp); the
+// refusal must reach the caller as one error naming the file.
+TEST(LoaderRegressions, ObjGroupWithFaceIndexOutOfRange) {
+  const std::string path = fuzz_input("obj_group_face_index_out_of_range.obj");
+  const std::string msg = test::error_message_of([&] { load_mesh(path); });
+  EXPECT_NE(msg.find("load_mesh: cannot read mesh '" + path + "': "), std::string::npos) << msg;
 }
 
 // fuzz_hand: the hand description (URDF + hand YAML). A small two-finger hand, then each damage
