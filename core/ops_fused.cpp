@@ -289,49 +289,50 @@ void gmd_backward(Tape<T>& tape, Node<T>& n) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Full-covariance mixture. Inputs x [N,D], log_weights [K], means [K,D], L [K,D,D]. iattr: K, D.
-// saved[0]: responsibilities [N, K] (with a gradient); saved[1]: workspace [D]; saved[2]:
-// Z [N, K, D] with L_k z = x − mean_k; saved[3]: Σ_i log L_kii [K], the inverse factors L_k⁻¹
-// [K, D, D] and the L they came from (recomputed only when L changes).
+// Full-covariance mixture on precision factors. Inputs x [N,D], log_weights [K], means [K,D],
+// U [K,D,D] (Σ_k⁻¹ = U_kᵀ U_k, lower triangular). iattr: K, D. saved[0]: responsibilities [N, K]
+// (with a gradient); saved[1]: workspace [D]; saved[2]: z = U_k (x − mean_k) [N, K, D]; saved[3]:
+// log |U_k| = Σ_i log U_kii [K] and the diagonals it came from [K, D] (recomputed only when a
+// diagonal changes: a comparison of K·D values, where the factors would be K·D²).
 template <typename T>
 void gmf_forward(Tape<T>& tape, Node<T>& n) {
   const T* x = tape.node(n.in[0]).val().data();
   const T* lw = tape.node(n.in[1]).val().data();
   const T* mu = tape.node(n.in[2]).val().data();
-  const T* L = tape.node(n.in[3]).val().data();
+  const T* U = tape.node(n.in[3]).val().data();
   const Index K = n.iattr[0], D = n.iattr[1], N = n.value.size();
   const T c0 = T(0.5 * kLog2Pi) * static_cast<T>(D);
   T* logdet = n.saved[3].data();
-  T* Linv = logdet + K;
-  if (refresh(L, Linv + K * D * D, K * D * D)) {
-    for (Index k = 0; k < K; ++k) {
-      T s = 0;
-      for (Index i = 0; i < D; ++i) s += std::log(L[(k * D + i) * D + i]);
-      logdet[k] = s;
-      // Column j of L_k⁻¹ by forward substitution on e_j (lower triangular, zeros above).
-      const T* Lk = L + k * D * D;
-      T* Ik = Linv + k * D * D;
-      for (Index j = 0; j < D; ++j)
-        for (Index i = 0; i < D; ++i) {
-          T v = i == j ? T(1) : T(0);
-          for (Index m = j; m < i; ++m) v -= Lk[i * D + m] * Ik[m * D + j];
-          Ik[i * D + j] = i < j ? T(0) : v / Lk[i * D + i];
-        }
+  T* diag = logdet + K;
+  for (Index k = 0; k < K; ++k) {
+    bool same = true;
+    for (Index i = 0; i < D; ++i) same &= U[(k * D + i) * D + i] == diag[k * D + i];
+    if (same) continue;
+    T s = 0;
+    for (Index i = 0; i < D; ++i) {
+      diag[k * D + i] = U[(k * D + i) * D + i];
+      s += std::log(diag[k * D + i]);
     }
+    logdet[k] = s;
   }
   T lp[kMaxComponents];
   for (Index r = 0; r < N; ++r) {
     T m = -std::numeric_limits<T>::infinity();
     T* delta = n.saved[1].data();
     for (Index k = 0; k < K; ++k) {
-      const T* Ik = Linv + k * D * D;
+      const T* Uk = U + k * D * D;
       T* z = n.saved[2].data() + (r * K + k) * D;
       for (Index i = 0; i < D; ++i) delta[i] = x[r * D + i] - mu[k * D + i];
-      // z = L_k⁻¹ (x − mean_k): a dense product (zeros above the diagonal), which vectorises.
-      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> Z(z, D);
-      Z.noalias() = CMapM<T>(Ik, D, D) * Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(delta, D);
-      const T q = Z.squaredNorm();
-      lp[k] = lw[k] - logdet[k] - T(0.5) * q - c0;
+      // z = U_k (x − mean_k) over the lower triangle; q = |z|².
+      T q = 0;
+      for (Index i = 0; i < D; ++i) {
+        const T* row = Uk + i * D;
+        T zi = 0;
+        for (Index j = 0; j <= i; ++j) zi += row[j] * delta[j];
+        z[i] = zi;
+        q += zi * zi;
+      }
+      lp[k] = lw[k] + logdet[k] - T(0.5) * q - c0;
       m = std::max(m, lp[k]);
     }
     T s = 0;
@@ -348,8 +349,8 @@ void gmf_backward(Tape<T>& tape, Node<T>& n) {
   Tensor<T>* gx = detail::grad_if_needed(tape, n, 0);
   Tensor<T>* glw = detail::grad_if_needed(tape, n, 1);
   Tensor<T>* gmu = detail::grad_if_needed(tape, n, 2);
+  const T* U = tape.node(n.in[3]).val().data();
   const Index K = n.iattr[0], D = n.iattr[1], N = n.value.size();
-  const T* Linv = n.saved[3].data() + K;
   T* v = n.saved[1].data();
   for (Index r = 0; r < N; ++r) {
     const T g = n.grad[r];
@@ -357,16 +358,50 @@ void gmf_backward(Tape<T>& tape, Node<T>& n) {
       const T gk = g * n.saved[0][r * K + k];
       if (glw) (*glw)[k] += gk;
       if (!gx && !gmu) continue;
-      const T* Ik = Linv + k * D * D;
+      const T* Uk = U + k * D * D;
       const T* z = n.saved[2].data() + (r * K + k) * D;
-      // v = L_k⁻ᵀ z = Σ_k⁻¹ (x − mean_k)
-      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>>(v, D).noalias() =
-          CMapM<T>(Ik, D, D).transpose() * Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(z, D);
+      // v = U_kᵀ z = Σ_k⁻¹ (x − mean_k): v_i = Σ_{j ≥ i} U_kji z_j.
+      for (Index i = 0; i < D; ++i) {
+        T vi = 0;
+        for (Index j = i; j < D; ++j) vi += Uk[j * D + i] * z[j];
+        v[i] = vi;
+      }
       for (Index i = 0; i < D; ++i) {
         if (gx) (*gx)[r * D + i] -= gk * v[i];
         if (gmu) (*gmu)[k * D + i] += gk * v[i];
       }
     }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// neg_log_posterior: inputs logit, log_prior (same element count); dattr[0]: the prior's weight w.
+// Forward c = softplus(−logit) − log_prior·w (softplus as in core/ops_elementwise.cpp); backward
+// d c/d logit = −σ(−logit), d c/d log_prior = −w.
+template <typename T>
+void nlp_forward(Tape<T>& tape, Node<T>& n) {
+  const T* l = tape.node(n.in[0]).val().data();
+  const T* lp = tape.node(n.in[1]).val().data();
+  const T w = static_cast<T>(n.dattr[0]);
+  for (Index i = 0; i < n.value.size(); ++i) {
+    const T u = -l[i];
+    n.value[i] = (std::max(u, T(0)) + std::log1p(std::exp(-std::abs(u)))) - lp[i] * w;
+  }
+}
+
+template <typename T>
+void nlp_backward(Tape<T>& tape, Node<T>& n) {
+  const T* l = tape.node(n.in[0]).val().data();
+  const T w = static_cast<T>(n.dattr[0]);
+  Tensor<T>* gl = detail::grad_if_needed(tape, n, 0);
+  Tensor<T>* glp = detail::grad_if_needed(tape, n, 1);
+  for (Index i = 0; i < n.value.size(); ++i) {
+    const T g = n.grad[i];
+    if (gl) {
+      const T u = -l[i];  // σ(u) = exp(min(u, 0)) / (1 + exp(−|u|)), stable both ways
+      (*gl)[i] -= g * (std::exp(std::min(u, T(0))) / (T(1) + std::exp(-std::abs(u))));
+    }
+    if (glp) (*glp)[i] -= g * w;
   }
 }
 
@@ -464,11 +499,11 @@ Var<T> gaussian_mixture_diag_log_density(const Var<T>& x, const Var<T>& logits, 
 
 template <typename T>
 Var<T> gaussian_mixture_full_log_density(const Var<T>& x, const Var<T>& log_weights, const Var<T>& means,
-                                         const Var<T>& L) {
+                                         const Var<T>& U) {
   const char* op = "gaussian_mixture_full_log_density";
   Tape<T>& tape = detail::same_tape(op, x, log_weights);
   detail::same_tape(op, x, means);
-  detail::same_tape(op, x, L);
+  detail::same_tape(op, x, U);
   VG_CHECK(x.ndim() == 2, op << ": x has shape " << x.shape() << ", expected [N, D]");
   const Index N = x.dim(0), D = x.dim(1);
   VG_CHECK(log_weights.ndim() == 1 && log_weights.dim(0) >= 1,
@@ -477,26 +512,41 @@ Var<T> gaussian_mixture_full_log_density(const Var<T>& x, const Var<T>& log_weig
   VG_CHECK(K <= kMaxComponents, op << ": " << K << " components, at most " << kMaxComponents);
   VG_CHECK(means.ndim() == 2 && means.dim(0) == K && means.dim(1) == D,
            op << ": means have shape " << means.shape() << ", expected [" << K << ", " << D << "]");
-  VG_CHECK(L.ndim() == 3 && L.dim(0) == K && L.dim(1) == D && L.dim(2) == D,
-           op << ": L has shape " << L.shape() << ", expected [" << K << ", " << D << ", " << D << "]");
-  VG_CHECK(!L.requires_grad(), op << ": L needs a gradient, which this op does not give (pass it as a constant)");
-  const Tensor<T>& Lv = L.value();
+  VG_CHECK(U.ndim() == 3 && U.dim(0) == K && U.dim(1) == D && U.dim(2) == D,
+           op << ": U has shape " << U.shape() << ", expected [" << K << ", " << D << ", " << D << "]");
+  VG_CHECK(!U.requires_grad(), op << ": U needs a gradient, which this op does not give (pass it as a constant)");
+  const Tensor<T>& Uv = U.value();
   for (Index k = 0; k < K; ++k)
     for (Index i = 0; i < D; ++i)
-      VG_CHECK(Lv[(k * D + i) * D + i] > T(0), op << ": L[" << k << "," << i << "," << i
-                                                  << "] = " << Lv[(k * D + i) * D + i]
-                                                  << ", the Cholesky factor needs a positive diagonal");
-  Var<T> y = tape.record(op, &gmf_forward<T>, &gmf_backward<T>, {x, log_weights, means, L});
+      VG_CHECK(Uv[(k * D + i) * D + i] > T(0), op << ": U[" << k << "," << i << "," << i
+                                                  << "] = " << Uv[(k * D + i) * D + i]
+                                                  << ", the precision factor needs a positive diagonal");
+  Var<T> y = tape.record(op, &gmf_forward<T>, &gmf_backward<T>, {x, log_weights, means, U});
   Node<T>& n = tape.node(y);
   n.iattr[0] = K;
   n.iattr[1] = D;
   n.value.resize(Shape{N});
   n.saved[1].resize(Shape{D});
   n.saved[2].resize(Shape{N, K, D});
-  n.saved[3].resize(Shape{K + 2 * K * D * D});
-  n.saved[3].fill(std::numeric_limits<T>::quiet_NaN());
+  n.saved[3].resize(Shape{K + K * D});
+  n.saved[3].fill(std::numeric_limits<T>::quiet_NaN());  // no diagonal seen yet: NaN equals nothing
   if (n.requires_grad) n.saved[0].resize(Shape{N, K});
   gmf_forward<T>(tape, n);
+  return y;
+}
+
+template <typename T>
+Var<T> neg_log_posterior(const Var<T>& logit, const Var<T>& log_prior, double prior_weight) {
+  const char* op = "neg_log_posterior";
+  Tape<T>& tape = detail::same_tape(op, logit, log_prior);
+  VG_CHECK(logit.size() == log_prior.size(), op << ": logit " << logit.shape() << " and log_prior " << log_prior.shape()
+                                                << " hold different numbers of values");
+  VG_CHECK(std::isfinite(prior_weight), op << ": prior weight " << prior_weight << " is not finite");
+  Var<T> y = tape.record(op, &nlp_forward<T>, &nlp_backward<T>, {logit, log_prior});
+  Node<T>& n = tape.node(y);
+  n.dattr[0] = prior_weight;
+  n.value.resize(logit.shape());
+  nlp_forward<T>(tape, n);
   return y;
 }
 
@@ -504,7 +554,8 @@ Var<T> gaussian_mixture_full_log_density(const Var<T>& x, const Var<T>& log_weig
   template Var<T> linear_bn_act<T>(const Var<T>&, const Var<T>&, const Var<T>&, const Var<T>&, const Var<T>&,       \
                                    const Tensor<T>*, const Tensor<T>*, const LinearBnActOptions&);                  \
   template Var<T> gaussian_mixture_diag_log_density<T>(const Var<T>&, const Var<T>&, const Var<T>&, const Var<T>&); \
-  template Var<T> gaussian_mixture_full_log_density<T>(const Var<T>&, const Var<T>&, const Var<T>&, const Var<T>&);
+  template Var<T> gaussian_mixture_full_log_density<T>(const Var<T>&, const Var<T>&, const Var<T>&, const Var<T>&); \
+  template Var<T> neg_log_posterior<T>(const Var<T>&, const Var<T>&, double);
 VG_INSTANTIATE(float)
 VG_INSTANTIATE(double)
 #undef VG_INSTANTIATE

@@ -6,8 +6,11 @@
 //     (linear + eval-mode batch norm + activation; without running statistics: act(x·wᵀ + b))
 //   gaussian_mixture_diag_log_density(x, logits, means, log_scales)
 //       = log Σ_k softmax(logits)_k N(x; means_k, diag(exp(2·log_scales_k)))        [N]
-//   gaussian_mixture_full_log_density(x, log_weights, means, L)
-//       = log Σ_k exp(log_weights_k) N(x; means_k, L_k L_kᵀ)                         [N]
+//   gaussian_mixture_full_log_density(x, log_weights, means, U)
+//       = log Σ_k exp(log_weights_k) N(x; means_k, (U_kᵀ U_k)⁻¹)                     [N]
+//     (U_k: the lower Cholesky factor's inverse, L_k⁻¹ for Σ_k = L_k L_kᵀ)
+//   neg_log_posterior(logit, log_prior, w) = −log σ(logit) − w · log_prior      (elementwise)
+//     (the MAP planning cost of plan/objective.h in one node)
 #pragma once
 
 #include "core/ops_norm.h"  // NonDeduced
@@ -39,11 +42,17 @@ template <typename T>
 Var<T> gaussian_mixture_diag_log_density(const Var<T>& x, const Var<T>& logits, const Var<T>& means,
                                          const Var<T>& log_scales);
 
-// x [N, D]; log_weights [K] (log w_k, used as given); means [K, D]; L [K, D, D] lower Cholesky
-// factors with a positive diagonal (upper triangles ignored) -> [N]. Gradients for x, means and
-// log_weights; L must not need a gradient (checked).
+// x [N, D]; log_weights [K] (log w_k, used as given); means [K, D]; U [K, D, D] lower-triangular
+// precision factors, Σ_k⁻¹ = U_kᵀ U_k, with a positive diagonal (upper triangles not read) -> [N].
+// Each component costs two triangular products per row (forward and backward), no solve.
+// Gradients for x, means and log_weights; U must not need a gradient (checked).
 template <typename T>
 Var<T> gaussian_mixture_full_log_density(const Var<T>& x, const Var<T>& log_weights, const Var<T>& means,
-                                         const Var<T>& L);
+                                         const Var<T>& U);
+
+// logit and log_prior with the same number of values -> logit's shape: softplus(−logit) − w·log_prior.
+// Gradients for both.
+template <typename T>
+Var<T> neg_log_posterior(const Var<T>& logit, const Var<T>& log_prior, double prior_weight);
 
 }  // namespace voxgrasp

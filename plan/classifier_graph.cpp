@@ -1,6 +1,7 @@
 // The grasp success net's config branch and head recorded as fused ops on a double tape.
 #include "plan/classifier_graph.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -92,28 +93,27 @@ template <typename T>
 Var<double> ClassifierGraph<T>::record(GraspSuccessNet<T>& net, const Tensor<T>& object_out, const Var<double>& theta) {
   if (!supports(net)) return Var<double>();
   Tape<double>& tape = theta.tape();
-  stats_.clear();
-  auto run_node = [&](const Var<double>& x, const Run<T>& r, const Var<double>& bias, const Tensor<double>& w) {
+  // One run as a node. Eval batch norm folds into the run's weight and bias (constants of the
+  // recording): γ·(W·x + b − m)/√(v + ε) + β = (diag(a)·W)·x + (a ⊙ (b − m) + β), a = γ/√(v + ε).
+  // bias: [out], or empty for a run without one.
+  auto run_node = [&](const Var<double>& x, const Run<T>& r, Tensor<double> bias, Tensor<double> w) {
     LinearBnActOptions opt;
     opt.act = r.act ? fused_act(r.act->kind()) : Act::Identity;
-    Var<double> gamma, beta;
-    const Tensor<double>* rm = nullptr;
-    const Tensor<double>* rv = nullptr;
     if (r.norm) {
-      gamma = tape.constant(to_double(r.norm->gamma().value));
-      beta = tape.constant(to_double(r.norm->beta().value));
-      stats_.push_back(to_double(r.norm->running_mean()));
-      rm = &stats_.back();
-      stats_.push_back(to_double(r.norm->running_var()));
-      rv = &stats_.back();
-      opt.eps = r.norm->eps();
+      const Index out = w.dim(0), in = w.dim(1);
+      if (bias.size() == 0) bias = Tensor<double>::zeros(Shape{out});
+      BatchNorm<T>& bn = *r.norm;
+      for (Index o = 0; o < out; ++o) {
+        const double a = static_cast<double>(bn.gamma().value[o]) /
+                         std::sqrt(static_cast<double>(bn.running_var()[o]) + static_cast<double>(bn.eps()));
+        for (Index c = 0; c < in; ++c) w[o * in + c] *= a;
+        bias[o] = a * (bias[o] - static_cast<double>(bn.running_mean()[o])) + static_cast<double>(bn.beta().value[o]);
+      }
     }
-    return linear_bn_act(x, tape.constant(w), bias, gamma, beta, rm, rv, opt);
+    const Var<double> b = bias.size() > 0 ? tape.constant(bias) : Var<double>();
+    return linear_bn_act(x, tape.constant(w), b, Var<double>(), Var<double>(), nullptr, nullptr, opt);
   };
-  auto bias_of = [&](Linear<T>& lin) {
-    return lin.bias() ? tape.constant(to_double(lin.bias()->value)) : Var<double>();
-  };
-
+  auto bias_of = [&](Linear<T>& lin) { return lin.bias() ? to_double(lin.bias()->value) : Tensor<double>(); };
   // Config branch.
   Standardize<T>* input = nullptr;
   std::vector<Run<T>> runs;
@@ -121,7 +121,7 @@ Var<double> ClassifierGraph<T>::record(GraspSuccessNet<T>& net, const Tensor<T>&
   Var<double> x = theta;
   for (size_t i = 0; i < runs.size(); ++i) {
     Tensor<double> w = to_double(runs[i].linear->weight().value);
-    Var<double> bias = bias_of(*runs[i].linear);
+    Tensor<double> bias = bias_of(*runs[i].linear);
     if (i == 0 && input) {
       // The input standardisation folded into the first weights, once per recording (constants):
       // W·((x − m) / s) + b = (W·diag(1/s))·x + (b − W·diag(1/s)·m).
@@ -136,7 +136,7 @@ Var<double> ClassifierGraph<T>::record(GraspSuccessNet<T>& net, const Tensor<T>&
           b[r] -= w[r * in + c] * static_cast<double>(input->mean()[c]);
         }
       }
-      bias = tape.constant(b);
+      bias = b;
     }
     x = run_node(x, runs[i], bias, w);
   }
@@ -155,7 +155,7 @@ Var<double> ClassifierGraph<T>::record(GraspSuccessNet<T>& net, const Tensor<T>&
     bias[r] = s;
     for (Index c = obj; c < in; ++c) w_cfg[r * (in - obj) + (c - obj)] = static_cast<double>(w[r * in + c]);
   }
-  x = run_node(x, runs.front(), tape.constant(bias), w_cfg);
+  x = run_node(x, runs.front(), bias, w_cfg);
   for (size_t i = 1; i < runs.size(); ++i)
     x = run_node(x, runs[i], bias_of(*runs[i].linear), to_double(runs[i].linear->weight().value));
   return x;

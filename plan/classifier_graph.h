@@ -2,7 +2,9 @@
 // recorded once per object and replayed by the planning objective (plan/objective.h).
 //
 // The config branch and the head, each a Sequential of [Standardize] then runs of
-// Linear [BatchNorm (eval)] [Activation], become one linear_bn_act node per run (core/ops_fused.h).
+// Linear [BatchNorm (eval)] [Activation], become one linear_bn_act node per run (core/ops_fused.h),
+// the batch norm folded into the run's weight and bias (diag(a)·W, a ⊙ (b − m) + β with
+// a = γ / √(v + ε)), as constants of the recording.
 // The head's first linear layer sees concat(object branch output, config branch output); the
 // object part is the same for every θ of an object, so its product with the weight's object
 // columns enters the node as its bias [out] (b + W_obj · object_out), and the node multiplies
@@ -13,8 +15,6 @@
 //   ClassifierGraph<float> g;
 //   Var<double> logit = g.record(net, object_out, theta);   // invalid Var: structure not supported
 #pragma once
-
-#include <deque>
 
 #include "core/tape.h"
 #include "nn/grasp_net.h"
@@ -31,10 +31,6 @@ class ClassifierGraph {
 
   // Whether record() can handle this net's structure.
   static bool supports(GraspSuccessNet<T>& net);
-
- private:
-  // Running statistics the recorded nodes read (the tape references them): kept here, in double.
-  std::deque<Tensor<double>> stats_;
 };
 
 extern template class ClassifierGraph<float>;

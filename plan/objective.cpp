@@ -76,16 +76,11 @@ void PlanningObjective<T>::record() {
   graph_logit_ = classifier_graph_.record(*net_, object_out_, graph_theta_);
   fused_ = graph_logit_.valid();
   if (fused_) {
-    // Few nodes of one shape [1]: −log σ(logit) − λ · log p(θ | z).
-    Var<double> nll = softplus(neg(reshape(graph_logit_, Shape{1})));
-    if (options_.prior_weight == 0.0) {
-      graph_cost_ = nll;
-      return;
-    }
-    Var<double> lp = prior_->planning_log_density(graph_theta_);
-    // A prior that does not depend on θ (uniform) folds into one constant offset.
-    graph_cost_ =
-        lp.requires_grad() ? nll - lp * options_.prior_weight : add_scalar(nll, -options_.prior_weight * lp.item());
+    // One node: −log σ(logit) − λ · log p(θ | z) (λ = 0: no prior node; a uniform prior's
+    // log-density is a constant node).
+    const Var<double> lp = options_.prior_weight == 0.0 ? graph_.constant(Tensor<double>(Shape{1}, 0.0))
+                                                        : prior_->planning_log_density(graph_theta_);
+    graph_cost_ = neg_log_posterior(graph_logit_, lp, options_.prior_weight);
     return;
   }
   graph_.clear();

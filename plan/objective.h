@@ -14,8 +14,9 @@
 // forward and runs the backward sweep, with no allocation. Gradients come from the tape only. The
 // recording is, when the net's structure allows (plan/classifier_graph.h), the fused double graph:
 // the config branch and head as linear_bn_act nodes, the object branch's contribution in the head's
-// first bias, the prior as one mixture node (GraspPrior::planning_log_density); otherwise (layer
-// norm, other layers) cost(Var) on the network's own layers on a tape of T. cost(Var) also serves
+// first bias, the prior as one mixture node (GraspPrior::planning_log_density), the cost as one
+// neg_log_posterior node (core/ops_fused.h); otherwise (layer norm, other layers) cost(Var) on
+// the network's own layers on a tape of T. cost(Var) also serves
 // gradient checks and composition, and evaluate_on_tape() evaluates it on a fresh recording (the
 // reference the replayed graph is tested against).
 //

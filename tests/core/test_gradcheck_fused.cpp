@@ -2,7 +2,9 @@
 // chains of ops they replace.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <vector>
 
 #include "core/error.h"
 #include "core/gradcheck.h"
@@ -135,20 +137,35 @@ Tensor<double> cholesky_factors(Index K, Index D, std::uint64_t seed) {
   return L;
 }
 
+// The precision factors U_k = L_k⁻¹ [K, D, D] of lower factors L (upper triangles read as zero).
+Tensor<double> precision_factors(const Tensor<double>& L, Index K, Index D) {
+  Tensor<double> U({K, D, D});
+  for (Index k = 0; k < K; ++k) {
+    Eigen::MatrixXd Lk = Eigen::MatrixXd::Zero(D, D);
+    for (Index i = 0; i < D; ++i)
+      for (Index j = 0; j <= i; ++j) Lk(i, j) = L[(k * D + i) * D + j];
+    const Eigen::MatrixXd Uk = Lk.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(D, D));
+    for (Index i = 0; i < D; ++i)
+      for (Index j = 0; j < D; ++j) U[(k * D + i) * D + j] = j <= i ? Uk(i, j) : 0.7;  // upper: not read
+  }
+  return U;
+}
+
 TEST(Gradcheck, GaussianMixtureFullLogDensity) {
   const Index N = 3, K = 2, D = 4;
   Tensor<double> L = cholesky_factors(K, D, 320);
+  const Tensor<double> U = precision_factors(L, K, D);
   auto f = [&](TapeD& t, const Ins& in) {
-    return gaussian_mixture_full_log_density(in[0], in[1], in[2], t.constant(L));
+    return gaussian_mixture_full_log_density(in[0], in[1], in[2], t.constant(U));
   };
   EXPECT_GRADCHECK(gradcheck(
       "gaussian_mixture_full_log_density", f,
       {{"x", uniform({N, D}, 321)}, {"log_weights", uniform({K}, 322, -1.5, -0.2)}, {"means", uniform({K, D}, 323)}}));
-  // Against per-component gaussian_full_log_density + log-sum-exp (upper triangles zeroed there).
+  // Against per-component gaussian_full_log_density on L + log-sum-exp (upper triangles zeroed there).
   TapeD t;
   VarD x = t.input(uniform({N, D}, 324)), lw = t.input(uniform({K}, 325, -1.5, -0.2)),
        mu = t.input(uniform({K, D}, 326));
-  VarD fused = gaussian_mixture_full_log_density(x, lw, mu, t.constant(L));
+  VarD fused = gaussian_mixture_full_log_density(x, lw, mu, t.constant(U));
   std::vector<VarD> comps;
   for (Index k = 0; k < K; ++k) {
     Tensor<double> Lk({D, D}), mk({D});
@@ -158,6 +175,45 @@ TEST(Gradcheck, GaussianMixtureFullLogDensity) {
   }
   VarD chain = logsumexp(concat<double>(comps, 1) + lw, 1);
   for (Index i = 0; i < N; ++i) EXPECT_NEAR(fused.value()[i], chain.value()[i], 1e-12);
+}
+
+// The log-determinant is cached per diagonal: a new factor set by set_value must be seen.
+TEST(GaussianMixtureFullLogDensity, ReplaySeesANewFactor) {
+  const Index K = 2, D = 3;
+  const Tensor<double> U1 = precision_factors(cholesky_factors(K, D, 330), K, D);
+  const Tensor<double> U2 = precision_factors(cholesky_factors(K, D, 331), K, D);
+  Tensor<double> U3 = U1;
+  U3[(1 * D + 2) * D + 2] *= 1.5;  // one diagonal entry only
+  TapeD t;
+  VarD x = t.input(uniform({2, D}, 332)), lw = t.constant(uniform({K}, 333, -1.5, -0.2)),
+       mu = t.constant(uniform({K, D}, 334));
+  VarD u = t.constant(U1);
+  VarD y = gaussian_mixture_full_log_density(x, lw, mu, u);
+  for (const Tensor<double>* next : std::vector<const Tensor<double>*>{&U2, &U3, &U1}) {
+    t.set_value(u, *next);
+    t.replay();
+    TapeD fresh;
+    VarD expected = gaussian_mixture_full_log_density(fresh.input(x.value()), fresh.constant(lw.value()),
+                                                      fresh.constant(mu.value()), fresh.constant(*next));
+    for (Index i = 0; i < 2; ++i) EXPECT_EQ(y.value()[i], expected.value()[i]);
+  }
+}
+
+TEST(Gradcheck, NegLogPosterior) {
+  auto f = [](TapeD&, const Ins& in) { return neg_log_posterior(in[0], in[1], 0.5); };
+  // Logits on both sides of 0 and far out (the stable branches).
+  Tensor<double> logits = uniform({5}, 340, -3.0, 3.0);
+  logits[0] = -30.0;
+  logits[1] = 25.0;
+  EXPECT_GRADCHECK(gradcheck("neg_log_posterior", f, {{"logit", logits}, {"log_prior", uniform({5}, 341, -9.0, 2.0)}}));
+  // The value of softplus(−logit) − log_prior·w on the elementwise ops, bit for bit.
+  TapeD t;
+  VarD l = t.input(logits), lp = t.input(uniform({5}, 342, -9.0, 2.0));
+  VarD fused = neg_log_posterior(l, lp, 0.5);
+  VarD chain = softplus(neg(l)) - lp * 0.5;
+  for (Index i = 0; i < 5; ++i) EXPECT_EQ(fused.value()[i], chain.value()[i]) << i;
+  VarD a = t.input(uniform({1, 1}, 343));
+  EXPECT_THROW(neg_log_posterior(a, lp, 0.5), Error);  // 1 value against 5
 }
 
 TEST(GaussianMixtureFullLogDensity, RejectsAFactorThatNeedsAGradient) {

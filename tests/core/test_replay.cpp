@@ -185,7 +185,7 @@ TEST(Replay, FusedOps) {
     for (Index i = 0; i < 3; ++i) L[(k * 3 + i) * 3 + i] = 0.5 + 0.3 * static_cast<double>(k + i);
   L[1 * 3 + 0] = 0.2;
   expect_replay_equals_fresh(
-      "linear_bn_act and the mixtures",
+      "linear_bn_act, the mixtures and neg_log_posterior",
       [&](TapeD& t, const Ins& v) {
         LinearBnActOptions o;
         o.act = Act::Elu;
@@ -199,7 +199,7 @@ TEST(Replay, FusedOps) {
             t.constant(L));
         return linear_bn_act(h, slice_cols(v[1], 0, 4), VarD(), VarD(), VarD(), nullptr, nullptr,
                              LinearBnActOptions{Act::Tanh}) +
-               reshape(diag + full, Shape{2, 1});
+               reshape(neg_log_posterior(diag, full, 0.5), Shape{2, 1});
       },
       {uniform({2, 5}, 72), uniform({4, 5}, 73), uniform({4}, 74), uniform({4}, 75, 0.5, 1.5), uniform({4}, 76),
        uniform({2, 6}, 77), uniform({2}, 78, -1.0, -0.3)},

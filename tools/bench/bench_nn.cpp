@@ -1,14 +1,16 @@
 // Benchmarks of nn/: a full-size autoencoder training step, an encoder forward pass, a classifier
-// training step on cached encoder features, and a GMM fit. Each reports samples/s. The timed loops
+// training step on cached encoder features, an MDN training step (recorded afresh or replayed),
+// and a GMM fit. Each reports samples/s. The timed loops
 // start after warm-up steps (a tape's first use allocates and first-touches its buffers).
 //
 //   OMP_WAIT_POLICY=passive OMP_NUM_THREADS=2 build/bin/voxgrasp_bench
-//   --benchmark_filter='Autoencoder|Encoder|Classifier|Gmm'
+//   --benchmark_filter='Autoencoder|Encoder|Classifier|Mdn|Gmm'
 #include <benchmark/benchmark.h>
 
 #include "core/random.h"
 #include "nn/gmm.h"
 #include "nn/grasp_net.h"
+#include "nn/mdn.h"
 #include "nn/optim.h"
 #include "nn/voxel_autoencoder.h"
 
@@ -92,6 +94,58 @@ void BM_ClassifierTrainStepCached(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * b);
 }
 BENCHMARK(BM_ClassifierTrainStepCached)->Arg(64)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// MDN prior training step (Adam) on cached features, batch B = range(0): range(1) = 0 records the
+// graph afresh each step (what MdnTrainer does), 1 records it once and replays it (set_value on
+// the three batch leaves; the parameters are read through their references). Compares the two:
+// whether replay helps training at this size.
+void BM_MdnTrainStep(benchmark::State& state) {
+  const Index b = state.range(0);
+  const bool replay = state.range(1) == 1;
+  Mdn<float> mdn(MdnConfig{});
+  mdn.train();
+  Adam<float> opt(mdn.trainable_parameters(), AdamOptions{});
+  Rng rng(6);
+  TensorF feat(Shape{b, MdnConfig{}.encoder.latent}), size(Shape{b, 3}), theta(Shape{b, 14});
+  for (Index i = 0; i < feat.size(); ++i) feat[i] = static_cast<float>(rng.normal());
+  for (Index i = 0; i < size.size(); ++i) size[i] = static_cast<float>(rng.uniform(0.05, 0.3));
+  for (Index i = 0; i < theta.size(); ++i) theta[i] = static_cast<float>(rng.uniform(-1, 1));
+  TapeF tape;
+  VarF f, s, t, loss;
+  auto record = [&] {
+    tape.clear();
+    f = tape.constant(feat);
+    s = tape.constant(size);
+    t = tape.constant(theta);
+    loss = mdn.nll(mdn.forward_features(f, s), t);
+  };
+  record();
+  auto run = [&] {
+    opt.zero_grad();
+    if (replay) {
+      tape.set_value(f, feat);
+      tape.set_value(s, size);
+      tape.set_value(t, theta);
+      tape.replay();
+    } else {
+      record();
+    }
+    tape.backward(loss);
+    opt.step();
+    benchmark::DoNotOptimize(loss.item());
+  };
+  for (int i = 0; i < 2; ++i) run();  // warm-up
+  for (auto _ : state) run();
+  state.SetItemsProcessed(state.iterations() * b);
+  state.SetLabel(replay ? "replayed" : "recorded afresh");
+}
+BENCHMARK(BM_MdnTrainStep)
+    ->Args({64, 0})
+    ->Args({64, 1})
+    ->Args({8, 0})
+    ->Args({8, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 // GMM prior fit: 9000 grasps × 14, 2 components, full covariance, 1 restart.
 void BM_GmmFit(benchmark::State& state) {
