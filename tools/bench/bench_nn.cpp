@@ -24,6 +24,27 @@ TensorF bench_voxels(Index b, Index g, std::uint64_t seed) {
   return t;
 }
 
+// A batch of cached-encoder inputs: features ~ N(0, 1) [b, latent], sizes in [0.05, 0.3] m [b, 3],
+// θ uniform in [−1, 1] [b, 14], drawn in that order from rng.
+struct CachedBatch {
+  TensorF feat, size, theta;
+};
+CachedBatch cached_batch(Index b, Index latent, Rng& rng) {
+  CachedBatch c{TensorF(Shape{b, latent}), TensorF(Shape{b, 3}), TensorF(Shape{b, 14})};
+  for (Index i = 0; i < c.feat.size(); ++i) c.feat[i] = static_cast<float>(rng.normal());
+  for (Index i = 0; i < c.size.size(); ++i) c.size[i] = static_cast<float>(rng.uniform(0.05, 0.3));
+  for (Index i = 0; i < c.theta.size(); ++i) c.theta[i] = static_cast<float>(rng.uniform(-1, 1));
+  return c;
+}
+
+// Two warm-up steps, then the timed loop; items per second = rows per second.
+template <typename Step>
+void time_steps(benchmark::State& state, Index rows, Step&& step) {
+  for (int i = 0; i < 2; ++i) step();
+  for (auto _ : state) step();
+  state.SetItemsProcessed(state.iterations() * rows);
+}
+
 // Full-size autoencoder: forward, backward and a momentum-SGD step on a batch.
 void BM_AutoencoderTrainStep(benchmark::State& state) {
   const Index b = state.range(0);
@@ -74,24 +95,19 @@ void BM_ClassifierTrainStepCached(benchmark::State& state) {
   net.train();
   Adam<float> opt(net.trainable_parameters(), AdamOptions{});
   Rng rng(4);
-  TensorF feat(Shape{b, 100}), size(Shape{b, 3}), theta(Shape{b, 14}), labels(Shape{b, 1});
-  for (Index i = 0; i < feat.size(); ++i) feat[i] = static_cast<float>(rng.normal());
-  for (Index i = 0; i < size.size(); ++i) size[i] = static_cast<float>(rng.uniform(0.05, 0.3));
-  for (Index i = 0; i < theta.size(); ++i) theta[i] = static_cast<float>(rng.uniform(-1, 1));
+  const CachedBatch in = cached_batch(b, 100, rng);
+  TensorF labels(Shape{b, 1});
   for (Index i = 0; i < b; ++i) labels[i] = rng.bernoulli(0.5) ? 1.0f : 0.0f;
   TapeF tape;
-  auto run = [&] {
+  time_steps(state, b, [&] {
     tape.clear();
     opt.zero_grad();
-    auto loss = net.loss(net.forward_features(tape.constant(feat), tape.constant(size), tape.constant(theta)),
+    auto loss = net.loss(net.forward_features(tape.constant(in.feat), tape.constant(in.size), tape.constant(in.theta)),
                          tape.constant(labels));
     tape.backward(loss);
     opt.step();
     benchmark::DoNotOptimize(loss.item());
-  };
-  for (int i = 0; i < 2; ++i) run();  // warm-up
-  for (auto _ : state) run();
-  state.SetItemsProcessed(state.iterations() * b);
+  });
 }
 BENCHMARK(BM_ClassifierTrainStepCached)->Arg(64)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
@@ -106,26 +122,23 @@ void BM_MdnTrainStep(benchmark::State& state) {
   mdn.train();
   Adam<float> opt(mdn.trainable_parameters(), AdamOptions{});
   Rng rng(6);
-  TensorF feat(Shape{b, MdnConfig{}.encoder.latent}), size(Shape{b, 3}), theta(Shape{b, 14});
-  for (Index i = 0; i < feat.size(); ++i) feat[i] = static_cast<float>(rng.normal());
-  for (Index i = 0; i < size.size(); ++i) size[i] = static_cast<float>(rng.uniform(0.05, 0.3));
-  for (Index i = 0; i < theta.size(); ++i) theta[i] = static_cast<float>(rng.uniform(-1, 1));
+  const CachedBatch in = cached_batch(b, MdnConfig{}.encoder.latent, rng);
   TapeF tape;
   VarF f, s, t, loss;
   auto record = [&] {
     tape.clear();
-    f = tape.constant(feat);
-    s = tape.constant(size);
-    t = tape.constant(theta);
+    f = tape.constant(in.feat);
+    s = tape.constant(in.size);
+    t = tape.constant(in.theta);
     loss = mdn.nll(mdn.forward_features(f, s), t);
   };
   record();
-  auto run = [&] {
+  time_steps(state, b, [&] {
     opt.zero_grad();
     if (replay) {
-      tape.set_value(f, feat);
-      tape.set_value(s, size);
-      tape.set_value(t, theta);
+      tape.set_value(f, in.feat);
+      tape.set_value(s, in.size);
+      tape.set_value(t, in.theta);
       tape.replay();
     } else {
       record();
@@ -133,10 +146,7 @@ void BM_MdnTrainStep(benchmark::State& state) {
     tape.backward(loss);
     opt.step();
     benchmark::DoNotOptimize(loss.item());
-  };
-  for (int i = 0; i < 2; ++i) run();  // warm-up
-  for (auto _ : state) run();
-  state.SetItemsProcessed(state.iterations() * b);
+  });
   state.SetLabel(replay ? "replayed" : "recorded afresh");
 }
 BENCHMARK(BM_MdnTrainStep)
