@@ -49,5 +49,11 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_erro
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 # LeakSanitizer: third-party code's own leaks only (scripts/lsan.supp, each rule explained there).
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
+# The ranks that mpirun starts (the MPI tests) run without leak detection: Open MPI 4.1 leaks
+# inside MPI_Init, in components it dlcloses before exit, so the leaked blocks' frames have no
+# module name a suppression could match. Address and undefined-behaviour checks stay on there,
+# and the same datagen and training code runs with leak detection in the single-process tests.
+# (mca_base_env_list sets variables in every rank; Open MPI splits it at ';', ASan accepts ',').
+export OMPI_MCA_mca_base_env_list=${OMPI_MCA_mca_base_env_list:-"ASAN_OPTIONS=halt_on_error=1,detect_leaks=0"}
 cd "$DIR"
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" "$@"

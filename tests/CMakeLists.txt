@@ -42,11 +42,26 @@ endif()
 # The module arrows of docs/architecture.md, checked over every #include.
 add_test(NAME ModuleLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
 
+# Under AddressSanitizer (scripts/sanitize.sh) the module is loaded into an uninstrumented Python,
+# which needs ASan's runtime preloaded, and libstdc++ with it (ASan finds the real __cxa_throw only
+# in libraries loaded when it starts: without it the first C++ exception stops the interpreter in
+# an ASan CHECK). Leak detection is off in that process, because CPython does not free its heap
+# at exit; the address and undefined-behaviour checks still cover the module.
+set(VOXGRASP_PYTHON_ASAN_PRELOAD "")
+if(VOXGRASP_PYTHON AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE cxx_runtime
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(VOXGRASP_PYTHON_ASAN_PRELOAD "${asan_runtime} ${cxx_runtime}")
+endif()
+
 # The installed binary run from an empty folder (`cmake --install` into a temporary prefix; toy
 # sizes). It leaves the toy models and a rendered scene that the Python tests use.
 add_test(NAME InstalledPipeline COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/install_test.sh ${CMAKE_BINARY_DIR}
                                         ${CMAKE_BINARY_DIR}/test_install $<$<BOOL:${VOXGRASP_PYTHON}>:${Python_EXECUTABLE}>)
-set_tests_properties(InstalledPipeline PROPERTIES FIXTURES_SETUP voxgrasp_models TIMEOUT 900)
+set_tests_properties(InstalledPipeline PROPERTIES FIXTURES_SETUP voxgrasp_models TIMEOUT 900
+                                                  ENVIRONMENT "VOXGRASP_PYTHON_ASAN_PRELOAD=${VOXGRASP_PYTHON_ASAN_PRELOAD}")
 # The Python module (tests/tools/python, pytest) on those models, imported from the build folder.
 if(VOXGRASP_PYTHON)
   add_test(NAME PythonModule COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
@@ -55,4 +70,8 @@ if(VOXGRASP_PYTHON)
     PythonModule
     PROPERTIES FIXTURES_REQUIRED voxgrasp_models TIMEOUT 600
                ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR};VOXGRASP_TEST_RUN=${CMAKE_BINARY_DIR}/test_install/run;VOXGRASP_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/voxgrasp")
+  if(VOXGRASP_PYTHON_ASAN_PRELOAD)
+    set_property(TEST PythonModule APPEND PROPERTY ENVIRONMENT "LD_PRELOAD=${VOXGRASP_PYTHON_ASAN_PRELOAD}"
+                                                               "ASAN_OPTIONS=halt_on_error=1:detect_leaks=0")
+  endif()
 endif()

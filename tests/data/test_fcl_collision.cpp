@@ -275,8 +275,10 @@ TEST(BoxTriangleDistance, RandomPairsCarryASeparatingPlane) {
     EXPECT_TRUE((on_box.cwiseAbs().array() <= h.array() + 1e-15).all());
     const Eigen::Vector3d n = (on_tri - on_box) / d;
     const double lower = std::min({n.dot(v[0]), n.dot(v[1]), n.dot(v[2])}) - n.cwiseAbs().dot(h);
-    // Rounding: n = (p − q) / d carries ~1e-17 m / d, times |x| <= 0.3 m.
-    worst = std::max(worst, (d - lower) / (1e-15 + 1e-17 / d));
+    // Rounding: p and q each carry ~eps · 0.3 m ≈ 7e-17 m, so n = (p − q) / d carries ~1e-16 / d,
+    // and n·x with |x| <= 0.3 m about 3e-17 m / d (an allowance of 1e-17 m / d held with FMA
+    // contraction, -march=native, and measured 1.39 of it without, in the sanitizer build).
+    worst = std::max(worst, (d - lower) / (1e-15 + 4e-17 / d));
     ++tested;
   }
   EXPECT_GT(tested, 5000);

@@ -55,8 +55,14 @@ done
 set +x
 
 if [ -n "$PYTHON" ]; then
+  # Under AddressSanitizer the interpreter needs ASan's runtime preloaded, without leak detection
+  # (CPython does not free its heap at exit): tests/CMakeLists.txt sets the path.
+  PY=("$PYTHON")
+  if [ -n "${VOXGRASP_PYTHON_ASAN_PRELOAD:-}" ]; then
+    PY=(env LD_PRELOAD="$VOXGRASP_PYTHON_ASAN_PRELOAD" ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" "$PYTHON")
+  fi
   # The installed package finds the installed share folder (not the source tree).
-  PYTHONPATH=$(echo "$P"/lib/python3*/dist-packages) "$PYTHON" -c "
+  PYTHONPATH=$(echo "$P"/lib/python3*/dist-packages) "${PY[@]}" -c "
 import voxgrasp, sys
 hand = voxgrasp._voxgrasp.shipped_hand('allegro_right')
 assert hand.startswith('$P/share/voxgrasp/'), hand
