@@ -30,6 +30,19 @@ void split_range(Index n, F&& body) {
   for (Index b = 0; b < blocks; ++b) body(b * kBlock, std::min(n, (b + 1) * kBlock));
 }
 
+// for (i = 0; i < n; ++i) body(i): over the threads when `parallel`, else on the calling thread
+// without entering an OpenMP region (a region whose if clause is false still costs a few µs, as
+// split_range notes). The iterations must be independent, so the bits do not depend on the split.
+template <typename F>
+void parallel_for(Index n, bool parallel, F&& body) {
+  if (!parallel) {
+    for (Index i = 0; i < n; ++i) body(i);
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) body(i);
+}
+
 // Both values live on the same tape (returns it).
 template <typename T>
 Tape<T>& same_tape(const char* op, const Var<T>& a, const Var<T>& b) {

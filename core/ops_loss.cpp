@@ -59,24 +59,28 @@ void sce_backward(Tape<T>& tape, Node<T>& n) {
   const bool reduced = n.iattr[0] != 0;
   const T gs = reduced ? n.grad[0] * static_cast<T>(n.dattr[1]) : T(0);
   const Index chunks = (N + kChunk - 1) / kChunk;
-#pragma omp parallel for schedule(static) if (N > detail::kParallelGrain)
-  for (Index c = 0; c < chunks; ++c) {
+  detail::parallel_for(chunks, N > detail::kParallelGrain, [&](Index c) {
     const Index b = c * kChunk, len = std::min(kChunk, N - b);
     CArrMap<T> X(x.data() + b, len), Z(z.data() + b, len);
-    Eigen::Array<T, Eigen::Dynamic, 1> G = reduced
-                                               ? Eigen::Array<T, Eigen::Dynamic, 1>::Constant(len, gs)
-                                               : Eigen::Array<T, Eigen::Dynamic, 1>(CArrMap<T>(n.grad.data() + b, len));
-    const auto e = (-X.abs()).exp();  // in (0, 1]
-    if (gx) {
-      // sigmoid(−x) = exp(min(−x, 0)) / (1 + exp(−|x|)), stable for either sign, no select
-      const auto sig_neg = (-X).min(T(0)).exp() / (T(1) + e);
-      ArrMap<T>(gx->data() + b, len) += G * ((T(1) - Z) - (T(1) + (w - T(1)) * Z) * sig_neg);
+    // G: the upstream gradient of each element (an expression, no buffer).
+    auto apply = [&](const auto& G) {
+      const auto e = (-X.abs()).exp();  // in (0, 1]
+      if (gx) {
+        // sigmoid(−x) = exp(min(−x, 0)) / (1 + exp(−|x|)), stable for either sign, no select
+        const auto sig_neg = (-X).min(T(0)).exp() / (T(1) + e);
+        ArrMap<T>(gx->data() + b, len) += G * ((T(1) - Z) - (T(1) + (w - T(1)) * Z) * sig_neg);
+      }
+      if (gz) {
+        const auto sp_neg = (-X).max(T(0)) + e.log1p();  // log(1 + exp(−x))
+        ArrMap<T>(gz->data() + b, len) += G * (-X + (w - T(1)) * sp_neg);
+      }
+    };
+    if (reduced) {
+      apply(Eigen::Array<T, Eigen::Dynamic, 1>::Constant(len, gs));
+    } else {
+      apply(CArrMap<T>(n.grad.data() + b, len));
     }
-    if (gz) {
-      const auto sp_neg = (-X).max(T(0)) + e.log1p();  // log(1 + exp(−x))
-      ArrMap<T>(gz->data() + b, len) += G * (-X + (w - T(1)) * sp_neg);
-    }
-  }
+  });
 }
 
 template <typename T>
@@ -86,12 +90,11 @@ void sqerr_backward(Tape<T>& tape, Node<T>& n) {
   const Tensor<T>& a = tape.node(n.in[0]).val();
   const Tensor<T>& b = tape.node(n.in[1]).val();
   const Index N = a.size();
-#pragma omp parallel for if (N > detail::kParallelGrain)
-  for (Index i = 0; i < N; ++i) {
+  detail::parallel_for(N, N > detail::kParallelGrain, [&](Index i) {
     const T d = T(2) * upstream(n, i) * (a[i] - b[i]);
     if (ga) (*ga)[i] += d;
     if (gb) (*gb)[i] -= d;
-  }
+  });
 }
 
 // Rows of [N, D] or [D] inputs: row r of input k starts at (rows_k > 1 ? r·D : 0).
@@ -213,16 +216,22 @@ void sce_forward(Tape<T>& tape, Node<T>& n) {
   const Index N = x.size();
   const Index chunks = (N + kChunk - 1) / kChunk;
   const bool none = n.iattr[0] == 0;
-  double s = 0;  // chunk sums accumulated in double
-#pragma omp parallel for schedule(static) reduction(+ : s) if (N > detail::kParallelGrain)
-  for (Index c = 0; c < chunks; ++c) {
+  // Chunk c's losses into the output (none), or their sum (returned, accumulated in double).
+  auto chunk = [&](Index c) -> double {
     const Index b = c * kChunk, len = std::min(kChunk, N - b);
     CArrMap<T> X(x.data() + b, len), Z(z.data() + b, len);
     if (none) {
       ArrMap<T>(n.value.data() + b, len) = sce_block(X, Z, w);
-    } else {
-      s += static_cast<double>(sce_block(X, Z, w).sum());
+      return 0.0;
     }
+    return static_cast<double>(sce_block(X, Z, w).sum());
+  };
+  double s = 0;
+  if (N > detail::kParallelGrain) {
+#pragma omp parallel for schedule(static) reduction(+ : s)
+    for (Index c = 0; c < chunks; ++c) s += chunk(c);
+  } else {
+    for (Index c = 0; c < chunks; ++c) s += chunk(c);  // no OpenMP region: see detail::parallel_for
   }
   if (!none) n.value[0] = static_cast<T>(s * n.dattr[1]);
 }

@@ -55,8 +55,7 @@ void batch_norm_backward(Tape<T>& tape, Node<T>& n) {
   const T* invstd = n.saved[1].data();
   // Per channel: Σ dy [0, C) and Σ dy·(x − mean) [C, 2C), per-block vector sums in double.
   double* sums = channel_sums(static_cast<size_t>(2 * C));
-#pragma omp parallel for if (x.size() > detail::kParallelGrain)
-  for (Index c = 0; c < C; ++c) {
+  detail::parallel_for(C, x.size() > detail::kParallelGrain, [&](Index c) {
     const T m = mean[c];
     double dsg = 0, dsgx = 0;
     for (Index o = 0; o < outer; ++o) {
@@ -67,7 +66,7 @@ void batch_norm_backward(Tape<T>& tape, Node<T>& n) {
     }
     sums[static_cast<size_t>(c)] = dsg;
     sums[static_cast<size_t>(C + c)] = dsgx;
-  }
+  });
   // gamma's and beta's gradients are this slice's share (the replicas sum parameter gradients
   // afterwards); x's gradient needs the whole batch's sums.
   for (Index c = 0; c < C; ++c) {
@@ -78,8 +77,7 @@ void batch_norm_backward(Tape<T>& tape, Node<T>& n) {
   if (training && tape.replicas()) tape.replicas()->sum(sums, static_cast<size_t>(2 * C));
   const double M = n.dattr[2];  // values per channel in the whole batch
   T* pgx = gx->data();
-#pragma omp parallel for if (x.size() > detail::kParallelGrain)
-  for (Index c = 0; c < C; ++c) {
+  detail::parallel_for(C, x.size() > detail::kParallelGrain, [&](Index c) {
     const T m = mean[c], is = invstd[c];
     const T sg = static_cast<T>(sums[static_cast<size_t>(c)]);
     const T sgx = static_cast<T>(sums[static_cast<size_t>(C + c)]) * is;  // Σ dy·x̂
@@ -100,7 +98,7 @@ void batch_norm_backward(Tape<T>& tape, Node<T>& n) {
         for (Index i = 0; i < inner; ++i) pgx[base + i] += a * g[base + i];
       }
     }
-  }
+  });
 }
 
 // Inputs: x, then gamma if iattr[1], then beta if iattr[2]. saved[0]: mean [N], saved[1]: invstd [N].
@@ -225,27 +223,25 @@ void batch_norm_forward(Tape<T>& tape, Node<T>& n) {
     // so the statistics are the whole batch's.
     // s: [0, C] the first pass, then [C + 1, 2C + 1) the second.
     double* s = channel_sums(static_cast<size_t>(2 * C + 1));
-#pragma omp parallel for if (x.size() > detail::kParallelGrain)
-    for (Index c = 0; c < C; ++c) {
+    detail::parallel_for(C, x.size() > detail::kParallelGrain, [&](Index c) {
       double sc = 0;
       for (Index o = 0; o < outer; ++o) sc += static_cast<double>(CArr<T>(px + (o * C + c) * inner, inner).sum());
       s[static_cast<size_t>(c)] = sc;
-    }
+    });
     s[static_cast<size_t>(C)] = static_cast<double>(M);
     if (replicas) replicas->sum(s, static_cast<size_t>(C + 1));
     const double Mb = s[static_cast<size_t>(C)];
     VG_CHECK(Mb > 1, "batch_norm: training needs more than one value per channel, input " << x.shape());
     n.dattr[2] = Mb;
     double* s2 = s + C + 1;
-#pragma omp parallel for if (x.size() > detail::kParallelGrain)
-    for (Index c = 0; c < C; ++c) {
+    detail::parallel_for(C, x.size() > detail::kParallelGrain, [&](Index c) {
       const T m = static_cast<T>(s[static_cast<size_t>(c)] / Mb);
       mean[c] = m;
       double sc = 0;
       for (Index o = 0; o < outer; ++o)
         sc += static_cast<double>((CArr<T>(px + (o * C + c) * inner, inner) - m).square().sum());
       s2[static_cast<size_t>(c)] = sc;
-    }
+    });
     if (replicas) replicas->sum(s2, static_cast<size_t>(C));
     const T mom = static_cast<T>(momentum);
     for (Index c = 0; c < C; ++c) {
@@ -261,15 +257,14 @@ void batch_norm_forward(Tape<T>& tape, Node<T>& n) {
       invstd[c] = T(1) / std::sqrt((*running_var)[c] + eps);
     }
   }
-#pragma omp parallel for if (x.size() > detail::kParallelGrain)
-  for (Index c = 0; c < C; ++c) {
+  detail::parallel_for(C, x.size() > detail::kParallelGrain, [&](Index c) {
     const T m = mean[c], is = invstd[c];
     const T gm = pg ? pg[c] : T(1), bt = pb ? pb[c] : T(0);
     for (Index o = 0; o < outer; ++o) {
       const Index base = (o * C + c) * inner;
       for (Index i = 0; i < inner; ++i) py[base + i] = gm * (px[base + i] - m) * is + bt;
     }
-  }
+  });
 }
 }  // namespace
 
