@@ -376,33 +376,31 @@ void gmf_backward(Tape<T>& tape, Node<T>& n) {
 
 // ---------------------------------------------------------------------------------------------
 // neg_log_posterior: inputs logit, log_prior (same element count); dattr[0]: the prior's weight w.
-// Forward c = softplus(−logit) − log_prior·w (softplus as in core/ops_elementwise.cpp); backward
-// d c/d logit = −σ(−logit), d c/d log_prior = −w.
+// saved[0]: u = −logit; saved[1]: backward workspace. Forward c = softplus(u) − log_prior·w;
+// backward d c/d logit = −σ(u), d c/d log_prior = −w (softplus and σ: act_forward, act_backward).
 template <typename T>
 void nlp_forward(Tape<T>& tape, Node<T>& n) {
   const T* l = tape.node(n.in[0]).val().data();
   const T* lp = tape.node(n.in[1]).val().data();
   const T w = static_cast<T>(n.dattr[0]);
-  for (Index i = 0; i < n.value.size(); ++i) {
-    const T u = -l[i];
-    n.value[i] = (std::max(u, T(0)) + std::log1p(std::exp(-std::abs(u)))) - lp[i] * w;
-  }
+  const Index N = n.value.size();
+  T* u = n.saved[0].data();
+  for (Index i = 0; i < N; ++i) u[i] = -l[i];
+  act_forward(Act::Softplus, 0.0, u, n.value.data(), N);
+  for (Index i = 0; i < N; ++i) n.value[i] -= lp[i] * w;
 }
 
 template <typename T>
 void nlp_backward(Tape<T>& tape, Node<T>& n) {
-  const T* l = tape.node(n.in[0]).val().data();
   const T w = static_cast<T>(n.dattr[0]);
-  Tensor<T>* gl = detail::grad_if_needed(tape, n, 0);
-  Tensor<T>* glp = detail::grad_if_needed(tape, n, 1);
-  for (Index i = 0; i < n.value.size(); ++i) {
-    const T g = n.grad[i];
-    if (gl) {
-      const T u = -l[i];  // σ(u) = exp(min(u, 0)) / (1 + exp(−|u|)), stable both ways
-      (*gl)[i] -= g * (std::exp(std::min(u, T(0))) / (T(1) + std::exp(-std::abs(u))));
-    }
-    if (glp) (*glp)[i] -= g * w;
+  const Index N = n.value.size();
+  if (Tensor<T>* gl = detail::grad_if_needed(tape, n, 0)) {
+    T* du = n.saved[1].data();  // g · σ(u)
+    act_backward(Act::Softplus, 0.0, n.saved[0].data(), n.value.data(), n.grad.data(), du, N);
+    for (Index i = 0; i < N; ++i) (*gl)[i] -= du[i];
   }
+  if (Tensor<T>* glp = detail::grad_if_needed(tape, n, 1))
+    for (Index i = 0; i < N; ++i) (*glp)[i] -= n.grad[i] * w;
 }
 
 }  // namespace
@@ -546,6 +544,8 @@ Var<T> neg_log_posterior(const Var<T>& logit, const Var<T>& log_prior, double pr
   Node<T>& n = tape.node(y);
   n.dattr[0] = prior_weight;
   n.value.resize(logit.shape());
+  n.saved[0].resize(Shape{logit.size()});
+  if (n.requires_grad) n.saved[1].resize(Shape{logit.size()});
   nlp_forward<T>(tape, n);
   return y;
 }

@@ -16,9 +16,9 @@
 // the config branch and head as linear_bn_act nodes, the object branch's contribution in the head's
 // first bias, the prior as one mixture node (GraspPrior::planning_log_density), the cost as one
 // neg_log_posterior node (core/ops_fused.h); otherwise (layer norm, other layers) cost(Var) on
-// the network's own layers on a tape of T. cost(Var) also serves
-// gradient checks and composition, and evaluate_on_tape() evaluates it on a fresh recording (the
-// reference the replayed graph is tested against).
+// the network's own layers on a tape of T. cost(Var) also serves gradient checks and composition,
+// and evaluate_on_tape() evaluates it on a fresh recording (the reference the replayed graph is
+// tested against).
 //
 //   PlanningObjective<float> f(net, prior);
 //   f.set_object(features, size);                   // features [1, latent], size metres

@@ -1,7 +1,7 @@
 // Benchmarks of nn/: a full-size autoencoder training step, an encoder forward pass, a classifier
 // training step on cached encoder features, an MDN training step (recorded afresh or replayed),
-// and a GMM fit. Each reports samples/s. The timed loops
-// start after warm-up steps (a tape's first use allocates and first-touches its buffers).
+// and a GMM fit. Each reports samples/s. The timed loops start after warm-up steps (a tape's
+// first use allocates and first-touches its buffers).
 //
 //   OMP_WAIT_POLICY=passive OMP_NUM_THREADS=2 build/bin/voxgrasp_bench
 //   --benchmark_filter='Autoencoder|Encoder|Classifier|Mdn|Gmm'
