@@ -24,7 +24,7 @@ object:
     max_vertices_per_part: 64
     max_triangles: 3000       # bigger meshes are simplified (vertex clustering) before HACD
 hand:
-  joint_stiffness: 3.0        # N·m/rad, position actuator gain kp
+  joint_stiffness: 8.0        # N·m/rad, position actuator gain kp
   joint_damping: 0.05         # N·m·s/rad
   joint_armature: 0.001       # kg·m²
   torque_limit: 0.7           # N·m, for joints without a URDF effort (Allegro: 0.7 N·m in the URDF)
@@ -35,8 +35,9 @@ protocol:
   settle_time: 0.3            # s, the object alone on the table
   penetration_limit: 0.01     # m, deeper placement overlaps are `collision`
   closing_speed: 2.0          # rad/s for a closing joint of speed 1 (the hand YAML's speeds)
-  squeeze: 0.2                # rad: a touching link's joints aim this far past their angle at contact
-                              # (kp 3 N·m/rad → 0.6 N·m); < 0 = every target runs to its limit
+  squeeze: 0.1                # rad: once every finger holds at contact, the holding joints squeeze
+                              # this far past their angle at contact (kp 8 N·m/rad x 0.1 = 0.8 N·m,
+                              # capped at 0.7); < 0 = no holding, every target runs to its limit
   max_closing_time: 2.0       # s
   stall_velocity: 0.05        # rad/s: every finger joint slower than this ...
   stall_time: 0.1             # s ... for this long ends the closing

@@ -11,11 +11,12 @@ disturbance:
   torsional: 0.25             # torque ±z (world), fraction of weight × object radius
 residual_tolerance: 0.02      # held when each case's residual wrench ≤ this × weight
 contact_distance: 0.002       # m, a link this close to the object touches it
-penetration_tolerance: 0.001  # m, deeper placement overlaps are collisions
+penetration_tolerance: 0.005  # m, deeper placement overlaps are collisions (calibrated: docs/physics_judge.md)
 closing_step: 0.04            # rad per step for a joint of speed 1
 max_closing_steps: 400
 bisection_steps: 8
-push_distance: 0.02           # m a closing may shove the object before "pushed"; 0 = no pushing (docs/hand_and_simulator.md)
+push_distance: 0.03           # m a closing may shove the object before "pushed"; 0 = no pushing (docs/hand_and_simulator.md;
+                              # calibrated against the physics judge: docs/physics_judge.md)
 lift_solver: active_set       # active_set (exact BVLS) | ceres (bounded trust region, comparison)
 solver_iterations: 200        # ceres only
 quality_directions: 1000      # Ferrari–Canny ε direction samples

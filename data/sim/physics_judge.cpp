@@ -532,46 +532,52 @@ class Trial {
     return false;
   }
 
-  // Closing: each closing joint's target rises at its speed towards the upper limit. A hand link
-  // touching the object freezes the closing joints it hangs from (those before it on its finger;
-  // the quasi-static simulator's stopping rule) at their angle then + `squeeze`, so the actuator
-  // presses with about joint_stiffness × squeeze (capped by the torque limit); the joints after it
-  // go on. Done when every target is frozen or at its limit and every finger joint has been
-  // slower than stall_velocity for stall_time, or at max_closing_time.
+  // Closing: each closing joint's target rises at its speed towards the upper limit; when a link
+  // after it touches the object, the joint holds its angle then (the quasi-static stopping rule).
+  // Once every joint holds or is at its limit, all squeeze together: each holding joint's target
+  // rises at its speed to `squeeze` past its angle at contact (about joint_stiffness × squeeze of
+  // torque, capped by the torque limit). Done when every target is at its goal and every finger
+  // joint has been slower than stall_velocity for stall_time, or at max_closing_time.
+  // squeeze < 0: no holding, every target runs to its limit.
   void close(const Eigen::VectorXd& q0) {
     const Eigen::VectorXd upper = hand_.upper_limits();
     struct Closing {
       int joint;
-      double speed;  // rad/s
-      bool frozen;
-      double target;  // rad
+      double speed;    // rad/s
+      double target;   // rad
+      bool held;       // a link after the joint has touched the object
+      double contact;  // rad, the joint's angle then
     };
     std::vector<Closing> closing;
     for (const Finger& f : hand_.fingers())
       for (size_t i = 0; i < f.closing.size(); ++i)
-        closing.push_back({f.closing[i], f.speeds[i] * o_.closing_speed, false, q0[f.closing[i]]});
+        closing.push_back({f.closing[i], f.speeds[i] * o_.closing_speed, q0[f.closing[i]], false, 0.0});
     const int stall_steps = static_cast<int>(std::lround(o_.stall_time / o_.timestep));
     const double t0 = d_->time;
+    bool squeezing = false;
     int still = 0;
     std::vector<char> touched(hand_.num_links());
     while (d_->time - t0 < o_.max_closing_time) {
-      const double t = d_->time - t0;
       bool all_there = true;
       for (Closing& c : closing) {
-        if (!c.frozen) c.target = std::min(q0[c.joint] + c.speed * t, upper[c.joint]);
-        all_there = all_there && (c.frozen || c.target >= upper[c.joint]);
+        const double goal =
+            !c.held ? upper[c.joint] : std::min(c.contact + (squeezing ? o_.squeeze : 0.0), upper[c.joint]);
+        c.target = std::min(c.target + c.speed * o_.timestep, goal);
+        all_there = all_there && c.target >= goal;
         d_->ctrl[s_.joint_actuator[c.joint]] = c.target;
       }
+      squeezing = squeezing || all_there;
       step();
-      if (o_.squeeze >= 0.0) {
+      if (o_.squeeze >= 0.0 && !squeezing) {
         touching_links(&touched);
         for (int l = 0; l < hand_.num_links(); ++l) {
           if (!touched[l]) continue;
           for (int j : hand_.links()[l].ancestors)
             for (Closing& c : closing)
-              if (c.joint == j && !c.frozen) {
-                c.frozen = true;
-                c.target = std::min(d_->qpos[s_.joint_qpos[j]] + o_.squeeze, upper[j]);
+              if (c.joint == j && !c.held) {
+                c.held = true;
+                c.contact = d_->qpos[s_.joint_qpos[j]];
+                c.target = c.contact;
               }
         }
       }
@@ -579,7 +585,7 @@ class Trial {
       for (int j = 0; j < hand_.num_joints() && slow; ++j)
         slow = std::abs(d_->qvel[s_.joint_dof[j]]) < o_.stall_velocity;
       still = slow ? still + 1 : 0;
-      if (all_there && still >= stall_steps) break;
+      if (squeezing && all_there && still >= stall_steps) break;
     }
   }
 

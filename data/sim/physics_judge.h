@@ -8,9 +8,10 @@
 //      deeper than `penetration_limit` → collision;
 //   2. closing: each closing joint's position target moves towards its upper limit at the hand
 //      YAML's speed × `closing_speed`; when a link touches the object, the closing joints before
-//      it on its finger aim `squeeze` past their angle then (the quasi-static stopping rule, plus
-//      a squeeze), so the fingers press past contact until they stall, with torques capped at
-//      the URDF's effort limits. The object moving more than `push_distance` meanwhile → pushed;
+//      it on its finger hold their angle then (the quasi-static stopping rule); once every joint
+//      holds or is at its limit, the holding joints squeeze together to `squeeze` past their
+//      angle at contact, so the fingers press past contact until they stall, with torques capped
+//      at the URDF's effort limits. The object moving more than `push_distance` meanwhile → pushed;
 //      no hand-object contact at the end → no_contact;
 //   3. the palm (a free body welded to a mocap target) lifts `lift_height` in `lift_time`;
 //   4. a shake: ±`shake_amplitude` along world x, then y, then z, one sine period each;
@@ -48,7 +49,7 @@ struct PhysicsOptions {
   std::string solver = "Newton";         // MuJoCo constraint solver: Newton, CG or PGS
   std::string cone = "elliptic";         // friction cones: elliptic or pyramidal
   // The hand.
-  double joint_stiffness = 3.0;      // N·m/rad, position actuator gain kp
+  double joint_stiffness = 8.0;      // N·m/rad, position actuator gain kp
   double joint_damping = 0.05;       // N·m·s/rad
   double joint_armature = 0.001;     // kg·m², reflected rotor inertia per joint
   double torque_limit = 0.7;         // N·m, used for joints whose URDF effort is 0
@@ -59,8 +60,8 @@ struct PhysicsOptions {
   double settle_time = 0.3;         // s, object alone on the table
   double penetration_limit = 0.01;  // m, deeper placement overlaps are collisions
   double closing_speed = 2.0;       // rad/s for a closing joint of speed 1 (hand YAML speeds)
-  double squeeze = 0.2;             // rad past the angle of first contact a touching link's joints aim
-                                    // at (< 0: no freezing, every target runs to its limit)
+  double squeeze = 0.1;             // rad past its angle at contact a holding joint squeezes to once
+                                    // every joint holds (< 0: no holding, every target runs to its limit)
   double max_closing_time = 2.0;    // s, closing ends here if the fingers have not stalled
   double stall_velocity = 0.05;     // rad/s, every finger joint slower than this ...
   double stall_time = 0.1;          // s, ... for this long = stalled

@@ -30,9 +30,11 @@ using namespace voxgrasp;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kMaxDistance = 0.05;            // m, the own queries' cut-off (every drawn gap is below 0.02)
-constexpr double kPenetrationTolerance = 0.001;  // m, the simulator's (configs/sim/simulator.yaml)
-constexpr double kAgree = 1e-6;                  // m, the agreement required between the two
+constexpr double kMaxDistance = 0.05;  // m, the own queries' cut-off (every drawn gap is below 0.02)
+// m, SimulatorOptions' default; configs/sim/simulator.yaml ships 5 mm, but the drawn queries
+// penetrate at most 5 mm, so 1 mm keeps both sides of the decision covered.
+constexpr double kPenetrationTolerance = 0.001;
+constexpr double kAgree = 1e-6;  // m, the agreement required between the two
 // FCL's GJK stopping tolerance for box distances, metres: its default 1e-6 leaves errors up to
 // 0.17 mm on the YCB queries, 1e-9 up to 3.4 µm (docs/hand_and_simulator.md).
 constexpr double kFclTolerance = 1e-12;

@@ -77,13 +77,14 @@ TEST_F(PhysicsJudgeTest, AHandTwoCentimetresInsideTheObjectCollides) {
 }
 
 TEST_F(PhysicsJudgeTest, AFastClosingShovesALightCylinder) {
-  // A 10 g cylinder 2 cm off the pinch's centre: closing at the default speed (with the default
-  // squeeze) holds it; 40 times faster with every target running to its limit, the fingers reach
-  // it first and shove it more than push_distance (2.5 cm when measured) before the thumb arrives.
+  // A 10 g cylinder 2.5 cm off the pinch's centre: closing at the default speed (fingers hold at
+  // contact, then all squeeze) holds it (pushed 1.15 cm when measured); 40 times faster with every
+  // target running to its limit, the fingers reach it first and shove it more than push_distance
+  // (8.5 cm when measured) before the thumb arrives.
   TriangleMesh cylinder = make_cylinder(0.025, 0.12);
   world_from_mesh.translation() = Eigen::Vector3d(0, 0, 0.06);
   Eigen::Isometry3d palm = world_from_palm;
-  palm.translation() = Eigen::Vector3d(0.02, 0, 0.12 + 0.0111 + 0.004);
+  palm.translation() = Eigen::Vector3d(0.025, 0, 0.12 + 0.0111 + 0.004);
   PhysicsOptions o = options;
   o.mass = 0.01;
   PhysicsResult slow = run(o, cylinder, palm);
