@@ -24,7 +24,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +40,7 @@
 #include "tools/data_config.h"
 #include "tools/plan_config.h"
 #include "tools/sim_config.h"
+#include "tools/training_objects.h"
 
 namespace voxgrasp::tools {
 
@@ -53,71 +53,6 @@ struct BenchmarkArgs {
   std::string models, meshes, out;
   bool json = false;
 };
-
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
-// The folders of generated training meshes recorded by the models' run folders (DIR/<model>/
-// config.yaml `data:` → that file's folder / primitives), where they exist.
-std::vector<fs::path> training_mesh_folders(const std::string& models_dir) {
-  std::vector<fs::path> out;
-  for (const char* model : {"autoencoder", "classifier", "mdn", "gmm"}) {
-    const fs::path cfg = fs::path(models_dir) / model / "config.yaml";
-    if (!fs::is_regular_file(cfg)) continue;
-    std::string data;
-    try {
-      YAML::Node n = YAML::LoadFile(cfg.string());
-      if (n["data"] && n["data"].IsScalar()) data = n["data"].as<std::string>();
-    } catch (const YAML::Exception&) {
-      continue;
-    }
-    if (data.empty()) continue;
-    const fs::path folder = fs::path(data).parent_path() / "primitives";
-    std::error_code ec;
-    if (!fs::is_directory(folder, ec)) continue;
-    const fs::path canon = fs::canonical(folder, ec);
-    if (ec) continue;
-    bool seen = false;
-    for (const auto& f : out) seen = seen || f == canon;
-    if (!seen) out.push_back(canon);
-  }
-  return out;
-}
-
-// Throws if the benchmark's objects are training objects: the same folder, or a byte-identical file.
-void check_not_training_meshes(const std::vector<std::string>& meshes, const std::string& models_dir) {
-  const std::vector<fs::path> folders = training_mesh_folders(models_dir);
-  if (folders.empty()) {
-    std::fprintf(stderr,
-                 "benchmark: note: the models' run folders record no generated training meshes; "
-                 "make sure the benchmark objects were not used in training\n");
-    return;
-  }
-  std::error_code ec;
-  for (const fs::path& folder : folders) {
-    std::vector<std::string> train;
-    try {
-      train = list_mesh_files(folder.string());
-    } catch (const Error&) {
-      continue;
-    }
-    for (const std::string& m : meshes) {
-      const fs::path mc = fs::canonical(fs::path(m).parent_path(), ec);
-      VG_CHECK(ec || mc != folder, "benchmark: the objects folder "
-                                       << fs::path(m).parent_path().string()
-                                       << " is a training meshes folder of the models (" << folder.string()
-                                       << "); benchmark on objects never used in training");
-      const auto size = fs::file_size(m, ec);
-      for (const std::string& t : train) {
-        if (ec || fs::file_size(t, ec) != size || ec) continue;
-        VG_CHECK(read_file(m) != read_file(t), "benchmark: object " << m << " is identical to training mesh " << t
-                                                                    << "; benchmark on objects never used in training");
-      }
-    }
-  }
-}
 
 void run_benchmark_cmd(const BenchmarkArgs& args) {
   Config cfg = load_config(args.config);
@@ -208,7 +143,7 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
     o.mesh_paths = write_primitive_set((fs::path(out) / "primitives").string(), primitives,
                                        static_cast<std::uint64_t>(object_seed), primitive);
   }
-  check_not_training_meshes(o.mesh_paths, o.models_dir);
+  check_not_training_objects(o.mesh_paths, o.mesh_scale, o.models_dir, "benchmark");
   if (montage) o.montage_path = (fs::path(out) / ("montage_" + montage_planner + "_" + montage_type + ".png")).string();
   {
     std::ofstream f(fs::path(out) / "config.yaml");

@@ -17,6 +17,7 @@
 #include "data/datagen/view_pipeline.h"
 #include "data/geometry/mesh.h"
 #include "data/io/grasp_dataset.h"
+#include "data/io/object_identity.h"
 #include "data/sim/physics_object.h"
 
 namespace voxgrasp {
@@ -172,6 +173,11 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   meta.shard_index = o.shard.index;
   meta.shard_count = o.shard.count;
   meta.object_names = o.mesh_paths;
+  const std::vector<ObjectIdentity> identities = identify_objects(o.mesh_paths, o.mesh_scale);
+  for (const ObjectIdentity& id : identities) {
+    meta.object_sha256.push_back(id.sha256);
+    meta.object_scale.push_back(id.scale);
+  }
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
   meta.grasps_per_view = o.grasps_per_view;
@@ -189,6 +195,7 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
     writer.emplace(GraspSetWriter::create(o.out_path, meta));
   }
   summary.start_item = std::max(range.first, writer->last_scene() + 1);
+  write_object_identities(object_identities_path(o.out_path), identities);
 
   // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
   std::unique_ptr<PhysicsScenes> physics;

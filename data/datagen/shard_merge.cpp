@@ -15,6 +15,7 @@
 #include "data/datagen/grasp_set_summary.h"
 #include "data/datagen/shards.h"
 #include "data/io/grasp_dataset.h"
+#include "data/io/object_identity.h"
 #include "data/io/reconstruction_dataset.h"
 
 namespace voxgrasp {
@@ -62,6 +63,7 @@ ShardFile read_shard(const std::string& path) {
                 {"views_per_object", std::to_string(m.views_per_object)},
                 {"grasps_per_view", std::to_string(m.grasps_per_view)},
                 {"object_names", join(m.object_names)},
+                {"object_sha256", join(m.object_sha256)},
                 {"hand", m.hand},
                 {"hand_yaml", m.hand_yaml},
                 {"simulator", m.simulator_yaml},
@@ -136,6 +138,12 @@ std::int64_t merge_grasps(const std::vector<ShardFile>& shards, const std::strin
   }
   const std::int64_t rows = w.rows();
   w.close();
+  if (!meta.object_sha256.empty()) {
+    std::vector<ObjectIdentity> ids;
+    for (size_t i = 0; i < meta.object_names.size(); ++i)
+      ids.push_back({meta.object_names[i], meta.object_sha256[i], meta.object_scale[i]});
+    write_object_identities(object_identities_path(path), ids);
+  }
   return rows;
 }
 

@@ -14,6 +14,9 @@
 //                                rows of one scene together, so a resumed job continues after the
 //                                last one
 //   object_names [M] strings     mesh paths or names, in object-index order
+//   object_sha256 [M] strings    SHA-256 of each object's mesh file (data/io/object_identity.h;
+//                                optional: files before 2026-12-21 and hand-made sets have none)
+//   object_scale [M] float64     the scale the job applied to each object's mesh (with object_sha256)
 // Attributes: format ("voxgrasp.grasps/1"), version (code version), seed, views_per_object,
 // grasps_per_view, hand (the hand's name), hand_yaml (its YAML path), simulator (the simulator
 // settings as YAML), config (the job's YAML); a shard of a sharded job (data/datagen/shards.h)
@@ -53,7 +56,9 @@ struct GraspSet {
 
 // The attributes (and layout) of a grasp file.
 struct GraspSetMeta {
-  std::vector<std::string> object_names;  // mesh paths or names, object-index order
+  std::vector<std::string> object_names;   // mesh paths or names, object-index order
+  std::vector<std::string> object_sha256;  // [M] or empty (not recorded): SHA-256 of each mesh file
+  std::vector<double> object_scale;        // [M] with object_sha256: the scale applied to each mesh
   std::uint64_t seed = 0;
   std::int64_t views_per_object = 0;
   std::int64_t grasps_per_view = 0;  // rows per written scene; 0: not fixed (hand-made sets)
@@ -112,10 +117,10 @@ class GraspSetWriter {
  public:
   // A new file (replacing any at `path`) with `meta`'s attributes and layout.
   static GraspSetWriter create(const std::string& path, const GraspSetMeta& meta);
-  // An existing file to continue: its seed, views_per_object, grasps_per_view, object_names, hand,
-  // grid, `outcome` layout and shard must equal `meta`'s (throws naming the first difference). Rows
-  // beyond the shortest dataset are dropped, and so is a last scene with fewer than grasps_per_view
-  // rows. A shard's shard_complete is reset to 0 until mark_shard_complete().
+  // An existing file to continue: its seed, views_per_object, grasps_per_view, object_names (and
+  // object identities, where both record them), hand, grid, `outcome` layout and shard must equal `meta`'s (throws
+  // naming the first difference). Rows beyond the shortest dataset are dropped, and so is a last scene with fewer than
+  // grasps_per_view rows. A shard's shard_complete is reset to 0 until mark_shard_complete().
   static GraspSetWriter open_for_append(const std::string& path, const GraspSetMeta& meta);
 
   ~GraspSetWriter();

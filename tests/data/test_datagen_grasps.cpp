@@ -4,6 +4,8 @@
 // closing summary by type and outcome over the whole file.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "tests/expect_error.h"
 
 #include <unistd.h>
@@ -16,6 +18,7 @@
 
 #include "core/error.h"
 #include "core/hdf5_io.h"
+#include "core/sha256.h"
 #include "data/datagen/datagen_grasps.h"
 #include "data/datagen/grasp_set_summary.h"
 #include "data/geometry/primitives.h"
@@ -145,6 +148,20 @@ TEST_F(DatagenGrasps, WritesLabelledRowsWithTheirAttributes) {
   EXPECT_EQ(m.config_yaml, "seed: 4\n");
   EXPECT_FALSE(m.version.empty());
   EXPECT_TRUE(m.with_outcome);
+  // Each object's identity: the SHA-256 of its mesh file and the scale, in the file and beside it.
+  ASSERT_EQ(m.object_sha256.size(), meshes_.size());
+  ASSERT_EQ(m.object_scale.size(), meshes_.size());
+  for (size_t i = 0; i < meshes_.size(); ++i) {
+    EXPECT_EQ(m.object_sha256[i], sha256_file_hex(meshes_[i]));
+    EXPECT_EQ(m.object_scale[i], 1.0);
+  }
+  EXPECT_NE(m.object_sha256[0], m.object_sha256[1]);
+  std::ifstream csv(path("reference.h5") + ".objects.csv");
+  std::string header, row0;
+  std::getline(csv, header);
+  std::getline(csv, row0);
+  EXPECT_EQ(header, "index,sha256,scale,path");
+  EXPECT_EQ(row0, "0," + m.object_sha256[0] + ",1," + meshes_[0]);
   h5::File f = h5::File::open(path("reference.h5"));
   EXPECT_EQ(f.attribute_string("format"), "voxgrasp.grasps/1");
 }
@@ -276,6 +293,9 @@ TEST_F(DatagenGrasps, RefusesAResumeWithOtherSettings) {
   o = options("reference.h5");
   o.views_per_object = 2;
   expect_error([&] { run_grasp_job(o); }, "was written with 3 views per object, this run has 2");
+  o = options("reference.h5");
+  o.mesh_scale = 2.0;  // the same files, other objects
+  expect_error([&] { run_grasp_job(o); }, "object 0 (" + meshes_[0] + ") is not the one this file was written for");
   EXPECT_EQ(read_grasp_labels(path("reference.h5")).rows, reference_.rows()) << "a refused resume changed the file";
 
   // A grasp file of an older voxgrasp (format but no job attributes) is not resumed either.

@@ -1,0 +1,87 @@
+// The training-object check of `benchmark` (tools/training_objects.h): an object of a model's
+// train or validation split is refused by its SHA-256 and scale wherever its file lies; a test
+// split object is allowed; the same file at another scale is only noted.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/sha256.h"
+#include "data/geometry/primitives.h"
+#include "data/io/grasp_dataset.h"
+#include "tests/expect_error.h"
+#include "tools/training_objects.h"
+
+namespace voxgrasp::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrainingObjects : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::path(::testing::TempDir()) / ("vg_training_objects_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "models" / "classifier");
+    PrimitiveOptions prim;
+    prim.max_extent = 0.12;
+    meshes = write_primitive_set((dir / "data" / "primitives").string(), 3, 5, prim);
+    // A grasp file of three objects, identities recorded; the classifier trained on object 0,
+    // validated on 1, tested on 2.
+    GraspSetMeta meta;
+    meta.object_names = meshes;
+    for (const std::string& m : meshes) {
+      meta.object_sha256.push_back(sha256_file_hex(m));
+      meta.object_scale.push_back(1.0);
+    }
+    data = (dir / "data" / "grasps.h5").string();
+    GraspSet empty;
+    write_grasp_set(data, empty, meta);
+    std::ofstream(dir / "models" / "classifier" / "config.yaml") << "data: " << data << "\n";
+    std::ofstream(dir / "models" / "classifier" / "split.yaml")
+        << "train_objects: [0]\nval_objects: [1]\ntest_objects: [2]\n";
+    fs::create_directories(dir / "elsewhere");
+    for (int i = 0; i < 3; ++i) fs::copy_file(meshes[i], dir / "elsewhere" / ("copy" + std::to_string(i) + ".obj"));
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string copy(int i) const { return (dir / "elsewhere" / ("copy" + std::to_string(i) + ".obj")).string(); }
+  std::string models() const { return (dir / "models").string(); }
+
+  fs::path dir;
+  std::vector<std::string> meshes;
+  std::string data;
+};
+
+TEST_F(TrainingObjects, ATrainingObjectIsRefusedWhereverItsFileLies) {
+  test::expect_error([&] { check_not_training_objects({copy(0)}, 1.0, models(), "benchmark"); },
+                     "benchmark: object " + copy(0) + " is training object 0 (" + meshes[0] + ") of " + data +
+                         ", the classifier's train split (same SHA-256, scale 1)");
+  test::expect_error(
+      [&] {
+        check_not_training_objects({copy(2), copy(1)}, 1.0, models(), "benchmark");
+      },
+      "the classifier's validation split");
+}
+
+TEST_F(TrainingObjects, TestSplitObjectsAndOtherScalesPass) {
+  EXPECT_NO_THROW(check_not_training_objects({copy(2)}, 1.0, models(), "benchmark"));
+  EXPECT_NO_THROW(check_not_training_objects({copy(0)}, 0.5, models(), "benchmark"));
+}
+
+TEST_F(TrainingObjects, DataWithoutIdentitiesFallsBackToTheFolderRule) {
+  GraspSetMeta meta;
+  meta.object_names = meshes;
+  GraspSet empty;
+  write_grasp_set(data, empty, meta);  // no object_sha256: written as before 2026-12-21
+  test::expect_error([&] { check_not_training_objects({copy(2)}, 1.0, models(), "benchmark"); },
+                     "is identical to training mesh");
+  test::expect_error([&] { check_not_training_objects({meshes[2]}, 1.0, models(), "benchmark"); },
+                     "is a training meshes folder of the models");
+}
+
+}  // namespace
+}  // namespace voxgrasp::tools

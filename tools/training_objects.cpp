@@ -1,0 +1,176 @@
+// The training-object check of `benchmark`: object identities from the models' data files and
+// splits, and the folder rule for data files without them.
+#include "tools/training_objects.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+
+#include "core/error.h"
+#include "core/sha256.h"
+#include "data/datagen/datagen_reconstruction.h"
+#include "data/io/grasp_dataset.h"
+
+namespace voxgrasp::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kModels[] = {"autoencoder", "classifier", "mdn", "gmm"};
+
+struct TrainingObject {
+  std::string data;  // the data file
+  std::string name;  // its object_names entry
+  std::int64_t index;
+  double scale;
+  std::string model;  // the run folder it was found through
+  std::string split;  // "train" or "validation"
+};
+
+// MODELS/<model>/config.yaml `data:` ("" when absent or unreadable).
+std::string model_data_file(const fs::path& run_folder) {
+  try {
+    YAML::Node n = YAML::LoadFile((run_folder / "config.yaml").string());
+    if (n["data"] && n["data"].IsScalar()) return n["data"].as<std::string>();
+  } catch (const YAML::Exception&) {
+  }
+  return "";
+}
+
+// split.yaml's object indices of one split ({} when the file or key is missing).
+std::set<std::int64_t> split_objects(const fs::path& run_folder, const char* key) {
+  std::set<std::int64_t> out;
+  try {
+    YAML::Node n = YAML::LoadFile((run_folder / "split.yaml").string());
+    if (n[key] && n[key].IsSequence())
+      for (const auto& v : n[key]) out.insert(v.as<std::int64_t>());
+  } catch (const YAML::Exception&) {
+  }
+  return out;
+}
+
+// Training and validation objects by SHA-256, from every model whose data file records
+// identities. *unrecorded = the models' data files that do not (or are not grasp files).
+std::multimap<std::string, TrainingObject> training_identities(const std::string& models_dir,
+                                                               std::vector<std::string>* unrecorded) {
+  std::multimap<std::string, TrainingObject> out;
+  for (const char* model : kModels) {
+    const fs::path run = fs::path(models_dir) / model;
+    const std::string data = model_data_file(run);
+    std::error_code ec;
+    if (data.empty()) continue;
+    if (!fs::is_regular_file(data, ec)) {
+      unrecorded->push_back(data);  // moved or deleted: its primitives folder may still be there
+      continue;
+    }
+    GraspSetMeta meta;
+    try {
+      meta = read_grasp_set_meta(data);
+    } catch (const Error&) {
+      unrecorded->push_back(data);  // not a grasp file (the autoencoder's reconstruction data)
+      continue;
+    }
+    if (meta.object_sha256.empty()) {
+      unrecorded->push_back(data);
+      continue;
+    }
+    const std::set<std::int64_t> test = split_objects(run, "test_objects");
+    const std::set<std::int64_t> val = split_objects(run, "val_objects");
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(meta.object_sha256.size()); ++i) {
+      if (test.count(i)) continue;  // held out from this model
+      out.insert({meta.object_sha256[i],
+                  {data, meta.object_names[i], i, meta.object_scale[i], model, val.count(i) ? "validation" : "train"}});
+    }
+  }
+  return out;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+// The folders of generated training meshes of these data files (their folder / primitives), where
+// they exist.
+std::vector<fs::path> training_mesh_folders(const std::vector<std::string>& data_files) {
+  std::vector<fs::path> out;
+  for (const std::string& data : data_files) {
+    const fs::path folder = fs::path(data).parent_path() / "primitives";
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) continue;
+    const fs::path canon = fs::canonical(folder, ec);
+    if (ec) continue;
+    bool seen = false;
+    for (const auto& f : out) seen = seen || f == canon;
+    if (!seen) out.push_back(canon);
+  }
+  return out;
+}
+
+// The rule for data files without identities: not from their primitives folders, not
+// byte-identical to a mesh in one. False when there was no folder to check against.
+bool check_training_folders(const std::vector<std::string>& meshes, const std::vector<std::string>& data_files,
+                            const std::string& who) {
+  const std::vector<fs::path> folders = training_mesh_folders(data_files);
+  if (folders.empty()) return false;
+  std::error_code ec;
+  for (const fs::path& folder : folders) {
+    std::vector<std::string> train;
+    try {
+      train = list_mesh_files(folder.string());
+    } catch (const Error&) {
+      continue;
+    }
+    for (const std::string& m : meshes) {
+      const fs::path mc = fs::canonical(fs::path(m).parent_path(), ec);
+      VG_CHECK(ec || mc != folder, who << ": the objects folder " << fs::path(m).parent_path().string()
+                                       << " is a training meshes folder of the models (" << folder.string() << "); "
+                                       << who << " on objects never used in training");
+      const auto size = fs::file_size(m, ec);
+      for (const std::string& t : train) {
+        if (ec || fs::file_size(t, ec) != size || ec) continue;
+        VG_CHECK(read_file(m) != read_file(t), who << ": object " << m << " is identical to training mesh " << t << "; "
+                                                   << who << " on objects never used in training");
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,
+                                const std::string& who) {
+  std::vector<std::string> unrecorded;
+  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
+  if (!known.empty()) {
+    for (const std::string& m : mesh_paths) {
+      const auto [first, last] = known.equal_range(sha256_file_hex(m));
+      for (auto it = first; it != last; ++it) {
+        const TrainingObject& t = it->second;
+        VG_CHECK(t.scale != scale, who << ": object " << m << " is training object " << t.index << " (" << t.name
+                                       << ") of " << t.data << ", the " << t.model << "'s " << t.split
+                                       << " split (same SHA-256, scale " << scale << "); " << who
+                                       << " on objects never used in training");
+        std::fprintf(stderr, "%s: note: object %s is training object %lld (%s) of %s at scale %g (here %g)\n",
+                     who.c_str(), m.c_str(), static_cast<long long>(t.index), t.name.c_str(), t.data.c_str(), t.scale,
+                     scale);
+      }
+    }
+  }
+  if (!unrecorded.empty() || known.empty()) {
+    if (!check_training_folders(mesh_paths, unrecorded, who) && known.empty())
+      std::fprintf(stderr,
+                   "%s: note: the models' run folders record no training objects; make sure the %s objects "
+                   "were not used in training\n",
+                   who.c_str(), who.c_str());
+  }
+}
+
+}  // namespace voxgrasp::tools

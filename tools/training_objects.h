@@ -1,0 +1,22 @@
+// Refusing evaluation objects that a model was trained on. A model's run folder (MODELS/<model>/)
+// records its data file (config.yaml `data:`) and its object split (split.yaml); a grasp file
+// written since 2026-12-21 records each object's identity (SHA-256 of its mesh file and the scale
+// applied; data/io/object_identity.h). An object whose identity is in a model's train or
+// validation split is refused, wherever its file now lies; one in the test split is held out and
+// allowed. For data files without identities the older rule applies: the objects may not come
+// from the data file's generated primitives folder nor be byte-identical to a mesh in it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace voxgrasp::tools {
+
+// Throws "<who>: object M is training object I (NAME) of DATA, the <model>'s <split> split (same
+// SHA-256, scale S); <who> on objects never used in training" for the first such object. Prints
+// a note to stderr when nothing could be checked, or when an object equals a training object at
+// another scale (a different size of the same shape).
+void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,
+                                const std::string& who);
+
+}  // namespace voxgrasp::tools
