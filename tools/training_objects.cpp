@@ -15,6 +15,7 @@
 #include "core/sha256.h"
 #include "data/datagen/datagen_reconstruction.h"
 #include "data/io/grasp_dataset.h"
+#include "data/io/reconstruction_dataset.h"
 
 namespace voxgrasp::tools {
 
@@ -55,6 +56,29 @@ std::set<std::int64_t> split_objects(const fs::path& run_folder, const char* key
   return out;
 }
 
+// The object identities a grasp or reconstruction file records; false when it records none or is
+// neither kind of file.
+bool data_identities(const std::string& data, std::vector<std::string>* names, std::vector<std::string>* sha256,
+                     std::vector<double>* scale) {
+  try {
+    const GraspSetMeta m = read_grasp_set_meta(data);
+    *names = m.object_names;
+    *sha256 = m.object_sha256;
+    *scale = m.object_scale;
+    if (!sha256->empty()) return true;
+  } catch (const Error&) {
+  }
+  try {
+    const ReconstructionMeta m = ReconstructionReader(data).meta();
+    *names = m.object_names;
+    *sha256 = m.object_sha256;
+    *scale = m.object_scale;
+    return !sha256->empty();
+  } catch (const Error&) {
+  }
+  return false;
+}
+
 // Training and validation objects by SHA-256, from every model whose data file records
 // identities. *unrecorded = the models' data files that do not (or are not grasp files).
 std::multimap<std::string, TrainingObject> training_identities(const std::string& models_dir,
@@ -69,23 +93,17 @@ std::multimap<std::string, TrainingObject> training_identities(const std::string
       unrecorded->push_back(data);  // moved or deleted: its primitives folder may still be there
       continue;
     }
-    GraspSetMeta meta;
-    try {
-      meta = read_grasp_set_meta(data);
-    } catch (const Error&) {
-      unrecorded->push_back(data);  // not a grasp file (the autoencoder's reconstruction data)
-      continue;
-    }
-    if (meta.object_sha256.empty()) {
+    std::vector<std::string> names, sha256;
+    std::vector<double> scales;
+    if (!data_identities(data, &names, &sha256, &scales)) {
       unrecorded->push_back(data);
       continue;
     }
     const std::set<std::int64_t> test = split_objects(run, "test_objects");
     const std::set<std::int64_t> val = split_objects(run, "val_objects");
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(meta.object_sha256.size()); ++i) {
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(sha256.size()); ++i) {
       if (test.count(i)) continue;  // held out from this model
-      out.insert({meta.object_sha256[i],
-                  {data, meta.object_names[i], i, meta.object_scale[i], model, val.count(i) ? "validation" : "train"}});
+      out.insert({sha256[i], {data, names[i], i, scales[i], model, val.count(i) ? "validation" : "train"}});
     }
   }
   return out;

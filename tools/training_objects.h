@@ -1,6 +1,6 @@
 // Refusing evaluation objects that a model was trained on. A model's run folder (MODELS/<model>/)
-// records its data file (config.yaml `data:`) and its object split (split.yaml); a grasp file
-// written since 2026-12-21 records each object's identity (SHA-256 of its mesh file and the scale
+// records its data file (config.yaml `data:`) and its object split (split.yaml); a grasp or
+// reconstruction file written since 2026-12-21 records each object's identity (SHA-256 of its mesh file and the scale
 // applied; data/io/object_identity.h). An object whose identity is in a model's train or
 // validation split is refused, wherever its file now lies; one in the test split is held out and
 // allowed. For data files without identities the older rule applies: the objects may not come

@@ -174,10 +174,7 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   meta.shard_count = o.shard.count;
   meta.object_names = o.mesh_paths;
   const std::vector<ObjectIdentity> identities = identify_objects(o.mesh_paths, o.mesh_scale);
-  for (const ObjectIdentity& id : identities) {
-    meta.object_sha256.push_back(id.sha256);
-    meta.object_scale.push_back(id.scale);
-  }
+  split_identities(identities, &meta.object_sha256, &meta.object_scale);
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
   meta.grasps_per_view = o.grasps_per_view;

@@ -18,6 +18,7 @@
 #include "data/datagen/view_pipeline.h"
 #include "data/geometry/mesh.h"
 #include "data/geometry/voxelize.h"
+#include "data/io/object_identity.h"
 #include "data/io/reconstruction_dataset.h"
 
 namespace voxgrasp {
@@ -103,6 +104,8 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   meta.shard_index = o.shard.index;
   meta.shard_count = o.shard.count;
   meta.object_names = o.mesh_paths;
+  const std::vector<ObjectIdentity> identities = identify_objects(o.mesh_paths, o.mesh_scale);
+  split_identities(identities, &meta.object_sha256, &meta.object_scale);
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
   meta.config_yaml = o.config_yaml;
@@ -113,6 +116,7 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
     writer.emplace(ReconstructionWriter::create(o.out_path, meta));
   }
   summary.start_item = std::max(range.first, writer->last_view() + 1);
+  write_object_identities(object_identities_path(o.out_path), identities);
   summary.rows = writer->rows();
 
   // A view whose perception fails is skipped (no item, its reason kept); any other error is fatal

@@ -80,6 +80,7 @@ ShardFile read_shard(const std::string& path) {
     s.shared = {{"seed", std::to_string(m.seed)},
                 {"views_per_object", std::to_string(m.views_per_object)},
                 {"object_names", join(m.object_names)},
+                {"object_sha256", join(m.object_sha256)},
                 {"config", m.config_yaml},
                 {"version", m.version}};
   } else {
@@ -138,12 +139,9 @@ std::int64_t merge_grasps(const std::vector<ShardFile>& shards, const std::strin
   }
   const std::int64_t rows = w.rows();
   w.close();
-  if (!meta.object_sha256.empty()) {
-    std::vector<ObjectIdentity> ids;
-    for (size_t i = 0; i < meta.object_names.size(); ++i)
-      ids.push_back({meta.object_names[i], meta.object_sha256[i], meta.object_scale[i]});
-    write_object_identities(object_identities_path(path), ids);
-  }
+  if (!meta.object_sha256.empty())
+    write_object_identities(object_identities_path(path),
+                            join_identities(meta.object_names, meta.object_sha256, meta.object_scale));
   return rows;
 }
 
@@ -159,6 +157,9 @@ std::int64_t merge_reconstruction(const std::vector<ShardFile>& shards, const st
   }
   const std::int64_t rows = w->rows();
   w.reset();  // closes the file
+  if (!meta.object_sha256.empty())
+    write_object_identities(object_identities_path(path),
+                            join_identities(meta.object_names, meta.object_sha256, meta.object_scale));
   return rows;
 }
 

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/hdf5_io.h"
 #include "core/version.h"
+#include "data/io/object_identity.h"
 
 namespace voxgrasp {
 namespace {
@@ -125,13 +126,7 @@ std::string shard_name(int index, int count) {
 GraspSetMeta read_meta(const h5::File& f) {
   GraspSetMeta m;
   if (f.has_dataset("object_names")) m.object_names = f.read_strings("object_names");
-  if (f.has_dataset("object_sha256") && f.has_dataset("object_scale")) {
-    m.object_sha256 = f.read_strings("object_sha256");
-    m.object_scale = f.dataset("object_scale").read_all<double>();
-    VG_CHECK(m.object_sha256.size() == m.object_names.size() && m.object_scale.size() == m.object_names.size(),
-             f.path() << ": object_sha256 has " << m.object_sha256.size() << " and object_scale "
-                      << m.object_scale.size() << " entries for " << m.object_names.size() << " objects");
-  }
+  read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale);
   if (f.has_attribute("seed")) m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
   if (f.has_attribute("views_per_object")) m.views_per_object = f.attribute_int("views_per_object");
   if (f.has_attribute("grasps_per_view")) m.grasps_per_view = f.attribute_int("grasps_per_view");
@@ -245,14 +240,7 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   if (meta.with_outcome) impl->outcome = f.create_dataset("outcome", h5::DType::kUInt8, {}, small);
   impl->scene = f.create_dataset("scene", h5::DType::kInt64, {}, small);
   f.write_strings("object_names", meta.object_names);
-  if (!meta.object_sha256.empty()) {
-    VG_CHECK(
-        meta.object_sha256.size() == meta.object_names.size() && meta.object_scale.size() == meta.object_names.size(),
-        path << ": " << meta.object_sha256.size() << " object digests and " << meta.object_scale.size()
-             << " scales for " << meta.object_names.size() << " objects");
-    f.write_strings("object_sha256", meta.object_sha256);
-    f.create_dataset("object_scale", h5::DType::kFloat64, {}, small).append(meta.object_scale);
-  }
+  write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale);
   f.set_attribute("format", kFormat);
   f.set_attribute("version", version());
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));
@@ -300,11 +288,8 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
     VG_CHECK(old.object_names[i] == meta.object_names[i], path << ": object " << i << " was '" << old.object_names[i]
                                                                << "', this run has '" << meta.object_names[i] << "'"
                                                                << fix);
-  if (!old.object_sha256.empty() && !meta.object_sha256.empty())
-    for (size_t i = 0; i < old.object_sha256.size(); ++i)
-      VG_CHECK(old.object_sha256[i] == meta.object_sha256[i] && old.object_scale[i] == meta.object_scale[i],
-               path << ": object " << i << " (" << old.object_names[i]
-                    << ") is not the one this file was written for (its bytes or scale differ)" << fix);
+  check_same_identities(path, old.object_names, old.object_sha256, old.object_scale, meta.object_sha256,
+                        meta.object_scale, fix);
   VG_CHECK(old.hand == meta.hand,
            path << " was written for hand '" << old.hand << "', this run has hand '" << meta.hand << "'" << fix);
   VG_CHECK(old.grid == meta.grid,

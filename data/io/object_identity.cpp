@@ -47,4 +47,58 @@ void write_object_identities(const std::string& csv_path, const std::vector<Obje
 
 std::string object_identities_path(const std::string& data_path) { return data_path + ".objects.csv"; }
 
+void split_identities(const std::vector<ObjectIdentity>& objects, std::vector<std::string>* sha256,
+                      std::vector<double>* scale) {
+  sha256->clear();
+  scale->clear();
+  for (const ObjectIdentity& o : objects) {
+    sha256->push_back(o.sha256);
+    scale->push_back(o.scale);
+  }
+}
+
+std::vector<ObjectIdentity> join_identities(const std::vector<std::string>& paths,
+                                            const std::vector<std::string>& sha256, const std::vector<double>& scale) {
+  VG_CHECK(sha256.size() == paths.size() && scale.size() == paths.size(),
+           sha256.size() << " object digests and " << scale.size() << " scales for " << paths.size() << " objects");
+  std::vector<ObjectIdentity> out;
+  for (size_t i = 0; i < paths.size(); ++i) out.push_back({paths[i], sha256[i], scale[i]});
+  return out;
+}
+
+void write_identity_datasets(h5::File& f, std::size_t objects, const std::vector<std::string>& sha256,
+                             const std::vector<double>& scale) {
+  if (sha256.empty()) return;
+  VG_CHECK(sha256.size() == objects && scale.size() == objects, f.path() << ": " << sha256.size()
+                                                                         << " object digests and " << scale.size()
+                                                                         << " scales for " << objects << " objects");
+  f.write_strings("object_sha256", sha256);
+  h5::DatasetOptions small;
+  small.chunk_rows = 1024;
+  f.create_dataset("object_scale", h5::DType::kFloat64, {}, small).append(scale);
+}
+
+void read_identity_datasets(const h5::File& f, std::size_t objects, std::vector<std::string>* sha256,
+                            std::vector<double>* scale) {
+  sha256->clear();
+  scale->clear();
+  if (!f.has_dataset("object_sha256") || !f.has_dataset("object_scale")) return;
+  *sha256 = f.read_strings("object_sha256");
+  *scale = f.dataset("object_scale").read_all<double>();
+  VG_CHECK(sha256->size() == objects && scale->size() == objects, f.path() << ": object_sha256 has " << sha256->size()
+                                                                           << " and object_scale " << scale->size()
+                                                                           << " entries for " << objects << " objects");
+}
+
+void check_same_identities(const std::string& path, const std::vector<std::string>& names,
+                           const std::vector<std::string>& file_sha256, const std::vector<double>& file_scale,
+                           const std::vector<std::string>& run_sha256, const std::vector<double>& run_scale,
+                           const std::string& fix) {
+  if (file_sha256.empty() || run_sha256.empty()) return;
+  for (size_t i = 0; i < file_sha256.size() && i < run_sha256.size(); ++i)
+    VG_CHECK(file_sha256[i] == run_sha256[i] && file_scale[i] == run_scale[i],
+             path << ": object " << i << " (" << names[i]
+                  << ") is not the one this file was written for (its bytes or scale differ)" << fix);
+}
+
 }  // namespace voxgrasp

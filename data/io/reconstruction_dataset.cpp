@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/hdf5_io.h"
 #include "core/version.h"
+#include "data/io/object_identity.h"
 
 namespace voxgrasp {
 
@@ -42,6 +43,7 @@ ReconstructionMeta read_meta(const h5::File& f) {
            f.path() << ": not a reconstruction dataset (attribute 'format' is not '" << kFormat << "')");
   ReconstructionMeta m;
   m.object_names = f.read_strings("object_names");
+  read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale);
   m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
   m.views_per_object = f.attribute_int("views_per_object");
   m.config_yaml = f.has_attribute("config") ? f.attribute_string("config") : "";
@@ -84,6 +86,7 @@ ReconstructionWriter ReconstructionWriter::create(const std::string& path, const
   impl->object = f.create_dataset("object", h5::DType::kInt32, {}, small);
   impl->view = f.create_dataset("view", h5::DType::kInt64, {}, small);
   f.write_strings("object_names", meta.object_names);
+  write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale);
   f.set_attribute("format", kFormat);
   f.set_attribute("version", version());
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));
@@ -118,6 +121,8 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
     VG_CHECK(old.object_names[i] == meta.object_names[i], path << ": object " << i << " was '" << old.object_names[i]
                                                                << "', this run has '" << meta.object_names[i]
                                                                << "'; use the same meshes or another output file");
+  check_same_identities(path, old.object_names, old.object_sha256, old.object_scale, meta.object_sha256,
+                        meta.object_scale, "; use the same meshes or another output file");
   VG_CHECK(old.shard_count == meta.shard_count && old.shard_index == meta.shard_index,
            path << " is " << shard_name(old.shard_index, old.shard_count) << ", this run writes "
                 << shard_name(meta.shard_index, meta.shard_count) << "; use the same --shard or another output file");

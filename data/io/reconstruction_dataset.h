@@ -8,6 +8,9 @@
 //                                   written in increasing `view` order (skipped views leave gaps),
 //                                   so a resumed job continues after the last one
 //   object_names [M] strings        mesh paths or names, in object-index order
+//   object_sha256 [M] strings       SHA-256 of each object's mesh file, object_scale [M] float64 the
+//                                   scale applied (data/io/object_identity.h; optional: files before
+//                                   2026-12-21 have none)
 // Attributes: format ("voxgrasp.reconstruction/1"), version (code version), seed,
 // views_per_object, config (the job's YAML); a shard of a sharded job (data/datagen/shards.h) also
 // has shard_index, shard_count and shard_complete (1 once the shard's last run finished). The `view` dataset is
@@ -40,6 +43,8 @@ struct ReconstructionItem {
 // The attributes of a reconstruction file.
 struct ReconstructionMeta {
   std::vector<std::string> object_names;
+  std::vector<std::string> object_sha256;  // [M] or empty (not recorded)
+  std::vector<double> object_scale;        // [M] with object_sha256
   std::uint64_t seed = 0;
   std::int64_t views_per_object = 0;
   std::string config_yaml;

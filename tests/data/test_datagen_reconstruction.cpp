@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/hdf5_io.h"
+#include "core/sha256.h"
 #include "data/datagen/datagen_reconstruction.h"
 #include "data/geometry/primitives.h"
 #include "data/io/reconstruction_dataset.h"
@@ -82,6 +83,12 @@ TEST_F(DatagenReconstruction, WritesAlignedPartialAndFullGrids) {
   EXPECT_EQ(r.meta().views_per_object, 4);
   EXPECT_EQ(r.meta().config_yaml, "seed: 77\n");
   EXPECT_FALSE(r.meta().version.empty());
+  ASSERT_EQ(r.meta().object_sha256.size(), meshes_.size());
+  for (size_t i = 0; i < meshes_.size(); ++i) {
+    EXPECT_EQ(r.meta().object_sha256[i], sha256_file_hex(meshes_[i]));
+    EXPECT_EQ(r.meta().object_scale[i], 1.0);
+  }
+  EXPECT_TRUE(fs::exists(path("reference.h5") + ".objects.csv"));
   std::int64_t last_view = -1;
   for (std::int64_t i = 0; i < r.size(); ++i) {
     const ReconstructionItem item = r.read(i);
@@ -172,6 +179,9 @@ TEST_F(DatagenReconstruction, MismatchedOrCorruptFilesGiveClearErrors) {
   o = options("reference.h5");
   o.views_per_object = 5;
   expect_error([&] { run_reconstruction_job(o); }, "was written with 4 views per object, this run has 5");
+  o = options("reference.h5");
+  o.mesh_scale = 0.5;
+  expect_error([&] { run_reconstruction_job(o); }, "is not the one this file was written for");
 
   std::ofstream(path("corrupt.h5")) << "garbage, not HDF5";
   o = options("corrupt.h5");

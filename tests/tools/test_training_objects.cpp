@@ -13,6 +13,7 @@
 #include "core/sha256.h"
 #include "data/geometry/primitives.h"
 #include "data/io/grasp_dataset.h"
+#include "data/io/reconstruction_dataset.h"
 #include "tests/expect_error.h"
 #include "tools/training_objects.h"
 
@@ -81,6 +82,26 @@ TEST_F(TrainingObjects, DataWithoutIdentitiesFallsBackToTheFolderRule) {
                      "is identical to training mesh");
   test::expect_error([&] { check_not_training_objects({meshes[2]}, 1.0, models(), "benchmark"); },
                      "is a training meshes folder of the models");
+}
+
+TEST_F(TrainingObjects, TheAutoencodersReconstructionObjectsCountToo) {
+  // The classifier's data records nothing; the autoencoder's reconstruction file does.
+  GraspSetMeta bare;
+  bare.object_names = meshes;
+  GraspSet empty;
+  write_grasp_set(data, empty, bare);
+  ReconstructionMeta meta;
+  meta.object_names = {meshes[2]};
+  meta.object_sha256 = {sha256_file_hex(meshes[2])};
+  meta.object_scale = {1.0};
+  const std::string recon = (dir / "recon.h5").string();
+  { ReconstructionWriter w = ReconstructionWriter::create(recon, meta); }  // closed on scope exit
+  fs::create_directories(dir / "models" / "autoencoder");
+  std::ofstream(dir / "models" / "autoencoder" / "config.yaml") << "data: " << recon << "\n";
+  std::ofstream(dir / "models" / "autoencoder" / "split.yaml")
+      << "train_objects: [0]\nval_objects: []\ntest_objects: []\n";
+  test::expect_error([&] { check_not_training_objects({copy(2)}, 1.0, models(), "benchmark"); },
+                     "the autoencoder's train split");
 }
 
 }  // namespace
