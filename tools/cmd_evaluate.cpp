@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -24,6 +25,7 @@
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/train_settings.h"
+#include "tools/training_objects.h"
 #include "train/dataset_split.h"
 #include "train/evaluate.h"
 #include "train/feature_cache.h"
@@ -93,6 +95,24 @@ Tensor<float> eval_features(VoxelEncoder<float>& encoder, const std::string& mod
   return encoder_features_of_rows(encoder, grid_rows(grids), set.rows, set.grid, rows, batch);
 }
 
+// The evaluated objects that are training or validation objects of the model (by identity): a
+// warning line for the text ("" when none) and their count for the JSON.
+std::string training_object_warning(const std::string& data, const std::vector<std::int32_t>& object_of_row,
+                                    const std::vector<std::int64_t>& rows, const std::string& model,
+                                    const std::string& kind, std::size_t* count) {
+  std::set<std::int64_t> objects;
+  for (std::int64_t r : rows) objects.insert(object_of_row[static_cast<size_t>(r)]);
+  const std::vector<std::string> found =
+      training_objects_among(data, std::vector<std::int64_t>(objects.begin(), objects.end()), model, kind);
+  *count = found.size();
+  if (found.empty()) return "";
+  std::ostringstream os;
+  os << "warning: " << found.size() << " of the " << objects.size()
+     << " evaluated objects are training or validation objects of this model (same SHA-256 and scale; first: "
+     << found.front() << "): these scores are not on held-out objects\n";
+  return os.str();
+}
+
 void run_evaluate(EvaluateArgs args) {
   if (!args.config.path.empty() || !args.config.overrides.empty()) {
     VG_CHECK(args.model.empty() && args.data.empty(), "evaluate: give either --config or --model/--data, not both");
@@ -111,6 +131,7 @@ void run_evaluate(EvaluateArgs args) {
   const SplitPart part = parse_part(args.part);
   CheckpointInfo info = read_checkpoint_info(args.model);
   std::string what;
+  std::size_t seen_in_training = 0;  // evaluated objects the model trained or validated on
   std::ostringstream text, json;
   json << "{\"model\": " << jstr(args.model) << ", \"kind\": " << jstr(info.kind) << ", \"data\": " << jstr(args.data);
 
@@ -119,6 +140,7 @@ void run_evaluate(EvaluateArgs args) {
     load_checkpoint(args.model, "autoencoder", ae);
     ReconstructionSet set = read_reconstruction_set(args.data);
     auto rows = eval_rows(args.split, part, set.object, &what);
+    text << training_object_warning(args.data, set.object, rows, args.model, info.kind, &seen_in_training);
     AutoencoderEvaluation e = evaluate_autoencoder(ae, set, rows, args.batch);
     text << "autoencoder " << args.model << " on " << rows.size() << " grids (" << what << ")\n" << e.str();
     json << ", \"rows\": " << rows.size() << ", \"loss\": " << jnum(e.mean_loss)
@@ -127,6 +149,7 @@ void run_evaluate(EvaluateArgs args) {
   } else if (info.kind == "classifier" || info.kind == "mdn") {
     GraspSet set = read_grasp_set_without_grids(args.data);
     auto rows = eval_rows(args.split, part, set.object, &what);
+    text << training_object_warning(args.data, set.object, rows, args.model, info.kind, &seen_in_training);
     if (info.kind == "classifier") {
       GraspSuccessNet<float> net(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
       load_checkpoint(args.model, "classifier", net);
@@ -157,7 +180,9 @@ void run_evaluate(EvaluateArgs args) {
   } else if (info.kind == "gmm") {
     Gmm gmm = load_gmm(args.model);
     GraspSet set = read_grasp_set_without_grids(args.data);
-    auto pos = positive_rows(set, eval_rows(args.split, part, set.object, &what));
+    const auto rows = eval_rows(args.split, part, set.object, &what);
+    text << training_object_warning(args.data, set.object, rows, args.model, info.kind, &seen_in_training);
+    auto pos = positive_rows(set, rows);
     const double nll = gmm_mean_nll(gmm, set, pos);
     text << "gmm " << args.model << ": mean negative log-likelihood " << nll << " nats over " << pos.size()
          << " successful grasps (" << what << ")\n";
@@ -167,7 +192,7 @@ void run_evaluate(EvaluateArgs args) {
                          << "' checkpoint; expected a model file of kind autoencoder, classifier, mdn or gmm "
                             "(out/<model>.h5, not checkpoints/last.h5)");
   }
-  json << ", \"rows_from\": " << jstr(what) << "}";
+  json << ", \"rows_from\": " << jstr(what) << ", \"training_objects\": " << seen_in_training << "}";
   if (args.json) std::printf("%s\n", json.str().c_str());
   else std::fputs(text.str().c_str(), stdout);
 }

@@ -79,33 +79,33 @@ bool data_identities(const std::string& data, std::vector<std::string>* names, s
   return false;
 }
 
-// Training and validation objects by SHA-256, from every model whose data file records
-// identities. *unrecorded = the models' data files that do not (or are not grasp files).
+// The training and validation objects of one model's run folder by SHA-256, added to *out; false
+// (and the data file, when named, added to *unrecorded) when its data file records no identities.
+bool add_training_identities(const fs::path& run, const std::string& model,
+                             std::multimap<std::string, TrainingObject>* out, std::vector<std::string>* unrecorded) {
+  const std::string data = model_data_file(run);
+  if (data.empty()) return false;
+  std::error_code ec;
+  std::vector<std::string> names, sha256;
+  std::vector<double> scales;
+  if (!fs::is_regular_file(data, ec) || !data_identities(data, &names, &sha256, &scales)) {
+    unrecorded->push_back(data);  // older, moved or deleted: its primitives folder may still be there
+    return false;
+  }
+  const std::set<std::int64_t> test = split_objects(run, "test_objects");
+  const std::set<std::int64_t> val = split_objects(run, "val_objects");
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(sha256.size()); ++i) {
+    if (test.count(i)) continue;  // held out from this model
+    out->insert({sha256[i], {data, names[i], i, scales[i], model, val.count(i) ? "validation" : "train"}});
+  }
+  return true;
+}
+
+// The same over every model of a models folder.
 std::multimap<std::string, TrainingObject> training_identities(const std::string& models_dir,
                                                                std::vector<std::string>* unrecorded) {
   std::multimap<std::string, TrainingObject> out;
-  for (const char* model : kModels) {
-    const fs::path run = fs::path(models_dir) / model;
-    const std::string data = model_data_file(run);
-    std::error_code ec;
-    if (data.empty()) continue;
-    if (!fs::is_regular_file(data, ec)) {
-      unrecorded->push_back(data);  // moved or deleted: its primitives folder may still be there
-      continue;
-    }
-    std::vector<std::string> names, sha256;
-    std::vector<double> scales;
-    if (!data_identities(data, &names, &sha256, &scales)) {
-      unrecorded->push_back(data);
-      continue;
-    }
-    const std::set<std::int64_t> test = split_objects(run, "test_objects");
-    const std::set<std::int64_t> val = split_objects(run, "val_objects");
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(sha256.size()); ++i) {
-      if (test.count(i)) continue;  // held out from this model
-      out.insert({sha256[i], {data, names[i], i, scales[i], model, val.count(i) ? "validation" : "train"}});
-    }
-  }
+  for (const char* model : kModels) add_training_identities(fs::path(models_dir) / model, model, &out, unrecorded);
   return out;
 }
 
@@ -189,6 +189,27 @@ void check_not_training_objects(const std::vector<std::string>& mesh_paths, doub
                    "were not used in training\n",
                    who.c_str(), who.c_str());
   }
+}
+
+std::vector<std::string> training_objects_among(const std::string& data_path, const std::vector<std::int64_t>& objects,
+                                                const std::string& model_path, const std::string& kind) {
+  std::vector<std::string> found;
+  std::multimap<std::string, TrainingObject> known;
+  std::vector<std::string> unrecorded;
+  if (!add_training_identities(fs::path(model_path).parent_path() / kind, kind, &known, &unrecorded)) return found;
+  std::vector<std::string> names, sha256;
+  std::vector<double> scales;
+  if (!data_identities(data_path, &names, &sha256, &scales)) return found;
+  for (std::int64_t i : objects) {
+    if (i < 0 || i >= static_cast<std::int64_t>(sha256.size())) continue;
+    const auto [first, last] = known.equal_range(sha256[i]);
+    for (auto it = first; it != last; ++it)
+      if (it->second.scale == scales[i]) {
+        found.push_back(names[i]);
+        break;
+      }
+  }
+  return found;
 }
 
 }  // namespace voxgrasp::tools

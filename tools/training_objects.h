@@ -7,6 +7,7 @@
 // from the data file's generated primitives folder nor be byte-identical to a mesh in it.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,5 +19,11 @@ namespace voxgrasp::tools {
 // another scale (a different size of the same shape).
 void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,
                                 const std::string& who);
+
+// For `evaluate`: the names of the objects (indices into data_path's objects) whose identity is a
+// train or validation object of the model at model_path (its run folder: the model file's folder
+// / kind, e.g. models/classifier/). Empty when either file records no identities.
+std::vector<std::string> training_objects_among(const std::string& data_path, const std::vector<std::int64_t>& objects,
+                                                const std::string& model_path, const std::string& kind);
 
 }  // namespace voxgrasp::tools

@@ -18,6 +18,8 @@
 #include <thread>
 
 #include "../train/toy_data.h"
+#include "core/sha256.h"
+#include "data/io/grasp_dataset.h"
 
 namespace fs = std::filesystem;
 
@@ -96,6 +98,31 @@ TEST_F(TrainCli, TrainsAllFourModelsAndEvaluates) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "mean negative log-likelihood")) << r.output;
   EXPECT_TRUE(contains(r.output, "all rows")) << r.output;
+}
+
+TEST_F(TrainCli, EvaluateFlagsObjectsTheModelTrainedOn) {
+  // Grasp data whose objects carry identities (as datagen writes them since 2026-12-21).
+  voxgrasp::GraspSetMeta meta;
+  for (int o = 0; o < 8; ++o) {
+    meta.object_names.push_back("box" + std::to_string(o));
+    meta.object_sha256.push_back(voxgrasp::sha256_hex("toy object " + std::to_string(o)));
+    meta.object_scale.push_back(1.0);
+  }
+  voxgrasp::write_grasp_set(path("ided.h5"), voxgrasp::test::make_toy_grasps(8, 30, 2), meta);
+  Result r = run_voxgrasp("train -q --config configs/train/small/gmm.yaml --set data=" + path("ided.h5") + " --out " +
+                          path("models"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string eval = "evaluate --model " + path("models/gmm.h5") + " --data " + path("ided.h5") + " --split " +
+                           path("models/gmm/split.yaml");
+  r = run_voxgrasp(eval + " --json");  // the test objects: held out, nothing flagged
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "\"training_objects\": 0")) << r.output;
+  r = run_voxgrasp(eval + " --part train");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "evaluated objects are training or validation objects of this model")) << r.output;
+  r = run_voxgrasp(eval + " --part train --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(contains(r.output, "\"training_objects\": 0")) << r.output;
 }
 
 TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
