@@ -245,7 +245,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
   res.parallel = o.parallel;
   res.judge = o.judge;
   const int num_objects = static_cast<int>(o.mesh_paths.size());
-  const std::vector<SceneObject> objects = load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene,
+  const std::vector<SceneObject> objects = load_scene_objects(o.mesh_paths, {o.mesh_scale}, o.render, o.scene,
                                                               /*with_sim=*/true, 0, threads, "benchmark");
   for (const std::string& path : o.mesh_paths) res.objects.push_back(fs::path(path).stem().string());
   // One compiled MuJoCo scene per object (parallel; MuJoCo's compile itself is serialised).

@@ -8,6 +8,7 @@
 //   both also take [--shard I/N] (shard I of N into FILE.shard-I-of-N.h5, data/datagen/shards.h)
 //   or [--mpi] (under mpirun/srun: shard rank/size per rank, then rank 0 merges into FILE)
 //   voxgrasp datagen merge --out FILE [SHARD...]   (default: FILE.shard-*-of-*.h5)
+#include <yaml-cpp/yaml.h>
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -120,12 +121,67 @@ void run_data_command(const char* name, const DataJobArgs& args,
   std::fflush(stdout);
 }
 
+// One entry of objects.sources: generated primitives, or the meshes of a folder at a scale.
+struct ObjectSource {
+  int primitives = 0;  // > 0: this many generated primitives (the job's objects.primitive shapes)
+  std::string meshes;  // else: every mesh file of this folder
+  double scale = 1.0;  // applied to the folder's meshes
+};
+
 // The config keys that name a job's objects, read before the job's own keys.
 struct JobObjects {
   std::string out, meshes;
   int primitives = 20;
   PrimitiveOptions primitive;
+  std::vector<ObjectSource> sources;  // objects.sources; when given, objects.meshes/primitives/scale are not used
 };
+
+// objects.sources: a list of {primitives: N} and {meshes: DIR, scale: S} maps, in object order.
+// Throws naming the entry for an unknown key, a map with both or neither of primitives and
+// meshes, a count < 1, a scale <= 0, or a second primitives entry.
+std::vector<ObjectSource> read_object_sources(Config& cfg) {
+  const YAML::Node list = cfg.node("objects.sources");
+  VG_CHECK(list.IsSequence() && list.size() > 0,
+           cfg.source() << ": objects.sources must be a non-empty list of {primitives: N} or {meshes: DIR, scale: S}");
+  std::vector<ObjectSource> out;
+  int primitive_sources = 0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node e = list[i];
+    const std::string where = cfg.source() + ": objects.sources[" + std::to_string(i) + "]";
+    VG_CHECK(e.IsMap(), where << " must be a map ({primitives: N} or {meshes: DIR, scale: S})");
+    ObjectSource src;
+    bool has_primitives = false, has_meshes = false, has_scale = false;
+    for (const auto& kv : e) {
+      const std::string key = kv.first.as<std::string>();
+      try {
+        if (key == "primitives") {
+          src.primitives = kv.second.as<int>();
+          has_primitives = true;
+        } else if (key == "meshes") {
+          src.meshes = kv.second.as<std::string>();
+          has_meshes = true;
+        } else if (key == "scale") {
+          src.scale = kv.second.as<double>();
+          has_scale = true;
+        } else {
+          VG_FAIL(where << ": unknown key '" << key << "' (expected primitives, or meshes and scale)");
+        }
+      } catch (const YAML::Exception&) {
+        VG_FAIL(where << ": key '" << key << "' has the wrong type");
+      }
+    }
+    VG_CHECK(has_primitives != has_meshes, where << " needs exactly one of 'primitives' and 'meshes'");
+    VG_CHECK(!has_primitives || src.primitives >= 1,
+             where << ": primitives must be >= 1 (got " << src.primitives << ")");
+    VG_CHECK(!(has_primitives && has_scale), where << ": 'scale' applies to meshes only");
+    VG_CHECK(src.scale > 0.0, where << ": scale must be > 0 (got " << src.scale << ")");
+    VG_CHECK(!has_meshes || !src.meshes.empty(), where << ": meshes is empty");
+    primitive_sources += has_primitives;
+    VG_CHECK(primitive_sources <= 1, where << ": one primitives source at most (they share <run>/primitives)");
+    out.push_back(src);
+  }
+  return out;
+}
 
 // seed, out, objects.* (Options: ReconstructionJobOptions or GraspJobOptions).
 template <typename Options>
@@ -139,6 +195,7 @@ JobObjects read_job_objects(Config& cfg, const std::string& default_out, Options
   o->mesh_scale = cfg.get<double>("objects.scale", 1.0);
   j.primitives = cfg.get<int>("objects.primitives", 20);
   j.primitive = read_primitive_options(cfg, "objects.primitive");
+  if (cfg.has("objects.sources")) j.sources = read_object_sources(cfg);
   return j;
 }
 
@@ -162,7 +219,21 @@ void resolve_job_output(const JobObjects& j, const DataJobArgs& args, Options* o
   o->out_path = args.out.empty() ? j.out : args.out;
   const fs::path run_dir = fs::absolute(o->out_path).parent_path();
   fs::create_directories(run_dir);
-  o->mesh_paths = job_meshes(args.meshes.empty() ? j.meshes : args.meshes, j.primitives, o->seed, j.primitive, run_dir);
+  if (j.sources.empty()) {
+    o->mesh_paths =
+        job_meshes(args.meshes.empty() ? j.meshes : args.meshes, j.primitives, o->seed, j.primitive, run_dir);
+  } else {
+    VG_CHECK(args.meshes.empty(), "datagen: --meshes and objects.sources exclude each other");
+    o->mesh_paths.clear();
+    o->mesh_scales.clear();
+    for (const ObjectSource& src : j.sources) {
+      const std::vector<std::string> paths = src.primitives > 0
+                                                 ? job_meshes("", src.primitives, o->seed, j.primitive, run_dir)
+                                                 : list_mesh_files(src.meshes);
+      o->mesh_paths.insert(o->mesh_paths.end(), paths.begin(), paths.end());
+      o->mesh_scales.insert(o->mesh_scales.end(), paths.size(), src.scale);
+    }
+  }
   o->validate();
 }
 

@@ -29,6 +29,8 @@ objects:
   meshes: ""                 # folder of meshes; "" = generated primitives
   scale: 1.0
   primitives: 20
+  # sources: [{primitives: 1800}, {meshes: ../shared/meshes/ycb, scale: 1}]   # several sources in one
+  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry)
   primitive:
     min_extent: 0.05         # hand-sized: every extent 5–14 cm (the full primitive range is 4–25 cm)
     max_extent: 0.14         # (flat or long objects beyond it defeat most side grasps, docs/training.md)

@@ -19,6 +19,8 @@ objects:
   meshes: ""                 # folder of meshes (obj, ply, stl, ...); "" = generated primitives
   scale: 1.0                 # applied to loaded meshes (0.001 for millimetre files)
   primitives: 20             # how many primitives to generate when meshes is ""
+  # sources: [{primitives: 300}, {meshes: ../shared/meshes/ycb, scale: 1}]   # several sources in one
+  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry)
   primitive:                 # written to <out folder>/primitives as OBJ
     min_extent: 0.04         # smallest extent along any axis
     max_extent: 0.25         # largest extent along any axis

@@ -261,7 +261,7 @@ AgreementStudy run_agreement_study(const AgreementStudyOptions& o) {
   study.sources = o.sources;
   for (const auto& p : o.mesh_paths) study.objects.push_back(fs::path(p).stem().string());
   const std::vector<SceneObject> objects =
-      load_scene_objects(o.mesh_paths, o.mesh_scale, o.render, o.scene, /*with_sim=*/true, 0, threads, "agreement");
+      load_scene_objects(o.mesh_paths, {o.mesh_scale}, o.render, o.scene, /*with_sim=*/true, 0, threads, "agreement");
   const int num_objects = static_cast<int>(objects.size());
   std::vector<std::shared_ptr<const PhysicsScene>> physics(objects.size());
   ParallelErrors load_errors(objects.size());

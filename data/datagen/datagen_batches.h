@@ -71,6 +71,12 @@ int run_item_batches(const ItemBatches& b, Make make, Limit limit, Take take, Af
   return threads_used;
 }
 
+// Each object's scale: mesh_scales when given (objects.sources), else mesh_scale for all.
+template <typename JobOptions>
+std::vector<double> object_scales(const JobOptions& o) {
+  return o.mesh_scales.empty() ? std::vector<double>(o.mesh_paths.size(), o.mesh_scale) : o.mesh_scales;
+}
+
 // The first problem of the options both datagen jobs share ("" when there is none), in the order
 // they are reported: out_path, mesh_paths, mesh_scale, views_per_object, max_items, batch_size,
 // threads, shard, then the view pipeline's scene, noise, render and perception options.
@@ -81,6 +87,10 @@ std::string view_job_options_problem(const JobOptions& o) {
   if (o.out_path.empty()) os << "out_path is empty";
   else if (o.mesh_paths.empty()) os << "no meshes";
   else if (!(o.mesh_scale > 0.0)) os << "mesh_scale must be > 0 (got " << o.mesh_scale << ")";
+  else if (!o.mesh_scales.empty() && o.mesh_scales.size() != o.mesh_paths.size())
+    os << o.mesh_scales.size() << " mesh_scales for " << o.mesh_paths.size() << " meshes";
+  else if (std::any_of(o.mesh_scales.begin(), o.mesh_scales.end(), [](double s) { return !(s > 0.0); }))
+    os << "every mesh_scales entry must be > 0";
   else if (o.views_per_object < 1) os << "views_per_object must be >= 1 (got " << o.views_per_object << ")";
   else if (o.max_items < -1) os << "max_items must be -1 (all) or >= 0 (got " << o.max_items << ")";
   else if (o.batch_size < 0) os << "batch_size must be >= 0 (got " << o.batch_size << ")";
@@ -124,7 +134,7 @@ void run_view_job(const ViewJob& job, const JobOptions& o, Summary* summary, Mak
   const std::int64_t first_object = any ? summary->start_item / vpo : 0;
   const std::int64_t end_object = any ? (summary->end_item + vpo - 1) / vpo : 0;
   const std::vector<SceneObject> objects = load_scene_objects(
-      o.mesh_paths, o.mesh_scale, o.render, o.scene, job.with_sim, first_object, threads, job.name, end_object);
+      o.mesh_paths, object_scales(o), o.render, o.scene, job.with_sim, first_object, threads, job.name, end_object);
   const auto limit = [&](std::int64_t begin) {
     return end_within_max_items(begin, o.max_items, summary->written, summary->end_item);
   };

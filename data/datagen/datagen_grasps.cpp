@@ -173,7 +173,7 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   meta.shard_index = o.shard.index;
   meta.shard_count = o.shard.count;
   meta.object_names = o.mesh_paths;
-  const std::vector<ObjectIdentity> identities = identify_objects(o.mesh_paths, o.mesh_scale);
+  const std::vector<ObjectIdentity> identities = identify_objects(o.mesh_paths, object_scales(o));
   split_identities(identities, &meta.object_sha256, &meta.object_scale);
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;

@@ -9,11 +9,13 @@
 
 namespace voxgrasp {
 
-std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths, double scale,
-                                            const RenderOptions& render, const SceneSamplerOptions& scene,
-                                            bool with_sim, std::int64_t first, int threads, const std::string& who,
-                                            std::int64_t end) {
+std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths,
+                                            const std::vector<double>& scales, const RenderOptions& render,
+                                            const SceneSamplerOptions& scene, bool with_sim, std::int64_t first,
+                                            int threads, const std::string& who, std::int64_t end) {
   const std::int64_t n = static_cast<std::int64_t>(mesh_paths.size());
+  VG_CHECK(scales.size() == 1 || static_cast<std::int64_t>(scales.size()) == n,
+           who << ": " << scales.size() << " mesh scales for " << n << " meshes");
   const std::int64_t stop = end < 0 ? n : std::min(end, n);
   std::vector<SceneObject> objects(static_cast<size_t>(n));
   std::vector<std::string> errors(objects.size());
@@ -21,7 +23,7 @@ std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh
   for (std::int64_t m = first; m < stop; ++m) {
     try {
       SceneObject& d = objects[static_cast<size_t>(m)];
-      d.mesh = load_mesh(mesh_paths[static_cast<size_t>(m)], scale);
+      d.mesh = load_mesh(mesh_paths[static_cast<size_t>(m)], scales[scales.size() == 1 ? 0 : static_cast<size_t>(m)]);
       d.renderer = std::make_unique<DepthRenderer>(d.mesh, render);
       d.sampler = std::make_unique<SceneSampler>(d.mesh, scene);
       if (with_sim) d.sim = make_sim_object(d.mesh);

@@ -24,11 +24,11 @@ struct SceneObject {
 
 // One SceneObject per path (index = object index), loaded in parallel on `threads` threads;
 // objects before `first` and from `end` on (end < 0: none) are left empty (a resumed job or a
-// shard does not need them). Meshes are scaled by `scale`. Throws "<who>: <the first error>" when
-// a mesh cannot be loaded or prepared.
-std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths, double scale,
-                                            const RenderOptions& render, const SceneSamplerOptions& scene,
-                                            bool with_sim, std::int64_t first, int threads, const std::string& who,
-                                            std::int64_t end = -1);
+// shard does not need them). Mesh i is scaled by scales[i] (one scale for all when scales has one
+// entry). Throws "<who>: <the first error>" when a mesh cannot be loaded or prepared.
+std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths,
+                                            const std::vector<double>& scales, const RenderOptions& render,
+                                            const SceneSamplerOptions& scene, bool with_sim, std::int64_t first,
+                                            int threads, const std::string& who, std::int64_t end = -1);
 
 }  // namespace voxgrasp

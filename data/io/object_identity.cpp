@@ -11,10 +11,13 @@
 
 namespace voxgrasp {
 
-std::vector<ObjectIdentity> identify_objects(const std::vector<std::string>& mesh_paths, double scale) {
+std::vector<ObjectIdentity> identify_objects(const std::vector<std::string>& mesh_paths,
+                                             const std::vector<double>& scales) {
+  VG_CHECK(scales.size() == mesh_paths.size(), scales.size() << " scales for " << mesh_paths.size() << " meshes");
   std::vector<ObjectIdentity> out;
   out.reserve(mesh_paths.size());
-  for (const std::string& p : mesh_paths) out.push_back({p, sha256_file_hex(p), scale});
+  for (size_t i = 0; i < mesh_paths.size(); ++i)
+    out.push_back({mesh_paths[i], sha256_file_hex(mesh_paths[i]), scales[i]});
   return out;
 }
 

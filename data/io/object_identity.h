@@ -21,7 +21,8 @@ struct ObjectIdentity {
 
 // One identity per path, in order (the object index). Throws naming the first file that cannot
 // be read.
-std::vector<ObjectIdentity> identify_objects(const std::vector<std::string>& mesh_paths, double scale);
+std::vector<ObjectIdentity> identify_objects(const std::vector<std::string>& mesh_paths,
+                                             const std::vector<double>& scales);  // [M], one per path
 
 // The CSV beside a data file: "index,sha256,scale,path" and one row per object (paths with commas
 // or quotes are quoted). Written to a temporary file and renamed, so a reader never sees half.

@@ -71,3 +71,38 @@ TEST_F(DatagenCli, BadInputGivesOneErrorLine) {
                         "not an HDF5 file");
   EXPECT_NE(run_voxgrasp("datagen").exit_code, 0);  // a kind is required
 }
+
+// objects.sources: generated primitives and a folder of meshes at its own scale in one job, each
+// object's identity recorded with its scale; bad sources give one error line each.
+TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
+  const Result prims = run_voxgrasp("datagen reconstruction --set objects.primitives=2 --out " + out("p/r.h5"));
+  ASSERT_EQ(prims.exit_code, 0) << prims.output;
+  fs::create_directories(dir_ / "scans");
+  fs::copy_file(dir_ / "p" / "primitives" / "prim_000_box.obj", dir_ / "scans" / "box_mm.obj");
+  const std::string sources = " --set 'objects.sources=[{primitives: 2}, {meshes: " + out("scans") + ", scale: 0.5}]'";
+  Result r = run_voxgrasp("datagen reconstruction --set views_per_object=2" + sources + " --out " + out("m/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 objects x 2 views"), std::string::npos) << r.output;
+  std::ifstream csv(out("m/r.h5") + ".objects.csv");
+  std::string line, last;
+  int rows = 0;
+  while (std::getline(csv, line)) rows += !line.empty(), last = line;
+  EXPECT_EQ(rows, 4);  // the header and three objects
+  EXPECT_NE(last.find(",0.5," + out("scans") + "/box_mm.obj"), std::string::npos) << last;
+
+  fs::create_directories(dir_ / "empty");
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"[{primitives: 2, colour: red}]", "objects.sources[0]: unknown key 'colour'"},
+      {"[{meshes: " + out("scans") + ", scale: 0}]", "objects.sources[0]: scale must be > 0 (got 0)"},
+      {"[{meshes: " + out("empty") + "}]", "no mesh files"},
+      {"[{primitives: 2, meshes: " + out("scans") + "}]", "needs exactly one of 'primitives' and 'meshes'"},
+      {"[]", "objects.sources must be a non-empty list"},
+  };
+  for (const auto& [value, needle] : bad) {
+    r = run_voxgrasp("datagen reconstruction --set 'objects.sources=" + value + "' --out " + out("bad/r.h5"));
+    EXPECT_NE(r.exit_code, 0) << value << "\n" << r.output;
+    EXPECT_NE(r.output.find("voxgrasp: error: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << value << "\n" << r.output;
+    EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
+  }
+}
