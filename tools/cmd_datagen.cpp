@@ -126,6 +126,7 @@ struct ObjectSource {
   int primitives = 0;  // > 0: this many generated primitives (the job's objects.primitive shapes)
   std::string meshes;  // else: every mesh file of this folder
   double scale = 1.0;  // applied to the folder's meshes
+  std::string name;    // recorded per object: "primitives", or the folder's name unless given
 };
 
 // The config keys that name a job's objects, read before the job's own keys.
@@ -163,8 +164,10 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
         } else if (key == "scale") {
           src.scale = kv.second.as<double>();
           has_scale = true;
+        } else if (key == "name") {
+          src.name = kv.second.as<std::string>();
         } else {
-          VG_FAIL(where << ": unknown key '" << key << "' (expected primitives, or meshes and scale)");
+          VG_FAIL(where << ": unknown key '" << key << "' (expected primitives, or meshes and scale; and name)");
         }
       } catch (const YAML::Exception&) {
         VG_FAIL(where << ": key '" << key << "' has the wrong type");
@@ -176,6 +179,9 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
     VG_CHECK(!(has_primitives && has_scale), where << ": 'scale' applies to meshes only");
     VG_CHECK(src.scale > 0.0, where << ": scale must be > 0 (got " << src.scale << ")");
     VG_CHECK(!has_meshes || !src.meshes.empty(), where << ": meshes is empty");
+    if (src.name.empty())
+      src.name = has_primitives ? "primitives" : fs::path(src.meshes).lexically_normal().filename().string();
+    if (src.name.empty()) src.name = fs::path(src.meshes).lexically_normal().parent_path().filename().string();
     primitive_sources += has_primitives;
     VG_CHECK(primitive_sources <= 1, where << ": one primitives source at most (they share <run>/primitives)");
     out.push_back(src);
@@ -226,12 +232,14 @@ void resolve_job_output(const JobObjects& j, const DataJobArgs& args, Options* o
     VG_CHECK(args.meshes.empty(), "datagen: --meshes and objects.sources exclude each other");
     o->mesh_paths.clear();
     o->mesh_scales.clear();
+    o->mesh_sources.clear();
     for (const ObjectSource& src : j.sources) {
       const std::vector<std::string> paths = src.primitives > 0
                                                  ? job_meshes("", src.primitives, o->seed, j.primitive, run_dir)
                                                  : list_mesh_files(src.meshes);
       o->mesh_paths.insert(o->mesh_paths.end(), paths.begin(), paths.end());
       o->mesh_scales.insert(o->mesh_scales.end(), paths.size(), src.scale);
+      o->mesh_sources.insert(o->mesh_sources.end(), paths.size(), src.name);
     }
   }
   o->validate();

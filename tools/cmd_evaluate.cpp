@@ -14,12 +14,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include "core/error.h"
 #include "core/json_text.h"
+#include "data/io/grasp_dataset.h"
 #include "nn/checkpoint.h"
 #include "nn/model_config.h"
 #include "tools/commands.h"
@@ -113,6 +115,40 @@ std::string training_object_warning(const std::string& data, const std::vector<s
   return os.str();
 }
 
+// The classifier's table per object source (the data file's object_source), when the evaluated
+// rows come from more than one: "source NAME: N grasps" and its table each; "" otherwise.
+// scores[k] belongs to rows[k].
+std::string per_source_tables(const std::string& data, const GraspSet& set, const std::vector<std::int64_t>& rows,
+                              const ClassifierScores& scores, std::ostringstream* json) {
+  const GraspSetMeta meta = read_grasp_set_meta(data);
+  if (meta.object_source.empty()) return "";
+  std::map<std::string, ClassifierScores> by_source;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const std::string& src = meta.object_source[static_cast<size_t>(set.object[static_cast<size_t>(rows[k])])];
+    ClassifierScores& s = by_source[src];
+    s.probability.push_back(scores.probability[k]);
+    s.label.push_back(scores.label[k]);
+    s.type.push_back(scores.type[k]);
+  }
+  if (by_source.size() < 2) return "";
+  std::ostringstream os;
+  *json << ", \"sources\": {";
+  bool first = true;
+  for (const auto& [name, s] : by_source) {
+    const ClassifierEvaluation e = summarize_classifier(s);
+    std::string table = e.table_str();
+    table = table.substr(0, table.find("expected calibration error"));
+    os << "source " << name << ": " << s.label.size() << " grasps\n" << table;
+    *json << (first ? "" : ", ") << jstr(name) << ": {";
+    for (size_t i = 0; i < e.table.size(); ++i)
+      *json << (i ? ", " : "") << jstr(e.table[i].name) << ": " << metrics_json(e.table[i].metrics, e.table[i].count);
+    *json << "}";
+    first = false;
+  }
+  *json << "}";
+  return os.str();
+}
+
 void run_evaluate(EvaluateArgs args) {
   if (!args.config.path.empty() || !args.config.overrides.empty()) {
     VG_CHECK(args.model.empty() && args.data.empty(), "evaluate: give either --config or --model/--data, not both");
@@ -154,9 +190,11 @@ void run_evaluate(EvaluateArgs args) {
       GraspSuccessNet<float> net(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
       load_checkpoint(args.model, "classifier", net);
       Tensor<float> f = eval_features(net.encoder(), args.model, info.kind, args.data, set, rows, args.batch);
-      ClassifierEvaluation e = summarize_classifier(classifier_scores(net, set, f, rows));
+      const ClassifierScores scores = classifier_scores(net, set, f, rows);
+      ClassifierEvaluation e = summarize_classifier(scores);
       text << "classifier " << args.model << " on " << rows.size() << " grasps (" << what << "), threshold 0.5\n"
            << e.table_str();
+      text << per_source_tables(args.data, set, rows, scores, &json);
       json << ", \"rows\": " << rows.size() << ", \"threshold\": 0.5, \"table\": {";
       for (size_t i = 0; i < e.table.size(); ++i)
         json << (i ? ", " : "") << jstr(e.table[i].name) << ": " << metrics_json(e.table[i].metrics, e.table[i].count);

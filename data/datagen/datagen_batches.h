@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -77,6 +78,16 @@ std::vector<double> object_scales(const JobOptions& o) {
   return o.mesh_scales.empty() ? std::vector<double>(o.mesh_paths.size(), o.mesh_scale) : o.mesh_scales;
 }
 
+// Each object's source name: mesh_sources when given, else "primitives" for a mesh in a folder
+// named primitives (the jobs' generated objects) and the folder's name for any other.
+template <typename JobOptions>
+std::vector<std::string> object_sources(const JobOptions& o) {
+  if (!o.mesh_sources.empty()) return o.mesh_sources;
+  std::vector<std::string> out;
+  for (const std::string& p : o.mesh_paths) out.push_back(std::filesystem::path(p).parent_path().filename().string());
+  return out;
+}
+
 // The first problem of the options both datagen jobs share ("" when there is none), in the order
 // they are reported: out_path, mesh_paths, mesh_scale, views_per_object, max_items, batch_size,
 // threads, shard, then the view pipeline's scene, noise, render and perception options.
@@ -91,6 +102,8 @@ std::string view_job_options_problem(const JobOptions& o) {
     os << o.mesh_scales.size() << " mesh_scales for " << o.mesh_paths.size() << " meshes";
   else if (std::any_of(o.mesh_scales.begin(), o.mesh_scales.end(), [](double s) { return !(s > 0.0); }))
     os << "every mesh_scales entry must be > 0";
+  else if (!o.mesh_sources.empty() && o.mesh_sources.size() != o.mesh_paths.size())
+    os << o.mesh_sources.size() << " mesh_sources for " << o.mesh_paths.size() << " meshes";
   else if (o.views_per_object < 1) os << "views_per_object must be >= 1 (got " << o.views_per_object << ")";
   else if (o.max_items < -1) os << "max_items must be -1 (all) or >= 0 (got " << o.max_items << ")";
   else if (o.batch_size < 0) os << "batch_size must be >= 0 (got " << o.batch_size << ")";

@@ -41,7 +41,8 @@ struct GraspJobOptions {
   std::string out_path;                 // grasps.h5 (its folder must exist)
   std::vector<std::string> mesh_paths;  // one object per mesh, object index = position
   double mesh_scale = 1.0;
-  std::vector<double> mesh_scales;  // [M] per-object scales (objects.sources); empty: mesh_scale for all
+  std::vector<double> mesh_scales;        // [M] per-object scales (objects.sources); empty: mesh_scale for all
+  std::vector<std::string> mesh_sources;  // [M] source names (objects.sources); empty: the folders\' names
   std::string hand_yaml = "configs/hands/allegro.yaml";
   int views_per_object = 5;
   int grasps_per_view = 20;

@@ -104,8 +104,8 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   meta.shard_index = o.shard.index;
   meta.shard_count = o.shard.count;
   meta.object_names = o.mesh_paths;
-  const std::vector<ObjectIdentity> identities = identify_objects(o.mesh_paths, object_scales(o));
-  split_identities(identities, &meta.object_sha256, &meta.object_scale);
+  const std::vector<ObjectIdentity> identities = identify_objects(o.mesh_paths, object_scales(o), object_sources(o));
+  split_identities(identities, &meta.object_sha256, &meta.object_scale, &meta.object_source);
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
   meta.config_yaml = o.config_yaml;

@@ -28,10 +28,11 @@
 namespace voxgrasp {
 
 struct ReconstructionJobOptions {
-  std::string out_path;                 // reconstruction.h5 (its folder must exist)
-  std::vector<std::string> mesh_paths;  // one object per mesh, object index = position
-  double mesh_scale = 1.0;              // applied to every mesh on load (e.g. 0.001 for mm files)
-  std::vector<double> mesh_scales;      // [M] per-object scales (objects.sources); empty: mesh_scale for all
+  std::string out_path;                   // reconstruction.h5 (its folder must exist)
+  std::vector<std::string> mesh_paths;    // one object per mesh, object index = position
+  double mesh_scale = 1.0;                // applied to every mesh on load (e.g. 0.001 for mm files)
+  std::vector<double> mesh_scales;        // [M] per-object scales (objects.sources); empty: mesh_scale for all
+  std::vector<std::string> mesh_sources;  // [M] source names (objects.sources); empty: the folders\' names
   int views_per_object = 10;
   std::uint64_t seed = 1;
   SceneSamplerOptions scene = [] {

@@ -140,8 +140,8 @@ std::int64_t merge_grasps(const std::vector<ShardFile>& shards, const std::strin
   const std::int64_t rows = w.rows();
   w.close();
   if (!meta.object_sha256.empty())
-    write_object_identities(object_identities_path(path),
-                            join_identities(meta.object_names, meta.object_sha256, meta.object_scale));
+    write_object_identities(object_identities_path(path), join_identities(meta.object_names, meta.object_sha256,
+                                                                          meta.object_scale, meta.object_source));
   return rows;
 }
 
@@ -158,8 +158,8 @@ std::int64_t merge_reconstruction(const std::vector<ShardFile>& shards, const st
   const std::int64_t rows = w->rows();
   w.reset();  // closes the file
   if (!meta.object_sha256.empty())
-    write_object_identities(object_identities_path(path),
-                            join_identities(meta.object_names, meta.object_sha256, meta.object_scale));
+    write_object_identities(object_identities_path(path), join_identities(meta.object_names, meta.object_sha256,
+                                                                          meta.object_scale, meta.object_source));
   return rows;
 }
 

@@ -126,7 +126,7 @@ std::string shard_name(int index, int count) {
 GraspSetMeta read_meta(const h5::File& f) {
   GraspSetMeta m;
   if (f.has_dataset("object_names")) m.object_names = f.read_strings("object_names");
-  read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale);
+  read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale, &m.object_source);
   if (f.has_attribute("seed")) m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
   if (f.has_attribute("views_per_object")) m.views_per_object = f.attribute_int("views_per_object");
   if (f.has_attribute("grasps_per_view")) m.grasps_per_view = f.attribute_int("grasps_per_view");
@@ -240,7 +240,7 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   if (meta.with_outcome) impl->outcome = f.create_dataset("outcome", h5::DType::kUInt8, {}, small);
   impl->scene = f.create_dataset("scene", h5::DType::kInt64, {}, small);
   f.write_strings("object_names", meta.object_names);
-  write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale);
+  write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale, meta.object_source);
   f.set_attribute("format", kFormat);
   f.set_attribute("version", version());
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));

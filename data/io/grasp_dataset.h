@@ -17,6 +17,7 @@
 //   object_sha256 [M] strings    SHA-256 of each object's mesh file (data/io/object_identity.h;
 //                                optional: files before 2026-12-21 and hand-made sets have none)
 //   object_scale [M] float64     the scale the job applied to each object's mesh (with object_sha256)
+//   object_source [M] strings    the source each object came from ("primitives", a folder's name)
 // Attributes: format ("voxgrasp.grasps/1"), version (code version), seed, views_per_object,
 // grasps_per_view, hand (the hand's name), hand_yaml (its YAML path), simulator (the simulator
 // settings as YAML), config (the job's YAML); a shard of a sharded job (data/datagen/shards.h)
@@ -59,6 +60,7 @@ struct GraspSetMeta {
   std::vector<std::string> object_names;   // mesh paths or names, object-index order
   std::vector<std::string> object_sha256;  // [M] or empty (not recorded): SHA-256 of each mesh file
   std::vector<double> object_scale;        // [M] with object_sha256: the scale applied to each mesh
+  std::vector<std::string> object_source;  // [M] with object_sha256, or empty: each object's source
   std::uint64_t seed = 0;
   std::int64_t views_per_object = 0;
   std::int64_t grasps_per_view = 0;  // rows per written scene; 0: not fixed (hand-made sets)

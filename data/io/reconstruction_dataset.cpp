@@ -43,7 +43,7 @@ ReconstructionMeta read_meta(const h5::File& f) {
            f.path() << ": not a reconstruction dataset (attribute 'format' is not '" << kFormat << "')");
   ReconstructionMeta m;
   m.object_names = f.read_strings("object_names");
-  read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale);
+  read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale, &m.object_source);
   m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
   m.views_per_object = f.attribute_int("views_per_object");
   m.config_yaml = f.has_attribute("config") ? f.attribute_string("config") : "";
@@ -86,7 +86,7 @@ ReconstructionWriter ReconstructionWriter::create(const std::string& path, const
   impl->object = f.create_dataset("object", h5::DType::kInt32, {}, small);
   impl->view = f.create_dataset("view", h5::DType::kInt64, {}, small);
   f.write_strings("object_names", meta.object_names);
-  write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale);
+  write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale, meta.object_source);
   f.set_attribute("format", kFormat);
   f.set_attribute("version", version());
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));

@@ -45,6 +45,7 @@ struct ReconstructionMeta {
   std::vector<std::string> object_names;
   std::vector<std::string> object_sha256;  // [M] or empty (not recorded)
   std::vector<double> object_scale;        // [M] with object_sha256
+  std::vector<std::string> object_source;  // [M] with object_sha256, or empty: each object's source
   std::uint64_t seed = 0;
   std::int64_t views_per_object = 0;
   std::string config_yaml;

@@ -160,8 +160,9 @@ TEST_F(DatagenGrasps, WritesLabelledRowsWithTheirAttributes) {
   std::string header, row0;
   std::getline(csv, header);
   std::getline(csv, row0);
-  EXPECT_EQ(header, "index,sha256,scale,path");
-  EXPECT_EQ(row0, "0," + m.object_sha256[0] + ",1," + meshes_[0]);
+  EXPECT_EQ(header, "index,sha256,scale,source,path");
+  EXPECT_EQ(row0, "0," + m.object_sha256[0] + ",1,meshes," + meshes_[0]);  // the folder's name
+  EXPECT_EQ(m.object_source, std::vector<std::string>(meshes_.size(), "meshes"));
   h5::File f = h5::File::open(path("reference.h5"));
   EXPECT_EQ(f.attribute_string("format"), "voxgrasp.grasps/1");
 }

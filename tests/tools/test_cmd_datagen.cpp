@@ -88,7 +88,7 @@ TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
   int rows = 0;
   while (std::getline(csv, line)) rows += !line.empty(), last = line;
   EXPECT_EQ(rows, 4);  // the header and three objects
-  EXPECT_NE(last.find(",0.5," + out("scans") + "/box_mm.obj"), std::string::npos) << last;
+  EXPECT_NE(last.find(",0.5,scans," + out("scans") + "/box_mm.obj"), std::string::npos) << last;
 
   fs::create_directories(dir_ / "empty");
   const std::vector<std::pair<std::string, std::string>> bad = {

@@ -125,6 +125,29 @@ TEST_F(TrainCli, EvaluateFlagsObjectsTheModelTrainedOn) {
   EXPECT_FALSE(contains(r.output, "\"training_objects\": 0")) << r.output;
 }
 
+TEST_F(TrainCli, EvaluatePrintsTheTablePerObjectSource) {
+  voxgrasp::GraspSetMeta meta;
+  for (int o = 0; o < 8; ++o) {
+    meta.object_names.push_back("obj" + std::to_string(o));
+    meta.object_sha256.push_back(voxgrasp::sha256_hex("toy object " + std::to_string(o)));
+    meta.object_scale.push_back(1.0);
+    meta.object_source.push_back(o % 2 ? "scans" : "primitives");
+  }
+  voxgrasp::write_grasp_set(path("mixed.h5"), voxgrasp::test::make_toy_grasps(8, 30, 2), meta);
+  ASSERT_EQ(run_voxgrasp(train_args("autoencoder")).exit_code, 0);
+  Result r =
+      run_voxgrasp("train -q --config configs/train/small/classifier.yaml --set data=" + path("mixed.h5") +
+                   " --set encoder=" + path("models/autoencoder.h5") + " --out " + path("models") + " --set epochs=2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_voxgrasp("evaluate --model " + path("models/classifier.h5") + " --data " + path("mixed.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "source primitives: 120 grasps")) << r.output;
+  EXPECT_TRUE(contains(r.output, "source scans: 120 grasps")) << r.output;
+  r = run_voxgrasp("evaluate --model " + path("models/classifier.h5") + " --data " + path("mixed.h5") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "\"sources\": {\"primitives\": {\"Both\": ")) << r.output;
+}
+
 TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
   ASSERT_EQ(run_voxgrasp(train_args("autoencoder")).exit_code, 0);
   // A long classifier run: interrupt it once its first checkpoint exists.
