@@ -16,6 +16,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "../train/toy_data.h"
 #include "core/sha256.h"
@@ -29,6 +30,19 @@ using Result = voxgrasp::test::CliResult;
 using voxgrasp::test::run_voxgrasp;
 
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+// The toy grasp set (8 objects x 30 rows) with object identities, as datagen writes them since
+// 2026-12-21; sources: each object's source name, or {} for none.
+void write_toy_grasps_with_identities(const std::string& file, const std::vector<std::string>& sources) {
+  voxgrasp::GraspSetMeta meta;
+  for (int o = 0; o < 8; ++o) {
+    meta.object_names.push_back("obj" + std::to_string(o));
+    meta.object_sha256.push_back(voxgrasp::sha256_hex("toy object " + std::to_string(o)));
+    meta.object_scale.push_back(1.0);
+  }
+  meta.object_source = sources;
+  voxgrasp::write_grasp_set(file, voxgrasp::test::make_toy_grasps(8, 30, 2), meta);
+}
 
 class TrainCli : public ::testing::Test {
  protected:
@@ -101,14 +115,7 @@ TEST_F(TrainCli, TrainsAllFourModelsAndEvaluates) {
 }
 
 TEST_F(TrainCli, EvaluateFlagsObjectsTheModelTrainedOn) {
-  // Grasp data whose objects carry identities (as datagen writes them since 2026-12-21).
-  voxgrasp::GraspSetMeta meta;
-  for (int o = 0; o < 8; ++o) {
-    meta.object_names.push_back("box" + std::to_string(o));
-    meta.object_sha256.push_back(voxgrasp::sha256_hex("toy object " + std::to_string(o)));
-    meta.object_scale.push_back(1.0);
-  }
-  voxgrasp::write_grasp_set(path("ided.h5"), voxgrasp::test::make_toy_grasps(8, 30, 2), meta);
+  write_toy_grasps_with_identities(path("ided.h5"), {});
   Result r = run_voxgrasp("train -q --config configs/train/small/gmm.yaml --set data=" + path("ided.h5") + " --out " +
                           path("models"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -126,14 +133,9 @@ TEST_F(TrainCli, EvaluateFlagsObjectsTheModelTrainedOn) {
 }
 
 TEST_F(TrainCli, EvaluatePrintsTheTablePerObjectSource) {
-  voxgrasp::GraspSetMeta meta;
-  for (int o = 0; o < 8; ++o) {
-    meta.object_names.push_back("obj" + std::to_string(o));
-    meta.object_sha256.push_back(voxgrasp::sha256_hex("toy object " + std::to_string(o)));
-    meta.object_scale.push_back(1.0);
-    meta.object_source.push_back(o % 2 ? "scans" : "primitives");
-  }
-  voxgrasp::write_grasp_set(path("mixed.h5"), voxgrasp::test::make_toy_grasps(8, 30, 2), meta);
+  std::vector<std::string> sources;
+  for (int o = 0; o < 8; ++o) sources.push_back(o % 2 ? "scans" : "primitives");
+  write_toy_grasps_with_identities(path("mixed.h5"), sources);
   ASSERT_EQ(run_voxgrasp(train_args("autoencoder")).exit_code, 0);
   Result r =
       run_voxgrasp("train -q --config configs/train/small/classifier.yaml --set data=" + path("mixed.h5") +
