@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -73,10 +74,12 @@ std::string DatasetSplit::str() const {
   return os.str();
 }
 
-DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options) {
-  options.validate();
-  std::set<std::int32_t> distinct(object_of_row.begin(), object_of_row.end());
-  std::vector<std::int32_t> objs(distinct.begin(), distinct.end());
+namespace {
+
+// Shuffles `objs` with `rng` and appends its test, validation and training objects to *s (n_test
+// and n_val from the fractions, at least 1 each when > 0, at least 1 for training).
+void split_group(std::vector<std::int32_t> objs, const SplitOptions& options, Rng rng, const std::string& what,
+                 DatasetSplit* s) {
   const int n = static_cast<int>(objs.size());
   auto count_for = [n](double f) {
     if (f <= 0) return 0;
@@ -84,16 +87,42 @@ DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, con
   };
   const int n_test = count_for(options.test_fraction), n_val = count_for(options.val_fraction);
   VG_CHECK(n - n_test - n_val >= 1,
-           "split: " << n << " distinct objects cannot give " << n_test << " test, " << n_val
+           "split: " << n << " distinct objects" << what << " cannot give " << n_test << " test, " << n_val
                      << " validation and at least 1 training object (lower split.test_fraction / "
                         "split.val_fraction or add objects)");
-  Rng rng = Rng::stream(options.seed, 0);
   for (int i = n - 1; i > 0; --i) std::swap(objs[i], objs[static_cast<size_t>(rng.integer(0, i))]);
+  s->test_objects.insert(s->test_objects.end(), objs.begin(), objs.begin() + n_test);
+  s->val_objects.insert(s->val_objects.end(), objs.begin() + n_test, objs.begin() + n_test + n_val);
+  s->train_objects.insert(s->train_objects.end(), objs.begin() + n_test + n_val, objs.end());
+}
+
+}  // namespace
+
+DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options,
+                             const std::vector<std::string>& object_source) {
+  options.validate();
+  std::set<std::int32_t> distinct(object_of_row.begin(), object_of_row.end());
+  std::map<std::string, std::vector<std::int32_t>> groups;  // by source name, objects in increasing order
+  for (std::int32_t o : distinct) {
+    VG_CHECK(object_source.empty() || (o >= 0 && static_cast<size_t>(o) < object_source.size()),
+             "split: object " << o << " has no source (" << object_source.size() << " sources)");
+    groups[object_source.empty() ? std::string() : object_source[static_cast<size_t>(o)]].push_back(o);
+  }
   DatasetSplit s;
   s.options = options;
-  s.test_objects.assign(objs.begin(), objs.begin() + n_test);
-  s.val_objects.assign(objs.begin() + n_test, objs.begin() + n_test + n_val);
-  s.train_objects.assign(objs.begin() + n_test + n_val, objs.end());
+  if (groups.size() <= 1) {
+    split_group(std::vector<std::int32_t>(distinct.begin(), distinct.end()), options, Rng::stream(options.seed, 0), "",
+                &s);
+  } else {
+    std::uint64_t g = 1;  // stream 0 is the single-source split's
+    for (const auto& [name, objs] : groups) {
+      const size_t test0 = s.test_objects.size(), val0 = s.val_objects.size(), train0 = s.train_objects.size();
+      split_group(objs, options, Rng::stream(options.seed, g++), " of source '" + name + "'", &s);
+      s.by_source.push_back({name, static_cast<std::int64_t>(s.train_objects.size() - train0),
+                             static_cast<std::int64_t>(s.val_objects.size() - val0),
+                             static_cast<std::int64_t>(s.test_objects.size() - test0)});
+    }
+  }
   for (auto* v : {&s.train_objects, &s.val_objects, &s.test_objects}) std::sort(v->begin(), v->end());
   return s;
 }
@@ -110,6 +139,14 @@ void write_split_yaml(const std::string& path, const DatasetSplit& split) {
     e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (auto o : *v) e << o;
     e << YAML::EndSeq;
+  }
+  if (!split.by_source.empty()) {  // for people: the counts of each source's split
+    e << YAML::Key << "by_source" << YAML::Value << YAML::BeginMap;
+    for (const auto& g : split.by_source)
+      e << YAML::Key << g.source << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "train" << YAML::Value
+        << g.train << YAML::Key << "val" << YAML::Value << g.val << YAML::Key << "test" << YAML::Value << g.test
+        << YAML::EndMap;
+    e << YAML::EndMap;
   }
   e << YAML::EndMap;
   std::ofstream out(path);

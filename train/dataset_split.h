@@ -34,6 +34,11 @@ const char* split_part_name(SplitPart part);
 struct DatasetSplit {
   SplitOptions options;
   std::vector<std::int32_t> train_objects, val_objects, test_objects;  // sorted
+  struct SourceCounts {
+    std::string source;
+    std::int64_t train = 0, val = 0, test = 0;
+  };
+  std::vector<SourceCounts> by_source;  // objects per part and source, when split per source
 
   // The rows whose object is in `part` (kAll: every row), in increasing row order.
   std::vector<std::int64_t> rows(const std::vector<std::int32_t>& object_of_row, SplitPart part) const;
@@ -42,9 +47,13 @@ struct DatasetSplit {
   std::string str() const;  // "12 train, 1 val, 3 test objects"
 };
 
-// Splits the distinct objects of `object_of_row`. Throws when there are fewer objects than the
-// non-empty parts need (train always needs one).
-DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options);
+// Splits the distinct objects of `object_of_row`. With object_source (one name per object index)
+// naming two or more sources, each source is split on its own with the same fractions (stream
+// 1 + k of the seed for the k-th source in name order), so every source has train, validation
+// and test objects; with one source or none, the single split of stream 0. Throws when there are
+// fewer objects (of a source) than the non-empty parts need (train always needs one).
+DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options,
+                             const std::vector<std::string>& object_source = {});
 
 void write_split_yaml(const std::string& path, const DatasetSplit& split);
 // Throws naming the file on a missing file or key, or an object listed in two parts.

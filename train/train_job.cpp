@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "data/io/grasp_dataset.h"
+#include "data/io/reconstruction_dataset.h"
 #include "nn/checkpoint.h"
 #include "nn/model_config.h"
 #include "train/csv_log.h"
@@ -51,13 +52,21 @@ namespace {
 
 std::string network_yaml_or_empty_map(const std::string& y) { return y.empty() ? "{}" : y; }
 
+// Each object's source name as the data file records it ({} when it does not).
+std::vector<std::string> data_object_sources(const std::string& data, bool reconstruction) {
+  if (reconstruction) return ReconstructionReader(data).meta().object_source;
+  return read_grasp_set_meta(data).object_source;
+}
+
+// The run's split: rank 0's, the resumed run's, a given split.yaml, or a new split by object (per
+// source when the data records several).
 DatasetSplit job_split(const TrainJob& job, const RunFolder& run, const std::vector<std::int32_t>& objects,
                        bool resume) {
   DatasetSplit s;
   if (!run.writer()) return read_split_yaml(run.split_path());  // rank 0's, written before
   if (resume && fs::exists(run.split_path())) s = read_split_yaml(run.split_path());
   else if (!job.split_file.empty()) s = read_split_yaml(job.split_file);
-  else s = split_by_object(objects, job.split);
+  else s = split_by_object(objects, job.split, data_object_sources(job.data, job.model == "autoencoder"));
   write_split_yaml(run.split_path(), s);
   return s;
 }

@@ -91,5 +91,45 @@ TEST(Split, Errors) {
   std::filesystem::remove(path);
 }
 
+TEST(Split, EachSourceIsSplitOnItsOwn) {
+  // 20 objects: 0-15 primitives, 16-19 scans; two rows each.
+  std::vector<std::int32_t> rows;
+  std::vector<std::string> source;
+  for (int o = 0; o < 20; ++o) {
+    rows.push_back(o);
+    rows.push_back(o);
+    source.push_back(o < 16 ? "primitives" : "scans");
+  }
+  SplitOptions opt;
+  opt.test_fraction = 0.25;
+  opt.val_fraction = 0.25;
+  const DatasetSplit s = split_by_object(rows, opt, source);
+  for (SplitPart part : {SplitPart::kTrain, SplitPart::kVal, SplitPart::kTest}) {
+    int prims = 0, scans = 0;
+    for (std::int32_t o : s.objects(part)) (o < 16 ? prims : scans) += 1;
+    EXPECT_GE(prims, 1) << split_part_name(part);
+    EXPECT_GE(scans, 1) << split_part_name(part) << ": every source has objects in every part";
+  }
+  ASSERT_EQ(s.by_source.size(), 2u);
+  EXPECT_EQ(s.by_source[0].source, "primitives");
+  EXPECT_EQ(s.by_source[0].train + s.by_source[0].val + s.by_source[0].test, 16);
+  EXPECT_EQ(s.by_source[1].test, 1);  // 25% of 4
+  // One source (or none) is the split of before, object for object.
+  const DatasetSplit one = split_by_object(rows, opt, std::vector<std::string>(20, "primitives"));
+  const DatasetSplit none = split_by_object(rows, opt);
+  EXPECT_EQ(one.train_objects, none.train_objects);
+  EXPECT_EQ(one.test_objects, none.test_objects);
+  EXPECT_TRUE(one.by_source.empty());
+  // A source too small for its parts is named.
+  std::vector<std::string> tiny(source);
+  tiny[19] = "bowl";
+  try {
+    split_by_object(rows, opt, tiny);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("of source 'bowl'"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace voxgrasp
