@@ -5,9 +5,10 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER cli_sources EXCLUDE REGEX "/(main|cmd_[^/]*)\\.cpp$")
 add_library(voxgrasp_cli STATIC ${cli_sources})
 target_include_directories(voxgrasp_cli PUBLIC ${PROJECT_SOURCE_DIR})
-# The Options structs it fills come from render, perception, sim and plan.
+# The Options structs it fills come from render, perception, sim and plan; training_objects reads
+# train's split.yaml.
 target_link_libraries(voxgrasp_cli PUBLIC voxgrasp::core yaml-cpp CLI11::CLI11 voxgrasp::render
-                      voxgrasp::perception voxgrasp::sim voxgrasp::plan PRIVATE voxgrasp_warnings)
+                      voxgrasp::perception voxgrasp::sim voxgrasp::plan PRIVATE voxgrasp::train voxgrasp_warnings)
 add_library(voxgrasp::cli ALIAS voxgrasp_cli)
 if(VOXGRASP_PYTHON)  # linked into the Python module too
   set_target_properties(voxgrasp_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)

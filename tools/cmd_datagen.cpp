@@ -179,9 +179,11 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
     VG_CHECK(!(has_primitives && has_scale), where << ": 'scale' applies to meshes only");
     VG_CHECK(src.scale > 0.0, where << ": scale must be > 0 (got " << src.scale << ")");
     VG_CHECK(!has_meshes || !src.meshes.empty(), where << ": meshes is empty");
-    if (src.name.empty())
-      src.name = has_primitives ? "primitives" : fs::path(src.meshes).lexically_normal().filename().string();
-    if (src.name.empty()) src.name = fs::path(src.meshes).lexically_normal().parent_path().filename().string();
+    if (src.name.empty()) {
+      fs::path folder = fs::path(src.meshes).lexically_normal();
+      if (!folder.has_filename()) folder = folder.parent_path();  // "DIR/"
+      src.name = has_primitives ? "primitives" : folder.filename().string();
+    }
     primitive_sources += has_primitives;
     VG_CHECK(primitive_sources <= 1, where << ": one primitives source at most (they share <run>/primitives)");
     out.push_back(src);

@@ -136,9 +136,7 @@ std::string per_source_tables(const std::string& data, const GraspSet& set, cons
   bool first = true;
   for (const auto& [name, s] : by_source) {
     const ClassifierEvaluation e = summarize_classifier(s);
-    std::string table = e.table_str();
-    table = table.substr(0, table.find("expected calibration error"));
-    os << "source " << name << ": " << s.label.size() << " grasps\n" << table;
+    os << "source " << name << ": " << s.label.size() << " grasps\n" << e.rows_str();
     *json << (first ? "" : ", ") << jstr(name) << ": {";
     for (size_t i = 0; i < e.table.size(); ++i)
       *json << (i ? ", " : "") << jstr(e.table[i].name) << ": " << metrics_json(e.table[i].metrics, e.table[i].count);

@@ -16,6 +16,7 @@
 #include "data/datagen/datagen_reconstruction.h"
 #include "data/io/grasp_dataset.h"
 #include "data/io/reconstruction_dataset.h"
+#include "train/dataset_split.h"
 
 namespace voxgrasp::tools {
 
@@ -44,16 +45,14 @@ std::string model_data_file(const fs::path& run_folder) {
   return "";
 }
 
-// split.yaml's object indices of one split ({} when the file or key is missing).
-std::set<std::int64_t> split_objects(const fs::path& run_folder, const char* key) {
-  std::set<std::int64_t> out;
+// The model's split (split.yaml in its run folder); none (every object counted as training) when
+// the file is missing or unreadable.
+DatasetSplit model_split(const fs::path& run_folder) {
   try {
-    YAML::Node n = YAML::LoadFile((run_folder / "split.yaml").string());
-    if (n[key] && n[key].IsSequence())
-      for (const auto& v : n[key]) out.insert(v.as<std::int64_t>());
-  } catch (const YAML::Exception&) {
+    return read_split_yaml((run_folder / "split.yaml").string());
+  } catch (const Error&) {
+    return DatasetSplit{};
   }
-  return out;
 }
 
 // The object identities a grasp or reconstruction file records; false when it records none or is
@@ -92,9 +91,10 @@ bool add_training_identities(const fs::path& run, const std::string& model,
     unrecorded->push_back(data);  // older, moved or deleted: its primitives folder may still be there
     return false;
   }
-  const std::set<std::int64_t> test = split_objects(run, "test_objects");
-  const std::set<std::int64_t> val = split_objects(run, "val_objects");
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(sha256.size()); ++i) {
+  const DatasetSplit split = model_split(run);
+  const std::set<std::int32_t> test(split.test_objects.begin(), split.test_objects.end());
+  const std::set<std::int32_t> val(split.val_objects.begin(), split.val_objects.end());
+  for (std::int32_t i = 0; i < static_cast<std::int32_t>(sha256.size()); ++i) {
     if (test.count(i)) continue;  // held out from this model
     out->insert({sha256[i], {data, names[i], i, scales[i], model, val.count(i) ? "validation" : "train"}});
   }

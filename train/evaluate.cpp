@@ -84,7 +84,7 @@ ClassifierEvaluation summarize_classifier(const ClassifierScores& s, double thre
   return e;
 }
 
-std::string ClassifierEvaluation::table_str() const {
+std::string ClassifierEvaluation::rows_str() const {
   std::ostringstream os;
   char line[160];
   std::snprintf(line, sizeof line, "%-9s %8s %9s %10s %7s %7s\n", "", "count", "accuracy", "precision", "recall", "F1");
@@ -99,10 +99,14 @@ std::string ClassifierEvaluation::table_str() const {
     }
     os << line;
   }
+  return os.str();
+}
+
+std::string ClassifierEvaluation::table_str() const {
+  char line[160];
   std::snprintf(line, sizeof line, "expected calibration error (10 bins): %.4f   mean loss: %.4f\n", calibration.ece,
                 mean_loss);
-  os << line;
-  return os.str();
+  return rows_str() + line;
 }
 
 std::string AutoencoderEvaluation::str() const {

@@ -54,7 +54,8 @@ struct ClassifierEvaluation {
   std::vector<ClassifierTableRow> table;  // Both, Side, Overhead
   Calibration calibration;                // of "Both", top-label confidence, 10 bins
   double mean_loss = 0.0;
-  std::string table_str() const;  // the aligned text table
+  std::string rows_str() const;   // the aligned Both / Side / Overhead rows with their header
+  std::string table_str() const;  // rows_str() and the calibration line
 };
 ClassifierEvaluation summarize_classifier(const ClassifierScores& scores, double threshold = 0.5, int bins = 10);
 

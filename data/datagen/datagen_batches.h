@@ -78,8 +78,8 @@ std::vector<double> object_scales(const JobOptions& o) {
   return o.mesh_scales.empty() ? std::vector<double>(o.mesh_paths.size(), o.mesh_scale) : o.mesh_scales;
 }
 
-// Each object's source name: mesh_sources when given, else "primitives" for a mesh in a folder
-// named primitives (the jobs' generated objects) and the folder's name for any other.
+// Each object's source name: mesh_sources when given, else the name of the mesh's folder
+// ("primitives" for the jobs' generated objects).
 template <typename JobOptions>
 std::vector<std::string> object_sources(const JobOptions& o) {
   if (!o.mesh_sources.empty()) return o.mesh_sources;
