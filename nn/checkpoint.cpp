@@ -188,10 +188,11 @@ std::map<std::string, Tensor<T>> load_tensors(const std::string& path, const std
   return out;
 }
 
-void save_gmm(const std::string& path, const Gmm& gmm, const std::string& config_yaml) {
-  VG_CHECK(!gmm.empty(), "checkpoint " << path << ": cannot save an empty gmm");
+namespace {
+
+// gmm's tensors as "<prefix>weights" [K], "<prefix>means" [K, D], "<prefix>covariances" [K, D, D].
+void add_gmm_tensors(const Gmm& gmm, const std::string& prefix, std::map<std::string, TensorD>* t) {
   const Index k = gmm.components(), d = gmm.dim();
-  std::map<std::string, TensorD> t;
   TensorD w(Shape{k}), mu(Shape{k, d}), cov(Shape{k, d, d});
   for (Index i = 0; i < k; ++i) {
     w[i] = gmm.weights()[i];
@@ -200,26 +201,25 @@ void save_gmm(const std::string& path, const Gmm& gmm, const std::string& config
       for (Index l = 0; l < d; ++l) cov[(i * d + j) * d + l] = gmm.covariances()[i](j, l);
     }
   }
-  t.emplace("weights", std::move(w));
-  t.emplace("means", std::move(mu));
-  t.emplace("covariances", std::move(cov));
-  save_tensors<double>(path, "gmm", config_yaml, t);
+  t->emplace(prefix + "weights", std::move(w));
+  t->emplace(prefix + "means", std::move(mu));
+  t->emplace(prefix + "covariances", std::move(cov));
 }
 
-Gmm load_gmm(const std::string& path) {
-  auto t = load_tensors<double>(path, "gmm");
+Gmm gmm_from_tensors(const std::map<std::string, TensorD>& t, const std::string& prefix, const std::string& path) {
   for (const char* name : {"weights", "means", "covariances"})
-    VG_CHECK(t.count(name), "checkpoint " << path << ": missing tensor '" << name << "'");
-  const TensorD& w = t.at("weights");
-  const TensorD& mu = t.at("means");
-  const TensorD& cov = t.at("covariances");
-  VG_CHECK(w.ndim() == 1, "checkpoint " << path << ": tensor 'weights' has shape " << w.shape() << ", expected [K]");
+    VG_CHECK(t.count(prefix + name), "checkpoint " << path << ": missing tensor '" << prefix << name << "'");
+  const TensorD& w = t.at(prefix + "weights");
+  const TensorD& mu = t.at(prefix + "means");
+  const TensorD& cov = t.at(prefix + "covariances");
+  VG_CHECK(w.ndim() == 1,
+           "checkpoint " << path << ": tensor '" << prefix << "weights' has shape " << w.shape() << ", expected [K]");
   const Index k = w.dim(0);
-  VG_CHECK(mu.ndim() == 2 && mu.dim(0) == k,
-           "checkpoint " << path << ": tensor 'means' has shape " << mu.shape() << ", expected [" << k << ",D]");
+  VG_CHECK(mu.ndim() == 2 && mu.dim(0) == k, "checkpoint " << path << ": tensor '" << prefix << "means' has shape "
+                                                           << mu.shape() << ", expected [" << k << ",D]");
   const Index d = mu.dim(1);
-  VG_CHECK(cov.shape() == Shape({k, d, d}), "checkpoint " << path << ": tensor 'covariances' has shape " << cov.shape()
-                                                          << ", expected " << Shape({k, d, d}));
+  VG_CHECK(cov.shape() == Shape({k, d, d}), "checkpoint " << path << ": tensor '" << prefix << "covariances' has shape "
+                                                          << cov.shape() << ", expected " << Shape({k, d, d}));
   Eigen::VectorXd weights(k);
   Eigen::MatrixXd means(k, d);
   std::vector<Eigen::MatrixXd> covs(static_cast<size_t>(k), Eigen::MatrixXd(d, d));
@@ -231,6 +231,56 @@ Gmm load_gmm(const std::string& path) {
     }
   }
   return Gmm(weights, means, covs);
+}
+
+constexpr const char* kGmmTypePrefixes[] = {"side.", "overhead."};
+
+}  // namespace
+
+void save_gmm(const std::string& path, const Gmm& gmm, const std::string& config_yaml) {
+  VG_CHECK(!gmm.empty(), "checkpoint " << path << ": cannot save an empty gmm");
+  std::map<std::string, TensorD> t;
+  add_gmm_tensors(gmm, "", &t);
+  save_tensors<double>(path, "gmm", config_yaml, t);
+}
+
+Gmm load_gmm(const std::string& path) {
+  auto t = load_tensors<double>(path, "gmm");
+  VG_CHECK(t.count("weights") || !t.count("side.weights"),
+           "checkpoint " << path
+                         << ": a gmm of grasp vector version 2 (one mixture per grasp type); read it with "
+                            "load_grasp_gmm");
+  return gmm_from_tensors(t, "", path);
+}
+
+void save_grasp_gmm(const std::string& path, const GraspGmm& gmm, const std::string& config_yaml) {
+  VG_CHECK(gmm.mixtures.size() == (gmm.grasp_vector_version >= 2 ? 2u : 1u),
+           "checkpoint " << path << ": " << gmm.mixtures.size() << " mixtures for grasp vector version "
+                         << gmm.grasp_vector_version);
+  for (const Gmm& g : gmm.mixtures) VG_CHECK(!g.empty(), "checkpoint " << path << ": cannot save an empty gmm");
+  std::map<std::string, TensorD> t;
+  if (gmm.grasp_vector_version < 2) {
+    add_gmm_tensors(gmm.mixtures[0], "", &t);
+  } else {
+    for (size_t i = 0; i < 2; ++i) add_gmm_tensors(gmm.mixtures[i], kGmmTypePrefixes[i], &t);
+  }
+  save_tensors<double>(path, "gmm", config_yaml, t);
+}
+
+GraspGmm load_grasp_gmm(const std::string& path) {
+  auto t = load_tensors<double>(path, "gmm");
+  GraspGmm g;
+  if (t.count("weights")) {
+    g.grasp_vector_version = 1;
+    g.mixtures.push_back(gmm_from_tensors(t, "", path));
+    return g;
+  }
+  g.grasp_vector_version = 2;
+  for (const char* prefix : kGmmTypePrefixes) g.mixtures.push_back(gmm_from_tensors(t, prefix, path));
+  VG_CHECK(g.mixtures[0].dim() == g.mixtures[1].dim(), "checkpoint " << path << ": the side mixture is "
+                                                                     << g.mixtures[0].dim() << "-D, the overhead one "
+                                                                     << g.mixtures[1].dim() << "-D");
+  return g;
 }
 
 #define VG_NN_CHECKPOINT(T)                                                                                       \

@@ -28,6 +28,7 @@
 namespace voxgrasp {
 
 class Gmm;
+struct GraspGmm;
 
 constexpr int kCheckpointFormatVersion = 1;
 
@@ -65,6 +66,11 @@ std::map<std::string, Tensor<T>> load_tensors(const std::string& path, const std
 // The GMM prior as kind "gmm": tensors "weights" [K], "means" [K, D], "covariances" [K, D, D]
 // (float64).
 void save_gmm(const std::string& path, const Gmm& gmm, const std::string& config_yaml = "");
-Gmm load_gmm(const std::string& path);
+Gmm load_gmm(const std::string& path);  // refuses a grasp GMM of version 2 (two mixtures)
+// The GMM grasp prior (nn/gmm.h GraspGmm): version 1 as save_gmm writes it, version 2 with one
+// mixture per grasp type, tensors "side.weights", ..., "overhead.covariances". load_grasp_gmm
+// tells the version by the tensors present.
+void save_grasp_gmm(const std::string& path, const GraspGmm& gmm, const std::string& config_yaml = "");
+GraspGmm load_grasp_gmm(const std::string& path);
 
 }  // namespace voxgrasp

@@ -393,4 +393,12 @@ int Gmm::side_component(int index) const {
   return static_cast<int>(best);
 }
 
+const Gmm& GraspGmm::for_type(int type) const {
+  VG_CHECK(type == 0 || type == 1, "gmm: grasp type " << type << ", expected 0 (side) or 1 (overhead)");
+  VG_CHECK(mixtures.size() == (grasp_vector_version >= 2 ? 2u : 1u),
+           "gmm: " << mixtures.size() << " mixtures for grasp vector version " << grasp_vector_version
+                   << " (expected 1 for version 1, 2 from version 2 on)");
+  return mixtures.size() == 1 ? mixtures[0] : mixtures[static_cast<size_t>(type)];
+}
+
 }  // namespace voxgrasp

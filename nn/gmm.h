@@ -105,4 +105,17 @@ class Gmm {
   std::vector<double> log_det_half_;  // sum of log diag L_k = 0.5 log det Σ_k
 };
 
+// The GMM grasp prior as trained on grasp configurations. Grasp vector version 1: one mixture over
+// both grasp types (its side and overhead components told apart by palm z); version 2: one mixture
+// per type, mixtures[type] (0 side, 1 overhead), because version 2's angles are relative to the
+// type's canonical palm rotation and mean a pose only with the type.
+struct GraspGmm {
+  int grasp_vector_version = 2;
+  std::vector<Gmm> mixtures;  // [1] (version 1) or [2] (version 2)
+
+  // The mixture p(θ | type) (version 1: the one mixture whatever the type). Throws when empty.
+  const Gmm& for_type(int type) const;
+  int dim() const { return mixtures.empty() ? 0 : mixtures[0].dim(); }
+};
+
 }  // namespace voxgrasp

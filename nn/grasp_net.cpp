@@ -18,11 +18,12 @@ GraspSuccessNet<T>::GraspSuccessNet(const GraspNetConfig& config) : config_(conf
   config_branch_ = this->add_module("config", std::make_unique<Sequential<T>>());
   head_ = this->add_module("head", std::make_unique<Sequential<T>>());
   if (config.standardize_inputs) {
-    object_input_ = object_->add("input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
+    object_input_ =
+        object_->add("input", std::make_unique<Standardize<T>>(config.encoder.latent + config.condition_dim()));
     theta_input_ = config_branch_->add("input", std::make_unique<Standardize<T>>(config.theta_dim));
   }
-  const Index obj = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim, config.object_widths,
-                                      config.norm, config.activation, rng);
+  const Index obj = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.condition_dim(),
+                                      config.object_widths, config.norm, config.activation, rng);
   const Index cfg = add_mlp_blocks<T>(*config_branch_, "", config.theta_dim, config.config_widths, config.norm,
                                       config.activation, rng);
   const Index h = add_mlp_blocks<T>(*head_, "", obj + cfg, config.head_widths, config.norm, config.activation, rng);
@@ -36,11 +37,11 @@ Var<T> GraspSuccessNet<T>::forward_features(const Var<T>& features, const Var<T>
   const Index b = features.dim(0);
   VG_CHECK(features.ndim() == 2 && features.dim(1) == config_.encoder.latent,
            "classifier: features " << features.shape() << ", expected [B," << config_.encoder.latent << "]");
-  VG_CHECK(size.ndim() == 2 && size.dim(0) == b && size.dim(1) == config_.size_dim,
-           "classifier: size " << size.shape() << ", expected [" << b << "," << config_.size_dim << "]");
+  VG_CHECK(size.ndim() == 2 && size.dim(0) == b && size.dim(1) == config_.condition_dim(),
+           "classifier: size " << size.shape() << ", expected [" << b << "," << config_.condition_dim() << "]");
   VG_CHECK(theta.ndim() == 2 && theta.dim(0) == b && theta.dim(1) == config_.theta_dim,
            "classifier: theta " << theta.shape() << ", expected [" << b << "," << config_.theta_dim << "]");
-  Var<T> obj_in = config_.size_dim > 0 ? concat<T>({features, size}, 1) : features;
+  Var<T> obj_in = config_.condition_dim() > 0 ? concat<T>({features, size}, 1) : features;
   Var<T> obj = object_->forward(obj_in);
   Var<T> cfg = config_branch_->forward(theta);
   return head_->forward(concat<T>({obj, cfg}, 1));

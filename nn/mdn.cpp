@@ -83,10 +83,11 @@ Mdn<T>::Mdn(const MdnConfig& config) : config_(config) {
   object_ = this->add_module("object", std::make_unique<Sequential<T>>());
   const Index k = config.components, d = config.theta_dim;
   if (config.standardize) {
-    object_input_ = object_->add("input", std::make_unique<Standardize<T>>(config.encoder.latent + config.size_dim));
+    object_input_ =
+        object_->add("input", std::make_unique<Standardize<T>>(config.encoder.latent + config.condition_dim()));
     theta_ = this->add_module("theta", std::make_unique<Standardize<T>>(k * d));
   }
-  const Index w = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.size_dim, config.object_widths,
+  const Index w = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.condition_dim(), config.object_widths,
                                     config.norm, config.activation, rng);
   logits_ = this->add_module("logits", std::make_unique<Linear<T>>(w, k, rng, true, InitKind::Xavier));
   means_ = this->add_module("means", std::make_unique<Linear<T>>(w, k * d, rng, true, InitKind::Xavier));
@@ -99,9 +100,9 @@ template <typename T>
 MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size) {
   VG_CHECK(features.ndim() == 2 && features.dim(1) == config_.encoder.latent,
            "mdn: features " << features.shape() << ", expected [B," << config_.encoder.latent << "]");
-  VG_CHECK(size.ndim() == 2 && size.dim(0) == features.dim(0) && size.dim(1) == config_.size_dim,
-           "mdn: size " << size.shape() << ", expected [" << features.dim(0) << "," << config_.size_dim << "]");
-  Var<T> in = config_.size_dim > 0 ? concat<T>({features, size}, 1) : features;
+  VG_CHECK(size.ndim() == 2 && size.dim(0) == features.dim(0) && size.dim(1) == config_.condition_dim(),
+           "mdn: size " << size.shape() << ", expected [" << features.dim(0) << "," << config_.condition_dim() << "]");
+  Var<T> in = config_.condition_dim() > 0 ? concat<T>({features, size}, 1) : features;
   Var<T> h = object_->forward(in);
   if (!theta_) return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
   // Standardised units back to θ's: μ = mean + std · m̂, log σ = log std + ŝ.

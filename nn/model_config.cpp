@@ -98,10 +98,18 @@ YAML::Node parse_text(const std::string& yaml, const char* what) {
 }
 
 // A checkpoint's config YAML with `key` set to false where it predates the key.
+// A checkpoint's config: keys added after the first checkpoints were written take the value of
+// before when absent (`key` false, grasp_vector_version 1).
 YAML::Node checkpoint_node(const std::string& yaml, const char* what, const char* key) {
   YAML::Node n = parse_text(yaml, what);
   if (n && n.IsMap() && !n[key]) n[key] = false;
+  if (n && n.IsMap() && !n["grasp_vector_version"]) n["grasp_vector_version"] = 1;
   return n;
+}
+
+bool grasp_vector_version_ok(int version, const char* what, std::string* why) {
+  if (version == 1 || version == 2) return true;
+  return fail(why, std::string(what) + ": grasp_vector_version is " + std::to_string(version) + ", expected 1 or 2");
 }
 
 }  // namespace
@@ -201,7 +209,7 @@ bool GraspNetConfig::IsValid(std::string* why) const {
   if (theta_dim <= 0 || size_dim < 0)
     return fail(why, "classifier: theta_dim " + std::to_string(theta_dim) + ", size_dim " + std::to_string(size_dim));
   if (!(pos_weight > 0.0)) return fail(why, "classifier: pos_weight must be > 0");
-  return true;
+  return grasp_vector_version_ok(grasp_vector_version, "classifier", why);
 }
 
 void GraspNetConfig::validate() const {
@@ -225,7 +233,7 @@ bool MdnConfig::IsValid(std::string* why) const {
   if (components < 1) return fail(why, "mdn: components is " + std::to_string(components));
   if (theta_dim <= 0 || size_dim < 0)
     return fail(why, "mdn: theta_dim " + std::to_string(theta_dim) + ", size_dim " + std::to_string(size_dim));
-  return true;
+  return grasp_vector_version_ok(grasp_vector_version, "mdn", why);
 }
 
 void MdnConfig::validate() const {
@@ -281,7 +289,7 @@ GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
   GraspNetConfig c;
   check_keys(n, "classifier",
              {"encoder", "object_widths", "config_widths", "head_widths", "norm", "activation", "theta_dim", "size_dim",
-              "pos_weight", "standardize_inputs", "seed"});
+              "pos_weight", "standardize_inputs", "grasp_vector_version", "seed"});
   if (n && n["encoder"]) c.encoder = encoder_config_from_yaml(n["encoder"]);
   read(n, "object_widths", "classifier", &c.object_widths);
   read(n, "config_widths", "classifier", &c.config_widths);
@@ -292,6 +300,7 @@ GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
   read(n, "size_dim", "classifier", &c.size_dim);
   read(n, "pos_weight", "classifier", &c.pos_weight);
   read(n, "standardize_inputs", "classifier", &c.standardize_inputs);
+  read(n, "grasp_vector_version", "classifier", &c.grasp_vector_version);
   read(n, "seed", "classifier", &c.seed);
   c.validate();
   return c;
@@ -299,9 +308,9 @@ GraspNetConfig grasp_net_config_from_yaml(const YAML::Node& n) {
 
 MdnConfig mdn_config_from_yaml(const YAML::Node& n) {
   MdnConfig c;
-  check_keys(
-      n, "mdn",
-      {"encoder", "object_widths", "components", "norm", "activation", "theta_dim", "size_dim", "standardize", "seed"});
+  check_keys(n, "mdn",
+             {"encoder", "object_widths", "components", "norm", "activation", "theta_dim", "size_dim", "standardize",
+              "grasp_vector_version", "seed"});
   if (n && n["encoder"]) c.encoder = encoder_config_from_yaml(n["encoder"]);
   read(n, "object_widths", "mdn", &c.object_widths);
   read(n, "components", "mdn", &c.components);
@@ -310,6 +319,7 @@ MdnConfig mdn_config_from_yaml(const YAML::Node& n) {
   read(n, "theta_dim", "mdn", &c.theta_dim);
   read(n, "size_dim", "mdn", &c.size_dim);
   read(n, "standardize", "mdn", &c.standardize);
+  read(n, "grasp_vector_version", "mdn", &c.grasp_vector_version);
   read(n, "seed", "mdn", &c.seed);
   c.validate();
   return c;
@@ -353,6 +363,7 @@ std::string to_yaml(const GraspNetConfig& c) {
   n["size_dim"] = c.size_dim;
   n["pos_weight"] = c.pos_weight;
   n["standardize_inputs"] = c.standardize_inputs;
+  n["grasp_vector_version"] = c.grasp_vector_version;
   n["seed"] = c.seed;
   return dump(n);
 }
@@ -367,6 +378,7 @@ std::string to_yaml(const MdnConfig& c) {
   n["theta_dim"] = c.theta_dim;
   n["size_dim"] = c.size_dim;
   n["standardize"] = c.standardize;
+  n["grasp_vector_version"] = c.grasp_vector_version;
   n["seed"] = c.seed;
   return dump(n);
 }

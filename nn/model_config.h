@@ -10,9 +10,15 @@
 //   autoencoder: {encoder: {...}, decoder: {...}, pos_weight: 1.0}
 //   classifier:  {object_widths: [128, 64], config_widths: [14, 8], head_widths: [64, 32],
 //                 norm: batch, activation: elu, theta_dim: 14, size_dim: 3, pos_weight: 1.0,
-//                 seed: 3, encoder: {...}}
+//                 grasp_vector_version: 2, seed: 3, encoder: {...}}
 //   mdn:         {object_widths: [128, 32], components: 2, norm: batch, activation: relu,
-//                 theta_dim: 14, size_dim: 3, seed: 4, encoder: {...}}
+//                 theta_dim: 14, size_dim: 3, grasp_vector_version: 2, seed: 4, encoder: {...}}
+//
+// grasp_vector_version 2 (DESIGN.md): θ's angles are relative to the grasp type's canonical palm
+// rotation, so θ means a pose only with its type, and the type enters both networks as one more
+// object input after the size: the object input is [latent ‖ size ‖ type] (type 0 side, 1
+// overhead; condition_dim() = size_dim + 1). Version 1 models take [latent ‖ size]; checkpoints
+// written before the key existed load as version 1.
 #pragma once
 
 #include <cstdint>
@@ -93,7 +99,10 @@ struct GraspNetConfig {
   // angles (radians) then reach the first layer at the same scale. Checkpoints written before
   // this key existed have no such layers and load as false.
   bool standardize_inputs = true;
+  int grasp_vector_version = 2;
   std::uint64_t seed = 3;
+  // Object inputs after the latent: size_dim, plus the grasp type from version 2 on.
+  int condition_dim() const { return size_dim + (grasp_vector_version >= 2 ? 1 : 0); }
 
   bool IsValid(std::string* why) const;
   void validate() const;
@@ -116,7 +125,9 @@ struct MdnConfig {
   // the training rows' statistics (set_statistics). Checkpoints written before this key existed
   // load as false.
   bool standardize = true;
+  int grasp_vector_version = 2;
   std::uint64_t seed = 4;
+  int condition_dim() const { return size_dim + (grasp_vector_version >= 2 ? 1 : 0); }
 
   bool IsValid(std::string* why) const;
   void validate() const;

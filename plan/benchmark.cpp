@@ -126,11 +126,11 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     theta = p.theta;
     // The classifier's opinion of the sample (for calibration), and the perceived collision test.
     PlanModels& m = models.by_prior[prior_index(PriorKind::kUniform)];
-    m.prior->set_object(sd.encoded->features, sz);
+    m.prior->set_object(sd.encoded->features, sz, t.type);
     PlanningObjective<float> objective(*m.classifier, *m.prior, o.planner.objective);
-    objective.set_object(sd.encoded->features, sz);
+    objective.set_object(sd.encoded->features, sz, t.type);
     t.predicted = t.initial_predicted = objective.success_probability(theta);
-    const HandCollision c = sd.encoded->scene.collision(hand, theta, o.planner.collision_tolerance, ws);
+    const HandCollision c = sd.encoded->scene.collision(hand, theta, t.type, o.planner.collision_tolerance, ws);
     t.status = c ? PlanStatus::kCollision : PlanStatus::kSuccess;
     t.starts_run = 1;
     t.colliding_starts = t.colliding_initial = c ? 1 : 0;
@@ -154,7 +154,7 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
       if (st.collision) ++t.colliding_starts;
       if (st.probability > st.initial_probability) ++t.raised_starts;
       if (!st.inside_bounds) ++t.outside_bounds;
-      if (st.theta0.size() > 0 && sd.encoded->scene.collision(hand, st.theta0, po.collision_tolerance, ws))
+      if (st.theta0.size() > 0 && sd.encoded->scene.collision(hand, st.theta0, t.type, po.collision_tolerance, ws))
         ++t.colliding_initial;
     }
     if (s.status == PlanStatus::kFailed) {

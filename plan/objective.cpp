@@ -9,6 +9,7 @@
 #include "core/ops_fused.h"
 #include "core/ops_reduce.h"
 #include "core/ops_shape.h"
+#include "nn/grasp_condition.h"
 
 namespace voxgrasp {
 
@@ -50,17 +51,18 @@ PlanningObjective<T>::PlanningObjective(GraspSuccessNet<T>& net, const GraspPrio
 }
 
 template <typename T>
-void PlanningObjective<T>::set_object(const Tensor<T>& features, const Tensor<T>& size) {
+void PlanningObjective<T>::set_object(const Tensor<T>& features, const Tensor<T>& size, GraspType type) {
   const auto& cfg = net_->config();
   VG_CHECK(features.ndim() == 2 && features.dim(0) == 1 && features.dim(1) == cfg.encoder.latent,
            "objective: features " << features.shape() << ", expected [1," << cfg.encoder.latent << "]");
   VG_CHECK(size.size() == cfg.size_dim, "objective: size has " << size.size() << " values, expected " << cfg.size_dim);
-  Tensor<T> sz = size;
-  sz.reshape(Shape{1, size.size()});
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();
+  for (Index i = 0; i < size.size(); ++i) extent[i] = static_cast<double>(size[i]);
+  const Tensor<T> sz = grasp_condition<T>(extent, static_cast<int>(type), cfg.size_dim, cfg.grasp_vector_version);
   Tape<T> tape;
   NoGradGuard<T> guard(tape);
   Var<T> f = tape.constant(features);
-  Var<T> in = cfg.size_dim > 0 ? concat<T>({f, tape.constant(sz)}, 1) : f;
+  Var<T> in = sz.size() > 0 ? concat<T>({f, tape.constant(sz)}, 1) : f;
   object_out_ = object_branch_->forward(in).value();
   ready_ = true;
   record();

@@ -21,7 +21,7 @@
 // tested against).
 //
 //   PlanningObjective<float> f(net, prior);
-//   f.set_object(features, size);                   // features [1, latent], size metres
+//   f.set_object(features, size, GraspType::kSide); // features [1, latent], size metres
 //   Eigen::VectorXd g;
 //   double c = f.evaluate(theta, &g);               // cost and d cost / dθ [D]
 //   double p = f.success_probability(theta);
@@ -51,9 +51,11 @@ class PlanningObjective {
   // object into the objective's graph.
   PlanningObjective(GraspSuccessNet<T>& net, const GraspPrior<T>& prior, const ObjectiveOptions& options = {});
 
-  // features [1, latent] (encoder output), size [3] or [1, 3] (object extent, metres). Records the
-  // cost's graph for this object (the net's and the prior's current values).
-  void set_object(const Tensor<T>& features, const Tensor<T>& size);
+  // features [1, latent] (encoder output), size [3] or [1, 3] (object extent, metres), the type of
+  // the grasps θ stands for (a version-2 classifier takes it as an input). Records the cost's graph
+  // for this object (the net's and the prior's current values; the prior's object and type are
+  // the caller's to set, the same).
+  void set_object(const Tensor<T>& features, const Tensor<T>& size, GraspType type);
   bool has_object() const { return ready_; }
 
   // The cost as a scalar Var on theta's tape, theta [1, D] (for gradient checks and composition).

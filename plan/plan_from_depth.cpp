@@ -24,6 +24,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
+void check_model_grasp_vector(const std::string& model, int version, const HandModel& hand) {
+  VG_CHECK(version == hand.grasp_vector_version(),
+           "models: " << model << " takes grasp vector version " << version << ", hand '" << hand.name()
+                      << "' uses version " << hand.grasp_vector_version()
+                      << " (DESIGN.md); retrain the models on data made with this hand (a version-1 grasp file "
+                         "converts with `voxgrasp upgrade-h5 FILE`)");
+}
+
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic, const UniformPriorOptions& uniform) {
   VG_CHECK(std::filesystem::is_directory(dir), "models: folder " << dir << " does not exist");
@@ -37,6 +45,7 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared
   VG_CHECK(m.classifier->config().theta_dim == hand->grasp_dims(),
            "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '" << hand->name()
                       << "' has " << hand->grasp_dims());
+  check_model_grasp_vector(cls, m.classifier->config().grasp_vector_version, *hand);
   m.prior = load_plan_prior(dir, prior, hand, heuristic, uniform, &m.mdn);
   return m;
 }
@@ -58,13 +67,15 @@ std::unique_ptr<GraspPrior<float>> load_plan_prior(const std::string& dir, Prior
       VG_CHECK(net.config().theta_dim == hand->grasp_dims(), "models: " << p << " is over " << net.config().theta_dim
                                                                         << "-D grasps, expected "
                                                                         << hand->grasp_dims());
+      check_model_grasp_vector(p, net.config().grasp_vector_version, *hand);
       return std::make_unique<MdnPrior<float>>(net, hand->palm().normal);
     }
     case PriorKind::kGmm: {
       const std::string p = need_file(dir, "gmm.h5", "needed for --prior gmm");
-      Gmm gmm = load_gmm(p);
+      GraspGmm gmm = load_grasp_gmm(p);
       VG_CHECK(gmm.dim() == hand->grasp_dims(),
                "models: " << p << " is over " << gmm.dim() << "-D grasps, expected " << hand->grasp_dims());
+      check_model_grasp_vector(p, gmm.grasp_vector_version, *hand);
       return std::make_unique<GmmPrior<float>>(std::move(gmm));
     }
     case PriorKind::kUniform: return std::make_unique<UniformPrior<float>>(hand, heuristic, uniform);

@@ -35,10 +35,13 @@ struct PlanModels {
 };
 
 // Loads classifier.h5 and the chosen prior's file from `dir`. Throws one line naming the missing
-// or mismatched file ("models: DIR/mdn.h5 is missing (needed for --prior mdn)"). The uniform
+// or mismatched file ("models: DIR/mdn.h5 is missing (needed for --prior mdn)", "models:
+// DIR/classifier.h5 takes grasp vector version 1, hand 'allegro_right' uses version 2 ..."). The uniform
 // prior starts from the heuristic planner with `heuristic` options.
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic = {}, const UniformPriorOptions& uniform = {});
+// Throws unless a model of grasp vector `version` (file `model`) can plan for `hand`.
+void check_model_grasp_vector(const std::string& model, int version, const HandModel& hand);
 // The prior of load_plan_models alone (the classifier is not read): `mdn` receives the MDN that an
 // MDN prior refers to (null otherwise); it must outlive the prior.
 std::unique_ptr<GraspPrior<float>> load_plan_prior(const std::string& dir, PriorKind prior,

@@ -158,9 +158,9 @@ PerceivedScene::PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& s
                                const PerceivedSceneOptions& options)
     : PerceivedScene(voxels, size, table_below(size), options) {}
 
-HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::VectorXd& theta, double tolerance,
-                                        HandWorkspace* ws) const {
-  const GraspConfig g = grasp_from_vector(hand, theta);
+HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::VectorXd& theta, GraspType type,
+                                        double tolerance, HandWorkspace* ws) const {
+  const GraspConfig g = grasp_from_vector(hand, theta, type);
   // As the simulator places the hand: joints clamped to the URDF limits (the preshape ranges of
   // the hand YAML may be wider).
   hand.forward_kinematics(g.object_from_palm, hand.clamp_to_limits(g.joints), ws);
@@ -188,13 +188,13 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   Rng rng = Rng::stream(opt.seed, static_cast<std::uint64_t>(index));
   const bool barrier = opt.check_collisions && opt.collision_barrier && scene != nullptr;
   auto collides = [&](const Eigen::VectorXd& t) {
-    return static_cast<bool>(scene->collision(hand, t, opt.collision_tolerance, ws));
+    return static_cast<bool>(scene->collision(hand, t, opt.type, opt.collision_tolerance, ws));
   };
   GraspBounds box = bounds;
   const int draws = barrier ? opt.start_draws : 1;
   bool start_collides = false;
   for (int d = 0; d < draws; ++d) {
-    const Eigen::VectorXd theta0 = prior.sample(opt.type, rng);
+    const Eigen::VectorXd theta0 = prior.sample(rng);
     box = bounds;
     if (prior.kind() == PriorKind::kUniform) {
       GraspBounds support;
@@ -231,7 +231,7 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   r.probability = obj.success_probability(x);
   r.prior_log_density = prior.log_density(x);
   r.inside_bounds = bounds.contains(x, 1e-12);
-  if (opt.check_collisions && scene) r.collision = scene->collision(hand, x, opt.collision_tolerance, ws);
+  if (opt.check_collisions && scene) r.collision = scene->collision(hand, x, opt.type, opt.collision_tolerance, ws);
   return r;
 }
 
@@ -252,12 +252,12 @@ PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, Grasp
 
   Tensor<float> sz(Shape{1, 3});
   for (int i = 0; i < 3; ++i) sz[i] = static_cast<float>(size[i]);
-  prior.set_object(features, sz);
+  prior.set_object(features, sz, options.type);
   // One objective per concurrent start, made serially (construction touches the shared net).
   std::vector<std::unique_ptr<PlanningObjective<float>>> objectives;
   for (int i = 0; i < options.starts; ++i) {
     objectives.push_back(std::make_unique<PlanningObjective<float>>(net, prior, options.objective));
-    objectives.back()->set_object(features, sz);
+    objectives.back()->set_object(features, sz, options.type);
   }
 
   std::vector<int> pending;

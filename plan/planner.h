@@ -100,8 +100,9 @@ class PerceivedScene {
   // The table at z = −size.z / 2 (an object resting on it, DESIGN.md object frame).
   PerceivedScene(const VoxelGrid& voxels, const Eigen::Vector3d& size, const PerceivedSceneOptions& options = {});
 
-  // The first colliding link of the hand at preshape θ (palm pose in the object frame).
-  HandCollision collision(const HandModel& hand, const Eigen::VectorXd& theta, double tolerance,
+  // The first colliding link of the hand at preshape θ of a grasp of `type` (palm pose in the
+  // object frame).
+  HandCollision collision(const HandModel& hand, const Eigen::VectorXd& theta, GraspType type, double tolerance,
                           HandWorkspace* ws) const;
   const TablePlane& table() const { return table_; }  // as given (without the clearance)
   int triangles() const { return mesh_ ? mesh_->num_triangles() : 0; }

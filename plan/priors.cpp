@@ -14,6 +14,7 @@
 #include "core/ops_reduce.h"
 #include "core/ops_shape.h"
 #include "nn/gmm_tape.h"
+#include "nn/grasp_condition.h"
 
 namespace voxgrasp {
 
@@ -62,7 +63,8 @@ UniformPrior<T>::UniformPrior(std::shared_ptr<const HandModel> hand, const Heuri
 }
 
 template <typename T>
-void UniformPrior<T>::set_object(const Tensor<T>& /*features*/, const Tensor<T>& size) {
+void UniformPrior<T>::set_object(const Tensor<T>& /*features*/, const Tensor<T>& size, GraspType type) {
+  type_ = type;
   VG_CHECK(size.size() == 3, "uniform prior: size has " << size.size() << " values, expected 3");
   for (int i = 0; i < 3; ++i) size_[i] = static_cast<double>(size[i]);
   VG_CHECK(size_.minCoeff() > 0.0, "uniform prior: object size [" << size_.transpose() << "] m, expected positive");
@@ -83,9 +85,9 @@ Var<double> UniformPrior<T>::planning_log_density(const Var<double>& theta) cons
 }
 
 template <typename T>
-Eigen::VectorXd UniformPrior<T>::sample(GraspType type, Rng& rng) const {
+Eigen::VectorXd UniformPrior<T>::sample(Rng& rng) const {
   VG_CHECK(size_.minCoeff() > 0.0, "uniform prior: set_object() was not called");
-  return planner_.sample(size_, rng, static_cast<int>(type)).theta;
+  return planner_.sample(size_, rng, static_cast<int>(type_)).theta;
 }
 
 template <typename T>
@@ -102,28 +104,45 @@ void UniformPrior<T>::support(const Eigen::VectorXd& theta0, Eigen::VectorXd* lo
 // ---- GMM ----
 
 template <typename T>
-GmmPrior<T>::GmmPrior(Gmm gmm) : gmm_(std::move(gmm)) {
-  VG_CHECK(!gmm_.empty(), "gmm prior: empty mixture");
+GmmPrior<T>::GmmPrior(GraspGmm gmm) : gmm_(std::move(gmm)) {
+  VG_CHECK(gmm_.mixtures.size() == (gmm_.grasp_vector_version >= 2 ? 2u : 1u),
+           "gmm prior: " << gmm_.mixtures.size() << " mixtures for grasp vector version " << gmm_.grasp_vector_version);
+  for (const Gmm& g : gmm_.mixtures) VG_CHECK(!g.empty(), "gmm prior: empty mixture");
 }
+
+namespace {
+
+GraspGmm version_1(Gmm gmm) {
+  GraspGmm g;
+  g.grasp_vector_version = 1;
+  g.mixtures.push_back(std::move(gmm));
+  return g;
+}
+
+}  // namespace
+
+template <typename T>
+GmmPrior<T>::GmmPrior(Gmm gmm) : GmmPrior(version_1(std::move(gmm))) {}
 
 template <typename T>
 Var<double> GmmPrior<T>::planning_log_density(const Var<double>& theta) const {
   VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == gmm_.dim(),
            "gmm prior: theta " << theta.shape() << ", expected [1," << gmm_.dim() << "]");
-  return gmm_log_density(gmm_, theta);
+  return gmm_log_density(mixture(), theta);
 }
 
 template <typename T>
 Var<T> GmmPrior<T>::log_density(const Var<T>& theta) const {
   VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == gmm_.dim(),
            "gmm prior: theta " << theta.shape() << ", expected [1," << gmm_.dim() << "]");
-  return gmm_log_density(gmm_, theta);
+  return gmm_log_density(mixture(), theta);
 }
 
 template <typename T>
-Eigen::VectorXd GmmPrior<T>::sample(GraspType type, Rng& rng) const {
-  const int k = type == GraspType::kOverhead ? gmm_.overhead_component() : gmm_.side_component();
-  return gmm_.sample(k, rng);
+Eigen::VectorXd GmmPrior<T>::sample(Rng& rng) const {
+  const Gmm& g = mixture();
+  if (gmm_.grasp_vector_version >= 2) return g.sample(rng);  // a component by weight, then a draw
+  return g.sample(type_ == GraspType::kOverhead ? g.overhead_component() : g.side_component(), rng);
 }
 
 // ---- MDN ----
@@ -135,11 +154,15 @@ MdnPrior<T>::MdnPrior(Mdn<T>& mdn, const Eigen::Vector3d& palm_normal) : mdn_(&m
 }
 
 template <typename T>
-void MdnPrior<T>::set_object(const Tensor<T>& features, const Tensor<T>& size) {
+void MdnPrior<T>::set_object(const Tensor<T>& features, const Tensor<T>& size, GraspType type) {
   VG_CHECK(features.ndim() == 2 && features.dim(0) == 1,
            "mdn prior: features " << features.shape() << ", expected [1, latent]");
-  Tensor<T> sz = size;
-  sz.reshape(Shape{1, size.size()});
+  VG_CHECK(size.size() == 3, "mdn prior: size has " << size.size() << " values, expected 3");
+  type_ = type;
+  const MdnConfig& cfg = mdn_->config();
+  const Tensor<T> sz = grasp_condition<T>(
+      Eigen::Vector3d(static_cast<double>(size[0]), static_cast<double>(size[1]), static_cast<double>(size[2])),
+      static_cast<int>(type), cfg.size_dim, cfg.grasp_vector_version);
   Tape<T> tape;
   {
     NoGradGuard<T> guard(tape);
@@ -149,10 +172,11 @@ void MdnPrior<T>::set_object(const Tensor<T>& features, const Tensor<T>& size) {
     log_scales_ = out.log_scales.value();
   }
   mixture_ = mdn_->mixtures(tape, features, sz).at(0);
-  // Components grouped by where their mean turns the palm normal (overhead: downwards).
+  // Version 1: components grouped by where their mean turns the palm normal (overhead:
+  // downwards; version 1's angles are absolute).
   side_group_.clear();
   overhead_group_.clear();
-  if (palm_normal_.squaredNorm() > 0.0) {
+  if (cfg.grasp_vector_version < 2 && palm_normal_.squaredNorm() > 0.0) {
     const Eigen::Vector3d n = palm_normal_.normalized();
     for (int k = 0; k < mixture_.components(); ++k) {
       const Eigen::VectorXd m = mixture_.means.row(k).transpose();
@@ -192,9 +216,14 @@ Var<double> MdnPrior<T>::planning_log_density(const Var<double>& theta) const {
 }
 
 template <typename T>
-Eigen::VectorXd MdnPrior<T>::sample(GraspType type, Rng& rng) const {
+Eigen::VectorXd MdnPrior<T>::sample(Rng& rng) const {
   VG_CHECK(ready_, "mdn prior: set_object() was not called");
-  const bool overhead = type == GraspType::kOverhead;
+  if (mdn_->config().grasp_vector_version >= 2) {  // the mixture is the type's
+    std::vector<int> all(static_cast<size_t>(mixture_.components()));
+    for (int k = 0; k < mixture_.components(); ++k) all[static_cast<size_t>(k)] = k;
+    return mixture_.sample(std::max(0, mixture_.draw_weighted(all, rng)), rng);
+  }
+  const bool overhead = type_ == GraspType::kOverhead;
   const int k = mixture_.draw_weighted(overhead ? overhead_group_ : side_group_, rng);
   if (k >= 0) return mixture_.sample(k, rng);
   return mixture_.sample(mixture_.draw_component(overhead, rng), rng);

@@ -214,7 +214,7 @@ void run_evaluate(EvaluateArgs args) {
       json << ", \"rows\": " << pos.size() << ", \"mean_nll\": " << jnum(nll);
     }
   } else if (info.kind == "gmm") {
-    Gmm gmm = load_gmm(args.model);
+    const GraspGmm gmm = load_grasp_gmm(args.model);
     GraspSet set = read_grasp_set_without_grids(args.data);
     const auto rows = eval_rows(args.split, part, set.object, &what);
     text << training_object_warning(args.data, set.object, rows, args.model, info.kind, &seen_in_training);

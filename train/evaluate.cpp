@@ -8,6 +8,7 @@
 #include "core/ops_loss.h"
 #include "core/tape.h"
 #include "data/io/reconstruction_dataset.h"
+#include "nn/grasp_condition.h"
 #include "train/batch.h"
 
 namespace voxgrasp {
@@ -40,6 +41,7 @@ Eigen::MatrixXd config_matrix(const GraspSet& set, const std::vector<std::int64_
 ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& set, const Tensor<float>& features,
                                    const std::vector<std::int64_t>& rows, int batch) {
   VG_CHECK(!rows.empty(), "evaluate classifier: no rows to score");
+  check_grasp_vector_version(net.config().grasp_vector_version, set.grasp_vector_version, "classifier");
   ClassifierScores s;
   const bool was = net.is_training();
   net.eval();
@@ -50,7 +52,9 @@ ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& 
     tape.clear();
     NoGradGuard<float> ng(tape);
     Var<float> logits =
-        net.forward_features(tape.constant(gather_rows(features, b)), tape.constant(gather_rows(set.size, 3, b)),
+        net.forward_features(tape.constant(gather_rows(features, b)),
+                             tape.constant(gather_grasp_condition(set.size, set.type, b, net.config().size_dim,
+                                                                  net.config().grasp_vector_version)),
                              tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
     Var<float> loss = net.loss(logits, tape.constant(gather_labels(set.label, b)));
     loss_sum += static_cast<double>(loss.item()) * static_cast<double>(b.size());
@@ -157,6 +161,7 @@ AutoencoderEvaluation evaluate_autoencoder(VoxelAutoencoder<float>& ae, const Re
 double mdn_mean_nll(Mdn<float>& mdn, const GraspSet& set, const Tensor<float>& features,
                     const std::vector<std::int64_t>& rows, int batch) {
   VG_CHECK(!rows.empty(), "evaluate mdn: no (successful) grasps to score");
+  check_grasp_vector_version(mdn.config().grasp_vector_version, set.grasp_vector_version, "mdn");
   const bool was = mdn.is_training();
   mdn.eval();
   Tape<float> tape;
@@ -166,7 +171,9 @@ double mdn_mean_nll(Mdn<float>& mdn, const GraspSet& set, const Tensor<float>& f
     tape.clear();
     NoGradGuard<float> ng(tape);
     MdnOutput<float> out =
-        mdn.forward_features(tape.constant(gather_rows(features, b)), tape.constant(gather_rows(set.size, 3, b)));
+        mdn.forward_features(tape.constant(gather_rows(features, b)),
+                             tape.constant(gather_grasp_condition(set.size, set.type, b, mdn.config().size_dim,
+                                                                  mdn.config().grasp_vector_version)));
     Var<float> nll = mdn.nll(out, tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
     sum += static_cast<double>(nll.item()) * static_cast<double>(b.size());
   }
@@ -177,6 +184,30 @@ double mdn_mean_nll(Mdn<float>& mdn, const GraspSet& set, const Tensor<float>& f
 double gmm_mean_nll(const Gmm& gmm, const GraspSet& set, const std::vector<std::int64_t>& rows) {
   VG_CHECK(!rows.empty(), "evaluate gmm: no (successful) grasps to score");
   return -gmm.mean_log_likelihood(config_matrix(set, rows));
+}
+
+double gmm_mean_nll(const GraspGmm& gmm, const GraspSet& set, const std::vector<std::int64_t>& rows) {
+  VG_CHECK(!rows.empty(), "evaluate gmm: no (successful) grasps to score");
+  check_grasp_vector_version(gmm.grasp_vector_version, set.grasp_vector_version, "gmm");
+  double sum = 0.0;
+  for (int t = 0; t < 2; ++t) {
+    std::vector<std::int64_t> of_type;
+    for (std::int64_t r : rows)
+      if (set.type[static_cast<size_t>(r)] == t || gmm.grasp_vector_version < 2) of_type.push_back(r);
+    if (!of_type.empty()) sum -= gmm.for_type(t).log_density(config_matrix(set, of_type)).sum();
+    if (gmm.grasp_vector_version < 2) break;  // one mixture for both types
+  }
+  return sum / static_cast<double>(rows.size());
+}
+
+void check_grasp_vector_version(int model_version, int data_version, const std::string& what) {
+  if (model_version == data_version) return;
+  if (data_version < model_version) {
+    VG_FAIL(what << ": the data holds grasp vector version " << data_version << ", the model takes version "
+                 << model_version << "; convert the file with `voxgrasp upgrade-h5 FILE`");
+  }
+  VG_FAIL(what << ": the model takes grasp vector version " << model_version << ", the data holds version "
+               << data_version << "; retrain the model on this data");
 }
 
 }  // namespace voxgrasp

@@ -74,5 +74,11 @@ double mdn_mean_nll(Mdn<float>& mdn, const GraspSet& set, const Tensor<float>& f
                     const std::vector<std::int64_t>& rows, int batch = 256);
 // Mean −log p(θ) over `rows`.
 double gmm_mean_nll(const Gmm& gmm, const GraspSet& set, const std::vector<std::int64_t>& rows);
+// Mean −log p(θ_r | type_r) of the grasp prior (version 2: each row under its type's mixture).
+double gmm_mean_nll(const GraspGmm& gmm, const GraspSet& set, const std::vector<std::int64_t>& rows);
+// Throws "<what>: the data holds grasp vector version 1, the model takes version 2; convert the
+// file with `voxgrasp upgrade-h5 FILE`" (or, the other way round, asks for retraining) unless the
+// versions agree.
+void check_grasp_vector_version(int model_version, int data_version, const std::string& what);
 
 }  // namespace voxgrasp

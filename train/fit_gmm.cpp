@@ -9,10 +9,30 @@
 
 namespace voxgrasp {
 
+namespace {
+constexpr const char* kTypeNames[] = {"side", "overhead"};  // grasp types 0 and 1 (DESIGN.md)
+}  // namespace
+
+int GraspGmmFit::iterations() const {
+  int n = 0;
+  for (const GmmFitSummary& s : summaries) n += s.iterations;
+  return n;
+}
+
+bool GraspGmmFit::converged() const {
+  for (const GmmFitSummary& s : summaries)
+    if (!s.converged) return false;
+  return !summaries.empty();
+}
+
 std::string GraspGmmFit::str() const {
   std::ostringstream os;
-  os << "gmm: " << gmm.components() << " components on " << train_count << " grasps, " << summary.str()
-     << "; train NLL " << train_nll;
+  os << "gmm (grasp vector version " << gmm.grasp_vector_version << "):";
+  for (size_t i = 0; i < gmm.mixtures.size(); ++i) {
+    if (gmm.mixtures.size() > 1) os << " " << kTypeNames[i] << ":";
+    os << " " << gmm.mixtures[i].components() << " components, " << summaries[i].str() << ";";
+  }
+  os << " " << train_count << " grasps, train NLL " << train_nll;
   if (val_count > 0) os << ", validation NLL " << val_nll << " (" << val_count << " grasps)";
   return os.str();
 }
@@ -20,10 +40,19 @@ std::string GraspGmmFit::str() const {
 GraspGmmFit fit_grasp_gmm(const GraspSet& set, const std::vector<std::int64_t>& train_rows,
                           const std::vector<std::int64_t>& val_rows, const GmmOptions& options) {
   options.validate();
-  VG_CHECK(static_cast<int>(train_rows.size()) >= options.components,
-           "fit gmm: " << train_rows.size() << " training grasps for " << options.components << " components");
   GraspGmmFit fit;
-  fit.gmm = Gmm::fit(config_matrix(set, train_rows), options, &fit.summary);
+  fit.gmm.grasp_vector_version = set.grasp_vector_version;
+  const int mixtures = set.grasp_vector_version >= 2 ? 2 : 1;
+  for (int t = 0; t < mixtures; ++t) {
+    std::vector<std::int64_t> rows;
+    for (std::int64_t r : train_rows)
+      if (mixtures == 1 || set.type[static_cast<size_t>(r)] == t) rows.push_back(r);
+    const std::string which = mixtures == 1 ? "" : std::string(" ") + kTypeNames[t];
+    VG_CHECK(static_cast<int>(rows.size()) >= options.components,
+             "fit gmm: " << rows.size() << which << " training grasps for " << options.components << " components");
+    fit.summaries.emplace_back();
+    fit.gmm.mixtures.push_back(Gmm::fit(config_matrix(set, rows), options, &fit.summaries.back()));
+  }
   fit.train_count = static_cast<std::int64_t>(train_rows.size());
   fit.val_count = static_cast<std::int64_t>(val_rows.size());
   fit.train_nll = gmm_mean_nll(fit.gmm, set, train_rows);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "nn/grasp_condition.h"
 
 namespace voxgrasp {
 
@@ -50,13 +51,18 @@ ColumnStatistics concat_statistics(const ColumnStatistics& a, const ColumnStatis
 }
 
 GraspInputStatistics grasp_input_statistics(const Tensor<float>& features, const GraspSet& set, int size_dim,
-                                            const std::vector<std::int64_t>& rows) {
+                                            int grasp_vector_version, const std::vector<std::int64_t>& rows) {
   VG_CHECK(features.ndim() == 2 && features.dim(0) == set.rows,
            "input statistics: features " << features.shape() << " for " << set.rows << " rows");
-  VG_CHECK(size_dim == 0 || size_dim == 3, "input statistics: size_dim " << size_dim << ", expected 0 or 3");
   GraspInputStatistics s;
   s.object = column_statistics(features.data(), set.rows, static_cast<int>(features.dim(1)), rows);
-  if (size_dim > 0) s.object = concat_statistics(s.object, column_statistics(set.size.data(), set.rows, 3, rows));
+  const Tensor<float> condition = gather_grasp_condition(set.size, set.type, rows, size_dim, grasp_vector_version);
+  if (condition.dim(1) > 0) {
+    std::vector<std::int64_t> all(rows.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::int64_t>(i);
+    s.object = concat_statistics(
+        s.object, column_statistics(condition.data(), condition.dim(0), static_cast<int>(condition.dim(1)), all));
+  }
   s.theta = column_statistics(set.config.data(), set.rows, kGraspConfigDim, rows);
   return s;
 }

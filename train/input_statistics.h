@@ -22,12 +22,13 @@ ColumnStatistics column_statistics(const float* data, std::int64_t n, int width,
 ColumnStatistics concat_statistics(const ColumnStatistics& a, const ColumnStatistics& b);
 
 // What the classifier and the MDN standardise, over `rows` of a grasp set: the object input
-// [features ‖ size] (features [N, latent]; size_dim 0 leaves the size out) and θ [14].
+// [features ‖ condition] (features [N, latent]; the condition as nn/grasp_condition.h builds it for
+// size_dim and the grasp vector version) and θ [14].
 struct GraspInputStatistics {
-  ColumnStatistics object;  // [latent + size_dim]
+  ColumnStatistics object;  // [latent + condition width]
   ColumnStatistics theta;   // [kGraspConfigDim]
 };
 GraspInputStatistics grasp_input_statistics(const Tensor<float>& features, const GraspSet& set, int size_dim,
-                                            const std::vector<std::int64_t>& rows);
+                                            int grasp_vector_version, const std::vector<std::int64_t>& rows);
 
 }  // namespace voxgrasp

@@ -163,12 +163,14 @@ void load_task(const TrainJob& job, RunFolder& run, bool resume, LoadedTask* out
   if (job.model == "classifier") {
     GraspNetConfig cfg = grasp_net_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
     cfg.encoder = ae.config().encoder;
+    cfg.grasp_vector_version = set.grasp_vector_version;  // θ as the data holds it
     out->task =
         std::make_unique<ClassifierTrainer>(cfg, job.optimizer, ae.encoder(), set, out->features, train_rows, val_rows);
     return;
   }
   MdnConfig cfg = mdn_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
   cfg.encoder = ae.config().encoder;
+  cfg.grasp_vector_version = set.grasp_vector_version;
   out->task = std::make_unique<MdnTrainer>(cfg, job.optimizer, ae.encoder(), set, out->features, train_rows, val_rows);
 }
 
@@ -185,13 +187,13 @@ TrainJobSummary fit_gmm_job(const TrainJob& job, RunFolder& run, bool resume) {
   }
   GmmOptions opt = job.gmm;
   GraspGmmFit fit = fit_grasp_gmm(set, train_rows, val_rows, opt);
-  save_gmm(run.model_path(), fit.gmm, job.config_yaml);
+  save_grasp_gmm(run.model_path(), fit.gmm, job.config_yaml);
   std::remove(run.metrics_path().c_str());
   CsvLog csv(run.metrics_path(), {"train_nll", "val_nll", "iterations", "converged", "train_grasps", "val_grasps"});
   auto row = csv.row();
   row.set("train_nll", fit.train_nll)
-      .set("iterations", fit.summary.iterations)
-      .set("converged", fit.summary.converged ? 1 : 0)
+      .set("iterations", fit.iterations())
+      .set("converged", fit.converged() ? 1 : 0)
       .set("train_grasps", fit.train_count)
       .set("val_grasps", fit.val_count);
   if (std::isfinite(fit.val_nll)) row.set("val_nll", fit.val_nll);

@@ -1,6 +1,7 @@
 #include "train/trainer_classifier.h"
 
 #include "core/error.h"
+#include "nn/grasp_condition.h"
 #include "train/batch.h"
 #include "train/input_statistics.h"
 
@@ -19,7 +20,8 @@ ClassifierTrainer::ClassifierTrainer(const GraspNetConfig& config, const Optimiz
   net_->encoder().copy_state_from(encoder);
   if (config.standardize_inputs) {
     VG_CHECK(!train_.empty(), "train classifier: no training rows");
-    const GraspInputStatistics st = grasp_input_statistics(features, set, config.size_dim, train_);
+    const GraspInputStatistics st =
+        grasp_input_statistics(features, set, config.size_dim, config.grasp_vector_version, train_);
     net_->set_statistics(st.object.mean, st.object.std, st.theta.mean, st.theta.std);
   }
   opt_ = make_training_optimizer(optimizer, net_->trainable_parameters());
@@ -30,9 +32,11 @@ double ClassifierTrainer::batch_gradients(const std::vector<std::int64_t>& batch
   for (size_t i = 0; i < batch.size(); ++i) rows[i] = train_[static_cast<size_t>(batch[i])];
   opt_->zero_grad();
   tape_.clear();
-  Var<float> logits = net_->forward_features(tape_.constant(gather_rows(features_, rows)),
-                                             tape_.constant(gather_rows(set_.size, 3, rows)),
-                                             tape_.constant(gather_rows(set_.config, kGraspConfigDim, rows)));
+  Var<float> logits =
+      net_->forward_features(tape_.constant(gather_rows(features_, rows)),
+                             tape_.constant(gather_grasp_condition(set_.size, set_.type, rows, net_->config().size_dim,
+                                                                   net_->config().grasp_vector_version)),
+                             tape_.constant(gather_rows(set_.config, kGraspConfigDim, rows)));
   Var<float> loss = net_->loss(logits, tape_.constant(gather_labels(set_.label, rows)));
   const double value = loss.item();
   backward_weighted(tape_, loss, weight);

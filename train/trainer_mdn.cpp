@@ -1,6 +1,7 @@
 #include "train/trainer_mdn.h"
 
 #include "core/error.h"
+#include "nn/grasp_condition.h"
 #include "train/batch.h"
 #include "train/input_statistics.h"
 
@@ -18,7 +19,8 @@ MdnTrainer::MdnTrainer(const MdnConfig& config, const OptimizerSettings& optimiz
   mdn_->encoder().copy_state_from(encoder);
   if (config.standardize) {
     VG_CHECK(!train_.empty(), "train mdn: no training rows");
-    const GraspInputStatistics st = grasp_input_statistics(features, set, config.size_dim, train_);
+    const GraspInputStatistics st =
+        grasp_input_statistics(features, set, config.size_dim, config.grasp_vector_version, train_);
     mdn_->set_statistics(st.object.mean, st.object.std, st.theta.mean, st.theta.std);
   }
   opt_ = make_training_optimizer(optimizer, mdn_->trainable_parameters());
@@ -29,8 +31,10 @@ double MdnTrainer::batch_gradients(const std::vector<std::int64_t>& batch, doubl
   for (size_t i = 0; i < batch.size(); ++i) rows[i] = train_[static_cast<size_t>(batch[i])];
   opt_->zero_grad();
   tape_.clear();
-  MdnOutput<float> out = mdn_->forward_features(tape_.constant(gather_rows(features_, rows)),
-                                                tape_.constant(gather_rows(set_.size, 3, rows)));
+  MdnOutput<float> out =
+      mdn_->forward_features(tape_.constant(gather_rows(features_, rows)),
+                             tape_.constant(gather_grasp_condition(set_.size, set_.type, rows, mdn_->config().size_dim,
+                                                                   mdn_->config().grasp_vector_version)));
   Var<float> loss = mdn_->nll(out, tape_.constant(gather_rows(set_.config, kGraspConfigDim, rows)));
   const double value = loss.item();
   backward_weighted(tape_, loss, weight);

@@ -12,6 +12,21 @@ palm:
   thumb: [0, 1, 0]                # towards the thumb side (= fingers x normal, right-handed)
   center: [0.0111, 0.0, -0.0475]  # centre of the palm surface (front face of the palm box), metres
 
+# Grasp vector version 2 (DESIGN.md): the palm rotation of θ is C_type · Rz(yaw)·Ry(pitch)·Rx(roll),
+# where the canonical rotation C_type turns the palm's normal and thumb (above) to these object-frame
+# directions. The angles' axes are then C_type's images of the palm axes: yaw turns about C·z (the
+# fingers), pitch about C·y (the thumb), roll about C·x (the palm normal). Grasps of both types keep
+# pitch near 0, away from the Euler singularity at pitch ±π/2 where version 1 (C = identity) put
+# every overhead grasp:
+# - side: the fingers point up at zero angles, so yaw is the turn about the object's vertical (which
+#   face the palm approaches); the thumb-down side grasps sit at roll −π/2. (Thumb down at zero angles
+#   would put the vertical on the pitch axis: a palm on the ±y faces would be at pitch ±π/2.)
+# - overhead: the palm faces down, so the turn about the vertical (which way the fingers point) is roll.
+grasp_vector:
+  version: 2
+  side:     {normal: [-1, 0, 0], thumb: [0, -1, 0]}  # palm towards object −x, fingers up (+z)
+  overhead: {normal: [0, 0, -1], thumb: [0, 1, 0]}   # palm facing down, thumb +y, fingers +x
+
 # The 8 preshape joints, in the order of entries 6..13 of the 14-D grasp vector, with the ranges
 # the paper's planner uses (DESIGN.md). Several of these ranges go beyond the URDF joint limits
 # (e.g. finger j0 -0.59..0.57 vs the joint's -0.47..0.47); the hand model clamps joint angles to

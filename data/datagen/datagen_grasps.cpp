@@ -180,6 +180,8 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   meta.grasps_per_view = o.grasps_per_view;
   meta.hand = hand->name();
   meta.hand_yaml = o.hand_yaml;
+  meta.grasp_vector_version = hand->grasp_vector_version();
+  meta.canonical_rotations = canonical_rotations_text(hand->grasp_vector());
   meta.simulator_yaml =
       o.judge == JudgeChoice::kMujoco ? "judge: mujoco\n" + o.physics_yaml : simulator_yaml(o.simulator);
   meta.config_yaml = o.config_yaml;

@@ -69,6 +69,8 @@ ShardFile read_shard(const std::string& path) {
                 {"simulator", m.simulator_yaml},
                 {"config", m.config_yaml},
                 {"version", m.version},
+                {"grasp_vector_version", std::to_string(m.grasp_vector_version)},
+                {"canonical_rotations", m.canonical_rotations},
                 {"grid", std::to_string(m.grid)},
                 {"outcome", m.with_outcome ? "recorded" : "not recorded"}};
   } else if (format == kReconstructionFormat) {

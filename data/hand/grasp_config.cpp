@@ -11,22 +11,9 @@
 #include <limits>
 #include <sstream>
 
-#include "core/enum_names.h"
 #include "core/error.h"
 
 namespace voxgrasp {
-
-namespace {
-
-constexpr EnumName<GraspType> kGraspTypeNames[] = {{GraspType::kSide, "side"}, {GraspType::kOverhead, "overhead"}};
-
-}  // namespace
-
-const char* grasp_type_name(GraspType type) { return enum_name(type, kGraspTypeNames); }
-
-GraspType grasp_type_from_string(const std::string& name, const char* what) {
-  return enum_from_name(name, kGraspTypeNames, what);
-}
 
 Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
@@ -57,7 +44,7 @@ GraspConfig grasp_from_vector(const HandModel& hand, const Eigen::VectorXd& thet
   GraspConfig g;
   g.object_from_palm = Eigen::Isometry3d::Identity();
   g.object_from_palm.translation() = theta.head<3>();
-  g.object_from_palm.linear() = rotation_from_rpy(theta[3], theta[4], theta[5]);
+  g.object_from_palm.linear() = hand.canonical_rotation(type) * rotation_from_rpy(theta[3], theta[4], theta[5]);
   g.joints = Eigen::VectorXd::Zero(hand.num_joints());
   for (int k = 0; k < hand.num_preshape(); ++k) g.joints[hand.preshape()[k].joint] = theta[6 + k];
   g.type = type;
@@ -69,9 +56,66 @@ Eigen::VectorXd grasp_to_vector(const HandModel& hand, const GraspConfig& grasp)
            "grasp has " << grasp.joints.size() << " joint angles, expected " << hand.num_joints());
   Eigen::VectorXd theta(hand.grasp_dims());
   theta.head<3>() = grasp.object_from_palm.translation();
-  theta.segment<3>(3) = rpy_from_rotation(grasp.object_from_palm.linear());
+  theta.segment<3>(3) = grasp_vector_angles(hand, grasp.object_from_palm.linear(), grasp.type);
   for (int k = 0; k < hand.num_preshape(); ++k) theta[6 + k] = grasp.joints[hand.preshape()[k].joint];
   return theta;
+}
+
+Eigen::Vector3d grasp_vector_angles(const HandModel& hand, const Eigen::Matrix3d& object_from_palm, GraspType type) {
+  return rpy_from_rotation(hand.canonical_rotation(type).transpose() * object_from_palm);
+}
+
+Eigen::VectorXd convert_grasp_vector(const Eigen::VectorXd& theta, GraspType type, const GraspVectorConvention& from,
+                                     const GraspVectorConvention& to) {
+  VG_CHECK(theta.size() >= 6, "grasp vector has " << theta.size() << " values, expected at least 6");
+  const auto t = static_cast<size_t>(type);
+  const Eigen::Matrix3d R = from.canonical[t] * rotation_from_rpy(theta[3], theta[4], theta[5]);
+  Eigen::VectorXd out = theta;
+  out.segment<3>(3) = rpy_from_rotation(to.canonical[t].transpose() * R);
+  return out;
+}
+
+std::string canonical_rotations_text(const GraspVectorConvention& convention) {
+  if (convention.version < 2) return "";
+  std::ostringstream os;
+  os << std::setprecision(17);
+  for (int t = 0; t < kNumGraspTypes; ++t) {
+    os << (t ? ", " : "") << grasp_type_name(static_cast<GraspType>(t)) << ": [";
+    const Eigen::Matrix3d& c = convention.canonical[static_cast<size_t>(t)];
+    for (int i = 0; i < 9; ++i) os << (i ? ", " : "") << c(i / 3, i % 3);
+    os << "]";
+  }
+  return os.str();
+}
+
+GraspVectorConvention grasp_vector_convention_from_text(int version, const std::string& text,
+                                                        const std::string& source) {
+  GraspVectorConvention c;
+  c.version = version;
+  VG_CHECK(version == 1 || version == 2, source << ": grasp vector version " << version << ", expected 1 or 2");
+  if (version == 1) return c;
+  YAML::Node n;
+  try {
+    n = YAML::Load("{" + text + "}");
+  } catch (const YAML::Exception& e) {
+    VG_FAIL(source << ": canonical_rotations '" << text << "' does not parse: " << e.what());
+  }
+  for (int t = 0; t < kNumGraspTypes; ++t) {
+    const char* name = grasp_type_name(static_cast<GraspType>(t));
+    const YAML::Node r = n[name];
+    VG_CHECK(r && r.IsSequence() && r.size() == 9,
+             source << ": canonical_rotations has no list of 9 numbers '" << name << "' (got '" << text << "')");
+    Eigen::Matrix3d m;
+    try {
+      for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = r[i].as<double>();
+    } catch (const YAML::Exception&) {
+      VG_FAIL(source << ": canonical_rotations." << name << " must hold numbers (got '" << text << "')");
+    }
+    VG_CHECK((m.transpose() * m - Eigen::Matrix3d::Identity()).norm() < 1e-6 && m.determinant() > 0.0,
+             source << ": canonical_rotations." << name << " is not a rotation matrix");
+    c.canonical[static_cast<size_t>(t)] = m;
+  }
+  return c;
 }
 
 std::vector<std::string> grasp_vector_names(const HandModel& hand) {
@@ -154,6 +198,13 @@ std::string grasp_record_to_json(const HandModel& hand, const GraspRecord& recor
   for (int i = 0; i < record.config.size(); ++i) os << (i ? ", " : "") << num(record.config[i]);
   os << "],\n  \"config_names\": [";
   for (size_t i = 0; i < names.size(); ++i) os << (i ? ", " : "") << quoted(names[i]);
+  os << "],\n";
+  // How the config's angles read: R = C · Rz(yaw)·Ry(pitch)·Rx(roll), C the type's canonical
+  // rotation (row-major).
+  os << "  \"grasp_vector_version\": " << hand.grasp_vector_version() << ",\n";
+  const Eigen::Matrix3d& c = hand.canonical_rotation(record.type);
+  os << "  \"canonical_rotation\": [";
+  for (int i = 0; i < 9; ++i) os << (i ? ", " : "") << num(c(i / 3, i % 3));
   os << "],\n";
   os << "  \"palm_pose\": {\n";
   os << "    \"object\": " << pose_json(g.object_from_palm) << ",\n";
@@ -245,6 +296,18 @@ GraspRecord grasp_record_from_json(const std::string& text, const HandModel& han
     VG_CHECK(t == 0.0 || t == 1.0,
              "grasp JSON " << source << ": type is " << t << ", expected 0 (side) or 1 (overhead)");
     r.type = t == 1.0 ? GraspType::kOverhead : GraspType::kSide;
+  }
+  // Files from before the version was written hold version 1; their angles are converted.
+  int version = 1;
+  if (!is_null(root["grasp_vector_version"])) {
+    const double v = read_number(root["grasp_vector_version"], "grasp_vector_version", source);
+    VG_CHECK(v == 1.0 || v == 2.0, "grasp JSON " << source << ": grasp_vector_version is " << v << ", expected 1 or 2");
+    version = static_cast<int>(v);
+  }
+  if (version != hand.grasp_vector_version()) {
+    VG_CHECK(version == 1, "grasp JSON " << source << ": written with grasp vector version " << version << ", hand '"
+                                         << hand.name() << "' uses version " << hand.grasp_vector_version());
+    r.config = convert_grasp_vector(r.config, r.type, GraspVectorConvention{}, hand.grasp_vector());
   }
   // Joints: all zero but the preshape ones unless given.
   r.joints = grasp_from_vector(hand, r.config, r.type).joints;

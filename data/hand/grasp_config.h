@@ -1,6 +1,8 @@
 // Grasp configurations: the grasp vector θ (DESIGN.md, 14 values for the Allegro hand)
 //   [x, y, z, roll, pitch, yaw, preshape joints...]   palm pose in the object frame, metres and
-//   radians, R = Rz(yaw)·Ry(pitch)·Rx(roll) (static x-y-z Euler angles),
+//   radians, R = C_type · Rz(yaw)·Ry(pitch)·Rx(roll) (static x-y-z Euler angles relative to the
+//   grasp type's canonical palm rotation C_type, HandModel::canonical_rotation; identity in
+//   version 1 of the grasp vector),
 // its expansion into a palm pose plus all joint angles (the non-preshape joints are 0), and the
 // grasp JSON file (DESIGN.md "Plans (JSON)").
 #pragma once
@@ -11,14 +13,10 @@
 #include <optional>
 #include <string>
 
+#include "data/hand/grasp_type.h"
 #include "data/hand/hand_model.h"
 
 namespace voxgrasp {
-
-enum class GraspType { kSide = 0, kOverhead = 1 };
-const char* grasp_type_name(GraspType type);  // "side", "overhead"
-// "side" or "overhead"; otherwise throws "<what> '<name>' (expected side or overhead)".
-GraspType grasp_type_from_string(const std::string& name, const char* what);
 
 // R = Rz(yaw)·Ry(pitch)·Rx(roll).
 Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw);
@@ -32,10 +30,24 @@ struct GraspConfig {
   GraspType type = GraspType::kSide;
 };
 
-// θ [hand.grasp_dims()] → palm pose + joints (non-preshape joints 0). Throws on a wrong size.
-GraspConfig grasp_from_vector(const HandModel& hand, const Eigen::VectorXd& theta, GraspType type = GraspType::kSide);
-// Palm pose + preshape joints → θ.
+// θ [hand.grasp_dims()] of a grasp of `type` → palm pose + joints (non-preshape joints 0). Throws
+// on a wrong size.
+GraspConfig grasp_from_vector(const HandModel& hand, const Eigen::VectorXd& theta, GraspType type);
+// Palm pose + preshape joints → θ (angles relative to grasp.type's canonical rotation).
 Eigen::VectorXd grasp_to_vector(const HandModel& hand, const GraspConfig& grasp);
+// θ's (roll, pitch, yaw) for the palm rotation `object_from_palm` of a grasp of `type`.
+Eigen::Vector3d grasp_vector_angles(const HandModel& hand, const Eigen::Matrix3d& object_from_palm, GraspType type);
+// θ of a grasp of `type` written in convention `from` → the same pose in convention `to` (only
+// the angles change; e.g. a version-1 file's rows into version 2).
+Eigen::VectorXd convert_grasp_vector(const Eigen::VectorXd& theta, GraspType type, const GraspVectorConvention& from,
+                                     const GraspVectorConvention& to);
+// The canonical rotations as files store them (grasps.h5 attribute canonical_rotations):
+// "side: [r00, r01, ..., r22], overhead: [...]" (row-major object_from_palm at zero angles, 17
+// significant digits); "" for version 1. The reader throws naming `source` for malformed text.
+std::string canonical_rotations_text(const GraspVectorConvention& convention);
+GraspVectorConvention grasp_vector_convention_from_text(int version, const std::string& text,
+                                                        const std::string& source);
+
 // Names of θ's entries: x, y, z, roll, pitch, yaw, then the preshape names.
 std::vector<std::string> grasp_vector_names(const HandModel& hand);
 
@@ -61,13 +73,15 @@ GraspConfig record_to_grasp(const HandModel& hand, const GraspRecord& record);
 // JSON text / file. Layout:
 // { "hand": "allegro_right", "type": 0, "type_name": "side",
 //   "config": [14 numbers], "config_names": [...],
+//   "grasp_vector_version": 2, "canonical_rotation": [9 numbers, row-major C_type],
 //   "palm_pose": { "object": {"position": [x, y, z], "quaternion": {"qx":.., "qy":.., "qz":.., "qw":..}},
 //                  "camera": {...} | null, "world": {...} | null },
 //   "joints": {"joint_0.0": 0.1, ...}, "success_probability": .. | null, ... }
 std::string grasp_record_to_json(const HandModel& hand, const GraspRecord& record);
 void write_grasp_json(const std::string& path, const HandModel& hand, const GraspRecord& record);
 // Strict reader: throws "grasp JSON F: config has 13 values, expected 14" and the like, naming
-// the file and the field. Joints named in "joints" must exist in the hand.
+// the file and the field. A file without grasp_vector_version is version 1: its config's angles
+// are converted to the hand's version. Joints named in "joints" must exist in the hand.
 GraspRecord grasp_record_from_json(const std::string& text, const HandModel& hand,
                                    const std::string& source = "<text>");
 GraspRecord read_grasp_json(const std::string& path, const HandModel& hand);

@@ -226,6 +226,55 @@ PalmFrame read_palm(YAML::Node palm, const UrdfIndex& index, const std::vector<H
   return p;
 }
 
+// ---- grasp vector convention ----
+
+// Orthonormal right-handed basis [normal, thumb', normal × thumb'] with thumb' the thumb direction
+// made perpendicular to the normal.
+Eigen::Matrix3d direction_basis(const Eigen::Vector3d& normal, const Eigen::Vector3d& thumb, const std::string& what,
+                                const std::string& source) {
+  const Eigen::Vector3d n = normal.normalized();
+  Eigen::Vector3d t = thumb - thumb.dot(n) * n;
+  VG_CHECK(t.norm() > 1e-6, "hand YAML " << source << ": " << what << ": normal and thumb must not be parallel");
+  t.normalize();
+  Eigen::Matrix3d b;
+  b << n, t, n.cross(t);
+  return b;
+}
+
+// The YAML's optional 'grasp_vector' map: {version: 1} or {version: 2, side: {normal, thumb},
+// overhead: {normal, thumb}}, directions in the object frame at zero angles.
+GraspVectorConvention read_grasp_vector(YAML::Node gv, const PalmFrame& palm, const std::string& source) {
+  GraspVectorConvention c;
+  if (!gv) return c;
+  VG_CHECK(gv.IsMap(), "hand YAML " << source << ": 'grasp_vector' must be a map {version, side, overhead}");
+  for (const auto& kv : gv) {
+    const std::string key = kv.first.as<std::string>();
+    VG_CHECK(key == "version" || key == "side" || key == "overhead",
+             "hand YAML " << source << ": unknown key 'grasp_vector." << key << "' (expected version, side, overhead)");
+  }
+  c.version = yaml_get<int>(gv["version"], "grasp_vector.version", source);
+  VG_CHECK(c.version == 1 || c.version == 2,
+           "hand YAML " << source << ": grasp_vector.version is " << c.version << ", expected 1 or 2");
+  if (c.version == 1) {
+    VG_CHECK(!gv["side"] && !gv["overhead"],
+             "hand YAML " << source << ": grasp vector version 1 has no canonical rotations (side, overhead)");
+    return c;
+  }
+  const Eigen::Matrix3d palm_basis = direction_basis(palm.normal, palm.thumb, "palm", source);
+  for (int t = 0; t < kNumGraspTypes; ++t) {
+    const std::string name = grasp_type_name(static_cast<GraspType>(t));
+    YAML::Node d = gv[name];
+    VG_CHECK(d && d.IsMap(),
+             "hand YAML " << source << ": grasp vector version 2 needs 'grasp_vector." << name << ": {normal, thumb}'");
+    const std::string key = "grasp_vector." + name;
+    const Eigen::Matrix3d object_basis =
+        direction_basis(yaml_direction(d["normal"], key + ".normal", source),
+                        yaml_direction(d["thumb"], key + ".thumb", source), key, source);
+    c.canonical[static_cast<size_t>(t)] = object_basis * palm_basis.transpose();
+  }
+  return c;
+}
+
 // ---- fingers and actuated joint order ----
 
 // The actuated joints in the order the YAML first names them (HandModel::joints_): each revolute
@@ -422,6 +471,7 @@ std::shared_ptr<const HandModel> HandModel::from_strings(const std::string& urdf
     UrdfIndex urdf_index;
     read_links(*urdf_model, source, &urdf_index, &m.links_, &m.shapes_);
     m.palm_ = read_palm(y["palm"], urdf_index, m.links_, source);
+    m.grasp_vector_ = read_grasp_vector(y["grasp_vector"], m.palm_, source);
     JointOrder joints(urdf_index, source, &m.joints_, &m.links_);
     m.fingers_ = read_fingers(y["fingers"], source, &joints);
     add_remaining_joints(m.links_, urdf_index, &joints);

@@ -3,6 +3,10 @@
 // from a small YAML next to it. The model is immutable and shared (std::shared_ptr<const
 // HandModel>); per-query buffers live in a HandWorkspace, so queries are thread-safe.
 //
+// The hand YAML's optional 'grasp_vector' map sets the grasp vector's version and, for version 2,
+// each grasp type's canonical palm rotation by the object-frame directions of the palm's normal
+// and thumb (configs/hands/allegro.yaml).
+//
 // Nothing here is specific to one hand: configs/hands/allegro_right.urdf and
 // configs/hands/allegro.yaml describe the default right Allegro hand.
 #pragma once
@@ -10,9 +14,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "data/hand/grasp_type.h"
 
 namespace voxgrasp {
 
@@ -71,6 +78,14 @@ struct PalmFrame {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();    // centre of the palm surface, metres
 };
 
+// How θ's angles give the palm rotation (DESIGN.md "Grasp vector version 2"): R = C_type ·
+// Rz(yaw)·Ry(pitch)·Rx(roll), C_type = canonical[type] (object_from_palm at zero angles). A hand
+// YAML without 'grasp_vector' is version 1: both canonical rotations are the identity.
+struct GraspVectorConvention {
+  int version = 1;
+  std::array<Eigen::Matrix3d, kNumGraspTypes> canonical{Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};
+};
+
 // Per-query buffers (one per thread). Poses are in whatever frame the palm pose was given in.
 struct HandWorkspace {
   std::vector<Eigen::Isometry3d> link_poses;   // [L] frame_from_link
@@ -100,6 +115,11 @@ class HandModel {
   const std::vector<PreshapeJoint>& preshape() const { return preshape_; }
   const std::vector<Finger>& fingers() const { return fingers_; }
   const PalmFrame& palm() const { return palm_; }
+  const GraspVectorConvention& grasp_vector() const { return grasp_vector_; }
+  int grasp_vector_version() const { return grasp_vector_.version; }
+  const Eigen::Matrix3d& canonical_rotation(GraspType type) const {
+    return grasp_vector_.canonical[static_cast<size_t>(type)];
+  }
 
   // URDF joint limits as vectors [J] (radians).
   Eigen::VectorXd lower_limits() const;
@@ -130,6 +150,7 @@ class HandModel {
   std::vector<PreshapeJoint> preshape_;
   std::vector<Finger> fingers_;
   PalmFrame palm_;
+  GraspVectorConvention grasp_vector_;
 };
 
 }  // namespace voxgrasp

@@ -217,7 +217,7 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
     if (low < o.table_clearance) p.z() += o.table_clearance - low;
   }
   out.theta.head<3>() = p;
-  out.theta.segment<3>(3) = rpy_from_rotation(R);
+  out.theta.segment<3>(3) = grasp_vector_angles(*hand_, R, out.type);
   return out;
 }
 

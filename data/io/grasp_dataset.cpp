@@ -84,8 +84,17 @@ enum class Read { kAll, kAllButGrids, kLabelsOnly };
 
 // Reads rows [start, start + n) (n < 0: all complete rows) of the per-row columns of `c` that
 // `what` names and checks their values.
+// The file's grasp vector version: the attribute, or 1 for files from before it was recorded.
+int stored_grasp_vector_version(const h5::File& f) {
+  if (!f.has_attribute("grasp_vector_version")) return 1;
+  const std::int64_t v = f.attribute_int("grasp_vector_version");
+  VG_CHECK(v == 1 || v == 2, f.path() << ": attribute grasp_vector_version is " << v << ", expected 1 or 2");
+  return static_cast<int>(v);
+}
+
 GraspSet read_columns(const h5::File& f, Columns& c, Read what, std::int64_t start = 0, std::int64_t n = -1) {
   GraspSet s;
+  s.grasp_vector_version = stored_grasp_vector_version(f);
   s.grid = c.grid;
   const std::int64_t complete = c.complete_rows();
   if (n < 0) n = complete - start;
@@ -135,6 +144,8 @@ GraspSetMeta read_meta(const h5::File& f) {
   if (f.has_attribute("simulator")) m.simulator_yaml = f.attribute_string("simulator");
   if (f.has_attribute("config")) m.config_yaml = f.attribute_string("config");
   if (f.has_attribute("version")) m.version = f.attribute_string("version");
+  m.grasp_vector_version = stored_grasp_vector_version(f);
+  if (f.has_attribute("canonical_rotations")) m.canonical_rotations = f.attribute_string("canonical_rotations");
   if (f.has_dataset("voxels")) m.grid = static_cast<int>(open_voxels(f).row_shape()[0]);
   m.with_outcome = f.has_dataset("outcome");
   if (f.has_attribute("shard_count")) m.shard_count = static_cast<int>(f.attribute_int("shard_count"));
@@ -250,6 +261,10 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   f.set_attribute("hand_yaml", meta.hand_yaml);
   f.set_attribute("simulator", meta.simulator_yaml);
   f.set_attribute("config", meta.config_yaml);
+  VG_CHECK(meta.grasp_vector_version == 1 || meta.grasp_vector_version == 2,
+           "grasp set writer: grasp vector version " << meta.grasp_vector_version << ", expected 1 or 2");
+  f.set_attribute("grasp_vector_version", std::int64_t{meta.grasp_vector_version});
+  if (!meta.canonical_rotations.empty()) f.set_attribute("canonical_rotations", meta.canonical_rotations);
   if (meta.shard_count > 0) {
     f.set_attribute("shard_index", std::int64_t{meta.shard_index});
     f.set_attribute("shard_count", std::int64_t{meta.shard_count});
@@ -292,6 +307,9 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
                         meta.object_scale, fix);
   VG_CHECK(old.hand == meta.hand,
            path << " was written for hand '" << old.hand << "', this run has hand '" << meta.hand << "'" << fix);
+  VG_CHECK(old.grasp_vector_version == meta.grasp_vector_version,
+           path << " holds grasp vector version " << old.grasp_vector_version << ", this run writes version "
+                << meta.grasp_vector_version << fix);
   VG_CHECK(old.grid == meta.grid,
            path << " has " << old.grid << "^3 voxel grids, this run makes " << meta.grid << "^3" << fix);
   VG_CHECK(old.with_outcome == meta.with_outcome,

@@ -51,6 +51,9 @@ struct GraspSet {
   std::vector<std::int32_t> object;   // [rows]
   std::vector<std::uint8_t> outcome;  // [rows] GraspOutcome values, or empty (not recorded)
   std::vector<std::int64_t> scene;    // [rows]
+  // How `config`'s angles read (DESIGN.md): 2, relative to each type's canonical palm rotation;
+  // 1, files written before the version was recorded.
+  int grasp_vector_version = 2;
 
   std::int64_t grid_cells() const { return std::int64_t{grid} * grid * grid; }
 };
@@ -69,9 +72,13 @@ struct GraspSetMeta {
   std::string simulator_yaml;        // the simulator settings (YAML)
   std::string config_yaml;           // the job's YAML
   std::string version;               // filled on create from core/version.h; read back on open
-  int grid = 32;                     // voxels are [N, grid, grid, grid]
-  bool with_outcome = true;          // rows carry `outcome` (read back from the file)
-  int shard_index = 0;               // shard i of shard_count; shard_count 0: not a shard
+  int grasp_vector_version = 2;      // attribute; files without it read back as 1
+  // Version 2: the canonical palm rotations as text, "side: [9 numbers], overhead: [9 numbers]"
+  // (object_from_palm at zero angles, row-major; data/hand/grasp_config.h writes and reads it).
+  std::string canonical_rotations;
+  int grid = 32;             // voxels are [N, grid, grid, grid]
+  bool with_outcome = true;  // rows carry `outcome` (read back from the file)
+  int shard_index = 0;       // shard i of shard_count; shard_count 0: not a shard
   int shard_count = 0;
   bool shard_complete = false;  // read back only: the shard's last run finished its items
 };

@@ -150,7 +150,9 @@ TEST_F(HandModelTest, GraspVectorRoundTrip) {
   GraspConfig g = grasp_from_vector(*hand, theta, GraspType::kOverhead);
   EXPECT_NEAR(g.joints[hand->joint_index("joint_12.0")], 1.0, 0);
   EXPECT_EQ(g.joints[hand->joint_index("joint_2.0")], 0.0);
+  // Version 2: the angles are relative to the overhead canonical rotation.
   Eigen::Matrix3d R =
+      hand->canonical_rotation(GraspType::kOverhead) *
       (Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();

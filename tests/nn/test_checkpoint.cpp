@@ -126,11 +126,11 @@ TEST(Checkpoint, AutoencoderRoundTripIsBitExact) {
 TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   GraspSuccessNet<float> net(GraspNetConfig::small());
   // Non-trivial input statistics, so that the round trip must carry them.
-  const Index object_dim = net.config().encoder.latent + net.config().size_dim;
+  const Index object_dim = net.config().encoder.latent + net.config().condition_dim();
   net.set_statistics(random_tensor(Shape{object_dim}, 11), random_tensor(Shape{object_dim}, 12, 0.5, 2.0),
                      random_tensor(Shape{14}, 13), random_tensor(Shape{14}, 14, 0.01, 2.0));
   Mdn<float> mdn(MdnConfig::small());
-  const Index mdn_obj = mdn.config().encoder.latent + mdn.config().size_dim;
+  const Index mdn_obj = mdn.config().encoder.latent + mdn.config().condition_dim();
   mdn.set_statistics(random_tensor(Shape{mdn_obj}, 15), random_tensor(Shape{mdn_obj}, 16, 0.5, 2.0),
                      random_tensor(Shape{14}, 17), random_tensor(Shape{14}, 18, 0.01, 2.0));
   const std::string pc = temp_path("clf.h5"), pm = temp_path("mdn.h5");
@@ -144,7 +144,7 @@ TEST(Checkpoint, ClassifierAndMdnRoundTripsAreBitExact) {
   mc.seed = 4321;
   Mdn<float> mdn2(mc);
   load_checkpoint(pm, "mdn", mdn2);
-  const TensorF vox = voxels(3, 2), size = random_tensor(Shape{3, 3}, 3), theta = random_tensor(Shape{3, 14}, 4);
+  const TensorF vox = voxels(3, 2), size = random_tensor(Shape{3, 4}, 3), theta = random_tensor(Shape{3, 14}, 4);
   net.eval();
   net2.eval();
   mdn.eval();

@@ -107,6 +107,7 @@ void check_mdn_recovery(NormKind norm, double tol) {
   cfg.theta_dim = 2;
   cfg.object_widths = {32, 16};
   cfg.norm = norm;
+  cfg.grasp_vector_version = 1;  // the object input is [features ‖ size]: no grasp type here
   Mdn<float> mdn(cfg);
   const int n = 2000, latent = cfg.encoder.latent;
   TensorF feat(Shape{n, latent}), size(Shape{n, 3}), theta(Shape{n, 2});

@@ -70,7 +70,8 @@ TEST(Models, FullSizeAutoencoderShapes) {
 TEST(Models, FullSizeHeadsShapes) {
   GraspNetConfig gc;
   GraspSuccessNet<float> net(gc);
-  EXPECT_EQ(net.find_parameter("object.fc1.weight")->shape(), Shape({128, 103}));
+  // [latent 100 ‖ size 3 ‖ grasp type 1] (grasp vector version 2).
+  EXPECT_EQ(net.find_parameter("object.fc1.weight")->shape(), Shape({128, 104}));
   EXPECT_EQ(net.find_parameter("object.fc2.weight")->shape(), Shape({64, 128}));
   EXPECT_EQ(net.find_parameter("config.fc1.weight")->shape(), Shape({14, 14}));
   EXPECT_EQ(net.find_parameter("config.fc2.weight")->shape(), Shape({8, 14}));
@@ -118,7 +119,7 @@ TEST(Gradcheck, SmallGraspSuccessNet) {
   SingleThread single;
   GraspSuccessNet<double> net(GraspNetConfig::small());
   const TensorD feat = random_tensor(Shape{4, 6}, 6);
-  const TensorD size = random_tensor(Shape{4, 3}, 7, 0.05, 0.3);
+  const TensorD size = random_tensor(Shape{4, 4}, 7, 0.05, 0.3);
   const TensorD theta = random_tensor(Shape{4, 14}, 8);
   const TensorD labels(Shape{4, 1}, {1, 0, 0, 1});
   for (bool training : {true, false}) {
@@ -137,7 +138,7 @@ TEST(GraspSuccessNet, LogitGradientMatchesGradcheckAndFrozenEncoder) {
   GraspSuccessNet<double> net(GraspNetConfig::small());
   net.eval();
   const TensorD feat = random_tensor(Shape{3, 6}, 9);
-  const TensorD size = random_tensor(Shape{3, 3}, 10, 0.05, 0.3);
+  const TensorD size = random_tensor(Shape{3, 4}, 10, 0.05, 0.3);
   const TensorD theta = random_tensor(Shape{3, 14}, 11);
   TapeD tape;
   TensorD logits;
@@ -202,7 +203,7 @@ TEST(Gradcheck, SmallMdn) {
   SingleThread single;
   Mdn<double> mdn(MdnConfig::small());
   const TensorD feat = random_tensor(Shape{4, 6}, 13);
-  const TensorD size = random_tensor(Shape{4, 3}, 14, 0.05, 0.3);
+  const TensorD size = random_tensor(Shape{4, 4}, 14, 0.05, 0.3);
   const TensorD theta = random_tensor(Shape{4, 14}, 15);
   auto r = gradcheck(
       "mdn(small) nll",
@@ -222,7 +223,7 @@ TEST(Mdn, LogDensityMatchesMixtureAndSampling) {
   Mdn<double> mdn(MdnConfig::small());
   mdn.eval();
   const TensorD feat = random_tensor(Shape{2, 6}, 16);
-  const TensorD size = random_tensor(Shape{2, 3}, 17, 0.05, 0.3);
+  const TensorD size = random_tensor(Shape{2, 4}, 17, 0.05, 0.3);
   const TensorD theta = random_tensor(Shape{2, 14}, 18);
   TapeD tape;
   auto mixes = mdn.mixtures(tape, feat, size);
@@ -256,11 +257,11 @@ TEST(Mdn, StandardisedOutputsAreInThetaUnits) {
   for (const char* layer : {"means", "log_scales"}) mdn.find_parameter(std::string(layer) + ".weight")->value.fill(0.0);
   mdn.find_parameter("means.bias")->value.fill(1.0);
   mdn.find_parameter("log_scales.bias")->value.fill(0.5);
-  const Index obj = mdn.config().encoder.latent + mdn.config().size_dim;
+  const Index obj = mdn.config().encoder.latent + mdn.config().condition_dim();
   const TensorD theta_mean = random_tensor(Shape{14}, 21), theta_std = random_tensor(Shape{14}, 22, 0.005, 2.0);
   mdn.set_statistics(random_tensor(Shape{obj}, 23), random_tensor(Shape{obj}, 24, 0.5, 2.0), theta_mean, theta_std);
   TapeD tape;
-  auto mixes = mdn.mixtures(tape, random_tensor(Shape{1, 6}, 25), random_tensor(Shape{1, 3}, 26, 0.05, 0.3));
+  auto mixes = mdn.mixtures(tape, random_tensor(Shape{1, 6}, 25), random_tensor(Shape{1, 4}, 26, 0.05, 0.3));
   const DiagonalMixture& m = mixes[0];
   ASSERT_EQ(m.components(), mdn.config().components);
   for (int k = 0; k < m.components(); ++k)

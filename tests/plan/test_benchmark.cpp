@@ -47,10 +47,14 @@ std::string write_models(const fs::path& dir, bool with_gmm = true) {
     auto hand = HandModel::load(kHandYaml);
     HeuristicPlanner heur(hand, load_heuristic_planner_options(kHandYaml, *hand));
     Rng rng(5);
-    Eigen::MatrixXd x(400, hand->grasp_dims());
-    for (int i = 0; i < x.rows(); ++i)
-      x.row(i) = heur.sample(Eigen::Vector3d(0.08, 0.06, 0.12), rng, i % 2).theta.transpose();
-    save_gmm((dir / "gmm.h5").string(), Gmm::fit(x));
+    GraspGmm gmm;  // grasp vector version 2: a mixture per type
+    for (int type = 0; type < 2; ++type) {
+      Eigen::MatrixXd x(200, hand->grasp_dims());
+      for (int i = 0; i < x.rows(); ++i)
+        x.row(i) = heur.sample(Eigen::Vector3d(0.08, 0.06, 0.12), rng, type).theta.transpose();
+      gmm.mixtures.push_back(Gmm::fit(x));
+    }
+    save_grasp_gmm((dir / "gmm.h5").string(), gmm);
   }
   return dir.string();
 }

@@ -9,6 +9,7 @@
 #include "core/ops_elementwise.h"
 #include "data/hand/hand_model.h"
 #include "nn/gmm.h"
+#include "nn/grasp_condition.h"
 #include "plan/bounds.h"
 #include "plan/objective.h"
 #include "plan/priors.h"
@@ -80,9 +81,9 @@ Eigen::VectorXd random_theta(Rng& rng) {
 TEST(PlanObjective, GradcheckWithMdnPrior) {
   SmallModels m;
   MdnPrior<double> prior(m.mdn);
-  prior.set_object(m.features, m.size);
+  prior.set_object(m.features, m.size, GraspType::kSide);
   PlanningObjective<double> obj(m.net, prior);
-  obj.set_object(m.features, m.size);
+  obj.set_object(m.features, m.size, GraspType::kSide);
   Rng rng(3);
   for (int t = 0; t < 3; ++t) {
     GradcheckReport r = check_objective(obj, random_theta(rng));
@@ -95,11 +96,12 @@ TEST(PlanObjective, GradcheckWithGmmPrior) {
   SmallModels m;
   Rng rng(5);
   GmmPrior<double> prior(random_gmm(rng));
-  prior.set_object(m.features, m.size);
   PlanningObjective<double> obj(m.net, prior);
-  obj.set_object(m.features, m.size);
   for (int t = 0; t < 3; ++t) {
-    Eigen::VectorXd theta = prior.sample(t % 2 ? GraspType::kOverhead : GraspType::kSide, rng);
+    const GraspType type = t % 2 ? GraspType::kOverhead : GraspType::kSide;
+    prior.set_object(m.features, m.size, type);
+    obj.set_object(m.features, m.size, type);
+    Eigen::VectorXd theta = prior.sample(rng);
     GradcheckReport r = check_objective(obj, theta);
     EXPECT_TRUE(r.ok) << r.str();
   }
@@ -108,12 +110,12 @@ TEST(PlanObjective, GradcheckWithGmmPrior) {
 TEST(PlanObjective, GradcheckWithUniformPrior) {
   SmallModels m;
   UniformPrior<double> prior(allegro());
-  prior.set_object(m.features, m.size);
+  prior.set_object(m.features, m.size, GraspType::kSide);
   PlanningObjective<double> obj(m.net, prior);
-  obj.set_object(m.features, m.size);
+  obj.set_object(m.features, m.size, GraspType::kSide);
   Rng rng(7);
   for (int t = 0; t < 3; ++t) {
-    GradcheckReport r = check_objective(obj, prior.sample(GraspType::kSide, rng));
+    GradcheckReport r = check_objective(obj, prior.sample(rng));
     EXPECT_TRUE(r.ok) << r.str();
   }
 }
@@ -123,11 +125,11 @@ TEST(PlanObjective, GradcheckWithUniformPrior) {
 TEST(PlanObjective, MatchesFullNetworkAndPriorDensity) {
   SmallModels m;
   MdnPrior<double> prior(m.mdn);
-  prior.set_object(m.features, m.size);
+  prior.set_object(m.features, m.size, GraspType::kSide);
   ObjectiveOptions opt;
   opt.prior_weight = 0.5;
   PlanningObjective<double> obj(m.net, prior, opt);
-  obj.set_object(m.features, m.size);
+  obj.set_object(m.features, m.size, GraspType::kSide);
   Rng rng(9);
   TapeD tape;
   for (int t = 0; t < 4; ++t) {
@@ -135,7 +137,9 @@ TEST(PlanObjective, MatchesFullNetworkAndPriorDensity) {
     TensorD th(Shape{1, 14});
     for (int i = 0; i < 14; ++i) th[i] = theta[i];
     TensorD logits;
-    m.net.logit_gradient(tape, m.features, m.size, th, &logits);
+    const TensorD condition = grasp_condition<double>(Eigen::Vector3d(m.size[0], m.size[1], m.size[2]), 0,
+                                                      m.net.config().size_dim, m.net.config().grasp_vector_version);
+    m.net.logit_gradient(tape, m.features, condition, th, &logits);
     EXPECT_NEAR(obj.logit(theta), logits[0], 1e-12);
     const double l = logits[0];
     const double expected = std::log1p(std::exp(-l)) - 0.5 * prior.log_density(theta);
@@ -168,12 +172,12 @@ TEST(PlanObjective, ReplayedGraphEqualsTape) {
   GmmPrior<double> gmm(random_gmm(rng));
   UniformPrior<double> uni(allegro());
   for (GraspPrior<double>* prior : std::vector<GraspPrior<double>*>{&mdn, &gmm, &uni}) {
-    prior->set_object(m.features, m.size);
+    prior->set_object(m.features, m.size, GraspType::kSide);
     PlanningObjective<double> obj(m.net, *prior);
-    obj.set_object(m.features, m.size);
+    obj.set_object(m.features, m.size, GraspType::kSide);
     ASSERT_TRUE(obj.fused()) << prior_kind_name(prior->kind());
     for (int t = 0; t < 5; ++t) {
-      Eigen::VectorXd theta = t % 2 ? random_theta(rng) : prior->sample(GraspType::kSide, rng);
+      Eigen::VectorXd theta = t % 2 ? random_theta(rng) : prior->sample(rng);
       Eigen::VectorXd g_tape, g_fused;
       const double c_tape = obj.evaluate_on_tape(theta, &g_tape);
       const double c_fused = obj.evaluate(theta, &g_fused);
@@ -185,7 +189,7 @@ TEST(PlanObjective, ReplayedGraphEqualsTape) {
       EXPECT_NEAR(obj.evaluate(theta, nullptr), c_tape, 1e-9 * (1 + std::abs(c_tape)));
       // A second objective that evaluates only this θ gives the same bits.
       PlanningObjective<double> other(m.net, *prior);
-      other.set_object(m.features, m.size);
+      other.set_object(m.features, m.size, GraspType::kSide);
       Eigen::VectorXd g_other;
       EXPECT_EQ(other.evaluate(theta, &g_other), c_fused);
       EXPECT_EQ(g_other, g_fused);
@@ -203,7 +207,7 @@ TEST(PlanObjective, LayerNormFallsBackToTape) {
   GmmPrior<double> prior(random_gmm(rng));
   PlanningObjective<double> obj(net, prior);
   TensorD f = random_tensor<double>(Shape{1, cfg.encoder.latent}, rng);
-  obj.set_object(f, TensorD(Shape{1, 3}, std::vector<double>{0.1, 0.1, 0.1}));
+  obj.set_object(f, TensorD(Shape{1, 3}, std::vector<double>{0.1, 0.1, 0.1}), GraspType::kSide);
   EXPECT_FALSE(obj.fused());
   Eigen::VectorXd theta = random_theta(rng), g1, g2;
   EXPECT_DOUBLE_EQ(obj.evaluate(theta, &g1), obj.evaluate_on_tape(theta, &g2));
@@ -218,12 +222,12 @@ TEST(PlanObjective, FloatObjectiveAgreesWithDouble) {
   mdnf.copy_state_from(m.mdn);
   MdnPrior<double> pd(m.mdn);
   MdnPrior<float> pf(mdnf);
-  pd.set_object(m.features, m.size);
-  pf.set_object(m.features.cast<float>(), m.size.cast<float>());
+  pd.set_object(m.features, m.size, GraspType::kSide);
+  pf.set_object(m.features.cast<float>(), m.size.cast<float>(), GraspType::kSide);
   PlanningObjective<double> od(m.net, pd);
   PlanningObjective<float> of(netf, pf);
-  od.set_object(m.features, m.size);
-  of.set_object(m.features.cast<float>(), m.size.cast<float>());
+  od.set_object(m.features, m.size, GraspType::kSide);
+  of.set_object(m.features.cast<float>(), m.size.cast<float>(), GraspType::kSide);
   Rng rng(13);
   Eigen::VectorXd theta = random_theta(rng), gd, gf;
   const double cd = od.evaluate(theta, &gd), cf = of.evaluate(theta, &gf);
@@ -237,11 +241,11 @@ TEST(PlanObjective, RejectsBadInput) {
   PlanningObjective<double> obj(m.net, prior);
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(14), g;
   EXPECT_THROW(obj.evaluate(theta, &g), Error);  // no object yet
-  EXPECT_THROW(obj.set_object(TensorD(Shape{1, 3}), m.size), Error);
-  EXPECT_THROW(prior.log_density(theta), Error);            // prior's object not set
-  EXPECT_THROW(obj.set_object(m.features, m.size), Error);  // its probe needs the prior
-  prior.set_object(m.features, m.size);
-  obj.set_object(m.features, m.size);
+  EXPECT_THROW(obj.set_object(TensorD(Shape{1, 3}), m.size, GraspType::kSide), Error);
+  EXPECT_THROW(prior.log_density(theta), Error);                              // prior's object not set
+  EXPECT_THROW(obj.set_object(m.features, m.size, GraspType::kSide), Error);  // its probe needs the prior
+  prior.set_object(m.features, m.size, GraspType::kSide);
+  obj.set_object(m.features, m.size, GraspType::kSide);
   EXPECT_THROW(obj.evaluate(Eigen::VectorXd::Zero(13), &g), Error);
   EXPECT_THROW(prior_kind_from_string("flat"), Error);
   EXPECT_EQ(prior_kind_from_string("gmm"), PriorKind::kGmm);
@@ -252,8 +256,11 @@ TEST(PlanPriors, GmmSamplesFollowTheRequestedComponent) {
   GmmPrior<double> prior(random_gmm(rng));
   double side = 0.0, over = 0.0;
   for (int i = 0; i < 200; ++i) {
-    side += prior.sample(GraspType::kSide, rng)[2];
-    over += prior.sample(GraspType::kOverhead, rng)[2];
+    prior.set_object(TensorD(Shape{1, 6}), TensorD(Shape{1, 3}, std::vector<double>{0.1, 0.1, 0.1}), GraspType::kSide);
+    side += prior.sample(rng)[2];
+    prior.set_object(TensorD(Shape{1, 6}), TensorD(Shape{1, 3}, std::vector<double>{0.1, 0.1, 0.1}),
+                     GraspType::kOverhead);
+    over += prior.sample(rng)[2];
   }
   EXPECT_NEAR(side / 200, -0.02, 0.05);
   EXPECT_NEAR(over / 200, 0.12, 0.05);
@@ -262,9 +269,10 @@ TEST(PlanPriors, GmmSamplesFollowTheRequestedComponent) {
 TEST(PlanPriors, UniformSupportAndConstantDensity) {
   auto hand = allegro();
   UniformPrior<double> prior(hand);
-  prior.set_object(TensorD(Shape{1, 6}), TensorD(Shape{1, 3}, std::vector<double>{0.1, 0.05, 0.2}));
+  prior.set_object(TensorD(Shape{1, 6}), TensorD(Shape{1, 3}, std::vector<double>{0.1, 0.05, 0.2}),
+                   GraspType::kOverhead);
   Rng rng(19);
-  Eigen::VectorXd t0 = prior.sample(GraspType::kOverhead, rng), lo, hi;
+  Eigen::VectorXd t0 = prior.sample(rng), lo, hi;
   prior.support(t0, &lo, &hi);
   EXPECT_NEAR(hi[0] - lo[0], 0.1, 1e-12);
   EXPECT_NEAR(hi[4] - lo[4], 0.1 * M_PI, 1e-12);

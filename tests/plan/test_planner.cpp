@@ -69,10 +69,12 @@ struct Trained {
     Adam<float> opt(net->trainable_parameters(), ao);
     const int n = static_cast<int>(data.rows()), b = 128;
     TapeF tape;
-    TensorF feat(Shape{b, cfg.encoder.latent}), size(Shape{b, 3}), theta(Shape{b, 14}), y(Shape{b, 1});
+    // The object input after the features: [size, grasp type] (side grasps, type 0).
+    const int w = cfg.condition_dim();
+    TensorF feat(Shape{b, cfg.encoder.latent}), size(Shape{b, w}), theta(Shape{b, 14}), y(Shape{b, 1});
     for (int r = 0; r < b; ++r) {
       for (int j = 0; j < cfg.encoder.latent; ++j) feat[r * cfg.encoder.latent + j] = features[j];
-      for (int j = 0; j < 3; ++j) size[r * 3 + j] = static_cast<float>(kSize[j]);
+      for (int j = 0; j < 3; ++j) size[r * w + j] = static_cast<float>(kSize[j]);
     }
     net->train();
     for (int step = 0; step < 2500; ++step) {
@@ -109,7 +111,7 @@ TEST(PlanPlanner, ToyClassifierLearnsTheTruth) {
   GmmPrior<float> dummy(Gmm(Eigen::VectorXd::Ones(1), t.truth.c.transpose(), {Eigen::MatrixXd::Identity(14, 14)}));
   PlanningObjective<float> obj(*t.net, dummy);
   TensorF sz(Shape{1, 3}, std::vector<float>{0.08f, 0.06f, 0.16f});
-  obj.set_object(t.features, sz);
+  obj.set_object(t.features, sz, GraspType::kSide);
   EXPECT_TRUE(obj.fused());
   Rng rng(5);
   HeuristicPlanner heur(t.hand);
@@ -218,6 +220,14 @@ VoxelGrid box_grid() {
       for (int k = 3; k < 29; ++k) g.at(i, j, k) = 1;
   return g;
 }
+// A side grasp with the palm frame's axes along the object's (identity rotation, palm normal +x)
+// and every preshape joint mid-range, the palm at the object's centre.
+Eigen::VectorXd mid_preshape_at_identity(const HandModel& hand) {
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
+  theta.segment<3>(3) = grasp_vector_angles(hand, Eigen::Matrix3d::Identity(), GraspType::kSide);
+  for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand.preshape()[k].lower + hand.preshape()[k].upper);
+  return theta;
+}
 }  // namespace
 
 TEST(PlanPlanner, PerceivedSceneCollisions) {
@@ -227,20 +237,19 @@ TEST(PlanPlanner, PerceivedSceneCollisions) {
   PerceivedScene scene(box_grid(), kSize, low);
   EXPECT_GT(scene.triangles(), 0);
   HandWorkspace ws;
-  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
-  for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+  Eigen::VectorXd theta = mid_preshape_at_identity(*hand);
   // Palm at the object's centre: collides with the object.
-  HandCollision c = scene.collision(*hand, theta, 0.002, &ws);
+  HandCollision c = scene.collision(*hand, theta, GraspType::kSide, 0.002, &ws);
   EXPECT_TRUE(c);
   EXPECT_FALSE(c.with_table);
   // Far above the object: free.
   theta[2] = 0.6;
-  EXPECT_FALSE(scene.collision(*hand, theta, 0.002, &ws));
+  EXPECT_FALSE(scene.collision(*hand, theta, GraspType::kSide, 0.002, &ws));
   // Far beside the object but below the table: collides with the table.
   theta[0] = 0.5;
   theta[2] = -0.3;
   PerceivedScene resting(box_grid(), kSize);  // table at z = −size.z / 2
-  c = resting.collision(*hand, theta, 0.002, &ws);
+  c = resting.collision(*hand, theta, GraspType::kSide, 0.002, &ws);
   EXPECT_TRUE(c);
   EXPECT_TRUE(c.with_table);
   // An empty grid keeps the table (voxel geometry); the box geometry is the box whatever the grid.
@@ -248,7 +257,7 @@ TEST(PlanPlanner, PerceivedSceneCollisions) {
   voxels.geometry = PerceivedGeometry::kVoxels;
   PerceivedScene empty(VoxelGrid{}, kSize, voxels);
   EXPECT_EQ(empty.triangles(), 0);
-  EXPECT_TRUE(empty.collision(*hand, theta, 0.002, &ws));
+  EXPECT_TRUE(empty.collision(*hand, theta, GraspType::kSide, 0.002, &ws));
   EXPECT_EQ(PerceivedScene(VoxelGrid{}, kSize).triangles(), 12);
 }
 
@@ -264,22 +273,21 @@ TEST(PlanPlanner, BoxMarginGrowsTheSidesAndTop) {
   PerceivedScene grown(VoxelGrid{}, kSize, low, grown_options);
   HandWorkspace ws;
   for (int axis : {0, 2}) {  // approach along +x (a side) and +z (the top)
-    Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
-    for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+    Eigen::VectorXd theta = mid_preshape_at_identity(*hand);
     double first_hit = -1.0;
     for (double d = 0.4; d > 0.0; d -= 0.001) {
       theta[axis] = d;
-      if (plain.collision(*hand, theta, 0.0, &ws)) {
+      if (plain.collision(*hand, theta, GraspType::kSide, 0.0, &ws)) {
         first_hit = d;
         break;
       }
     }
     ASSERT_GT(first_hit, 0.0) << "axis " << axis;
     theta[axis] = first_hit + 0.004;
-    EXPECT_FALSE(plain.collision(*hand, theta, 0.0, &ws)) << "axis " << axis;
-    EXPECT_TRUE(grown.collision(*hand, theta, 0.0, &ws)) << "axis " << axis;
+    EXPECT_FALSE(plain.collision(*hand, theta, GraspType::kSide, 0.0, &ws)) << "axis " << axis;
+    EXPECT_TRUE(grown.collision(*hand, theta, GraspType::kSide, 0.0, &ws)) << "axis " << axis;
     theta[axis] = first_hit + 0.02;
-    EXPECT_FALSE(grown.collision(*hand, theta, 0.0, &ws)) << "axis " << axis;
+    EXPECT_FALSE(grown.collision(*hand, theta, GraspType::kSide, 0.0, &ws)) << "axis " << axis;
   }
   PerceivedSceneOptions bad;
   bad.box_margin = -0.001;
@@ -300,14 +308,14 @@ TEST(PlanPlanner, BoxGeometryCoversTheUnseenSide) {
   PerceivedSceneOptions voxels;
   voxels.geometry = PerceivedGeometry::kVoxels;
   const PerceivedScene seen(front, kSize, low, voxels), box(front, kSize, low);
-  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
-  for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+  Eigen::VectorXd theta = mid_preshape_at_identity(*hand);
   HandWorkspace ws;
   // Move the hand along +x from the centre: some position is inside the box but clear of the seen cells.
   bool voxel_free_box_hit = false;
   for (double x = 0.0; x <= 0.5 * kSize.x() && !voxel_free_box_hit; x += 0.005) {
     theta[0] = x;
-    voxel_free_box_hit = !seen.collision(*hand, theta, 0.0, &ws) && box.collision(*hand, theta, 0.0, &ws);
+    voxel_free_box_hit = !seen.collision(*hand, theta, GraspType::kSide, 0.0, &ws) &&
+                         box.collision(*hand, theta, GraspType::kSide, 0.0, &ws);
   }
   EXPECT_TRUE(voxel_free_box_hit) << "no palm position inside the box but outside the seen cells";
 }
@@ -315,8 +323,7 @@ TEST(PlanPlanner, BoxGeometryCoversTheUnseenSide) {
 // table_clearance keeps every shape that far above the table.
 TEST(PlanPlanner, TableClearanceIsKept) {
   auto hand = allegro();
-  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
-  for (int k = 0; k < 8; ++k) theta[6 + k] = 0.5 * (hand->preshape()[k].lower + hand->preshape()[k].upper);
+  Eigen::VectorXd theta = mid_preshape_at_identity(*hand);
   theta[0] = 0.5;  // far beside the object
   theta[2] = 0.3;
   HandWorkspace ws;
@@ -324,18 +331,18 @@ TEST(PlanPlanner, TableClearanceIsKept) {
   none.table_clearance = 0.0;
   const PerceivedScene without(box_grid(), kSize, none);
   // Lower the hand until it touches the table (z = -size.z/2) without the clearance.
-  ASSERT_FALSE(without.collision(*hand, theta, 0.0, &ws));
-  while (!without.collision(*hand, theta, 0.0, &ws) && theta[2] > -0.5) theta[2] -= 0.0005;
+  ASSERT_FALSE(without.collision(*hand, theta, GraspType::kSide, 0.0, &ws));
+  while (!without.collision(*hand, theta, GraspType::kSide, 0.0, &ws) && theta[2] > -0.5) theta[2] -= 0.0005;
   theta[2] += 0.003;  // 2.5-3 mm above the table
-  EXPECT_FALSE(without.collision(*hand, theta, 0.0, &ws));
+  EXPECT_FALSE(without.collision(*hand, theta, GraspType::kSide, 0.0, &ws));
   PerceivedSceneOptions five;
   five.table_clearance = 0.005;
   const PerceivedScene with(box_grid(), kSize, five);
-  HandCollision c = with.collision(*hand, theta, 0.0, &ws);
+  HandCollision c = with.collision(*hand, theta, GraspType::kSide, 0.0, &ws);
   EXPECT_TRUE(c);
   EXPECT_TRUE(c.with_table);
   theta[2] += 0.005;
-  EXPECT_FALSE(with.collision(*hand, theta, 0.0, &ws));
+  EXPECT_FALSE(with.collision(*hand, theta, GraspType::kSide, 0.0, &ws));
   five.table_clearance = -0.001;
   EXPECT_THROW(PerceivedScene(box_grid(), kSize, five), Error);
 }
@@ -353,9 +360,10 @@ TEST_P(PlanPlannerSolvers, CollisionBarrierKeepsStartsFree) {
   HandWorkspace ws;
   int free_starts = 0;
   for (const PlanStart& r : s.starts) {
-    if (scene.collision(*t.hand, r.theta0, opt.collision_tolerance, &ws)) continue;
+    if (scene.collision(*t.hand, r.theta0, GraspType::kSide, opt.collision_tolerance, &ws)) continue;
     ++free_starts;
-    EXPECT_FALSE(scene.collision(*t.hand, r.theta, opt.collision_tolerance, &ws)) << "start " << r.index;
+    EXPECT_FALSE(scene.collision(*t.hand, r.theta, GraspType::kSide, opt.collision_tolerance, &ws))
+        << "start " << r.index;
     EXPECT_FALSE(r.collision);
   }
   EXPECT_GT(free_starts, 0);
@@ -392,7 +400,7 @@ TEST_P(PlanPlannerSolvers, CollidingResultsAreReplacedAtMostFiveTimes) {
   EXPECT_EQ(r.starts_run, 4 + r.replacements);
   if (r) {
     HandWorkspace ws;
-    EXPECT_FALSE(real.collision(*t.hand, r.theta, opt.collision_tolerance, &ws));
+    EXPECT_FALSE(real.collision(*t.hand, r.theta, GraspType::kSide, opt.collision_tolerance, &ws));
   }
 }
 

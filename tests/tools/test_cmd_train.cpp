@@ -114,6 +114,33 @@ TEST_F(TrainCli, TrainsAllFourModelsAndEvaluates) {
   EXPECT_TRUE(contains(r.output, "all rows")) << r.output;
 }
 
+// A grasp file of grasp vector version 1 (written before the version was recorded) given to a
+// version-2 model: one error naming both versions and the conversion; after `upgrade-h5` the
+// same file evaluates.
+TEST_F(TrainCli, Version1DataIsRefusedUntilConverted) {
+  Result r = run_voxgrasp(train_args("gmm"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  voxgrasp::GraspSetMeta meta;
+  meta.hand = "allegro_right";
+  meta.grasp_vector_version = 1;
+  voxgrasp::write_grasp_set(path("v1.h5"), voxgrasp::test::make_toy_grasps(8, 30, 2), meta);
+  const std::string eval = "evaluate --model " + path("models/gmm.h5") + " --data " + path("v1.h5");
+  r = run_voxgrasp(eval);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "the data holds grasp vector version 1, the model takes version 2")) << r.output;
+  EXPECT_TRUE(contains(r.output, "voxgrasp upgrade-h5")) << r.output;
+  EXPECT_TRUE(contains(r.output, "voxgrasp: error: gmm: the data holds")) << r.output;
+  r = run_voxgrasp("upgrade-h5 " + path("v1.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "grasp vector version 1 -> 2 (240 rows")) << r.output;
+  EXPECT_TRUE(fs::exists(path("v1.h5.v1")));
+  r = run_voxgrasp(eval);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = run_voxgrasp("upgrade-h5 " + path("v1.h5"));  // nothing left to do
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "already current")) << r.output;
+}
+
 TEST_F(TrainCli, EvaluateFlagsObjectsTheModelTrainedOn) {
   write_toy_grasps_with_identities(path("ided.h5"), {});
   Result r = run_voxgrasp("train -q --config configs/train/small/gmm.yaml --set data=" + path("ided.h5") + " --out " +

@@ -33,21 +33,23 @@ TEST(InputStatistics, ConcatKeepsTheOrder) {
   EXPECT_FLOAT_EQ(s.std[2], 2);
 }
 
-// [features ‖ size] in that order, θ separately; size_dim 0 leaves the size out.
-TEST(InputStatistics, GraspInputsAreFeaturesThenSize) {
+// [features ‖ size ‖ type] in that order (the type from grasp vector version 2 on), θ
+// separately; size_dim 0 leaves the size out.
+TEST(InputStatistics, GraspInputsAreFeaturesThenSizeThenType) {
   GraspSet set;
   set.rows = 3;
   set.size = {1, 2, 3, 3, 2, 1, 100, 100, 100};  // row 2 is not used
+  set.type = {0, 1, 0};
   set.config.assign(3 * kGraspConfigDim, 0.0f);
   for (int j = 0; j < kGraspConfigDim; ++j) {
     set.config[static_cast<size_t>(j)] = static_cast<float>(j);
     set.config[static_cast<size_t>(kGraspConfigDim + j)] = static_cast<float>(j + 2);
   }
   const Tensor<float> features(Shape{3, 2}, {10, 20, 30, 40, 0, 0});
-  const GraspInputStatistics s = grasp_input_statistics(features, set, 3, {0, 1});
-  ASSERT_EQ(s.object.mean.shape(), Shape({5}));
-  const std::vector<float> mean{20, 30, 2, 2, 2}, stddev{10, 10, 1, 0, 1};
-  for (int i = 0; i < 5; ++i) {
+  const GraspInputStatistics s = grasp_input_statistics(features, set, 3, 2, {0, 1});
+  ASSERT_EQ(s.object.mean.shape(), Shape({6}));
+  const std::vector<float> mean{20, 30, 2, 2, 2, 0.5}, stddev{10, 10, 1, 0, 1, 0.5};
+  for (int i = 0; i < 6; ++i) {
     EXPECT_FLOAT_EQ(s.object.mean[i], mean[static_cast<size_t>(i)]) << i;
     EXPECT_FLOAT_EQ(s.object.std[i], stddev[static_cast<size_t>(i)]) << i;
   }
@@ -56,9 +58,11 @@ TEST(InputStatistics, GraspInputsAreFeaturesThenSize) {
     EXPECT_FLOAT_EQ(s.theta.mean[j], j + 1.0f) << j;
     EXPECT_FLOAT_EQ(s.theta.std[j], 1.0f) << j;
   }
-  EXPECT_EQ(grasp_input_statistics(features, set, 0, {0, 1}).object.mean.shape(), Shape({2}));
-  EXPECT_THROW(grasp_input_statistics(features, set, 2, {0, 1}), Error);
-  EXPECT_THROW(grasp_input_statistics(Tensor<float>(Shape{2, 2}), set, 3, {0, 1}), Error);
+  EXPECT_EQ(grasp_input_statistics(features, set, 3, 1, {0, 1}).object.mean.shape(), Shape({5}));  // no type
+  EXPECT_EQ(grasp_input_statistics(features, set, 0, 2, {0, 1}).object.mean.shape(), Shape({3}));  // type only
+  EXPECT_EQ(grasp_input_statistics(features, set, 0, 1, {0, 1}).object.mean.shape(), Shape({2}));
+  EXPECT_THROW(grasp_input_statistics(features, set, 2, 2, {0, 1}), Error);
+  EXPECT_THROW(grasp_input_statistics(Tensor<float>(Shape{2, 2}), set, 3, 2, {0, 1}), Error);
 }
 
 TEST(InputStatistics, NoRowsOrARowOutsideTheArrayIsAnError) {

@@ -20,9 +20,9 @@ namespace fs = std::filesystem;
 class ModelSelectTest : public TempDir {};
 
 TEST_F(ModelSelectTest, BestIsTheLowestValidationEpochLastIsTheEnd) {
-  test::write_toy_grasps(path("grasps.h5"), 8, 24, 7);
+  test::write_toy_grasps(path("grasps.h5"), 8, 24, 3);
   const std::string enc = write_tiny_autoencoder();
-  const int epochs = 8;  // this toy run's validation loss is lowest at epoch 7, not at its end
+  const int epochs = 8;  // this toy run's validation loss is lowest before its end
   TrainJob best = job("classifier", path("grasps.h5"), path("best"), epochs);
   best.encoder = enc;
   best.optimizer.lr = 0.05;                         // large steps: the validation loss does not fall every epoch

@@ -92,9 +92,13 @@ TEST_F(Trainers, MdnNllFalls) {
   TrainJobSummary s = run_train_job(j, false, nullptr);
   ASSERT_TRUE(s.completed) << s.message;
   CsvTable t = read_csv(path("models/mdn/metrics.csv"));
-  auto nll = t.numbers("val_nll");
-  // Half a nat: with standardised outputs the first epoch already starts at the data's scale.
-  EXPECT_LT(nll.back(), nll.front() - 0.5) << "validation NLL should fall by more than half a nat";
+  auto nll = t.numbers("val_nll"), loss = t.numbers("train_loss");
+  // The MDN sees the grasp type (grasp vector version 2), which explains most of the toy θ's
+  // spread (overhead palms 1.6 higher and turned 2 rad): its first epoch's validation NLL is
+  // already near where this tiny set lets it go. The training NLL falls by more than half a nat,
+  // and the validation NLL does not rise.
+  EXPECT_LT(loss.back(), loss.front() - 0.5) << "training NLL " << ::testing::PrintToString(loss);
+  EXPECT_LT(nll.back(), nll.front() + 0.2) << "validation NLL " << ::testing::PrintToString(nll);
   // The trainer set the θ statistics from its training rows (successful grasps only), tiled
   // over the components.
   const CheckpointInfo info = read_checkpoint_info(path("models/mdn.h5"));
@@ -127,11 +131,14 @@ TEST_F(Trainers, GmmFitsTwoComponents) {
   TrainJob j = job("gmm", path("grasps.h5"), path("models"), 1);
   TrainJobSummary s = run_train_job(j, false, nullptr);
   ASSERT_TRUE(s.completed) << s.message;
-  Gmm g = load_gmm(path("models/gmm.h5"));
-  EXPECT_EQ(g.components(), 2);
+  // Grasp vector version 2: one mixture per grasp type, each with the job's 2 components.
+  const GraspGmm g = load_grasp_gmm(path("models/gmm.h5"));
+  EXPECT_EQ(g.grasp_vector_version, 2);
+  ASSERT_EQ(g.mixtures.size(), 2u);
+  EXPECT_EQ(g.mixtures[0].components(), 2);
   EXPECT_EQ(g.dim(), 14);
   // The toy data puts overhead palms 1.6 higher than side ones (θ[2]).
-  EXPECT_GT(g.means()(g.overhead_component(), 2) - g.means()(g.side_component(), 2), 1.0);
+  EXPECT_GT(g.mixtures[1].means().col(2).minCoeff() - g.mixtures[0].means().col(2).maxCoeff(), 1.0);
   CsvTable t = read_csv(path("models/gmm/metrics.csv"));
   EXPECT_TRUE(std::isfinite(t.numbers("val_nll").at(0)));
 }

@@ -69,10 +69,10 @@ void BM_PlanObjectiveGrad(benchmark::State& state) {
   TensorF features(Shape{1, 100});
   for (Index i = 0; i < features.size(); ++i) features[i] = static_cast<float>(rng.normal());
   TensorF size(Shape{1, 3}, std::vector<float>{0.08f, 0.06f, 0.15f});
-  prior->set_object(features, size);
+  prior->set_object(features, size, GraspType::kSide);
   PlanningObjective<float> obj(net, *prior);
-  obj.set_object(features, size);
-  Eigen::VectorXd theta = prior->sample(GraspType::kSide, rng), g(14);
+  obj.set_object(features, size, GraspType::kSide);
+  Eigen::VectorXd theta = prior->sample(rng), g(14);
   for (auto _ : state) {
     theta[0] += 1e-9;
     benchmark::DoNotOptimize(obj.evaluate(theta, &g));
