@@ -1,6 +1,7 @@
 // Watertight primitive meshes built on index lattices (shared vertices, outward winding).
 #include "data/geometry/primitives.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,8 @@
 
 #include "core/enum_names.h"
 #include "core/error.h"
+#include "data/geometry/household_shapes.h"
+#include "data/geometry/mesh_builders.h"
 
 namespace voxgrasp {
 
@@ -51,8 +54,33 @@ constexpr EnumName<PrimitiveKind> kPrimitiveKindNames[] = {{PrimitiveKind::kBox,
                                                            {PrimitiveKind::kCylinder, "cylinder"},
                                                            {PrimitiveKind::kSphere, "sphere"},
                                                            {PrimitiveKind::kEllipsoid, "ellipsoid"},
-                                                           {PrimitiveKind::kSuperquadric, "superquadric"}};
+                                                           {PrimitiveKind::kSuperquadric, "superquadric"},
+                                                           {PrimitiveKind::kMug, "mug"},
+                                                           {PrimitiveKind::kCup, "cup"},
+                                                           {PrimitiveKind::kBottle, "bottle"},
+                                                           {PrimitiveKind::kBowl, "bowl"},
+                                                           {PrimitiveKind::kBanana, "banana"},
+                                                           {PrimitiveKind::kPlank, "plank"},
+                                                           {PrimitiveKind::kHammer, "hammer"},
+                                                           {PrimitiveKind::kBoxCylinder, "box_cylinder"}};
 static_assert(std::size(kPrimitiveKindNames) == kNumPrimitiveKinds, "a name for every primitive kind");
+
+// The household kinds' own range of the largest extent (metres).
+struct ExtentRange {
+  double lo, hi;
+};
+ExtentRange household_range(PrimitiveKind kind) {
+  switch (kind) {
+    case PrimitiveKind::kMug: return {0.08, 0.25};  // mugs to pitchers
+    case PrimitiveKind::kCup: return {0.06, 0.16};
+    case PrimitiveKind::kBottle: return {0.12, 0.25};
+    case PrimitiveKind::kBowl: return {0.08, 0.25};
+    case PrimitiveKind::kBanana: return {0.14, 0.25};
+    case PrimitiveKind::kPlank: return {0.15, 0.25};
+    case PrimitiveKind::kHammer: return {0.15, 0.25};
+    default: return {0.06, 0.25};
+  }
+}
 
 }  // namespace
 
@@ -60,6 +88,38 @@ const char* primitive_kind_name(PrimitiveKind kind) { return enum_name(kind, kPr
 
 PrimitiveKind primitive_kind_from_string(const std::string& name) {
   return enum_from_name(name, kPrimitiveKindNames, "unknown primitive kind");
+}
+
+std::string primitive_kind_names() { return enum_names_list(kPrimitiveKindNames); }
+
+std::vector<PrimitiveKind> default_primitive_kinds() {
+  std::vector<PrimitiveKind> k;
+  for (int i = 0; i < kNumBasicPrimitiveKinds; ++i) k.push_back(PrimitiveKind(i));
+  return k;
+}
+
+std::vector<PrimitiveKind> all_primitive_kinds() {
+  std::vector<PrimitiveKind> k;
+  for (int i = 0; i < kNumPrimitiveKinds; ++i) k.push_back(PrimitiveKind(i));
+  return k;
+}
+
+std::vector<PrimitiveKind> primitive_kinds_from_names(const std::vector<std::string>& names, const std::string& where) {
+  VG_CHECK(!names.empty(), where << ": kinds is empty (name kinds, or all; valid kinds: "
+                                 << enum_names_list(kPrimitiveKindNames) << ")");
+  if (names.size() == 1 && names[0] == "all") return all_primitive_kinds();
+  std::vector<PrimitiveKind> kinds;
+  for (const std::string& n : names) {
+    PrimitiveKind k{};
+    try {
+      k = primitive_kind_from_string(n);
+    } catch (const Error& e) {
+      VG_FAIL(where << ": " << e.what() << (n == "all" ? "; 'all' stands alone" : ""));
+    }
+    VG_CHECK(std::find(kinds.begin(), kinds.end(), k) == kinds.end(), where << ": kind '" << n << "' is named twice");
+    kinds.push_back(k);
+  }
+  return kinds;
 }
 
 TriangleMesh make_box(const Eigen::Vector3d& size, int n) {
@@ -169,6 +229,7 @@ bool PrimitiveOptions::IsValid(std::string* why) const {
     os << "primitives: extents [" << min_extent << ", " << max_extent << "] must satisfy 0 < min <= max";
   else if (segments < 8 || rings < 4)
     os << "primitives: segments " << segments << ", rings " << rings << " too small (>= 8, >= 4)";
+  else if (kinds.empty()) os << "primitives: kinds is empty";
   if (os.str().empty()) return true;
   if (why) *why = os.str();
   return false;
@@ -198,17 +259,39 @@ TriangleMesh generate_primitive(PrimitiveKind kind, Rng& rng, const PrimitiveOpt
       m = make_superquadric(r, e1, e2, o.segments, o.rings);
       break;
     }
+    default: {
+      // Household kinds: the largest extent in the kind's range where it overlaps [min, max].
+      const ExtentRange r = household_range(kind);
+      double lo = std::max(o.min_extent, r.lo), hi = std::min(o.max_extent, r.hi);
+      if (lo > hi) lo = o.min_extent, hi = o.max_extent;
+      const double L = rng.uniform(lo, hi);
+      switch (kind) {
+        case PrimitiveKind::kMug: m = make_mug(random_mug(rng, L), o.segments); break;
+        case PrimitiveKind::kCup: m = make_cup(random_cup(rng, L), o.segments); break;
+        case PrimitiveKind::kBottle: m = make_bottle(random_bottle(rng, L), o.segments); break;
+        case PrimitiveKind::kBowl: m = make_bowl(random_bowl(rng, L), o.segments); break;
+        case PrimitiveKind::kBanana: m = make_banana(random_banana(rng, L), o.segments, o.rings); break;
+        case PrimitiveKind::kPlank: m = make_box(random_plank(rng, L), box_sub); break;
+        case PrimitiveKind::kHammer: m = make_hammer(random_hammer(rng, L), o.segments); break;
+        case PrimitiveKind::kBoxCylinder: m = make_box_cylinder(random_box_cylinder(rng, L), o.segments); break;
+        default: VG_FAIL("generate_primitive: kind " << int(kind) << " unknown");
+      }
+      center_and_scale(m, L);
+      m.name = primitive_kind_name(kind);
+    }
   }
   return m;
 }
 
 std::vector<TriangleMesh> generate_primitives(int count, std::uint64_t seed, const PrimitiveOptions& options) {
   VG_CHECK(count >= 0, "generate_primitives: count " << count << " must be >= 0");
+  std::string why;
+  VG_CHECK(options.IsValid(&why), why);
   std::vector<TriangleMesh> out;
   out.reserve(count);
   for (int i = 0; i < count; ++i) {
     Rng rng = Rng::stream(seed, std::uint64_t(i));
-    const PrimitiveKind kind = PrimitiveKind(i % kNumPrimitiveKinds);
+    const PrimitiveKind kind = options.kinds[i % options.kinds.size()];
     TriangleMesh m = generate_primitive(kind, rng, options);
     char name[64];
     std::snprintf(name, sizeof(name), "prim_%03d_%s", i, primitive_kind_name(kind));

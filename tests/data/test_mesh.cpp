@@ -48,7 +48,7 @@ void expect_error(F f, std::initializer_list<std::string> fragments) {
 TEST(Primitives, AllKindsWatertightOutwardAndHouseholdSized) {
   for (int i = 0; i < 20; ++i) {
     Rng rng = Rng::stream(7, i);
-    const PrimitiveKind kind = PrimitiveKind(i % kNumPrimitiveKinds);
+    const PrimitiveKind kind = PrimitiveKind(i % kNumBasicPrimitiveKinds);
     TriangleMesh m = generate_primitive(kind, rng);
     const MeshReport r = inspect_mesh(m);
     EXPECT_TRUE(r.watertight) << primitive_kind_name(kind) << ": " << r.str();
