@@ -123,10 +123,11 @@ void run_data_command(const char* name, const DataJobArgs& args,
 
 // One entry of objects.sources: generated primitives, or the meshes of a folder at a scale.
 struct ObjectSource {
-  int primitives = 0;  // > 0: this many generated primitives (the job's objects.primitive shapes)
-  std::string meshes;  // else: every mesh file of this folder
-  double scale = 1.0;  // applied to the folder's meshes
-  std::string name;    // recorded per object: "primitives", or the folder's name unless given
+  int primitives = 0;                // > 0: this many generated primitives (the job's objects.primitive shapes)
+  std::vector<PrimitiveKind> kinds;  // the primitives' kinds; empty: objects.primitive.kinds
+  std::string meshes;                // else: every mesh file of this folder
+  double scale = 1.0;                // applied to the folder's meshes
+  std::string name;                  // recorded per object: "primitives", or the folder's name unless given
 };
 
 // The config keys that name a job's objects, read before the job's own keys.
@@ -137,9 +138,10 @@ struct JobObjects {
   std::vector<ObjectSource> sources;  // objects.sources; when given, objects.meshes/primitives/scale are not used
 };
 
-// objects.sources: a list of {primitives: N} and {meshes: DIR, scale: S} maps, in object order.
-// Throws naming the entry for an unknown key, a map with both or neither of primitives and
-// meshes, a count < 1, a scale <= 0, or a second primitives entry.
+// objects.sources: a list of {primitives: N, kinds: [...] or all} and {meshes: DIR, scale: S}
+// maps, in object order. Throws naming the entry for an unknown key, a map with both or neither
+// of primitives and meshes, a count < 1, a scale <= 0, kinds without primitives, an unknown kind,
+// or a second primitives entry.
 std::vector<ObjectSource> read_object_sources(Config& cfg) {
   const YAML::Node list = cfg.node("objects.sources");
   VG_CHECK(list.IsSequence() && list.size() > 0,
@@ -151,7 +153,7 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
     const std::string where = cfg.source() + ": objects.sources[" + std::to_string(i) + "]";
     VG_CHECK(e.IsMap(), where << " must be a map ({primitives: N} or {meshes: DIR, scale: S})");
     ObjectSource src;
-    bool has_primitives = false, has_meshes = false, has_scale = false;
+    bool has_primitives = false, has_meshes = false, has_scale = false, has_kinds = false;
     for (const auto& kv : e) {
       const std::string key = kv.first.as<std::string>();
       try {
@@ -166,8 +168,16 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
           has_scale = true;
         } else if (key == "name") {
           src.name = kv.second.as<std::string>();
+        } else if (key == "kinds") {
+          const YAML::Node k = kv.second;
+          VG_CHECK(k.IsScalar() || k.IsSequence(), where << ": kinds must be a list of primitive kinds or all");
+          const std::vector<std::string> names =
+              k.IsScalar() ? std::vector<std::string>{k.as<std::string>()} : k.as<std::vector<std::string>>();
+          src.kinds = primitive_kinds_from_names(names, where + ": kinds");
+          has_kinds = true;
         } else {
-          VG_FAIL(where << ": unknown key '" << key << "' (expected primitives, or meshes and scale; and name)");
+          VG_FAIL(where << ": unknown key '" << key
+                        << "' (expected primitives and kinds, or meshes and scale; and name)");
         }
       } catch (const YAML::Exception&) {
         VG_FAIL(where << ": key '" << key << "' has the wrong type");
@@ -177,6 +187,7 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
     VG_CHECK(!has_primitives || src.primitives >= 1,
              where << ": primitives must be >= 1 (got " << src.primitives << ")");
     VG_CHECK(!(has_primitives && has_scale), where << ": 'scale' applies to meshes only");
+    VG_CHECK(!(has_meshes && has_kinds), where << ": 'kinds' applies to primitives only");
     VG_CHECK(src.scale > 0.0, where << ": scale must be > 0 (got " << src.scale << ")");
     VG_CHECK(!has_meshes || !src.meshes.empty(), where << ": meshes is empty");
     if (src.name.empty()) {
@@ -236,8 +247,10 @@ void resolve_job_output(const JobObjects& j, const DataJobArgs& args, Options* o
     o->mesh_scales.clear();
     o->mesh_sources.clear();
     for (const ObjectSource& src : j.sources) {
+      PrimitiveOptions primitive = j.primitive;
+      if (!src.kinds.empty()) primitive.kinds = src.kinds;
       const std::vector<std::string> paths = src.primitives > 0
-                                                 ? job_meshes("", src.primitives, o->seed, j.primitive, run_dir)
+                                                 ? job_meshes("", src.primitives, o->seed, primitive, run_dir)
                                                  : list_mesh_files(src.meshes);
       o->mesh_paths.insert(o->mesh_paths.end(), paths.begin(), paths.end());
       o->mesh_scales.insert(o->mesh_scales.end(), paths.size(), src.scale);

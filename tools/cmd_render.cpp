@@ -1,7 +1,8 @@
 // `voxgrasp render`: one synthetic depth view of an object resting on a table.
 //
 //   voxgrasp render MESH [--scale S] [--out DIR] [--seed N] [--no-noise] [--config FILE] [--set k=v]
-//   voxgrasp render --primitive box|cylinder|sphere|ellipsoid|superquadric [--seed N] ...
+//   voxgrasp render --primitive KIND [--seed N] ...   (box, cylinder, sphere, ellipsoid, superquadric,
+//                                                      mug, cup, bottle, bowl, banana, plank, hammer, box_cylinder)
 //   voxgrasp render --objects N [--seed S] [--out DIR] [--no-noise]   (2-5 primitives, clutter)
 //
 // Writes DIR/depth.png (16-bit, millimetres, 0 = no reading), DIR/camera.yaml (ROS camera_info
@@ -171,8 +172,7 @@ void setup_render(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Render one noisy depth view of a mesh (or a primitive) on a table");
   cmd->add_option("mesh", args->mesh, "Mesh file (any format assimp reads; PLY/OBJ/STL ...), metres");
-  cmd->add_option("--primitive", args->primitive,
-                  "Generate a primitive instead: box, cylinder, sphere, ellipsoid, superquadric");
+  cmd->add_option("--primitive", args->primitive, "Generate a primitive instead: " + primitive_kind_names());
   cmd->add_option("--scale", args->scale, "Multiply mesh coordinates (e.g. 0.001 for millimetres)");
   cmd->add_option("--out", args->out, "Output scene folder")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Random seed (scene, primitive and noise); default: config `seed` or 0");

@@ -103,9 +103,20 @@ PrimitiveOptions read_primitive_options(Config& c, const std::string& p, const P
   read(c, p, "max_extent", o.max_extent);
   read(c, p, "segments", o.segments);
   read(c, p, "rings", o.rings);
+  if (c.has(p + ".kinds")) o.kinds = read_primitive_kinds(c, p + ".kinds");
   std::string why;
   VG_CHECK(o.IsValid(&why), "config " << c.source() << ": " << p << ": " << why);
   return o;
+}
+
+std::vector<PrimitiveKind> read_primitive_kinds(Config& c, const std::string& key) {
+  const YAML::Node n = c.node(key);
+  const std::string where = c.source() + ": " + key;
+  std::vector<std::string> names;
+  if (n.IsScalar()) names = {c.get<std::string>(key, "")};
+  else if (n.IsSequence()) names = c.get<std::vector<std::string>>(key, {});
+  else VG_FAIL(where << " must be a list of primitive kinds or all");
+  return primitive_kinds_from_names(names, where);
 }
 
 }  // namespace voxgrasp::tools

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "data/geometry/primitives.h"
 #include "data/perception/perception.h"
@@ -25,7 +26,11 @@ SceneSamplerOptions read_scene_options(Config& config, const std::string& prefix
                                        const SceneSamplerOptions& defaults = {});
 RenderOptions read_render_options(Config& config, const std::string& prefix = "render",
                                   const RenderOptions& defaults = {});
+// Includes `<prefix>.kinds` (read_primitive_kinds) when present.
 PrimitiveOptions read_primitive_options(Config& config, const std::string& prefix,
                                         const PrimitiveOptions& defaults = {});
+// The primitive kinds at `key`: a list of kind names ([box, mug, ...]) or the word all
+// (primitives.h); throws naming the key for anything else or an unknown kind.
+std::vector<PrimitiveKind> read_primitive_kinds(Config& config, const std::string& key);
 
 }  // namespace voxgrasp::tools

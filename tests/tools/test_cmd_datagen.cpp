@@ -97,6 +97,9 @@ TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
       {"[{meshes: " + out("empty") + "}]", "no mesh files"},
       {"[{primitives: 2, meshes: " + out("scans") + "}]", "needs exactly one of 'primitives' and 'meshes'"},
       {"[]", "objects.sources must be a non-empty list"},
+      {"[{primitives: 2, kinds: [box, teapot]}]",
+       "objects.sources[0]: kinds: unknown primitive kind 'teapot' (expected box, cylinder, sphere"},
+      {"[{meshes: " + out("scans") + ", kinds: all}]", "objects.sources[0]: 'kinds' applies to primitives only"},
   };
   for (const auto& [value, needle] : bad) {
     r = run_voxgrasp("datagen reconstruction --set 'objects.sources=" + value + "' --out " + out("bad/r.h5"));
@@ -105,4 +108,20 @@ TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
     EXPECT_NE(r.output.find(needle), std::string::npos) << value << "\n" << r.output;
     EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
   }
+}
+
+// The primitives source's kinds: household kinds cycled in the order given, one file each.
+TEST_F(DatagenCli, PrimitivesSourceTakesItsKinds) {
+  const Result r = run_voxgrasp(
+      "datagen reconstruction --set views_per_object=1 --set 'objects.sources=[{primitives: 3, kinds: [mug, "
+      "banana]}]' --out " +
+      out("k/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 objects x 1 views"), std::string::npos) << r.output;
+  for (const char* f : {"prim_000_mug.obj", "prim_001_banana.obj", "prim_002_mug.obj"})
+    EXPECT_TRUE(fs::exists(dir_ / "k" / "primitives" / f)) << f;
+  const Result twice =
+      run_voxgrasp("datagen reconstruction --set 'objects.primitive.kinds=[cup, cup]' --out " + out("t/r.h5"));
+  EXPECT_NE(twice.exit_code, 0);
+  EXPECT_NE(twice.output.find("objects.primitive.kinds: kind 'cup' is named twice"), std::string::npos) << twice.output;
 }
