@@ -30,12 +30,16 @@ objects:
   scale: 1.0
   primitives: 20
   # sources: [{primitives: 1800}, {meshes: ../shared/meshes/ycb, scale: 1}]   # several sources in one
-  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry)
+  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry, which
+  #   may name its own kinds: {primitives: 1800, kinds: [box, cylinder, mug, bottle, bowl, banana]})
   primitive:
     min_extent: 0.05         # hand-sized: every extent 5–14 cm (the full primitive range is 4–25 cm)
     max_extent: 0.14         # (flat or long objects beyond it defeat most side grasps, docs/training.md)
     segments: 48
     rings: 24
+    # kinds: [box, cylinder, sphere, ellipsoid, superquadric]   # the default, cycled in order; add
+    #   household kinds mug, cup, bottle, bowl, banana, plank, hammer, box_cylinder, or all; their
+    #   largest extent keeps to 5–14 cm, thin parts are thinner (docs/geometry.md "Household kinds")
 
 scene:
   random_orientation: false  # grasp data: stable resting poses

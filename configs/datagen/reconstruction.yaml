@@ -20,12 +20,16 @@ objects:
   scale: 1.0                 # applied to loaded meshes (0.001 for millimetre files)
   primitives: 20             # how many primitives to generate when meshes is ""
   # sources: [{primitives: 300}, {meshes: ../shared/meshes/ycb, scale: 1}]   # several sources in one
-  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry)
+  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry, which
+  #   may name its own kinds: {primitives: 300, kinds: [box, mug, bottle]})
   primitive:                 # written to <out folder>/primitives as OBJ
-    min_extent: 0.04         # smallest extent along any axis
+    min_extent: 0.04         # smallest extent along any axis (household kinds: of the largest one)
     max_extent: 0.25         # largest extent along any axis
     segments: 48
     rings: 24
+    # kinds: [box, cylinder, sphere, ellipsoid, superquadric]   # the default, cycled in order; add
+    #   household kinds mug, cup, bottle, bowl, banana, plank, hammer, box_cylinder, or all
+    #   (docs/geometry.md "Household kinds")
 
 scene:
   random_orientation: true   # reconstruction data: any orientation (lowered onto the table)
