@@ -68,7 +68,7 @@ PrimitiveOptions options(double lo, double hi) {
 
 }  // namespace
 
-TEST(HouseholdShapes, EveryKindIsClosedOutwardCentredAndWithinBounds) {
+TEST(HouseholdPrimitives, EveryKindIsClosedOutwardCentredAndWithinBounds) {
   for (const PrimitiveOptions& o : {options(0.04, 0.25), options(0.05, 0.14)}) {
     for (PrimitiveKind kind : household_kinds()) {
       for (int i = 0; i < 6; ++i) {
@@ -96,7 +96,7 @@ TEST(HouseholdShapes, EveryKindIsClosedOutwardCentredAndWithinBounds) {
   }
 }
 
-TEST(HouseholdShapes, KindsKeepTheirOwnSizeRangeInsideTheBounds) {
+TEST(HouseholdPrimitives, KindsKeepTheirOwnSizeRangeInsideTheBounds) {
   // Planks and bananas are 15-25 / 14-25 cm long where the bounds allow; a plank is 1-3 cm thick.
   for (int i = 0; i < 10; ++i) {
     Rng rng = Rng::stream(5, i);
@@ -114,7 +114,7 @@ TEST(HouseholdShapes, KindsKeepTheirOwnSizeRangeInsideTheBounds) {
   EXPECT_GE(small.maxCoeff(), 0.05 - 1e-9);
 }
 
-TEST(HouseholdShapes, VoxelizeToPlausibleSolidsWithEmptyCavities) {
+TEST(HouseholdPrimitives, VoxelizeToPlausibleSolidsWithEmptyCavities) {
   for (PrimitiveKind kind : household_kinds()) {
     for (int i = 0; i < 4; ++i) {
       Rng rng = Rng::stream(23, 100 * int(kind) + i);
@@ -145,7 +145,7 @@ TEST(HouseholdShapes, VoxelizeToPlausibleSolidsWithEmptyCavities) {
   }
 }
 
-TEST(HouseholdShapes, RestingPosesIncludeStandingUpright) {
+TEST(HouseholdPrimitives, RestingPosesIncludeStandingUpright) {
   for (PrimitiveKind kind : household_kinds()) {
     Rng rng = Rng::stream(31, int(kind));
     const TriangleMesh m = generate_primitive(kind, rng);
@@ -166,7 +166,7 @@ TEST(HouseholdShapes, RestingPosesIncludeStandingUpright) {
   }
 }
 
-TEST(HouseholdShapes, UnionsAreOneSurfaceWithTheJointFilled) {
+TEST(HouseholdPrimitives, UnionsAreOneSurfaceWithTheJointFilled) {
   // The hammer's head and handle, and the box and its cylinder, are one loft: the voxels of the
   // joint are filled (overlapping closed parts would leave them empty under ray parity).
   HammerShape h;
@@ -188,7 +188,7 @@ TEST(HouseholdShapes, UnionsAreOneSurfaceWithTheJointFilled) {
   EXPECT_EQ(unpaired_directed_edges(bc), 0);
 }
 
-TEST(HouseholdShapes, MugHandleIsOneSurfaceWithTheBody) {
+TEST(HouseholdPrimitives, MugHandleIsOneSurfaceWithTheBody) {
   const MugShape s;
   const TriangleMesh mug = make_mug(s);
   EXPECT_EQ(unpaired_directed_edges(mug), 0);
@@ -207,7 +207,7 @@ TEST(HouseholdShapes, MugHandleIsOneSurfaceWithTheBody) {
   EXPECT_LT(r.volume, 1.6 * body);
 }
 
-TEST(HouseholdShapes, BadShapesAreRefusedWithTheirValues) {
+TEST(HouseholdPrimitives, BadShapesAreRefusedWithTheirValues) {
   CupShape cup;
   cup.wall = 0.05;  // thicker than the radius
   EXPECT_THROW(make_cup(cup), Error);
