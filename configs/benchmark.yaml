@@ -30,6 +30,9 @@ objects:
   # is refused), so these are new shapes and sizes from the same distribution; their extents and
   # tessellation are datagen_config's objects.primitive (override here: primitive: {max_extent: ..}).
   # A benchmark object identical to a training mesh recorded in the models' run folders is refused.
+  # training_objects: skip leaves out (and counts) the given objects that a model trained or
+  # validated on (same SHA-256 and scale): a scan folder whose test split is the evaluation set.
+  training_objects: refuse       # refuse | skip
   primitives: 10
   seed: 9001
 

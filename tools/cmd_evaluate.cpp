@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -147,6 +148,32 @@ std::string per_source_tables(const std::string& data, const GraspSet& set, cons
   return os.str();
 }
 
+// A prior's mean NLL per object source, when the rows come from more than one: "source NAME: NLL
+// nats over N successful grasps" lines ("" otherwise); `nll` scores a subset of rows.
+std::string per_source_nll(const std::string& data, const GraspSet& set, const std::vector<std::int64_t>& rows,
+                           const std::function<double(const std::vector<std::int64_t>&)>& nll,
+                           std::ostringstream* json) {
+  const GraspSetMeta meta = read_grasp_set_meta(data);
+  if (meta.object_source.empty()) return "";
+  std::map<std::string, std::vector<std::int64_t>> by_source;
+  for (std::int64_t r : rows)
+    by_source[meta.object_source[static_cast<size_t>(set.object[static_cast<size_t>(r)])]].push_back(r);
+  if (by_source.size() < 2) return "";
+  std::ostringstream os;
+  *json << ", \"sources\": {";
+  bool first = true;
+  for (const auto& [name, part] : by_source) {
+    const double v = nll(part);
+    os << "source " << name << ": mean negative log-likelihood " << v << " nats over " << part.size()
+       << " successful grasps\n";
+    *json << (first ? "" : ", ") << jstr(name) << ": {\"rows\": " << part.size() << ", \"mean_nll\": " << jnum(v)
+          << "}";
+    first = false;
+  }
+  *json << "}";
+  return os.str();
+}
+
 void run_evaluate(EvaluateArgs args) {
   if (!args.config.path.empty() || !args.config.overrides.empty()) {
     VG_CHECK(args.model.empty() && args.data.empty(), "evaluate: give either --config or --model/--data, not both");
@@ -211,6 +238,8 @@ void run_evaluate(EvaluateArgs args) {
       const double nll = mdn_mean_nll(mdn, set, f, pos);
       text << "mdn " << args.model << ": mean negative log-likelihood " << nll << " nats over " << pos.size()
            << " successful grasps (" << what << ")\n";
+      text << per_source_nll(
+          args.data, set, pos, [&](const std::vector<std::int64_t>& r) { return mdn_mean_nll(mdn, set, f, r); }, &json);
       json << ", \"rows\": " << pos.size() << ", \"mean_nll\": " << jnum(nll);
     }
   } else if (info.kind == "gmm") {
@@ -222,6 +251,8 @@ void run_evaluate(EvaluateArgs args) {
     const double nll = gmm_mean_nll(gmm, set, pos);
     text << "gmm " << args.model << ": mean negative log-likelihood " << nll << " nats over " << pos.size()
          << " successful grasps (" << what << ")\n";
+    text << per_source_nll(
+        args.data, set, pos, [&](const std::vector<std::int64_t>& r) { return gmm_mean_nll(gmm, set, r); }, &json);
     json << ", \"rows\": " << pos.size() << ", \"mean_nll\": " << jnum(nll);
   } else {
     VG_FAIL("evaluate: " << args.model << " is a '" << info.kind

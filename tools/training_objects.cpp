@@ -163,6 +163,29 @@ bool check_training_folders(const std::vector<std::string>& meshes, const std::v
 
 }  // namespace
 
+std::vector<std::string> without_training_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                                  const std::string& models_dir, const std::string& who) {
+  std::vector<std::string> unrecorded;
+  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
+  std::vector<std::string> kept, skipped;
+  for (const std::string& m : mesh_paths) {
+    const auto [first, last] = known.equal_range(sha256_file_hex(m));
+    bool training = false;
+    for (auto it = first; it != last; ++it) training = training || it->second.scale == scale;
+    (training ? skipped : kept).push_back(m);
+  }
+  if (!skipped.empty()) {
+    std::string names;
+    for (const std::string& m : skipped) names += (names.empty() ? "" : ", ") + fs::path(m).stem().string();
+    std::fprintf(stderr, "%s: skipped %zu of %zu objects, training or validation objects of the models: %s\n",
+                 who.c_str(), skipped.size(), mesh_paths.size(), names.c_str());
+  }
+  VG_CHECK(!kept.empty(), who << ": every one of the " << mesh_paths.size()
+                              << " objects is a training or validation object of the models in " << models_dir);
+  check_not_training_objects(kept, scale, models_dir, who);  // the folder rule and the other-scale notes
+  return kept;
+}
+
 void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,
                                 const std::string& who) {
   std::vector<std::string> unrecorded;

@@ -20,6 +20,14 @@ namespace voxgrasp::tools {
 void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,
                                 const std::string& who);
 
+// The objects of mesh_paths that are not a train or validation object of any model (by SHA-256
+// and scale), in order; prints "<who>: skipped K of N objects, training or validation objects of
+// the models: NAMES" to stderr when some were left out, then checks the rest as
+// check_not_training_objects does. Throws when none is left. For benchmarks on a scan folder
+// whose test split is the evaluation set.
+std::vector<std::string> without_training_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                                  const std::string& models_dir, const std::string& who);
+
 // For `evaluate`: the names of the objects (indices into data_path's objects) whose identity is a
 // train or validation object of the model at model_path (its run folder: the model file's folder
 // / kind, e.g. models/classifier/). Empty when either file records no identities.

@@ -175,6 +175,14 @@ TEST_F(TrainCli, EvaluatePrintsTheTablePerObjectSource) {
   r = run_voxgrasp("evaluate --model " + path("models/classifier.h5") + " --data " + path("mixed.h5") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "\"sources\": {\"primitives\": {\"Both\": ")) << r.output;
+  // The priors' NLL per source too.
+  r = run_voxgrasp("train -q --config configs/train/small/gmm.yaml --set data=" + path("mixed.h5") + " --out " +
+                   path("models"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_voxgrasp("evaluate --model " + path("models/gmm.h5") + " --data " + path("mixed.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "source primitives: mean negative log-likelihood ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "source scans: mean negative log-likelihood ")) << r.output;
 }
 
 TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {

@@ -68,6 +68,18 @@ TEST_F(TrainingObjects, ATrainingObjectIsRefusedWhereverItsFileLies) {
       "the classifier's validation split");
 }
 
+// objects.training_objects: skip keeps the held-out objects in order and refuses an empty rest.
+TEST_F(TrainingObjects, SkippingLeavesTheTestSplitObjects) {
+  EXPECT_EQ(without_training_objects({copy(0), copy(2), copy(1)}, 1.0, models(), "benchmark"),
+            std::vector<std::string>{copy(2)});
+  EXPECT_EQ(without_training_objects({copy(0), copy(2)}, 0.5, models(), "benchmark").size(), 2u);  // other scale
+  test::expect_error(
+      [&] {
+        without_training_objects({copy(0), copy(1)}, 1.0, models(), "benchmark");
+      },
+      "benchmark: every one of the 2 objects is a training or validation object");
+}
+
 TEST_F(TrainingObjects, TestSplitObjectsAndOtherScalesPass) {
   EXPECT_NO_THROW(check_not_training_objects({copy(2)}, 1.0, models(), "benchmark"));
   EXPECT_NO_THROW(check_not_training_objects({copy(0)}, 0.5, models(), "benchmark"));
