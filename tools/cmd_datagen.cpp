@@ -11,10 +11,12 @@
 #include <yaml-cpp/yaml.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -125,9 +127,29 @@ void run_data_command(const char* name, const DataJobArgs& args,
 struct ObjectSource {
   int primitives = 0;  // > 0: this many generated primitives (the job's objects.primitive shapes)
   std::string meshes;  // else: every mesh file of this folder
-  double scale = 1.0;  // applied to the folder's meshes
+  double scale = 1.0;  // applied to the folder's meshes, units included (units: mm → × 0.001)
   std::string name;    // recorded per object: "primitives", or the folder's name unless given
+  int views = 0;       // views of each of its objects; 0: the job's views_per_object
 };
+
+// A source's `units`: the length unit its mesh files are written in, as a factor to metres.
+double unit_factor(const YAML::Node& v, const std::string& where) {
+  const std::string u = v.IsScalar() ? v.Scalar() : "";
+  if (u == "m") return 1.0;
+  if (u == "cm") return 0.01;
+  if (u == "mm") return 0.001;
+  VG_FAIL(where << ": units must be m, cm or mm (got '" << (v.IsScalar() ? u : "a list or map") << "')");
+}
+
+// A source's `views_per_object`: a whole number >= 1.
+int whole_views(const YAML::Node& v, const std::string& where) {
+  const std::string text = v.IsScalar() ? v.Scalar() : "";
+  const bool digits = !text.empty() && text.size() <= 9 && text.find_first_not_of("0123456789") == std::string::npos;
+  const int n = digits ? std::stoi(text) : 0;
+  VG_CHECK(n >= 1, where << ": views_per_object must be a whole number >= 1 (got '"
+                         << (v.IsScalar() ? text : "a list or map") << "')");
+  return n;
+}
 
 // The config keys that name a job's objects, read before the job's own keys.
 struct JobObjects {
@@ -137,9 +159,11 @@ struct JobObjects {
   std::vector<ObjectSource> sources;  // objects.sources; when given, objects.meshes/primitives/scale are not used
 };
 
-// objects.sources: a list of {primitives: N} and {meshes: DIR, scale: S} maps, in object order.
-// Throws naming the entry for an unknown key, a map with both or neither of primitives and
-// meshes, a count < 1, a scale <= 0, or a second primitives entry.
+// objects.sources: a list of {primitives: N} and {meshes: DIR, scale: S, units: m|cm|mm} maps, in
+// object order, each with an optional name and views_per_object (its objects' views; default the
+// job's). Throws naming the entry for an unknown key, a map with both or neither of primitives
+// and meshes, a count < 1, a scale <= 0, units other than m, cm, mm, views_per_object not a whole
+// number >= 1, or a second primitives entry.
 std::vector<ObjectSource> read_object_sources(Config& cfg) {
   const YAML::Node list = cfg.node("objects.sources");
   VG_CHECK(list.IsSequence() && list.size() > 0,
@@ -151,7 +175,8 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
     const std::string where = cfg.source() + ": objects.sources[" + std::to_string(i) + "]";
     VG_CHECK(e.IsMap(), where << " must be a map ({primitives: N} or {meshes: DIR, scale: S})");
     ObjectSource src;
-    bool has_primitives = false, has_meshes = false, has_scale = false;
+    bool has_primitives = false, has_meshes = false, has_scale = false, has_units = false;
+    double units = 1.0;
     for (const auto& kv : e) {
       const std::string key = kv.first.as<std::string>();
       try {
@@ -164,10 +189,16 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
         } else if (key == "scale") {
           src.scale = kv.second.as<double>();
           has_scale = true;
+        } else if (key == "units") {
+          units = unit_factor(kv.second, where);
+          has_units = true;
         } else if (key == "name") {
           src.name = kv.second.as<std::string>();
+        } else if (key == "views_per_object") {
+          src.views = whole_views(kv.second, where);
         } else {
-          VG_FAIL(where << ": unknown key '" << key << "' (expected primitives, or meshes and scale; and name)");
+          VG_FAIL(where << ": unknown key '" << key
+                        << "' (expected primitives, or meshes, scale and units; and name, views_per_object)");
         }
       } catch (const YAML::Exception&) {
         VG_FAIL(where << ": key '" << key << "' has the wrong type");
@@ -177,7 +208,9 @@ std::vector<ObjectSource> read_object_sources(Config& cfg) {
     VG_CHECK(!has_primitives || src.primitives >= 1,
              where << ": primitives must be >= 1 (got " << src.primitives << ")");
     VG_CHECK(!(has_primitives && has_scale), where << ": 'scale' applies to meshes only");
+    VG_CHECK(!(has_primitives && has_units), where << ": 'units' applies to meshes only");
     VG_CHECK(src.scale > 0.0, where << ": scale must be > 0 (got " << src.scale << ")");
+    src.scale *= units;
     VG_CHECK(!has_meshes || !src.meshes.empty(), where << ": meshes is empty");
     if (src.name.empty()) {
       fs::path folder = fs::path(src.meshes).lexically_normal();
@@ -235,6 +268,9 @@ void resolve_job_output(const JobObjects& j, const DataJobArgs& args, Options* o
     o->mesh_paths.clear();
     o->mesh_scales.clear();
     o->mesh_sources.clear();
+    o->object_views.clear();
+    const bool own_views =
+        std::any_of(j.sources.begin(), j.sources.end(), [](const ObjectSource& s) { return s.views > 0; });
     for (const ObjectSource& src : j.sources) {
       const std::vector<std::string> paths = src.primitives > 0
                                                  ? job_meshes("", src.primitives, o->seed, j.primitive, run_dir)
@@ -242,9 +278,34 @@ void resolve_job_output(const JobObjects& j, const DataJobArgs& args, Options* o
       o->mesh_paths.insert(o->mesh_paths.end(), paths.begin(), paths.end());
       o->mesh_scales.insert(o->mesh_scales.end(), paths.size(), src.scale);
       o->mesh_sources.insert(o->mesh_sources.end(), paths.size(), src.name);
+      if (own_views)
+        o->object_views.insert(o->object_views.end(), paths.size(), src.views > 0 ? src.views : o->views_per_object);
     }
   }
   o->validate();
+}
+
+// "M objects x V views", or with per-source counts "M objects, T views (NAME: K x V, ...)".
+template <typename Options>
+std::string objects_and_views(const Options& o) {
+  std::ostringstream os;
+  if (o.object_views.empty()) {
+    os << o.mesh_paths.size() << " objects x " << o.views_per_object << " views";
+    return os.str();
+  }
+  std::int64_t total = 0;
+  for (const auto v : o.object_views) total += v;
+  os << o.mesh_paths.size() << " objects, " << total << " views (";
+  for (size_t i = 0; i < o.object_views.size();) {
+    size_t k = i;
+    while (k < o.object_views.size() && o.mesh_sources[k] == o.mesh_sources[i] &&
+           o.object_views[k] == o.object_views[i])
+      ++k;
+    os << (i ? ", " : "") << o.mesh_sources[i] << ": " << k - i << " x " << o.object_views[i];
+    i = k;
+  }
+  os << ")";
+  return os.str();
 }
 
 CLI::App* add_job_subcommand(CLI::App* datagen, const std::string& name, const std::string& help,
@@ -276,8 +337,7 @@ std::string run_reconstruction(const DataJobArgs& args, const JobPart& part) {
   o.config_yaml = cfg.dump_effective();
   resolve_job_output(objects, args, &o);
   const std::string out = apply_part(part, &o);
-  std::printf("datagen reconstruction: %zu objects x %d views -> %s\n", o.mesh_paths.size(), o.views_per_object,
-              o.out_path.c_str());
+  std::printf("datagen reconstruction: %s -> %s\n", objects_and_views(o).c_str(), o.out_path.c_str());
   std::fflush(stdout);
   const ReconstructionJobSummary s = run_reconstruction_job(o);
   std::printf("%s\n", s.str().c_str());
@@ -330,8 +390,8 @@ std::string run_grasps(const DataJobArgs& args, const JobPart& part) {
   if (o.judge == JudgeChoice::kMujoco)
     o.physics_cache = (std::filesystem::path(o.out_path).parent_path() / "physics_cache").string();
   const std::string out = apply_part(part, &o);
-  std::printf("datagen grasps: %zu objects x %d views x %d grasps -> %s\n", o.mesh_paths.size(), o.views_per_object,
-              o.grasps_per_view, o.out_path.c_str());
+  std::printf("datagen grasps: %s x %d grasps -> %s\n", objects_and_views(o).c_str(), o.grasps_per_view,
+              o.out_path.c_str());
   std::fflush(stdout);
   const GraspJobSummary s = run_grasp_job(o);
   std::printf("%s\n", s.str().c_str());

@@ -30,7 +30,11 @@ objects:
   scale: 1.0
   primitives: 20
   # sources: [{primitives: 1800}, {meshes: ../shared/meshes/ycb, scale: 1}]   # several sources in one
-  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry)
+  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry).
+  #   A meshes entry may add units: m | cm | mm (multiplies into scale; default m) and any entry
+  #   views_per_object: V (its objects' views; default the job's views_per_object below), e.g.
+  #   [{primitives: 1800}, {meshes: ../shared/meshes/ycb, scale: 1, views_per_object: 40}]
+  #   (docs/hand_and_simulator.md "Objects from mesh files")
   primitive:
     min_extent: 0.05         # hand-sized: every extent 5–14 cm (the full primitive range is 4–25 cm)
     max_extent: 0.14         # (flat or long objects beyond it defeat most side grasps, docs/training.md)

@@ -20,7 +20,11 @@ objects:
   scale: 1.0                 # applied to loaded meshes (0.001 for millimetre files)
   primitives: 20             # how many primitives to generate when meshes is ""
   # sources: [{primitives: 300}, {meshes: ../shared/meshes/ycb, scale: 1}]   # several sources in one
-  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry)
+  #   file, in this order (replaces meshes / scale / primitives; at most one primitives entry).
+  #   A meshes entry may add units: m | cm | mm (multiplies into scale; default m) and any entry
+  #   views_per_object: V (its objects' views; default the job's views_per_object below), e.g.
+  #   [{primitives: 300}, {meshes: ../shared/meshes/ycb, scale: 1, views_per_object: 40}]
+  #   (docs/hand_and_simulator.md "Objects from mesh files")
   primitive:                 # written to <out folder>/primitives as OBJ
     min_extent: 0.04         # smallest extent along any axis
     max_extent: 0.25         # largest extent along any axis

@@ -19,6 +19,7 @@
 #include "core/progress.h"
 #include "data/datagen/scene_objects.h"
 #include "data/datagen/shards.h"
+#include "data/datagen/view_layout.h"
 #include "data/datagen/view_pipeline.h"
 
 namespace voxgrasp {
@@ -78,6 +79,13 @@ std::vector<double> object_scales(const JobOptions& o) {
   return o.mesh_scales.empty() ? std::vector<double>(o.mesh_paths.size(), o.mesh_scale) : o.mesh_scales;
 }
 
+// Each object's view count: object_views when given (objects.sources' views_per_object), else
+// views_per_object for all.
+template <typename JobOptions>
+std::vector<std::int64_t> object_view_counts(const JobOptions& o) {
+  return o.object_views.empty() ? std::vector<std::int64_t>(o.mesh_paths.size(), o.views_per_object) : o.object_views;
+}
+
 // Each object's source name: mesh_sources when given, else the name of the mesh's folder
 // ("primitives" for the jobs' generated objects).
 template <typename JobOptions>
@@ -89,7 +97,7 @@ std::vector<std::string> object_sources(const JobOptions& o) {
 }
 
 // The first problem of the options both datagen jobs share ("" when there is none), in the order
-// they are reported: out_path, mesh_paths, mesh_scale, views_per_object, max_items, batch_size,
+// they are reported: out_path, mesh_paths, mesh_scale, views_per_object, object_views, max_items, batch_size,
 // threads, shard, then the view pipeline's scene, noise, render and perception options.
 template <typename JobOptions>
 std::string view_job_options_problem(const JobOptions& o) {
@@ -105,6 +113,10 @@ std::string view_job_options_problem(const JobOptions& o) {
   else if (!o.mesh_sources.empty() && o.mesh_sources.size() != o.mesh_paths.size())
     os << o.mesh_sources.size() << " mesh_sources for " << o.mesh_paths.size() << " meshes";
   else if (o.views_per_object < 1) os << "views_per_object must be >= 1 (got " << o.views_per_object << ")";
+  else if (!o.object_views.empty() && o.object_views.size() != o.mesh_paths.size())
+    os << o.object_views.size() << " object_views for " << o.mesh_paths.size() << " meshes";
+  else if (std::any_of(o.object_views.begin(), o.object_views.end(), [](std::int64_t v) { return v < 1; }))
+    os << "every object_views entry must be >= 1";
   else if (o.max_items < -1) os << "max_items must be -1 (all) or >= 0 (got " << o.max_items << ")";
   else if (o.batch_size < 0) os << "batch_size must be >= 0 (got " << o.batch_size << ")";
   else if (o.threads < 0) os << "threads must be >= 0 (got " << o.threads << ")";
@@ -120,20 +132,20 @@ struct ViewJob {
   bool with_sim = false;     // load the simulator's collision meshes with the objects
 };
 
-// One job's loop over views [summary->start_item, summary->end_item), view g of object
-// g / views_per_object; the progress counts the job's (or its shard's) items
+// One job's loop over views [summary->start_item, summary->end_item), item g a view of object
+// layout.object_of(g) (view_layout.h); the progress counts the job's (or its shard's) items
 // [summary->first_item, summary->end_item). `JobOptions` has the fields both jobs' options share
-// (mesh_paths, mesh_scale, render, scene, views_per_object, threads, batch_size, max_items,
-// progress); `Summary` the counters both summaries share (first_item, start_item, end_item,
-// attempted, written, skipped, first_skip_reason, threads_used); `Item` has `bool skipped` and
-// `std::string reason`.
+// (mesh_paths, mesh_scale, render, scene, threads, batch_size, max_items, progress); `Summary` the counters both
+// summaries share (first_item, start_item, end_item, attempted, written, skipped, first_skip_reason, threads_used);
+// `Item` has `bool skipped` and `std::string reason`.
 //   The objects of the views still to do are loaded first, in parallel (load_scene_objects);
-//   make(object, g) → Item computes view g on a batch's threads (an exception is fatal, see
+//   make(object, m, g) → Item computes view g of object m on a batch's threads (an exception is fatal, see
 //   run_item_batches); write(item) stores a view that was not skipped, on the calling thread, in
 //   view order; status() is the progress line's text ("1200 grasps, 3 skipped"), drawn a last
 //   time when the loop ends.
 template <typename Item, typename JobOptions, typename Summary, typename Make, typename Write, typename Status>
-void run_view_job(const ViewJob& job, const JobOptions& o, Summary* summary, Make make, Write write, Status status) {
+void run_view_job(const ViewJob& job, const JobOptions& o, const ViewLayout& layout, Summary* summary, Make make,
+                  Write write, Status status) {
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
   const int batch = o.batch_size > 0 ? o.batch_size : job.batch_per_thread * threads;
   std::unique_ptr<Progress> progress;
@@ -142,10 +154,8 @@ void run_view_job(const ViewJob& job, const JobOptions& o, Summary* summary, Mak
     progress = std::make_unique<Progress>(job.name, summary->end_item - first, o.progress);
     progress->resume_from(summary->start_item - first);
   }
-  const std::int64_t vpo = o.views_per_object;
-  const bool any = summary->start_item < summary->end_item;
-  const std::int64_t first_object = any ? summary->start_item / vpo : 0;
-  const std::int64_t end_object = any ? (summary->end_item + vpo - 1) / vpo : 0;
+  std::int64_t first_object = 0, end_object = 0;
+  layout.objects_of(summary->start_item, summary->end_item, &first_object, &end_object);
   const std::vector<SceneObject> objects = load_scene_objects(
       o.mesh_paths, object_scales(o), o.render, o.scene, job.with_sim, first_object, threads, job.name, end_object);
   const auto limit = [&](std::int64_t begin) {
@@ -166,7 +176,8 @@ void run_view_job(const ViewJob& job, const JobOptions& o, Summary* summary, Mak
     if (progress && end < summary->end_item) progress->update(end - first, status());  // finish() draws the last line
   };
   const auto make_view_item = [&](std::int64_t g) {
-    return make(objects[static_cast<size_t>(g / o.views_per_object)], g);
+    const std::int64_t m = layout.object_of(g);
+    return make(objects[static_cast<size_t>(m)], m, g);
   };
   const ItemBatches batches{job.name, summary->start_item, summary->end_item, batch, threads};
   summary->threads_used = run_item_batches<Item>(batches, make_view_item, limit, take, after_batch);

@@ -106,8 +106,8 @@ struct ItemRows {
   std::string reason;
 };
 
-ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, const HeuristicPlanner& planner,
-                   const GraspSimulator& sim, PhysicsScenes* physics, std::int64_t g) {
+ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, std::int64_t object_index,
+                   const HeuristicPlanner& planner, const GraspSimulator& sim, PhysicsScenes* physics, std::int64_t g) {
   ItemRows out;
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
   const View view = make_view(obj, o.noise, o.perception, rng);  // then the preshapes, same stream
@@ -127,7 +127,7 @@ ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, const Heuri
     int type = o.overhead_fraction < 0 ? -1 : (rng.bernoulli(o.overhead_fraction) ? 1 : 0);
     PlannedGrasp p = planner.sample(perceived.size, rng, type);
     const GraspConfig grasp = planner.to_config(p);
-    const size_t object = static_cast<size_t>(g / o.views_per_object);
+    const size_t object = static_cast<size_t>(object_index);
     if (physics) {  // labelled by the MuJoCo physics judge
       const PhysicsResult m = physics->judge().judge(physics->scene(obj, object), view.scene.world_from_object,
                                                      world_from_object * grasp.object_from_palm, grasp.joints);
@@ -162,8 +162,8 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   GraspSimulator sim(hand, o.simulator);
   GraspJobSummary summary;
   summary.out_path = o.out_path;
-  const std::int64_t num_objects = static_cast<std::int64_t>(o.mesh_paths.size());
-  summary.total_items = num_objects * o.views_per_object;
+  const ViewLayout layout(object_view_counts(o));
+  summary.total_items = layout.total();
   const ItemRange range = shard_items(summary.total_items, o.shard);
   summary.first_item = range.first;
   summary.end_item = range.end;
@@ -177,6 +177,7 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   split_identities(identities, &meta.object_sha256, &meta.object_scale, &meta.object_source);
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
+  meta.object_views = o.object_views;
   meta.grasps_per_view = o.grasps_per_view;
   meta.hand = hand->name();
   meta.hand_yaml = o.hand_yaml;
@@ -197,8 +198,8 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
   std::unique_ptr<PhysicsScenes> physics;
   if (o.judge == JudgeChoice::kMujoco) physics = std::make_unique<PhysicsScenes>(o, hand, o.mesh_paths.size());
-  const auto make = [&](const SceneObject& object, std::int64_t g) {
-    return make_item(o, object, planner, sim, physics.get(), g);
+  const auto make = [&](const SceneObject& object, std::int64_t m, std::int64_t g) {
+    return make_item(o, object, m, planner, sim, physics.get(), g);
   };
   const auto write = [&](const ItemRows& it) {
     writer->append(it.set);
@@ -211,7 +212,7 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   };
   // The objects (with the quasi-static simulator's collision meshes unless MuJoCo labels), 4 views
   // per thread in a batch.
-  run_view_job<ItemRows>(ViewJob{"datagen grasps", 4, /*with_sim=*/!physics}, o, &summary, make, write, status);
+  run_view_job<ItemRows>(ViewJob{"datagen grasps", 4, /*with_sim=*/!physics}, o, layout, &summary, make, write, status);
   summary.complete = summary.start_item + summary.attempted == summary.end_item;
   if (summary.complete && o.shard.sharded()) writer->mark_shard_complete();
   writer->close();

@@ -7,7 +7,8 @@
 // (data/io/grasp_dataset.h: voxels, size, config, label, type, quality, object, outcome, scene, and
 // attributes naming the hand, the simulator settings, the job's config, seed and code version).
 //
-// Item g (view g % views of object g / views) draws all its randomness from Rng::stream(seed, g):
+// Item g (a view of object m = ViewLayout::object_of(g), data/datagen/view_layout.h; g / views when
+// every object has as many) draws all its randomness from Rng::stream(seed, g):
 // the output depends on the seed only, not on the thread count, the batch size or interruptions.
 // Items run in parallel batches (OpenMP) and are written in item order by one thread, one flushed
 // append of grasps_per_view rows per view. A view whose perception fails is skipped and counted.
@@ -45,6 +46,8 @@ struct GraspJobOptions {
   std::vector<std::string> mesh_sources;  // [M] source names (objects.sources); empty: the folders\' names
   std::string hand_yaml = "configs/hands/allegro.yaml";
   int views_per_object = 5;
+  std::vector<std::int64_t>
+      object_views;  // [M] views of each object (objects.sources); empty: views_per_object for all
   int grasps_per_view = 20;
   double overhead_fraction = -1.0;  // < 0: the planner's overhead_probability
   std::uint64_t seed = 1;
@@ -73,7 +76,7 @@ struct GraspJobOptions {
 
 struct GraspJobSummary {
   // This run.
-  std::int64_t total_items = 0;  // views of the job: objects × views_per_object
+  std::int64_t total_items = 0;  // views of the job: the sum of the objects' views
   std::int64_t first_item = 0;   // the shard's views [first_item, end_item) (all views when not sharded)
   std::int64_t end_item = 0;
   Shard shard;

@@ -65,8 +65,8 @@ std::vector<std::string> list_mesh_files(const std::string& folder) {
 namespace {
 
 // Item g, or nothing when perception failed (reason in *skip_reason).
-std::optional<ReconstructionItem> make_item(const ReconstructionJobOptions& o, const SceneObject& obj, std::int64_t g,
-                                            std::string* skip_reason) {
+std::optional<ReconstructionItem> make_item(const ReconstructionJobOptions& o, const SceneObject& obj,
+                                            std::int64_t object, std::int64_t g, std::string* skip_reason) {
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
   View view = make_view(obj, o.noise, o.perception, rng);
   if (!view) {
@@ -82,7 +82,7 @@ std::optional<ReconstructionItem> make_item(const ReconstructionJobOptions& o, c
       perceived.camera_from_object.inverse() * scene.camera.world_from_camera.inverse() * scene.world_from_object;
   item.full = voxelize_mesh_solid(obj.mesh, object_from_mesh, perceived.size);
   item.size = perceived.size.cast<float>();
-  item.object = static_cast<std::int32_t>(g / o.views_per_object);
+  item.object = static_cast<std::int32_t>(object);
   item.view = g;
   return item;
 }
@@ -93,8 +93,8 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
   ReconstructionJobSummary summary;
-  const std::int64_t num_objects = static_cast<std::int64_t>(o.mesh_paths.size());
-  summary.total_items = num_objects * o.views_per_object;
+  const ViewLayout layout(object_view_counts(o));
+  summary.total_items = layout.total();
   const ItemRange range = shard_items(summary.total_items, o.shard);
   summary.first_item = range.first;
   summary.end_item = range.end;
@@ -108,6 +108,7 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   split_identities(identities, &meta.object_sha256, &meta.object_scale, &meta.object_source);
   meta.seed = o.seed;
   meta.views_per_object = o.views_per_object;
+  meta.object_views = o.object_views;
   meta.config_yaml = o.config_yaml;
   std::optional<ReconstructionWriter> writer;
   if (o.resume && std::filesystem::exists(o.out_path)) {
@@ -126,9 +127,9 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
     bool skipped = false;
     std::string reason;
   };
-  const auto make = [&](const SceneObject& object, std::int64_t g) {
+  const auto make = [&](const SceneObject& object, std::int64_t index, std::int64_t g) {
     Made m;
-    m.item = make_item(o, object, g, &m.reason);
+    m.item = make_item(o, object, index, g, &m.reason);
     m.skipped = !m.item;
     return m;
   };
@@ -139,7 +140,8 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
     return os.str();
   };
   // The objects without collision meshes, 8 views per thread in a batch.
-  run_view_job<Made>(ViewJob{"datagen reconstruction", 8, /*with_sim=*/false}, o, &summary, make, write, status);
+  run_view_job<Made>(ViewJob{"datagen reconstruction", 8, /*with_sim=*/false}, o, layout, &summary, make, write,
+                     status);
   summary.rows = writer->rows();
   summary.complete = summary.start_item + summary.attempted == summary.end_item;
   if (summary.complete && o.shard.sharded()) writer->mark_shard_complete();

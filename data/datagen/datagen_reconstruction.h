@@ -3,7 +3,8 @@
 // partial grid of the perceived points and the full grid of the true mesh voxelized (solid) in the
 // *estimated* object frame and size, appended to reconstruction.h5 (data/io/reconstruction_dataset.h).
 //
-// Item g (0 <= g < objects * views_per_object) is view g % views of object g / views and draws all
+// Item g (0 <= g < the sum of the objects' views) is a view of object ViewLayout::object_of(g)
+// (data/datagen/view_layout.h; view g % views of object g / views when all have as many) and draws all
 // its randomness from Rng::stream(seed, g), so the output depends on the seed only, not on the
 // thread count or on interruptions. Items are computed in parallel batches (OpenMP) and written in
 // item order by one thread, one flushed row each. A view where perception fails (object occluded
@@ -34,6 +35,8 @@ struct ReconstructionJobOptions {
   std::vector<double> mesh_scales;        // [M] per-object scales (objects.sources); empty: mesh_scale for all
   std::vector<std::string> mesh_sources;  // [M] source names (objects.sources); empty: the folders\' names
   int views_per_object = 10;
+  std::vector<std::int64_t>
+      object_views;  // [M] views of each object (objects.sources); empty: views_per_object for all
   std::uint64_t seed = 1;
   SceneSamplerOptions scene = [] {
     SceneSamplerOptions s;
@@ -56,7 +59,7 @@ struct ReconstructionJobOptions {
 };
 
 struct ReconstructionJobSummary {
-  std::int64_t total_items = 0;  // objects × views
+  std::int64_t total_items = 0;  // the sum of the objects' views
   std::int64_t first_item = 0;   // the shard's items [first_item, end_item) (all when not sharded)
   std::int64_t end_item = 0;
   Shard shard;

@@ -44,6 +44,12 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
+std::string join_counts(const std::vector<std::int64_t>& v) {
+  std::string s;
+  for (const auto x : v) s += std::to_string(x) + '\n';
+  return s;
+}
+
 ShardFile read_shard(const std::string& path) {
   VG_CHECK(fs::exists(path), path << ": no such file");
   ShardFile s;
@@ -64,6 +70,7 @@ ShardFile read_shard(const std::string& path) {
                 {"grasps_per_view", std::to_string(m.grasps_per_view)},
                 {"object_names", join(m.object_names)},
                 {"object_sha256", join(m.object_sha256)},
+                {"object_views", join_counts(m.object_views)},
                 {"hand", m.hand},
                 {"hand_yaml", m.hand_yaml},
                 {"simulator", m.simulator_yaml},
@@ -81,6 +88,7 @@ ShardFile read_shard(const std::string& path) {
                 {"views_per_object", std::to_string(m.views_per_object)},
                 {"object_names", join(m.object_names)},
                 {"object_sha256", join(m.object_sha256)},
+                {"object_views", join_counts(m.object_views)},
                 {"config", m.config_yaml},
                 {"version", m.version}};
   } else {

@@ -11,6 +11,7 @@
 #include "core/hdf5_io.h"
 #include "core/version.h"
 #include "data/io/object_identity.h"
+#include "data/io/object_views.h"
 
 namespace voxgrasp {
 namespace {
@@ -129,6 +130,7 @@ GraspSetMeta read_meta(const h5::File& f) {
   read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale, &m.object_source);
   if (f.has_attribute("seed")) m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
   if (f.has_attribute("views_per_object")) m.views_per_object = f.attribute_int("views_per_object");
+  m.object_views = read_object_views(f, m.object_names.size());
   if (f.has_attribute("grasps_per_view")) m.grasps_per_view = f.attribute_int("grasps_per_view");
   if (f.has_attribute("hand")) m.hand = f.attribute_string("hand");
   if (f.has_attribute("hand_yaml")) m.hand_yaml = f.attribute_string("hand_yaml");
@@ -241,6 +243,7 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   impl->scene = f.create_dataset("scene", h5::DType::kInt64, {}, small);
   f.write_strings("object_names", meta.object_names);
   write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale, meta.object_source);
+  write_object_views(f, meta.object_names.size(), meta.object_views, meta.views_per_object);
   f.set_attribute("format", kFormat);
   f.set_attribute("version", version());
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));
@@ -290,6 +293,8 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
                                                                << fix);
   check_same_identities(path, old.object_names, old.object_sha256, old.object_scale, meta.object_sha256,
                         meta.object_scale, fix);
+  check_same_object_views(path, old.object_names, old.object_views, old.views_per_object, meta.object_views,
+                          meta.views_per_object, fix);
   VG_CHECK(old.hand == meta.hand,
            path << " was written for hand '" << old.hand << "', this run has hand '" << meta.hand << "'" << fix);
   VG_CHECK(old.grid == meta.grid,

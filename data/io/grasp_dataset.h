@@ -9,7 +9,8 @@
 //   object  [N] int32            object index into `object_names` (splits are made by object)
 //   outcome [N] uint8            GraspOutcome: 0 held, 1 collision, 2 no_contact, 3 slipped, 4 pushed
 //                                (optional: older and hand-made files have none)
-//   scene   [N] int64            scene (view) item index, object * views_per_object + view; rows
+//   scene   [N] int64            scene (view) item index, the object's first item + its view
+//                                (object * views_per_object + view when all have as many); rows
 //                                come in non-decreasing scene order (skipped views leave gaps), all
 //                                rows of one scene together, so a resumed job continues after the
 //                                last one
@@ -18,6 +19,8 @@
 //                                optional: files before 2026-12-21 and hand-made sets have none)
 //   object_scale [M] float64     the scale the job applied to each object's mesh (with object_sha256)
 //   object_source [M] strings    the source each object came from ("primitives", a folder's name)
+//   object_views [M] int64       views of each object, only when they differ between objects
+//                                (objects.sources' views_per_object; data/io/object_views.h)
 // Attributes: format ("voxgrasp.grasps/1"), version (code version), seed, views_per_object,
 // grasps_per_view, hand (the hand's name), hand_yaml (its YAML path), simulator (the simulator
 // settings as YAML), config (the job's YAML); a shard of a sharded job (data/datagen/shards.h)
@@ -63,15 +66,16 @@ struct GraspSetMeta {
   std::vector<std::string> object_source;  // [M] with object_sha256, or empty: each object's source
   std::uint64_t seed = 0;
   std::int64_t views_per_object = 0;
-  std::int64_t grasps_per_view = 0;  // rows per written scene; 0: not fixed (hand-made sets)
-  std::string hand;                  // HandModel::name()
-  std::string hand_yaml;             // path of the hand YAML
-  std::string simulator_yaml;        // the simulator settings (YAML)
-  std::string config_yaml;           // the job's YAML
-  std::string version;               // filled on create from core/version.h; read back on open
-  int grid = 32;                     // voxels are [N, grid, grid, grid]
-  bool with_outcome = true;          // rows carry `outcome` (read back from the file)
-  int shard_index = 0;               // shard i of shard_count; shard_count 0: not a shard
+  std::vector<std::int64_t> object_views;  // [M] views of each object, or empty: views_per_object for all
+  std::int64_t grasps_per_view = 0;        // rows per written scene; 0: not fixed (hand-made sets)
+  std::string hand;                        // HandModel::name()
+  std::string hand_yaml;                   // path of the hand YAML
+  std::string simulator_yaml;              // the simulator settings (YAML)
+  std::string config_yaml;                 // the job's YAML
+  std::string version;                     // filled on create from core/version.h; read back on open
+  int grid = 32;                           // voxels are [N, grid, grid, grid]
+  bool with_outcome = true;                // rows carry `outcome` (read back from the file)
+  int shard_index = 0;                     // shard i of shard_count; shard_count 0: not a shard
   int shard_count = 0;
   bool shard_complete = false;  // read back only: the shard's last run finished its items
 };
@@ -119,7 +123,7 @@ class GraspSetWriter {
  public:
   // A new file (replacing any at `path`) with `meta`'s attributes and layout.
   static GraspSetWriter create(const std::string& path, const GraspSetMeta& meta);
-  // An existing file to continue: its seed, views_per_object, grasps_per_view, object_names (and
+  // An existing file to continue: its seed, views_per_object (and object_views), grasps_per_view, object_names (and
   // object identities, where both record them), hand, grid, `outcome` layout and shard must equal `meta`'s (throws
   // naming the first difference). Rows beyond the shortest dataset are dropped, and so is a last scene with fewer than
   // grasps_per_view rows. A shard's shard_complete is reset to 0 until mark_shard_complete().

@@ -10,6 +10,7 @@
 #include "core/hdf5_io.h"
 #include "core/version.h"
 #include "data/io/object_identity.h"
+#include "data/io/object_views.h"
 
 namespace voxgrasp {
 
@@ -46,6 +47,7 @@ ReconstructionMeta read_meta(const h5::File& f) {
   read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale, &m.object_source);
   m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
   m.views_per_object = f.attribute_int("views_per_object");
+  m.object_views = read_object_views(f, m.object_names.size());
   m.config_yaml = f.has_attribute("config") ? f.attribute_string("config") : "";
   m.version = f.has_attribute("version") ? f.attribute_string("version") : "";
   if (f.has_attribute("shard_count")) m.shard_count = static_cast<int>(f.attribute_int("shard_count"));
@@ -87,6 +89,7 @@ ReconstructionWriter ReconstructionWriter::create(const std::string& path, const
   impl->view = f.create_dataset("view", h5::DType::kInt64, {}, small);
   f.write_strings("object_names", meta.object_names);
   write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale, meta.object_source);
+  write_object_views(f, meta.object_names.size(), meta.object_views, meta.views_per_object);
   f.set_attribute("format", kFormat);
   f.set_attribute("version", version());
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));
@@ -123,6 +126,8 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
                                                                << "'; use the same meshes or another output file");
   check_same_identities(path, old.object_names, old.object_sha256, old.object_scale, meta.object_sha256,
                         meta.object_scale, "; use the same meshes or another output file");
+  check_same_object_views(path, old.object_names, old.object_views, old.views_per_object, meta.object_views,
+                          meta.views_per_object, "; use the same config or another output file");
   VG_CHECK(old.shard_count == meta.shard_count && old.shard_index == meta.shard_index,
            path << " is " << shard_name(old.shard_index, old.shard_count) << ", this run writes "
                 << shard_name(meta.shard_index, meta.shard_count) << "; use the same --shard or another output file");

@@ -4,13 +4,16 @@
 //   full    [N, 32, 32, 32] uint8   solid voxelization of the true mesh in the same frame and size
 //   size    [N, 3] float32          estimated object extent along object x, y, z (metres)
 //   object  [N] int32               index into `object_names`
-//   view    [N] int64               job item index (object * views_per_object + view); rows are
+//   view    [N] int64               job item index (the object's first item + its view; object *
+//                                   views_per_object + view when every object has as many); rows are
 //                                   written in increasing `view` order (skipped views leave gaps),
 //                                   so a resumed job continues after the last one
 //   object_names [M] strings        mesh paths or names, in object-index order
 //   object_sha256 [M] strings       SHA-256 of each object's mesh file, object_scale [M] float64 the
 //                                   scale applied (data/io/object_identity.h; optional: files before
 //                                   2026-12-21 have none)
+//   object_views [M] int64          views of each object, only when they differ between objects
+//                                   (objects.sources' views_per_object; data/io/object_views.h)
 // Attributes: format ("voxgrasp.reconstruction/1"), version (code version), seed,
 // views_per_object, config (the job's YAML); a shard of a sharded job (data/datagen/shards.h) also
 // has shard_index, shard_count and shard_complete (1 once the shard's last run finished). The `view` dataset is
@@ -48,6 +51,7 @@ struct ReconstructionMeta {
   std::vector<std::string> object_source;  // [M] with object_sha256, or empty: each object's source
   std::uint64_t seed = 0;
   std::int64_t views_per_object = 0;
+  std::vector<std::int64_t> object_views;  // [M] views of each object, or empty: views_per_object for all
   std::string config_yaml;
   std::string version;  // filled on create from core/version.h; read back on open
   int shard_index = 0;  // shard i of shard_count; shard_count 0: not a shard
@@ -61,7 +65,7 @@ class ReconstructionWriter {
  public:
   // A new file (replacing any at `path`).
   static ReconstructionWriter create(const std::string& path, const ReconstructionMeta& meta);
-  // An existing file to continue: its seed, views_per_object, object_names and shard must equal
+  // An existing file to continue: its seed, views_per_object (and object_views), object_names and shard must equal
   // `meta`'s (throws naming the first difference); rows beyond the shortest dataset are dropped. A
   // shard's shard_complete is reset to 0 until mark_shard_complete().
   static ReconstructionWriter open_for_append(const std::string& path, const ReconstructionMeta& meta);

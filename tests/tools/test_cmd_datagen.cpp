@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include "data/io/reconstruction_dataset.h"
 
 namespace fs = std::filesystem;
 
@@ -91,13 +94,19 @@ TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
   EXPECT_NE(last.find(",0.5,scans," + out("scans") + "/box_mm.obj"), std::string::npos) << last;
 
   fs::create_directories(dir_ / "empty");
-  const std::vector<std::pair<std::string, std::string>> bad = {
+  std::vector<std::pair<std::string, std::string>> bad = {
       {"[{primitives: 2, colour: red}]", "objects.sources[0]: unknown key 'colour'"},
       {"[{meshes: " + out("scans") + ", scale: 0}]", "objects.sources[0]: scale must be > 0 (got 0)"},
       {"[{meshes: " + out("empty") + "}]", "no mesh files"},
       {"[{primitives: 2, meshes: " + out("scans") + "}]", "needs exactly one of 'primitives' and 'meshes'"},
       {"[]", "objects.sources must be a non-empty list"},
   };
+  for (const char* views : {"0", "2.5", "-1", "many", "[3]"})
+    bad.push_back({"[{meshes: " + out("scans") + ", views_per_object: " + views + "}]",
+                   std::string("objects.sources[0]: views_per_object must be a whole number >= 1 (got '")});
+  bad.push_back(
+      {"[{meshes: " + out("scans") + ", units: inch}]", "objects.sources[0]: units must be m, cm or mm (got 'inch')"});
+  bad.push_back({"[{primitives: 2, units: mm}]", "objects.sources[0]: 'units' applies to meshes only"});
   for (const auto& [value, needle] : bad) {
     r = run_voxgrasp("datagen reconstruction --set 'objects.sources=" + value + "' --out " + out("bad/r.h5"));
     EXPECT_NE(r.exit_code, 0) << value << "\n" << r.output;
@@ -105,4 +114,65 @@ TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
     EXPECT_NE(r.output.find(needle), std::string::npos) << value << "\n" << r.output;
     EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
   }
+}
+
+// A source's own views_per_object: its objects get that many items, the others the job's; the
+// rows, shards, merge and resume all follow the per-object counts, and a resume with other counts
+// is refused naming the object.
+TEST_F(DatagenCli, PerSourceViewsPerObject) {
+  Result r =
+      run_voxgrasp("datagen reconstruction --set objects.primitives=2 --set views_per_object=1 --out " + out("p/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::create_directories(dir_ / "scans");
+  fs::copy_file(dir_ / "p" / "primitives" / "prim_000_box.obj", dir_ / "scans" / "box.obj");
+  const auto sources = [&](int scan_views) {
+    return " --set views_per_object=2 --set 'objects.sources=[{primitives: 2}, {meshes: " + out("scans") +
+           ", views_per_object: " + std::to_string(scan_views) + "}]'";
+  };
+  r = run_voxgrasp("datagen reconstruction" + sources(5) + " --out " + out("m/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 objects, 9 views (primitives: 2 x 2, scans: 1 x 5)"), std::string::npos) << r.output;
+  std::vector<int> rows_of(3, 0);
+  std::vector<std::int64_t> views;
+  {  // closed before the runs below open the file
+    const voxgrasp::ReconstructionReader whole(out("m/r.h5"));
+    EXPECT_EQ(whole.meta().object_views, (std::vector<std::int64_t>{2, 2, 5}));
+    for (std::int64_t i = 0; i < whole.size(); ++i) {
+      const voxgrasp::ReconstructionItem item = whole.read(i);
+      ASSERT_GE(item.object, 0);
+      ASSERT_LT(item.object, 3);
+      ++rows_of[static_cast<size_t>(item.object)];
+      const std::int64_t first = item.object * 2;  // items of object m start at 2m (m < 2), the scan's at 4
+      EXPECT_GE(item.view, first) << i;
+      EXPECT_LT(item.view, item.object < 2 ? first + 2 : 9) << i;
+      views.push_back(item.view);
+    }
+  }
+  EXPECT_GE(rows_of[2], 3) << "the scan's 5 views (few skipped)";
+  EXPECT_LE(rows_of[2], 5);
+  EXPECT_LE(rows_of[0], 2);
+
+  // Two shards merged: the same items as the single run.
+  for (const char* shard : {"0/2", "1/2"}) {
+    r = run_voxgrasp("datagen reconstruction" + sources(5) + " --shard " + shard + " --out " + out("s/r.h5"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  r = run_voxgrasp("datagen merge --out " + out("s/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  {
+    const voxgrasp::ReconstructionReader merged(out("s/r.h5"));
+    ASSERT_EQ(merged.size(), static_cast<std::int64_t>(views.size()));
+    for (std::int64_t i = 0; i < merged.size(); ++i) EXPECT_EQ(merged.read(i).view, views[static_cast<size_t>(i)]);
+    EXPECT_EQ(merged.meta().object_views, (std::vector<std::int64_t>{2, 2, 5}));
+  }
+
+  // Resumed with the same counts: nothing left to do; with another count for the scans: refused.
+  r = run_voxgrasp("datagen reconstruction" + sources(5) + " --out " + out("m/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(voxgrasp::ReconstructionReader(out("m/r.h5")).size(), static_cast<std::int64_t>(views.size()));
+  r = run_voxgrasp("datagen reconstruction" + sources(4) + " --out " + out("m/r.h5"));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("object 2 (" + out("scans") + "/box.obj) has 5 views in the file, this run gives it 4"),
+            std::string::npos)
+      << r.output;
 }
