@@ -5,9 +5,18 @@
 #include <exception>
 
 #include "core/error.h"
+#include "data/geometry/mesh_repair.h"
 #include "data/render/mesh_file.h"
 
 namespace voxgrasp {
+
+void check_metre_extent(const TriangleMesh& mesh, double scale) {
+  const double extent = mesh.bounds().sizes().maxCoeff();
+  VG_CHECK(extent <= kMaxObjectExtent, "mesh '" << mesh.name << "' is " << extent << " m across at scale " << scale
+                                                << ": more than " << kMaxObjectExtent
+                                                << " m suggests a file in millimetres; give its objects.sources entry "
+                                                   "'units: mm' (or 'scale: 0.001')");
+}
 
 std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh_paths,
                                             const std::vector<double>& scales, const RenderOptions& render,
@@ -24,6 +33,8 @@ std::vector<SceneObject> load_scene_objects(const std::vector<std::string>& mesh
     try {
       SceneObject& d = objects[static_cast<size_t>(m)];
       d.mesh = load_mesh(mesh_paths[static_cast<size_t>(m)], scales[scales.size() == 1 ? 0 : static_cast<size_t>(m)]);
+      check_metre_extent(d.mesh, scales[scales.size() == 1 ? 0 : static_cast<size_t>(m)]);
+      d.repair = close_holes(d.mesh);
       d.renderer = std::make_unique<DepthRenderer>(d.mesh, render);
       d.sampler = std::make_unique<SceneSampler>(d.mesh, scene);
       if (with_sim) d.sim = make_sim_object(d.mesh);

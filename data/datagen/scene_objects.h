@@ -1,6 +1,12 @@
 // The objects of a data-generation or benchmark job, prepared once and then shared read-only by
 // the worker threads: the mesh, its depth renderer, its scene sampler (resting poses) and, when
 // asked for, the simulator's view of it (collision mesh, mass properties).
+//
+// Meshes as real users have them (docs/hand_and_simulator.md "Objects from mesh files"): every
+// sub-mesh of a file is merged into the one object (load_mesh); holes of scans are closed before
+// anything else sees the mesh (close_holes: a fan per boundary loop; non-manifold edges are kept,
+// the solid voxelization's vote of three axes and the convex-hull resting poses tolerate them);
+// a mesh more than kMaxObjectExtent across after its scale is refused as a likely millimetre file.
 #pragma once
 
 #include <cstdint>
@@ -9,14 +15,24 @@
 #include <vector>
 
 #include "data/geometry/mesh.h"
+#include "data/geometry/mesh_repair.h"
 #include "data/render/renderer.h"
 #include "data/render/scene.h"
 #include "data/sim/grasp_simulator.h"
 
 namespace voxgrasp {
 
+// The largest extent (metres, after the source's scale) an object may have: more suggests a file
+// in millimetres read as metres (a 5 cm mug would be 50 m).
+constexpr double kMaxObjectExtent = 2.0;
+
+// Throws "mesh 'F' is E m across at scale S: more than 2 m suggests a file in millimetres; give its
+// objects.sources entry 'units: mm' (or 'scale: 0.001')" when the mesh's largest extent is too big.
+void check_metre_extent(const TriangleMesh& mesh, double scale);
+
 struct SceneObject {
-  TriangleMesh mesh;
+  TriangleMesh mesh;  // as loaded and scaled, holes closed
+  HoleRepair repair;  // what close_holes did to it
   std::unique_ptr<DepthRenderer> renderer;
   std::unique_ptr<SceneSampler> sampler;
   SimObject sim;  // empty unless loaded with_sim
