@@ -13,6 +13,7 @@
 #include "core/progress.h"
 #include "core/random.h"
 #include "data/datagen/datagen_batches.h"
+#include "data/datagen/hand_fit.h"
 #include "data/datagen/scene_objects.h"
 #include "data/datagen/view_pipeline.h"
 #include "data/geometry/mesh.h"
@@ -54,6 +55,11 @@ std::string GraspJobSummary::str() const {
     os << "\n  this run: " << written_rows << " grasps from " << written << " views (" << skipped << " skipped) in "
        << format_duration(seconds) << ", views [" << start_item << ", " << start_item + attempted << ") of "
        << total_items << (complete ? " (complete)" : " (incomplete: run again to resume)");
+  if (!wide_objects.empty()) {
+    os << "\n  skipped " << wide_objects.size() << " object" << (wide_objects.size() == 1 ? "" : "s")
+       << " wider than the hand (span " << hand_span << " m):";
+    for (const std::string& w : wide_objects) os << " " << std::filesystem::path(w).filename().string();
+  }
   if (shard.sharded())
     os << "\n  shard " << shard.str() << ": views [" << first_item << ", " << end_item << ") of " << total_items;
   std::string t = file.table("  ");
@@ -100,6 +106,31 @@ class PhysicsScenes {
   std::vector<std::shared_ptr<const PhysicsScene>> scenes_;
 };
 
+// Which of the job's objects are wider than the hand (data/datagen/hand_fit.h), each decided the
+// first time a view of it needs it.
+class WideObjects {
+ public:
+  WideObjects(size_t objects, double span) : span_(span), once_(objects), wide_(objects, 0) {}
+  bool wide(const SceneObject& obj, size_t index) {
+    std::call_once(once_[index], [&] {
+      wide_[index] = narrowest_resting_width(obj.mesh, obj.sampler->resting_poses()) > span_ ? 1 : 0;
+    });
+    return wide_[index] != 0;
+  }
+  // The objects found wide so far, in index order (call after the parallel loop).
+  std::vector<size_t> found() const {
+    std::vector<size_t> out;
+    for (size_t i = 0; i < wide_.size(); ++i)
+      if (wide_[i]) out.push_back(i);
+    return out;
+  }
+
+ private:
+  double span_;
+  std::vector<std::once_flag> once_;
+  std::vector<std::uint8_t> wide_;
+};
+
 struct ItemRows {
   GraspSet set;
   bool skipped = false;
@@ -107,8 +138,15 @@ struct ItemRows {
 };
 
 ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, std::int64_t object_index,
-                   const HeuristicPlanner& planner, const GraspSimulator& sim, PhysicsScenes* physics, std::int64_t g) {
+                   const HeuristicPlanner& planner, const GraspSimulator& sim, PhysicsScenes* physics,
+                   WideObjects* wide, std::int64_t g) {
   ItemRows out;
+  if (wide->wide(obj, static_cast<size_t>(object_index))) {  // no face fits in any resting pose
+    out.skipped = true;
+    out.reason = "object '" + obj.mesh.name + "' is wider than the hand in every resting pose (span " +
+                 std::to_string(planner.span()) + " m)";
+    return out;
+  }
   Rng rng = Rng::stream(o.seed, static_cast<std::uint64_t>(g));
   const View view = make_view(obj, o.noise, o.perception, rng);  // then the preshapes, same stream
   if (!view) {
@@ -117,6 +155,14 @@ ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, std::int64_
     return out;
   }
   const PerceptionResult& perceived = view.perception;
+  if (!planner.fits(perceived.size)) {  // this view's box: no face within the hand's span
+    std::ostringstream os;
+    os << "perceived box " << perceived.size.x() << " x " << perceived.size.y() << " m is wider than the hand's span "
+       << planner.span() << " m on both horizontal axes";
+    out.skipped = true;
+    out.reason = os.str();
+    return out;
+  }
   const VoxelGrid& grid = view.partial;
   const Eigen::Isometry3d world_from_object = view.world_from_perceived();
   const int n = o.grasps_per_view;
@@ -198,8 +244,9 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   // A view whose perception fails is skipped; any other error is fatal (run_item_batches).
   std::unique_ptr<PhysicsScenes> physics;
   if (o.judge == JudgeChoice::kMujoco) physics = std::make_unique<PhysicsScenes>(o, hand, o.mesh_paths.size());
+  WideObjects wide(o.mesh_paths.size(), planner.span());
   const auto make = [&](const SceneObject& object, std::int64_t m, std::int64_t g) {
-    return make_item(o, object, m, planner, sim, physics.get(), g);
+    return make_item(o, object, m, planner, sim, physics.get(), &wide, g);
   };
   const auto write = [&](const ItemRows& it) {
     writer->append(it.set);
@@ -214,6 +261,9 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   // per thread in a batch.
   run_view_job<ItemRows>(ViewJob{"datagen grasps", 4, /*with_sim=*/!physics}, o, layout, &summary, make, write, status);
   summary.complete = summary.start_item + summary.attempted == summary.end_item;
+  summary.hand_span = planner.span();
+  for (size_t m : wide.found()) summary.wide_objects.push_back(o.mesh_paths[m]);
+  writer->add_wide_objects(summary.wide_objects);
   if (summary.complete && o.shard.sharded()) writer->mark_shard_complete();
   writer->close();
   // The whole file, read back: earlier runs' rows count too.

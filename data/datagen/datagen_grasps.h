@@ -89,6 +89,10 @@ struct GraspJobSummary {
   double seconds = 0.0;
   int threads_used = 0;           // OpenMP threads that computed views (max over batches)
   std::string first_skip_reason;  // the error of the first skipped view of this run
+  // This run's objects wider than the hand in every resting pose (data/datagen/hand_fit.h): their
+  // views are skipped (counted in `skipped`) and their paths added to the file's wide_objects.
+  std::vector<std::string> wide_objects;
+  double hand_span = 0.0;  // metres, HeuristicPlanner::span()
   // The whole file at the end (read back from it, so a resumed file counts its earlier rows too).
   std::string out_path;
   GraspSetSummary file;  // rows by type × outcome, views with rows (file.scenes)
@@ -97,8 +101,9 @@ struct GraspJobSummary {
   std::int64_t file_skipped() const { return start_item + attempted - first_item - file.scenes; }
 
   // The closing lines: "datagen grasps: R grasps from V views (S skipped) in T -> F" for the whole
-  // file (the time moves to a "this run: ..." line when the run was resumed or is incomplete), then
-  // the table by type and outcome (GraspSetSummary::table).
+  // file (the time moves to a "this run: ..." line when the run was resumed or is incomplete), a
+  // line "skipped K objects wider than the hand (span S m): NAMES" when there were any, then the
+  // table by type and outcome (GraspSetSummary::table).
   std::string str() const;
 };
 

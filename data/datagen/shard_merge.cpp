@@ -144,6 +144,7 @@ std::int64_t merge_grasps(const std::vector<ShardFile>& shards, const std::strin
     const std::int64_t rows = GraspGridReader(s.path).rows();
     for (std::int64_t start = 0; start < rows; start += kGraspRowsPerCopy)
       w.append(read_grasp_set_rows(s.path, start, std::min(kGraspRowsPerCopy, rows - start)));
+    w.add_wide_objects(read_grasp_set_meta(s.path).wide_objects);
   }
   const std::int64_t rows = w.rows();
   w.close();

@@ -135,11 +135,53 @@ HeuristicPlanner::HeuristicPlanner(std::shared_ptr<const HandModel> hand, const 
                                            << pj.lower << ", " << pj.upper << "]");
     }
   }
+  span_ = thumb_finger_span(*hand_, lower_, upper_);
+}
+
+double thumb_finger_span(const HandModel& hand, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  // The fingertip sphere of each finger: a sphere on the finger's outermost link that has one.
+  std::vector<int> tips;
+  int thumb = -1;
+  for (size_t f = 0; f < hand.fingers().size(); ++f) {
+    const Finger& finger = hand.fingers()[f];
+    int tip = -1;
+    for (int link : finger.links)
+      for (int si : hand.links()[static_cast<size_t>(link)].shapes)
+        if (hand.shapes()[static_cast<size_t>(si)].kind == HandShape::Kind::kSphere) tip = si;
+    VG_CHECK(tip >= 0, "hand '" << hand.name() << "': finger '" << finger.name << "' has no fingertip sphere");
+    if (finger.name == "thumb") thumb = static_cast<int>(tips.size());
+    tips.push_back(tip);
+  }
+  VG_CHECK(thumb >= 0, "hand '" << hand.name() << "' has no finger named 'thumb'");
+  const int P = hand.num_preshape();
+  int combos = 1;
+  for (int k = 0; k < P; ++k) combos *= 3;
+  double widest = 0.0;
+  HandWorkspace ws;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<int>(hand.joints().size()));
+  for (int c = 0; c < combos; ++c) {
+    for (int k = 0, rest = c; k < P; ++k, rest /= 3)
+      q[hand.preshape()[k].joint] = lower[k] + 0.5 * (rest % 3) * (upper[k] - lower[k]);
+    hand.forward_kinematics(Eigen::Isometry3d::Identity(), hand.clamp_to_limits(q), &ws);
+    const HandShape& ts = hand.shapes()[static_cast<size_t>(tips[static_cast<size_t>(thumb)])];
+    const Eigen::Vector3d tp = ws.shape_poses[static_cast<size_t>(tips[static_cast<size_t>(thumb)])].translation();
+    for (size_t f = 0; f < tips.size(); ++f) {
+      if (static_cast<int>(f) == thumb) continue;
+      const HandShape& fs = hand.shapes()[static_cast<size_t>(tips[f])];
+      const double gap =
+          (ws.shape_poses[static_cast<size_t>(tips[f])].translation() - tp).norm() - ts.radius - fs.radius;
+      widest = std::max(widest, gap);
+    }
+  }
+  return widest;
 }
 
 PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int type) const {
   VG_CHECK(size.allFinite() && (size.array() > 0).all(),
            "heuristic planner: object size " << size.transpose() << " must be positive");
+  VG_CHECK(fits(size), "heuristic planner: object box " << size.x() << " x " << size.y()
+                                                        << " m is wider than the hand's span " << span_
+                                                        << " m on both horizontal axes");
   const HeuristicPlannerOptions& o = options_;
   const PalmFrame& palm = hand_->palm();
   const bool overhead = type < 0 ? rng.bernoulli(o.overhead_probability) : type == 1;
@@ -158,6 +200,9 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
       int wide = size.x() >= size.y() ? 0 : 1;
       face = 2 * wide + face % 2;
     }
+    // The hand closes across the other horizontal axis: take the other faces when that one is
+    // too wide (fits(): then they fit).
+    if (size[1 - face / 2] > span_) face = 2 * (1 - face / 2) + face % 2;
     int axis = face / 2;
     double sign = face % 2 == 0 ? 1.0 : -1.0;
     Eigen::Vector3d out = sign * Eigen::Vector3d::Unit(axis);
@@ -172,6 +217,7 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
       int narrow = size.x() <= size.y() ? 0 : 1;
       dir = 2 * narrow + dir % 2;
     }
+    if (size[dir / 2] > span_) dir = 2 * (1 - dir / 2) + dir % 2;  // closes across dir's axis
     n = -Eigen::Vector3d::UnitZ();
     f = (dir % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(dir / 2);
     t = s * f.cross(n);

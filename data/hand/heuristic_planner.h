@@ -15,6 +15,13 @@
 //   overhead: n = -z (palm facing down), f along ±x or ±y of the object (along the smaller
 //             horizontal extent with probability prefer_narrow_probability), the grasp point above
 //             the top face centre by `standoff`.
+// Objects wider than the hand: the hand closes on the box's extent along the finger direction f
+// (the width between thumb and fingers), so a side grasp on a face whose normal runs along one
+// horizontal axis closes across the other one, and an overhead grasp with f along an axis closes
+// across that axis. A face or finger axis is taken only when that extent is at most span() (the
+// hand's thumb-to-finger span, below); when the chosen one does not fit and the other horizontal
+// axis does, the other is taken instead (boxes that fit both ways sample as before). A box that
+// fits neither way has no heuristic grasp: fits() is false and sample() throws.
 // Then uniform perturbations of position (± position_noise per axis) and orientation (a random
 // rotation vector with components ± orientation_noise) and the 8 preshape joints sampled
 // uniformly in their ranges (intersected with the hand's preshape ranges).
@@ -23,6 +30,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,8 +79,18 @@ class HeuristicPlanner {
  public:
   HeuristicPlanner(std::shared_ptr<const HandModel> hand, const HeuristicPlannerOptions& options = {});
 
-  // One grasp for the box `size` (metres, object frame as above). `type` < 0: random type.
+  // One grasp for the box `size` (metres, object frame as above). `type` < 0: random type. Throws
+  // "heuristic planner: object box X x Y m is wider than the hand's span S m on both horizontal
+  // axes" when !fits(size).
   PlannedGrasp sample(const Eigen::Vector3d& size, Rng& rng, int type = -1) const;
+  // The hand's thumb-to-finger span (metres): the widest gap between the surface of the thumb's
+  // fingertip sphere and that of another finger's fingertip sphere over the preshapes this planner
+  // samples (every preshape joint at the lower end, the middle and the upper end of its sampling
+  // range, all other joints 0), from the hand's forward kinematics. The closing joints only
+  // narrow the gap from there.
+  double span() const { return span_; }
+  // Whether some face fits: the smaller horizontal extent of `size` is at most span().
+  bool fits(const Eigen::Vector3d& size) const { return std::min(size.x(), size.y()) <= span_; }
   GraspConfig to_config(const PlannedGrasp& g) const { return grasp_from_vector(*hand_, g.theta, g.type); }
 
   const HeuristicPlannerOptions& options() const { return options_; }
@@ -81,6 +99,12 @@ class HeuristicPlanner {
   std::shared_ptr<const HandModel> hand_;
   HeuristicPlannerOptions options_;
   Eigen::VectorXd lower_, upper_;  // [P] sampling ranges
+  double span_ = 0.0;              // metres, see span()
 };
+
+// The thumb-to-finger span of `hand` over the preshape joint ranges [lower, upper] (radians, the
+// hand's preshape order): HeuristicPlanner::span(). Throws when the hand has no finger named
+// "thumb" or a finger without a fingertip sphere.
+double thumb_finger_span(const HandModel& hand, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
 
 }  // namespace voxgrasp

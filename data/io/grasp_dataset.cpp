@@ -142,6 +142,11 @@ GraspSetMeta read_meta(const h5::File& f) {
   if (f.has_attribute("shard_count")) m.shard_count = static_cast<int>(f.attribute_int("shard_count"));
   if (f.has_attribute("shard_index")) m.shard_index = static_cast<int>(f.attribute_int("shard_index"));
   if (f.has_attribute("shard_complete")) m.shard_complete = f.attribute_int("shard_complete") != 0;
+  if (f.has_attribute("wide_objects")) {
+    std::istringstream names(f.attribute_string("wide_objects"));
+    for (std::string line; std::getline(names, line);)
+      if (!line.empty()) m.wide_objects.push_back(line);
+  }
   return m;
 }
 
@@ -383,6 +388,18 @@ void GraspSetWriter::mark_shard_complete() {
   VG_CHECK(impl_ && impl_->file.valid(), "grasp set writer: mark_shard_complete after close");
   VG_CHECK(impl_->file.has_attribute("shard_count"), path_ << " is not a shard (no shard_count attribute)");
   impl_->file.set_attribute("shard_complete", std::int64_t{1});
+  impl_->file.flush();
+}
+
+void GraspSetWriter::add_wide_objects(const std::vector<std::string>& names) {
+  VG_CHECK(impl_ && impl_->file.valid(), "grasp set writer: add_wide_objects after close");
+  if (names.empty()) return;
+  std::vector<std::string> all = read_meta(impl_->file).wide_objects;
+  for (const std::string& n : names)
+    if (std::find(all.begin(), all.end(), n) == all.end()) all.push_back(n);
+  std::string text;
+  for (const std::string& n : all) text += n + "\n";
+  impl_->file.set_attribute("wide_objects", text);
   impl_->file.flush();
 }
 

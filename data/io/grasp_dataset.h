@@ -23,8 +23,9 @@
 //                                (objects.sources' views_per_object; data/io/object_views.h)
 // Attributes: format ("voxgrasp.grasps/1"), version (code version), seed, views_per_object,
 // grasps_per_view, hand (the hand's name), hand_yaml (its YAML path), simulator (the simulator
-// settings as YAML), config (the job's YAML); a shard of a sharded job (data/datagen/shards.h)
-// also has shard_index, shard_count and shard_complete (1 once the shard's last run finished).
+// settings as YAML), config (the job's YAML), wide_objects (only when the job skipped objects
+// wider than the hand: their names, one a line, data/datagen/hand_fit.h); a shard of a sharded job
+// (data/datagen/shards.h) also has shard_index, shard_count and shard_complete (1 once the shard's last run finished).
 //
 // The reader accepts any numeric storage type per dataset (HDF5 converts on read) and the grid
 // size G found in the file; it throws naming the file and the first missing or misshaped dataset.
@@ -77,7 +78,8 @@ struct GraspSetMeta {
   bool with_outcome = true;                // rows carry `outcome` (read back from the file)
   int shard_index = 0;                     // shard i of shard_count; shard_count 0: not a shard
   int shard_count = 0;
-  bool shard_complete = false;  // read back only: the shard's last run finished its items
+  bool shard_complete = false;            // read back only: the shard's last run finished its items
+  std::vector<std::string> wide_objects;  // read back only: objects skipped as wider than the hand
 };
 
 // Reads every dataset of grasps.h5 (`outcome` when present). Throws "F: no such file",
@@ -138,6 +140,9 @@ class GraspSetWriter {
   void append(const GraspSet& set);
   // A shard file: sets shard_complete to 1 (its items are all done).
   void mark_shard_complete();
+  // Adds `names` (objects skipped as wider than the hand) to the file's wide_objects, each once,
+  // after those already there (a resumed run or the shards of a merge add theirs).
+  void add_wide_objects(const std::vector<std::string>& names);
   void close();  // closes the file; rows(), last_scene() and path() stay readable
   std::int64_t rows() const { return rows_; }
   // `scene` of the last row, -1 when empty: the job resumes at last_scene() + 1.

@@ -495,3 +495,45 @@ TEST(GraspSetSummaryTest, CountsByTypeAndOutcome) {
 
 }  // namespace
 }  // namespace voxgrasp
+
+namespace voxgrasp {
+namespace {
+
+// A box larger than the hand's span in every resting pose (30 × 35 × 40 cm) after two hand-sized
+// primitives, with per-object view counts: its views are skipped without a render, it is named in
+// the summary and in the file's wide_objects (once, also after a resume), and the rows of the
+// other objects follow their own view counts.
+TEST_F(DatagenGrasps, SkipsObjectsWiderThanTheHandAndNamesThem) {
+  const std::string large = path("large_box.obj");
+  save_obj(make_box(Eigen::Vector3d(0.30, 0.35, 0.40), 2), large);
+  GraspJobOptions o = options("wide.h5");
+  o.mesh_paths = {meshes_[0], meshes_[1], large};
+  o.object_views = {2, 1, 3};
+  o.grasps_per_view = 2;
+  const GraspJobSummary s = run_grasp_job(o);
+  ASSERT_TRUE(s.complete) << s.str();
+  EXPECT_EQ(s.total_items, 6);
+  ASSERT_EQ(s.wide_objects, std::vector<std::string>{large});
+  EXPECT_GT(s.hand_span, 0.1);
+  EXPECT_LT(s.hand_span, 0.30) << "the large box must be wider than the span";
+  EXPECT_GE(s.skipped, 3);
+  EXPECT_NE(s.str().find("skipped 1 object wider than the hand (span "), std::string::npos) << s.str();
+  EXPECT_NE(s.str().find(" m): large_box.obj"), std::string::npos) << s.str();
+  const GraspSet a = read_grasp_set(path("wide.h5"));
+  for (std::int64_t r = 0; r < a.rows; ++r) {
+    EXPECT_EQ(a.object[r], a.scene[r] < 2 ? 0 : 1) << "items 0-1 object 0, 2 object 1, 3-5 the box (none)";
+  }
+  GraspSetMeta m = read_grasp_set_meta(path("wide.h5"));
+  EXPECT_EQ(m.wide_objects, std::vector<std::string>{large});
+  EXPECT_EQ(m.object_views, (std::vector<std::int64_t>{2, 1, 3}));
+  // Resumed: the file ends before the box's views (they wrote nothing), so they are made again and
+  // the box is found again, but named once.
+  const GraspJobSummary again = run_grasp_job(o);
+  EXPECT_EQ(again.wide_objects, std::vector<std::string>{large});
+  EXPECT_EQ(again.written, 0);
+  m = read_grasp_set_meta(path("wide.h5"));
+  EXPECT_EQ(m.wide_objects, std::vector<std::string>{large});
+}
+
+}  // namespace
+}  // namespace voxgrasp

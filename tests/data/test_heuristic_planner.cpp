@@ -49,6 +49,66 @@ TEST(HeuristicPlanner, SamplesFacePalmAtTheBoxWithinRanges) {
   }
 }
 
+// The thumb-to-finger span from the Allegro's kinematics over the YAML's preshape ranges (printed:
+// the number docs/hand_and_simulator.md gives); a narrower preshape range gives a smaller span.
+TEST(HeuristicPlanner, SpanComesFromTheHandsFingertips) {
+  auto hand = HandModel::load(kHandYaml);
+  const HeuristicPlannerOptions o = load_heuristic_planner_options(kHandYaml, *hand);
+  HeuristicPlanner planner(hand, o);
+  std::printf("thumb-to-finger span over the YAML's preshapes: %.4f m\n", planner.span());
+  EXPECT_GT(planner.span(), 0.05);  // wider than the smallest hand-sized objects (5 cm)
+  EXPECT_LT(planner.span(), 0.30);  // and less than the hand's length from thumb base to tips
+  HeuristicPlannerOptions closed = o;
+  for (int k = 0; k < hand->num_preshape(); ++k)
+    if (hand->preshape()[k].name.rfind("thumb", 0) == 0) closed.joint_lower[k] = closed.joint_upper[k];
+  EXPECT_NE(HeuristicPlanner(hand, closed).span(), planner.span()) << "the thumb's range changes the span";
+}
+
+// A box wider than the span on one horizontal axis: every grasp closes across the other (side
+// grasps on the faces whose normal runs along the wide axis, overhead fingers along the narrow
+// one); wider on both: no grasp, a clear error. A box that fits both ways keeps both.
+TEST(HeuristicPlanner, ClosesOnlyAcrossExtentsWithinTheSpan) {
+  auto hand = HandModel::load(kHandYaml);
+  HeuristicPlannerOptions o = load_heuristic_planner_options(kHandYaml, *hand);
+  o.position_noise = 0.0;
+  o.orientation_noise = 0.0;
+  o.prefer_narrow_probability = 0.0;  // uniform faces: half of them would close across the wide axis
+  HeuristicPlanner planner(hand, o);
+  const double span = planner.span();
+  const Eigen::Vector3d long_box(0.06, span + 0.1, 0.1);  // y too wide
+  ASSERT_TRUE(planner.fits(long_box));
+  Rng rng(3);
+  int side = 0, overhead = 0;
+  for (int i = 0; i < 60; ++i) {
+    const PlannedGrasp g = planner.sample(long_box, rng, i % 2);
+    const GraspConfig c = planner.to_config(g);
+    const Eigen::Vector3d f = c.object_from_palm.linear() * hand->palm().fingers;
+    EXPECT_NEAR(std::abs(f.x()), 1.0, 1e-9) << "closes across x, the narrow axis (type " << int(g.type) << ")";
+    (g.type == GraspType::kSide ? side : overhead)++;
+  }
+  EXPECT_GT(side, 0);
+  EXPECT_GT(overhead, 0);
+  const Eigen::Vector3d large_box(span + 0.05, span + 0.1, 0.1);
+  EXPECT_FALSE(planner.fits(large_box));
+  try {
+    planner.sample(large_box, rng);
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is wider than the hand's span"), std::string::npos) << e.what();
+  }
+  // Fits both ways: grasps close across both horizontal axes, as before the rule.
+  const Eigen::Vector3d small(0.05, 0.07, 0.1);
+  int across_x = 0, across_y = 0;
+  for (int i = 0; i < 40; ++i) {
+    const GraspConfig c = planner.to_config(planner.sample(small, rng, i % 2));
+    const Eigen::Vector3d f = c.object_from_palm.linear() * hand->palm().fingers;
+    across_x += std::abs(f.x()) > 0.99;
+    across_y += std::abs(f.y()) > 0.99;
+  }
+  EXPECT_GT(across_x, 5);
+  EXPECT_GT(across_y, 5);
+}
+
 TEST(HeuristicPlanner, BadOptionsNameTheProblem) {
   auto hand = HandModel::load(kHandYaml);
   HeuristicPlannerOptions o;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "data/datagen/hand_fit.h"
 #include "data/datagen/scene_objects.h"
 #include "data/geometry/mesh.h"
 #include "data/geometry/mesh_repair.h"
@@ -172,4 +173,17 @@ TEST_F(RealMeshFiles, MillimetreFileIsRefusedNamingFileAndFix) {
   // 2 m exactly is still metres.
   save_obj(make_box(Eigen::Vector3d(2.0, 0.1, 0.1), 1), path);
   EXPECT_NO_THROW(load(path));
+}
+
+// The narrowest resting width: a box's smallest extent, a cylinder's diameter (its 48-gon's width,
+// between 2r cos(π/48) and 2r), and for a flat plate standing on its edge the plate's thickness.
+TEST(HandFit, NarrowestRestingWidth) {
+  const TriangleMesh box = make_box(kBox);
+  EXPECT_NEAR(narrowest_resting_width(box, compute_resting_poses(box)), 0.06, 1e-9);
+  const TriangleMesh cyl = make_cylinder(0.035, 0.1, 48, 8);
+  const double w = narrowest_resting_width(cyl, compute_resting_poses(cyl));
+  EXPECT_GE(w, 0.07 * std::cos(3.14159265358979 / 48) - 1e-9);
+  EXPECT_LE(w, 0.07 + 1e-9);
+  const TriangleMesh plate = make_box(Eigen::Vector3d(0.5, 0.4, 0.02), 2);
+  EXPECT_NEAR(narrowest_resting_width(plate, compute_resting_poses(plate)), 0.02, 1e-9);
 }

@@ -176,3 +176,53 @@ TEST_F(DatagenCli, PerSourceViewsPerObject) {
             std::string::npos)
       << r.output;
 }
+
+namespace {
+
+// An axis-aligned box of `sx` × `sy` × `sz` (in the file's units) centred on the origin, as OBJ.
+void write_box_obj(const fs::path& path, double sx, double sy, double sz) {
+  std::ofstream f(path);
+  for (int i = 0; i < 8; ++i)
+    f << "v " << (i & 1 ? 0.5 : -0.5) * sx << ' ' << (i & 2 ? 0.5 : -0.5) * sy << ' ' << (i & 4 ? 0.5 : -0.5) * sz
+      << "\n";
+  // Outward quads (1-based): -x, +x, -y, +y, -z, +z.
+  f << "f 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\nf 1 3 4 2\nf 5 6 8 7\n";
+}
+
+}  // namespace
+
+// A folder of millimetre files: refused with one error naming the file and the fix, loaded with
+// `units: mm` (recorded as scale 0.001).
+TEST_F(DatagenCli, MillimetreMeshesNeedUnitsMm) {
+  fs::create_directories(dir_ / "mm");
+  write_box_obj(dir_ / "mm" / "box.obj", 60, 80, 100);
+  const std::string base =
+      "datagen reconstruction --set views_per_object=1 --set 'objects.sources=[{meshes: " + out("mm");
+  Result r = run_voxgrasp(base + "}]' --out " + out("a/r.h5"));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("voxgrasp: error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mesh '" + out("mm") + "/box.obj' is 100 m across at scale 1"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("'units: mm' (or 'scale: 0.001')"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
+  r = run_voxgrasp(base + ", units: mm}]' --out " + out("b/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream csv(out("b/r.h5") + ".objects.csv");
+  std::string line, last;
+  while (std::getline(csv, line))
+    if (!line.empty()) last = line;
+  EXPECT_NE(last.find(",0.001,mm,"), std::string::npos) << last;
+}
+
+// `datagen grasps` with a box wider than the hand: it ends with the count and the name, exit 0.
+TEST_F(DatagenCli, GraspsSkipObjectsWiderThanTheHand) {
+  fs::create_directories(dir_ / "big");
+  write_box_obj(dir_ / "big" / "crate.obj", 0.4, 0.45, 0.5);
+  const Result r = run_voxgrasp(
+      "datagen grasps --set views_per_object=1 --set grasps_per_view=2 --set 'objects.sources=[{primitives: 1}, "
+      "{meshes: " +
+      out("big") + "}]' --out " + out("g/g.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("skipped 1 object wider than the hand (span "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" m): crate.obj"), std::string::npos) << r.output;
+}
