@@ -179,9 +179,6 @@ double thumb_finger_span(const HandModel& hand, const Eigen::VectorXd& lower, co
 PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int type) const {
   VG_CHECK(size.allFinite() && (size.array() > 0).all(),
            "heuristic planner: object size " << size.transpose() << " must be positive");
-  VG_CHECK(fits(size), "heuristic planner: object box " << size.x() << " x " << size.y()
-                                                        << " m is wider than the hand's span " << span_
-                                                        << " m on both horizontal axes");
   const HeuristicPlannerOptions& o = options_;
   const PalmFrame& palm = hand_->palm();
   const bool overhead = type < 0 ? rng.bernoulli(o.overhead_probability) : type == 1;
@@ -201,8 +198,8 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
       face = 2 * wide + face % 2;
     }
     // The hand closes across the other horizontal axis: take the other faces when that one is
-    // too wide (fits(): then they fit).
-    if (size[1 - face / 2] > span_) face = 2 * (1 - face / 2) + face % 2;
+    // too wide and they fit.
+    if (size[1 - face / 2] > span_ && size[face / 2] <= span_) face = 2 * (1 - face / 2) + face % 2;
     int axis = face / 2;
     double sign = face % 2 == 0 ? 1.0 : -1.0;
     Eigen::Vector3d out = sign * Eigen::Vector3d::Unit(axis);
@@ -217,7 +214,8 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
       int narrow = size.x() <= size.y() ? 0 : 1;
       dir = 2 * narrow + dir % 2;
     }
-    if (size[dir / 2] > span_) dir = 2 * (1 - dir / 2) + dir % 2;  // closes across dir's axis
+    if (size[dir / 2] > span_ && size[1 - dir / 2] <= span_)
+      dir = 2 * (1 - dir / 2) + dir % 2;  // closes across dir's axis
     n = -Eigen::Vector3d::UnitZ();
     f = (dir % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(dir / 2);
     t = s * f.cross(n);

@@ -21,7 +21,9 @@
 // across that axis. A face or finger axis is taken only when that extent is at most span() (the
 // hand's thumb-to-finger span, below); when the chosen one does not fit and the other horizontal
 // axis does, the other is taken instead (boxes that fit both ways sample as before). A box that
-// fits neither way has no heuristic grasp: fits() is false and sample() throws.
+// fits neither way has no face the hand can enclose: fits() is false, and sample() then samples
+// as before the rule (a grasp that cannot close on the box; the grasp job checks fits() first and
+// skips such views and objects, data/datagen/hand_fit.h).
 // Then uniform perturbations of position (± position_noise per axis) and orientation (a random
 // rotation vector with components ± orientation_noise) and the 8 preshape joints sampled
 // uniformly in their ranges (intersected with the hand's preshape ranges).
@@ -79,9 +81,7 @@ class HeuristicPlanner {
  public:
   HeuristicPlanner(std::shared_ptr<const HandModel> hand, const HeuristicPlannerOptions& options = {});
 
-  // One grasp for the box `size` (metres, object frame as above). `type` < 0: random type. Throws
-  // "heuristic planner: object box X x Y m is wider than the hand's span S m on both horizontal
-  // axes" when !fits(size).
+  // One grasp for the box `size` (metres, object frame as above). `type` < 0: random type.
   PlannedGrasp sample(const Eigen::Vector3d& size, Rng& rng, int type = -1) const;
   // The hand's thumb-to-finger span (metres): the widest gap between the surface of the thumb's
   // fingertip sphere and that of another finger's fingertip sphere over the preshapes this planner

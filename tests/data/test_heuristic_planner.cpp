@@ -66,7 +66,7 @@ TEST(HeuristicPlanner, SpanComesFromTheHandsFingertips) {
 
 // A box wider than the span on one horizontal axis: every grasp closes across the other (side
 // grasps on the faces whose normal runs along the wide axis, overhead fingers along the narrow
-// one); wider on both: no grasp, a clear error. A box that fits both ways keeps both.
+// one). A box that fits both ways keeps both; one wider on both axes fits() no face.
 TEST(HeuristicPlanner, ClosesOnlyAcrossExtentsWithinTheSpan) {
   auto hand = HandModel::load(kHandYaml);
   HeuristicPlannerOptions o = load_heuristic_planner_options(kHandYaml, *hand);
@@ -88,13 +88,17 @@ TEST(HeuristicPlanner, ClosesOnlyAcrossExtentsWithinTheSpan) {
   }
   EXPECT_GT(side, 0);
   EXPECT_GT(overhead, 0);
+  // Too wide both ways: no face fits; sample() still gives the grasps of before the rule (the
+  // same as a planner on a box that fits both ways, drawn from the same random numbers).
   const Eigen::Vector3d large_box(span + 0.05, span + 0.1, 0.1);
   EXPECT_FALSE(planner.fits(large_box));
-  try {
-    planner.sample(large_box, rng);
-    ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("is wider than the hand's span"), std::string::npos) << e.what();
+  const Eigen::Vector3d within(span - 0.01, span - 0.005, 0.1);
+  EXPECT_TRUE(planner.fits(within));
+  for (int i = 0; i < 10; ++i) {
+    Rng r1(100 + i), r2(100 + i);
+    const Eigen::Matrix3d a = planner.to_config(planner.sample(large_box, r1, i % 2)).object_from_palm.linear();
+    const Eigen::Matrix3d b = planner.to_config(planner.sample(within, r2, i % 2)).object_from_palm.linear();
+    EXPECT_TRUE(a.isApprox(b, 1e-12)) << "the same face as a box that fits both ways";
   }
   // Fits both ways: grasps close across both horizontal axes, as before the rule.
   const Eigen::Vector3d small(0.05, 0.07, 0.1);
