@@ -152,8 +152,9 @@ TEST_F(DatagenCli, PerSourceViewsPerObject) {
   EXPECT_LE(rows_of[2], 5);
   EXPECT_LE(rows_of[0], 2);
 
-  // Two shards merged: the same items as the single run.
-  for (const char* shard : {"0/2", "1/2"}) {
+  // Three shards merged (items [0, 3), [3, 6), [6, 9): the second and third cut the scan's views):
+  // the same items as the single run.
+  for (const char* shard : {"0/3", "1/3", "2/3"}) {
     r = run_voxgrasp("datagen reconstruction" + sources(5) + " --shard " + shard + " --out " + out("s/r.h5"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
