@@ -11,6 +11,7 @@
 #include "core/hdf5_io.h"
 #include "core/version.h"
 #include "data/io/object_identity.h"
+#include "data/io/object_views.h"
 
 namespace voxgrasp {
 namespace {
@@ -138,6 +139,7 @@ GraspSetMeta read_meta(const h5::File& f) {
   read_identity_datasets(f, m.object_names.size(), &m.object_sha256, &m.object_scale, &m.object_source);
   if (f.has_attribute("seed")) m.seed = static_cast<std::uint64_t>(f.attribute_int("seed"));
   if (f.has_attribute("views_per_object")) m.views_per_object = f.attribute_int("views_per_object");
+  m.object_views = read_object_views(f, m.object_names.size());
   if (f.has_attribute("grasps_per_view")) m.grasps_per_view = f.attribute_int("grasps_per_view");
   if (f.has_attribute("hand")) m.hand = f.attribute_string("hand");
   if (f.has_attribute("hand_yaml")) m.hand_yaml = f.attribute_string("hand_yaml");
@@ -151,6 +153,11 @@ GraspSetMeta read_meta(const h5::File& f) {
   if (f.has_attribute("shard_count")) m.shard_count = static_cast<int>(f.attribute_int("shard_count"));
   if (f.has_attribute("shard_index")) m.shard_index = static_cast<int>(f.attribute_int("shard_index"));
   if (f.has_attribute("shard_complete")) m.shard_complete = f.attribute_int("shard_complete") != 0;
+  if (f.has_attribute("wide_objects")) {
+    std::istringstream names(f.attribute_string("wide_objects"));
+    for (std::string line; std::getline(names, line);)
+      if (!line.empty()) m.wide_objects.push_back(line);
+  }
   return m;
 }
 
@@ -252,6 +259,7 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   impl->scene = f.create_dataset("scene", h5::DType::kInt64, {}, small);
   f.write_strings("object_names", meta.object_names);
   write_identity_datasets(f, meta.object_names.size(), meta.object_sha256, meta.object_scale, meta.object_source);
+  write_object_views(f, meta.object_names.size(), meta.object_views, meta.views_per_object);
   f.set_attribute("format", kFormat);
   f.set_attribute("version", version());
   f.set_attribute("seed", static_cast<std::int64_t>(meta.seed));
@@ -305,6 +313,8 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
                                                                << fix);
   check_same_identities(path, old.object_names, old.object_sha256, old.object_scale, meta.object_sha256,
                         meta.object_scale, fix);
+  check_same_object_views(path, old.object_names, old.object_views, old.views_per_object, meta.object_views,
+                          meta.views_per_object, fix);
   VG_CHECK(old.hand == meta.hand,
            path << " was written for hand '" << old.hand << "', this run has hand '" << meta.hand << "'" << fix);
   VG_CHECK(old.grasp_vector_version == meta.grasp_vector_version,
@@ -396,6 +406,18 @@ void GraspSetWriter::mark_shard_complete() {
   VG_CHECK(impl_ && impl_->file.valid(), "grasp set writer: mark_shard_complete after close");
   VG_CHECK(impl_->file.has_attribute("shard_count"), path_ << " is not a shard (no shard_count attribute)");
   impl_->file.set_attribute("shard_complete", std::int64_t{1});
+  impl_->file.flush();
+}
+
+void GraspSetWriter::add_wide_objects(const std::vector<std::string>& names) {
+  VG_CHECK(impl_ && impl_->file.valid(), "grasp set writer: add_wide_objects after close");
+  if (names.empty()) return;
+  std::vector<std::string> all = read_meta(impl_->file).wide_objects;
+  for (const std::string& n : names)
+    if (std::find(all.begin(), all.end(), n) == all.end()) all.push_back(n);
+  std::string text;
+  for (const std::string& n : all) text += n + "\n";
+  impl_->file.set_attribute("wide_objects", text);
   impl_->file.flush();
 }
 

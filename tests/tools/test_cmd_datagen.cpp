@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include "data/io/reconstruction_dataset.h"
 
 namespace fs = std::filesystem;
 
@@ -91,7 +94,7 @@ TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
   EXPECT_NE(last.find(",0.5,scans," + out("scans") + "/box_mm.obj"), std::string::npos) << last;
 
   fs::create_directories(dir_ / "empty");
-  const std::vector<std::pair<std::string, std::string>> bad = {
+  std::vector<std::pair<std::string, std::string>> bad = {
       {"[{primitives: 2, colour: red}]", "objects.sources[0]: unknown key 'colour'"},
       {"[{meshes: " + out("scans") + ", scale: 0}]", "objects.sources[0]: scale must be > 0 (got 0)"},
       {"[{meshes: " + out("empty") + "}]", "no mesh files"},
@@ -101,6 +104,12 @@ TEST_F(DatagenCli, MixedObjectSourcesAndTheirErrors) {
        "objects.sources[0]: kinds: unknown primitive kind 'teapot' (expected box, cylinder, sphere"},
       {"[{meshes: " + out("scans") + ", kinds: all}]", "objects.sources[0]: 'kinds' applies to primitives only"},
   };
+  for (const char* views : {"0", "2.5", "-1", "many", "[3]"})
+    bad.push_back({"[{meshes: " + out("scans") + ", views_per_object: " + views + "}]",
+                   std::string("objects.sources[0]: views_per_object must be a whole number >= 1 (got '")});
+  bad.push_back(
+      {"[{meshes: " + out("scans") + ", units: inch}]", "objects.sources[0]: units must be m, cm or mm (got 'inch')"});
+  bad.push_back({"[{primitives: 2, units: mm}]", "objects.sources[0]: 'units' applies to meshes only"});
   for (const auto& [value, needle] : bad) {
     r = run_voxgrasp("datagen reconstruction --set 'objects.sources=" + value + "' --out " + out("bad/r.h5"));
     EXPECT_NE(r.exit_code, 0) << value << "\n" << r.output;
@@ -124,4 +133,116 @@ TEST_F(DatagenCli, PrimitivesSourceTakesItsKinds) {
       run_voxgrasp("datagen reconstruction --set 'objects.primitive.kinds=[cup, cup]' --out " + out("t/r.h5"));
   EXPECT_NE(twice.exit_code, 0);
   EXPECT_NE(twice.output.find("objects.primitive.kinds: kind 'cup' is named twice"), std::string::npos) << twice.output;
+}
+
+// A source's own views_per_object: its objects get that many items, the others the job's; the
+// rows, shards, merge and resume all follow the per-object counts, and a resume with other counts
+// is refused naming the object.
+TEST_F(DatagenCli, PerSourceViewsPerObject) {
+  Result r =
+      run_voxgrasp("datagen reconstruction --set objects.primitives=2 --set views_per_object=1 --out " + out("p/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::create_directories(dir_ / "scans");
+  fs::copy_file(dir_ / "p" / "primitives" / "prim_000_box.obj", dir_ / "scans" / "box.obj");
+  const auto sources = [&](int scan_views) {
+    return " --set views_per_object=2 --set 'objects.sources=[{primitives: 2}, {meshes: " + out("scans") +
+           ", views_per_object: " + std::to_string(scan_views) + "}]'";
+  };
+  r = run_voxgrasp("datagen reconstruction" + sources(5) + " --out " + out("m/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 objects, 9 views (primitives: 2 x 2, scans: 1 x 5)"), std::string::npos) << r.output;
+  std::vector<int> rows_of(3, 0);
+  std::vector<std::int64_t> views;
+  {  // closed before the runs below open the file
+    const voxgrasp::ReconstructionReader whole(out("m/r.h5"));
+    EXPECT_EQ(whole.meta().object_views, (std::vector<std::int64_t>{2, 2, 5}));
+    for (std::int64_t i = 0; i < whole.size(); ++i) {
+      const voxgrasp::ReconstructionItem item = whole.read(i);
+      ASSERT_GE(item.object, 0);
+      ASSERT_LT(item.object, 3);
+      ++rows_of[static_cast<size_t>(item.object)];
+      const std::int64_t first = item.object * 2;  // items of object m start at 2m (m < 2), the scan's at 4
+      EXPECT_GE(item.view, first) << i;
+      EXPECT_LT(item.view, item.object < 2 ? first + 2 : 9) << i;
+      views.push_back(item.view);
+    }
+  }
+  EXPECT_GE(rows_of[2], 3) << "the scan's 5 views (few skipped)";
+  EXPECT_LE(rows_of[2], 5);
+  EXPECT_LE(rows_of[0], 2);
+
+  // Three shards merged (items [0, 3), [3, 6), [6, 9): the second and third cut the scan's views):
+  // the same items as the single run.
+  for (const char* shard : {"0/3", "1/3", "2/3"}) {
+    r = run_voxgrasp("datagen reconstruction" + sources(5) + " --shard " + shard + " --out " + out("s/r.h5"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  r = run_voxgrasp("datagen merge --out " + out("s/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  {
+    const voxgrasp::ReconstructionReader merged(out("s/r.h5"));
+    ASSERT_EQ(merged.size(), static_cast<std::int64_t>(views.size()));
+    for (std::int64_t i = 0; i < merged.size(); ++i) EXPECT_EQ(merged.read(i).view, views[static_cast<size_t>(i)]);
+    EXPECT_EQ(merged.meta().object_views, (std::vector<std::int64_t>{2, 2, 5}));
+  }
+
+  // Resumed with the same counts: nothing left to do; with another count for the scans: refused.
+  r = run_voxgrasp("datagen reconstruction" + sources(5) + " --out " + out("m/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(voxgrasp::ReconstructionReader(out("m/r.h5")).size(), static_cast<std::int64_t>(views.size()));
+  r = run_voxgrasp("datagen reconstruction" + sources(4) + " --out " + out("m/r.h5"));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("object 2 (" + out("scans") + "/box.obj) has 5 views in the file, this run gives it 4"),
+            std::string::npos)
+      << r.output;
+}
+
+namespace {
+
+// An axis-aligned box of `sx` × `sy` × `sz` (in the file's units) centred on the origin, as OBJ.
+void write_box_obj(const fs::path& path, double sx, double sy, double sz) {
+  std::ofstream f(path);
+  for (int i = 0; i < 8; ++i)
+    f << "v " << (i & 1 ? 0.5 : -0.5) * sx << ' ' << (i & 2 ? 0.5 : -0.5) * sy << ' ' << (i & 4 ? 0.5 : -0.5) * sz
+      << "\n";
+  // Outward quads (1-based): -x, +x, -y, +y, -z, +z.
+  f << "f 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\nf 1 3 4 2\nf 5 6 8 7\n";
+}
+
+}  // namespace
+
+// A folder of millimetre files: refused with one error naming the file and the fix, loaded with
+// `units: mm` (recorded as scale 0.001).
+TEST_F(DatagenCli, MillimetreMeshesNeedUnitsMm) {
+  fs::create_directories(dir_ / "mm");
+  write_box_obj(dir_ / "mm" / "box.obj", 60, 80, 100);
+  const std::string base =
+      "datagen reconstruction --set views_per_object=1 --set 'objects.sources=[{meshes: " + out("mm");
+  Result r = run_voxgrasp(base + "}]' --out " + out("a/r.h5"));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("voxgrasp: error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mesh '" + out("mm") + "/box.obj' is 100 m across at scale 1"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("'units: mm' (or 'scale: 0.001')"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
+  r = run_voxgrasp(base + ", units: mm}]' --out " + out("b/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream csv(out("b/r.h5") + ".objects.csv");
+  std::string line, last;
+  while (std::getline(csv, line))
+    if (!line.empty()) last = line;
+  EXPECT_NE(last.find(",0.001,mm,"), std::string::npos) << last;
+}
+
+// `datagen grasps` with a box wider than the hand: it ends with the count and the name, exit 0.
+TEST_F(DatagenCli, GraspsSkipObjectsWiderThanTheHand) {
+  fs::create_directories(dir_ / "big");
+  write_box_obj(dir_ / "big" / "crate.obj", 0.4, 0.45, 0.5);
+  const Result r = run_voxgrasp(
+      "datagen grasps --set views_per_object=1 --set grasps_per_view=2 --set 'objects.sources=[{primitives: 1}, "
+      "{meshes: " +
+      out("big") + "}]' --out " + out("g/g.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("skipped 1 object wider than the hand (span "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" m): crate.obj"), std::string::npos) << r.output;
 }
