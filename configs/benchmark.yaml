@@ -49,6 +49,7 @@ plan:                          # as `voxgrasp plan` (plan/planner.h)
   palm_above_table: true
   collision_barrier: true      # +inf cost where the preshape penetrates the perceived object or table
   start_draws: 20              # starts drawn until collision-free, at most this often
+  scale_variables: true        # L-BFGS-B on θ / (the classifier's θ std): cm and 0.1 rad weigh alike
   collision_geometry: box      # box (the perceived box, covers the unseen side) | voxels (partial grid)
   table_clearance: 0.005       # metres every hand shape keeps above the perceived table
   box_margin: 0.0              # metres the perceived box grows on its sides and top (docs/planning_benchmark.md)

@@ -180,9 +180,21 @@ HandCollision PerceivedScene::collision(const HandModel& hand, const Eigen::Vect
 
 namespace {
 
+// θ's entrywise scale for the optimiser (PlannerOptions::scale_variables): the classifier's θ
+// standard deviations, or ones.
+Eigen::VectorXd variable_scale(GraspSuccessNet<float>& net, const PlannerOptions& opt) {
+  const int d = net.config().theta_dim;
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(d);
+  if (!opt.scale_variables) return s;
+  const Buffer<float>* std = net.find_buffer("config.input.std");
+  if (!std || std->value.size() != d) return s;
+  for (int i = 0; i < d; ++i) s[i] = std->value[i] > 0.0f ? static_cast<double>(std->value[i]) : 1.0;
+  return s;
+}
+
 PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& obj, const GraspPrior<float>& prior,
                     const GraspBounds& bounds, const PerceivedScene* scene, const PlannerOptions& opt,
-                    HandWorkspace* ws) {
+                    const Eigen::VectorXd& scale, HandWorkspace* ws) {
   PlanStart r;
   r.index = index;
   Rng rng = Rng::stream(opt.seed, static_cast<std::uint64_t>(index));
@@ -205,7 +217,8 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
     start_collides = barrier && collides(r.theta0);
     if (!start_collides) break;
   }
-  Eigen::VectorXd x = r.theta0;
+  // L-BFGS-B's variables: x = θ / scale (entrywise).
+  Eigen::VectorXd x = r.theta0.cwiseQuotient(scale);
   const long evals_before = obj.evaluations();
   r.initial_probability = obj.success_probability(r.theta0);
   r.initial_prior_log_density = prior.log_density(r.theta0);
@@ -214,14 +227,18 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   // checked below and replaced when it still collides.
   const bool use_barrier = barrier && !start_collides;
   const LbfgsbSummary s = lbfgsb_minimize(
-      [&](const Eigen::VectorXd& t, Eigen::VectorXd* g) {
+      [&](const Eigen::VectorXd& xs, Eigen::VectorXd* g) {
+        const Eigen::VectorXd t = xs.cwiseProduct(scale);
         if (use_barrier && collides(t)) {
           if (g) g->setZero(t.size());
           return std::numeric_limits<double>::infinity();
         }
-        return obj.evaluate(t, g);
+        const double c = obj.evaluate(t, g);
+        if (g) *g = g->cwiseProduct(scale);  // d cost / dx = scale · d cost / dθ
+        return c;
       },
-      box.lower, box.upper, &x, opt.lbfgsb);
+      box.lower.cwiseQuotient(scale), box.upper.cwiseQuotient(scale), &x, opt.lbfgsb);
+  x = x.cwiseProduct(scale);
   r.theta = x;
   r.status = s.status;
   r.iterations = s.iterations;
@@ -260,6 +277,7 @@ PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, Grasp
     objectives.back()->set_object(features, sz, options.type);
   }
 
+  const Eigen::VectorXd scale = variable_scale(net, options);
   std::vector<int> pending;
   for (int i = 0; i < options.starts; ++i) pending.push_back(i);
   int next_index = options.starts;
@@ -275,7 +293,7 @@ PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, Grasp
         try {
           round[static_cast<size_t>(j)] =
               run_start(pending[static_cast<size_t>(j)], hand, *objectives[static_cast<size_t>(j)], prior, sum.bounds,
-                        scene, options, &ws);
+                        scene, options, scale, &ws);
         } catch (const std::exception& e) {
           errors[static_cast<size_t>(j)] = e.what();
         }

@@ -72,6 +72,10 @@ struct PlannerOptions {
   // the final result is checked (the paper's protocol of replacements).
   bool collision_barrier = true;
   int start_draws = 20;
+  // L-BFGS-B works on θ divided entrywise by the classifier's θ standard deviations (its
+  // config.input.std buffer: the training rows' spread; ones without standardised inputs), so a
+  // step of 1 is a typical spread in every entry: palm position (cm) and angles (0.1 rad) alike.
+  bool scale_variables = true;
   PerceivedSceneOptions scene;         // for callers that build the PerceivedScene
   double collision_tolerance = 0.002;  // metres of penetration tolerated
   std::uint64_t seed = 0;

@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
-# The measured results of docs/training.md ("Table 2") and docs/planning_benchmark.md, end to end
-# on built-in data (21 minutes on 2 cores): 2,400 reconstruction grids of 300 primitives, the
-# small autoencoder, 288,000 grasp attempts over 1,800 other primitives, the classifier, MDN and GMM
-# (small configs), their evaluation on held-out objects, and the planning benchmark on 30 further
-# primitives never used in training. Steps whose output exists are skipped (rerun to resume).
+# The measured results of docs/training.md ("Table 2") and docs/planning_benchmark.md, end to end:
+# reconstruction grids of 300 primitives (8 views each), the small autoencoder, 288,000 grasp
+# attempts over 1,800 other primitives (8 views x 20), the classifier, MDN and GMM (small configs),
+# their evaluation on held-out objects, and the planning benchmark on 30 further primitives never
+# used in training. With the YCB scans present (YCB, default ../shared/meshes/ycb) both data sets
+# add them as a second object source (8 reconstruction views, 40 grasp views per scan), training
+# splits each source by object (split.yaml: 20% test, 10% validation), evaluation prints the
+# tables per source, and the benchmark also runs on the scans of the test split. Without the
+# scans: primitives alone. Steps whose output exists are skipped (rerun to resume).
 #
 #   scripts/results.sh              # run folder runs/results
 #   RUN=DIR scripts/results.sh      # another run folder
+#   KINDS=all scripts/results.sh    # the training primitives' kinds (docs/geometry.md "Household
+#                                   # kinds"; default the five basic ones); the benchmark's held-out
+#                                   # primitives stay the basic kinds
+#   YCB= scripts/results.sh         # primitives only, even with the scans present
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TARGETS=${TARGETS:-voxgrasp} scripts/setup.sh
@@ -15,14 +23,24 @@ export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 R=${RUN:-runs/results}
 M=$R/models
 mkdir -p "$R" "$M"
-step() { echo; echo "== $*"; }
+step() { echo "== $(date +%H:%M:%S) $*"; }
+YCB=${YCB-../shared/meshes/ycb}
+if [ -n "$YCB" ] && [ -d "$YCB" ] && ls "$YCB" | grep -qiE '\.(ply|obj|stl)$'; then
+  echo "results: the scans of $YCB as a second object source"
+else
+  [ -n "$YCB" ] && echo "results: no scans in '$YCB': primitives only"
+  YCB=""
+fi
+KIND_KEY=${KINDS:+, kinds: $KINDS}
+# objects.sources of a data job: N primitives (of KINDS), then the scans with V views each.
+sources() { echo "objects.sources=[{primitives: $1$KIND_KEY}${YCB:+, {meshes: $YCB, name: ycb, views_per_object: $2\}}]"; }
 
 # Hand-sized primitives (5-14 cm) in stable resting poses, as the grasp data's objects; another
 # seed, so the autoencoder never sees a grasp-data object.
 step "reconstruction data"
 [ -f "$R/recon/done" ] || {
   $V datagen reconstruction --config configs/datagen/reconstruction.yaml --out "$R/recon/reconstruction.h5" \
-    --set seed=12 --set objects.primitives=300 --set views_per_object=8 \
+    --set seed=12 --set "$(sources 300 8)" --set views_per_object=8 \
     --set objects.primitive.min_extent=0.05 --set objects.primitive.max_extent=0.14 \
     --set scene.random_orientation=false
   touch "$R/recon/done"; }
@@ -34,7 +52,7 @@ step "autoencoder"
 step "grasp data"
 [ -f "$R/grasps/done" ] || {
   $V datagen grasps --config configs/datagen/grasps.yaml --out "$R/grasps/grasps.h5" \
-    --set seed=11 --set objects.primitives=1800 --set views_per_object=8 --set grasps_per_view=20
+    --set seed=11 --set "$(sources 1800 40)" --set views_per_object=8 --set grasps_per_view=20
   touch "$R/grasps/done"; }
 
 D=$R/grasps/grasps.h5
@@ -56,5 +74,12 @@ $V evaluate --config configs/train/small/mdn.yaml --set data="$D" --set encoder=
 $V evaluate --config configs/train/small/gmm.yaml --set data="$D" --set out="$M"
 
 step "planning benchmark (30 held-out primitives x 4 poses x 2 types)"
-$V benchmark --config configs/benchmark.yaml --models "$M" --out "$R/benchmark" \
-  --set objects.primitives=30 --set poses_per_object=4 --set judge=both
+[ -f "$R/benchmark/benchmark.json" ] || $V benchmark --config configs/benchmark.yaml --models "$M" \
+  --out "$R/benchmark" --set objects.primitives=30 --set poses_per_object=4 --set judge=both
+if [ -n "$YCB" ]; then
+  step "planning benchmark (the scans of the test split x 4 poses x 2 types)"
+  [ -f "$R/benchmark_ycb/benchmark.json" ] || $V benchmark --config configs/benchmark.yaml --models "$M" \
+    --out "$R/benchmark_ycb" --meshes "$YCB" --set objects.training_objects=skip --set poses_per_object=4 \
+    --set judge=both
+fi
+step "done"

@@ -18,6 +18,7 @@ PlannerOptions read_planner_options(Config& c, const std::string& p, const Plann
   o.collision_tolerance = c.get<double>(key("collision_tolerance"), o.collision_tolerance);
   o.collision_barrier = c.get<bool>(key("collision_barrier"), o.collision_barrier);
   o.start_draws = c.get<int>(key("start_draws"), o.start_draws);
+  o.scale_variables = c.get<bool>(key("scale_variables"), o.scale_variables);
   o.scene.geometry = perceived_geometry_from_string(
       c.get<std::string>(key("collision_geometry"), perceived_geometry_name(o.scene.geometry)));
   o.scene.table_clearance = c.get<double>(key("table_clearance"), o.scene.table_clearance);

@@ -19,4 +19,8 @@ namespace voxgrasp {
 // or all within tolerance of one line or plane. Never throws for finite input.
 TriangleMesh convex_hull(const std::vector<Eigen::Vector3d>& points, int max_vertices = 0, double tolerance = -1.0);
 
+// Convex hull of 2-D points (Andrew's monotone chain): its corners counter-clockwise, no collinear
+// points; fewer than 3 points come back as given (sorted).
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> points);
+
 }  // namespace voxgrasp

@@ -4,9 +4,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "data/geometry/convex_hull.h"
 
 namespace voxgrasp {
 
@@ -27,6 +30,32 @@ struct HullFace {
   double d;           // n . x = d on the plane
   bool alive = true;
 };
+
+// The same faces from data/geometry's quickhull (convex_hull.h), indices into `p`.
+std::vector<HullFace> quickhull_faces(const std::vector<Eigen::Vector3d>& p, const std::string& name) {
+  const TriangleMesh h = voxgrasp::convex_hull(p);
+  VG_CHECK(h.num_triangles() >= 4, "resting poses: mesh '" << name << "' spans no volume");
+  std::map<std::array<double, 3>, int> index;  // the hull's vertices are input points, exactly
+  for (int i = 0; i < static_cast<int>(p.size()); ++i)
+    index.emplace(std::array<double, 3>{p[i].x(), p[i].y(), p[i].z()}, i);
+  std::vector<HullFace> out;
+  for (const Eigen::Vector3i& t : h.triangles) {
+    int v[3];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& x = h.vertices[static_cast<size_t>(t[k])];
+      const auto it = index.find({x.x(), x.y(), x.z()});
+      VG_CHECK(it != index.end(), "resting poses: convex hull of '" << name << "' has a vertex not in the mesh");
+      v[k] = it->second;
+    }
+    HullFace f{v[0], v[1], v[2], Eigen::Vector3d::Zero(), 0.0};
+    const Eigen::Vector3d n = (p[v[1]] - p[v[0]]).cross(p[v[2]] - p[v[0]]);
+    if (n.norm() <= 0.0) continue;
+    f.n = n.normalized();
+    f.d = f.n.dot(p[v[0]]);
+    out.push_back(f);
+  }
+  return out;
+}
 
 std::uint64_t dkey(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 
@@ -153,29 +182,6 @@ std::vector<HullFace> convex_hull(const std::vector<Eigen::Vector3d>& p, const s
   return out;
 }
 
-// Andrew's monotone chain; counter-clockwise, no collinear points.
-std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (pts.size() < 3) return pts;
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Eigen::Vector2d> h(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
 // Signed distance from q to the boundary of a CCW convex polygon (positive inside).
 double polygon_margin(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& q) {
   if (poly.size() < 3) return -INFINITY;
@@ -220,7 +226,14 @@ std::vector<RestingPose> compute_resting_poses(const TriangleMesh& mesh, double 
       if (used[i]) pts.push_back(welded.vertices[i]);
   }
   const Eigen::Vector3d com = mesh_center_of_mass(mesh);
-  std::vector<HullFace> hull = convex_hull(pts, mesh.name);
+  std::vector<HullFace> hull;
+  try {
+    hull = convex_hull(pts, mesh.name);
+  } catch (const Error&) {
+    // The incremental hull loses its horizon on some surfaces of revolution (a generated bowl's
+    // rim and foot: many cocircular, coplanar points); quickhull with its tolerance does not.
+    hull = quickhull_faces(pts, mesh.name);
+  }
 
   // Group hull triangles into planar faces (largest first).
   std::vector<double> area(hull.size());

@@ -14,20 +14,15 @@
 #include "data/hand/hand_model.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/io/grasp_dataset.h"
+#include "tests/data/hand_files.h"
 #include "tests/expect_error.h"
 
 namespace voxgrasp {
 namespace {
 
-const std::string kHandYaml = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro.yaml";
-const std::string kUrdf = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro_right.urdf";
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::kHandYaml;
+using test::kUrdf;
+using test::slurp;
 
 // The shipped hand YAML with its grasp_vector map replaced by `grasp_vector` (YAML lines).
 std::string hand_yaml_with(const std::string& grasp_vector) {

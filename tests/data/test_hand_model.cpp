@@ -9,20 +9,15 @@
 #include "core/error.h"
 #include "data/hand/grasp_config.h"
 #include "data/hand/hand_model.h"
+#include "tests/data/hand_files.h"
 #include "tests/expect_error.h"
 
 namespace voxgrasp {
 namespace {
 
-const std::string kHandYaml = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro.yaml";
-const std::string kUrdf = std::string(VOXGRASP_SOURCE_DIR) + "/configs/hands/allegro_right.urdf";
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::kHandYaml;
+using test::kUrdf;
+using test::slurp;
 
 // Explicit elementary transforms (independent of the model code).
 Eigen::Matrix4d trans(double x, double y, double z) {

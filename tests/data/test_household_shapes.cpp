@@ -14,6 +14,7 @@
 #include "data/geometry/mesh_builders.h"
 #include "data/geometry/primitives.h"
 #include "data/geometry/voxelize.h"
+#include "data/render/mesh_file.h"
 #include "data/render/scene.h"
 
 using namespace voxgrasp;
@@ -164,6 +165,25 @@ TEST(HouseholdPrimitives, RestingPosesIncludeStandingUpright) {
       EXPECT_TRUE(upright) << primitive_kind_name(kind) << " cannot stand on its base";
     }
   }
+}
+
+// A generated bowl (object 34 of `datagen grasps` with seed 11, hand-sized, every kind) whose rim
+// and foot made the resting poses' incremental hull lose its horizon: its poses now come from
+// quickhull, and it stands on its foot.
+TEST(HouseholdPrimitives, BowlThatBrokeTheIncrementalHullHasRestingPoses) {
+  PrimitiveOptions o;
+  o.min_extent = 0.05;
+  o.max_extent = 0.14;
+  o.kinds = all_primitive_kinds();
+  // As the job has it: written to OBJ and read back.
+  const std::string folder = ::testing::TempDir() + "bowl_hull";
+  const std::vector<std::string> files = write_primitive_set(folder, 35, 11, o);
+  ASSERT_NE(files[34].find("bowl"), std::string::npos) << files[34];
+  const std::vector<RestingPose> poses = compute_resting_poses(load_mesh(files[34]));
+  ASSERT_FALSE(poses.empty());
+  bool upright = false;
+  for (const RestingPose& p : poses) upright = upright || p.face_normal_object.z() < -0.99;
+  EXPECT_TRUE(upright);
 }
 
 TEST(HouseholdPrimitives, UnionsAreOneSurfaceWithTheJointFilled) {
