@@ -15,6 +15,7 @@
 #                                   # kinds"; default the five basic ones); the benchmark's held-out
 #                                   # primitives stay the basic kinds
 #   YCB= scripts/results.sh         # primitives only, even with the scans present
+#   SCAN_VIEWS=120 scripts/results.sh  # grasp-data views per scan (default 40)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TARGETS=${TARGETS:-voxgrasp} scripts/setup.sh
@@ -52,7 +53,7 @@ step "autoencoder"
 step "grasp data"
 [ -f "$R/grasps/done" ] || {
   $V datagen grasps --config configs/datagen/grasps.yaml --out "$R/grasps/grasps.h5" \
-    --set seed=11 --set "$(sources 1800 40)" --set views_per_object=8 --set grasps_per_view=20
+    --set seed=11 --set "$(sources 1800 "${SCAN_VIEWS:-40}")" --set views_per_object=8 --set grasps_per_view=20
   touch "$R/grasps/done"; }
 
 D=$R/grasps/grasps.h5
