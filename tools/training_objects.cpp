@@ -161,48 +161,23 @@ bool check_training_folders(const std::vector<std::string>& meshes, const std::v
   return true;
 }
 
-}  // namespace
-
-std::vector<std::string> without_training_objects(const std::vector<std::string>& mesh_paths, double scale,
-                                                  const std::string& models_dir, const std::string& who) {
-  std::vector<std::string> unrecorded;
-  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
-  std::vector<std::string> kept, skipped;
-  for (const std::string& m : mesh_paths) {
-    const auto [first, last] = known.equal_range(sha256_file_hex(m));
-    bool training = false;
-    for (auto it = first; it != last; ++it) training = training || it->second.scale == scale;
-    (training ? skipped : kept).push_back(m);
-  }
-  if (!skipped.empty()) {
-    std::string names;
-    for (const std::string& m : skipped) names += (names.empty() ? "" : ", ") + fs::path(m).stem().string();
-    std::fprintf(stderr, "%s: skipped %zu of %zu objects, training or validation objects of the models: %s\n",
-                 who.c_str(), skipped.size(), mesh_paths.size(), names.c_str());
-  }
-  VG_CHECK(!kept.empty(), who << ": every one of the " << mesh_paths.size()
-                              << " objects is a training or validation object of the models in " << models_dir);
-  check_not_training_objects(kept, scale, models_dir, who);  // the folder rule and the other-scale notes
-  return kept;
-}
-
-void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,
-                                const std::string& who) {
-  std::vector<std::string> unrecorded;
-  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
-  if (!known.empty()) {
-    for (const std::string& m : mesh_paths) {
-      const auto [first, last] = known.equal_range(sha256_file_hex(m));
-      for (auto it = first; it != last; ++it) {
-        const TrainingObject& t = it->second;
-        VG_CHECK(t.scale != scale, who << ": object " << m << " is training object " << t.index << " (" << t.name
-                                       << ") of " << t.data << ", the " << t.model << "'s " << t.split
-                                       << " split (same SHA-256, scale " << scale << "); " << who
-                                       << " on objects never used in training");
-        std::fprintf(stderr, "%s: note: object %s is training object %lld (%s) of %s at scale %g (here %g)\n",
-                     who.c_str(), m.c_str(), static_cast<long long>(t.index), t.name.c_str(), t.data.c_str(), t.scale,
-                     scale);
-      }
+// The check of check_not_training_objects against identities already read: `sha256[k]` is
+// mesh_paths[k]'s.
+void check_against(const std::vector<std::string>& mesh_paths, const std::vector<std::string>& sha256, double scale,
+                   const std::multimap<std::string, TrainingObject>& known, const std::vector<std::string>& unrecorded,
+                   const std::string& who) {
+  for (size_t k = 0; k < mesh_paths.size(); ++k) {
+    const std::string& m = mesh_paths[k];
+    const auto [first, last] = known.equal_range(sha256[k]);
+    for (auto it = first; it != last; ++it) {
+      const TrainingObject& t = it->second;
+      VG_CHECK(t.scale != scale, who << ": object " << m << " is training object " << t.index << " (" << t.name
+                                     << ") of " << t.data << ", the " << t.model << "'s " << t.split
+                                     << " split (same SHA-256, scale " << scale << "); " << who
+                                     << " on objects never used in training");
+      std::fprintf(stderr, "%s: note: object %s is training object %lld (%s) of %s at scale %g (here %g)\n",
+                   who.c_str(), m.c_str(), static_cast<long long>(t.index), t.name.c_str(), t.data.c_str(), t.scale,
+                   scale);
     }
   }
   if (!unrecorded.empty() || known.empty()) {
@@ -212,6 +187,51 @@ void check_not_training_objects(const std::vector<std::string>& mesh_paths, doub
                    "were not used in training\n",
                    who.c_str(), who.c_str());
   }
+}
+
+std::vector<std::string> sha256_of(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const std::string& p : paths) out.push_back(sha256_file_hex(p));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> without_training_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                                  const std::string& models_dir, const std::string& who) {
+  std::vector<std::string> unrecorded;
+  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
+  const std::vector<std::string> sha256 = sha256_of(mesh_paths);
+  std::vector<std::string> kept, kept_sha256, skipped;
+  for (size_t k = 0; k < mesh_paths.size(); ++k) {
+    const auto [first, last] = known.equal_range(sha256[k]);
+    bool training = false;
+    for (auto it = first; it != last; ++it) training = training || it->second.scale == scale;
+    if (training) {
+      skipped.push_back(mesh_paths[k]);
+    } else {
+      kept.push_back(mesh_paths[k]);
+      kept_sha256.push_back(sha256[k]);
+    }
+  }
+  if (!skipped.empty()) {
+    std::string names;
+    for (const std::string& m : skipped) names += (names.empty() ? "" : ", ") + fs::path(m).stem().string();
+    std::fprintf(stderr, "%s: skipped %zu of %zu objects, training or validation objects of the models: %s\n",
+                 who.c_str(), skipped.size(), mesh_paths.size(), names.c_str());
+  }
+  VG_CHECK(!kept.empty(), who << ": every one of the " << mesh_paths.size()
+                              << " objects is a training or validation object of the models in " << models_dir);
+  check_against(kept, kept_sha256, scale, known, unrecorded, who);  // the folder rule and the other-scale notes
+  return kept;
+}
+
+void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,
+                                const std::string& who) {
+  std::vector<std::string> unrecorded;
+  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
+  check_against(mesh_paths, known.empty() ? std::vector<std::string>(mesh_paths.size()) : sha256_of(mesh_paths), scale,
+                known, unrecorded, who);
 }
 
 std::vector<std::string> training_objects_among(const std::string& data_path, const std::vector<std::int64_t>& objects,

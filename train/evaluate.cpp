@@ -189,13 +189,13 @@ double gmm_mean_nll(const Gmm& gmm, const GraspSet& set, const std::vector<std::
 double gmm_mean_nll(const GraspGmm& gmm, const GraspSet& set, const std::vector<std::int64_t>& rows) {
   VG_CHECK(!rows.empty(), "evaluate gmm: no (successful) grasps to score");
   check_grasp_vector_version(gmm.grasp_vector_version, set.grasp_vector_version, "gmm");
+  if (gmm.grasp_vector_version < 2) return gmm_mean_nll(gmm.for_type(0), set, rows);  // one mixture for both
   double sum = 0.0;
   for (int t = 0; t < 2; ++t) {
     std::vector<std::int64_t> of_type;
     for (std::int64_t r : rows)
-      if (set.type[static_cast<size_t>(r)] == t || gmm.grasp_vector_version < 2) of_type.push_back(r);
+      if (set.type[static_cast<size_t>(r)] == t) of_type.push_back(r);
     if (!of_type.empty()) sum -= gmm.for_type(t).log_density(config_matrix(set, of_type)).sum();
-    if (gmm.grasp_vector_version < 2) break;  // one mixture for both types
   }
   return sum / static_cast<double>(rows.size());
 }
