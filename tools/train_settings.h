@@ -7,6 +7,7 @@
 //   out: models/small    seed: 0    threads: 2    epochs: 90    batch_size: 64
 //   select: best (the lowest validation loss's epoch becomes the model) | last
 //   positives_only: true (mdn, gmm)    feature_cache: {disk: true, batch: 64}
+//   source_repeats: {ycb: 3}  training rows of these object sources listed N times (weight N)
 //   split: {test_fraction: 0.2, val_fraction: 0.1, seed: 0, file: ""}
 //   optimizer: {type: adam|sgd, lr, momentum, nesterov, beta1, beta2, eps, weight_decay,
 //               schedule: constant|step|multistep, step_size, milestones, gamma}
@@ -77,6 +78,21 @@ inline TrainJob read_train_job(Config& cfg) {
   if (job.model == "classifier" || job.model == "mdn") {
     job.cache_features_on_disk = cfg.get<bool>("feature_cache.disk", job.cache_features_on_disk);
     job.feature_batch = cfg.get<int>("feature_cache.batch", job.feature_batch);
+  }
+  YAML::Node repeats = cfg.node("source_repeats");
+  if (repeats && !repeats.IsNull()) {
+    VG_CHECK(repeats.IsMap(), cfg.source() << ": key 'source_repeats' must map source names to repeat counts");
+    for (const auto& kv : repeats) {
+      const std::string name = kv.first.as<std::string>();
+      int r = 0;
+      try {
+        r = kv.second.as<int>();
+      } catch (const YAML::Exception&) {
+        VG_FAIL(cfg.source() << ": key 'source_repeats." << name << "' must be a whole number >= 1");
+      }
+      VG_CHECK(r >= 1, cfg.source() << ": key 'source_repeats." << name << "' is " << r << ", must be >= 1");
+      job.source_repeats[name] = r;
+    }
   }
   if (job.model == "mdn" || job.model == "gmm")
     job.positives_only = cfg.get<bool>("positives_only", job.positives_only);

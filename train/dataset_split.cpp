@@ -127,6 +127,37 @@ DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, con
   return s;
 }
 
+std::vector<std::int64_t> repeat_rows_by_source(const std::vector<std::int64_t>& rows,
+                                                const std::vector<std::int32_t>& object_of_row,
+                                                const std::vector<std::string>& object_source,
+                                                const std::map<std::string, int>& repeats) {
+  if (repeats.empty()) return rows;
+  std::set<std::string> recorded(object_source.begin(), object_source.end());
+  std::string names;
+  for (const auto& n : recorded) names += (names.empty() ? "" : ", ") + n;
+  for (const auto& [source, r] : repeats) {
+    VG_CHECK(r >= 1, "source_repeats." << source << " is " << r << ": a repeat count must be >= 1");
+    VG_CHECK(recorded.count(source),
+             "source_repeats names source '"
+                 << source << "', but the data "
+                 << (recorded.empty() ? std::string("records no object sources") : "records the sources " + names));
+  }
+  std::vector<std::int64_t> out;
+  out.reserve(rows.size());
+  for (std::int64_t row : rows) {
+    VG_CHECK(row >= 0 && row < static_cast<std::int64_t>(object_of_row.size()),
+             "repeat_rows_by_source: row " << row << " outside the " << object_of_row.size() << " rows");
+    const std::int32_t obj = object_of_row[static_cast<size_t>(row)];
+    VG_CHECK(obj >= 0 && obj < static_cast<std::int32_t>(object_source.size()),
+             "repeat_rows_by_source: object " << obj << " has no recorded source (" << object_source.size()
+                                              << " objects recorded)");
+    auto it = repeats.find(object_source[static_cast<size_t>(obj)]);
+    const int r = it == repeats.end() ? 1 : it->second;
+    out.insert(out.end(), static_cast<size_t>(r), row);
+  }
+  return out;
+}
+
 void write_split_yaml(const std::string& path, const DatasetSplit& split) {
   YAML::Emitter e;
   e << YAML::BeginMap;

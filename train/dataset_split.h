@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,17 @@ struct DatasetSplit {
 // fewer objects (of a source) than the non-empty parts need (train always needs one).
 DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options,
                              const std::vector<std::string>& object_source = {});
+
+// Training rows with the rows of some sources listed several times: each row whose object's
+// source (object_source[object_of_row[row]]) has an entry in `repeats` appears that many times,
+// consecutively; the others once. Listing a row r times weights its loss r times in an epoch (and
+// in the input statistics), e.g. {ycb: 3} for a few real scans among many primitives. Throws
+// naming the sources the data records when `repeats` names another one (or the data records
+// none), or for a repeat count below 1.
+std::vector<std::int64_t> repeat_rows_by_source(const std::vector<std::int64_t>& rows,
+                                                const std::vector<std::int32_t>& object_of_row,
+                                                const std::vector<std::string>& object_source,
+                                                const std::map<std::string, int>& repeats);
 
 void write_split_yaml(const std::string& path, const DatasetSplit& split);
 // Throws naming the file on a missing file or key, or an object listed in two parts.

@@ -58,6 +58,20 @@ std::vector<std::string> data_object_sources(const std::string& data, bool recon
   return read_grasp_set_meta(data).object_source;
 }
 
+// `rows` (training rows) with job.source_repeats applied; logs the change.
+std::vector<std::int64_t> repeated_training_rows(const TrainJob& job, RunFolder& run, std::vector<std::int64_t> rows,
+                                                 const std::vector<std::int32_t>& objects) {
+  if (job.source_repeats.empty()) return rows;
+  std::vector<std::int64_t> out = repeat_rows_by_source(
+      rows, objects, data_object_sources(job.data, job.model == "autoencoder"), job.source_repeats);
+  std::ostringstream msg;
+  msg << "source_repeats:";
+  for (const auto& [source, r] : job.source_repeats) msg << " " << source << " x" << r;
+  msg << " (" << rows.size() << " training rows listed as " << out.size() << ")";
+  run.log(msg.str(), false);
+  return out;
+}
+
 // The run's split: rank 0's, the resumed run's, a given split.yaml, or a new split by object (per
 // source when the data records several).
 DatasetSplit job_split(const TrainJob& job, const RunFolder& run, const std::vector<std::int32_t>& objects,
@@ -143,7 +157,8 @@ void load_task(const TrainJob& job, RunFolder& run, bool resume, LoadedTask* out
     run.log("split: " + split.str(), false);
     out->task = std::make_unique<AutoencoderTrainer>(
         autoencoder_config_from_yaml(network_yaml_or_empty_map(job.network_yaml)), job.optimizer, set,
-        split.rows(set.object, SplitPart::kTrain), split.rows(set.object, SplitPart::kVal));
+        repeated_training_rows(job, run, split.rows(set.object, SplitPart::kTrain), set.object),
+        split.rows(set.object, SplitPart::kVal));
     return;
   }
   // Without the grids: the models train on encoder features (job_features).
@@ -157,6 +172,7 @@ void load_task(const TrainJob& job, RunFolder& run, bool resume, LoadedTask* out
     train_rows = positive_rows(set, train_rows);
     val_rows = positive_rows(set, val_rows);
   }
+  train_rows = repeated_training_rows(job, run, std::move(train_rows), set.object);
   out->encoder = load_encoder(job.encoder, job.model);
   VoxelAutoencoder<float>& ae = *out->encoder.ae;
   out->features = job_features(job, run, ae.encoder(), set);
@@ -185,6 +201,7 @@ TrainJobSummary fit_gmm_job(const TrainJob& job, RunFolder& run, bool resume) {
     train_rows = positive_rows(set, train_rows);
     val_rows = positive_rows(set, val_rows);
   }
+  train_rows = repeated_training_rows(job, run, std::move(train_rows), set.object);
   GmmOptions opt = job.gmm;
   GraspGmmFit fit = fit_grasp_gmm(set, train_rows, val_rows, opt);
   save_grasp_gmm(run.model_path(), fit.gmm, job.config_yaml);
@@ -231,10 +248,11 @@ TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomi
     return out;
   }
 
-  // Rank 0 loads first (it writes split.yaml and the feature cache), then the others.
+  // Rank 0 loads first (it writes split.yaml and the feature cache), then the others; one process
+  // loads once.
   LoadedTask loaded;
   run_then_agree(replicas, writer, [&] { load_task(job, run, resume, &loaded); });
-  run_then_agree(replicas, !writer, [&] { load_task(job, run, resume, &loaded); });
+  if (replicas) run_then_agree(replicas, !writer, [&] { load_task(job, run, resume, &loaded); });
   return finish(run_train_loop(*loaded.task, job.loop, *job.optimizer.make_schedule(), run, resume, stop, replicas),
                 run);
 }

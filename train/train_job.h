@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "core/replicas.h"
@@ -27,6 +28,10 @@ struct TrainJob {
   OptimizerSettings optimizer;
   std::string network_yaml;    // the `network` section (nn/model_config.h keys for the model)
   bool positives_only = true;  // mdn, gmm: fit successful grasps only
+  // Training rows of these object sources (the data's object_source names) listed this many
+  // times, e.g. {ycb: 3}: repeat_rows_by_source (train/dataset_split.h). Validation and test rows
+  // are not repeated.
+  std::map<std::string, int> source_repeats;
   bool cache_features_on_disk = true;
   int feature_batch = 64;
   GmmOptions gmm;

@@ -185,6 +185,33 @@ TEST_F(TrainCli, EvaluatePrintsTheTablePerObjectSource) {
   EXPECT_TRUE(contains(r.output, "source scans: mean negative log-likelihood ")) << r.output;
 }
 
+// source_repeats lists the training rows of a source several times (and says so in log.txt); a
+// source the data does not record is one error naming the recorded ones.
+TEST_F(TrainCli, SourceRepeatsWeightTheRowsOfASource) {
+  std::vector<std::string> sources;
+  for (int o = 0; o < 8; ++o) sources.push_back(o % 2 ? "scans" : "primitives");
+  write_toy_grasps_with_identities(path("mixed.h5"), sources);
+  ASSERT_EQ(run_voxgrasp(train_args("autoencoder")).exit_code, 0);
+  const std::string train = "train -q --config configs/train/small/classifier.yaml --set data=" + path("mixed.h5") +
+                            " --set encoder=" + path("models/autoencoder.h5") + " --set epochs=1 --out ";
+  Result r = run_voxgrasp(train + path("models") + " --set source_repeats.scans=3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream log(path("models/classifier/log.txt"));
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  // Per source: 4 objects of 30 rows, 1 test and 1 validation object, so 2 x 30 training rows.
+  EXPECT_TRUE(contains(text, "source_repeats: scans x3 (120 training rows listed as 240)")) << text;
+  const size_t first = text.find("source_repeats:");
+  EXPECT_EQ(text.find("source_repeats:", first + 1), std::string::npos) << "one process loads its data once:\n" << text;
+  r = run_voxgrasp(train + path("models2") + " --set source_repeats.ycb=2");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(
+      contains(r.output, "source_repeats names source 'ycb', but the data records the sources primitives, scans"))
+      << r.output;
+  r = run_voxgrasp(train + path("models3") + " --set source_repeats.scans=0");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "key 'source_repeats.scans' is 0, must be >= 1")) << r.output;
+}
+
 TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
   ASSERT_EQ(run_voxgrasp(train_args("autoencoder")).exit_code, 0);
   // A long classifier run: interrupt it once its first checkpoint exists.

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "core/error.h"
@@ -129,6 +130,32 @@ TEST(Split, EachSourceIsSplitOnItsOwn) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("of source 'bowl'"), std::string::npos) << e.what();
   }
+}
+
+TEST(Split, SourceRepeatsListRowsOfASourceSeveralTimes) {
+  // Rows 0..5 of objects 0, 0, 1, 2, 2, 3; objects 1 and 3 are scans.
+  const std::vector<std::int32_t> object_of_row = {0, 0, 1, 2, 2, 3};
+  const std::vector<std::string> source = {"primitives", "ycb", "primitives", "ycb"};
+  const std::vector<std::int64_t> rows = {0, 2, 3, 5};
+  EXPECT_EQ(repeat_rows_by_source(rows, object_of_row, source, {}), rows);
+  EXPECT_EQ(repeat_rows_by_source(rows, object_of_row, source, {{"ycb", 3}}),
+            (std::vector<std::int64_t>{0, 2, 2, 2, 3, 5, 5, 5}));
+  EXPECT_EQ(repeat_rows_by_source(rows, object_of_row, source, {{"ycb", 1}, {"primitives", 2}}),
+            (std::vector<std::int64_t>{0, 0, 2, 3, 3, 5}));
+  auto error_of = [&](const std::vector<std::string>& src, const std::map<std::string, int>& repeats) {
+    try {
+      repeat_rows_by_source(rows, object_of_row, src, repeats);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(
+      error_of(source, {{"scans", 2}}).find("names source 'scans', but the data records the sources primitives, ycb"),
+      std::string::npos)
+      << error_of(source, {{"scans", 2}});
+  EXPECT_NE(error_of({}, {{"ycb", 2}}).find("records no object sources"), std::string::npos);
+  EXPECT_NE(error_of(source, {{"ycb", 0}}).find("must be >= 1"), std::string::npos);
 }
 
 }  // namespace
