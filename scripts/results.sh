@@ -16,10 +16,19 @@
 #                                   # primitives stay the basic kinds
 #   YCB= scripts/results.sh         # primitives only, even with the scans present
 #   SCAN_VIEWS=120 scripts/results.sh  # grasp-data views per scan (default 40)
+#   PRIM_MIN_EXTENT=0.025 scripts/results.sh  # smallest extent of the grasp data's primitives, m
+#                                   # (default 0.05; the benchmark's held-out primitives keep 5-14 cm)
+#   VOXGRASP=/tmp/vg scripts/results.sh  # this executable instead of building build/bin/voxgrasp
+#                                   # (a copy keeps a long run apart from rebuilds of build/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-TARGETS=${TARGETS:-voxgrasp} scripts/setup.sh
-V=build/bin/voxgrasp
+if [ -n "${VOXGRASP:-}" ]; then
+  V=$VOXGRASP
+  [ -x "$V" ] || { echo "results: VOXGRASP=$V is not an executable" >&2; exit 2; }
+else
+  TARGETS=${TARGETS:-voxgrasp} scripts/setup.sh
+  V=build/bin/voxgrasp
+fi
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 R=${RUN:-runs/results}
 M=$R/models
@@ -53,7 +62,8 @@ step "autoencoder"
 step "grasp data"
 [ -f "$R/grasps/done" ] || {
   $V datagen grasps --config configs/datagen/grasps.yaml --out "$R/grasps/grasps.h5" \
-    --set seed=11 --set "$(sources 1800 "${SCAN_VIEWS:-40}")" --set views_per_object=8 --set grasps_per_view=20
+    --set seed=11 --set "$(sources 1800 "${SCAN_VIEWS:-40}")" --set views_per_object=8 --set grasps_per_view=20 \
+    --set objects.primitive.min_extent="${PRIM_MIN_EXTENT:-0.05}"
   touch "$R/grasps/done"; }
 
 D=$R/grasps/grasps.h5
