@@ -8,6 +8,7 @@
 //   both also take [--shard I/N] (shard I of N into FILE.shard-I-of-N.h5, data/datagen/shards.h)
 //   or [--mpi] (under mpirun/srun: shard rank/size per rank, then rank 0 merges into FILE)
 //   voxgrasp datagen merge --out FILE [SHARD...]   (default: FILE.shard-*-of-*.h5)
+//   voxgrasp datagen summary FILE [--objects]      (data/datagen/grasp_set_summary.h)
 #include <yaml-cpp/yaml.h>
 #include <CLI/CLI.hpp>
 
@@ -23,6 +24,7 @@
 #include "core/error.h"
 #include "data/datagen/datagen_grasps.h"
 #include "data/datagen/datagen_reconstruction.h"
+#include "data/datagen/grasp_set_summary.h"
 #include "data/datagen/shard_merge.h"
 #include "data/datagen/shards.h"
 #include "data/geometry/primitives.h"
@@ -441,14 +443,32 @@ void add_merge(CLI::App* datagen) {
   });
 }
 
+// ---- summary (data/datagen/grasp_set_summary.h) -----------------------------------------------
+
+struct SummaryArgs {
+  std::string file;
+  bool objects = false;
+};
+
+void add_summary(CLI::App* datagen) {
+  auto args = std::make_shared<SummaryArgs>();
+  auto* cmd = datagen->add_subcommand(
+      "summary", "Count a grasps.h5 by grasp type and outcome, per object source, and with --objects per object");
+  cmd->add_option("file", args->file, "The grasp file (grasps.h5)")->required();
+  cmd->add_flag("--objects", args->objects, "Also one line per object: its grasps and the share held, per type");
+  cmd->callback([args] { std::printf("%s", grasp_file_summary(args->file, args->objects).c_str()); });
+}
+
 }  // namespace
 
 void setup_datagen(CLI::App& app) {
-  auto* cmd = app.add_subcommand("datagen", "Generate training data (reconstruction, grasps; merge joins shards)");
+  auto* cmd = app.add_subcommand(
+      "datagen", "Generate training data (reconstruction, grasps; merge joins shards; summary counts a grasp file)");
   cmd->require_subcommand(1);
   add_reconstruction(cmd);
   add_grasps(cmd);
   add_merge(cmd);
+  add_summary(cmd);
 }
 
 }  // namespace voxgrasp::tools

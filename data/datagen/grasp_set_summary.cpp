@@ -1,7 +1,11 @@
 // Grasp-set counts by type and outcome; see grasp_set_summary.h.
 #include "data/datagen/grasp_set_summary.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "core/error.h"
 
@@ -50,29 +54,116 @@ std::string GraspSetSummary::table(const std::string& indent) const {
   return out;
 }
 
-GraspSetSummary summarize_grasp_set(const GraspSet& s) {
+namespace {
+
+void check_columns(const GraspSet& s, const char* what) {
   const auto n = static_cast<size_t>(s.rows);
   VG_CHECK(s.rows >= 0 && s.label.size() == n && s.type.size() == n && s.scene.size() == n &&
                (s.outcome.empty() || s.outcome.size() == n),
-           "summarize_grasp_set: " << s.rows << " rows but " << s.label.size() << " labels, " << s.type.size()
-                                   << " types, " << s.outcome.size() << " outcomes, " << s.scene.size() << " scenes");
+           what << ": " << s.rows << " rows but " << s.label.size() << " labels, " << s.type.size() << " types, "
+                << s.outcome.size() << " outcomes, " << s.scene.size() << " scenes");
+}
+
+// Counts row i of s into sum (not its scene).
+void count_row(const GraspSet& s, size_t i, GraspSetSummary* sum) {
+  const int t = s.type[i];
+  VG_CHECK(t == 0 || t == 1, "summarize_grasp_set: type[" << i << "] is " << t << ", expected 0 or 1");
+  if (!s.outcome.empty()) {
+    const int o = s.outcome[i];
+    VG_CHECK(o >= 0 && o < GraspSetSummary::kOutcomes,
+             "summarize_grasp_set: outcome[" << i << "] is " << o << ", expected 0..4");
+    ++sum->count[t][o];
+  } else if (s.label[i]) {
+    ++sum->count[t][static_cast<int>(GraspOutcome::kHeld)];
+  } else {
+    ++sum->failed_unknown[t];
+  }
+}
+
+}  // namespace
+
+GraspSetSummary summarize_grasp_set(const GraspSet& s) {
+  check_columns(s, "summarize_grasp_set");
   GraspSetSummary sum;
-  for (size_t i = 0; i < n; ++i) {
-    const int t = s.type[i];
-    VG_CHECK(t == 0 || t == 1, "summarize_grasp_set: type[" << i << "] is " << t << ", expected 0 or 1");
-    if (!s.outcome.empty()) {
-      const int o = s.outcome[i];
-      VG_CHECK(o >= 0 && o < GraspSetSummary::kOutcomes,
-               "summarize_grasp_set: outcome[" << i << "] is " << o << ", expected 0..4");
-      ++sum.count[t][o];
-    } else if (s.label[i]) {
-      ++sum.count[t][static_cast<int>(GraspOutcome::kHeld)];
-    } else {
-      ++sum.failed_unknown[t];
-    }
+  for (size_t i = 0; i < static_cast<size_t>(s.rows); ++i) {
+    count_row(s, i, &sum);
     if (i == 0 || s.scene[i] != s.scene[i - 1]) ++sum.scenes;  // a scene's rows are contiguous
   }
   return sum;
+}
+
+std::vector<GraspSetSummary> summarize_grasp_set_by_object(const GraspSet& s, std::int32_t num_objects) {
+  check_columns(s, "summarize_grasp_set_by_object");
+  VG_CHECK(s.object.size() == static_cast<size_t>(s.rows),
+           "summarize_grasp_set_by_object: " << s.rows << " rows but " << s.object.size() << " object indices");
+  std::vector<GraspSetSummary> out(static_cast<size_t>(std::max(num_objects, 0)));
+  for (size_t i = 0; i < static_cast<size_t>(s.rows); ++i) {
+    const std::int32_t o = s.object[i];
+    VG_CHECK(o >= 0 && o < num_objects, "summarize_grasp_set_by_object: object["
+                                            << i << "] is " << o << ", the file has " << num_objects << " objects");
+    count_row(s, i, &out[static_cast<size_t>(o)]);
+    if (i == 0 || s.scene[i] != s.scene[i - 1] || s.object[i] != s.object[i - 1]) ++out[static_cast<size_t>(o)].scenes;
+  }
+  return out;
+}
+
+GraspSetSummary& GraspSetSummary::operator+=(const GraspSetSummary& other) {
+  for (int t = 0; t < kTypes; ++t) {
+    for (int o = 0; o < kOutcomes; ++o) count[t][o] += other.count[t][o];
+    failed_unknown[t] += other.failed_unknown[t];
+  }
+  scenes += other.scenes;
+  return *this;
+}
+
+std::string grasp_file_summary(const std::string& path, bool per_object) {
+  const GraspSet set = read_grasp_labels(path);
+  const GraspSetMeta meta = read_grasp_set_meta(path);
+  std::int32_t objects = static_cast<std::int32_t>(meta.object_names.size());
+  for (std::int32_t o : set.object) objects = std::max(objects, o + 1);
+  const std::vector<GraspSetSummary> by_object = summarize_grasp_set_by_object(set, objects);
+  const GraspSetSummary all = summarize_grasp_set(set);
+  std::ostringstream out;
+  out << path << ": " << set.rows << " grasps, " << objects << " objects, " << all.scenes
+      << " scenes, grasp vector version " << set.grasp_vector_version << "\n"
+      << all.table("  ");
+  const bool sourced = meta.object_source.size() == static_cast<size_t>(objects);
+  auto source_of = [&](std::int32_t o) {
+    return sourced ? meta.object_source[static_cast<size_t>(o)] : std::string("-");
+  };
+  if (sourced) {
+    std::map<std::string, std::pair<GraspSetSummary, int>> per_source;  // summary, objects
+    for (std::int32_t o = 0; o < objects; ++o) {
+      auto& e = per_source[source_of(o)];
+      e.first += by_object[static_cast<size_t>(o)];
+      ++e.second;
+    }
+    if (per_source.size() >= 2)
+      for (const auto& [name, e] : per_source)
+        out << "source " << name << " (" << e.second << " objects, " << e.first.scenes << " scenes):\n"
+            << e.first.table("  ");
+  }
+  if (per_object) {
+    char line[512];
+    std::snprintf(line, sizeof line, "%6s  %-12s %6s %6s %9s %6s  %s\n", "object", "source", "side", "held", "overhead",
+                  "held", "name");
+    out << line;
+    for (std::int32_t o = 0; o < objects; ++o) {
+      const GraspSetSummary& g = by_object[static_cast<size_t>(o)];
+      auto pct = [&](int t) {
+        const std::int64_t n = g.rows(t);
+        return n > 0 ? 100.0 * static_cast<double>(g.held(t)) / static_cast<double>(n) : 0.0;
+      };
+      const std::string name =
+          static_cast<size_t>(o) < meta.object_names.size()
+              ? std::filesystem::path(meta.object_names[static_cast<size_t>(o)]).filename().string()
+              : std::string("?");
+      std::snprintf(line, sizeof line, "%6d  %-12s %6lld %5.1f%% %9lld %5.1f%%  %s\n", o, source_of(o).c_str(),
+                    static_cast<long long>(g.rows(0)), pct(0), static_cast<long long>(g.rows(1)), pct(1), name.c_str());
+      out << line;
+    }
+  }
+  return out.str();
 }
 
 }  // namespace voxgrasp

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "data/io/grasp_dataset.h"
 #include "data/sim/grasp_simulator.h"
@@ -32,10 +33,25 @@ struct GraspSetSummary {
   // The table above: one line per type and "all", percentages of the line's rows; each line
   // starts with `indent` and ends with '\n'.
   std::string table(const std::string& indent = "  ") const;
+  GraspSetSummary& operator+=(const GraspSetSummary& other);  // counts and scenes added
 };
 
 // Counts every row of `set` (label, type, outcome and scene are used; voxels may be empty, as from
 // read_grasp_labels). Throws when the columns' lengths differ from set.rows.
 GraspSetSummary summarize_grasp_set(const GraspSet& set);
+// One summary per object index 0..num_objects-1 (the `object` column; an object without rows
+// has an empty summary). Throws on an object index outside [0, num_objects).
+std::vector<GraspSetSummary> summarize_grasp_set_by_object(const GraspSet& set, std::int32_t num_objects);
+
+// What `voxgrasp datagen summary FILE` prints: the file's rows, objects, scenes and grasp vector
+// version, the table above for the whole file, then one table per object source when the file
+// records two or more; with `per_object`, a line per object (index, source, side and overhead
+// grasps and the share held, the mesh's file name):
+//
+//   object  source        side   held  overhead   held  name
+//     1804  ycb            415   1.7%       385   1.8%  014_lemon.ply
+//
+// Throws naming the file when it cannot be read as a grasp file.
+std::string grasp_file_summary(const std::string& path, bool per_object);
 
 }  // namespace voxgrasp

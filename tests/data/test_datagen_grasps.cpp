@@ -493,6 +493,43 @@ TEST(GraspSetSummaryTest, CountsByTypeAndOutcome) {
   expect_error([&] { summarize_grasp_set(broken); }, "12 rows but 12 labels, 11 types");
 }
 
+// `voxgrasp datagen summary`'s text: the file, per source, per object.
+TEST(GraspSetSummaryTest, FileSummaryPerSourceAndObject) {
+  // Objects 0 (scenes 0, 1) and 2 (scene 5); object 1 has no rows. Object 0: 1 of 4 side and 1 of
+  // 4 overhead held; object 2: 0 of 2 side, 1 of 2 overhead.
+  const GraspSet s = rows_for_scenes({0, 1, 5}, 4);
+  const std::vector<GraspSetSummary> per = summarize_grasp_set_by_object(s, 3);
+  ASSERT_EQ(per.size(), 3u);
+  EXPECT_EQ(per[0].rows(0), 4);
+  EXPECT_EQ(per[0].held(0), 1);
+  EXPECT_EQ(per[0].held(1), 1);
+  EXPECT_EQ(per[0].scenes, 2);
+  EXPECT_EQ(per[1].rows(), 0);
+  EXPECT_EQ(per[2].rows(0), 2);
+  EXPECT_EQ(per[2].held(0), 0);
+  EXPECT_EQ(per[2].held(1), 1);
+  expect_error([&] { summarize_grasp_set_by_object(s, 2); }, "object[8] is 2, the file has 2 objects");
+
+  const fs::path dir = fs::temp_directory_path() / ("vg_summary_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  GraspSetMeta m = small_meta();
+  m.object_names = {"/meshes/a.obj", "/meshes/b.ply", "/meshes/c.ply"};
+  m.object_sha256 = {sha256_hex("a"), sha256_hex("b"), sha256_hex("c")};
+  m.object_scale = {1.0, 1.0, 1.0};
+  m.object_source = {"primitives", "scans", "scans"};
+  const std::string file = (dir / "g.h5").string();
+  write_grasp_set(file, s, m);
+  const std::string text = grasp_file_summary(file, true);
+  EXPECT_NE(text.find(file + ": 12 grasps, 3 objects, 3 scenes, grasp vector version 2"), std::string::npos) << text;
+  EXPECT_NE(text.find("source primitives (1 objects, 2 scenes):"), std::string::npos) << text;
+  EXPECT_NE(text.find("source scans (2 objects, 1 scenes):"), std::string::npos) << text;
+  EXPECT_NE(text.find("     0  primitives        4  25.0%         4  25.0%  a.obj"), std::string::npos) << text;
+  EXPECT_NE(text.find("     2  scans             2   0.0%         2  50.0%  c.ply"), std::string::npos) << text;
+  EXPECT_EQ(grasp_file_summary(file, false).find("a.obj"), std::string::npos) << "no object lines without per_object";
+  expect_error([&] { grasp_file_summary((dir / "missing.h5").string(), false); }, "missing.h5");
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace voxgrasp
 

@@ -246,3 +246,34 @@ TEST_F(DatagenCli, GraspsSkipObjectsWiderThanTheHand) {
   EXPECT_NE(r.output.find("skipped 1 object wider than the hand (span "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(" m): crate.obj"), std::string::npos) << r.output;
 }
+
+// `datagen summary`: the whole file, each source and (--objects) each object of a small mixed
+// grasp file; a file that is missing or not a grasp file is one error naming it.
+TEST_F(DatagenCli, SummaryCountsAGraspFilePerSourceAndObject) {
+  Result r =
+      run_voxgrasp("datagen reconstruction --set objects.primitives=1 --set views_per_object=1 --out " + out("p/r.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::create_directories(dir_ / "scans");
+  fs::copy_file(dir_ / "p" / "primitives" / "prim_000_box.obj", dir_ / "scans" / "box.obj");
+  r = run_voxgrasp(
+      "datagen grasps --set views_per_object=1 --set grasps_per_view=4 --set "
+      "'objects.sources=[{primitives: 1}, {meshes: " +
+      out("scans") + ", name: scans}]' --out " + out("g/grasps.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_voxgrasp("datagen summary " + out("g/grasps.h5") + " --objects");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(out("g/grasps.h5") + ": 8 grasps, 2 objects, 2 scenes, grasp vector version 2"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("source primitives (1 objects, 1 scenes):"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("source scans (1 objects, 1 scenes):"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  scans        "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("box.obj"), std::string::npos) << r.output;
+  for (const std::string& bad : {out("none.h5"), out("p/r.h5")}) {
+    r = run_voxgrasp("datagen summary " + bad);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("voxgrasp: error: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
+  }
+}
