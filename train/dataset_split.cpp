@@ -76,48 +76,93 @@ std::string DatasetSplit::str() const {
 
 namespace {
 
-// Shuffles `objs` with `rng` and appends its test, validation and training objects to *s (n_test
-// and n_val from the fractions, at least 1 each when > 0, at least 1 for training).
-void split_group(std::vector<std::int32_t> objs, const SplitOptions& options, Rng rng, const std::string& what,
-                 DatasetSplit* s) {
-  const int n = static_cast<int>(objs.size());
+// The objects of one source in units that move together: objects with the same identity (`group`
+// non-empty: its key per object index) form one unit, in the order of their first object;
+// without groups every object is its own unit.
+std::vector<std::vector<std::int32_t>> split_units(const std::vector<std::int32_t>& objs,
+                                                   const std::vector<std::string>& group) {
+  std::vector<std::vector<std::int32_t>> units;
+  std::map<std::string, size_t> unit_of;
+  for (std::int32_t o : objs) {
+    if (group.empty()) {
+      units.push_back({o});
+      continue;
+    }
+    auto [it, added] = unit_of.emplace(group[static_cast<size_t>(o)], units.size());
+    if (added) units.emplace_back();
+    units[it->second].push_back(o);
+  }
+  return units;
+}
+
+// Shuffles the units of `objs` with `rng` and appends its test, validation and training objects to
+// *s (n_test and n_val from the fractions of the units, at least 1 each when > 0, at least 1 for
+// training).
+void split_group(const std::vector<std::int32_t>& objs, const std::vector<std::string>& group,
+                 const SplitOptions& options, Rng rng, const std::string& what, DatasetSplit* s) {
+  std::vector<std::vector<std::int32_t>> units = split_units(objs, group);
+  const int n = static_cast<int>(units.size());
   auto count_for = [n](double f) {
     if (f <= 0) return 0;
     return std::max(1, static_cast<int>(std::lround(f * n)));
   };
   const int n_test = count_for(options.test_fraction), n_val = count_for(options.val_fraction);
+  const std::string distinct = group.empty() || units.size() == objs.size()
+                                   ? " distinct objects"
+                                   : " distinct meshes (" + std::to_string(objs.size()) + " objects)";
   VG_CHECK(n - n_test - n_val >= 1,
-           "split: " << n << " distinct objects" << what << " cannot give " << n_test << " test, " << n_val
+           "split: " << n << distinct << what << " cannot give " << n_test << " test, " << n_val
                      << " validation and at least 1 training object (lower split.test_fraction / "
                         "split.val_fraction or add objects)");
-  for (int i = n - 1; i > 0; --i) std::swap(objs[i], objs[static_cast<size_t>(rng.integer(0, i))]);
-  s->test_objects.insert(s->test_objects.end(), objs.begin(), objs.begin() + n_test);
-  s->val_objects.insert(s->val_objects.end(), objs.begin() + n_test, objs.begin() + n_test + n_val);
-  s->train_objects.insert(s->train_objects.end(), objs.begin() + n_test + n_val, objs.end());
+  for (int i = n - 1; i > 0; --i)
+    std::swap(units[static_cast<size_t>(i)], units[static_cast<size_t>(rng.integer(0, i))]);
+  auto append = [&](int from, int to, std::vector<std::int32_t>* part) {
+    for (int u = from; u < to; ++u)
+      part->insert(part->end(), units[static_cast<size_t>(u)].begin(), units[static_cast<size_t>(u)].end());
+  };
+  append(0, n_test, &s->test_objects);
+  append(n_test, n_test + n_val, &s->val_objects);
+  append(n_test + n_val, n, &s->train_objects);
 }
 
 }  // namespace
 
 DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options,
-                             const std::vector<std::string>& object_source) {
+                             const std::vector<std::string>& object_source,
+                             const std::vector<std::string>& object_identity) {
   options.validate();
   std::set<std::int32_t> distinct(object_of_row.begin(), object_of_row.end());
   std::map<std::string, std::vector<std::int32_t>> groups;  // by source name, objects in increasing order
   for (std::int32_t o : distinct) {
     VG_CHECK(object_source.empty() || (o >= 0 && static_cast<size_t>(o) < object_source.size()),
              "split: object " << o << " has no source (" << object_source.size() << " sources)");
+    VG_CHECK(object_identity.empty() || (o >= 0 && static_cast<size_t>(o) < object_identity.size()),
+             "split: object " << o << " has no identity (" << object_identity.size() << " identities)");
     groups[object_source.empty() ? std::string() : object_source[static_cast<size_t>(o)]].push_back(o);
   }
   DatasetSplit s;
   s.options = options;
   if (groups.size() <= 1) {
-    split_group(std::vector<std::int32_t>(distinct.begin(), distinct.end()), options, Rng::stream(options.seed, 0), "",
-                &s);
+    split_group(std::vector<std::int32_t>(distinct.begin(), distinct.end()), object_identity, options,
+                Rng::stream(options.seed, 0), "", &s);
   } else {
-    std::uint64_t g = 1;  // stream 0 is the single-source split's
-    for (const auto& [name, objs] : groups) {
+    std::uint64_t g = 1;                                                 // stream 0 is the single-source split's
+    std::map<std::string, std::vector<std::int32_t>*> part_of_identity;  // identities placed so far
+    for (const auto& [name, all_objs] : groups) {
       const size_t test0 = s.test_objects.size(), val0 = s.val_objects.size(), train0 = s.train_objects.size();
-      split_group(objs, options, Rng::stream(options.seed, g++), " of source '" + name + "'", &s);
+      // Objects whose mesh an earlier source placed follow it; the others split here.
+      std::vector<std::int32_t> objs;
+      for (std::int32_t o : all_objs) {
+        auto it = object_identity.empty() ? part_of_identity.end()
+                                          : part_of_identity.find(object_identity[static_cast<size_t>(o)]);
+        if (it != part_of_identity.end()) it->second->push_back(o);
+        else objs.push_back(o);
+      }
+      Rng rng = Rng::stream(options.seed, g++);
+      if (!objs.empty()) split_group(objs, object_identity, options, rng, " of source '" + name + "'", &s);
+      if (!object_identity.empty())
+        for (auto* part : {&s.train_objects, &s.val_objects, &s.test_objects})
+          for (std::int32_t o : *part) part_of_identity.emplace(object_identity[static_cast<size_t>(o)], part);
       s.by_source.push_back({name, static_cast<std::int64_t>(s.train_objects.size() - train0),
                              static_cast<std::int64_t>(s.val_objects.size() - val0),
                              static_cast<std::int64_t>(s.test_objects.size() - test0)});

@@ -53,8 +53,14 @@ struct DatasetSplit {
 // 1 + k of the seed for the k-th source in name order), so every source has train, validation
 // and test objects; with one source or none, the single split of stream 0. Throws when there are
 // fewer objects (of a source) than the non-empty parts need (train always needs one).
+// With object_identity (one key per object index, e.g. the SHA-256 of its mesh file), objects that
+// share a key go to the same part together, within a source and across sources: the same mesh at
+// several scales is one unit and the fractions count the distinct units, and an object whose key
+// a source earlier in name order placed follows it there (outside this source's fractions).
+// Without it, or with every key distinct, the split is the per-object split above.
 DatasetSplit split_by_object(const std::vector<std::int32_t>& object_of_row, const SplitOptions& options,
-                             const std::vector<std::string>& object_source = {});
+                             const std::vector<std::string>& object_source = {},
+                             const std::vector<std::string>& object_identity = {});
 
 // Training rows with the rows of some sources listed several times: each row whose object's
 // source (object_source[object_of_row[row]]) has an entry in `repeats` appears that many times,

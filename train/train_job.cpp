@@ -58,6 +58,13 @@ std::vector<std::string> data_object_sources(const std::string& data, bool recon
   return read_grasp_set_meta(data).object_source;
 }
 
+// Each object's mesh identity (SHA-256 of its file) as the data file records it ({} when it does
+// not): the same mesh at several scales splits as one.
+std::vector<std::string> data_object_identities(const std::string& data, bool reconstruction) {
+  if (reconstruction) return ReconstructionReader(data).meta().object_sha256;
+  return read_grasp_set_meta(data).object_sha256;
+}
+
 // `rows` (training rows) with job.source_repeats applied; logs the change.
 std::vector<std::int64_t> repeated_training_rows(const TrainJob& job, RunFolder& run, std::vector<std::int64_t> rows,
                                                  const std::vector<std::int32_t>& objects) {
@@ -80,7 +87,11 @@ DatasetSplit job_split(const TrainJob& job, const RunFolder& run, const std::vec
   if (!run.writer()) return read_split_yaml(run.split_path());  // rank 0's, written before
   if (resume && fs::exists(run.split_path())) s = read_split_yaml(run.split_path());
   else if (!job.split_file.empty()) s = read_split_yaml(job.split_file);
-  else s = split_by_object(objects, job.split, data_object_sources(job.data, job.model == "autoencoder"));
+  else {
+    const bool reconstruction = job.model == "autoencoder";
+    s = split_by_object(objects, job.split, data_object_sources(job.data, reconstruction),
+                        data_object_identities(job.data, reconstruction));
+  }
   write_split_yaml(run.split_path(), s);
   return s;
 }

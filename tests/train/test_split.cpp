@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -129,6 +130,75 @@ TEST(Split, EachSourceIsSplitOnItsOwn) {
     ADD_FAILURE() << "expected an error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("of source 'bowl'"), std::string::npos) << e.what();
+  }
+}
+
+// The same mesh at several scales (one identity, several objects) goes to one part; with every
+// identity distinct the split is the per-object one.
+TEST(Split, ObjectsOfOneMeshStayTogether) {
+  // 12 primitives (0..11) and 3 scans at 3 scales each: objects 12 + 3k + s have identity "scan k".
+  std::vector<std::int32_t> rows;
+  std::vector<std::string> source, identity;
+  for (int o = 0; o < 21; ++o) {
+    for (int r = 0; r < 3; ++r) rows.push_back(o);
+    source.push_back(o < 12 ? "primitives" : "scans");
+    identity.push_back(o < 12 ? "prim " + std::to_string(o) : "scan " + std::to_string((o - 12) / 3));
+  }
+  SplitOptions opt;
+  opt.test_fraction = 0.25;
+  opt.val_fraction = 0.25;
+  opt.seed = 5;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    opt.seed = seed;
+    const DatasetSplit s = split_by_object(rows, opt, source, identity);
+    std::map<std::string, std::set<int>> parts_of;  // identity -> parts holding it
+    int part_index = 0;
+    for (SplitPart part : {SplitPart::kTrain, SplitPart::kVal, SplitPart::kTest}) {
+      for (std::int32_t o : s.objects(part)) parts_of[identity[static_cast<size_t>(o)]].insert(part_index);
+      ++part_index;
+    }
+    for (const auto& [id, parts] : parts_of) EXPECT_EQ(parts.size(), 1u) << id << " in several parts, seed " << seed;
+    ASSERT_EQ(s.by_source.size(), 2u);
+    EXPECT_EQ(s.by_source[1].train, 3) << "the scans' one training mesh at its 3 scales";
+    EXPECT_EQ(s.by_source[1].val, 3);
+    EXPECT_EQ(s.by_source[1].test, 3);
+  }
+  std::vector<std::string> distinct(21);
+  for (int o = 0; o < 21; ++o) distinct[static_cast<size_t>(o)] = "object " + std::to_string(o);
+  const DatasetSplit grouped = split_by_object(rows, opt, source, distinct), plain = split_by_object(rows, opt, source);
+  EXPECT_EQ(grouped.train_objects, plain.train_objects);
+  EXPECT_EQ(grouped.val_objects, plain.val_objects);
+  EXPECT_EQ(grouped.test_objects, plain.test_objects);
+  // Across sources: the scans at scale 1 as "scans", at two more scales as "scans_scaled"; each
+  // scaled copy follows its mesh's part.
+  std::vector<std::string> two_sources(source);
+  for (int o = 12; o < 21; ++o)
+    if ((o - 12) % 3 != 0) two_sources[static_cast<size_t>(o)] = "scans_scaled";
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    opt.seed = seed;
+    const DatasetSplit s = split_by_object(rows, opt, two_sources, identity);
+    for (int k = 0; k < 3; ++k) {
+      const int base = 12 + 3 * k;
+      for (SplitPart part : {SplitPart::kTrain, SplitPart::kVal, SplitPart::kTest}) {
+        const std::vector<std::int32_t> in = s.objects(part);
+        const bool has_base = std::count(in.begin(), in.end(), base) > 0;
+        EXPECT_EQ(std::count(in.begin(), in.end(), base + 1) > 0, has_base) << "seed " << seed << " scan " << k;
+        EXPECT_EQ(std::count(in.begin(), in.end(), base + 2) > 0, has_base) << "seed " << seed << " scan " << k;
+      }
+    }
+    ASSERT_EQ(s.by_source.size(), 3u);
+    EXPECT_EQ(s.by_source[2].source, "scans_scaled");
+    EXPECT_EQ(s.by_source[2].train + s.by_source[2].val + s.by_source[2].test, 6);
+  }
+  // Too few distinct meshes for the parts: named as meshes.
+  std::vector<std::string> two(identity);
+  for (int o = 12; o < 21; ++o) two[static_cast<size_t>(o)] = o < 15 ? "scan 0" : "scan 1";
+  try {
+    split_by_object(rows, opt, source, two);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("2 distinct meshes (9 objects) of source 'scans'"), std::string::npos)
+        << e.what();
   }
 }
 
