@@ -18,6 +18,10 @@
 #   SCAN_VIEWS=120 scripts/results.sh  # grasp-data views per scan (default 40)
 #   PRIM_MIN_EXTENT=0.025 scripts/results.sh  # smallest extent of the grasp data's primitives, m
 #                                   # (default 0.05; the benchmark's held-out primitives keep 5-14 cm)
+#   SCAN_SCALES="0.7 0.85 1.2" scripts/results.sh  # the grasp data adds each scan at these scales
+#                                   # too, as the source ycb_scaled (one mesh stays in one split part)
+#   SCAN_REPEATS=3 scripts/results.sh  # the classifier, MDN and GMM list each training row of a
+#                                   # scan 3 times (train's source_repeats; default 1)
 #   VOXGRASP=/tmp/vg scripts/results.sh  # this executable instead of building build/bin/voxgrasp
 #                                   # (a copy keeps a long run apart from rebuilds of build/)
 set -euo pipefail
@@ -42,8 +46,14 @@ else
   YCB=""
 fi
 KIND_KEY=${KINDS:+, kinds: $KINDS}
-# objects.sources of a data job: N primitives (of KINDS), then the scans with V views each.
-sources() { echo "objects.sources=[{primitives: $1$KIND_KEY}${YCB:+, {meshes: $YCB, name: ycb, views_per_object: $2\}}]"; }
+# objects.sources of a data job: N primitives (of KINDS), then the scans with V views each, then the
+# scans again at each further scale of the third argument (a space-separated list; grasp data) as
+# the source ycb_scaled (train splits each mesh into one part whatever its scale and source).
+sources() {
+  local extra="" sc
+  for sc in ${3:-}; do extra+=", {meshes: $YCB, name: ycb_scaled, scale: $sc, views_per_object: $2}"; done
+  echo "objects.sources=[{primitives: $1$KIND_KEY}${YCB:+, {meshes: $YCB, name: ycb, views_per_object: $2\}$extra}]"
+}
 
 # Hand-sized primitives (5-14 cm) in stable resting poses, as the grasp data's objects; another
 # seed, so the autoencoder never sees a grasp-data object.
@@ -62,21 +72,25 @@ step "autoencoder"
 step "grasp data"
 [ -f "$R/grasps/done" ] || {
   $V datagen grasps --config configs/datagen/grasps.yaml --out "$R/grasps/grasps.h5" \
-    --set seed=11 --set "$(sources 1800 "${SCAN_VIEWS:-40}")" --set views_per_object=8 --set grasps_per_view=20 \
+    --set seed=11 --set "$(sources 1800 "${SCAN_VIEWS:-40}" "${SCAN_SCALES:-}")" --set views_per_object=8 --set grasps_per_view=20 \
     --set objects.primitive.min_extent="${PRIM_MIN_EXTENT:-0.05}"
   touch "$R/grasps/done"; }
 
 D=$R/grasps/grasps.h5
+# The scans' training rows weigh SCAN_REPEATS times (train's source_repeats, docs/training.md).
+REPEATS=()
+[ -n "$YCB" ] && [ "${SCAN_REPEATS:-1}" != 1 ] && REPEATS=(--set "source_repeats.ycb=$SCAN_REPEATS")
 step "classifier, MDN, GMM"
 [ -f "$M/classifier.h5" ] || $V train -q --config configs/train/small/classifier.yaml --set data="$D" \
-  --set encoder="$M/autoencoder.h5" --out "$M"
+  --set encoder="$M/autoencoder.h5" --out "$M" "${REPEATS[@]}"
 if [ ! -f "$M/mdn.h5" ]; then
   mkdir -p "$M/mdn"
   # Same data and encoder as the classifier: its cached features are valid for the MDN too.
   [ -f "$M/mdn/features.h5" ] || cp "$M/classifier/features.h5" "$M/mdn/features.h5"
-  $V train -q --config configs/train/small/mdn.yaml --set data="$D" --set encoder="$M/autoencoder.h5" --out "$M"
+  $V train -q --config configs/train/small/mdn.yaml --set data="$D" --set encoder="$M/autoencoder.h5" --out "$M" \
+    "${REPEATS[@]}"
 fi
-[ -f "$M/gmm.h5" ] || $V train -q --config configs/train/small/gmm.yaml --set data="$D" --out "$M"
+[ -f "$M/gmm.h5" ] || $V train -q --config configs/train/small/gmm.yaml --set data="$D" --out "$M" "${REPEATS[@]}"
 
 step "evaluation on held-out objects"
 $V evaluate --config configs/train/small/autoencoder.yaml --set data="$R/recon/reconstruction.h5" --set out="$M"
