@@ -31,6 +31,16 @@ class DatagenCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string out(const std::string& name) const { return (dir_ / name).string(); }
+  // `primitives` generated primitives (a reconstruction run into p/), the first of them copied to
+  // scans/box.obj as a mesh folder.
+  void primitive_as_scan(int primitives) {
+    const Result r =
+        voxgrasp::test::run_voxgrasp("datagen reconstruction --set objects.primitives=" + std::to_string(primitives) +
+                                     " --set views_per_object=1 --out " + out("p/r.h5"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    fs::create_directories(dir_ / "scans");
+    fs::copy_file(dir_ / "p" / "primitives" / "prim_000_box.obj", dir_ / "scans" / "box.obj");
+  }
   fs::path dir_;
 };
 
@@ -139,11 +149,8 @@ TEST_F(DatagenCli, PrimitivesSourceTakesItsKinds) {
 // rows, shards, merge and resume all follow the per-object counts, and a resume with other counts
 // is refused naming the object.
 TEST_F(DatagenCli, PerSourceViewsPerObject) {
-  Result r =
-      run_voxgrasp("datagen reconstruction --set objects.primitives=2 --set views_per_object=1 --out " + out("p/r.h5"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  fs::create_directories(dir_ / "scans");
-  fs::copy_file(dir_ / "p" / "primitives" / "prim_000_box.obj", dir_ / "scans" / "box.obj");
+  ASSERT_NO_FATAL_FAILURE(primitive_as_scan(2));
+  Result r;
   const auto sources = [&](int scan_views) {
     return " --set views_per_object=2 --set 'objects.sources=[{primitives: 2}, {meshes: " + out("scans") +
            ", views_per_object: " + std::to_string(scan_views) + "}]'";
@@ -250,12 +257,8 @@ TEST_F(DatagenCli, GraspsSkipObjectsWiderThanTheHand) {
 // `datagen summary`: the whole file, each source and (--objects) each object of a small mixed
 // grasp file; a file that is missing or not a grasp file is one error naming it.
 TEST_F(DatagenCli, SummaryCountsAGraspFilePerSourceAndObject) {
-  Result r =
-      run_voxgrasp("datagen reconstruction --set objects.primitives=1 --set views_per_object=1 --out " + out("p/r.h5"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  fs::create_directories(dir_ / "scans");
-  fs::copy_file(dir_ / "p" / "primitives" / "prim_000_box.obj", dir_ / "scans" / "box.obj");
-  r = run_voxgrasp(
+  ASSERT_NO_FATAL_FAILURE(primitive_as_scan(1));
+  Result r = run_voxgrasp(
       "datagen grasps --set views_per_object=1 --set grasps_per_view=4 --set "
       "'objects.sources=[{primitives: 1}, {meshes: " +
       out("scans") + ", name: scans}]' --out " + out("g/grasps.h5"));
