@@ -32,7 +32,9 @@ objects:
   # A benchmark object identical to a training mesh recorded in the models' run folders is refused.
   # training_objects: skip leaves out (and counts) the given objects that a model trained or
   # validated on (same SHA-256 and scale): a scan folder whose test split is the evaluation set.
-  training_objects: refuse       # refuse | skip
+  # training_objects: only keeps just those objects: an in-sample diagnostic (how the planners do on
+  # objects the models know), never a held-out result.
+  training_objects: refuse       # refuse | skip | only
   primitives: 10
   seed: 9001
 

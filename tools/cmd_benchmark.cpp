@@ -13,7 +13,8 @@
 // `data:` → its folder's `primitives/`, where `datagen` writes generated objects) are compared
 // with the benchmark's: the same folder or a byte-identical mesh is an error, as is an object
 // whose identity (SHA-256, scale) is a model's train or validation object, unless
-// objects.training_objects is skip (then such objects are left out and counted).
+// objects.training_objects is skip (then such objects are left out and counted) or only (then only
+// they are kept: an in-sample diagnostic).
 // Judges: the quasi-static simulator (simulator_config) always; with `judge: mujoco|both` also the
 // MuJoCo physics judge (physics_config, configs/sim/physics.yaml keys).
 // Writes OUT/benchmark.csv (one row per trial), OUT/starts.csv (one row per planner start: p and
@@ -91,8 +92,8 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   // What to do with a given object that a model trained or validated on: refuse the run, or
   // skip the object (a scan folder whose test split is the evaluation set).
   const std::string training_objects = cfg.get<std::string>("objects.training_objects", "refuse");
-  VG_CHECK(training_objects == "refuse" || training_objects == "skip",
-           cfg.source() << ": objects.training_objects is '" << training_objects << "', expected refuse or skip");
+  VG_CHECK(training_objects == "refuse" || training_objects == "skip" || training_objects == "only",
+           cfg.source() << ": objects.training_objects is '" << training_objects << "', expected refuse, skip or only");
   VG_CHECK(object_seed >= 0, cfg.source() << ": objects.seed must be >= 0 (got " << object_seed << ")");
   const PrimitiveOptions primitive =
       read_primitive_options(cfg, "objects.primitive", read_primitive_options(dcfg, "objects.primitive"));
@@ -152,6 +153,8 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
   }
   if (training_objects == "skip")
     o.mesh_paths = without_training_objects(o.mesh_paths, o.mesh_scale, o.models_dir, "benchmark");
+  else if (training_objects == "only")
+    o.mesh_paths = only_training_objects(o.mesh_paths, o.mesh_scale, o.models_dir, "benchmark");
   else check_not_training_objects(o.mesh_paths, o.mesh_scale, o.models_dir, "benchmark");
   if (montage) o.montage_path = (fs::path(out) / ("montage_" + montage_planner + "_" + montage_type + ".png")).string();
   {

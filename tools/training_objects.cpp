@@ -197,33 +197,68 @@ std::vector<std::string> sha256_of(const std::vector<std::string>& paths) {
 
 }  // namespace
 
-std::vector<std::string> without_training_objects(const std::vector<std::string>& mesh_paths, double scale,
-                                                  const std::string& models_dir, const std::string& who) {
-  std::vector<std::string> unrecorded;
-  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
-  const std::vector<std::string> sha256 = sha256_of(mesh_paths);
-  std::vector<std::string> kept, kept_sha256, skipped;
+namespace {
+
+// mesh_paths split into the train or validation objects of the models (same SHA-256 and scale)
+// and the others, in order.
+struct TrainingPartition {
+  std::vector<std::string> training, others, others_sha256;
+};
+
+TrainingPartition partition_by_training(const std::vector<std::string>& mesh_paths,
+                                        const std::vector<std::string>& sha256, double scale,
+                                        const std::multimap<std::string, TrainingObject>& known) {
+  TrainingPartition p;
   for (size_t k = 0; k < mesh_paths.size(); ++k) {
     const auto [first, last] = known.equal_range(sha256[k]);
     bool training = false;
     for (auto it = first; it != last; ++it) training = training || it->second.scale == scale;
     if (training) {
-      skipped.push_back(mesh_paths[k]);
+      p.training.push_back(mesh_paths[k]);
     } else {
-      kept.push_back(mesh_paths[k]);
-      kept_sha256.push_back(sha256[k]);
+      p.others.push_back(mesh_paths[k]);
+      p.others_sha256.push_back(sha256[k]);
     }
   }
-  if (!skipped.empty()) {
-    std::string names;
-    for (const std::string& m : skipped) names += (names.empty() ? "" : ", ") + fs::path(m).stem().string();
+  return p;
+}
+
+std::string stems(const std::vector<std::string>& paths) {
+  std::string names;
+  for (const std::string& m : paths) names += (names.empty() ? "" : ", ") + fs::path(m).stem().string();
+  return names;
+}
+
+}  // namespace
+
+std::vector<std::string> without_training_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                                  const std::string& models_dir, const std::string& who) {
+  std::vector<std::string> unrecorded;
+  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
+  const TrainingPartition p = partition_by_training(mesh_paths, sha256_of(mesh_paths), scale, known);
+  if (!p.training.empty())
     std::fprintf(stderr, "%s: skipped %zu of %zu objects, training or validation objects of the models: %s\n",
-                 who.c_str(), skipped.size(), mesh_paths.size(), names.c_str());
-  }
-  VG_CHECK(!kept.empty(), who << ": every one of the " << mesh_paths.size()
-                              << " objects is a training or validation object of the models in " << models_dir);
-  check_against(kept, kept_sha256, scale, known, unrecorded, who);  // the folder rule and the other-scale notes
-  return kept;
+                 who.c_str(), p.training.size(), mesh_paths.size(), stems(p.training).c_str());
+  VG_CHECK(!p.others.empty(), who << ": every one of the " << mesh_paths.size()
+                                  << " objects is a training or validation object of the models in " << models_dir);
+  check_against(p.others, p.others_sha256, scale, known, unrecorded, who);  // the folder rule, other-scale notes
+  return p.others;
+}
+
+std::vector<std::string> only_training_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                               const std::string& models_dir, const std::string& who) {
+  std::vector<std::string> unrecorded;
+  const std::multimap<std::string, TrainingObject> known = training_identities(models_dir, &unrecorded);
+  const TrainingPartition p = partition_by_training(mesh_paths, sha256_of(mesh_paths), scale, known);
+  VG_CHECK(!p.training.empty(), who << ": none of the " << mesh_paths.size()
+                                    << " objects is a training or validation object of the models in " << models_dir
+                                    << " (objects.training_objects: only keeps just those)");
+  std::fprintf(stderr,
+               "%s: in-sample: %zu of %zu objects are training or validation objects of the models, and only they "
+               "are planned on%s%s\n",
+               who.c_str(), p.training.size(), mesh_paths.size(),
+               p.others.empty() ? "" : "; left out: ", stems(p.others).c_str());
+  return p.training;
 }
 
 void check_not_training_objects(const std::vector<std::string>& mesh_paths, double scale, const std::string& models_dir,

@@ -28,6 +28,13 @@ void check_not_training_objects(const std::vector<std::string>& mesh_paths, doub
 std::vector<std::string> without_training_objects(const std::vector<std::string>& mesh_paths, double scale,
                                                   const std::string& models_dir, const std::string& who);
 
+// The opposite selection, for in-sample diagnostics (how the planners do on objects the models
+// know): the objects of mesh_paths that are a train or validation object of some model, in
+// order; prints "<who>: in-sample: K of N objects are training or validation objects of the
+// models, and only they are planned on; left out: NAMES" to stderr. Throws when there is none.
+std::vector<std::string> only_training_objects(const std::vector<std::string>& mesh_paths, double scale,
+                                               const std::string& models_dir, const std::string& who);
+
 // For `evaluate`: the names of the objects (indices into data_path's objects) whose identity is a
 // train or validation object of the model at model_path (its run folder: the model file's folder
 // / kind, e.g. models/classifier/). Empty when either file records no identities.

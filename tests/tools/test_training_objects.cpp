@@ -80,6 +80,19 @@ TEST_F(TrainingObjects, SkippingLeavesTheTestSplitObjects) {
       "benchmark: every one of the 2 objects is a training or validation object");
 }
 
+// objects.training_objects: only keeps just the training and validation objects, in order.
+TEST_F(TrainingObjects, OnlyKeepsTheTrainingAndValidationObjects) {
+  EXPECT_EQ(only_training_objects({copy(2), copy(1), copy(0)}, 1.0, models(), "benchmark"),
+            (std::vector<std::string>{copy(1), copy(0)}));
+  test::expect_error([&] { only_training_objects({copy(2)}, 1.0, models(), "benchmark"); },
+                     "benchmark: none of the 1 objects is a training or validation object");
+  test::expect_error(
+      [&] {
+        only_training_objects({copy(0)}, 0.5, models(), "benchmark");  // another scale is another object
+      },
+      "none of the 1 objects");
+}
+
 TEST_F(TrainingObjects, TestSplitObjectsAndOtherScalesPass) {
   EXPECT_NO_THROW(check_not_training_objects({copy(2)}, 1.0, models(), "benchmark"));
   EXPECT_NO_THROW(check_not_training_objects({copy(0)}, 0.5, models(), "benchmark"));
