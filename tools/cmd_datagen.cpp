@@ -8,7 +8,7 @@
 //   both also take [--shard I/N] (shard I of N into FILE.shard-I-of-N.h5, data/datagen/shards.h)
 //   or [--mpi] (under mpirun/srun: shard rank/size per rank, then rank 0 merges into FILE)
 //   voxgrasp datagen merge --out FILE [SHARD...]   (default: FILE.shard-*-of-*.h5)
-//   voxgrasp datagen summary FILE [--objects]      (data/datagen/grasp_set_summary.h)
+//   voxgrasp datagen summary FILE [--objects] [--heights BIN]   (data/datagen/grasp_set_summary.h)
 #include <yaml-cpp/yaml.h>
 #include <CLI/CLI.hpp>
 
@@ -448,6 +448,7 @@ void add_merge(CLI::App* datagen) {
 struct SummaryArgs {
   std::string file;
   bool objects = false;
+  double heights = 0.0;  // bin in metres; 0: no height table
 };
 
 void add_summary(CLI::App* datagen) {
@@ -456,7 +457,14 @@ void add_summary(CLI::App* datagen) {
       "summary", "Count a grasps.h5 by grasp type and outcome, per object source, and with --objects per object");
   cmd->add_option("file", args->file, "The grasp file (grasps.h5)")->required();
   cmd->add_flag("--objects", args->objects, "Also one line per object: its grasps and the share held, per type");
-  cmd->callback([args] { std::printf("%s", grasp_file_summary(args->file, args->objects).c_str()); });
+  cmd->add_option("--heights", args->heights,
+                  "Also the grasps, share held and share touching nothing per type and perceived height, in bins "
+                  "of this many metres (e.g. 0.02)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([args] {
+    std::printf("%s", grasp_file_summary(args->file, args->objects).c_str());
+    if (args->heights > 0.0) std::printf("%s", grasp_file_height_tables(args->file, args->heights).c_str());
+  });
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "data/datagen/grasp_set_summary.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -164,6 +165,55 @@ std::string grasp_file_summary(const std::string& path, bool per_object) {
     }
   }
   return out.str();
+}
+
+std::string grasp_height_table(const GraspSet& s, double bin) {
+  check_columns(s, "grasp_height_table");
+  VG_CHECK(bin > 0.0, "grasp_height_table: bin is " << bin << " m, must be > 0");
+  VG_CHECK(s.size.size() == static_cast<size_t>(s.rows) * 3,
+           "grasp_height_table: " << s.rows << " rows but " << s.size.size() / 3 << " sizes");
+  std::map<std::pair<int, long>, GraspSetSummary> bins;  // (type, bin index)
+  for (size_t i = 0; i < static_cast<size_t>(s.rows); ++i) {
+    // 1e-6 of a bin: heights stored as float (0.02f is 0.0199999996) land in the bin they name.
+    const long b = static_cast<long>(std::floor(static_cast<double>(s.size[3 * i + 2]) / bin + 1e-6));
+    count_row(s, i, &bins[{s.type[i], b}]);
+  }
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-9s %10s %9s %8s %11s\n", "type", "height cm", "grasps", "held", "no_contact");
+  out << line;
+  for (const auto& [key, g] : bins) {
+    const double n = static_cast<double>(g.rows());
+    char range[64];
+    std::snprintf(range, sizeof range, "%g-%g", 100.0 * bin * static_cast<double>(key.second),
+                  100.0 * bin * static_cast<double>(key.second + 1));
+    std::snprintf(line, sizeof line, "%-9s %10s %9lld %7.1f%% %10.1f%%\n", key.first ? "overhead" : "side", range,
+                  static_cast<long long>(g.rows()), 100.0 * static_cast<double>(g.held()) / n,
+                  100.0 * static_cast<double>(g.outcome(GraspOutcome::kNoContact)) / n);
+    out << line;
+  }
+  return out.str();
+}
+
+std::string grasp_file_height_tables(const std::string& path, double bin) {
+  const GraspSet set = read_grasp_set_without_grids(path);
+  const GraspSetMeta meta = read_grasp_set_meta(path);
+  std::map<std::string, GraspSet> per_source;  // the columns the table reads
+  for (size_t i = 0; i < static_cast<size_t>(set.rows); ++i) {
+    const auto o = static_cast<size_t>(set.object[i]);
+    GraspSet& g = per_source[o < meta.object_source.size() ? meta.object_source[o] : std::string()];
+    g.label.push_back(set.label[i]);
+    g.type.push_back(set.type[i]);
+    if (!set.outcome.empty()) g.outcome.push_back(set.outcome[i]);
+    g.scene.push_back(set.scene[i]);
+    g.size.insert(g.size.end(), set.size.begin() + static_cast<std::ptrdiff_t>(3 * i),
+                  set.size.begin() + static_cast<std::ptrdiff_t>(3 * i + 3));
+    ++g.rows;
+  }
+  if (per_source.size() < 2) return grasp_height_table(set, bin);
+  std::string out;
+  for (const auto& [name, g] : per_source) out += "source " + name + ":\n" + grasp_height_table(g, bin);
+  return out;
 }
 
 }  // namespace voxgrasp

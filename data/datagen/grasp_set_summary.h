@@ -54,4 +54,16 @@ std::vector<GraspSetSummary> summarize_grasp_set_by_object(const GraspSet& set, 
 // Throws naming the file when it cannot be read as a grasp file.
 std::string grasp_file_summary(const std::string& path, bool per_object);
 
+// Rows, share held and share that touched nothing per grasp type and bin of the perceived box's
+// height (the `size` column's z, bins of `bin` metres, counted only when a row has one), e.g.
+//
+//   type      height cm    grasps     held  no_contact
+//   side          2-4       46361     2.6%       27.9%
+//
+// Throws when the set has no size column for its rows or bin <= 0.
+std::string grasp_height_table(const GraspSet& set, double bin);
+// What `voxgrasp datagen summary FILE --heights BIN` adds: grasp_height_table of the file's rows,
+// one table per object source when the file records two or more ("source ycb:" before each).
+std::string grasp_file_height_tables(const std::string& path, double bin);
+
 }  // namespace voxgrasp

@@ -530,6 +530,24 @@ TEST(GraspSetSummaryTest, FileSummaryPerSourceAndObject) {
   fs::remove_all(dir);
 }
 
+// The table by perceived height: rows of 2 cm tall boxes land in the 2-4 cm bin, 5 cm ones in 4-6.
+TEST(GraspSetSummaryTest, HeightTableBinsThePerceivedBoxHeight) {
+  GraspSet s = rows_for_scenes({0, 1, 5}, 4);              // sizes 0.1 x 0.05 x 0.02 m
+  for (int r = 8; r < 12; ++r) s.size[3 * r + 2] = 0.05f;  // scene 5's rows: 5 cm tall
+  const std::string table = grasp_height_table(s, 0.02);
+  // Scenes 0 and 1: 4 side rows (1 held: scene 0, k = 0), 4 overhead (1 held: scene 1, k = 3);
+  // scene 5: 2 side (none held), 2 overhead (1 held). Outcome 2 (no_contact): scene 0 k = 2 (side),
+  // scene 1 k = 1 (overhead); scene 5 k = 1 (overhead).
+  EXPECT_NE(table.find("side             2-4         4    25.0%       25.0%"), std::string::npos) << table;
+  EXPECT_NE(table.find("overhead         2-4         4    25.0%       25.0%"), std::string::npos) << table;
+  EXPECT_NE(table.find("side             4-6         2     0.0%        0.0%"), std::string::npos) << table;
+  EXPECT_NE(table.find("overhead         4-6         2    50.0%       50.0%"), std::string::npos) << table;
+  expect_error([&] { grasp_height_table(s, 0.0); }, "must be > 0");
+  GraspSet no_size = s;
+  no_size.size.clear();
+  expect_error([&] { grasp_height_table(no_size, 0.02); }, "12 rows but 0 sizes");
+}
+
 }  // namespace
 }  // namespace voxgrasp
 

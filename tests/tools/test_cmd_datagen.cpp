@@ -272,6 +272,10 @@ TEST_F(DatagenCli, SummaryCountsAGraspFilePerSourceAndObject) {
   EXPECT_NE(r.output.find("source scans (1 objects, 1 scenes):"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("  scans        "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("box.obj"), std::string::npos) << r.output;
+  r = run_voxgrasp("datagen summary " + out("g/grasps.h5") + " --heights 0.02");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("source scans:\ntype       height cm"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("source primitives:\ntype       height cm"), std::string::npos) << r.output;
   for (const std::string& bad : {out("none.h5"), out("p/r.h5")}) {
     r = run_voxgrasp("datagen summary " + bad);
     EXPECT_NE(r.exit_code, 0) << r.output;
