@@ -461,10 +461,7 @@ void add_summary(CLI::App* datagen) {
                   "Also the grasps, share held and share touching nothing per type and perceived height, in bins "
                   "of this many metres (e.g. 0.02)")
       ->check(CLI::PositiveNumber);
-  cmd->callback([args] {
-    std::printf("%s", grasp_file_summary(args->file, args->objects).c_str());
-    if (args->heights > 0.0) std::printf("%s", grasp_file_height_tables(args->file, args->heights).c_str());
-  });
+  cmd->callback([args] { std::printf("%s", grasp_file_summary(args->file, args->objects, args->heights).c_str()); });
 }
 
 }  // namespace

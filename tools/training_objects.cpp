@@ -195,10 +195,6 @@ std::vector<std::string> sha256_of(const std::vector<std::string>& paths) {
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // mesh_paths split into the train or validation objects of the models (same SHA-256 and scale)
 // and the others, in order.
 struct TrainingPartition {

@@ -52,17 +52,18 @@ namespace {
 
 std::string network_yaml_or_empty_map(const std::string& y) { return y.empty() ? "{}" : y; }
 
-// Each object's source name as the data file records it ({} when it does not).
-std::vector<std::string> data_object_sources(const std::string& data, bool reconstruction) {
-  if (reconstruction) return ReconstructionReader(data).meta().object_source;
-  return read_grasp_set_meta(data).object_source;
-}
-
-// Each object's mesh identity (SHA-256 of its file) as the data file records it ({} when it does
-// not): the same mesh at several scales splits as one.
-std::vector<std::string> data_object_identities(const std::string& data, bool reconstruction) {
-  if (reconstruction) return ReconstructionReader(data).meta().object_sha256;
-  return read_grasp_set_meta(data).object_sha256;
+// Each object's source name and mesh identity (SHA-256 of its file) as the data file records them
+// (empty when it does not), read from the file once.
+struct DataObjects {
+  std::vector<std::string> source, sha256;
+};
+DataObjects data_objects(const std::string& data, bool reconstruction) {
+  if (reconstruction) {
+    const ReconstructionMeta m = ReconstructionReader(data).meta();
+    return {m.object_source, m.object_sha256};
+  }
+  const GraspSetMeta m = read_grasp_set_meta(data);
+  return {m.object_source, m.object_sha256};
 }
 
 // `rows` (training rows) with job.source_repeats applied; logs the change.
@@ -70,7 +71,7 @@ std::vector<std::int64_t> repeated_training_rows(const TrainJob& job, RunFolder&
                                                  const std::vector<std::int32_t>& objects) {
   if (job.source_repeats.empty()) return rows;
   std::vector<std::int64_t> out = repeat_rows_by_source(
-      rows, objects, data_object_sources(job.data, job.model == "autoencoder"), job.source_repeats);
+      rows, objects, data_objects(job.data, job.model == "autoencoder").source, job.source_repeats);
   std::ostringstream msg;
   msg << "source_repeats:";
   for (const auto& [source, r] : job.source_repeats) msg << " " << source << " x" << r;
@@ -88,9 +89,8 @@ DatasetSplit job_split(const TrainJob& job, const RunFolder& run, const std::vec
   if (resume && fs::exists(run.split_path())) s = read_split_yaml(run.split_path());
   else if (!job.split_file.empty()) s = read_split_yaml(job.split_file);
   else {
-    const bool reconstruction = job.model == "autoencoder";
-    s = split_by_object(objects, job.split, data_object_sources(job.data, reconstruction),
-                        data_object_identities(job.data, reconstruction));
+    const DataObjects d = data_objects(job.data, job.model == "autoencoder");
+    s = split_by_object(objects, job.split, d.source, d.sha256);  // one mesh's copies stay together
   }
   write_split_yaml(run.split_path(), s);
   return s;

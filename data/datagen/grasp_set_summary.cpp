@@ -81,6 +81,37 @@ void count_row(const GraspSet& s, size_t i, GraspSetSummary* sum) {
   }
 }
 
+// grasp_height_table over `rows` of s (all rows when null).
+std::string height_table_of_rows(const GraspSet& s, double bin, const std::vector<std::int64_t>* rows) {
+  check_columns(s, "grasp_height_table");
+  VG_CHECK(bin > 0.0, "grasp_height_table: bin is " << bin << " m, must be > 0");
+  VG_CHECK(s.size.size() == static_cast<size_t>(s.rows) * 3,
+           "grasp_height_table: " << s.rows << " rows but " << s.size.size() / 3 << " sizes");
+  std::map<std::pair<int, long>, GraspSetSummary> bins;  // (type, bin index)
+  const size_t n = rows ? rows->size() : static_cast<size_t>(s.rows);
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = rows ? static_cast<size_t>((*rows)[k]) : k;
+    // 1e-6 of a bin: heights stored as float (0.02f is 0.0199999996) land in the bin they name.
+    const long b = static_cast<long>(std::floor(static_cast<double>(s.size[3 * i + 2]) / bin + 1e-6));
+    count_row(s, i, &bins[{s.type[i], b}]);
+  }
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-9s %10s %9s %8s %11s\n", "type", "height cm", "grasps", "held", "no_contact");
+  out << line;
+  for (const auto& [key, g] : bins) {
+    const double count = static_cast<double>(g.rows());
+    char range[64];
+    std::snprintf(range, sizeof range, "%g-%g", 100.0 * bin * static_cast<double>(key.second),
+                  100.0 * bin * static_cast<double>(key.second + 1));
+    std::snprintf(line, sizeof line, "%-9s %10s %9lld %7.1f%% %10.1f%%\n", key.first ? "overhead" : "side", range,
+                  static_cast<long long>(g.rows()), 100.0 * static_cast<double>(g.held()) / count,
+                  100.0 * static_cast<double>(g.outcome(GraspOutcome::kNoContact)) / count);
+    out << line;
+  }
+  return out.str();
+}
+
 }  // namespace
 
 GraspSetSummary summarize_grasp_set(const GraspSet& s) {
@@ -117,8 +148,9 @@ GraspSetSummary& GraspSetSummary::operator+=(const GraspSetSummary& other) {
   return *this;
 }
 
-std::string grasp_file_summary(const std::string& path, bool per_object) {
-  const GraspSet set = read_grasp_labels(path);
+std::string grasp_file_summary(const std::string& path, bool per_object, double height_bin) {
+  // The height table reads the box sizes too; the rest needs the labels alone.
+  const GraspSet set = height_bin > 0.0 ? read_grasp_set_without_grids(path) : read_grasp_labels(path);
   const GraspSetMeta meta = read_grasp_set_meta(path);
   std::int32_t objects = static_cast<std::int32_t>(meta.object_names.size());
   for (std::int32_t o : set.object) objects = std::max(objects, o + 1);
@@ -164,56 +196,21 @@ std::string grasp_file_summary(const std::string& path, bool per_object) {
       out << line;
     }
   }
-  return out.str();
-}
-
-std::string grasp_height_table(const GraspSet& s, double bin) {
-  check_columns(s, "grasp_height_table");
-  VG_CHECK(bin > 0.0, "grasp_height_table: bin is " << bin << " m, must be > 0");
-  VG_CHECK(s.size.size() == static_cast<size_t>(s.rows) * 3,
-           "grasp_height_table: " << s.rows << " rows but " << s.size.size() / 3 << " sizes");
-  std::map<std::pair<int, long>, GraspSetSummary> bins;  // (type, bin index)
-  for (size_t i = 0; i < static_cast<size_t>(s.rows); ++i) {
-    // 1e-6 of a bin: heights stored as float (0.02f is 0.0199999996) land in the bin they name.
-    const long b = static_cast<long>(std::floor(static_cast<double>(s.size[3 * i + 2]) / bin + 1e-6));
-    count_row(s, i, &bins[{s.type[i], b}]);
-  }
-  std::ostringstream out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-9s %10s %9s %8s %11s\n", "type", "height cm", "grasps", "held", "no_contact");
-  out << line;
-  for (const auto& [key, g] : bins) {
-    const double n = static_cast<double>(g.rows());
-    char range[64];
-    std::snprintf(range, sizeof range, "%g-%g", 100.0 * bin * static_cast<double>(key.second),
-                  100.0 * bin * static_cast<double>(key.second + 1));
-    std::snprintf(line, sizeof line, "%-9s %10s %9lld %7.1f%% %10.1f%%\n", key.first ? "overhead" : "side", range,
-                  static_cast<long long>(g.rows()), 100.0 * static_cast<double>(g.held()) / n,
-                  100.0 * static_cast<double>(g.outcome(GraspOutcome::kNoContact)) / n);
-    out << line;
+  if (height_bin > 0.0) {
+    std::map<std::string, std::vector<std::int64_t>> rows_of_source;
+    if (sourced)
+      for (std::int64_t i = 0; i < set.rows; ++i)
+        rows_of_source[source_of(set.object[static_cast<size_t>(i)])].push_back(i);
+    if (rows_of_source.size() < 2) {
+      out << height_table_of_rows(set, height_bin, nullptr);
+    } else {
+      for (const auto& [name, rows] : rows_of_source)
+        out << "source " << name << ":\n" << height_table_of_rows(set, height_bin, &rows);
+    }
   }
   return out.str();
 }
 
-std::string grasp_file_height_tables(const std::string& path, double bin) {
-  const GraspSet set = read_grasp_set_without_grids(path);
-  const GraspSetMeta meta = read_grasp_set_meta(path);
-  std::map<std::string, GraspSet> per_source;  // the columns the table reads
-  for (size_t i = 0; i < static_cast<size_t>(set.rows); ++i) {
-    const auto o = static_cast<size_t>(set.object[i]);
-    GraspSet& g = per_source[o < meta.object_source.size() ? meta.object_source[o] : std::string()];
-    g.label.push_back(set.label[i]);
-    g.type.push_back(set.type[i]);
-    if (!set.outcome.empty()) g.outcome.push_back(set.outcome[i]);
-    g.scene.push_back(set.scene[i]);
-    g.size.insert(g.size.end(), set.size.begin() + static_cast<std::ptrdiff_t>(3 * i),
-                  set.size.begin() + static_cast<std::ptrdiff_t>(3 * i + 3));
-    ++g.rows;
-  }
-  if (per_source.size() < 2) return grasp_height_table(set, bin);
-  std::string out;
-  for (const auto& [name, g] : per_source) out += "source " + name + ":\n" + grasp_height_table(g, bin);
-  return out;
-}
+std::string grasp_height_table(const GraspSet& s, double bin) { return height_table_of_rows(s, bin, nullptr); }
 
 }  // namespace voxgrasp

@@ -51,8 +51,10 @@ std::vector<GraspSetSummary> summarize_grasp_set_by_object(const GraspSet& set, 
 //   object  source        side   held  overhead   held  name
 //     1804  ycb            415   1.7%       385   1.8%  014_lemon.ply
 //
-// Throws naming the file when it cannot be read as a grasp file.
-std::string grasp_file_summary(const std::string& path, bool per_object);
+// With height_bin > 0 (metres; `--heights BIN`) grasp_height_table below follows, one table per
+// object source when the file records two or more ("source ycb:" before each). The file is read
+// once. Throws naming the file when it cannot be read as a grasp file.
+std::string grasp_file_summary(const std::string& path, bool per_object, double height_bin = 0.0);
 
 // Rows, share held and share that touched nothing per grasp type and bin of the perceived box's
 // height (the `size` column's z, bins of `bin` metres, counted only when a row has one), e.g.
@@ -62,8 +64,5 @@ std::string grasp_file_summary(const std::string& path, bool per_object);
 //
 // Throws when the set has no size column for its rows or bin <= 0.
 std::string grasp_height_table(const GraspSet& set, double bin);
-// What `voxgrasp datagen summary FILE --heights BIN` adds: grasp_height_table of the file's rows,
-// one table per object source when the file records two or more ("source ycb:" before each).
-std::string grasp_file_height_tables(const std::string& path, double bin);
 
 }  // namespace voxgrasp
