@@ -28,16 +28,18 @@ grasp_vector:
   overhead: {normal: [0, 0, -1], thumb: [0, 1, 0]}   # palm facing down, thumb +y, fingers +x
 
 # The 8 preshape joints, in the order of entries 6..13 of the 14-D grasp vector, with the ranges
-# the paper's planner uses (DESIGN.md). Several of these ranges go beyond the URDF joint limits
-# (e.g. finger j0 -0.59..0.57 vs the joint's -0.47..0.47); the hand model clamps joint angles to
-# the URDF limits when it places the hand.
+# the paper's planner uses (DESIGN.md), except the fingers' j1: up to the URDF's 1.61 rad instead of
+# 0.71, so that the pinch of low objects (heuristic_planner.pinch below) can point the fingers down
+# at the table (docs/architecture.md, "Where the code differs from DESIGN.md"). Several ranges go
+# beyond the URDF joint limits (e.g. finger j0 -0.59..0.57 vs the joint's -0.47..0.47); the hand
+# model clamps joint angles to the URDF limits when it places the hand.
 preshape:
   - {name: index0,  joint: joint_0.0,  lower: -0.59,  upper: 0.57}
-  - {name: index1,  joint: joint_1.0,  lower: -0.296, upper: 0.71}
+  - {name: index1,  joint: joint_1.0,  lower: -0.296, upper: 1.61}
   - {name: middle0, joint: joint_4.0,  lower: -0.59,  upper: 0.57}
-  - {name: middle1, joint: joint_5.0,  lower: -0.296, upper: 0.71}
+  - {name: middle1, joint: joint_5.0,  lower: -0.296, upper: 1.61}
   - {name: ring0,   joint: joint_8.0,  lower: -0.59,  upper: 0.57}
-  - {name: ring1,   joint: joint_9.0,  lower: -0.296, upper: 0.71}
+  - {name: ring1,   joint: joint_9.0,  lower: -0.296, upper: 1.61}
   - {name: thumb0,  joint: joint_12.0, lower: 0.363,  upper: 1.55}
   - {name: thumb1,  joint: joint_13.0, lower: -0.205, upper: 1.263}
 
@@ -83,3 +85,22 @@ heuristic_planner:
     ring1:   [-0.296, 0.71]
     thumb0:  [1.2, 1.55]
     thumb1:  [-0.205, 0.2]
+  # Overhead grasps of low boxes as pinches at the table: the fingers pointing down (j1 near its
+  # URDF limit), the thumb turned opposite them, the lowest shape 3 mm above the table
+  # (data/hand/heuristic_planner.h; measured in docs/hand_and_simulator.md, "The pinch of low
+  # objects").
+  pinch:
+    height: 0.08                    # m, perceived boxes at most this tall
+    probability: 1.0
+    table_clearance: 0.0015         # m
+    opening_margin: 0.005           # m each side: preshapes are drawn (up to `draws`) until the
+    draws: 8                        # thumb-to-finger opening clears the box along the fingers
+    joints:
+      index0:  [-0.2, 0.2]
+      index1:  [1.1, 1.35]
+      middle0: [-0.2, 0.2]
+      middle1: [1.1, 1.35]
+      ring0:   [-0.2, 0.2]
+      ring1:   [1.1, 1.35]
+      thumb0:  [1.25, 1.396]
+      thumb1:  [0.0, 0.6]

@@ -97,16 +97,19 @@ std::string height_table_of_rows(const GraspSet& s, double bin, const std::vecto
   }
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-9s %10s %9s %8s %11s\n", "type", "height cm", "grasps", "held", "no_contact");
+  std::snprintf(line, sizeof line, "%-9s %10s %9s %8s %10s %11s %8s %8s\n", "type", "height cm", "grasps", "held",
+                "collision", "no_contact", "slipped", "pushed");
   out << line;
   for (const auto& [key, g] : bins) {
     const double count = static_cast<double>(g.rows());
     char range[64];
     std::snprintf(range, sizeof range, "%g-%g", 100.0 * bin * static_cast<double>(key.second),
                   100.0 * bin * static_cast<double>(key.second + 1));
-    std::snprintf(line, sizeof line, "%-9s %10s %9lld %7.1f%% %10.1f%%\n", key.first ? "overhead" : "side", range,
-                  static_cast<long long>(g.rows()), 100.0 * static_cast<double>(g.held()) / count,
-                  100.0 * static_cast<double>(g.outcome(GraspOutcome::kNoContact)) / count);
+    auto share = [&](GraspOutcome o) { return 100.0 * static_cast<double>(g.outcome(o)) / count; };
+    std::snprintf(line, sizeof line, "%-9s %10s %9lld %7.1f%% %9.1f%% %10.1f%% %7.1f%% %7.1f%%\n",
+                  key.first ? "overhead" : "side", range, static_cast<long long>(g.rows()),
+                  100.0 * static_cast<double>(g.held()) / count, share(GraspOutcome::kCollision),
+                  share(GraspOutcome::kNoContact), share(GraspOutcome::kSlipped), share(GraspOutcome::kPushed));
     out << line;
   }
   return out.str();

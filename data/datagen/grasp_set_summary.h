@@ -56,11 +56,11 @@ std::vector<GraspSetSummary> summarize_grasp_set_by_object(const GraspSet& set, 
 // once. Throws naming the file when it cannot be read as a grasp file.
 std::string grasp_file_summary(const std::string& path, bool per_object, double height_bin = 0.0);
 
-// Rows, share held and share that touched nothing per grasp type and bin of the perceived box's
-// height (the `size` column's z, bins of `bin` metres, counted only when a row has one), e.g.
+// Rows and the share of each outcome per grasp type and bin of the perceived box's height (the
+// `size` column's z, bins of `bin` metres, counted only when a row has one), e.g.
 //
-//   type      height cm    grasps     held  no_contact
-//   side          2-4       46361     2.6%       27.9%
+//   type      height cm    grasps     held  collision  no_contact  slipped   pushed
+//   side          2-4       46361     2.6%      20.1%       27.9%    39.0%    10.4%
 //
 // Throws when the set has no size column for its rows or bin <= 0.
 std::string grasp_height_table(const GraspSet& set, double bin);

@@ -32,6 +32,17 @@ bool HeuristicPlannerOptions::IsValid(std::string* why) const {
                 std::to_string(joint_upper.size()));
   for (size_t k = 0; k < joint_lower.size(); ++k)
     if (!(joint_lower[k] <= joint_upper[k])) return fail("joint range " + std::to_string(k) + " has lower > upper");
+  if (!(pinch_probability >= 0.0 && pinch_probability <= 1.0)) return fail("pinch probability must be in [0, 1]");
+  if (!std::isfinite(pinch_height)) return fail("pinch height must be a number");
+  if (!(pinch_table_clearance >= 0.0)) return fail("pinch table_clearance must be >= 0");
+  if (pinch_draws < 1) return fail("pinch draws must be >= 1");
+  if (!(pinch_opening_margin >= 0.0)) return fail("pinch opening_margin must be >= 0");
+  if (pinch_joint_lower.size() != pinch_joint_upper.size())
+    return fail("pinch_joint_lower has " + std::to_string(pinch_joint_lower.size()) + " values, pinch_joint_upper " +
+                std::to_string(pinch_joint_upper.size()));
+  for (size_t k = 0; k < pinch_joint_lower.size(); ++k)
+    if (!(pinch_joint_lower[k] <= pinch_joint_upper[k]))
+      return fail("pinch joint range " + std::to_string(k) + " has lower > upper");
   return true;
 }
 
@@ -78,7 +89,8 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
                                  "prefer_narrow_probability",
                                  "position_noise",
                                  "orientation_noise",
-                                 "joints"};
+                                 "joints",
+                                 "pinch"};
   std::vector<std::string> keys;
   for (const auto& kv : n) keys.push_back(kv.first.as<std::string>());
   check_known_keys(keys, known, src, "", KeyNaming::kPath);
@@ -93,20 +105,51 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
   num("prefer_narrow_probability", &o.prefer_narrow_probability);
   num("position_noise", &o.position_noise);
   num("orientation_noise", &o.orientation_noise);
-  if (YAML::Node j = n["joints"]) {
-    VG_CHECK(j.IsMap(), src << "joints must map preshape names to [lower, upper]");
+  // A map of preshape names to [lower, upper] over the hand's preshape ranges.
+  auto joint_map = [&](const YAML::Node& j, const std::string& key, std::vector<double>* lower,
+                       std::vector<double>* upper) {
+    VG_CHECK(j.IsMap(), src << key << " must map preshape names to [lower, upper]");
     for (const auto& p : hand.preshape()) {
-      o.joint_lower.push_back(p.lower);
-      o.joint_upper.push_back(p.upper);
+      lower->push_back(p.lower);
+      upper->push_back(p.upper);
     }
     for (const auto& kv : j) {
       std::string name = kv.first.as<std::string>();
       int k = -1;
       for (int i = 0; i < hand.num_preshape(); ++i)
         if (hand.preshape()[i].name == name) k = i;
-      VG_CHECK(k >= 0, src << "joints." << name << ": not a preshape joint of hand '" << hand.name() << "'");
-      range(kv.second, "joints." + name, &o.joint_lower[k], &o.joint_upper[k]);
+      VG_CHECK(k >= 0, src << key << "." << name << ": not a preshape joint of hand '" << hand.name() << "'");
+      range(kv.second, key + "." + name, &(*lower)[k], &(*upper)[k]);
     }
+  };
+  if (YAML::Node j = n["joints"]) joint_map(j, "joints", &o.joint_lower, &o.joint_upper);
+  if (YAML::Node pinch = n["pinch"]) {
+    VG_CHECK(pinch.IsMap(),
+             src << "pinch must be a map (height, probability, table_clearance, opening_margin, draws, joints)");
+    std::vector<std::string> pinch_keys;
+    for (const auto& kv : pinch) pinch_keys.push_back(kv.first.as<std::string>());
+    check_known_keys(pinch_keys, {"height", "probability", "table_clearance", "opening_margin", "draws", "joints"},
+                     src + "pinch.", "", KeyNaming::kPath);
+    auto pinch_num = [&](const char* key, double* out) {
+      if (!pinch[key]) return;
+      try {
+        *out = pinch[key].as<double>();
+      } catch (const YAML::Exception&) {
+        VG_FAIL(src << "pinch." << key << " must be a number");
+      }
+    };
+    pinch_num("height", &o.pinch_height);
+    pinch_num("probability", &o.pinch_probability);
+    pinch_num("table_clearance", &o.pinch_table_clearance);
+    pinch_num("opening_margin", &o.pinch_opening_margin);
+    if (pinch["draws"]) {
+      try {
+        o.pinch_draws = pinch["draws"].as<int>();
+      } catch (const YAML::Exception&) {
+        VG_FAIL(src << "pinch.draws must be a whole number");
+      }
+    }
+    if (YAML::Node j = pinch["joints"]) joint_map(j, "pinch.joints", &o.pinch_joint_lower, &o.pinch_joint_upper);
   }
   o.validate();
   return o;
@@ -117,31 +160,36 @@ HeuristicPlanner::HeuristicPlanner(std::shared_ptr<const HandModel> hand, const 
   VG_CHECK(hand_ != nullptr, "HeuristicPlanner: no hand model");
   options_.validate();
   const int P = hand_->num_preshape();
-  VG_CHECK(options_.joint_lower.empty() || static_cast<int>(options_.joint_lower.size()) == P,
-           "heuristic planner options: joint ranges have " << options_.joint_lower.size() << " values, expected " << P
-                                                           << " (the hand's preshape joints)");
-  lower_.resize(P);
-  upper_.resize(P);
-  for (int k = 0; k < P; ++k) {
-    const PreshapeJoint& pj = hand_->preshape()[k];
-    lower_[k] = pj.lower;
-    upper_[k] = pj.upper;
-    if (!options_.joint_lower.empty()) {
-      lower_[k] = std::max(lower_[k], options_.joint_lower[k]);
-      upper_[k] = std::min(upper_[k], options_.joint_upper[k]);
-      VG_CHECK(lower_[k] <= upper_[k], "heuristic planner options: range of '"
-                                           << pj.name << "' [" << options_.joint_lower[k] << ", "
-                                           << options_.joint_upper[k] << "] misses the hand's preshape range ["
-                                           << pj.lower << ", " << pj.upper << "]");
+  // The hand's preshape ranges intersected with the given ones (empty: the hand's).
+  auto sampling_ranges = [&](const std::vector<double>& lo, const std::vector<double>& hi, const char* what,
+                             Eigen::VectorXd* lower, Eigen::VectorXd* upper) {
+    VG_CHECK(lo.empty() || static_cast<int>(lo.size()) == P,
+             "heuristic planner options: " << what << " ranges have " << lo.size() << " values, expected " << P
+                                           << " (the hand's preshape joints)");
+    lower->resize(P);
+    upper->resize(P);
+    for (int k = 0; k < P; ++k) {
+      const PreshapeJoint& pj = hand_->preshape()[k];
+      (*lower)[k] = pj.lower;
+      (*upper)[k] = pj.upper;
+      if (lo.empty()) continue;
+      (*lower)[k] = std::max((*lower)[k], lo[k]);
+      (*upper)[k] = std::min((*upper)[k], hi[k]);
+      VG_CHECK((*lower)[k] <= (*upper)[k], "heuristic planner options: " << what << " range of '" << pj.name << "' ["
+                                                                         << lo[k] << ", " << hi[k]
+                                                                         << "] misses the hand's preshape range ["
+                                                                         << pj.lower << ", " << pj.upper << "]");
     }
-  }
+  };
+  sampling_ranges(options_.joint_lower, options_.joint_upper, "joint", &lower_, &upper_);
+  sampling_ranges(options_.pinch_joint_lower, options_.pinch_joint_upper, "pinch joint", &pinch_lower_, &pinch_upper_);
+  tips_ = fingertip_spheres(*hand_, &thumb_);
   span_ = thumb_finger_span(*hand_, lower_, upper_);
 }
 
-double thumb_finger_span(const HandModel& hand, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
-  // The fingertip sphere of each finger: a sphere on the finger's outermost link that has one.
+std::vector<int> fingertip_spheres(const HandModel& hand, int* thumb) {
   std::vector<int> tips;
-  int thumb = -1;
+  *thumb = -1;
   for (size_t f = 0; f < hand.fingers().size(); ++f) {
     const Finger& finger = hand.fingers()[f];
     int tip = -1;
@@ -149,10 +197,16 @@ double thumb_finger_span(const HandModel& hand, const Eigen::VectorXd& lower, co
       for (int si : hand.links()[static_cast<size_t>(link)].shapes)
         if (hand.shapes()[static_cast<size_t>(si)].kind == HandShape::Kind::kSphere) tip = si;
     VG_CHECK(tip >= 0, "hand '" << hand.name() << "': finger '" << finger.name << "' has no fingertip sphere");
-    if (finger.name == "thumb") thumb = static_cast<int>(tips.size());
+    if (finger.name == "thumb") *thumb = static_cast<int>(tips.size());
     tips.push_back(tip);
   }
-  VG_CHECK(thumb >= 0, "hand '" << hand.name() << "' has no finger named 'thumb'");
+  VG_CHECK(*thumb >= 0, "hand '" << hand.name() << "' has no finger named 'thumb'");
+  return tips;
+}
+
+double thumb_finger_span(const HandModel& hand, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  int thumb = -1;
+  const std::vector<int> tips = fingertip_spheres(hand, &thumb);
   const int P = hand.num_preshape();
   int combos = 1;
   for (int k = 0; k < P; ++k) combos *= 3;
@@ -190,6 +244,7 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
   const Eigen::Vector3d half = 0.5 * size;
 
   Eigen::Vector3d n, t, f, g;  // object-frame directions and grasp point
+  bool pinch = false;          // an overhead pinch of a low object
   if (!overhead) {
     int face = static_cast<int>(rng.integer(0, 3));
     if (rng.bernoulli(o.prefer_narrow_probability)) {
@@ -219,7 +274,8 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
     n = -Eigen::Vector3d::UnitZ();
     f = (dir % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(dir / 2);
     t = s * f.cross(n);
-    double standoff = rng.uniform(o.overhead_standoff_min, o.overhead_standoff_max);
+    pinch = pinches(size) && rng.bernoulli(o.pinch_probability);
+    double standoff = pinch ? 0.0 : rng.uniform(o.overhead_standoff_min, o.overhead_standoff_max);
     g = Eigen::Vector3d(0, 0, half.z() + standoff);
   }
   Eigen::Matrix3d obj_basis;
@@ -242,22 +298,72 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
   PlannedGrasp out;
   out.type = overhead ? GraspType::kOverhead : GraspType::kSide;
   out.theta = Eigen::VectorXd::Zero(hand_->grasp_dims());  // pose entries are set below
-  for (int k = 0; k < hand_->num_preshape(); ++k) out.theta[6 + k] = rng.uniform(lower_[k], upper_[k]);
+  const Eigen::VectorXd& lower = pinch ? pinch_lower_ : lower_;
+  const Eigen::VectorXd& upper = pinch ? pinch_upper_ : upper_;
+  for (int k = 0; k < hand_->num_preshape(); ++k) out.theta[6 + k] = rng.uniform(lower[k], upper[k]);
 
-  // Keep the whole preshaped hand `table_clearance` above the table (z = -half.z): lift it.
-  {
-    TablePlane table;
-    table.normal = Eigen::Vector3d::UnitZ();
-    table.offset = half.z();
+  TablePlane table;  // z = -half.z in the object frame
+  table.normal = Eigen::Vector3d::UnitZ();
+  table.offset = half.z();
+  // The preshaped hand at rotation R and palm position `at`: its lowest shape's height above the
+  // table (metres); *ws gets the shapes' poses.
+  HandWorkspace ws;
+  auto lowest = [&](const Eigen::Vector3d& at) {
     Eigen::Isometry3d object_from_palm = Eigen::Isometry3d::Identity();
     object_from_palm.linear() = R;
-    object_from_palm.translation() = p;
+    object_from_palm.translation() = at;
     GraspConfig cfg = grasp_from_vector(*hand_, out.theta, out.type);
-    HandWorkspace ws;
     hand_->forward_kinematics(object_from_palm, hand_->clamp_to_limits(cfg.joints), &ws);
     double low = 1e9;
     for (size_t si = 0; si < hand_->shapes().size(); ++si)
       low = std::min(low, shape_table_height(hand_->shapes()[si], ws.shape_poses[si], table));
+    return low;
+  };
+  if (pinch) {
+    // Pinch preshapes are drawn until the opening (along the fingers, from the thumb tip's sphere
+    // to the nearest other tip's) exceeds the box's extent along the fingers by 2 margins; when
+    // no draw does, the widest one is kept.
+    const Eigen::Vector3d along = R * f_p;  // the finger direction in the object frame
+    const double extent = (along.array().abs() * size.array()).sum();
+    const HandShape& thumb_shape = hand_->shapes()[static_cast<size_t>(tips_[static_cast<size_t>(thumb_)])];
+    auto opening = [&] {
+      const Eigen::Vector3d thumb_at =
+          ws.shape_poses[static_cast<size_t>(tips_[static_cast<size_t>(thumb_)])].translation();
+      double gap = 1e9;
+      for (size_t fi = 0; fi < tips_.size(); ++fi) {
+        if (static_cast<int>(fi) == thumb_) continue;
+        const size_t tip = static_cast<size_t>(tips_[fi]);
+        gap = std::min(gap, along.dot(ws.shape_poses[tip].translation() - thumb_at) - hand_->shapes()[tip].radius -
+                                thumb_shape.radius);
+      }
+      return gap;
+    };
+    Eigen::VectorXd widest = out.theta;
+    lowest(Eigen::Vector3d::Zero());
+    double widest_gap = opening();
+    for (int draw = 1; draw < o.pinch_draws && widest_gap < extent + 2.0 * o.pinch_opening_margin; ++draw) {
+      for (int k = 0; k < hand_->num_preshape(); ++k) out.theta[6 + k] = rng.uniform(lower[k], upper[k]);
+      lowest(Eigen::Vector3d::Zero());
+      const double gap = opening();
+      if (gap > widest_gap) {
+        widest_gap = gap;
+        widest = out.theta;
+      }
+    }
+    out.theta = widest;
+    // The box centre (plus the x-y noise) midway between the thumb tip and the other tips; the
+    // lowest shape at the pinch clearance (the table is horizontal, so heights shift with p.z).
+    const double low = lowest(Eigen::Vector3d::Zero());
+    Eigen::Vector3d others = Eigen::Vector3d::Zero();
+    for (size_t fi = 0; fi < tips_.size(); ++fi)
+      if (static_cast<int>(fi) != thumb_) others += ws.shape_poses[static_cast<size_t>(tips_[fi])].translation();
+    others /= static_cast<double>(tips_.size() - 1);
+    const Eigen::Vector3d mid =
+        0.5 * (ws.shape_poses[static_cast<size_t>(tips_[static_cast<size_t>(thumb_)])].translation() + others);
+    p = Eigen::Vector3d(g.x() - mid.x(), g.y() - mid.y(), o.pinch_table_clearance - low);
+  } else {
+    // Keep the whole preshaped hand `table_clearance` above the table: lift it.
+    const double low = lowest(p);
     if (low < o.table_clearance) p.z() += o.table_clearance - low;
   }
   out.theta.head<3>() = p;

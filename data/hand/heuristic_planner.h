@@ -27,6 +27,17 @@
 // Then uniform perturbations of position (± position_noise per axis) and orientation (a random
 // rotation vector with components ± orientation_noise) and the 8 preshape joints sampled
 // uniformly in their ranges (intersected with the hand's preshape ranges).
+//   pinch (an overhead grasp of a low object): on a box at most `pinch_height` tall, an overhead
+//             grasp is, with probability pinch_probability, a pinch at the table: the palm
+//             faces down as above, the preshape joints come from the pinch ranges (the fingers
+//             pointing down at the table, the thumb opposite them; drawn until the opening clears
+//             the box, pinch_opening_margin below), and the palm is placed so that
+//             the box centre (plus the x-y noise) lies, horizontally, midway between the thumb's
+//             fingertip sphere and the mean of the other fingertip spheres, at the height that
+//             puts the lowest hand shape pinch_table_clearance above the table. Closing then
+//             brings the fingertips in from both sides near the table, below the top edges of an
+//             object a few centimetres tall, where an overhead grasp from the top face touches
+//             nothing or only the top.
 #pragma once
 
 #include <Eigen/Core>
@@ -63,6 +74,19 @@ struct HeuristicPlannerOptions {
   // the hand's preshape ranges. Each range is intersected with the hand's preshape range.
   std::vector<double> joint_lower;
   std::vector<double> joint_upper;
+  // The pinch of low objects (above). pinch_height <= 0: no pinches.
+  double pinch_height = 0.0;             // m, the tallest box an overhead grasp may pinch
+  double pinch_probability = 1.0;        // chance that such an overhead grasp is a pinch
+  double pinch_table_clearance = 0.003;  // m, the lowest hand shape above the table
+  // Pinch preshapes are drawn (up to pinch_draws times) until the opening between the thumb's
+  // fingertip sphere and the nearest other one, along the fingers, exceeds the box's extent along
+  // them by 2 × pinch_opening_margin; otherwise the widest draw is kept.
+  double pinch_opening_margin = 0.005;  // m
+  int pinch_draws = 8;
+  // Pinch joint sampling ranges (radians, the hand's preshape order); empty: the hand's preshape
+  // ranges. Each range is intersected with the hand's preshape range.
+  std::vector<double> pinch_joint_lower;
+  std::vector<double> pinch_joint_upper;
 
   bool IsValid(std::string* why) const;
   void validate() const;
@@ -89,6 +113,8 @@ class HeuristicPlanner {
   // range, all other joints 0), from the hand's forward kinematics. The closing joints only
   // narrow the gap from there.
   double span() const { return span_; }
+  // Whether overhead grasps of a box `size` tall may be pinches (pinch_height above).
+  bool pinches(const Eigen::Vector3d& size) const { return size.z() <= options_.pinch_height; }
   // Whether some face fits: the smaller horizontal extent of `size` is at most span().
   bool fits(const Eigen::Vector3d& size) const { return std::min(size.x(), size.y()) <= span_; }
   GraspConfig to_config(const PlannedGrasp& g) const { return grasp_from_vector(*hand_, g.theta, g.type); }
@@ -98,9 +124,17 @@ class HeuristicPlanner {
  private:
   std::shared_ptr<const HandModel> hand_;
   HeuristicPlannerOptions options_;
-  Eigen::VectorXd lower_, upper_;  // [P] sampling ranges
-  double span_ = 0.0;              // metres, see span()
+  Eigen::VectorXd lower_, upper_;              // [P] sampling ranges
+  Eigen::VectorXd pinch_lower_, pinch_upper_;  // [P] pinch sampling ranges
+  std::vector<int> tips_;                      // fingertip sphere per finger (fingertip_spheres)
+  int thumb_ = -1;                             // the thumb's entry of tips_
+  double span_ = 0.0;                          // metres, see span()
 };
+
+// The fingertip sphere of each finger of `hand` (shape indices, in finger order: the sphere on the
+// finger's outermost link that has one); *thumb gets the entry of the finger named "thumb". Throws
+// when the hand has no finger named "thumb" or a finger without a fingertip sphere.
+std::vector<int> fingertip_spheres(const HandModel& hand, int* thumb);
 
 // The thumb-to-finger span of `hand` over the preshape joint ranges [lower, upper] (radians, the
 // hand's preshape order): HeuristicPlanner::span(). Throws when the hand has no finger named

@@ -536,12 +536,21 @@ TEST(GraspSetSummaryTest, HeightTableBinsThePerceivedBoxHeight) {
   for (int r = 8; r < 12; ++r) s.size[3 * r + 2] = 0.05f;  // scene 5's rows: 5 cm tall
   const std::string table = grasp_height_table(s, 0.02);
   // Scenes 0 and 1: 4 side rows (1 held: scene 0, k = 0), 4 overhead (1 held: scene 1, k = 3);
-  // scene 5: 2 side (none held), 2 overhead (1 held). Outcome 2 (no_contact): scene 0 k = 2 (side),
-  // scene 1 k = 1 (overhead); scene 5 k = 1 (overhead).
-  EXPECT_NE(table.find("side             2-4         4    25.0%       25.0%"), std::string::npos) << table;
-  EXPECT_NE(table.find("overhead         2-4         4    25.0%       25.0%"), std::string::npos) << table;
-  EXPECT_NE(table.find("side             4-6         2     0.0%        0.0%"), std::string::npos) << table;
-  EXPECT_NE(table.find("overhead         4-6         2    50.0%       50.0%"), std::string::npos) << table;
+  // scene 5: 2 side (none held), 2 overhead (1 held). Row k of scene c has outcome (c + k) % 4 (held,
+  // collision, no_contact, slipped) and type k % 2: the 2 cm rows have each outcome once per type,
+  // scene 5's side rows are a collision and a slip, its overhead rows a no_contact and a hold.
+  EXPECT_NE(table.find("side             2-4         4    25.0%      25.0%       25.0%    25.0%     0.0%"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("overhead         2-4         4    25.0%      25.0%       25.0%    25.0%     0.0%"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("side             4-6         2     0.0%      50.0%        0.0%    50.0%     0.0%"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("overhead         4-6         2    50.0%       0.0%       50.0%     0.0%     0.0%"),
+            std::string::npos)
+      << table;
   expect_error([&] { grasp_height_table(s, 0.0); }, "must be > 0");
   GraspSet no_size = s;
   no_size.size.clear();

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "data/geometry/primitives.h"
+#include "data/hand/hand_collision.h"
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/object_frame.h"
 #include "data/render/scene.h"
@@ -113,6 +114,116 @@ TEST(HeuristicPlanner, ClosesOnlyAcrossExtentsWithinTheSpan) {
   EXPECT_GT(across_y, 5);
 }
 
+// The lowest hand shape's height above the table z = -size.z / 2 (object frame), and the thumb's
+// and the other fingers' mean fingertip-sphere centres, for a sampled grasp.
+struct PinchGeometry {
+  double lowest = 1e9;
+  Eigen::Vector3d thumb_tip, other_tips;
+};
+PinchGeometry pinch_geometry(const HandModel& hand, const HeuristicPlanner& planner, const PlannedGrasp& g,
+                             const Eigen::Vector3d& size) {
+  const GraspConfig c = planner.to_config(g);
+  HandWorkspace ws;
+  hand.forward_kinematics(c.object_from_palm, hand.clamp_to_limits(c.joints), &ws);
+  TablePlane table;
+  table.normal = Eigen::Vector3d::UnitZ();
+  table.offset = size.z() / 2;
+  PinchGeometry out;
+  for (size_t s = 0; s < hand.shapes().size(); ++s)
+    out.lowest = std::min(out.lowest, shape_table_height(hand.shapes()[s], ws.shape_poses[s], table));
+  int thumb = -1;
+  const std::vector<int> tips = fingertip_spheres(hand, &thumb);
+  out.other_tips.setZero();
+  for (size_t f = 0; f < tips.size(); ++f) {
+    const Eigen::Vector3d at = ws.shape_poses[static_cast<size_t>(tips[f])].translation();
+    if (static_cast<int>(f) == thumb) out.thumb_tip = at;
+    else out.other_tips += at / static_cast<double>(tips.size() - 1);
+  }
+  return out;
+}
+
+// Overhead grasps of a box at most pinch.height tall are pinches: pinch joint ranges, the box
+// centre midway (horizontally) between the thumb tip and the other tips, the lowest shape at the
+// pinch clearance. Taller boxes and a planner without pinches get the overhead grasp from the top.
+TEST(HeuristicPlanner, PinchesLowBoxesAtTheTable) {
+  auto hand = HandModel::load(kHandYaml);
+  HeuristicPlannerOptions o = load_heuristic_planner_options(kHandYaml, *hand);
+  ASSERT_GT(o.pinch_height, 0.03) << "the hand YAML pinches low boxes";
+  ASSERT_EQ(o.pinch_joint_lower.size(), 8u);
+  o.position_noise = 0.0;
+  o.orientation_noise = 0.0;
+  const HeuristicPlanner planner(hand, o);
+  const Eigen::Vector3d low(0.06, 0.04, 0.03), tall(0.06, 0.04, 0.1);
+  ASSERT_TRUE(planner.pinches(low));
+  ASSERT_FALSE(planner.pinches(tall));
+  Rng rng(11);
+  for (int i = 0; i < 20; ++i) {
+    const PlannedGrasp g = planner.sample(low, rng, 1);
+    for (int k = 0; k < 8; ++k) {
+      EXPECT_GE(g.theta[6 + k], o.pinch_joint_lower[k]);
+      EXPECT_LE(g.theta[6 + k], o.pinch_joint_upper[k]);
+    }
+    const PinchGeometry at = pinch_geometry(*hand, planner, g, low);
+    EXPECT_NEAR(at.lowest, o.pinch_table_clearance, 1e-9);
+    const Eigen::Vector3d mid = 0.5 * (at.thumb_tip + at.other_tips);
+    EXPECT_NEAR(mid.x(), 0.0, 1e-9);
+    EXPECT_NEAR(mid.y(), 0.0, 1e-9);
+    // The thumb tip reaches below the box's top, the other tips (closing downwards onto the far
+    // side) to within a fingertip diameter of it; thumb and fingers stand apart along the finger
+    // direction (a horizontal axis of the box) by more than the box's extent along it.
+    EXPECT_LT(at.thumb_tip.z(), low.z() / 2);
+    EXPECT_LT(at.other_tips.z(), low.z() / 2 + 0.024);
+    const Eigen::Vector3d f = planner.to_config(g).object_from_palm.linear() * hand->palm().fingers;
+    const int axis = std::abs(f.x()) > 0.99 ? 0 : 1;
+    ASSERT_NEAR(std::abs(f[axis]), 1.0, 1e-9);
+    EXPECT_GT(std::abs(at.thumb_tip[axis] - at.other_tips[axis]), low[axis]);
+  }
+  HeuristicPlannerOptions no_pinch = o;
+  no_pinch.pinch_height = 0.0;
+  const HeuristicPlanner top_only(hand, no_pinch);
+  for (int i = 0; i < 20; ++i) {
+    for (const auto& [p, size] : {std::make_pair(&planner, tall), std::make_pair(&top_only, low)}) {
+      const PlannedGrasp g = p->sample(size, rng, 1);
+      for (int k = 0; k < 8; ++k) EXPECT_LE(g.theta[6 + k], o.joint_upper[k]) << "the ordinary ranges";
+      EXPECT_GE(pinch_geometry(*hand, *p, g, size).lowest, o.table_clearance - 1e-9);
+    }
+  }
+}
+
+// On 3 cm tall boxes the pinches hold far more often than overhead grasps from the top face
+// (measured with noise on: 43% against 13% on boxes and cylinders, docs/hand_and_simulator.md).
+TEST(HeuristicPlanner, PinchesHoldLowBoxesMoreOftenThanGraspsFromTheTop) {
+  auto hand = HandModel::load(kHandYaml);
+  HeuristicPlannerOptions o = load_heuristic_planner_options(kHandYaml, *hand);
+  HeuristicPlannerOptions no_pinch = o;
+  no_pinch.pinch_height = 0.0;
+  const HeuristicPlanner pinch(hand, o), top(hand, no_pinch);
+  SimulatorOptions so;
+  so.density = 150.0;
+  so.penetration_tolerance = 0.005;
+  so.push_distance = 0.03;
+  const GraspSimulator sim(hand, so);
+  int held[2] = {0, 0};
+  const int boxes = 12, per_box = 8;
+  Rng rng(21);
+  for (int b = 0; b < boxes; ++b) {
+    const Eigen::Vector3d size(rng.uniform(0.03, 0.08), rng.uniform(0.03, 0.08), 0.03);
+    const SimObject object = make_sim_object(make_box(size));
+    Eigen::Isometry3d world_from_box = Eigen::Isometry3d::Identity();
+    world_from_box.translation().z() = size.z() / 2;
+    for (int k = 0; k < per_box; ++k)
+      for (int which = 0; which < 2; ++which) {
+        const HeuristicPlanner& planner = which == 0 ? pinch : top;
+        const PlannedGrasp g = planner.sample(size, rng, 1);
+        held[which] +=
+            sim.simulate(object, world_from_box, world_from_box, planner.to_config(g)).outcome == GraspOutcome::kHeld;
+      }
+  }
+  const int n = boxes * per_box;
+  std::printf("3 cm boxes, overhead: pinches hold %d of %d, grasps from the top %d\n", held[0], n, held[1]);
+  EXPECT_GT(held[0], held[1] + n / 8);
+}
+
 TEST(HeuristicPlanner, BadOptionsNameTheProblem) {
   auto hand = HandModel::load(kHandYaml);
   HeuristicPlannerOptions o;
@@ -124,6 +235,37 @@ TEST(HeuristicPlanner, BadOptionsNameTheProblem) {
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("overhead_probability"), std::string::npos);
+  o = HeuristicPlannerOptions();
+  o.pinch_probability = -0.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("pinch probability"), std::string::npos);
+}
+
+// The pinch section of a hand YAML: an unknown key or a joint the hand lacks is one error naming it.
+TEST(HeuristicPlanner, PinchSectionErrorsNameTheKey) {
+  auto hand = HandModel::load(kHandYaml);
+  const std::string path = testing::TempDir() + "/pinch_hand.yaml";
+  auto load_with = [&](const std::string& pinch) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fprintf(f, "heuristic_planner:\n  pinch:\n%s", pinch.c_str());
+    std::fclose(f);
+    return load_heuristic_planner_options(path, *hand);
+  };
+  const HeuristicPlannerOptions ok = load_with("    height: 0.04\n    joints: {index1: [1.3, 1.4]}\n");
+  EXPECT_DOUBLE_EQ(ok.pinch_height, 0.04);
+  ASSERT_EQ(ok.pinch_joint_lower.size(), 8u);
+  EXPECT_DOUBLE_EQ(ok.pinch_joint_lower[1], 1.3);
+  EXPECT_DOUBLE_EQ(ok.pinch_joint_lower[0], hand->preshape()[0].lower) << "unnamed joints keep the hand's range";
+  for (const auto& [yaml, needle] : {std::make_pair("    hieght: 0.04\n", "heuristic_planner.pinch.hieght"),
+                                     std::make_pair("    joints: {pinky1: [0, 1]}\n", "pinch.joints.pinky1"),
+                                     std::make_pair("    probability: often\n", "pinch.probability")}) {
+    try {
+      load_with(yaml);
+      ADD_FAILURE() << "accepted " << yaml;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The label balance of the heuristic planner (15–45% held per grasp type) is tested through the
