@@ -34,9 +34,11 @@ bool HeuristicPlannerOptions::IsValid(std::string* why) const {
     if (!(joint_lower[k] <= joint_upper[k])) return fail("joint range " + std::to_string(k) + " has lower > upper");
   if (!(pinch_probability >= 0.0 && pinch_probability <= 1.0)) return fail("pinch probability must be in [0, 1]");
   if (!std::isfinite(pinch_height)) return fail("pinch height must be a number");
-  if (!(pinch_table_clearance >= 0.0)) return fail("pinch table_clearance must be >= 0");
+  if (!(pinch_table_clearance >= 0.0) || !std::isfinite(pinch_table_clearance))
+    return fail("pinch table_clearance must be a finite number >= 0");
   if (pinch_draws < 1) return fail("pinch draws must be >= 1");
-  if (!(pinch_opening_margin >= 0.0)) return fail("pinch opening_margin must be >= 0");
+  if (!(pinch_opening_margin >= 0.0) || !std::isfinite(pinch_opening_margin))
+    return fail("pinch opening_margin must be a finite number >= 0");
   if (pinch_joint_lower.size() != pinch_joint_upper.size())
     return fail("pinch_joint_lower has " + std::to_string(pinch_joint_lower.size()) + " values, pinch_joint_upper " +
                 std::to_string(pinch_joint_upper.size()));
@@ -79,6 +81,11 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
       VG_FAIL(src << key << " must be [lower, upper] numbers");
     }
   };
+  // A map key as a name; a key that is itself a list or map is one error naming where it is.
+  auto key_name = [&](const YAML::Node& k, const std::string& where) {
+    VG_CHECK(k.IsScalar(), src << where << ": keys must be names");
+    return k.as<std::string>();
+  };
   std::set<std::string> known = {"overhead_probability",
                                  "standoff",
                                  "overhead_standoff",
@@ -92,7 +99,7 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
                                  "joints",
                                  "pinch"};
   std::vector<std::string> keys;
-  for (const auto& kv : n) keys.push_back(kv.first.as<std::string>());
+  for (const auto& kv : n) keys.push_back(key_name(kv.first, "heuristic_planner"));
   check_known_keys(keys, known, src, "", KeyNaming::kPath);
   num("overhead_probability", &o.overhead_probability);
   if (n["standoff"]) range(n["standoff"], "standoff", &o.standoff_min, &o.standoff_max);
@@ -114,7 +121,7 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
       upper->push_back(p.upper);
     }
     for (const auto& kv : j) {
-      std::string name = kv.first.as<std::string>();
+      const std::string name = key_name(kv.first, key);
       int k = -1;
       for (int i = 0; i < hand.num_preshape(); ++i)
         if (hand.preshape()[i].name == name) k = i;
@@ -127,7 +134,7 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
     VG_CHECK(pinch.IsMap(),
              src << "pinch must be a map (height, probability, table_clearance, opening_margin, draws, joints)");
     std::vector<std::string> pinch_keys;
-    for (const auto& kv : pinch) pinch_keys.push_back(kv.first.as<std::string>());
+    for (const auto& kv : pinch) pinch_keys.push_back(key_name(kv.first, "pinch"));
     check_known_keys(pinch_keys, {"height", "probability", "table_clearance", "opening_margin", "draws", "joints"},
                      src + "pinch.", "", KeyNaming::kPath);
     auto pinch_num = [&](const char* key, double* out) {

@@ -258,7 +258,9 @@ TEST(HeuristicPlanner, PinchSectionErrorsNameTheKey) {
   EXPECT_DOUBLE_EQ(ok.pinch_joint_lower[0], hand->preshape()[0].lower) << "unnamed joints keep the hand's range";
   for (const auto& [yaml, needle] : {std::make_pair("    hieght: 0.04\n", "heuristic_planner.pinch.hieght"),
                                      std::make_pair("    joints: {pinky1: [0, 1]}\n", "pinch.joints.pinky1"),
-                                     std::make_pair("    probability: often\n", "pinch.probability")}) {
+                                     std::make_pair("    probability: often\n", "pinch.probability"),
+                                     std::make_pair("    [1, 2]: 3\n", "pinch: keys must be names"),
+                                     std::make_pair("    table_clearance: .inf\n", "pinch table_clearance")}) {
     try {
       load_with(yaml);
       ADD_FAILURE() << "accepted " << yaml;
