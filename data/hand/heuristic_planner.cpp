@@ -64,14 +64,16 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
   YAML::Node n = root["heuristic_planner"];
   if (!n) return o;
   const std::string src = "hand YAML " + hand_yaml_path + ": heuristic_planner.";
-  auto num = [&](const char* key, double* out) {
-    if (!n[key]) return;
+  // The number at node[key], if given; `path` names the node's keys in errors ("" or "pinch.").
+  auto number_at = [&](const YAML::Node& node, const std::string& path, const char* key, double* out) {
+    if (!node[key]) return;
     try {
-      *out = n[key].as<double>();
+      *out = node[key].as<double>();
     } catch (const YAML::Exception&) {
-      VG_FAIL(src << key << " must be a number");
+      VG_FAIL(src << path << key << " must be a number");
     }
   };
+  auto num = [&](const char* key, double* out) { number_at(n, "", key, out); };
   auto range = [&](const YAML::Node& r, const std::string& key, double* lo, double* hi) {
     VG_CHECK(r.IsSequence() && r.size() == 2, src << key << " must be [lower, upper]");
     try {
@@ -137,18 +139,10 @@ HeuristicPlannerOptions load_heuristic_planner_options(const std::string& hand_y
     for (const auto& kv : pinch) pinch_keys.push_back(key_name(kv.first, "pinch"));
     check_known_keys(pinch_keys, {"height", "probability", "table_clearance", "opening_margin", "draws", "joints"},
                      src + "pinch.", "", KeyNaming::kPath);
-    auto pinch_num = [&](const char* key, double* out) {
-      if (!pinch[key]) return;
-      try {
-        *out = pinch[key].as<double>();
-      } catch (const YAML::Exception&) {
-        VG_FAIL(src << "pinch." << key << " must be a number");
-      }
-    };
-    pinch_num("height", &o.pinch_height);
-    pinch_num("probability", &o.pinch_probability);
-    pinch_num("table_clearance", &o.pinch_table_clearance);
-    pinch_num("opening_margin", &o.pinch_opening_margin);
+    number_at(pinch, "pinch.", "height", &o.pinch_height);
+    number_at(pinch, "pinch.", "probability", &o.pinch_probability);
+    number_at(pinch, "pinch.", "table_clearance", &o.pinch_table_clearance);
+    number_at(pinch, "pinch.", "opening_margin", &o.pinch_opening_margin);
     if (pinch["draws"]) {
       try {
         o.pinch_draws = pinch["draws"].as<int>();
@@ -313,7 +307,7 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
   table.normal = Eigen::Vector3d::UnitZ();
   table.offset = half.z();
   // The preshaped hand at rotation R and palm position `at`: its lowest shape's height above the
-  // table (metres); *ws gets the shapes' poses.
+  // table (metres); ws gets the shapes' poses.
   HandWorkspace ws;
   auto lowest = [&](const Eigen::Vector3d& at) {
     Eigen::Isometry3d object_from_palm = Eigen::Isometry3d::Identity();
@@ -332,17 +326,15 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
     // no draw does, the widest one is kept.
     const Eigen::Vector3d along = R * f_p;  // the finger direction in the object frame
     const double extent = (along.array().abs() * size.array()).sum();
-    const HandShape& thumb_shape = hand_->shapes()[static_cast<size_t>(tips_[static_cast<size_t>(thumb_)])];
+    // Finger fi's fingertip sphere (centre in the object frame, as ws last placed it; radius).
+    auto tip_at = [&](size_t fi) { return ws.shape_poses[static_cast<size_t>(tips_[fi])].translation(); };
+    auto tip_radius = [&](size_t fi) { return hand_->shapes()[static_cast<size_t>(tips_[fi])].radius; };
+    const size_t thumb = static_cast<size_t>(thumb_);
     auto opening = [&] {
-      const Eigen::Vector3d thumb_at =
-          ws.shape_poses[static_cast<size_t>(tips_[static_cast<size_t>(thumb_)])].translation();
       double gap = 1e9;
-      for (size_t fi = 0; fi < tips_.size(); ++fi) {
-        if (static_cast<int>(fi) == thumb_) continue;
-        const size_t tip = static_cast<size_t>(tips_[fi]);
-        gap = std::min(gap, along.dot(ws.shape_poses[tip].translation() - thumb_at) - hand_->shapes()[tip].radius -
-                                thumb_shape.radius);
-      }
+      for (size_t fi = 0; fi < tips_.size(); ++fi)
+        if (fi != thumb)
+          gap = std::min(gap, along.dot(tip_at(fi) - tip_at(thumb)) - tip_radius(fi) - tip_radius(thumb));
       return gap;
     };
     Eigen::VectorXd widest = out.theta;
@@ -363,10 +355,9 @@ PlannedGrasp HeuristicPlanner::sample(const Eigen::Vector3d& size, Rng& rng, int
     const double low = lowest(Eigen::Vector3d::Zero());
     Eigen::Vector3d others = Eigen::Vector3d::Zero();
     for (size_t fi = 0; fi < tips_.size(); ++fi)
-      if (static_cast<int>(fi) != thumb_) others += ws.shape_poses[static_cast<size_t>(tips_[fi])].translation();
+      if (fi != thumb) others += tip_at(fi);
     others /= static_cast<double>(tips_.size() - 1);
-    const Eigen::Vector3d mid =
-        0.5 * (ws.shape_poses[static_cast<size_t>(tips_[static_cast<size_t>(thumb_)])].translation() + others);
+    const Eigen::Vector3d mid = 0.5 * (tip_at(thumb) + others);
     p = Eigen::Vector3d(g.x() - mid.x(), g.y() - mid.y(), o.pinch_table_clearance - low);
   } else {
     // Keep the whole preshaped hand `table_clearance` above the table: lift it.

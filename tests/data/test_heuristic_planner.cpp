@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <map>
 
 #include "core/error.h"
@@ -246,9 +247,7 @@ TEST(HeuristicPlanner, PinchSectionErrorsNameTheKey) {
   auto hand = HandModel::load(kHandYaml);
   const std::string path = testing::TempDir() + "/pinch_hand.yaml";
   auto load_with = [&](const std::string& pinch) {
-    FILE* f = std::fopen(path.c_str(), "w");
-    std::fprintf(f, "heuristic_planner:\n  pinch:\n%s", pinch.c_str());
-    std::fclose(f);
+    std::ofstream(path) << "heuristic_planner:\n  pinch:\n" << pinch;
     return load_heuristic_planner_options(path, *hand);
   };
   const HeuristicPlannerOptions ok = load_with("    height: 0.04\n    joints: {index1: [1.3, 1.4]}\n");
