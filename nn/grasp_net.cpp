@@ -114,6 +114,24 @@ void GraspSuccessNet<T>::train(bool on) {
   encoder_->train(false);
 }
 
+template <typename T>
+bool GraspSuccessNet<T>::same_encoder(GraspSuccessNet& other) {
+  const auto pa = encoder_->parameters(), pb = other.encoder().parameters();
+  const auto ba = encoder_->buffers(), bb = other.encoder().buffers();
+  if (pa.size() != pb.size() || ba.size() != bb.size()) return false;
+  auto same = [](const Tensor<T>& x, const Tensor<T>& y) {
+    if (x.shape() != y.shape()) return false;
+    for (Index i = 0; i < x.size(); ++i)
+      if (x[i] != y[i]) return false;
+    return true;
+  };
+  for (size_t i = 0; i < pa.size(); ++i)
+    if (!same(pa[i]->value, pb[i]->value)) return false;
+  for (size_t i = 0; i < ba.size(); ++i)
+    if (!same(ba[i]->value, bb[i]->value)) return false;
+  return true;
+}
+
 template class GraspSuccessNet<float>;
 template class GraspSuccessNet<double>;
 

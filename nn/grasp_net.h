@@ -57,6 +57,9 @@ class GraspSuccessNet : public Module<T> {
   void train(bool on = true) override;
 
   VoxelEncoder<T>& encoder() { return *encoder_; }
+  // Whether `other`'s encoder holds the same weights and statistics, bit for bit (the members of an
+  // ensemble share one encoder's features).
+  bool same_encoder(GraspSuccessNet& other);
   const GraspNetConfig& config() const { return config_; }
   std::string config_yaml() const { return to_yaml(config_); }
 

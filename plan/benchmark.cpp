@@ -127,7 +127,7 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     // The classifier's opinion of the sample (for calibration), and the perceived collision test.
     PlanModels& m = models.by_prior[prior_index(PriorKind::kUniform)];
     m.prior->set_object(sd.encoded->features, sz, t.type);
-    PlanningObjective<float> objective(*m.classifier, *m.prior, o.planner.objective);
+    PlanningObjective<float> objective(*m.classifier, m.others(), *m.prior, o.planner.objective);
     objective.set_object(sd.encoded->features, sz, t.type);
     t.predicted = t.initial_predicted = objective.success_probability(theta);
     const HandCollision c = sd.encoded->scene.collision(hand, theta, t.type, o.planner.collision_tolerance, ws);
@@ -141,7 +141,7 @@ BenchmarkTrial run_trial(const BenchmarkOptions& o, const TrialKey& key, const H
     po.seed = Rng::stream(o.seed ^ kPlannerStream, group).next();
     po.threads = plan_threads;
     const PlanSummary s =
-        plan_grasp(hand, *m.classifier, *m.prior, sd.encoded->features, sd.size, &sd.encoded->scene, po);
+        plan_grasp(hand, *m.classifier, *m.prior, sd.encoded->features, sd.size, &sd.encoded->scene, po, m.others());
     t.seconds = s.seconds;
     t.status = s.status;
     t.predicted = s.success_probability;
@@ -242,6 +242,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& o) {
   res.planners = o.planners;
   res.types = o.types;
   res.threads = threads;
+  res.classifiers = 1 + static_cast<int>(models[0].by_prior[prior_index(PriorKind::kUniform)].ensemble.size());
   res.parallel = o.parallel;
   res.judge = o.judge;
   const int num_objects = static_cast<int>(o.mesh_paths.size());

@@ -221,7 +221,7 @@ std::string BenchmarkResult::to_json() const {
   for (size_t i = 0; i < objects.size(); ++i) os << (i ? ", " : "") << jstr(objects[i]);
   os << "], \"scenes\": " << scenes.size() << ", \"skipped_scenes\": " << skipped_scenes()
      << ", \"trials\": " << trials.size() << ", \"seconds\": " << jnum(seconds) << ", \"threads\": " << threads
-     << ", \"parallel\": " << jstr(benchmark_parallel_name(parallel))
+     << ", \"classifiers\": " << classifiers << ", \"parallel\": " << jstr(benchmark_parallel_name(parallel))
      << ", \"judge\": " << jstr(judge_choice_name(judge));
   double perception_s = 0.0, encoder_s = 0.0;
   scene_medians(&perception_s, &encoder_s);

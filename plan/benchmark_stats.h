@@ -110,6 +110,7 @@ struct BenchmarkResult {
   std::vector<BenchmarkTrial> trials;  // in (scene, type, planner) order
   double seconds = 0.0;                // wall time of the whole run
   int threads = 1;
+  int classifiers = 1;  // the classifier ensemble's members (classifier.h5, classifier_2.h5, ...)
   BenchmarkParallel parallel = BenchmarkParallel::kTrials;
   JudgeChoice judge = JudgeChoice::kQuasiStatic;  // the run's options.judge
   bool mujoco_ran() const { return uses_mujoco(judge); }

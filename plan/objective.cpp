@@ -38,14 +38,37 @@ Layer<T>* child_layer(Module<T>& m, const std::string& name) {
 template <typename T>
 PlanningObjective<T>::PlanningObjective(GraspSuccessNet<T>& net, const GraspPrior<T>& prior,
                                         const ObjectiveOptions& options)
+    : PlanningObjective(net, {}, prior, options) {}
+
+template <typename T>
+PlanningObjective<T>::PlanningObjective(GraspSuccessNet<T>& net, const std::vector<GraspSuccessNet<T>*>& others,
+                                        const GraspPrior<T>& prior, const ObjectiveOptions& options)
     : net_(&net), prior_(&prior), options_(options), dims_(net.config().theta_dim) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
-  net.eval();
-  net.set_requires_grad(false);
-  object_branch_ = child_layer(net, "object");
-  config_branch_ = child_layer(net, "config");
-  head_ = child_layer(net, "head");
+  std::vector<GraspSuccessNet<T>*> nets{&net};
+  nets.insert(nets.end(), others.begin(), others.end());
+  for (size_t k = 0; k < nets.size(); ++k) {
+    GraspSuccessNet<T>* n = nets[k];
+    VG_CHECK(n != nullptr, "objective: ensemble member " << k << " is null");
+    const auto& a = n->config();
+    const auto& b = net.config();
+    VG_CHECK(a.theta_dim == b.theta_dim && a.encoder.latent == b.encoder.latent && a.size_dim == b.size_dim &&
+                 a.grasp_vector_version == b.grasp_vector_version,
+             "objective: ensemble member "
+                 << k << " takes " << a.theta_dim << "-D grasps (version " << a.grasp_vector_version << "), latent "
+                 << a.encoder.latent << ", condition " << a.size_dim << "; the first takes " << b.theta_dim
+                 << " (version " << b.grasp_vector_version << "), " << b.encoder.latent << ", " << b.size_dim);
+    n->eval();
+    n->set_requires_grad(false);
+    Member m;
+    m.net = n;
+    m.object_branch = child_layer(*n, "object");
+    m.config_branch = child_layer(*n, "config");
+    m.head = child_layer(*n, "head");
+    members_.push_back(std::move(m));
+  }
+  classifier_graphs_.resize(members_.size());
   theta_ = Tensor<T>(Shape{1, dims_});
   graph_theta_value_ = Tensor<double>(Shape{1, dims_});
 }
@@ -59,11 +82,13 @@ void PlanningObjective<T>::set_object(const Tensor<T>& features, const Tensor<T>
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();
   for (Index i = 0; i < size.size(); ++i) extent[i] = static_cast<double>(size[i]);
   const Tensor<T> sz = grasp_condition<T>(extent, static_cast<int>(type), cfg.size_dim, cfg.grasp_vector_version);
-  Tape<T> tape;
-  NoGradGuard<T> guard(tape);
-  Var<T> f = tape.constant(features);
-  Var<T> in = sz.size() > 0 ? concat<T>({f, tape.constant(sz)}, 1) : f;
-  object_out_ = object_branch_->forward(in).value();
+  for (Member& m : members_) {
+    Tape<T> tape;
+    NoGradGuard<T> guard(tape);
+    Var<T> f = tape.constant(features);
+    Var<T> in = sz.size() > 0 ? concat<T>({f, tape.constant(sz)}, 1) : f;
+    m.object_out = m.object_branch->forward(in).value();
+  }
   ready_ = true;
   record();
 }
@@ -75,8 +100,14 @@ void PlanningObjective<T>::record() {
   for (int i = 0; i < dims_; ++i) graph_theta_value_[i] = 0.05 * std::sin(1.7 * i + 0.3);
   graph_.clear();
   graph_theta_ = graph_.input(graph_theta_value_, true);
-  graph_logit_ = classifier_graph_.record(*net_, object_out_, graph_theta_);
-  fused_ = graph_logit_.valid();
+  // The members' logits, averaged (one member: its logit).
+  fused_ = true;
+  for (size_t k = 0; k < members_.size() && fused_; ++k) {
+    const Var<double> l = classifier_graphs_[k].record(*members_[k].net, members_[k].object_out, graph_theta_);
+    fused_ = l.valid();
+    if (fused_) graph_logit_ = k == 0 ? l : graph_logit_ + l;
+  }
+  if (fused_ && members_.size() > 1) graph_logit_ = graph_logit_ * (1.0 / static_cast<double>(members_.size()));
   if (fused_) {
     // One node: −log σ(logit) − λ · log p(θ | z) (λ = 0: no prior node; a uniform prior's
     // log-density is a constant node).
@@ -123,10 +154,17 @@ Var<T> PlanningObjective<T>::logit(const Var<T>& theta) {
   VG_CHECK(ready_, "objective: set_object() was not called");
   VG_CHECK(theta.ndim() == 2 && theta.dim(0) == 1 && theta.dim(1) == dims_,
            "objective: theta " << theta.shape() << ", expected [1," << dims_ << "]");
+  Var<T> sum_logits = member_logit(members_[0], theta);
+  for (size_t k = 1; k < members_.size(); ++k) sum_logits = sum_logits + member_logit(members_[k], theta);
+  return members_.size() == 1 ? sum_logits : sum_logits * (1.0 / static_cast<double>(members_.size()));
+}
+
+template <typename T>
+Var<T> PlanningObjective<T>::member_logit(const Member& m, const Var<T>& theta) {
   Tape<T>& tape = theta.tape();
-  Var<T> obj = tape.constant(object_out_);
-  Var<T> cfg = config_branch_->forward(theta);
-  return head_->forward(concat<T>({obj, cfg}, 1));
+  Var<T> obj = tape.constant(m.object_out);
+  Var<T> cfg = m.config_branch->forward(theta);
+  return m.head->forward(concat<T>({obj, cfg}, 1));
 }
 
 template <typename T>

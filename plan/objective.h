@@ -50,6 +50,10 @@ class PlanningObjective {
   // (it is shared between objectives) and comes first: set_object() records the prior's current
   // object into the objective's graph.
   PlanningObjective(GraspSuccessNet<T>& net, const GraspPrior<T>& prior, const ObjectiveOptions& options = {});
+  // An ensemble: logit(θ) is the mean of the members' logits (net first, then `others`, which
+  // take the same encoder features and θ and must outlive the objective).
+  PlanningObjective(GraspSuccessNet<T>& net, const std::vector<GraspSuccessNet<T>*>& others, const GraspPrior<T>& prior,
+                    const ObjectiveOptions& options = {});
 
   // features [1, latent] (encoder output), size [3] or [1, 3] (object extent, metres), the type of
   // the grasps θ stands for (a version-2 classifier takes it as an input). Records the cost's graph
@@ -88,24 +92,31 @@ class PlanningObjective {
 
   // The recording: the fused double graph (graph_*) or the network's own layers (tape_*).
   bool fused_ = false;
-  ClassifierGraph<T> classifier_graph_;
+  std::vector<ClassifierGraph<T>> classifier_graphs_;  // one per member
   Tape<double> graph_;
   Var<double> graph_theta_, graph_logit_, graph_cost_;
   Tensor<double> graph_theta_value_;  // [1, D] reused
   Var<T> tape_theta_, tape_logit_, tape_cost_;
 
+  // One classifier of the ensemble: its net, branches and cached object-branch output.
+  struct Member {
+    GraspSuccessNet<T>* net = nullptr;
+    Layer<T>* object_branch = nullptr;
+    Layer<T>* config_branch = nullptr;
+    Layer<T>* head = nullptr;
+    Tensor<T> object_out;  // [1, object width]
+  };
+  Var<T> member_logit(const Member& m, const Var<T>& theta);
+
   GraspSuccessNet<T>* net_;
+  std::vector<Member> members_;  // net_ first
   const GraspPrior<T>* prior_;
   ObjectiveOptions options_;
-  Layer<T>* object_branch_ = nullptr;
-  Layer<T>* config_branch_ = nullptr;
-  Layer<T>* head_ = nullptr;
   int dims_;
   bool ready_ = false;
-  Tensor<T> object_out_;  // [1, object width] cached object-branch output
-  Tensor<T> theta_;       // [1, D] reused
-  Tape<T> tape_;          // the recording on the network's own layers (when not fused)
-  Tape<T> reference_;     // evaluate_on_tape()'s fresh recordings
+  Tensor<T> theta_;    // [1, D] reused
+  Tape<T> tape_;       // the recording on the network's own layers (when not fused)
+  Tape<T> reference_;  // evaluate_on_tape()'s fresh recordings
   long evaluations_ = 0;
 };
 

@@ -32,6 +32,35 @@ void check_model_grasp_vector(const std::string& model, int version, const HandM
                          "converts with `voxgrasp upgrade-h5 FILE`)");
 }
 
+std::vector<GraspSuccessNet<float>*> PlanModels::others() const {
+  std::vector<GraspSuccessNet<float>*> out;
+  for (const auto& n : ensemble) out.push_back(n.get());
+  return out;
+}
+
+namespace {
+// An ensemble member `path` of `first` (read from `first_path`): the same inputs and encoder.
+std::unique_ptr<GraspSuccessNet<float>> load_ensemble_member(const std::string& path, GraspSuccessNet<float>& first,
+                                                             const std::string& first_path) {
+  CheckpointInfo info = read_checkpoint_info(path);
+  auto net = std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
+  load_checkpoint(path, GraspSuccessNet<float>::kKind, *net);
+  net->eval();
+  net->set_requires_grad(false);
+  const GraspNetConfig &a = net->config(), &b = first.config();
+  VG_CHECK(a.theta_dim == b.theta_dim && a.size_dim == b.size_dim && a.grasp_vector_version == b.grasp_vector_version &&
+               a.encoder.latent == b.encoder.latent && a.encoder.grid == b.encoder.grid,
+           "models: ensemble member " << path << " takes other inputs than " << first_path << " (" << a.theta_dim
+                                      << "-D grasps of version " << a.grasp_vector_version << ", latent "
+                                      << a.encoder.latent << "; there " << b.theta_dim << "-D, version "
+                                      << b.grasp_vector_version << ", latent " << b.encoder.latent << ")");
+  VG_CHECK(net->same_encoder(first), "models: ensemble member " << path << " carries another encoder than "
+                                                                << first_path
+                                                                << "; train every member on the same autoencoder");
+  return net;
+}
+}  // namespace
+
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic, const UniformPriorOptions& uniform) {
   VG_CHECK(std::filesystem::is_directory(dir), "models: folder " << dir << " does not exist");
@@ -46,6 +75,11 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared
            "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '" << hand->name()
                       << "' has " << hand->grasp_dims());
   check_model_grasp_vector(cls, m.classifier->config().grasp_vector_version, *hand);
+  for (int k = 2;; ++k) {
+    const std::string member = (std::filesystem::path(dir) / ("classifier_" + std::to_string(k) + ".h5")).string();
+    if (!std::filesystem::exists(member)) break;
+    m.ensemble.push_back(load_ensemble_member(member, *m.classifier, cls));
+  }
   m.prior = load_plan_prior(dir, prior, hand, heuristic, uniform, &m.mdn);
   return m;
 }
@@ -125,19 +159,20 @@ DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const Ha
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   VG_CHECK(models.classifier && models.prior, "plan: models are not loaded");
-  return plan_from_depth(depth, camera, hand, *models.classifier, *models.prior, options);
+  return plan_from_depth(depth, camera, hand, *models.classifier, *models.prior, options, models.others());
 }
 
 DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand,
                           GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
-                          const PlanFromDepthOptions& options) {
+                          const PlanFromDepthOptions& options, const std::vector<GraspSuccessNet<float>*>& others) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   const auto t0 = std::chrono::steady_clock::now();
   PerceptionResult perception;
   VoxelGrid voxels = perceive_object(depth, camera, options, &perception);
   const double perception_seconds = seconds_since(t0);
-  DepthPlan out = plan_perceived(std::move(perception), std::move(voxels), camera, hand, classifier, prior, options);
+  DepthPlan out =
+      plan_perceived(std::move(perception), std::move(voxels), camera, hand, classifier, prior, options, others);
   out.perception_seconds = perception_seconds;  // with the voxelization
   out.total_seconds = seconds_since(t0);
   return out;
@@ -145,7 +180,7 @@ DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const Ha
 
 DepthPlan plan_perceived(PerceptionResult perception, VoxelGrid voxels, const Camera& camera, const HandModel& hand,
                          GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
-                         const PlanFromDepthOptions& options) {
+                         const PlanFromDepthOptions& options, const std::vector<GraspSuccessNet<float>*>& others) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   const auto t0 = std::chrono::steady_clock::now();
@@ -159,7 +194,7 @@ DepthPlan plan_perceived(PerceptionResult perception, VoxelGrid voxels, const Ca
   out.encoder_seconds = object.encoder_seconds;
 
   out.summary =
-      plan_grasp(hand, classifier, prior, object.features, out.perception.size, &object.scene, options.planner);
+      plan_grasp(hand, classifier, prior, object.features, out.perception.size, &object.scene, options.planner, others);
   if (out.summary.status != PlanStatus::kFailed) {
     const GraspConfig grasp = grasp_from_vector(hand, out.summary.theta, options.planner.type);
     out.object_from_palm = grasp.object_from_palm;

@@ -4,6 +4,8 @@
 //
 // Models folder (as the trainer writes it; checkpoints per nn/checkpoint.h):
 //   DIR/classifier.h5    kind "classifier": the grasp success net with its frozen encoder
+//   DIR/classifier_2.h5, classifier_3.h5, ...  optional: an ensemble's further members, read while
+//                        the numbers run on; each must carry the same encoder
 //   DIR/mdn.h5           kind "mdn" (needed for --prior mdn)
 //   DIR/gmm.h5           kind "gmm" (needed for --prior gmm)
 //   DIR/autoencoder.h5   kind "autoencoder" (not read here: the classifier carries the encoder)
@@ -30,8 +32,12 @@ namespace voxgrasp {
 
 struct PlanModels {
   std::unique_ptr<GraspSuccessNet<float>> classifier;
-  std::unique_ptr<Mdn<float>> mdn;           // with PriorKind::kMdn
-  std::unique_ptr<GraspPrior<float>> prior;  // the chosen prior (refers to mdn for kMdn)
+  // An ensemble's further members (DIR/classifier_2.h5, classifier_3.h5, ...: the same encoder,
+  // other training seeds); the planner's logit is the members' mean.
+  std::vector<std::unique_ptr<GraspSuccessNet<float>>> ensemble;
+  std::unique_ptr<Mdn<float>> mdn;                      // with PriorKind::kMdn
+  std::unique_ptr<GraspPrior<float>> prior;             // the chosen prior (refers to mdn for kMdn)
+  std::vector<GraspSuccessNet<float>*> others() const;  // the ensemble's members as plan_grasp takes them
 };
 
 // Loads classifier.h5 and the chosen prior's file from `dir`. Throws one line naming the missing
@@ -100,12 +106,14 @@ DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const Ha
 // for several priors).
 DepthPlan plan_from_depth(const DepthView& depth, const Camera& camera, const HandModel& hand,
                           GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
-                          const PlanFromDepthOptions& options = {});
+                          const PlanFromDepthOptions& options = {},
+                          const std::vector<GraspSuccessNet<float>*>& others = {});
 // The same for an object already perceived in `camera`'s image (`perception` and its partial grid
 // `voxels`, as perceive_and_voxelize makes them), with the classifier and prior given apart.
 // perception_seconds is perception.seconds; total_seconds adds the rest.
 DepthPlan plan_perceived(PerceptionResult perception, VoxelGrid voxels, const Camera& camera, const HandModel& hand,
                          GraspSuccessNet<float>& classifier, GraspPrior<float>& prior,
-                         const PlanFromDepthOptions& options = {});
+                         const PlanFromDepthOptions& options = {},
+                         const std::vector<GraspSuccessNet<float>*>& others = {});
 
 }  // namespace voxgrasp

@@ -256,7 +256,7 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
 
 PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, GraspPrior<float>& prior,
                        const Tensor<float>& features, const Eigen::Vector3d& size, const PerceivedScene* scene,
-                       const PlannerOptions& options) {
+                       const PlannerOptions& options, const std::vector<GraspSuccessNet<float>*>& others) {
   options.validate();
   VG_CHECK(!options.check_collisions || scene, "planner: collision checks are on but no perceived scene was given");
   VG_CHECK(net.config().theta_dim == hand.grasp_dims(), "planner: classifier takes "
@@ -273,7 +273,7 @@ PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, Grasp
   // One objective per concurrent start, made serially (construction touches the shared net).
   std::vector<std::unique_ptr<PlanningObjective<float>>> objectives;
   for (int i = 0; i < options.starts; ++i) {
-    objectives.push_back(std::make_unique<PlanningObjective<float>>(net, prior, options.objective));
+    objectives.push_back(std::make_unique<PlanningObjective<float>>(net, others, prior, options.objective));
     objectives.back()->set_object(features, sz, options.type);
   }
 

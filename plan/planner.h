@@ -163,9 +163,10 @@ struct PlanSummary {
 
 // Plans for one object. `features` [1, latent] (encoder output) and `size` (metres) describe it;
 // prior.set_object() is called here. `scene` may be null when options.check_collisions is false.
-// The net is put in eval mode and frozen.
+// The net is put in eval mode and frozen. `others`: further classifiers on the same encoder
+// features, an ensemble with `net` whose logit is the members' mean (plan/objective.h).
 PlanSummary plan_grasp(const HandModel& hand, GraspSuccessNet<float>& net, GraspPrior<float>& prior,
                        const Tensor<float>& features, const Eigen::Vector3d& size, const PerceivedScene* scene,
-                       const PlannerOptions& options = {});
+                       const PlannerOptions& options = {}, const std::vector<GraspSuccessNet<float>*>& others = {});
 
 }  // namespace voxgrasp

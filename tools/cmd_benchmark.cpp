@@ -186,6 +186,9 @@ void run_benchmark_cmd(const BenchmarkArgs& args) {
     std::printf("%s\n", json.c_str());
   } else {
     std::printf("%s", r.table_text().c_str());
+    if (r.classifiers > 1)
+      std::printf("classifier: an ensemble of %d (classifier.h5 to classifier_%d.h5), the mean of their logits\n",
+                  r.classifiers, r.classifiers);
     std::printf("wrote %s, %s, %s%s%s\n", csv.c_str(), starts_csv.c_str(), json_path.c_str(),
                 o.montage_path.empty() ? "" : ", ", o.montage_path.c_str());
   }

@@ -43,6 +43,7 @@ namespace fs = std::filesystem;
 struct EvaluateArgs {
   ConfigArgs config;
   std::string model, data, split, part = "test", reliability;
+  std::vector<std::string> ensemble;  // further classifiers: the ensemble's mean logit is scored
   bool json = false;
   int batch = 64;
 };
@@ -182,15 +183,18 @@ void run_evaluate(EvaluateArgs args) {
     const int threads = cfg.get<int>("threads", 0);
     if (finish_config(args.config, cfg)) return;
     if (threads > 0) omp_set_num_threads(threads);
-    args.model = job.out + "/" + job.model + ".h5";
+    args.model = job.out + "/" + job.name() + ".h5";
     args.data = job.data;
-    if (args.split.empty()) args.split = job.out + "/" + job.model + "/split.yaml";
+    if (args.split.empty()) args.split = job.out + "/" + job.name() + "/split.yaml";
     if (args.reliability.empty() && job.model == "classifier")
-      args.reliability = job.out + "/" + job.model + "/reliability.png";
+      args.reliability = job.out + "/" + job.name() + "/reliability.png";
   }
   VG_CHECK(!args.model.empty() && !args.data.empty(), "evaluate: give --config, or --model and --data");
   const SplitPart part = parse_part(args.part);
   CheckpointInfo info = read_checkpoint_info(args.model);
+  VG_CHECK(args.ensemble.empty() || info.kind == "classifier", "evaluate: --ensemble needs a classifier --model; "
+                                                                   << args.model << " is a '" << info.kind
+                                                                   << "' checkpoint");
   std::string what;
   std::size_t seen_in_training = 0;  // evaluated objects the model trained or validated on
   std::ostringstream text, json;
@@ -214,11 +218,27 @@ void run_evaluate(EvaluateArgs args) {
     if (info.kind == "classifier") {
       GraspSuccessNet<float> net(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
       load_checkpoint(args.model, "classifier", net);
+      // The ensemble's further members: classifiers on the same encoder.
+      std::vector<std::unique_ptr<GraspSuccessNet<float>>> members;
+      std::vector<GraspSuccessNet<float>*> nets{&net};
+      for (const std::string& path : args.ensemble) {
+        const CheckpointInfo mi = read_checkpoint_info(path);
+        VG_CHECK(mi.kind == "classifier",
+                 "evaluate: --ensemble " << path << " is a '" << mi.kind << "' checkpoint, expected 'classifier'");
+        members.push_back(
+            std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_checkpoint_yaml(mi.config_yaml)));
+        load_checkpoint(path, "classifier", *members.back());
+        VG_CHECK(members.back()->same_encoder(net), "evaluate: --ensemble " << path << " carries another encoder than "
+                                                                            << args.model
+                                                                            << "; an ensemble shares one encoder");
+        nets.push_back(members.back().get());
+      }
       Tensor<float> f = eval_features(net.encoder(), args.model, info.kind, args.data, set, rows, args.batch);
-      const ClassifierScores scores = classifier_scores(net, set, f, rows);
+      const ClassifierScores scores = classifier_scores(nets, set, f, rows);
       ClassifierEvaluation e = summarize_classifier(scores);
-      text << "classifier " << args.model << " on " << rows.size() << " grasps (" << what << "), threshold 0.5\n"
-           << e.table_str();
+      text << "classifier " << args.model;
+      if (!members.empty()) text << " (ensemble of " << nets.size() << ": the mean logit)";
+      text << " on " << rows.size() << " grasps (" << what << "), threshold 0.5\n" << e.table_str();
       text << per_source_tables(args.data, set, rows, scores, &json);
       json << ", \"rows\": " << rows.size() << ", \"threshold\": 0.5, \"table\": {";
       for (size_t i = 0; i < e.table.size(); ++i)
@@ -274,6 +294,9 @@ void setup_evaluate(CLI::App& app) {
   cmd->add_option("--data", args->data, "reconstruction.h5 (autoencoder) or grasps.h5");
   cmd->add_option("--split", args->split, "split.yaml of the training run (default with --config: the run's)");
   cmd->add_option("--part", args->part, "Which objects of the split: test, val, train or all")->capture_default_str();
+  cmd->add_option("--ensemble", args->ensemble,
+                  "Further classifier.h5 files on the same encoder: score the ensemble's mean logit, as the planner "
+                  "does with classifier_2.h5, classifier_3.h5, ... in its models folder");
   cmd->add_option("--reliability", args->reliability, "Reliability diagram PNG (classifier)");
   cmd->add_option("--batch", args->batch, "Batch size")->capture_default_str();
   cmd->add_flag("--json", args->json, "Machine-readable output");

@@ -206,11 +206,14 @@ void run_plan(const PlanArgs& args) {
   auto hand = HandModel::load(hand_yaml);
   const HeuristicPlannerOptions heuristic = load_heuristic_planner_options(hand_yaml, *hand);
   PlanModels models = load_plan_models(args.models, prior, hand, heuristic);
+  if (!models.ensemble.empty())
+    std::printf("classifier: an ensemble of %zu (classifier.h5 to classifier_%zu.h5), the mean of their logits\n",
+                models.ensemble.size() + 1, models.ensemble.size() + 1);
   for (int id : targets) {
     PerceptionResult perception = object_perception(scene, id, scene_options);
     VoxelGrid voxels = voxelize_points(object_points_in_object_frame(perception), perception.size);
-    const DepthPlan plan =
-        plan_perceived(std::move(perception), std::move(voxels), camera, *hand, *models.classifier, *models.prior, opt);
+    const DepthPlan plan = plan_perceived(std::move(perception), std::move(voxels), camera, *hand, *models.classifier,
+                                          *models.prior, opt, models.others());
     VG_CHECK(plan.summary.status != PlanStatus::kFailed, "plan: object " << id << ": " << plan.summary.str());
     write_one_plan(plan, *hand, camera, scene.depth, args, po.type,
                    args.all_objects ? "plan_" + std::to_string(id) : std::string("plan"));

@@ -7,9 +7,11 @@
 //   out: models/small    seed: 0    threads: 2    epochs: 90    batch_size: 64
 //   select: best (the lowest validation loss's epoch becomes the model) | last
 //   positives_only: true (mdn, gmm)    feature_cache: {disk: true, batch: 64}
+//   member: 2  (classifier) an ensemble's member N: out/classifier_N.h5, seeds + N − 1
 //   source_repeats: {ycb: 3}  training rows of these object sources listed N times (weight N)
 //   split: {test_fraction: 0.2, val_fraction: 0.1, seed: 0, file: ""}
 //   optimizer: {type: adam|sgd, lr, momentum, nesterov, beta1, beta2, eps, weight_decay,
+//               decoupled (adam: AdamW),
 //               schedule: constant|step|multistep, step_size, milestones, gamma}
 //   network: {...}  the model's nn/model_config.h section (encoder widths come from `encoder`)
 //   gmm: {components: 2, restarts: 5, max_iterations: 300, kmeans_iterations: 10, tol: 1e-3,
@@ -65,6 +67,7 @@ inline TrainJob read_train_job(Config& cfg) {
     o.beta2 = cfg.get<double>("optimizer.beta2", o.beta2);
     o.eps = cfg.get<double>("optimizer.eps", o.eps);
     o.weight_decay = cfg.get<double>("optimizer.weight_decay", o.weight_decay);
+    o.decoupled = cfg.get<bool>("optimizer.decoupled", o.decoupled);
     o.schedule = cfg.get<std::string>("optimizer.schedule", o.schedule);
     o.step_size = cfg.get<int>("optimizer.step_size", o.step_size);
     o.milestones = cfg.get<std::vector<int>>("optimizer.milestones", o.milestones);
@@ -75,6 +78,7 @@ inline TrainJob read_train_job(Config& cfg) {
       job.network_yaml = YAML::Dump(net);
     }
   }
+  job.member = cfg.get<int>("member", job.member);
   if (job.model == "classifier" || job.model == "mdn") {
     job.cache_features_on_disk = cfg.get<bool>("feature_cache.disk", job.cache_features_on_disk);
     job.feature_batch = cfg.get<int>("feature_cache.batch", job.feature_batch);

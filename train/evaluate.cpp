@@ -40,32 +40,48 @@ Eigen::MatrixXd config_matrix(const GraspSet& set, const std::vector<std::int64_
 
 ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& set, const Tensor<float>& features,
                                    const std::vector<std::int64_t>& rows, int batch) {
+  return classifier_scores(std::vector<GraspSuccessNet<float>*>{&net}, set, features, rows, batch);
+}
+
+ClassifierScores classifier_scores(const std::vector<GraspSuccessNet<float>*>& nets, const GraspSet& set,
+                                   const Tensor<float>& features, const std::vector<std::int64_t>& rows, int batch) {
   VG_CHECK(!rows.empty(), "evaluate classifier: no rows to score");
-  check_grasp_vector_version(net.config().grasp_vector_version, set.grasp_vector_version, "classifier");
+  VG_CHECK(!nets.empty(), "evaluate classifier: no classifier");
+  for (GraspSuccessNet<float>* net : nets)
+    check_grasp_vector_version(net->config().grasp_vector_version, set.grasp_vector_version, "classifier");
   ClassifierScores s;
-  const bool was = net.is_training();
-  net.eval();
+  std::vector<bool> was;
+  for (GraspSuccessNet<float>* net : nets) {
+    was.push_back(net->is_training());
+    net->eval();
+  }
   Tape<float> tape;
   double loss_sum = 0.0;
+  const double members = static_cast<double>(nets.size());
   for (size_t start = 0; start < rows.size(); start += static_cast<size_t>(batch)) {
     const auto b = slice(rows, start, std::min(rows.size(), start + static_cast<size_t>(batch)));
     tape.clear();
     NoGradGuard<float> ng(tape);
-    Var<float> logits =
-        net.forward_features(tape.constant(gather_rows(features, b)),
-                             tape.constant(gather_grasp_condition(set.size, set.type, b, net.config().size_dim,
-                                                                  net.config().grasp_vector_version)),
-                             tape.constant(gather_rows(set.config, kGraspConfigDim, b)));
-    Var<float> loss = net.loss(logits, tape.constant(gather_labels(set.label, b)));
+    Var<float> f = tape.constant(gather_rows(features, b));
+    Var<float> theta = tape.constant(gather_rows(set.config, kGraspConfigDim, b));
+    std::vector<double> mean_logit(b.size(), 0.0);
+    for (GraspSuccessNet<float>* net : nets) {
+      const GraspNetConfig& c = net->config();
+      Var<float> logits = net->forward_features(
+          f, tape.constant(gather_grasp_condition(set.size, set.type, b, c.size_dim, c.grasp_vector_version)), theta);
+      for (size_t i = 0; i < b.size(); ++i) mean_logit[i] += logits.value()[static_cast<Index>(i)] / members;
+    }
+    Tensor<float> z(Shape{static_cast<Index>(b.size()), 1});
+    for (size_t i = 0; i < b.size(); ++i) z[static_cast<Index>(i)] = static_cast<float>(mean_logit[i]);
+    Var<float> loss = nets[0]->loss(tape.constant(z), tape.constant(gather_labels(set.label, b)));
     loss_sum += static_cast<double>(loss.item()) * static_cast<double>(b.size());
     for (size_t i = 0; i < b.size(); ++i) {
-      const double z = logits.value()[static_cast<Index>(i)];
-      s.probability.push_back(1.0 / (1.0 + std::exp(-z)));
+      s.probability.push_back(1.0 / (1.0 + std::exp(-static_cast<double>(z[static_cast<Index>(i)]))));
       s.label.push_back(set.label[static_cast<size_t>(b[i])]);
       s.type.push_back(set.type[static_cast<size_t>(b[i])]);
     }
   }
-  net.train(was);
+  for (size_t k = 0; k < nets.size(); ++k) nets[k]->train(was[k]);
   s.mean_loss = loss_sum / static_cast<double>(rows.size());
   return s;
 }

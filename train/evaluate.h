@@ -44,6 +44,11 @@ struct ClassifierScores {
 // Scores of `rows` of `set` from precomputed encoder features [N, latent] (eval mode, no grad).
 ClassifierScores classifier_scores(GraspSuccessNet<float>& net, const GraspSet& set, const Tensor<float>& features,
                                    const std::vector<std::int64_t>& rows, int batch = 256);
+// The same for an ensemble on one encoder's features: p = σ(mean of the members' logits), the
+// planner's (plan/objective.h); the loss is the cross-entropy of that p.
+ClassifierScores classifier_scores(const std::vector<GraspSuccessNet<float>*>& nets, const GraspSet& set,
+                                   const Tensor<float>& features, const std::vector<std::int64_t>& rows,
+                                   int batch = 256);
 
 struct ClassifierTableRow {
   std::string name;  // "Both", "Side", "Overhead"

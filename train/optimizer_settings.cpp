@@ -18,6 +18,7 @@ bool OptimizerSettings::IsValid(std::string* why) const {
   if (!(beta1 >= 0 && beta1 < 1 && beta2 >= 0 && beta2 < 1)) return fail("optimizer.beta1/beta2 must be in [0, 1)");
   if (!(eps > 0)) return fail("optimizer.eps must be > 0");
   if (!(weight_decay >= 0)) return fail("optimizer.weight_decay must be >= 0");
+  if (decoupled && type != "adam") return fail("optimizer.decoupled (AdamW) needs type adam");
   if (schedule != "constant" && schedule != "step" && schedule != "multistep")
     return fail("optimizer.schedule is '" + schedule + "', expected constant, step or multistep");
   if (schedule == "step" && step_size < 1) return fail("optimizer.step_size must be >= 1");
@@ -54,6 +55,7 @@ std::unique_ptr<Optimizer<float>> make_training_optimizer(const OptimizerSetting
   o.beta2 = s.beta2;
   o.eps = s.eps;
   o.weight_decay = s.weight_decay;
+  o.decoupled = s.decoupled;
   return std::make_unique<Adam<float>>(std::move(params), o);
 }
 

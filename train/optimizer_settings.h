@@ -25,6 +25,7 @@ struct OptimizerSettings {
   bool nesterov = false;                          // sgd
   double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;  // adam
   double weight_decay = 0.0;
+  bool decoupled = false;  // adam: AdamW, w −= lr·weight_decay·w apart from the moments
   // Schedule: "constant", "step" (× gamma every step_size epochs) or "multistep" (× gamma at
   // each milestone epoch, 0-based).
   std::string schedule = "step";

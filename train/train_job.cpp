@@ -35,6 +35,9 @@ bool TrainJob::IsValid(std::string* why) const {
     return fail(model + " needs `encoder`: the path of a trained autoencoder.h5");
   if (out.empty()) return fail("out is empty");
   if (feature_batch < 1) return fail("feature_batch must be >= 1");
+  if (member < 1) return fail("member is " + std::to_string(member) + ", expected >= 1");
+  if (member > 1 && model != "classifier")
+    return fail("member (an ensemble's member) is for the classifier, not the " + model);
   std::string w;
   if (!split.IsValid(&w)) return fail(w);
   if (model != "gmm" && !loop.IsValid(&w)) return fail(w);
@@ -190,7 +193,8 @@ void load_task(const TrainJob& job, RunFolder& run, bool resume, LoadedTask* out
   if (job.model == "classifier") {
     GraspNetConfig cfg = grasp_net_config_from_yaml(network_yaml_or_empty_map(job.network_yaml));
     cfg.encoder = ae.config().encoder;
-    cfg.grasp_vector_version = set.grasp_vector_version;  // θ as the data holds it
+    cfg.grasp_vector_version = set.grasp_vector_version;     // θ as the data holds it
+    cfg.seed += static_cast<std::uint64_t>(job.member - 1);  // an ensemble member's initial weights
     out->task =
         std::make_unique<ClassifierTrainer>(cfg, job.optimizer, ae.encoder(), set, out->features, train_rows, val_rows);
     return;
@@ -241,14 +245,14 @@ TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomi
                               const Replicas* replicas) {
   job.validate();
   const bool writer = !replicas || replicas->rank() == 0;
-  RunFolder run(job.out, job.model, writer);
+  RunFolder run(job.out, job.name(), writer);
   VG_CHECK(
       resume || !run.has_checkpoint(),
       "train: " << run.last_checkpoint() << " exists: pass --resume to continue that run, or choose another --out");
   // Every replica has checked the folder before rank 0 writes into it.
   run_then_agree(replicas, writer, [&] {
     RunFolder::write_text_atomic(run.config_path(), job.config_yaml);
-    run.log(std::string(resume ? "resume" : "start") + " train " + job.model + ": data " + job.data + ", run folder " +
+    run.log(std::string(resume ? "resume" : "start") + " train " + job.name() + ": data " + job.data + ", run folder " +
                 run.dir() + (replicas ? ", " + std::to_string(replicas->size()) + " replicas" : ""),
             false);
   });
@@ -264,8 +268,9 @@ TrainJobSummary run_train_job(const TrainJob& job, bool resume, const std::atomi
   LoadedTask loaded;
   run_then_agree(replicas, writer, [&] { load_task(job, run, resume, &loaded); });
   if (replicas) run_then_agree(replicas, !writer, [&] { load_task(job, run, resume, &loaded); });
-  return finish(run_train_loop(*loaded.task, job.loop, *job.optimizer.make_schedule(), run, resume, stop, replicas),
-                run);
+  TrainLoopOptions loop = job.loop;
+  loop.seed += static_cast<std::uint64_t>(job.member - 1);  // an ensemble member's batch order
+  return finish(run_train_loop(*loaded.task, loop, *job.optimizer.make_schedule(), run, resume, stop, replicas), run);
 }
 
 }  // namespace voxgrasp

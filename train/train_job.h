@@ -32,6 +32,10 @@ struct TrainJob {
   // times, e.g. {ycb: 3}: repeat_rows_by_source (train/dataset_split.h). Validation and test rows
   // are not repeated.
   std::map<std::string, int> source_repeats;
+  // classifier: member N >= 2 of an ensemble (plan/plan_from_depth.h) is out/classifier_N.h5 with
+  // the run folder out/classifier_N/; its initial weights and batch order come from network.seed
+  // and seed plus N − 1. 1: the classifier itself.
+  int member = 1;
   bool cache_features_on_disk = true;
   int feature_batch = 64;
   GmmOptions gmm;
@@ -39,6 +43,8 @@ struct TrainJob {
 
   bool IsValid(std::string* why) const;
   void validate() const;
+  // The model's name in the models folder: the model, or classifier_N for member N >= 2.
+  std::string name() const { return member > 1 ? model + "_" + std::to_string(member) : model; }
 };
 
 struct TrainJobSummary {

@@ -86,7 +86,7 @@ heuristic_planner:
     thumb0:  [1.2, 1.55]
     thumb1:  [-0.205, 0.2]
   # Overhead grasps of low boxes as pinches at the table: the fingers pointing down (j1 near its
-  # URDF limit), the thumb turned opposite them, the lowest shape 3 mm above the table
+  # URDF limit), the thumb turned opposite them, the lowest shape 1.5 mm above the table
   # (data/hand/heuristic_planner.h; measured in docs/hand_and_simulator.md, "The pinch of low
   # objects").
   pinch:

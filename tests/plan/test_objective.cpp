@@ -235,6 +235,43 @@ TEST(PlanObjective, FloatObjectiveAgreesWithDouble) {
   EXPECT_LT((gd - gf).lpNorm<Eigen::Infinity>(), 1e-3 * (1.0 + gd.lpNorm<Eigen::Infinity>()));
 }
 
+// An ensemble's logit is the mean of its members' logits; its replayed graph equals its tape and
+// its tape's gradient checks; a member that takes other inputs is refused.
+TEST(PlanObjective, EnsembleLogitIsTheMembersMean) {
+  SmallModels m;
+  GraspNetConfig cfg = GraspNetConfig::small();
+  cfg.seed = 77;  // other weights, the same encoder
+  GraspSuccessNet<double> other(cfg);
+  other.eval();
+  other.set_requires_grad(false);
+  MdnPrior<double> prior(m.mdn);
+  prior.set_object(m.features, m.size, GraspType::kOverhead);
+  PlanningObjective<double> first(m.net, prior), second(other, prior), both(m.net, {&other}, prior);
+  for (auto* o : {&first, &second, &both}) o->set_object(m.features, m.size, GraspType::kOverhead);
+  ASSERT_TRUE(both.fused());
+  Rng rng(31);
+  double spread = 0.0;
+  for (int t = 0; t < 5; ++t) {
+    const Eigen::VectorXd theta = random_theta(rng);
+    const double a = first.logit(theta), b = second.logit(theta);
+    spread = std::max(spread, std::abs(a - b));
+    EXPECT_NEAR(both.logit(theta), 0.5 * (a + b), 1e-12);
+    const double expected = std::log1p(std::exp(-0.5 * (a + b))) - 0.5 * prior.log_density(theta);
+    Eigen::VectorXd g_fused, g_tape;
+    EXPECT_NEAR(both.evaluate(theta, &g_fused), expected, 1e-9);
+    EXPECT_NEAR(both.evaluate_on_tape(theta, &g_tape), expected, 1e-9);
+    EXPECT_LT((g_fused - g_tape).lpNorm<Eigen::Infinity>(), 1e-8 * (1 + g_tape.lpNorm<Eigen::Infinity>()));
+    const GradcheckReport r = check_objective(both, theta);
+    EXPECT_TRUE(r.ok) << r.str();
+  }
+  EXPECT_GT(spread, 1e-3);  // the members differ, so the mean is not either one's logit
+  GraspNetConfig wide = GraspNetConfig::small();
+  wide.theta_dim = 15;
+  GraspSuccessNet<double> mismatched(wide);
+  EXPECT_THROW(PlanningObjective<double>(m.net, {&mismatched}, prior), Error);
+  EXPECT_THROW(PlanningObjective<double>(m.net, {nullptr}, prior), Error);
+}
+
 TEST(PlanObjective, RejectsBadInput) {
   SmallModels m;
   MdnPrior<double> prior(m.mdn);

@@ -421,6 +421,7 @@ TEST(PlanPlanner, RejectsBadOptions) {
 #include "data/geometry/primitives.h"
 #include "data/perception/perception.h"
 #include "data/render/renderer.h"
+#include "plan/objective.h"
 #include "plan/plan_from_depth.h"
 #include "plan/plan_picture.h"
 #include "tests/plan/random_models.h"
@@ -484,6 +485,49 @@ TEST_P(PlanFromDepthSolvers, PlansFromARenderedImage) {
   write_plan_png(png, scene.depth, scene.camera.intrinsics, *hand, plan.camera_from_palm, plan.joints,
                  plan.perception.object_points, "test");
   EXPECT_TRUE(std::filesystem::file_size(png) > 1000);
+}
+
+// classifier_2.h5, classifier_3.h5 in the models folder are an ensemble with classifier.h5 (read
+// while the numbers run on); a member with another encoder is refused with its name.
+TEST(PlanFromDepth, EnsembleMembersAreReadAndChecked) {
+  namespace fs = std::filesystem;
+  auto hand = allegro();
+  const fs::path dir = write_small_models("ensemble");
+  GraspNetConfig gc = GraspNetConfig::small();
+  gc.encoder.grid = 32;
+  for (int k : {2, 3, 5}) {  // 5 is past the gap after 3: not a member
+    gc.seed = 100 + static_cast<std::uint64_t>(k);
+    GraspSuccessNet<float> net(gc);
+    const std::string path = (dir / ("classifier_" + std::to_string(k) + ".h5")).string();
+    save_checkpoint(path, GraspSuccessNet<float>::kKind, net.config_yaml(), net);
+  }
+  PlanModels models = load_plan_models(dir.string(), PriorKind::kMdn, hand);
+  ASSERT_EQ(models.ensemble.size(), 2u);
+  EXPECT_EQ(models.others().size(), 2u);
+  const DepthScene scene;
+  DepthPlan plan = plan_from_depth(scene.depth, scene.camera, *hand, models, default_options());
+  ASSERT_NE(plan.summary.status, PlanStatus::kFailed) << plan.summary.str();
+  // The planner's reported p is the ensemble's: σ of the mean of the three members' logits.
+  const EncodedObject obj =
+      encode_object(*models.classifier, plan.voxels, plan.perception, default_options().planner.scene, "test");
+  TensorF size(Shape{1, 3});
+  for (int i = 0; i < 3; ++i) size[i] = static_cast<float>(plan.perception.size[i]);
+  models.prior->set_object(obj.features, size, GraspType::kSide);
+  PlanningObjective<float> single(*models.classifier, *models.prior);
+  PlanningObjective<float> ensemble(*models.classifier, models.others(), *models.prior);
+  for (auto* o : {&single, &ensemble}) o->set_object(obj.features, size, GraspType::kSide);
+  EXPECT_NEAR(plan.summary.success_probability, ensemble.success_probability(plan.summary.theta), 1e-5);
+  EXPECT_GT(std::abs(single.logit(plan.summary.theta) - ensemble.logit(plan.summary.theta)), 1e-4);
+  // A member trained on another autoencoder.
+  gc.encoder.seed = 9;
+  GraspSuccessNet<float> foreign(gc);
+  save_checkpoint((dir / "classifier_3.h5").string(), GraspSuccessNet<float>::kKind, foreign.config_yaml(), foreign);
+  try {
+    load_plan_models(dir.string(), PriorKind::kMdn, hand);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("classifier_3.h5 carries another encoder"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PlanFromDepth, BadInputGivesOneClearError) {

@@ -243,6 +243,39 @@ TEST_F(TrainCli, SigintStopsSavesAndResumeCompletes) {
   EXPECT_TRUE(fs::exists(path("models/classifier.h5"))) << r.output;
 }
 
+// `member: 2` trains an ensemble's second classifier beside the first (classifier_2.h5, with
+// AdamW here); `evaluate --ensemble` scores the pair's mean logit; a member that is not a
+// classifier, or an mdn member, is one error.
+TEST_F(TrainCli, EnsembleMemberTrainsAndEvaluates) {
+  ASSERT_EQ(run_voxgrasp(train_args("autoencoder")).exit_code, 0);
+  ASSERT_EQ(run_voxgrasp(train_args("classifier")).exit_code, 0);
+  Result r = run_voxgrasp(
+      train_args("classifier", "--set member=2 --set optimizer.weight_decay=0.01 --set optimizer.decoupled=true"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(path("models/classifier_2.h5")));
+  EXPECT_TRUE(fs::exists(path("models/classifier_2/split.yaml")));
+  const std::string eval = "evaluate --model " + path("models/classifier.h5") + " --data " + path("grasps.h5") +
+                           " --split " + path("models/classifier/split.yaml");
+  r = run_voxgrasp(eval + " --ensemble " + path("models/classifier_2.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "(ensemble of 2: the mean logit)")) << r.output;
+  // The member's own table through its config.
+  r = run_voxgrasp(eval_args("classifier") + " --set member=2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "classifier_2.h5")) << r.output;
+
+  ASSERT_EQ(run_voxgrasp(train_args("gmm")).exit_code, 0);
+  r = run_voxgrasp(eval + " --ensemble " + path("models/gmm.h5"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "is a 'gmm' checkpoint, expected 'classifier'")) << r.output;
+  r = run_voxgrasp(train_args("mdn", "--set member=2"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "member")) << r.output;
+  r = run_voxgrasp(train_args("classifier", "--set member=3 --set optimizer.type=sgd --set optimizer.decoupled=true"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "optimizer.decoupled (AdamW) needs type adam")) << r.output;
+}
+
 TEST_F(TrainCli, BadInputGivesOneErrorLine) {
   Result r =
       run_voxgrasp("train --config configs/train/small/gmm.yaml --set data=" + path("none.h5") + " --out " + path("m"));

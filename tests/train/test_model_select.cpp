@@ -53,6 +53,34 @@ TEST_F(ModelSelectTest, BestIsTheLowestValidationEpochLastIsTheEnd) {
   EXPECT_TRUE(same_tensors(path("last/classifier/checkpoints/best.h5"), path("best/classifier/checkpoints/best.h5")));
 }
 
+// An ensemble member (member: 2) writes classifier_2.h5 and its own run folder beside the
+// classifier, from other seeds: other weights, the same split; a member of another model is refused.
+TEST_F(ModelSelectTest, EnsembleMemberHasItsOwnFilesAndSeeds) {
+  test::write_toy_grasps(path("grasps.h5"), 8, 24, 3);
+  TrainJob first = job("classifier", path("grasps.h5"), path("m"), 2);
+  first.encoder = write_tiny_autoencoder();
+  ASSERT_TRUE(run_train_job(first, false, nullptr).completed);
+  TrainJob second = first;
+  second.member = 2;
+  EXPECT_EQ(second.name(), "classifier_2");
+  const TrainJobSummary s = run_train_job(second, false, nullptr);
+  ASSERT_TRUE(s.completed);
+  EXPECT_EQ(s.model_path, path("m/classifier_2.h5"));
+  ASSERT_TRUE(fs::exists(path("m/classifier_2/split.yaml")));
+  EXPECT_EQ(YAML::LoadFile(path("m/classifier_2/split.yaml"))["test_objects"].as<std::vector<int>>(),
+            YAML::LoadFile(path("m/classifier/split.yaml"))["test_objects"].as<std::vector<int>>());
+  EXPECT_FALSE(same_tensors(path("m/classifier_2.h5"), path("m/classifier.h5")));
+  TrainJob mdn = job("mdn", path("grasps.h5"), path("m"), 2);
+  mdn.encoder = first.encoder;
+  mdn.member = 2;
+  try {
+    run_train_job(mdn, false, nullptr);
+    FAIL() << "no error for an mdn member";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("member"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelSelectNames, ParseAndName) {
   EXPECT_EQ(parse_model_select("best"), ModelSelect::kBest);
   EXPECT_EQ(parse_model_select("last"), ModelSelect::kLast);

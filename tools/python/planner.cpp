@@ -62,6 +62,8 @@ Planner::Planner(const std::string& models_dir, const std::string& hand_yaml, co
   // The classifier once; the priors whose files are there now, the others on first use.
   PlanModels models = load_plan_models(models_dir, PriorKind::kUniform, hand_, heuristic_);
   classifier_ = std::move(models.classifier);
+  others_ = models.others();
+  ensemble_ = std::move(models.ensemble);
   priors_[PriorKind::kUniform].prior = std::move(models.prior);
   for (const PriorKind kind : {PriorKind::kMdn, PriorKind::kGmm}) {
     const char* file = kind == PriorKind::kMdn ? "mdn.h5" : "gmm.h5";
@@ -97,9 +99,9 @@ PlanResult Planner::plan(const py::object& depth, const Camera& camera, const st
     GraspPrior<float>& chosen = prior(kind);
     r.call_started = monotonic_seconds();
     if (object) {
-      r.plan = plan_perceived(object->result, object->voxels, camera, *hand_, *classifier_, chosen, options);
+      r.plan = plan_perceived(object->result, object->voxels, camera, *hand_, *classifier_, chosen, options, others_);
     } else {
-      r.plan = plan_from_depth(image.view, camera, *hand_, *classifier_, chosen, options);
+      r.plan = plan_from_depth(image.view, camera, *hand_, *classifier_, chosen, options, others_);
     }
     r.call_finished = monotonic_seconds();
     r.call_seconds = r.call_finished - r.call_started;
