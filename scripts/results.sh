@@ -2,12 +2,13 @@
 # The measured results of docs/training.md ("Table 2") and docs/planning_benchmark.md, end to end:
 # reconstruction grids of 300 primitives (8 views each), the small autoencoder, 288,000 grasp
 # attempts over 1,800 other primitives (8 views x 20), the classifier, MDN and GMM (small configs),
-# their evaluation on held-out objects, and the planning benchmark on 30 further primitives never
-# used in training. With the YCB scans present (YCB, default ../shared/meshes/ycb) both data sets
-# add them as a second object source (8 reconstruction views, 40 grasp views per scan), training
-# splits each source by object (split.yaml: 20% test, 10% validation), evaluation prints the
-# tables per source, and the benchmark also runs on the scans of the test split. Without the
-# scans: primitives alone. Steps whose output exists are skipped (rerun to resume).
+# their evaluation on held-out objects, the planning benchmark on 30 further primitives never
+# used in training, and the two judges' agreement on the heuristic's attempts. With the YCB scans
+# present (YCB, default ../shared/meshes/ycb) both data sets add them as a second object source
+# (8 reconstruction views, 40 grasp views per scan), training splits each source by object
+# (split.yaml: 20% test, 10% validation), evaluation prints the tables per source, and the
+# benchmark also runs on the scans of the test split. Without the scans: primitives alone.
+# Steps whose output exists are skipped (rerun to resume).
 #
 #   scripts/results.sh              # run folder runs/results
 #   RUN=DIR scripts/results.sh      # another run folder
@@ -107,4 +108,10 @@ if [ -n "$YCB" ]; then
     --out "$R/benchmark_ycb" --meshes "$YCB" --set objects.training_objects=skip --set poses_per_object=4 \
     --set judge=both
 fi
+# The two judges on the heuristic's own attempts (docs/physics_judge.md, "The agreement study"),
+# so that a change to the heuristic or a judge shows in every results run.
+step "judge agreement (the heuristic's attempts on 50 other primitives${YCB:+ and the scans})"
+[ -f "$R/agreement/agreement.txt" ] || $V agreement --config configs/agreement.yaml --out "$R/agreement" \
+  --set "objects.meshes=$YCB" > "$R/agreement.log"
+grep -m1 "^all:" "$R/agreement/agreement.txt"
 step "done"
