@@ -50,15 +50,16 @@ PlanningObjective<T>::PlanningObjective(GraspSuccessNet<T>& net, const std::vect
   nets.insert(nets.end(), others.begin(), others.end());
   for (size_t k = 0; k < nets.size(); ++k) {
     GraspSuccessNet<T>* n = nets[k];
-    VG_CHECK(n != nullptr, "objective: ensemble member " << k << " is null");
+    VG_CHECK(n != nullptr, "objective: ensemble member " << k + 1 << " of " << nets.size() << " is null");
     const auto& a = n->config();
     const auto& b = net.config();
     VG_CHECK(a.theta_dim == b.theta_dim && a.encoder.latent == b.encoder.latent && a.size_dim == b.size_dim &&
                  a.grasp_vector_version == b.grasp_vector_version,
-             "objective: ensemble member "
-                 << k << " takes " << a.theta_dim << "-D grasps (version " << a.grasp_vector_version << "), latent "
-                 << a.encoder.latent << ", condition " << a.size_dim << "; the first takes " << b.theta_dim
-                 << " (version " << b.grasp_vector_version << "), " << b.encoder.latent << ", " << b.size_dim);
+             "objective: ensemble member " << k + 1 << " of " << nets.size() << " takes " << a.theta_dim
+                                           << "-D grasps (version " << a.grasp_vector_version << "), latent "
+                                           << a.encoder.latent << ", condition " << a.size_dim << "; member 1 takes "
+                                           << b.theta_dim << " (version " << b.grasp_vector_version << "), "
+                                           << b.encoder.latent << ", " << b.size_dim);
     n->eval();
     n->set_requires_grad(false);
     Member m;

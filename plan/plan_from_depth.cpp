@@ -52,8 +52,10 @@ std::unique_ptr<GraspSuccessNet<float>> load_ensemble_member(const std::string& 
                a.encoder.latent == b.encoder.latent && a.encoder.grid == b.encoder.grid,
            "models: ensemble member " << path << " takes other inputs than " << first_path << " (" << a.theta_dim
                                       << "-D grasps of version " << a.grasp_vector_version << ", latent "
-                                      << a.encoder.latent << "; there " << b.theta_dim << "-D, version "
-                                      << b.grasp_vector_version << ", latent " << b.encoder.latent << ")");
+                                      << a.encoder.latent << ", condition " << a.size_dim << ", grid " << a.encoder.grid
+                                      << "; there " << b.theta_dim << "-D, version " << b.grasp_vector_version
+                                      << ", latent " << b.encoder.latent << ", condition " << b.size_dim << ", grid "
+                                      << b.encoder.grid << ")");
   VG_CHECK(net->same_encoder(first), "models: ensemble member " << path << " carries another encoder than "
                                                                 << first_path
                                                                 << "; train every member on the same autoencoder");
@@ -75,10 +77,20 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared
            "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '" << hand->name()
                       << "' has " << hand->grasp_dims());
   check_model_grasp_vector(cls, m.classifier->config().grasp_vector_version, *hand);
-  for (int k = 2;; ++k) {
-    const std::string member = (std::filesystem::path(dir) / ("classifier_" + std::to_string(k) + ".h5")).string();
+  int next = 2;
+  for (;; ++next) {
+    const std::string member = (std::filesystem::path(dir) / ("classifier_" + std::to_string(next) + ".h5")).string();
     if (!std::filesystem::exists(member)) break;
     m.ensemble.push_back(load_ensemble_member(member, *m.classifier, cls));
+  }
+  // A member past a gap would be left out without a word: one error naming both.
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("classifier_", 0) != 0 || entry.path().extension() != ".h5") continue;
+    const std::string digits = name.substr(11, name.size() - 11 - 3);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    VG_CHECK(std::stoi(digits) < next, "models: " << entry.path().string() << " is an ensemble member after a gap: "
+                                                  << "classifier_" << next << ".h5 is missing in " << dir);
   }
   m.prior = load_plan_prior(dir, prior, hand, heuristic, uniform, &m.mdn);
   return m;

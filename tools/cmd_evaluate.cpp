@@ -186,8 +186,9 @@ void run_evaluate(EvaluateArgs args) {
     args.model = job.out + "/" + job.name() + ".h5";
     args.data = job.data;
     if (args.split.empty()) args.split = job.out + "/" + job.name() + "/split.yaml";
-    if (args.reliability.empty() && job.model == "classifier")
-      args.reliability = job.out + "/" + job.name() + "/reliability.png";
+    if (args.reliability.empty() && job.model == "classifier")  // an ensemble's beside the model's own
+      args.reliability =
+          job.out + "/" + job.name() + (args.ensemble.empty() ? "/reliability.png" : "/reliability_ensemble.png");
   }
   VG_CHECK(!args.model.empty() && !args.data.empty(), "evaluate: give --config, or --model and --data");
   const SplitPart part = parse_part(args.part);
@@ -222,6 +223,9 @@ void run_evaluate(EvaluateArgs args) {
       std::vector<std::unique_ptr<GraspSuccessNet<float>>> members;
       std::vector<GraspSuccessNet<float>*> nets{&net};
       for (const std::string& path : args.ensemble) {
+        std::error_code ec;
+        VG_CHECK(!std::filesystem::equivalent(path, args.model, ec),
+                 "evaluate: --ensemble " << path << " is --model itself; give the other members");
         const CheckpointInfo mi = read_checkpoint_info(path);
         VG_CHECK(mi.kind == "classifier",
                  "evaluate: --ensemble " << path << " is a '" << mi.kind << "' checkpoint, expected 'classifier'");
@@ -240,7 +244,8 @@ void run_evaluate(EvaluateArgs args) {
       if (!members.empty()) text << " (ensemble of " << nets.size() << ": the mean logit)";
       text << " on " << rows.size() << " grasps (" << what << "), threshold 0.5\n" << e.table_str();
       text << per_source_tables(args.data, set, rows, scores, &json);
-      json << ", \"rows\": " << rows.size() << ", \"threshold\": 0.5, \"table\": {";
+      json << ", \"classifiers\": " << nets.size() << ", \"rows\": " << rows.size()
+           << ", \"threshold\": 0.5, \"table\": {";
       for (size_t i = 0; i < e.table.size(); ++i)
         json << (i ? ", " : "") << jstr(e.table[i].name) << ": " << metrics_json(e.table[i].metrics, e.table[i].count);
       json << "}, \"ece\": " << jnum(e.calibration.ece) << ", \"mce\": " << jnum(e.calibration.mce)

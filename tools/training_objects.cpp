@@ -106,6 +106,11 @@ std::multimap<std::string, TrainingObject> training_identities(const std::string
                                                                std::vector<std::string>* unrecorded) {
   std::multimap<std::string, TrainingObject> out;
   for (const char* model : kModels) add_training_identities(fs::path(models_dir) / model, model, &out, unrecorded);
+  // An ensemble's further classifiers (classifier_2/, classifier_3/, ...).
+  for (int k = 2; fs::is_directory(fs::path(models_dir) / ("classifier_" + std::to_string(k))); ++k) {
+    const std::string member = "classifier_" + std::to_string(k);
+    add_training_identities(fs::path(models_dir) / member, member, &out, unrecorded);
+  }
   return out;
 }
 

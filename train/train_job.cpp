@@ -91,7 +91,13 @@ DatasetSplit job_split(const TrainJob& job, const RunFolder& run, const std::vec
   if (!run.writer()) return read_split_yaml(run.split_path());  // rank 0's, written before
   if (resume && fs::exists(run.split_path())) s = read_split_yaml(run.split_path());
   else if (!job.split_file.empty()) s = read_split_yaml(job.split_file);
-  else {
+  else if (job.member > 1) {
+    // An ensemble's member holds out the classifier's objects: its split, not a new one.
+    const std::string first = (fs::path(job.out) / "classifier" / "split.yaml").string();
+    VG_CHECK(fs::exists(first), "train " << job.name() << ": " << first
+                                         << " is missing; train the classifier (member 1) first, or give split.file");
+    s = read_split_yaml(first);
+  } else {
     const DataObjects d = data_objects(job.data, job.model == "autoencoder");
     s = split_by_object(objects, job.split, d.source, d.sha256);  // one mesh's copies stay together
   }

@@ -488,14 +488,14 @@ TEST_P(PlanFromDepthSolvers, PlansFromARenderedImage) {
 }
 
 // classifier_2.h5, classifier_3.h5 in the models folder are an ensemble with classifier.h5 (read
-// while the numbers run on); a member with another encoder is refused with its name.
+// while the numbers run on); a member after a gap, or with another encoder, is refused by name.
 TEST(PlanFromDepth, EnsembleMembersAreReadAndChecked) {
   namespace fs = std::filesystem;
   auto hand = allegro();
   const fs::path dir = write_small_models("ensemble");
   GraspNetConfig gc = GraspNetConfig::small();
   gc.encoder.grid = 32;
-  for (int k : {2, 3, 5}) {  // 5 is past the gap after 3: not a member
+  for (int k : {2, 3}) {
     gc.seed = 100 + static_cast<std::uint64_t>(k);
     GraspSuccessNet<float> net(gc);
     const std::string path = (dir / ("classifier_" + std::to_string(k) + ".h5")).string();
@@ -518,6 +518,17 @@ TEST(PlanFromDepth, EnsembleMembersAreReadAndChecked) {
   for (auto* o : {&single, &ensemble}) o->set_object(obj.features, size, GraspType::kSide);
   EXPECT_NEAR(plan.summary.success_probability, ensemble.success_probability(plan.summary.theta), 1e-5);
   EXPECT_GT(std::abs(single.logit(plan.summary.theta) - ensemble.logit(plan.summary.theta)), 1e-4);
+  // A member after a gap (no classifier_4.h5).
+  GraspSuccessNet<float> fifth(gc);
+  save_checkpoint((dir / "classifier_5.h5").string(), GraspSuccessNet<float>::kKind, fifth.config_yaml(), fifth);
+  try {
+    load_plan_models(dir.string(), PriorKind::kMdn, hand);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("classifier_5.h5 is an ensemble member after a gap"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(dir / "classifier_5.h5");
   // A member trained on another autoencoder.
   gc.encoder.seed = 9;
   GraspSuccessNet<float> foreign(gc);

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "train/csv_log.h"
+#include "train/dataset_split.h"
 #include "train/train_job.h"
 #include "train_test_util.h"
 
@@ -54,14 +55,29 @@ TEST_F(ModelSelectTest, BestIsTheLowestValidationEpochLastIsTheEnd) {
 }
 
 // An ensemble member (member: 2) writes classifier_2.h5 and its own run folder beside the
-// classifier, from other seeds: other weights, the same split; a member of another model is refused.
+// classifier, from other seeds: other weights, the classifier's split whatever its own split
+// settings; a member before the classifier, or of another model, is refused.
 TEST_F(ModelSelectTest, EnsembleMemberHasItsOwnFilesAndSeeds) {
   test::write_toy_grasps(path("grasps.h5"), 8, 24, 3);
   TrainJob first = job("classifier", path("grasps.h5"), path("m"), 2);
   first.encoder = write_tiny_autoencoder();
+  TrainJob early = first;
+  early.member = 2;
+  try {
+    run_train_job(early, false, nullptr);
+    FAIL() << "a member before the classifier";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("train the classifier (member 1) first"), std::string::npos) << e.what();
+  }
+  fs::remove_all(path("m/classifier_2"));
   ASSERT_TRUE(run_train_job(first, false, nullptr).completed);
   TrainJob second = first;
   second.member = 2;
+  second.split.seed = 99;  // ignored: the member keeps the classifier's objects
+  std::vector<std::int32_t> objects;
+  for (std::int32_t o = 0; o < 8; ++o) objects.push_back(o);
+  ASSERT_NE(split_by_object(objects, second.split).test_objects, split_by_object(objects, first.split).test_objects)
+      << "seed 99 must split the toy objects otherwise for this test";
   EXPECT_EQ(second.name(), "classifier_2");
   const TrainJobSummary s = run_train_job(second, false, nullptr);
   ASSERT_TRUE(s.completed);
