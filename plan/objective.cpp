@@ -43,7 +43,7 @@ PlanningObjective<T>::PlanningObjective(GraspSuccessNet<T>& net, const GraspPrio
 template <typename T>
 PlanningObjective<T>::PlanningObjective(GraspSuccessNet<T>& net, const std::vector<GraspSuccessNet<T>*>& others,
                                         const GraspPrior<T>& prior, const ObjectiveOptions& options)
-    : net_(&net), prior_(&prior), options_(options), dims_(net.config().theta_dim) {
+    : prior_(&prior), options_(options), dims_(net.config().theta_dim) {
   std::string why;
   VG_CHECK(options.IsValid(&why), why);
   std::vector<GraspSuccessNet<T>*> nets{&net};
@@ -76,7 +76,7 @@ PlanningObjective<T>::PlanningObjective(GraspSuccessNet<T>& net, const std::vect
 
 template <typename T>
 void PlanningObjective<T>::set_object(const Tensor<T>& features, const Tensor<T>& size, GraspType type) {
-  const auto& cfg = net_->config();
+  const auto& cfg = members_.front().net->config();
   VG_CHECK(features.ndim() == 2 && features.dim(0) == 1 && features.dim(1) == cfg.encoder.latent,
            "objective: features " << features.shape() << ", expected [1," << cfg.encoder.latent << "]");
   VG_CHECK(size.size() == cfg.size_dim, "objective: size has " << size.size() << " values, expected " << cfg.size_dim);

@@ -108,8 +108,7 @@ class PlanningObjective {
   };
   Var<T> member_logit(const Member& m, const Var<T>& theta);
 
-  GraspSuccessNet<T>* net_;
-  std::vector<Member> members_;  // net_ first
+  std::vector<Member> members_;  // the constructor's net first
   const GraspPrior<T>* prior_;
   ObjectiveOptions options_;
   int dims_;

@@ -38,11 +38,11 @@ std::vector<GraspSuccessNet<float>*> PlanModels::others() const {
   return out;
 }
 
-namespace {
-// An ensemble member `path` of `first` (read from `first_path`): the same inputs and encoder.
 std::unique_ptr<GraspSuccessNet<float>> load_ensemble_member(const std::string& path, GraspSuccessNet<float>& first,
-                                                             const std::string& first_path) {
+                                                             const std::string& first_path, const std::string& who) {
   CheckpointInfo info = read_checkpoint_info(path);
+  VG_CHECK(info.kind == GraspSuccessNet<float>::kKind,
+           who << ": ensemble member " << path << " is a '" << info.kind << "' checkpoint, expected 'classifier'");
   auto net = std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_checkpoint_yaml(info.config_yaml));
   load_checkpoint(path, GraspSuccessNet<float>::kKind, *net);
   net->eval();
@@ -50,18 +50,15 @@ std::unique_ptr<GraspSuccessNet<float>> load_ensemble_member(const std::string& 
   const GraspNetConfig &a = net->config(), &b = first.config();
   VG_CHECK(a.theta_dim == b.theta_dim && a.size_dim == b.size_dim && a.grasp_vector_version == b.grasp_vector_version &&
                a.encoder.latent == b.encoder.latent && a.encoder.grid == b.encoder.grid,
-           "models: ensemble member " << path << " takes other inputs than " << first_path << " (" << a.theta_dim
-                                      << "-D grasps of version " << a.grasp_vector_version << ", latent "
-                                      << a.encoder.latent << ", condition " << a.size_dim << ", grid " << a.encoder.grid
-                                      << "; there " << b.theta_dim << "-D, version " << b.grasp_vector_version
-                                      << ", latent " << b.encoder.latent << ", condition " << b.size_dim << ", grid "
-                                      << b.encoder.grid << ")");
-  VG_CHECK(net->same_encoder(first), "models: ensemble member " << path << " carries another encoder than "
-                                                                << first_path
-                                                                << "; train every member on the same autoencoder");
+           who << ": ensemble member " << path << " takes other inputs than " << first_path << " (" << a.theta_dim
+               << "-D grasps of version " << a.grasp_vector_version << ", latent " << a.encoder.latent << ", condition "
+               << a.size_dim << ", grid " << a.encoder.grid << "; there " << b.theta_dim << "-D, version "
+               << b.grasp_vector_version << ", latent " << b.encoder.latent << ", condition " << b.size_dim << ", grid "
+               << b.encoder.grid << ")");
+  VG_CHECK(net->same_encoder(first), who << ": ensemble member " << path << " carries another encoder than "
+                                         << first_path << "; train every member on the same autoencoder");
   return net;
 }
-}  // namespace
 
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic, const UniformPriorOptions& uniform) {
@@ -81,13 +78,14 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared
   for (;; ++next) {
     const std::string member = (std::filesystem::path(dir) / ("classifier_" + std::to_string(next) + ".h5")).string();
     if (!std::filesystem::exists(member)) break;
-    m.ensemble.push_back(load_ensemble_member(member, *m.classifier, cls));
+    m.ensemble.push_back(load_ensemble_member(member, *m.classifier, cls, "models"));
   }
   // A member past a gap would be left out without a word: one error naming both.
+  const std::string prefix = "classifier_";
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("classifier_", 0) != 0 || entry.path().extension() != ".h5") continue;
-    const std::string digits = name.substr(11, name.size() - 11 - 3);
+    const std::string stem = entry.path().stem().string();
+    if (entry.path().extension() != ".h5" || stem.rfind(prefix, 0) != 0) continue;
+    const std::string digits = stem.substr(prefix.size());  // classifier_<N>.h5
     if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
     VG_CHECK(std::stoi(digits) < next, "models: " << entry.path().string() << " is an ensemble member after a gap: "
                                                   << "classifier_" << next << ".h5 is missing in " << dir);

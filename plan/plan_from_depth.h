@@ -46,6 +46,11 @@ struct PlanModels {
 // prior starts from the heuristic planner with `heuristic` options.
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic = {}, const UniformPriorOptions& uniform = {});
+// An ensemble's further classifier `path` beside `first` (read from `first_path`), in eval mode
+// and frozen. Throws "<who>: ensemble member PATH ..." unless it is a classifier checkpoint with
+// first's inputs and, bit for bit, first's encoder.
+std::unique_ptr<GraspSuccessNet<float>> load_ensemble_member(const std::string& path, GraspSuccessNet<float>& first,
+                                                             const std::string& first_path, const std::string& who);
 // Throws unless a model of grasp vector `version` (file `model`) can plan for `hand`.
 void check_model_grasp_vector(const std::string& model, int version, const HandModel& hand);
 // The prior of load_plan_models alone (the classifier is not read): `mdn` receives the MDN that an

@@ -25,6 +25,7 @@
 #include "data/io/grasp_dataset.h"
 #include "nn/checkpoint.h"
 #include "nn/model_config.h"
+#include "plan/plan_from_depth.h"
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/train_settings.h"
@@ -226,15 +227,7 @@ void run_evaluate(EvaluateArgs args) {
         std::error_code ec;
         VG_CHECK(!std::filesystem::equivalent(path, args.model, ec),
                  "evaluate: --ensemble " << path << " is --model itself; give the other members");
-        const CheckpointInfo mi = read_checkpoint_info(path);
-        VG_CHECK(mi.kind == "classifier",
-                 "evaluate: --ensemble " << path << " is a '" << mi.kind << "' checkpoint, expected 'classifier'");
-        members.push_back(
-            std::make_unique<GraspSuccessNet<float>>(grasp_net_config_from_checkpoint_yaml(mi.config_yaml)));
-        load_checkpoint(path, "classifier", *members.back());
-        VG_CHECK(members.back()->same_encoder(net), "evaluate: --ensemble " << path << " carries another encoder than "
-                                                                            << args.model
-                                                                            << "; an ensemble shares one encoder");
+        members.push_back(load_ensemble_member(path, net, args.model, "evaluate"));
         nets.push_back(members.back().get());
       }
       Tensor<float> f = eval_features(net.encoder(), args.model, info.kind, args.data, set, rows, args.batch);

@@ -62,7 +62,6 @@ Planner::Planner(const std::string& models_dir, const std::string& hand_yaml, co
   // The classifier once; the priors whose files are there now, the others on first use.
   PlanModels models = load_plan_models(models_dir, PriorKind::kUniform, hand_, heuristic_);
   classifier_ = std::move(models.classifier);
-  others_ = models.others();
   ensemble_ = std::move(models.ensemble);
   priors_[PriorKind::kUniform].prior = std::move(models.prior);
   for (const PriorKind kind : {PriorKind::kMdn, PriorKind::kGmm}) {
@@ -97,11 +96,13 @@ PlanResult Planner::plan(const py::object& depth, const Camera& camera, const st
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> lock(mutex_);
     GraspPrior<float>& chosen = prior(kind);
+    std::vector<GraspSuccessNet<float>*> others;  // the ensemble's further members
+    for (const auto& n : ensemble_) others.push_back(n.get());
     r.call_started = monotonic_seconds();
     if (object) {
-      r.plan = plan_perceived(object->result, object->voxels, camera, *hand_, *classifier_, chosen, options, others_);
+      r.plan = plan_perceived(object->result, object->voxels, camera, *hand_, *classifier_, chosen, options, others);
     } else {
-      r.plan = plan_from_depth(image.view, camera, *hand_, *classifier_, chosen, options, others_);
+      r.plan = plan_from_depth(image.view, camera, *hand_, *classifier_, chosen, options, others);
     }
     r.call_finished = monotonic_seconds();
     r.call_seconds = r.call_finished - r.call_started;

@@ -76,7 +76,6 @@ class Planner {
   PlanFromDepthOptions options_;
   std::unique_ptr<GraspSuccessNet<float>> classifier_;
   std::vector<std::unique_ptr<GraspSuccessNet<float>>> ensemble_;  // classifier_2.h5, ... (plan_from_depth.h)
-  std::vector<GraspSuccessNet<float>*> others_;                    // ensemble_ as plan_perceived takes it
   std::map<PriorKind, LoadedPrior> priors_;
   std::mutex mutex_;  // one plan at a time
 };
