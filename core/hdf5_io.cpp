@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "core/error.h"
@@ -405,6 +407,20 @@ void Dataset::resize(std::int64_t rows) {
            file_ << ": dataset '" << name_ << "': cannot resize to " << rows << " rows (" << reason() << ")");
 }
 
+std::int64_t Dataset::intact_rows() const {
+  const QuietErrors quiet;
+  const std::int64_t n = rows();
+  if (n == 0) return 0;
+  const std::int64_t first = (n - 1) / chunk_rows_ * chunk_rows_;  // the last chunk's first row
+  Handle fspace(H5Dget_space(id_));
+  std::vector<hsize_t> offset(row_shape_.size() + 1, 0), extent = full_dims(n - first, row_shape_);
+  offset[0] = static_cast<hsize_t>(first);
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, offset.data(), nullptr, extent.data(), nullptr);
+  Handle mspace(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr));
+  std::vector<std::uint8_t> buffer(static_cast<size_t>((n - first) * row_elements()) * dtype_size(dtype_));
+  return H5Dread(id_, native_type(dtype_), mspace, fspace, H5P_DEFAULT, buffer.data()) >= 0 ? n : first;
+}
+
 bool Dataset::try_shape(std::vector<std::int64_t>* dims) const {
   const QuietErrors quiet;
   Handle space(H5Dget_space(id_));
@@ -482,6 +498,48 @@ File File::open(const std::string& path, Mode mode) {
   VG_CHECK(problem.empty(), path << ": " << problem);
   VG_CHECK(f.id_ >= 0, path << ": cannot open HDF5 file, corrupt or truncated? (" << reason() << ")");
   return f;
+}
+
+namespace {
+
+// The end-of-file address that the superblock of `path` records (superblock version 2 or 3, 8-byte
+// addresses, base address 0: what this layer writes); 0 when it is not such a superblock.
+std::uint64_t stored_end_of_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char b[36] = {};
+  if (!in.read(reinterpret_cast<char*>(b), sizeof b)) return 0;
+  static const unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  if (std::memcmp(b, kSignature, 8) != 0 || (b[8] != 2 && b[8] != 3) || b[9] != 8) return 0;
+  std::uint64_t base = 0, end = 0;
+  for (int i = 7; i >= 0; --i) {  // little-endian
+    base = base << 8 | b[12 + i];
+    end = end << 8 | b[28 + i];
+  }
+  return base == 0 ? end : 0;
+}
+
+}  // namespace
+
+File File::open_for_resume(const std::string& path, bool* extended) {
+  if (extended) *extended = false;
+  {
+    const QuietErrors quiet;
+    File f = try_open(path, Mode::kReadWrite);
+    if (f.valid()) return f;
+  }
+  std::error_code ec;
+  const std::uint64_t size = file_exists(path) ? std::filesystem::file_size(path, ec) : 0;
+  const std::uint64_t end = stored_end_of_file(path);
+  if (!ec && end > size) {
+    // HDF5 trims the file to its end of allocated space before it writes the superblock that
+    // records the new end; a kill between the two leaves the file shorter than its superblock
+    // says. The space cut off was free: grow the file back (zeros) and open it.
+    std::filesystem::resize_file(path, end, ec);
+    VG_CHECK(!ec, path << ": cannot grow it back to the " << end << " bytes its superblock records (" << ec.message()
+                       << ")");
+    if (extended) *extended = true;
+  }
+  return open(path, Mode::kReadWrite);
 }
 
 File File::try_create(const std::string& path) {

@@ -150,6 +150,11 @@ class Dataset : public Object {
   std::int64_t append_bytes_bound(std::int64_t rows) const;
   // Shrinks (or grows, zero-filled) the first dimension: used on resume to drop a partial row.
   void resize(std::int64_t rows);
+  // The rows that read back whole: rows(), or the first row of the last chunk when that chunk
+  // fails its checks (Fletcher-32, deflate). An append rewrites the last chunk in place before
+  // HDF5 updates the chunk's recorded size, so a process killed between the two leaves that one
+  // chunk unreadable; the chunks before it are never written again. Used on resume.
+  std::int64_t intact_rows() const;
 
   // Every dimension ({} for a scalar); false when the shape cannot be read.
   bool try_shape(std::vector<std::int64_t>* dims) const;
@@ -195,6 +200,10 @@ class File : public Object {
   // throws "F: no such file", "F: not an HDF5 file", "F: written without metadata checksums
   // ..." or the HDF5 reason (e.g. a truncated file).
   static File open(const std::string& path, Mode mode = Mode::kRead);
+  // open(path, kReadWrite) for a job that resumes writing `path`, which a kill may have left
+  // shorter than its superblock records (HDF5 trims the free end of the file before it records
+  // the new end): such a file is grown back to the recorded size first (`*extended` true).
+  static File open_for_resume(const std::string& path, bool* extended = nullptr);
   static bool exists(const std::string& path);
   // The same without the checks and messages: an invalid File on failure.
   static File try_create(const std::string& path);

@@ -17,7 +17,7 @@ endfunction()
 
 voxgrasp_test_suite(core voxgrasp_hdf5)  # test_hdf5_io checks files with the C API too
 voxgrasp_test_suite(nn)
-voxgrasp_test_suite(data ${OpenCV_LIBS})
+voxgrasp_test_suite(data ${OpenCV_LIBS} voxgrasp_hdf5)  # tests/core/hdf5_test_files.h damages chunks
 voxgrasp_test_suite(train ${OpenCV_LIBS})
 voxgrasp_test_suite(plan ${OpenCV_LIBS})  # test_benchmark reads the montage PNG
 # CLI smoke tests run the real binary.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -237,6 +238,11 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   std::optional<GraspSetWriter> writer;
   if (o.resume && std::filesystem::exists(o.out_path)) {
     writer.emplace(GraspSetWriter::open_for_append(o.out_path, meta));
+    if (writer->remade_rows() > 0 && o.progress)
+      std::fprintf(o.progress,
+                   "datagen grasps: %lld grasps of %s did not read back whole (the last run was killed while writing "
+                   "them); they are made again\n",
+                   static_cast<long long>(writer->remade_rows()), o.out_path.c_str());
   } else {
     writer.emplace(GraspSetWriter::create(o.out_path, meta));
   }

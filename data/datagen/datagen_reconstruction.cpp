@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -113,6 +114,12 @@ ReconstructionJobSummary run_reconstruction_job(const ReconstructionJobOptions& 
   std::optional<ReconstructionWriter> writer;
   if (o.resume && std::filesystem::exists(o.out_path)) {
     writer.emplace(ReconstructionWriter::open_for_append(o.out_path, meta));
+    if (writer->remade_rows() > 0 && o.progress)
+      std::fprintf(
+          o.progress,
+          "datagen reconstruction: %lld rows of %s did not read back whole (the last run was killed while writing "
+          "them); they are made again\n",
+          static_cast<long long>(writer->remade_rows()), o.out_path.c_str());
   } else {
     writer.emplace(ReconstructionWriter::create(o.out_path, meta));
   }

@@ -287,7 +287,7 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
 
 GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const GraspSetMeta& meta) {
   auto impl = std::make_unique<Impl>();
-  impl->file = h5::File::open(path, h5::File::Mode::kReadWrite);
+  impl->file = h5::File::open_for_resume(path);
   h5::File& f = impl->file;
   const char* fix = "; use the same config, another output file, or --fresh to start it afresh";
   VG_CHECK(f.has_attribute("format") && f.attribute_string("format") == kFormat,
@@ -332,7 +332,11 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
 
   Columns c(f);
   impl->grid = c.grid;
-  std::int64_t n = c.complete_rows();
+  const std::int64_t complete = c.complete_rows();
+  std::int64_t n = complete;
+  // Less a last chunk that a kill left unreadable (h5::Dataset::intact_rows): made again.
+  for (h5::Dataset* d : c.all()) n = std::min(n, d->intact_rows());
+  const std::int64_t remade = complete - n;
   // A last scene with fewer than grasps_per_view complete rows is made again: drop it too.
   if (n > 0 && meta.grasps_per_view > 0) {
     const std::int64_t k = std::min<std::int64_t>(n, meta.grasps_per_view);
@@ -355,6 +359,7 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
   impl->scene = std::move(c.scene);
   GraspSetWriter w(std::move(impl));
   w.rows_ = n;
+  w.remade_rows_ = remade;
   w.last_scene_ = n > 0 ? w.impl_->scene.read<std::int64_t>(n - 1, 1)[0] : -1;
   return w;
 }

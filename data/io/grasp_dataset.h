@@ -154,6 +154,8 @@ class GraspSetWriter {
   std::int64_t rows() const { return rows_; }
   // `scene` of the last row, -1 when empty: the job resumes at last_scene() + 1.
   std::int64_t last_scene() const { return last_scene_; }
+  // Complete rows that open_for_append dropped because a kill left their chunk unreadable.
+  std::int64_t remade_rows() const { return remade_rows_; }
   const std::string& path() const { return path_; }
 
  private:
@@ -163,6 +165,7 @@ class GraspSetWriter {
   std::string path_;
   std::int64_t rows_ = 0;
   std::int64_t last_scene_ = -1;
+  std::int64_t remade_rows_ = 0;
 };
 
 // Writes `set` as a new file (the simple way for tests and small tools). `outcome` is stored when

@@ -109,7 +109,7 @@ ReconstructionWriter ReconstructionWriter::create(const std::string& path, const
 
 ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& path, const ReconstructionMeta& meta) {
   auto impl = std::make_unique<Impl>();
-  impl->file = h5::File::open(path, h5::File::Mode::kReadWrite);
+  impl->file = h5::File::open_for_resume(path);
   h5::File& f = impl->file;
   const ReconstructionMeta old = read_meta(f);
   VG_CHECK(old.seed == meta.seed, path << " was written with seed " << old.seed << ", this run has seed " << meta.seed
@@ -142,14 +142,18 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
   check_shape(impl->size, h5::DType::kFloat32, {3}, path);
   check_shape(impl->object, h5::DType::kInt32, {}, path);
   check_shape(impl->view, h5::DType::kInt64, {}, path);
-  // Complete rows: the shortest dataset (view is appended last). Drop anything beyond.
-  const std::int64_t n =
-      std::min({impl->partial.rows(), impl->full.rows(), impl->size.rows(), impl->object.rows(), impl->view.rows()});
-  for (h5::Dataset* d : {&impl->partial, &impl->full, &impl->size, &impl->object, &impl->view})
+  // Complete rows: the shortest dataset (view is appended last), less a last chunk that a kill
+  // left unreadable (h5::Dataset::intact_rows): those rows are made again. Drop anything beyond.
+  const std::initializer_list<h5::Dataset*> all{&impl->partial, &impl->full, &impl->size, &impl->object, &impl->view};
+  std::int64_t complete = impl->partial.rows(), n = complete;
+  for (h5::Dataset* d : all) complete = std::min(complete, d->rows());
+  for (h5::Dataset* d : all) n = std::min({n, complete, d->intact_rows()});
+  for (h5::Dataset* d : all)
     if (d->rows() != n) d->resize(n);
   f.flush();
   ReconstructionWriter w(std::move(impl));
   w.rows_ = n;
+  w.remade_rows_ = complete - n;
   w.last_view_ = n > 0 ? w.impl_->view.read<std::int64_t>(n - 1, 1)[0] : -1;
   return w;
 }

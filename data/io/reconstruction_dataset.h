@@ -79,6 +79,8 @@ class ReconstructionWriter {
   std::int64_t rows() const { return rows_; }
   // `view` of the last row, -1 when empty: the job resumes at last_view() + 1.
   std::int64_t last_view() const { return last_view_; }
+  // Complete rows that open_for_append dropped because a kill left their chunk unreadable.
+  std::int64_t remade_rows() const { return remade_rows_; }
   const std::string& path() const;
 
  private:
@@ -87,6 +89,7 @@ class ReconstructionWriter {
   std::unique_ptr<Impl> impl_;
   std::int64_t rows_ = 0;
   std::int64_t last_view_ = -1;
+  std::int64_t remade_rows_ = 0;
 };
 
 // Reads reconstruction.h5; throws naming the file and a missing dataset or a shape mismatch.

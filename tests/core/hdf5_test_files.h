@@ -40,4 +40,36 @@ inline void write_fixed_ascii_attribute(hid_t obj, const char* name, const std::
   H5Tclose(type);
 }
 
+// Overwrites the middle byte of the stored chunk of dataset `name` in `path` that holds row
+// `row`, as a process killed while rewriting that chunk leaves it; false when it cannot be found.
+inline bool damage_chunk(const std::string& path, const std::string& name, hsize_t row) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t set = file < 0 ? -1 : H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  const hid_t space = set < 0 ? -1 : H5Dget_space(set);
+  const hid_t dcpl = set < 0 ? -1 : H5Dget_create_plist(set);
+  bool found = false;
+  haddr_t address = 0;
+  hsize_t bytes = 0;
+  if (space >= 0 && dcpl >= 0) {
+    const int rank = H5Sget_simple_extent_ndims(space);
+    std::vector<hsize_t> chunk(static_cast<size_t>(rank)), offset(static_cast<size_t>(rank), 0);
+    H5Pget_chunk(dcpl, rank, chunk.data());
+    offset[0] = row / chunk[0] * chunk[0];
+    unsigned filters = 0;
+    found = H5Dget_chunk_info_by_coord(set, offset.data(), &filters, &address, &bytes) >= 0 && bytes > 0;
+  }
+  if (dcpl >= 0) H5Pclose(dcpl);
+  if (space >= 0) H5Sclose(space);
+  if (set >= 0) H5Dclose(set);
+  if (file >= 0) H5Fclose(file);
+  if (!found) return false;
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  const auto at = static_cast<std::streamoff>(address + bytes / 2);
+  f.seekg(at);
+  const char old = static_cast<char>(f.get());
+  f.seekp(at);
+  f.put(static_cast<char>(old ^ 0x5a));
+  return static_cast<bool>(f);
+}
+
 }  // namespace voxgrasp::test

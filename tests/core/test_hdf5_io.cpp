@@ -20,6 +20,7 @@
 
 #include "core/error.h"
 #include "core/hdf5_io.h"
+#include "tests/core/hdf5_test_files.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;
@@ -173,6 +174,65 @@ TEST(Hdf5Io, ReopenAppendAndResize) {
   }
   h5::File f = h5::File::open(path);
   EXPECT_EQ(f.dataset("label").read_all<std::uint8_t>(), (std::vector<std::uint8_t>{0, 1, 0, 1, 0, 7}));
+  fs::remove_all(dir);
+}
+
+// A kill while an append rewrites the last chunk leaves that chunk unreadable (its bytes no longer
+// match its recorded size and checksum): intact_rows() stops before it, the rows before it read
+// back, and once resized the dataset takes appends again.
+TEST(Hdf5Io, IntactRowsStopBeforeADamagedLastChunk) {
+  const fs::path dir = temp_dir("intact");
+  const std::string path = (dir / "t.h5").string();
+  const auto values = [](std::int64_t from, std::int64_t n) {
+    std::vector<float> v(static_cast<size_t>(n * 3));
+    std::iota(v.begin(), v.end(), static_cast<float>(from * 3));
+    return v;
+  };
+  {
+    h5::File f = h5::File::create(path);
+    h5::DatasetOptions o;
+    o.chunk_rows = 4;
+    h5::Dataset d = f.create_dataset("x", h5::DType::kFloat32, {3}, o);
+    d.append(values(0, 10));  // chunks [0, 4), [4, 8), [8, 10)
+    EXPECT_EQ(d.intact_rows(), 10);
+  }
+  ASSERT_TRUE(voxgrasp::test::damage_chunk(path, "x", 9));
+  {
+    h5::File f = h5::File::open(path, h5::File::Mode::kReadWrite);
+    h5::Dataset d = f.dataset("x");
+    EXPECT_EQ(d.rows(), 10);
+    EXPECT_EQ(d.intact_rows(), 8);
+    EXPECT_THROW(d.read<float>(8, 2), Error);
+    EXPECT_EQ(d.read<float>(0, 8), values(0, 8));
+    d.resize(8);
+    d.append(values(8, 3));
+    f.flush();
+  }
+  h5::File f = h5::File::open(path);
+  EXPECT_EQ(f.dataset("x").read_all<float>(), values(0, 11));
+  EXPECT_EQ(f.dataset("x").intact_rows(), 11);
+  fs::remove_all(dir);
+}
+
+// A kill between HDF5's trim of the file's free end and its superblock's new end leaves the file
+// shorter than the superblock says: open() refuses it, open_for_resume() grows it back and opens.
+TEST(Hdf5Io, OpenForResumeGrowsBackAFileCutShortOfItsRecordedEnd) {
+  const fs::path dir = temp_dir("short");
+  const std::string path = write_sample(dir);
+  const auto size = fs::file_size(path);
+  fs::resize_file(path, size - 1);
+  expect_error([&] { h5::File::open(path, h5::File::Mode::kReadWrite); }, "truncated");
+  bool extended = false;
+  {
+    h5::File f = h5::File::open_for_resume(path, &extended);
+    EXPECT_TRUE(extended);
+    EXPECT_EQ(fs::file_size(path), size);
+    EXPECT_EQ(f.dataset("label").rows(), 5);
+  }
+  h5::File::open_for_resume(path, &extended);  // a whole file: opened as it is
+  EXPECT_FALSE(extended);
+  fs::resize_file(path, 100);  // the superblock is whole, what it points at is gone (zeros)
+  expect_error([&] { h5::File::open_for_resume(path); }, "corrupt");
   fs::remove_all(dir);
 }
 

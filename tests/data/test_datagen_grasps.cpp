@@ -23,6 +23,7 @@
 #include "data/datagen/grasp_set_summary.h"
 #include "data/geometry/primitives.h"
 #include "data/io/grasp_dataset.h"
+#include "tests/core/hdf5_test_files.h"
 
 namespace voxgrasp {
 namespace {
@@ -425,6 +426,18 @@ TEST(GraspSetFile, OpenForAppendDropsPartialRowsAndShortScenes) {
       EXPECT_EQ(f.dataset(name).rows(), 9) << name;
     }
   }
+
+  // A kill while the last chunk of 'scene' (1024 rows) was rewritten left it unreadable: all of its
+  // rows are dropped and made again.
+  ASSERT_TRUE(test::damage_chunk(file, "scene", 8));
+  {
+    GraspSetWriter w = GraspSetWriter::open_for_append(file, small_meta());
+    EXPECT_EQ(w.rows(), 0);
+    EXPECT_EQ(w.remade_rows(), 9);
+    EXPECT_EQ(w.last_scene(), -1);
+    w.append(rows_for_scenes({0}, 3));
+  }
+  EXPECT_EQ(read_grasp_set(file).scene, rows_for_scenes({0}, 3).scene);
 
   GraspSetMeta other = small_meta();
   other.hand = "allegro_left";

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -17,6 +18,7 @@
 #include "data/datagen/datagen_reconstruction.h"
 #include "data/geometry/primitives.h"
 #include "data/io/reconstruction_dataset.h"
+#include "tests/core/hdf5_test_files.h"
 
 namespace fs = std::filesystem;
 using namespace voxgrasp;
@@ -157,6 +159,29 @@ TEST_F(DatagenReconstruction, ResumesAfterAnInterruptionIdentically) {
   EXPECT_EQ(done.attempted, 0);
   EXPECT_TRUE(done.complete);
   expect_same_file(path("reference.h5"), path("resumed.h5"));
+}
+
+// A kill while the last chunk of 'full' was rewritten left it unreadable: the resumed run says so,
+// makes its rows again and ends with the uninterrupted run's file.
+TEST_F(DatagenReconstruction, ResumeMakesADamagedLastChunkAgain) {
+  ReconstructionJobOptions o = options("damaged.h5");
+  o.max_items = 5;
+  EXPECT_EQ(run_reconstruction_job(o).written, 5);
+  ASSERT_TRUE(test::damage_chunk(path("damaged.h5"), "full", 4));
+  EXPECT_THROW(ReconstructionReader(path("damaged.h5")).read(4), Error) << "a reader is not told to skip it";
+  o.max_items = -1;
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  o.progress = log;
+  const ReconstructionJobSummary resumed = run_reconstruction_job(o);
+  std::rewind(log);
+  std::string text(4096, '\0');
+  text.resize(std::fread(text.data(), 1, text.size(), log));
+  std::fclose(log);
+  EXPECT_NE(text.find("5 rows of " + path("damaged.h5") + " did not read back whole"), std::string::npos) << text;
+  EXPECT_EQ(resumed.start_item, 0) << "the damaged chunk held rows 0-4";
+  EXPECT_TRUE(resumed.complete);
+  expect_same_file(path("reference.h5"), path("damaged.h5"));
 }
 
 TEST_F(DatagenReconstruction, FailedPerceptionIsSkippedAndCounted) {
