@@ -23,6 +23,7 @@ SimulatorOptions read_simulator_options(Config& config, const std::string& prefi
   o.max_closing_steps = config.get<int>(key("max_closing_steps"), d.max_closing_steps);
   o.bisection_steps = config.get<int>(key("bisection_steps"), d.bisection_steps);
   o.push_distance = config.get<double>(key("push_distance"), d.push_distance);
+  o.squeeze_slip = config.get<bool>(key("squeeze_slip"), d.squeeze_slip);
   const std::string solver =
       config.get<std::string>(key("lift_solver"), d.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set");
   VG_CHECK(solver == "active_set" || solver == "ceres", config.source() << ": key '" << key("lift_solver")

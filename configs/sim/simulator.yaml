@@ -1,6 +1,6 @@
 # Grasp simulator settings (data/sim/grasp_simulator.h, SimulatorOptions); `voxgrasp simulate
 # --sim-config` and the grasp data job read them. Units: metres, radians, kilograms, newtons.
-friction: 0.5                 # Coulomb μ
+friction: 0.6                 # Coulomb μ (calibrated with squeeze_slip against the physics judge: docs/physics_judge.md)
 cone_edges: 8                 # linearised friction cone edges
 mass: 0.0                     # kg; 0 = density × mesh volume
 density: 150.0                # kg/m^3 (household objects are mostly hollow or light)
@@ -17,6 +17,7 @@ max_closing_steps: 400
 bisection_steps: 8
 push_distance: 0.03           # m a closing may shove the object before "pushed"; 0 = no pushing (docs/hand_and_simulator.md;
                               # calibrated against the physics judge: docs/physics_judge.md)
+squeeze_slip: true            # finger contacts that slide up and off under the squeeze carry no load (docs/hand_and_simulator.md)
 lift_solver: active_set       # active_set (exact BVLS) | ceres (bounded trust region, comparison)
 solver_iterations: 200        # ceres only
 quality_directions: 1000      # Ferrari–Canny ε direction samples

@@ -295,6 +295,32 @@ class Closer {
     return out;
   }
 
+  // `contacts` at q less those that slide up and off under the squeeze (slides_up_under_squeeze):
+  // a finger link's contact point moves along d when the finger's closing joints go on closing one
+  // step. Palm contacts stay.
+  std::vector<GraspContact> without_upward_slides(const Eigen::VectorXd& q, const std::vector<GraspContact>& contacts) {
+    const Eigen::VectorXd upper = hand_.upper_limits();
+    const std::vector<Eigen::Isometry3d> at = hand_.link_poses(mesh_from_palm_, q);
+    std::vector<GraspContact> kept;
+    for (const GraspContact& c : contacts) {
+      const Finger* finger = nullptr;
+      for (const Finger& f : hand_.fingers())
+        if (std::find(f.links.begin(), f.links.end(), c.link) != f.links.end()) finger = &f;
+      if (finger != nullptr) {
+        Eigen::VectorXd next = q;
+        for (size_t i = 0; i < finger->closing.size(); ++i) {
+          const int j = finger->closing[i];
+          next[j] = std::min(q[j] + finger->speeds[i] * o_.closing_step, upper[j]);
+        }
+        const Eigen::Isometry3d moved = hand_.link_poses(mesh_from_palm_, next)[c.link];
+        const Eigen::Vector3d d = moved * (at[c.link].inverse() * c.position) - c.position;
+        if (slides_up_under_squeeze(c.normal, d, table_.normal, o_.friction)) continue;
+      }
+      kept.push_back(c);
+    }
+    return kept;
+  }
+
   const HandWorkspace& workspace() const { return ws_; }
   HandWorkspace& workspace() { return ws_; }
 
@@ -306,6 +332,19 @@ class Closer {
   const SimulatorOptions& o_;
   HandWorkspace ws_;
 };
+
+}  // namespace
+
+bool slides_up_under_squeeze(const Eigen::Vector3d& normal, const Eigen::Vector3d& motion, const Eigen::Vector3d& up,
+                             double friction) {
+  if (motion.norm() < 1e-9 || normal.dot(up) <= kSqueezeSlipMinNormalUp) return false;
+  const Eigen::Vector3d d = motion.normalized();
+  const bool outside_cone = d.dot(-normal) < 1.0 / std::sqrt(1.0 + friction * friction);
+  const Eigen::Vector3d slide = d - d.dot(normal) * normal;  // the part along the surface
+  return outside_cone && slide.dot(up) > 0.0;
+}
+
+namespace {
 
 // The table, world z = 0, in the mesh frame: unit normal (world +z) and offset (metres).
 TablePlane table_in_mesh_frame(const Eigen::Isometry3d& mesh_from_world) {
@@ -458,6 +497,7 @@ SimulationResult GraspSimulator::simulate(const SimObject& object, const Eigen::
     return result;
   }
   result.contacts = closer.contacts(q);
+  if (o.squeeze_slip) result.contacts = closer.without_upward_slides(q, result.contacts);
   if (result.contacts.empty()) {
     result.outcome = GraspOutcome::kNoContact;
     result.detail = "the closed hand touches nothing";

@@ -14,6 +14,11 @@
 //   3. Contacts: every hand shape within `contact_distance` of the object after closing gives a
 //      contact: the closest point on the mesh and the normal from it towards the hand; Coulomb
 //      friction cones (μ = `friction`) linearised with `cone_edges` edges.
+//      Squeeze slip (squeeze_slip): a finger contact that the finger's continued closing would
+//      push outside its friction cone, sliding up the surface, where the surface faces up (above
+//      a round object's equator), slides up and off instead of pressing: it is dropped before the
+//      lift test (slides_up_under_squeeze). MuJoCo's squeezing fingers slide over the top of
+//      pinched spheres this way and lift nothing (docs/physics_judge.md).
 //   4. Quasi-static lift test: the object's weight (mass from the options, or mesh volume ×
 //      density) at its centre of mass, alone and with lateral (±x, ±y world) and torsional (±z
 //      world) disturbances, each balanced by cone-edge forces α ∈ [0, force_limit / cone_edges]
@@ -48,6 +53,17 @@ namespace voxgrasp {
 // slipped, so it is kept for comparison only.
 enum class LiftSolver { kActiveSet, kCeres };
 
+// Squeeze slip applies where the outward surface normal points up by more than this (its z
+// component, ~6°): contacts on vertical faces are left alone.
+constexpr double kSqueezeSlipMinNormalUp = 0.1;
+
+// True when a contact (outward unit `normal`) whose point the squeeze moves along `motion` slides
+// up and off: the surface faces up (normal·up > kSqueezeSlipMinNormalUp), the motion lies outside
+// the friction cone about the inward normal (angle > atan `friction`) and its part along the
+// surface points up. Any frame; `up` is world +z in it.
+bool slides_up_under_squeeze(const Eigen::Vector3d& normal, const Eigen::Vector3d& motion, const Eigen::Vector3d& up,
+                             double friction);
+
 struct SimulatorOptions {
   double friction = 0.5;                 // Coulomb friction coefficient μ
   int cone_edges = 8;                    // edges of the linearised friction cone
@@ -65,6 +81,7 @@ struct SimulatorOptions {
   int bisection_steps = 8;               // to locate a contact inside a step
   double push_distance = 0.02;           // m the object may be shoved while closing before "pushed"
                                          // (<= 0: no pushing, every touching link stops)
+  bool squeeze_slip = false;             // drop the contacts that slide up under the squeeze (step 3 above)
   LiftSolver lift_solver = LiftSolver::kActiveSet;
   int solver_iterations = 200;    // Ceres iterations per lift case (kCeres)
   int quality_directions = 1000;  // directions sampled for Ferrari–Canny ε

@@ -146,6 +146,7 @@ TEST_F(DatagenGrasps, WritesLabelledRowsWithTheirAttributes) {
   EXPECT_EQ(m.hand_yaml, options("x").hand_yaml);
   EXPECT_NE(m.simulator_yaml.find("friction: 0.5\n"), std::string::npos) << m.simulator_yaml;
   EXPECT_NE(m.simulator_yaml.find("lift_solver: active_set\n"), std::string::npos) << m.simulator_yaml;
+  EXPECT_EQ(m.simulator_yaml.find("squeeze_slip"), std::string::npos) << "off: not written";
   EXPECT_EQ(m.config_yaml, "seed: 4\n");
   EXPECT_FALSE(m.version.empty());
   EXPECT_TRUE(m.with_outcome);

@@ -209,6 +209,30 @@ TEST_F(SimulatorTest, AnUnopposedFingerShovesTheObject) {
   EXPECT_EQ(stopped.push, 0.0);
 }
 
+// Squeeze slip: a fingertip pressing on the upper half of a round object, its squeeze outside the
+// friction cone and sliding up, slides off; on a vertical face, inside the cone or sliding down it
+// stays. The opposed box pinch (contacts on the vertical faces) keeps every contact and holds.
+TEST_F(SimulatorTest, SqueezeSlipDropsContactsThatSlideUpAndOff) {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d on_top = Eigen::Vector3d(std::cos(0.7), 0.0, std::sin(0.7));  // 40° above the equator
+  const Eigen::Vector3d inward = -Eigen::Vector3d::UnitX();
+  EXPECT_TRUE(slides_up_under_squeeze(on_top, inward, up, 0.6)) << "pressed sideways: slides up over the top";
+  EXPECT_FALSE(slides_up_under_squeeze(on_top, -on_top, up, 0.6)) << "pressed along the normal";
+  EXPECT_FALSE(slides_up_under_squeeze(on_top, inward, up, 1.0)) << "40° is inside a cone of μ = 1 (45°)";
+  const Eigen::Vector3d down_and_in = Eigen::Vector3d(-0.2, 0.0, -1.0);
+  EXPECT_FALSE(slides_up_under_squeeze(on_top, down_and_in, up, 0.6)) << "slides down towards the equator";
+  EXPECT_FALSE(slides_up_under_squeeze(Eigen::Vector3d::UnitX(), Eigen::Vector3d(-1.0, 0.0, 0.8), up, 0.6))
+      << "a vertical face: the slide up it stays on the face";
+  EXPECT_FALSE(slides_up_under_squeeze(on_top, Eigen::Vector3d::Zero(), up, 0.6)) << "no motion";
+
+  SimulatorOptions slip = options;
+  slip.squeeze_slip = true;
+  const SimulationResult plain = run(0.5);
+  const SimulationResult with = GraspSimulator(hand, slip).simulate(object, world_from_mesh, world_from_palm, q);
+  EXPECT_EQ(with.outcome, GraspOutcome::kHeld) << with.str();
+  EXPECT_EQ(with.contacts.size(), plain.contacts.size());
+}
+
 TEST_F(SimulatorTest, CeresLiftSolverAgreesOnTheClearCases) {
   SimulatorOptions o = options;
   o.lift_solver = LiftSolver::kCeres;

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include "data/io/grasp_dataset.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -71,6 +73,10 @@ TEST(CliDatagenGrasps, WritesAGraspSet) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("datagen grasps: 8 grasps"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir / "grasps.h5"));
+  // The shipped simulator settings, as the file records them (configs/sim/simulator.yaml).
+  const std::string sim = voxgrasp::read_grasp_set_meta((dir / "grasps.h5").string()).simulator_yaml;
+  EXPECT_NE(sim.find("friction: 0.59999999999999998\n"), std::string::npos) << sim;  // 0.6, 17 digits
+  EXPECT_NE(sim.find("squeeze_slip: true\n"), std::string::npos) << sim;
   CliRun bad = run("datagen grasps --out " + (dir / "g2.h5").string() + " --set grasps_per_vew=4");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("grasps_per_vew"), std::string::npos) << bad.output;
