@@ -497,7 +497,14 @@ SimulationResult GraspSimulator::simulate(const SimObject& object, const Eigen::
     return result;
   }
   result.contacts = closer.contacts(q);
-  if (o.squeeze_slip) result.contacts = closer.without_upward_slides(q, result.contacts);
+  if (o.squeeze_slip && !result.contacts.empty()) {
+    result.contacts = closer.without_upward_slides(q, result.contacts);
+    if (result.contacts.empty()) {
+      result.outcome = GraspOutcome::kSlipped;
+      result.detail = "the squeeze slides every contact up and off the object";
+      return result;
+    }
+  }
   if (result.contacts.empty()) {
     result.outcome = GraspOutcome::kNoContact;
     result.detail = "the closed hand touches nothing";

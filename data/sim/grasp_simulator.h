@@ -17,8 +17,8 @@
 //      Squeeze slip (squeeze_slip): a finger contact that the finger's continued closing would
 //      push outside its friction cone, sliding up the surface, where the surface faces up (above
 //      a round object's equator), slides up and off instead of pressing: it is dropped before the
-//      lift test (slides_up_under_squeeze). MuJoCo's squeezing fingers slide over the top of
-//      pinched spheres this way and lift nothing (docs/physics_judge.md).
+//      lift test (slides_up_under_squeeze); none left → "slipped". MuJoCo's squeezing fingers
+//      slide over the top of pinched spheres this way and lift nothing (docs/physics_judge.md).
 //   4. Quasi-static lift test: the object's weight (mass from the options, or mesh volume ×
 //      density) at its centre of mass, alone and with lateral (±x, ±y world) and torsional (±z
 //      world) disturbances, each balanced by cone-edge forces α ∈ [0, force_limit / cone_edges]

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -231,6 +232,43 @@ TEST_F(SimulatorTest, SqueezeSlipDropsContactsThatSlideUpAndOff) {
   const SimulationResult with = GraspSimulator(hand, slip).simulate(object, world_from_mesh, world_from_palm, q);
   EXPECT_EQ(with.outcome, GraspOutcome::kHeld) << with.str();
   EXPECT_EQ(with.contacts.size(), plain.contacts.size());
+}
+
+// An overhead pinch of a 7 cm sphere on the table: the rigid quasi-static fingers hold it, but
+// two of its five contacts lie on the upper half where the squeeze slides the fingertips up and
+// off; without them the weight cannot be balanced.
+TEST(SimulatorSqueezeSlip, APinchedSphereSlipsWhenItsUpperContactsSlideOff) {
+  const auto hand = HandModel::load(kHandYaml);
+  const double r = 0.035;
+  const SimObject sphere = make_sim_object(make_sphere(r));
+  Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();
+  world_from_mesh.translation() = Eigen::Vector3d(0, 0, r);
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, 0, -1);  // palm normal down
+  R.col(1) = Eigen::Vector3d(0, 1, 0);   // thumb side
+  R.col(2) = Eigen::Vector3d(1, 0, 0);   // fingers along +x
+  Eigen::Isometry3d world_from_palm = Eigen::Isometry3d::Identity();
+  world_from_palm.linear() = R;
+  world_from_palm.translation() = Eigen::Vector3d(0.0143, 0, 2 * r + 0.0111 + 0.0271);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(hand->num_joints());
+  q[hand->joint_index("joint_12.0")] = 0.774;
+  q[hand->joint_index("joint_13.0")] = -0.134;
+  SimulatorOptions rigid;
+  rigid.mass = 0.1;
+  rigid.friction = 0.6;
+  SimulatorOptions slip = rigid;
+  slip.squeeze_slip = true;
+  const SimulationResult held = GraspSimulator(hand, rigid).simulate(sphere, world_from_mesh, world_from_palm, q);
+  const SimulationResult slipped = GraspSimulator(hand, slip).simulate(sphere, world_from_mesh, world_from_palm, q);
+  ASSERT_EQ(held.outcome, GraspOutcome::kHeld) << held.str();
+  EXPECT_EQ(slipped.outcome, GraspOutcome::kSlipped) << slipped.str();
+  ASSERT_LT(slipped.contacts.size(), held.contacts.size());
+  // Every contact that went faces up (mesh frame z up: the sphere's centre is the mesh origin).
+  for (const GraspContact& c : held.contacts) {
+    const bool kept = std::any_of(slipped.contacts.begin(), slipped.contacts.end(),
+                                  [&](const GraspContact& k) { return (k.position - c.position).norm() < 1e-12; });
+    if (!kept) EXPECT_GT(c.normal.z(), kSqueezeSlipMinNormalUp) << c.position.transpose();
+  }
 }
 
 TEST_F(SimulatorTest, CeresLiftSolverAgreesOnTheClearCases) {
