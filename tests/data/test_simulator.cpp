@@ -234,12 +234,11 @@ TEST_F(SimulatorTest, SqueezeSlipDropsContactsThatSlideUpAndOff) {
   EXPECT_EQ(with.contacts.size(), plain.contacts.size());
 }
 
-// An overhead pinch of a 7 cm sphere on the table: the rigid quasi-static fingers hold it, but
-// two of its five contacts lie on the upper half where the squeeze slides the fingertips up and
-// off; without them the weight cannot be balanced.
-TEST(SimulatorSqueezeSlip, APinchedSphereSlipsWhenItsUpperContactsSlideOff) {
+// An overhead pinch of a sphere of radius `r` resting on the table (world z = 0): the palm normal
+// down, fingers along +x, the palm `x` along x from the centre and `h` above the top, the thumb's
+// joints 12 and 13 at `j12`, `j13`, the rest straight. μ 0.6, 100 g.
+SimulationResult pinch_sphere(double r, double x, double h, double j12, double j13, bool squeeze_slip) {
   const auto hand = HandModel::load(kHandYaml);
-  const double r = 0.035;
   const SimObject sphere = make_sim_object(make_sphere(r));
   Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();
   world_from_mesh.translation() = Eigen::Vector3d(0, 0, r);
@@ -249,17 +248,23 @@ TEST(SimulatorSqueezeSlip, APinchedSphereSlipsWhenItsUpperContactsSlideOff) {
   R.col(2) = Eigen::Vector3d(1, 0, 0);   // fingers along +x
   Eigen::Isometry3d world_from_palm = Eigen::Isometry3d::Identity();
   world_from_palm.linear() = R;
-  world_from_palm.translation() = Eigen::Vector3d(0.0143, 0, 2 * r + 0.0111 + 0.0271);
+  world_from_palm.translation() = Eigen::Vector3d(x, 0, 2 * r + 0.0111 + h);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(hand->num_joints());
-  q[hand->joint_index("joint_12.0")] = 0.774;
-  q[hand->joint_index("joint_13.0")] = -0.134;
-  SimulatorOptions rigid;
-  rigid.mass = 0.1;
-  rigid.friction = 0.6;
-  SimulatorOptions slip = rigid;
-  slip.squeeze_slip = true;
-  const SimulationResult held = GraspSimulator(hand, rigid).simulate(sphere, world_from_mesh, world_from_palm, q);
-  const SimulationResult slipped = GraspSimulator(hand, slip).simulate(sphere, world_from_mesh, world_from_palm, q);
+  q[hand->joint_index("joint_12.0")] = j12;
+  q[hand->joint_index("joint_13.0")] = j13;
+  SimulatorOptions o;
+  o.mass = 0.1;
+  o.friction = 0.6;
+  o.squeeze_slip = squeeze_slip;
+  return GraspSimulator(hand, o).simulate(sphere, world_from_mesh, world_from_palm, q);
+}
+
+// A 7 cm sphere: the rigid quasi-static fingers hold it, but two of its five contacts lie on the
+// upper half where the squeeze slides the fingertips up and off; without them the weight cannot be
+// balanced. (Both cases found by a seeded search over palm poses and thumb joints.)
+TEST(SimulatorSqueezeSlip, APinchedSphereSlipsWhenItsUpperContactsSlideOff) {
+  const SimulationResult held = pinch_sphere(0.035, 0.0143, 0.0271, 0.774, -0.134, false);
+  const SimulationResult slipped = pinch_sphere(0.035, 0.0143, 0.0271, 0.774, -0.134, true);
   ASSERT_EQ(held.outcome, GraspOutcome::kHeld) << held.str();
   EXPECT_EQ(slipped.outcome, GraspOutcome::kSlipped) << slipped.str();
   ASSERT_LT(slipped.contacts.size(), held.contacts.size());
@@ -269,6 +274,18 @@ TEST(SimulatorSqueezeSlip, APinchedSphereSlipsWhenItsUpperContactsSlideOff) {
                                   [&](const GraspContact& k) { return (k.position - c.position).norm() < 1e-12; });
     if (!kept) EXPECT_GT(c.normal.z(), kSqueezeSlipMinNormalUp) << c.position.transpose();
   }
+}
+
+// A 5 cm sphere touched by one fingertip on its upper half: that contact slides off, and a grasp
+// left with no contact is "slipped" (not "no contact": the hand did touch the object).
+TEST(SimulatorSqueezeSlip, AGraspWhoseEveryContactSlidesOffSlips) {
+  const SimulationResult rigid = pinch_sphere(0.025, -0.0252, 0.0032, 0.391, 0.212, false);
+  ASSERT_EQ(rigid.contacts.size(), 1u) << rigid.str();
+  EXPECT_GT(rigid.contacts[0].normal.z(), kSqueezeSlipMinNormalUp);
+  const SimulationResult slid = pinch_sphere(0.025, -0.0252, 0.0032, 0.391, 0.212, true);
+  EXPECT_EQ(slid.outcome, GraspOutcome::kSlipped) << slid.str();
+  EXPECT_TRUE(slid.contacts.empty());
+  EXPECT_NE(slid.detail.find("slides every contact up and off"), std::string::npos) << slid.detail;
 }
 
 TEST_F(SimulatorTest, CeresLiftSolverAgreesOnTheClearCases) {
