@@ -388,14 +388,17 @@ void Dataset::read_raw(void* out, DType type, std::int64_t start, std::int64_t c
                                                                  << " rows, cannot read rows [" << start << ", "
                                                                  << start + count << ")");
   if (count == 0) return;
+  VG_CHECK(try_read_rows(out, type, start, count), file_ << ": dataset '" << name_ << "': read of rows [" << start
+                                                         << ", " << start + count << ") failed (" << reason() << ")");
+}
+
+bool Dataset::try_read_rows(void* out, DType type, std::int64_t start, std::int64_t count) const {
   Handle fspace(H5Dget_space(id_));
   std::vector<hsize_t> offset(row_shape_.size() + 1, 0), extent = full_dims(count, row_shape_);
   offset[0] = static_cast<hsize_t>(start);
   H5Sselect_hyperslab(fspace, H5S_SELECT_SET, offset.data(), nullptr, extent.data(), nullptr);
   Handle mspace(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr));
-  VG_CHECK(H5Dread(id_, native_type(type), mspace, fspace, H5P_DEFAULT, out) >= 0,
-           file_ << ": dataset '" << name_ << "': read of rows [" << start << ", " << start + count << ") failed ("
-                 << reason() << ")");
+  return H5Dread(id_, native_type(type), mspace, fspace, H5P_DEFAULT, out) >= 0;
 }
 
 void Dataset::resize(std::int64_t rows) {
@@ -412,13 +415,8 @@ std::int64_t Dataset::intact_rows() const {
   const std::int64_t n = rows();
   if (n == 0) return 0;
   const std::int64_t first = (n - 1) / chunk_rows_ * chunk_rows_;  // the last chunk's first row
-  Handle fspace(H5Dget_space(id_));
-  std::vector<hsize_t> offset(row_shape_.size() + 1, 0), extent = full_dims(n - first, row_shape_);
-  offset[0] = static_cast<hsize_t>(first);
-  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, offset.data(), nullptr, extent.data(), nullptr);
-  Handle mspace(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr));
   std::vector<std::uint8_t> buffer(static_cast<size_t>((n - first) * row_elements()) * dtype_size(dtype_));
-  return H5Dread(id_, native_type(dtype_), mspace, fspace, H5P_DEFAULT, buffer.data()) >= 0 ? n : first;
+  return try_read_rows(buffer.data(), dtype_, first, n - first) ? n : first;
 }
 
 bool Dataset::try_shape(std::vector<std::int64_t>* dims) const {
@@ -522,15 +520,10 @@ std::uint64_t stored_end_of_file(const std::string& path) {
 
 File File::open_for_resume(const std::string& path, bool* extended) {
   if (extended) *extended = false;
-  {
-    const QuietErrors quiet;
-    File f = try_open(path, Mode::kReadWrite);
-    if (f.valid()) return f;
-  }
   std::error_code ec;
-  const std::uint64_t size = file_exists(path) ? std::filesystem::file_size(path, ec) : 0;
-  const std::uint64_t end = stored_end_of_file(path);
-  if (!ec && end > size) {
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  const std::uint64_t end = ec ? 0 : stored_end_of_file(path);
+  if (end > size) {
     // HDF5 trims the file to its end of allocated space before it writes the superblock that
     // records the new end; a kill between the two leaves the file shorter than its superblock
     // says. The space cut off was free: grow the file back (zeros) and open it.

@@ -172,6 +172,8 @@ class Dataset : public Object {
   friend class File;
   void append_raw(const void* data, DType type, std::int64_t count);
   void read_raw(void* out, DType type, std::int64_t start, std::int64_t count) const;
+  // Rows [start, start + count) into `out` (in range); false when HDF5 cannot read them.
+  bool try_read_rows(void* out, DType type, std::int64_t start, std::int64_t count) const;
   bool try_write_all_raw(const void* data, DType type);
   bool try_read_all_raw(void* out, DType type) const;
   std::int64_t rows_of(size_t values) const;

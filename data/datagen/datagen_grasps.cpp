@@ -81,11 +81,9 @@ std::string simulator_yaml(const SimulatorOptions& o) {
      << "\nresidual_tolerance: " << o.residual_tolerance << "\ncontact_distance: " << o.contact_distance
      << "\npenetration_tolerance: " << o.penetration_tolerance << "\nclosing_step: " << o.closing_step
      << "\nmax_closing_steps: " << o.max_closing_steps << "\nbisection_steps: " << o.bisection_steps
-     << "\npush_distance: "
-     << o.push_distance
-     // Only when on: files written before it existed read as written without it.
-     << (o.squeeze_slip ? "\nsqueeze_slip: true" : "")
-     << "\nlift_solver: " << (o.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set")
+     << "\npush_distance: " << o.push_distance;
+  if (o.squeeze_slip) os << "\nsqueeze_slip: true";  // only when on: files from before it read as they were
+  os << "\nlift_solver: " << (o.lift_solver == LiftSolver::kCeres ? "ceres" : "active_set")
      << "\nsolver_iterations: " << o.solver_iterations << "\nquality_directions: " << o.quality_directions << "\n";
   return os.str();
 }

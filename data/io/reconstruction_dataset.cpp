@@ -145,9 +145,10 @@ ReconstructionWriter ReconstructionWriter::open_for_append(const std::string& pa
   // Complete rows: the shortest dataset (view is appended last), less a last chunk that a kill
   // left unreadable (h5::Dataset::intact_rows): those rows are made again. Drop anything beyond.
   const std::initializer_list<h5::Dataset*> all{&impl->partial, &impl->full, &impl->size, &impl->object, &impl->view};
-  std::int64_t complete = impl->partial.rows(), n = complete;
+  std::int64_t complete = impl->partial.rows();
   for (h5::Dataset* d : all) complete = std::min(complete, d->rows());
-  for (h5::Dataset* d : all) n = std::min({n, complete, d->intact_rows()});
+  std::int64_t n = complete;
+  for (h5::Dataset* d : all) n = std::min(n, d->intact_rows());
   for (h5::Dataset* d : all)
     if (d->rows() != n) d->resize(n);
   f.flush();

@@ -300,20 +300,25 @@ class Closer {
   // step. Palm contacts stay.
   std::vector<GraspContact> without_upward_slides(const Eigen::VectorXd& q, const std::vector<GraspContact>& contacts) {
     const Eigen::VectorXd upper = hand_.upper_limits();
+    const std::vector<Finger>& fingers = hand_.fingers();
     const std::vector<Eigen::Isometry3d> at = hand_.link_poses(mesh_from_palm_, q);
+    std::vector<std::vector<Eigen::Isometry3d>> squeezed(fingers.size());  // link poses one step on, per finger
     std::vector<GraspContact> kept;
     for (const GraspContact& c : contacts) {
-      const Finger* finger = nullptr;
-      for (const Finger& f : hand_.fingers())
-        if (std::find(f.links.begin(), f.links.end(), c.link) != f.links.end()) finger = &f;
-      if (finger != nullptr) {
-        Eigen::VectorXd next = q;
-        for (size_t i = 0; i < finger->closing.size(); ++i) {
-          const int j = finger->closing[i];
-          next[j] = std::min(q[j] + finger->speeds[i] * o_.closing_step, upper[j]);
+      const auto finger = std::find_if(fingers.begin(), fingers.end(), [&](const Finger& f) {
+        return std::find(f.links.begin(), f.links.end(), c.link) != f.links.end();
+      });
+      if (finger != fingers.end()) {
+        std::vector<Eigen::Isometry3d>& moved = squeezed[static_cast<size_t>(finger - fingers.begin())];
+        if (moved.empty()) {
+          Eigen::VectorXd next = q;
+          for (size_t i = 0; i < finger->closing.size(); ++i) {
+            const int j = finger->closing[i];
+            next[j] = std::min(q[j] + finger->speeds[i] * o_.closing_step, upper[j]);
+          }
+          moved = hand_.link_poses(mesh_from_palm_, next);
         }
-        const Eigen::Isometry3d moved = hand_.link_poses(mesh_from_palm_, next)[c.link];
-        const Eigen::Vector3d d = moved * (at[c.link].inverse() * c.position) - c.position;
+        const Eigen::Vector3d d = moved[c.link] * (at[c.link].inverse() * c.position) - c.position;
         if (slides_up_under_squeeze(c.normal, d, table_.normal, o_.friction)) continue;
       }
       kept.push_back(c);
