@@ -462,6 +462,7 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
   double stx = 0.0, fx = finit, gx = ginit;
   double sty = 0.0, fy = finit, gy = ginit;
   double stmin = 0.0, stmax = stp + kXtrapUpper * stp;
+  bool retreated = false;  // stp was set by a retreat from a non-finite value, on purpose at stmax
 
   while (true) {
     if (res.evaluations >= max_evaluations) {
@@ -483,6 +484,7 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
         return res;
       }
       stp = stpmax;
+      retreated = true;
       continue;
     }
 
@@ -494,7 +496,7 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
       return res;
     }
     const char* warning = nullptr;
-    if (brackt && (stp <= stmin || stp >= stmax)) warning = "rounding errors prevent progress";
+    if (brackt && !retreated && (stp <= stmin || stp >= stmax)) warning = "rounding errors prevent progress";
     if (brackt && stmax - stmin <= xtol * stmax) warning = "interval below xtol";
     if (stp == stpmax && f <= ftest && g <= gtest) warning = "step at alpha_max";
     if (stp == stpmin && (f > ftest || g >= gtest)) warning = "step at alpha_min";
@@ -504,6 +506,7 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
       res.message = warning;
       return res;
     }
+    retreated = false;
 
     // Modified function ψ(α) = φ(α) − φ(0) − c1·α·φ'(0) in stage 1 while f is above the line.
     if (stage == 1 && f <= fx && f > ftest) {

@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -700,6 +702,44 @@ TEST(LbfgsbLineSearch, RetreatsFromNonFiniteValues) {
   const auto r = lbfgsb::more_thuente(phi, 0.01, -0.2, 1.0, 1e10, 1e-4, 0.9, 30);
   expect_strong_wolfe(r, 0.01, -0.2, 1e-4, 0.9);
   EXPECT_LT(r.alpha, 0.3);
+}
+
+// The planner's collision barrier (a trace from the benchmark's overhead starts): the unit step
+// lands far past a narrow minimum (finite, so the minimum is bracketed), the interpolated step
+// inside the barrier (+inf), and the retreat on a finite point still above the sufficient-decrease
+// line. The search goes on inside the smaller
+// bracket instead of taking the retreat for a rounding error (benchmark overhead starts that
+// stopped after one line search, before the fix).
+TEST(LbfgsbLineSearch, KeepsSearchingAfterARetreatInsideABracket) {
+  std::vector<std::pair<double, double>> trials;  // (α, φ)
+  auto phi = [&](double a, double* d) {
+    double value = std::numeric_limits<double>::infinity();
+    *d = 0.0;
+    if (a <= 0.012) {  // narrow minimum at α = 0.001
+      *d = -8.0 + 8000.0 * a;
+      value = -8.0 * a + 4000.0 * a * a;
+    } else if (a >= 0.9) {  // past the barrier, high and rising
+      *d = 317.0;
+      value = 180.0 + 317.0 * (a - 1.0);
+    }
+    trials.emplace_back(a, value);
+    return value;
+  };
+  const double c1 = 1e-4, dphi0 = -8.0;
+  const auto r = lbfgsb::more_thuente(phi, 0.0, dphi0, 1.0, 1.0, c1, 0.9, 30);
+  std::ostringstream steps;
+  for (const auto& [a, v] : trials) steps << " (" << a << ", " << v << ")";
+  SCOPED_TRACE("trials" + steps.str());
+  // The case happened: a finite first trial, then the barrier, then a finite retreat above the line.
+  ASSERT_GE(trials.size(), 4u);
+  EXPECT_TRUE(std::isfinite(trials[0].second));
+  EXPECT_TRUE(std::isinf(trials[1].second));
+  const auto retreat =
+      std::find_if(trials.begin() + 2, trials.end(), [](const auto& t) { return std::isfinite(t.second); });
+  ASSERT_NE(retreat, trials.end());
+  EXPECT_GT(retreat->second, c1 * retreat->first * dphi0);
+  expect_strong_wolfe(r, 0.0, dphi0, c1, 0.9);
+  EXPECT_LT(r.alpha, 0.002);
 }
 
 TEST(LbfgsbLineSearch, RejectsAscentDirections) {
