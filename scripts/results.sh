@@ -23,6 +23,10 @@
 #                                   # too, as the source ycb_scaled (one mesh stays in one split part)
 #   SCAN_REPEATS=3 scripts/results.sh  # the classifier, MDN and GMM list each training row of a
 #                                   # scan 3 times (train's source_repeats; default 1)
+#   PROPOSALS=runs/results14/models scripts/results.sh  # a second round of grasp data: on each
+#                                   # view of a training object of that folder's classifier,
+#                                   # PROPOSALS_PER_VIEW (default 8) of the 20 grasps are planned on
+#                                   # its models (MDN prior; docs/training.md "Planner proposals")
 #   VOXGRASP=/tmp/vg scripts/results.sh  # this executable instead of building build/bin/voxgrasp
 #                                   # (a copy keeps a long run apart from rebuilds of build/)
 set -euo pipefail
@@ -74,7 +78,8 @@ step "grasp data"
 [ -f "$R/grasps/done" ] || {
   $V datagen grasps --config configs/datagen/grasps.yaml --out "$R/grasps/grasps.h5" \
     --set seed=11 --set "$(sources 1800 "${SCAN_VIEWS:-40}" "${SCAN_SCALES:-}")" --set views_per_object=8 --set grasps_per_view=20 \
-    --set objects.primitive.min_extent="${PRIM_MIN_EXTENT:-0.05}"
+    --set objects.primitive.min_extent="${PRIM_MIN_EXTENT:-0.05}" \
+    ${PROPOSALS:+--set "proposals.models=$PROPOSALS" --set "proposals.per_view=${PROPOSALS_PER_VIEW:-8}"}
   touch "$R/grasps/done"; }
 
 D=$R/grasps/grasps.h5

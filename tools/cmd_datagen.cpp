@@ -28,11 +28,15 @@
 #include "data/datagen/shard_merge.h"
 #include "data/datagen/shards.h"
 #include "data/geometry/primitives.h"
+#include "plan/planned_proposals.h"
+#include "plan/priors.h"
 #include "tools/commands.h"
 #include "tools/config.h"
 #include "tools/data_config.h"
 #include "tools/mpi_world.h"
+#include "tools/plan_config.h"
 #include "tools/sim_config.h"
+#include "tools/training_objects.h"
 
 namespace voxgrasp::tools {
 
@@ -373,6 +377,62 @@ void add_reconstruction(CLI::App* datagen) {
 
 // ---- grasps (data/datagen/datagen_grasps.h) -------------------------------------------------------------
 
+// `proposals:` of a grasp job: grasps planned on a models folder besides the heuristic's
+// (plan/planned_proposals.h).
+struct ProposalSettings {
+  std::string models;  // "" = none
+  PriorKind prior = PriorKind::kMdn;
+  int per_view = 0;
+  bool training_objects_only = true;  // objects: training (the classifier's train split) | all
+  PlannerOptions planner;
+};
+
+ProposalSettings read_proposal_settings(Config& cfg, int grasps_per_view) {
+  ProposalSettings p;
+  p.models = cfg.get<std::string>("proposals.models", "");
+  const std::string prior = cfg.get<std::string>("proposals.prior", "mdn");
+  try {
+    p.prior = prior_kind_from_string(prior);
+  } catch (const Error& e) {
+    VG_FAIL(cfg.source() << ": proposals.prior: " << e.what());
+  }
+  p.per_view = cfg.get<int>("proposals.per_view", 0);
+  const std::string objects = cfg.get<std::string>("proposals.objects", "training");
+  VG_CHECK(objects == "training" || objects == "all",
+           cfg.source() << ": proposals.objects must be training or all (got '" << objects << "')");
+  p.training_objects_only = objects == "training";
+  p.planner = read_planner_options(cfg, "proposals.plan");
+  VG_CHECK(p.per_view >= 0 && p.per_view <= grasps_per_view,
+           cfg.source() << ": proposals.per_view must be in [0, " << grasps_per_view << "] (got " << p.per_view << ")");
+  VG_CHECK(p.per_view == 0 || !p.models.empty(),
+           cfg.source() << ": proposals.per_view is " << p.per_view << " but proposals.models names no models folder");
+  return p;
+}
+
+// The proposer of `p` on the job's objects (once their paths are known).
+void set_proposer(const ProposalSettings& p, std::shared_ptr<const HandModel> hand, GraspJobOptions* o) {
+  if (p.per_view == 0) return;
+  VG_CHECK(fs::is_directory(p.models), "datagen grasps: proposals.models " << p.models << " is not a folder");
+  if (p.training_objects_only) {
+    std::vector<double> scales = o->mesh_scales;
+    if (scales.empty()) scales.assign(o->mesh_paths.size(), o->mesh_scale);
+    o->proposal_objects = classifier_train_objects(o->mesh_paths, scales, p.models, "datagen grasps: proposals");
+  }
+  o->proposer = std::make_shared<PlannedProposals>(hand, p.models, p.prior, o->planner, p.planner);
+  o->proposals_per_view = p.per_view;
+  if (o->progress) {
+    const long long marked = std::count(o->proposal_objects.begin(), o->proposal_objects.end(), 1);
+    if (p.training_objects_only)
+      std::fprintf(o->progress,
+                   "datagen grasps: proposals: %d per view from %s (%s prior) on %lld of %zu objects, the classifier's "
+                   "training objects\n",
+                   p.per_view, p.models.c_str(), prior_kind_name(p.prior), marked, o->mesh_paths.size());
+    else
+      std::fprintf(o->progress, "datagen grasps: proposals: %d per view from %s (%s prior) on every object\n",
+                   p.per_view, p.models.c_str(), prior_kind_name(p.prior));
+  }
+}
+
 std::string run_grasps(const DataJobArgs& args, const JobPart& part) {
   Config cfg = load_config(args.config);
   GraspJobOptions o;
@@ -385,6 +445,7 @@ std::string run_grasps(const DataJobArgs& args, const JobPart& part) {
   o.judge = judge_choice_from_string(cfg.get<std::string>("simulator.judge", "quasi_static"),
                                      cfg.source() + ": simulator.judge");
   const std::string physics_yaml = cfg.get_config_path("simulator.physics_config", "configs/sim/physics.yaml");
+  const ProposalSettings proposals = read_proposal_settings(cfg, o.grasps_per_view);
   read_job_pipeline(cfg, args, &o);
   if (finish_config(args.config, cfg)) return "";
   o.config_yaml = cfg.dump_effective();
@@ -401,6 +462,7 @@ std::string run_grasps(const DataJobArgs& args, const JobPart& part) {
   auto hand = HandModel::load(o.hand_yaml);
   o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
   resolve_job_output(objects, args, &o);
+  set_proposer(proposals, hand, &o);
   if (o.judge == JudgeChoice::kMujoco)
     o.physics_cache = (std::filesystem::path(o.out_path).parent_path() / "physics_cache").string();
   const std::string out = apply_part(part, &o);

@@ -291,4 +291,25 @@ std::vector<std::string> training_objects_among(const std::string& data_path, co
   return found;
 }
 
+std::vector<std::uint8_t> classifier_train_objects(const std::vector<std::string>& mesh_paths,
+                                                   const std::vector<double>& scales, const std::string& models_dir,
+                                                   const std::string& who) {
+  VG_CHECK(scales.size() == mesh_paths.size(),
+           who << ": " << scales.size() << " scales for " << mesh_paths.size() << " objects");
+  std::multimap<std::string, TrainingObject> known;
+  std::vector<std::string> unrecorded;
+  VG_CHECK(add_training_identities(fs::path(models_dir) / "classifier", "classifier", &known, &unrecorded),
+           who << ": the classifier in " << models_dir
+               << " records no object identities (its config.yaml names no data file, or that file is missing or "
+                  "older than the identities); cannot tell its training objects");
+  std::vector<std::uint8_t> out(mesh_paths.size(), 0);
+  const std::vector<std::string> sha256 = sha256_of(mesh_paths);
+  for (size_t k = 0; k < mesh_paths.size(); ++k) {
+    const auto [first, last] = known.equal_range(sha256[k]);
+    for (auto it = first; it != last; ++it)
+      if (it->second.split == "train" && it->second.scale == scales[k]) out[k] = 1;
+  }
+  return out;
+}
+
 }  // namespace voxgrasp::tools

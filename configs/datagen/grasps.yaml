@@ -45,6 +45,16 @@ objects:
     #   household kinds mug, cup, bottle, bowl, banana, plank, hammer, box_cylinder, or all; their
     #   largest extent keeps to 5–14 cm, thin parts are thinner (docs/geometry.md "Household kinds")
 
+proposals:                   # grasps planned on trained models besides the heuristic's: a second round
+  models: ""                 # of data (docs/training.md "Planner proposals"). Models folder; "" = none
+  prior: mdn                 # uniform | gmm | mdn
+  per_view: 0                # the first per_view of each view's grasps_per_view (half side, half
+                             # overhead: every planner start's result); 0 = heuristic grasps only
+  objects: training          # training: only the objects of the models' classifier's train split
+                             # (by SHA-256 and scale), so validation and test rows stay heuristic; all
+  # plan: {starts: ..., prior_weight: ...}   # the planner's settings (keys of configs/benchmark.yaml
+  #   plan:); starts and max_replacements are set per view
+
 scene:
   random_orientation: false  # grasp data: stable resting poses
 

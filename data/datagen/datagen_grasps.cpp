@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -37,6 +38,13 @@ bool GraspJobOptions::IsValid(std::string* why) const {
     os << "simulator.judge both labels nothing: use quasi_static or mujoco (`voxgrasp agreement` compares them)";
   else if (judge == JudgeChoice::kMujoco && !physics.IsValid(&sub)) os << sub;
   else if (judge == JudgeChoice::kMujoco && !decomposition.IsValid(&sub)) os << "decomposition: " << sub;
+  else if (proposals_per_view < 0 || proposals_per_view > grasps_per_view)
+    os << "proposals.per_view must be in [0, grasps_per_view = " << grasps_per_view << "] (got " << proposals_per_view
+       << ")";
+  else if (proposals_per_view > 0 && !proposer)
+    os << "proposals.per_view is " << proposals_per_view << " but no proposer is given";
+  else if (!proposal_objects.empty() && proposal_objects.size() != mesh_paths.size())
+    os << "proposal_objects has " << proposal_objects.size() << " entries for " << mesh_paths.size() << " objects";
   if (why) *why = os.str();
   return os.str().empty();
 }
@@ -61,6 +69,11 @@ std::string GraspJobSummary::str() const {
        << " wider than the hand (span " << hand_span << " m):";
     for (const std::string& w : wide_objects) os << " " << std::filesystem::path(w).filename().string();
   }
+  if (proposed_rows > 0)
+    os << "\n  proposals: " << proposed_rows << " of this run's grasps planned, " << proposed_held << " held ("
+       << std::fixed << std::setprecision(1)
+       << 100.0 * static_cast<double>(proposed_held) / static_cast<double>(std::max<std::int64_t>(proposed_rows, 1))
+       << "%)" << std::defaultfloat;
   if (shard.sharded())
     os << "\n  shard " << shard.str() << ": views [" << first_item << ", " << end_item << ") of " << total_items;
   std::string t = file.table("  ");
@@ -137,7 +150,19 @@ struct ItemRows {
   GraspSet set;
   bool skipped = false;
   std::string reason;
+  int proposed = 0, proposed_held = 0;  // rows from the proposer, and of them held
 };
+
+// The view's proposals when its object takes them (GraspJobOptions::proposer), drawing their seed
+// from `rng`; none otherwise (no draw).
+std::vector<PlannedGrasp> view_proposals(const GraspJobOptions& o, const View& view, std::int64_t object_index,
+                                         Rng& rng) {
+  if (!o.proposer || o.proposals_per_view == 0) return {};
+  if (!o.proposal_objects.empty() && !o.proposal_objects[static_cast<size_t>(object_index)]) return {};
+  std::vector<PlannedGrasp> out = o.proposer->propose(view, o.proposals_per_view, rng.next());
+  if (out.size() > static_cast<size_t>(o.proposals_per_view)) out.resize(static_cast<size_t>(o.proposals_per_view));
+  return out;
+}
 
 ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, std::int64_t object_index,
                    const HeuristicPlanner& planner, const GraspSimulator& sim, PhysicsScenes* physics,
@@ -167,13 +192,22 @@ ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, std::int64_
   }
   const VoxelGrid& grid = view.partial;
   const Eigen::Isometry3d world_from_object = view.world_from_perceived();
+  const std::vector<PlannedGrasp> proposals = view_proposals(o, view, object_index, rng);
   const int n = o.grasps_per_view;
   GraspSet& s = out.set;
   s.rows = n;
   s.voxels.reserve(static_cast<size_t>(n) * VoxelGrid::kCells);
   for (int k = 0; k < n; ++k) {
-    int type = o.overhead_fraction < 0 ? -1 : (rng.bernoulli(o.overhead_fraction) ? 1 : 0);
-    PlannedGrasp p = planner.sample(perceived.size, rng, type);
+    const bool proposed = k < static_cast<int>(proposals.size());
+    PlannedGrasp p;
+    if (proposed) {
+      p = proposals[static_cast<size_t>(k)];
+    } else {
+      const int type = o.overhead_fraction < 0 ? -1 : (rng.bernoulli(o.overhead_fraction) ? 1 : 0);
+      p = planner.sample(perceived.size, rng, type);
+    }
+    VG_CHECK(p.theta.size() == static_cast<Eigen::Index>(kGraspConfigDim),
+             "datagen grasps: a proposal has " << p.theta.size() << " values, grasps.h5 stores " << kGraspConfigDim);
     const GraspConfig grasp = planner.to_config(p);
     const size_t object = static_cast<size_t>(object_index);
     if (physics) {  // labelled by the MuJoCo physics judge
@@ -186,6 +220,10 @@ ItemRows make_item(const GraspJobOptions& o, const SceneObject& obj, std::int64_
       s.label.push_back(r ? 1 : 0);
       s.quality.push_back(r ? static_cast<float>(r.epsilon) : 0.0f);
       s.outcome.push_back(static_cast<std::uint8_t>(r.outcome));
+    }
+    if (proposed) {
+      ++out.proposed;
+      out.proposed_held += s.label.back();
     }
     s.voxels.insert(s.voxels.end(), grid.cells.begin(), grid.cells.end());
     for (int c = 0; c < 3; ++c) s.size.push_back(static_cast<float>(perceived.size[c]));
@@ -260,6 +298,8 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   const auto write = [&](const ItemRows& it) {
     writer->append(it.set);
     summary.written_rows += it.set.rows;
+    summary.proposed_rows += it.proposed;
+    summary.proposed_held += it.proposed_held;
   };
   auto status = [&] {
     std::ostringstream os;

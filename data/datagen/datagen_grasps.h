@@ -13,7 +13,8 @@
 // Items run in parallel batches (OpenMP) and are written in item order by one thread, one flushed
 // append of grasps_per_view rows per view. A view whose perception fails is skipped and counted.
 // With resume, an existing file is continued after its last written view (a partial last view is
-// dropped and made again): interrupted + resumed = uninterrupted, row for row. The closing
+// dropped and made again): interrupted + resumed = uninterrupted, row for row. With a proposer,
+// some of a view's grasps come from it instead of the heuristic (GraspJobOptions::proposer). The closing
 // summary counts the whole file (read back), by grasp type and outcome. With a shard
 // (data/datagen/shards.h) the job makes only the shard's views, into out_path (the caller names it
 // shard_path(out, shard)), records the shard in the file and marks it complete at the end.
@@ -21,9 +22,11 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "data/datagen/grasp_proposer.h"
 #include "data/datagen/grasp_set_summary.h"
 #include "data/datagen/shards.h"
 #include "data/hand/heuristic_planner.h"
@@ -67,8 +70,15 @@ struct GraspJobOptions {
   int batch_size = 0;                             // views per parallel batch; 0: 4 per thread
   int threads = 0;                                // OpenMP threads; 0: the OpenMP default
   Shard shard;                                    // the views of one shard; count 0: all of them
-  std::string config_yaml;                        // recorded in the file's `config` attribute
-  std::FILE* progress = stderr;                   // nullptr: none
+  // Proposals (data/datagen/grasp_proposer.h): on the views of the objects that proposal_objects
+  // marks (empty: every object), the first proposals_per_view of the view's grasps_per_view grasps
+  // come from `proposer` (fewer when it finds fewer; the heuristic fills the rest); its seed is the
+  // view's next draw. The config attribute records the proposals' settings (`proposals`).
+  std::shared_ptr<const GraspProposer> proposer;  // null: heuristic grasps only
+  std::vector<std::uint8_t> proposal_objects;     // [M] or empty
+  int proposals_per_view = 0;
+  std::string config_yaml;       // recorded in the file's `config` attribute
+  std::FILE* progress = stderr;  // nullptr: none
 
   bool IsValid(std::string* why) const;
   void validate() const;  // throws "datagen grasps: ..."
@@ -80,12 +90,14 @@ struct GraspJobSummary {
   std::int64_t first_item = 0;   // the shard's views [first_item, end_item) (all views when not sharded)
   std::int64_t end_item = 0;
   Shard shard;
-  std::int64_t start_item = 0;    // first view of this run (> first_item when resumed)
-  std::int64_t attempted = 0;     // views processed in this run
-  std::int64_t written = 0;       // views written in this run (grasps_per_view rows each)
-  std::int64_t skipped = 0;       // views of this run whose perception failed
-  std::int64_t written_rows = 0;  // grasps written in this run
-  bool complete = false;          // every view has been processed
+  std::int64_t start_item = 0;     // first view of this run (> first_item when resumed)
+  std::int64_t attempted = 0;      // views processed in this run
+  std::int64_t written = 0;        // views written in this run (grasps_per_view rows each)
+  std::int64_t skipped = 0;        // views of this run whose perception failed
+  std::int64_t written_rows = 0;   // grasps written in this run
+  std::int64_t proposed_rows = 0;  // of them, grasps from the proposer
+  std::int64_t proposed_held = 0;  // of those, labelled held
+  bool complete = false;           // every view has been processed
   double seconds = 0.0;
   int threads_used = 0;           // OpenMP threads that computed views (max over batches)
   std::string first_skip_reason;  // the error of the first skipped view of this run
@@ -102,8 +114,9 @@ struct GraspJobSummary {
 
   // The closing lines: "datagen grasps: R grasps from V views (S skipped) in T -> F" for the whole
   // file (the time moves to a "this run: ..." line when the run was resumed or is incomplete), a
-  // line "skipped K objects wider than the hand (span S m): NAMES" when there were any, then the
-  // table by type and outcome (GraspSetSummary::table).
+  // line "skipped K objects wider than the hand (span S m): NAMES" when there were any, a line
+  // "proposals: P of this run's grasps planned, H held (x%)" with a proposer, then the table by
+  // type and outcome (GraspSetSummary::table).
   std::string str() const;
 };
 

@@ -10,14 +10,18 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "core/hdf5_io.h"
+#include "core/random.h"
 #include "core/sha256.h"
 #include "data/datagen/datagen_grasps.h"
 #include "data/datagen/grasp_set_summary.h"
@@ -211,6 +215,101 @@ TEST_F(DatagenGrasps, DeterministicWhateverTheThreadsAndBatches) {
   o.batch_size = 5;
   run_grasp_job(o);
   expect_same_file(path("reference.h5"), path("one_thread.h5"));
+}
+
+// A proposer for the tests: θ from a heuristic sampler of its own (seeded by the view's seed) with
+// the first entry shifted by 1 cm, so its rows are told apart from the job's heuristic ones; at
+// most `limit` grasps, alternating side and overhead. Counts its calls.
+class FakeProposer : public GraspProposer {
+ public:
+  FakeProposer(const GraspJobOptions& o, int limit)
+      : hand_(HandModel::load(o.hand_yaml)), planner_(hand_, o.planner), limit_(limit) {}
+  std::vector<PlannedGrasp> propose(const View& view, int count, std::uint64_t seed) const override {
+    ++calls;
+    EXPECT_TRUE(static_cast<bool>(view));
+    Rng rng(seed);
+    std::vector<PlannedGrasp> out;
+    for (int k = 0; k < std::min(count, limit_); ++k) {
+      PlannedGrasp g = planner_.sample(view.perception.size, rng, k % 2);
+      g.theta[0] += 0.01;
+      out.push_back(g);
+    }
+    return out;
+  }
+  mutable std::atomic<int> calls{0};
+
+ private:
+  std::shared_ptr<const HandModel> hand_;
+  HeuristicPlanner planner_;
+  int limit_;
+};
+
+// Proposals replace the first per_view grasps of the marked objects' views (the rest heuristic),
+// leave the other objects' rows exactly as without a proposer, are counted in the summary, and do
+// not make the output depend on the threads.
+TEST_F(DatagenGrasps, ProposalsReplaceTheFirstGraspsOfTheMarkedObjectsViews) {
+  GraspJobOptions o = options("proposals.h5");
+  auto proposer = std::make_shared<FakeProposer>(o, 3);
+  o.proposer = proposer;
+  o.proposals_per_view = 3;
+  o.proposal_objects = {0, 1};  // object 1 only
+  const GraspJobSummary s = run_grasp_job(o);
+  EXPECT_EQ(proposer->calls.load(), 3);  // object 1's three views
+  EXPECT_EQ(s.proposed_rows, 9);
+  EXPECT_NE(s.str().find("proposals: 9 of this run's grasps planned, " + std::to_string(s.proposed_held) + " held"),
+            std::string::npos)
+      << s.str();
+  const GraspSet ref = read_grasp_set(path("reference.h5")), got = read_grasp_set(path("proposals.h5"));
+  ASSERT_EQ(got.rows, ref.rows);
+  const int d = kGraspConfigDim, per_view = o.grasps_per_view;
+  int proposed = 0, changed = 0;
+  for (std::int64_t r = 0; r < got.rows; ++r) {
+    const bool same_row =
+        std::equal(got.config.begin() + r * d, got.config.begin() + (r + 1) * d, ref.config.begin() + r * d) &&
+        got.label[r] == ref.label[r];
+    if (got.object[r] == 0) {
+      EXPECT_TRUE(same_row) << "row " << r << " of an unmarked object changed";
+      continue;
+    }
+    const int k = static_cast<int>(r % per_view);  // position within its view
+    if (k < 3) {
+      ++proposed;
+      EXPECT_EQ(got.type[r], k % 2) << "row " << r;
+    }
+    changed += !same_row;
+  }
+  EXPECT_EQ(proposed, 9);
+  EXPECT_GE(changed, 9);  // the proposed rows at least (the heuristic's draws after them differ too)
+
+  GraspJobOptions one = o;
+  one.out_path = path("proposals_one_thread.h5");
+  one.threads = 1;
+  one.batch_size = 5;
+  run_grasp_job(one);
+  expect_same_file(path("proposals.h5"), path("proposals_one_thread.h5"));
+}
+
+// A proposer that finds fewer grasps than asked: the heuristic fills the view.
+TEST_F(DatagenGrasps, TheHeuristicFillsTheViewWhenTheProposerFindsFewer) {
+  GraspJobOptions o = options("proposals_few.h5");
+  o.proposer = std::make_shared<FakeProposer>(o, 1);
+  o.proposals_per_view = 3;
+  const GraspJobSummary s = run_grasp_job(o);
+  EXPECT_EQ(s.proposed_rows, 6);  // 1 per view, 6 views
+  EXPECT_EQ(s.written_rows, 6 * o.grasps_per_view);
+}
+
+TEST_F(DatagenGrasps, BadProposalSettingsGiveOneClearError) {
+  GraspJobOptions o = options("proposals_bad.h5");
+  o.proposals_per_view = 2;
+  expect_error([&] { run_grasp_job(o); }, "datagen grasps: proposals.per_view is 2 but no proposer is given");
+  o.proposer = std::make_shared<FakeProposer>(o, 3);
+  o.proposals_per_view = 5;
+  expect_error([&] { run_grasp_job(o); }, "proposals.per_view must be in [0, grasps_per_view = 4] (got 5)");
+  o.proposals_per_view = 2;
+  o.proposal_objects = {1};
+  expect_error([&] { run_grasp_job(o); }, "proposal_objects has 1 entries for 2 objects");
+  EXPECT_FALSE(fs::exists(path("proposals_bad.h5")));
 }
 
 TEST_F(DatagenGrasps, ResumesAfterAnInterruptionIdentically) {

@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "data/io/reconstruction_dataset.h"
+#include "tests/plan/random_models.h"
 
 namespace fs = std::filesystem;
 
@@ -283,4 +285,40 @@ TEST_F(DatagenCli, SummaryCountsAGraspFilePerSourceAndObject) {
     EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("error"), r.output.rfind("error")) << "one error line:\n" << r.output;
   }
+}
+
+// Proposals from a models folder (small random-weight models): the planned grasps are counted, and
+// each bad setting is one error line.
+TEST_F(DatagenCli, GraspsTakeProposalsFromAModelsFolder) {
+  voxgrasp::test::write_random_plan_models(dir_ / "models");
+  const std::string base =
+      "datagen grasps" + kSmall + " --set grasps_per_view=4 --set proposals.models=" + out("models");
+  Result r = run_voxgrasp(base + " --set proposals.per_view=2 --set proposals.objects=all --out " + out("g.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("proposals: 2 per view from " + out("models") + " (mdn prior) on every object"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("proposals: 8 of this run's grasps planned"), std::string::npos) << r.output;
+
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {" --set proposals.per_view=5 --set proposals.objects=all", "proposals.per_view must be in [0, 4] (got 5)"},
+      {" --set proposals.per_view=2 --set proposals.prior=flat", "proposals.prior: "},
+      {" --set proposals.per_view=2 --set proposals.objects=some", "proposals.objects must be training or all"},
+      // The random models have no run folders: their training objects cannot be told.
+      {" --set proposals.per_view=2", "records no object identities"},
+  };
+  for (const auto& [set, needle] : bad) {
+    r = run_voxgrasp(base + set + " --out " + out("bad.h5"));
+    EXPECT_NE(r.exit_code, 0) << set;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << set << "\n" << r.output;
+    EXPECT_EQ(r.output.find("terminate"), std::string::npos) << r.output;
+  }
+  r = run_voxgrasp("datagen grasps" + kSmall + " --set proposals.per_view=2 --out " + out("bad.h5"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("proposals.per_view is 2 but proposals.models names no models folder"), std::string::npos)
+      << r.output;
+  r = run_voxgrasp("datagen grasps" + kSmall + " --set proposals.per_view=2 --set proposals.models=" + out("nowhere") +
+                   " --out " + out("bad.h5"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("proposals.models " + out("nowhere") + " is not a folder"), std::string::npos) << r.output;
 }

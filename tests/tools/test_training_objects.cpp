@@ -93,6 +93,16 @@ TEST_F(TrainingObjects, OnlyKeepsTheTrainingAndValidationObjects) {
       "none of the 1 objects");
 }
 
+// datagen grasps' proposals: only the classifier's train split, by SHA-256 and scale; a classifier
+// whose run folder records no identities is refused.
+TEST_F(TrainingObjects, ProposalsMarkOnlyTheClassifiersTrainSplit) {
+  EXPECT_EQ(classifier_train_objects({copy(2), copy(0), copy(1), copy(0)}, {1.0, 1.0, 1.0, 0.5}, models(), "proposals"),
+            (std::vector<std::uint8_t>{0, 1, 0, 0}));
+  fs::remove(dir / "models" / "classifier" / "config.yaml");
+  test::expect_error([&] { classifier_train_objects({copy(0)}, {1.0}, models(), "proposals"); },
+                     "proposals: the classifier in " + models() + " records no object identities");
+}
+
 TEST_F(TrainingObjects, TestSplitObjectsAndOtherScalesPass) {
   EXPECT_NO_THROW(check_not_training_objects({copy(2)}, 1.0, models(), "benchmark"));
   EXPECT_NO_THROW(check_not_training_objects({copy(0)}, 0.5, models(), "benchmark"));
