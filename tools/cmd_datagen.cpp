@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/sha256.h"
 #include "data/datagen/datagen_grasps.h"
 #include "data/datagen/datagen_reconstruction.h"
 #include "data/datagen/grasp_set_summary.h"
@@ -409,6 +410,25 @@ ProposalSettings read_proposal_settings(Config& cfg, int grasps_per_view) {
   return p;
 }
 
+// What a resume must find unchanged (GraspJobOptions::proposals_yaml): the models folder, the
+// SHA-256 of the model files the planner reads (classifier.h5, an ensemble's classifier_K.h5, the
+// prior's file), the prior, per_view and objects.
+std::string proposals_yaml(const ProposalSettings& p) {
+  std::ostringstream os;
+  os << "models: " << fs::absolute(p.models).lexically_normal().string() << "\nprior: " << prior_kind_name(p.prior)
+     << "\nper_view: " << p.per_view << "\nobjects: " << (p.training_objects_only ? "training" : "all")
+     << "\nsha256:\n";
+  std::vector<std::string> files = {"classifier.h5"};
+  for (int k = 2; fs::is_regular_file(fs::path(p.models) / ("classifier_" + std::to_string(k) + ".h5")); ++k)
+    files.push_back("classifier_" + std::to_string(k) + ".h5");
+  if (p.prior != PriorKind::kUniform) files.push_back(std::string(prior_kind_name(p.prior)) + ".h5");
+  for (const std::string& f : files) {
+    const fs::path path = fs::path(p.models) / f;
+    os << "  " << f << ": " << (fs::is_regular_file(path) ? sha256_file_hex(path.string()) : "missing") << "\n";
+  }
+  return os.str();
+}
+
 // The proposer of `p` on the job's objects (once their paths are known).
 void set_proposer(const ProposalSettings& p, std::shared_ptr<const HandModel> hand, GraspJobOptions* o) {
   if (p.per_view == 0) return;
@@ -420,6 +440,7 @@ void set_proposer(const ProposalSettings& p, std::shared_ptr<const HandModel> ha
   }
   o->proposer = std::make_shared<PlannedProposals>(hand, p.models, p.prior, o->planner, p.planner);
   o->proposals_per_view = p.per_view;
+  o->proposals_yaml = proposals_yaml(p);
   if (o->progress) {
     const long long marked = std::count(o->proposal_objects.begin(), o->proposal_objects.end(), 1);
     if (p.training_objects_only)

@@ -272,6 +272,7 @@ GraspJobSummary run_grasp_job(const GraspJobOptions& o) {
   meta.simulator_yaml =
       o.judge == JudgeChoice::kMujoco ? "judge: mujoco\n" + o.physics_yaml : simulator_yaml(o.simulator);
   meta.config_yaml = o.config_yaml;
+  meta.proposals_yaml = o.proposer && o.proposals_per_view > 0 ? o.proposals_yaml : "";
   meta.grid = VoxelGrid::kSize;
   meta.with_outcome = o.judge != JudgeChoice::kMujoco;
   std::optional<GraspSetWriter> writer;

@@ -77,6 +77,9 @@ struct GraspJobOptions {
   std::shared_ptr<const GraspProposer> proposer;  // null: heuristic grasps only
   std::vector<std::uint8_t> proposal_objects;     // [M] or empty
   int proposals_per_view = 0;
+  // The proposals' settings as YAML (tools: models folder, its files' SHA-256, prior, per_view,
+  // objects), recorded in the file's `proposals` attribute; a resume with other settings is refused.
+  std::string proposals_yaml;
   std::string config_yaml;       // recorded in the file's `config` attribute
   std::FILE* progress = stderr;  // nullptr: none
 

@@ -75,6 +75,7 @@ ShardFile read_shard(const std::string& path) {
                 {"hand_yaml", m.hand_yaml},
                 {"simulator", m.simulator_yaml},
                 {"config", m.config_yaml},
+                {"proposals", m.proposals_yaml},
                 {"version", m.version},
                 {"grasp_vector_version", std::to_string(m.grasp_vector_version)},
                 {"canonical_rotations", m.canonical_rotations},

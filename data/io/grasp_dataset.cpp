@@ -145,6 +145,7 @@ GraspSetMeta read_meta(const h5::File& f) {
   if (f.has_attribute("hand_yaml")) m.hand_yaml = f.attribute_string("hand_yaml");
   if (f.has_attribute("simulator")) m.simulator_yaml = f.attribute_string("simulator");
   if (f.has_attribute("config")) m.config_yaml = f.attribute_string("config");
+  if (f.has_attribute("proposals")) m.proposals_yaml = f.attribute_string("proposals");
   if (f.has_attribute("version")) m.version = f.attribute_string("version");
   m.grasp_vector_version = stored_grasp_vector_version(f);
   if (f.has_attribute("canonical_rotations")) m.canonical_rotations = f.attribute_string("canonical_rotations");
@@ -269,6 +270,7 @@ GraspSetWriter GraspSetWriter::create(const std::string& path, const GraspSetMet
   f.set_attribute("hand_yaml", meta.hand_yaml);
   f.set_attribute("simulator", meta.simulator_yaml);
   f.set_attribute("config", meta.config_yaml);
+  if (!meta.proposals_yaml.empty()) f.set_attribute("proposals", meta.proposals_yaml);
   VG_CHECK(meta.grasp_vector_version == 1 || meta.grasp_vector_version == 2,
            "grasp set writer: grasp vector version " << meta.grasp_vector_version << ", expected 1 or 2");
   f.set_attribute("grasp_vector_version", std::int64_t{meta.grasp_vector_version});
@@ -325,6 +327,10 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
   VG_CHECK(old.with_outcome == meta.with_outcome,
            path << (old.with_outcome ? " has" : " has no") << " 'outcome' dataset, this run "
                 << (meta.with_outcome ? "records" : "does not record") << " outcomes" << fix);
+  const auto shown = [](const std::string& yaml) { return yaml.empty() ? std::string("none") : "'" + yaml + "'"; };
+  VG_CHECK(old.proposals_yaml == meta.proposals_yaml, path << " was written with proposals "
+                                                           << shown(old.proposals_yaml) << ", this run has "
+                                                           << shown(meta.proposals_yaml) << fix);
   VG_CHECK(old.shard_count == meta.shard_count && old.shard_index == meta.shard_index,
            path << " is " << shard_name(old.shard_index, old.shard_count) << ", this run writes "
                 << shard_name(meta.shard_index, meta.shard_count) << fix);

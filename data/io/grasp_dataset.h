@@ -23,7 +23,8 @@
 //                                (objects.sources' views_per_object; data/io/object_views.h)
 // Attributes: format ("voxgrasp.grasps/1"), version (code version), seed, views_per_object,
 // grasps_per_view, hand (the hand's name), hand_yaml (its YAML path), simulator (the simulator
-// settings as YAML), config (the job's YAML), wide_objects (only when the job skipped objects
+// settings as YAML), config (the job's YAML), proposals (only when planned grasps replaced some of
+// the heuristic's: their settings as YAML, compared on resume), wide_objects (only when the job skipped objects
 // wider than the hand: their names, one a line, data/datagen/hand_fit.h); a shard of a sharded job
 // (data/datagen/shards.h) also has shard_index, shard_count and shard_complete (1 once the shard's last run finished).
 //
@@ -76,6 +77,7 @@ struct GraspSetMeta {
   std::string hand_yaml;                   // path of the hand YAML
   std::string simulator_yaml;              // the simulator settings (YAML)
   std::string config_yaml;                 // the job's YAML
+  std::string proposals_yaml;              // the proposals' settings (YAML), "" = none (datagen_grasps.h)
   std::string version;                     // filled on create from core/version.h; read back on open
   int grasp_vector_version = 2;            // attribute; files without it read back as 1
   // Version 2: the canonical palm rotations as text, "side: [9 numbers], overhead: [9 numbers]"

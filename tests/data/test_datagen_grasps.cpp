@@ -299,6 +299,25 @@ TEST_F(DatagenGrasps, TheHeuristicFillsTheViewWhenTheProposerFindsFewer) {
   EXPECT_EQ(s.written_rows, 6 * o.grasps_per_view);
 }
 
+// The proposals' settings are recorded, and a resume with other ones (or none) is refused.
+TEST_F(DatagenGrasps, AResumeWithOtherProposalsIsRefused) {
+  GraspJobOptions o = options("proposals_resume.h5");
+  o.proposer = std::make_shared<FakeProposer>(o, 3);
+  o.proposals_per_view = 2;
+  o.proposals_yaml = "models: a\n";
+  o.max_items = 2;
+  run_grasp_job(o);
+  EXPECT_EQ(read_grasp_set_meta(o.out_path).proposals_yaml, "models: a\n");
+  GraspJobOptions other = o;
+  other.proposals_yaml = "models: b\n";
+  expect_error([&] { run_grasp_job(other); }, "was written with proposals 'models: a\n', this run has 'models: b\n'");
+  GraspJobOptions none = options("proposals_resume.h5");
+  expect_error([&] { run_grasp_job(none); }, "was written with proposals 'models: a\n', this run has none");
+  o.max_items = -1;
+  EXPECT_TRUE(run_grasp_job(o).complete);                                   // the same settings resume
+  EXPECT_EQ(read_grasp_set_meta(path("reference.h5")).proposals_yaml, "");  // none: no attribute
+}
+
 TEST_F(DatagenGrasps, BadProposalSettingsGiveOneClearError) {
   GraspJobOptions o = options("proposals_bad.h5");
   o.proposals_per_view = 2;

@@ -299,6 +299,11 @@ TEST_F(DatagenCli, GraspsTakeProposalsFromAModelsFolder) {
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("proposals: 8 of this run's grasps planned"), std::string::npos) << r.output;
+  // The file records the settings; resuming it with others is refused.
+  r = run_voxgrasp(base + " --set proposals.per_view=1 --set proposals.objects=all --out " + out("g.h5"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("was written with proposals 'models: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("per_view: 2"), std::string::npos) << r.output;
 
   const std::vector<std::pair<std::string, std::string>> bad = {
       {" --set proposals.per_view=5 --set proposals.objects=all", "proposals.per_view must be in [0, 4] (got 5)"},
