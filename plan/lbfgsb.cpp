@@ -59,6 +59,7 @@ const char* to_string(LbfgsbStatus status) {
     case LbfgsbStatus::kMaxIterations: return "max iterations";
     case LbfgsbStatus::kMaxEvaluations: return "max evaluations";
     case LbfgsbStatus::kLineSearchFailed: return "line search failed";
+    case LbfgsbStatus::kAtBarrier: return "at barrier";
     case LbfgsbStatus::kInvalidInput: return "invalid input";
   }
   return "unknown";
@@ -476,6 +477,7 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
     res.phi = f;
     res.dphi = g;
     if (!std::isfinite(f) || !std::isfinite(g)) {
+      ++res.nonfinite;
       // Outside the objective's domain: never go this far again, retreat towards stx.
       stpmax = stx + 0.5 * (stp - stx);
       stmax = std::min(stmax, stpmax);
@@ -488,6 +490,7 @@ LineSearchResult more_thuente(const std::function<double(double, double*)>& phi,
       continue;
     }
 
+    res.decreased = res.decreased || f < finit;
     const double ftest = finit + stp * gtest;
     if (stage == 1 && f <= ftest && g >= 0.0) stage = 2;
 
@@ -630,6 +633,7 @@ class Minimizer {
         keep_best_point();
         if (out_of_evaluations)
           return finish(LbfgsbStatus::kMaxEvaluations, "reached max_evaluations in a line search");
+        barrier_ = ls.nonfinite > 0 && !ls.decreased;
         if (B_.pairs() > 0) {  // retry from steepest descent with an empty memory
           reset_memory(d, gd);
           continue;
@@ -752,6 +756,11 @@ class Minimizer {
          << ")";
       return finish(LbfgsbStatus::kFunctionTolerance, os.str());
     }
+    if (barrier_) {
+      std::ostringstream os;
+      os << "every trial step that could lower f had a non-finite cost (" << ls.message << ")";
+      return finish(LbfgsbStatus::kAtBarrier, os.str());
+    }
     return finish(LbfgsbStatus::kLineSearchFailed, ls.message);
   }
 
@@ -770,6 +779,7 @@ class Minimizer {
     if (!B_.add(s, y)) ++sum_.skipped_updates;
   }
 
+  bool barrier_ = false;  // the last failed line search met only non-finite costs where f could fall
   const LbfgsbObjective& f_;
   const Eigen::VectorXd& lower_;
   const Eigen::VectorXd& upper_;

@@ -54,6 +54,8 @@ enum class LbfgsbStatus {
   kMaxIterations,
   kMaxEvaluations,
   kLineSearchFailed,  // no acceptable step, even along steepest descent with fresh memory
+  kAtBarrier,         // the same, because every trial that could lower f had a non-finite cost: x is
+                      // at the edge of f's finite domain (a barrier such as the planner's collisions)
   kInvalidInput,      // non-finite cost or gradient at the starting point
 };
 
@@ -148,6 +150,8 @@ struct LineSearchResult {
   double phi = 0.0;
   double dphi = 0.0;
   int evaluations = 0;
+  int nonfinite = 0;       // trials whose cost or derivative was not finite
+  bool decreased = false;  // some finite trial had φ(α) < φ(0)
   std::string message;
 };
 LineSearchResult more_thuente(const std::function<double(double, double*)>& phi, double phi0, double dphi0,

@@ -115,14 +115,16 @@ class ReferenceSolve {
         }
         if (finite) {
           remember_best(at, f, g_);
+          decreased_ = decreased_ || f < fk_;
         } else {  // a barrier: an overshoot for the line search to back off from
+          ++nonfinite_;
           f = fk_ + std::max(1.0, std::abs(fk_));
           g_ = gk_;
         }
         last_finite_ = finite;
       } else if (starts_with(task, "NEW_X")) {
         if (!last_finite_)  // a guard: the Fortran code accepted a barrier point (see the header)
-          return finish_at_best(LbfgsbStatus::kLineSearchFailed, "line search ended on a non-finite cost");
+          return finish_at_best(LbfgsbStatus::kAtBarrier, "line search ended on a non-finite cost");
         ++sum_.iterations;
         const double f_old = fk_;
         accept(x_.cwiseMax(lower_).cwiseMin(upper_), f, g_);
@@ -130,8 +132,9 @@ class ReferenceSolve {
       } else if (starts_with(task, "CONV")) {
         const bool pg = task.find("PGTOL") != std::string::npos;
         return finish_at_best(pg ? LbfgsbStatus::kConverged : LbfgsbStatus::kFunctionTolerance, task);
-      } else if (starts_with(task, "ABNO")) {
-        return finish_at_best(LbfgsbStatus::kLineSearchFailed, task);
+      } else if (starts_with(task, "ABNO")) {  // at the barrier when only non-finite trials could have lowered f
+        return finish_at_best(
+            nonfinite_ > 0 && !decreased_ ? LbfgsbStatus::kAtBarrier : LbfgsbStatus::kLineSearchFailed, task);
       } else {  // ERROR (inputs the checks above let through) or an unknown task
         return finish_at_best(LbfgsbStatus::kInvalidInput, "L-BFGS-B 3.0: " + task);
       }
@@ -157,6 +160,8 @@ class ReferenceSolve {
     gk_ = g;
     have_iterate_ = true;
     last_finite_ = true;
+    nonfinite_ = 0;
+    decreased_ = false;
     remember_best(x, f, g);
   }
   void remember_best(const Eigen::VectorXd& x, double f, const Eigen::VectorXd& g) {
@@ -218,6 +223,10 @@ class ReferenceSolve {
   double best_f_ = kInf;
   bool have_iterate_ = false;
   bool last_finite_ = true;  // the last evaluation was finite
+  // Since the last accepted iterate: trials with a non-finite cost, and whether a finite one fell
+  // below f_k (ABNORMAL with only the former is kAtBarrier).
+  int nonfinite_ = 0;
+  bool decreased_ = false;
 };
 
 }  // namespace

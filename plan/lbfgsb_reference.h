@@ -11,8 +11,9 @@
 //   the Fortran line search as f_k + max(1, |f_k|) with the gradient g_k of the current iterate k,
 //   an overshoot that its Moré–Thuente step backtracks from (it can never satisfy the sufficient
 //   decrease test). Should the Fortran code accept such a point anyway (a line search that ends
-//   with a warning returns its last trial), the wrapper stops with kLineSearchFailed at the best
-//   point evaluated;
+//   with a warning returns its last trial), the wrapper stops with kAtBarrier at the best
+//   point evaluated; an abnormal end of a line search whose finite trials never fell below f_k
+//   while some were non-finite is kAtBarrier too (else kLineSearchFailed);
 //   this guard did not fire in 12,800 solves (docs/planning_benchmark.md, "The two L-BFGS-B
 //   solvers").
 // - The Fortran line search's constants are its own (sufficient decrease 1e-3, curvature 0.9,

@@ -430,11 +430,31 @@ TEST_P(LbfgsbDriver, ReportsLineSearchFailureForAWrongGradient) {
   };
   VectorXd x = constant(3, 1.0);
   const LbfgsbSummary s = lbfgsb_minimize(wrong, constant(3, -5.0), constant(3, 5.0), &x, solver());
-  EXPECT_EQ(s.status, LbfgsbStatus::kLineSearchFailed) << s.str();
+  EXPECT_EQ(s.status, LbfgsbStatus::kLineSearchFailed) << s.str();  // finite everywhere: not a barrier
   EXPECT_FALSE(s);
   EXPECT_FALSE(s.message.empty());
   EXPECT_LE(s.final_cost, 3.0);
   EXPECT_TRUE(((x.array() >= -5.0) && (x.array() <= 5.0)).all());
+}
+
+// Started on the edge of f's finite domain with the minimum beyond it (the planner's collision
+// barrier): every step that could lower f is +inf, so the solve ends at the barrier, not in a
+// failed line search, and x stays on the edge.
+TEST_P(LbfgsbDriver, StopsAtTheBarrierOnTheEdgeOfTheFiniteDomain) {
+  auto walled = [](const VectorXd& x, VectorXd* g) {
+    if (x[0] > 1.0) return std::numeric_limits<double>::infinity();
+    (*g)[0] = 2.0 * (x[0] - 2.0);
+    (*g)[1] = 2.0 * x[1];
+    return (x[0] - 2.0) * (x[0] - 2.0) + x[1] * x[1];
+  };
+  VectorXd x(2);
+  x << 1.0, 0.0;
+  const LbfgsbSummary s = lbfgsb_minimize(walled, constant(2, -5.0), constant(2, 5.0), &x, solver());
+  EXPECT_EQ(s.status, LbfgsbStatus::kAtBarrier) << s.str();
+  EXPECT_FALSE(s);
+  EXPECT_STREQ(to_string(s.status), "at barrier");
+  EXPECT_DOUBLE_EQ(s.final_cost, 1.0);
+  EXPECT_DOUBLE_EQ(x[0], 1.0);
 }
 
 // ---- summary, statuses, errors ----
@@ -702,6 +722,8 @@ TEST(LbfgsbLineSearch, RetreatsFromNonFiniteValues) {
   const auto r = lbfgsb::more_thuente(phi, 0.01, -0.2, 1.0, 1e10, 1e-4, 0.9, 30);
   expect_strong_wolfe(r, 0.01, -0.2, 1e-4, 0.9);
   EXPECT_LT(r.alpha, 0.3);
+  EXPECT_GT(r.nonfinite, 0);
+  EXPECT_TRUE(r.decreased);
 }
 
 // The planner's collision barrier (a trace from the benchmark's overhead starts): the unit step
