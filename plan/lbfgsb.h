@@ -55,7 +55,9 @@ enum class LbfgsbStatus {
   kMaxEvaluations,
   kLineSearchFailed,  // no acceptable step, even along steepest descent with fresh memory
   kAtBarrier,         // the same, because every trial that could lower f had a non-finite cost: x is
-                      // at the edge of f's finite domain (a barrier such as the planner's collisions)
+                      // at the edge of f's finite domain (a barrier such as the planner's collisions).
+                      // The own solver judges its last (steepest-descent) search; the reference
+                      // code every search since its last accepted step
   kInvalidInput,      // non-finite cost or gradient at the starting point
 };
 

@@ -5,9 +5,10 @@
 // cmd_datagen.cpp): a second round of data whose attempts lie where the first round's planner goes,
 // so the classifier sees the grasps it rates high and that fail, and the successes they find.
 //
-// Each call takes a set of models from a pool (loaded on first use, one per concurrent caller),
-// plans single-threaded, and gives the set back: the proposals depend on the view and the seed
-// only.
+// Each call takes a set of models from a pool, plans single-threaded, and gives the set back: the
+// proposals depend on the view and the seed only. The constructor loads one set per thread the
+// caller will use (HDF5 is not thread-safe here: core/hdf5_io.h); a caller beyond them loads one
+// more, under a lock shared by every proposer.
 //
 //   auto proposer = std::make_shared<PlannedProposals>(hand, "runs/r/models", PriorKind::kMdn, heuristic, {});
 //   std::vector<PlannedGrasp> g = proposer->propose(view, 6, seed);
@@ -27,18 +28,23 @@ namespace voxgrasp {
 
 class PlannedProposals : public GraspProposer {
  public:
-  // Loads one set of models at once, so that a missing or mismatched file is reported here
-  // (load_plan_models' errors). `planner`: the planner's settings; its type, starts, seed,
-  // replacements and threads are set per call.
+  // Loads `sets` sets of models (0: OpenMP's thread count), so that a missing or mismatched file
+  // is reported here (load_plan_models' errors). `planner`: the planner's settings; its type,
+  // starts, seed, replacements and threads are set per call.
   PlannedProposals(std::shared_ptr<const HandModel> hand, std::string models_dir, PriorKind prior,
-                   const HeuristicPlannerOptions& heuristic, const PlannerOptions& planner);
+                   const HeuristicPlannerOptions& heuristic, const PlannerOptions& planner, int sets = 1);
   ~PlannedProposals() override;
 
   std::vector<PlannedGrasp> propose(const View& view, int count, std::uint64_t seed) const override;
+  int pooled() const;  // sets of models in the pool now (tests)
 
  private:
+  // A set from the pool (a new one loaded when it is empty) and its return, also when the call
+  // throws.
+  class Lease;
   std::unique_ptr<PlanModels> acquire() const;
   void release(std::unique_ptr<PlanModels> models) const;
+  std::unique_ptr<PlanModels> load() const;
 
   std::shared_ptr<const HandModel> hand_;
   std::string models_dir_;

@@ -392,17 +392,17 @@ ProposalSettings read_proposal_settings(Config& cfg, int grasps_per_view) {
   ProposalSettings p;
   p.models = cfg.get<std::string>("proposals.models", "");
   const std::string prior = cfg.get<std::string>("proposals.prior", "mdn");
-  try {
-    p.prior = prior_kind_from_string(prior);
-  } catch (const Error& e) {
-    VG_FAIL(cfg.source() << ": proposals.prior: " << e.what());
-  }
+  VG_CHECK(prior == "uniform" || prior == "gmm" || prior == "mdn",
+           cfg.source() << ": proposals.prior must be uniform, gmm or mdn (got '" << prior << "')");
+  p.prior = prior_kind_from_string(prior);
   p.per_view = cfg.get<int>("proposals.per_view", 0);
   const std::string objects = cfg.get<std::string>("proposals.objects", "training");
   VG_CHECK(objects == "training" || objects == "all",
            cfg.source() << ": proposals.objects must be training or all (got '" << objects << "')");
   p.training_objects_only = objects == "training";
   p.planner = read_planner_options(cfg, "proposals.plan");
+  std::string why;
+  VG_CHECK(p.planner.IsValid(&why), cfg.source() << ": proposals.plan: " << why);
   VG_CHECK(p.per_view >= 0 && p.per_view <= grasps_per_view,
            cfg.source() << ": proposals.per_view must be in [0, " << grasps_per_view << "] (got " << p.per_view << ")");
   VG_CHECK(p.per_view == 0 || !p.models.empty(),
@@ -416,8 +416,10 @@ ProposalSettings read_proposal_settings(Config& cfg, int grasps_per_view) {
 std::string proposals_yaml(const ProposalSettings& p) {
   std::ostringstream os;
   os << "models: " << fs::absolute(p.models).lexically_normal().string() << "\nprior: " << prior_kind_name(p.prior)
-     << "\nper_view: " << p.per_view << "\nobjects: " << (p.training_objects_only ? "training" : "all")
-     << "\nsha256:\n";
+     << "\nper_view: " << p.per_view << "\nobjects: " << (p.training_objects_only ? "training" : "all") << "\nplan:\n";
+  std::istringstream plan(planner_options_yaml(p.planner));
+  for (std::string line; std::getline(plan, line);) os << "  " << line << "\n";
+  os << "sha256:\n";
   std::vector<std::string> files = {"classifier.h5"};
   for (int k = 2; fs::is_regular_file(fs::path(p.models) / ("classifier_" + std::to_string(k) + ".h5")); ++k)
     files.push_back("classifier_" + std::to_string(k) + ".h5");
@@ -429,29 +431,30 @@ std::string proposals_yaml(const ProposalSettings& p) {
   return os.str();
 }
 
-// The proposer of `p` on the job's objects (once their paths are known).
-void set_proposer(const ProposalSettings& p, std::shared_ptr<const HandModel> hand, GraspJobOptions* o) {
-  if (p.per_view == 0) return;
+// The proposer of `p` on the job's objects (once their paths are known), one set of models per
+// thread loaded here; returns the line that says so ("" without proposals).
+std::string set_proposer(const ProposalSettings& p, std::shared_ptr<const HandModel> hand, GraspJobOptions* o) {
+  if (p.per_view == 0) return "";
   VG_CHECK(fs::is_directory(p.models), "datagen grasps: proposals.models " << p.models << " is not a folder");
+  std::ostringstream line;
+  line << "datagen grasps: proposals: " << p.per_view << " per view from " << p.models << " ("
+       << prior_kind_name(p.prior) << " prior) on ";
   if (p.training_objects_only) {
     std::vector<double> scales = o->mesh_scales;
     if (scales.empty()) scales.assign(o->mesh_paths.size(), o->mesh_scale);
     o->proposal_objects = classifier_train_objects(o->mesh_paths, scales, p.models, "datagen grasps: proposals");
+    const long long marked = std::count(o->proposal_objects.begin(), o->proposal_objects.end(), 1);
+    VG_CHECK(marked > 0, "datagen grasps: proposals.objects is training, but none of the "
+                             << o->mesh_paths.size() << " objects is in the train split of the classifier in "
+                             << p.models << " (same SHA-256 and scale); use proposals.objects: all to plan on them");
+    line << marked << " of " << o->mesh_paths.size() << " objects, the classifier's training objects";
+  } else {
+    line << "every object";
   }
-  o->proposer = std::make_shared<PlannedProposals>(hand, p.models, p.prior, o->planner, p.planner);
+  o->proposer = std::make_shared<PlannedProposals>(hand, p.models, p.prior, o->planner, p.planner, o->threads);
   o->proposals_per_view = p.per_view;
   o->proposals_yaml = proposals_yaml(p);
-  if (o->progress) {
-    const long long marked = std::count(o->proposal_objects.begin(), o->proposal_objects.end(), 1);
-    if (p.training_objects_only)
-      std::fprintf(o->progress,
-                   "datagen grasps: proposals: %d per view from %s (%s prior) on %lld of %zu objects, the classifier's "
-                   "training objects\n",
-                   p.per_view, p.models.c_str(), prior_kind_name(p.prior), marked, o->mesh_paths.size());
-    else
-      std::fprintf(o->progress, "datagen grasps: proposals: %d per view from %s (%s prior) on every object\n",
-                   p.per_view, p.models.c_str(), prior_kind_name(p.prior));
-  }
+  return line.str();
 }
 
 std::string run_grasps(const DataJobArgs& args, const JobPart& part) {
@@ -483,10 +486,11 @@ std::string run_grasps(const DataJobArgs& args, const JobPart& part) {
   auto hand = HandModel::load(o.hand_yaml);
   o.planner = load_heuristic_planner_options(o.hand_yaml, *hand);
   resolve_job_output(objects, args, &o);
-  set_proposer(proposals, hand, &o);
+  const std::string proposals_line = set_proposer(proposals, hand, &o);
   if (o.judge == JudgeChoice::kMujoco)
     o.physics_cache = (std::filesystem::path(o.out_path).parent_path() / "physics_cache").string();
   const std::string out = apply_part(part, &o);
+  if (o.progress && !proposals_line.empty()) std::fprintf(o.progress, "%s\n", proposals_line.c_str());
   std::printf("datagen grasps: %s x %d grasps -> %s\n", objects_and_views(o).c_str(), o.grasps_per_view,
               o.out_path.c_str());
   std::fflush(stdout);

@@ -1,6 +1,7 @@
 // Config → PlannerOptions; see plan_config.h.
 #include "tools/plan_config.h"
 
+#include <sstream>
 #include <type_traits>
 
 #include "core/error.h"
@@ -26,6 +27,20 @@ PlannerOptions read_planner_options(Config& c, const std::string& p, const Plann
   o.lbfgsb.max_iterations = c.get<int>(key("max_iterations"), o.lbfgsb.max_iterations);
   o.lbfgsb.solver = lbfgsb_solver_from_string(c.get<std::string>(key("optimizer"), to_string(o.lbfgsb.solver)));
   return o;
+}
+
+std::string planner_options_yaml(const PlannerOptions& o) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "prior_weight: " << o.objective.prior_weight << "\nposition_margin: " << o.bounds.position_margin
+     << "\npalm_above_table: " << (o.bounds.palm_above_table ? "true" : "false")
+     << "\ncollision_tolerance: " << o.collision_tolerance
+     << "\ncollision_barrier: " << (o.collision_barrier ? "true" : "false") << "\nstart_draws: " << o.start_draws
+     << "\nscale_variables: " << (o.scale_variables ? "true" : "false")
+     << "\ncollision_geometry: " << perceived_geometry_name(o.scene.geometry)
+     << "\ntable_clearance: " << o.scene.table_clearance << "\nbox_margin: " << o.scene.box_margin
+     << "\nmax_iterations: " << o.lbfgsb.max_iterations << "\noptimizer: " << to_string(o.lbfgsb.solver) << "\n";
+  return os.str();
 }
 
 SceneOptions read_scene_perception_options(Config& c, const PerceptionOptions& perception, const std::string& p) {

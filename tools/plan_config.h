@@ -18,6 +18,10 @@ namespace voxgrasp::tools {
 PlannerOptions read_planner_options(Config& config, const std::string& prefix = "plan",
                                     const PlannerOptions& defaults = {});
 
+// The keys read_planner_options reads (but starts and max_replacements), as YAML lines under no
+// prefix: what a file records of the planner's settings (datagen grasps' proposals).
+std::string planner_options_yaml(const PlannerOptions& options);
+
 // Scene perception of `plan` (data/perception/scene_perception.h), keys under `prefix` (default
 // "objects"): link_distance, link_radius, min_object_pixels; filters.{flying_pixel_ratio,
 // speckle_max_pixels, speckle_step_ratio}; plane.{stride, max_planes, min_fraction, iterations,

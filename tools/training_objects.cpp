@@ -296,6 +296,13 @@ std::vector<std::uint8_t> classifier_train_objects(const std::vector<std::string
                                                    const std::string& who) {
   VG_CHECK(scales.size() == mesh_paths.size(),
            who << ": " << scales.size() << " scales for " << mesh_paths.size() << " objects");
+  // Without its split every object would count as a training object (model_split's fallback).
+  const fs::path split = fs::path(models_dir) / "classifier" / "split.yaml";
+  try {
+    read_split_yaml(split.string());
+  } catch (const Error& e) {
+    VG_FAIL(who << ": cannot tell the classifier's training objects without its split: " << e.what());
+  }
   std::multimap<std::string, TrainingObject> known;
   std::vector<std::string> unrecorded;
   VG_CHECK(add_training_identities(fs::path(models_dir) / "classifier", "classifier", &known, &unrecorded),

@@ -44,7 +44,8 @@ std::vector<std::string> training_objects_among(const std::string& data_path, co
 // For `datagen grasps` proposals: 1 for each of mesh_paths (at scales[k]) that is an object of the
 // train split of the classifier in models_dir (MODELS/classifier/: same SHA-256 and scale), else 0
 // (validation and test objects, unknown objects). Throws "<who>: ..." when the classifier's run
-// folder records no object identities, since nothing could then be told apart.
+// folder has no readable split.yaml or records no object identities, since nothing could then be
+// told apart.
 std::vector<std::uint8_t> classifier_train_objects(const std::vector<std::string>& mesh_paths,
                                                    const std::vector<double>& scales, const std::string& models_dir,
                                                    const std::string& who);

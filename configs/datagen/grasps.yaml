@@ -51,7 +51,8 @@ proposals:                   # grasps planned on trained models besides the heur
   per_view: 0                # the first per_view of each view's grasps_per_view (half side, half
                              # overhead: every planner start's result); 0 = heuristic grasps only
   objects: training          # training: only the objects of the models' classifier's train split
-                             # (by SHA-256 and scale), so validation and test rows stay heuristic; all
+                             # (by SHA-256 and scale; needs its split.yaml and a data file with
+                             # object identities), so validation and test rows stay heuristic; all
   # plan: {starts: ..., prior_weight: ...}   # the planner's settings (keys of configs/benchmark.yaml
   #   plan:); starts and max_replacements are set per view
 

@@ -43,6 +43,8 @@ bool GraspJobOptions::IsValid(std::string* why) const {
        << ")";
   else if (proposals_per_view > 0 && !proposer)
     os << "proposals.per_view is " << proposals_per_view << " but no proposer is given";
+  else if (proposals_per_view > 0 && proposals_yaml.empty())
+    os << "proposals_yaml is empty: a file with proposals records their settings";
   else if (!proposal_objects.empty() && proposal_objects.size() != mesh_paths.size())
     os << "proposal_objects has " << proposal_objects.size() << " entries for " << mesh_paths.size() << " objects";
   if (why) *why = os.str();

@@ -252,6 +252,7 @@ TEST_F(DatagenGrasps, ProposalsReplaceTheFirstGraspsOfTheMarkedObjectsViews) {
   auto proposer = std::make_shared<FakeProposer>(o, 3);
   o.proposer = proposer;
   o.proposals_per_view = 3;
+  o.proposals_yaml = "fake: 3\n";
   o.proposal_objects = {0, 1};  // object 1 only
   const GraspJobSummary s = run_grasp_job(o);
   EXPECT_EQ(proposer->calls.load(), 3);  // object 1's three views
@@ -294,6 +295,7 @@ TEST_F(DatagenGrasps, TheHeuristicFillsTheViewWhenTheProposerFindsFewer) {
   GraspJobOptions o = options("proposals_few.h5");
   o.proposer = std::make_shared<FakeProposer>(o, 1);
   o.proposals_per_view = 3;
+  o.proposals_yaml = "fake: 1\n";
   const GraspJobSummary s = run_grasp_job(o);
   EXPECT_EQ(s.proposed_rows, 6);  // 1 per view, 6 views
   EXPECT_EQ(s.written_rows, 6 * o.grasps_per_view);
@@ -326,6 +328,8 @@ TEST_F(DatagenGrasps, BadProposalSettingsGiveOneClearError) {
   o.proposals_per_view = 5;
   expect_error([&] { run_grasp_job(o); }, "proposals.per_view must be in [0, grasps_per_view = 4] (got 5)");
   o.proposals_per_view = 2;
+  expect_error([&] { run_grasp_job(o); }, "proposals_yaml is empty: a file with proposals records their settings");
+  o.proposals_yaml = "fake: 3\n";
   o.proposal_objects = {1};
   expect_error([&] { run_grasp_job(o); }, "proposal_objects has 1 entries for 2 objects");
   EXPECT_FALSE(fs::exists(path("proposals_bad.h5")));

@@ -48,11 +48,11 @@ class PlannedProposalsTest : public ::testing::Test {
     delete objects_;
     fs::remove_all(dir_);
   }
-  static PlannedProposals proposer() {
+  static PlannedProposals proposer(int sets = 1) {
     PlannerOptions po;
     po.lbfgsb.max_iterations = 20;
     return PlannedProposals(hand_, (dir_ / "models").string(), PriorKind::kMdn,
-                            load_heuristic_planner_options(kHandYaml, *hand_), po);
+                            load_heuristic_planner_options(kHandYaml, *hand_), po, sets);
   }
 
   static inline fs::path dir_;
@@ -85,10 +85,17 @@ TEST_F(PlannedProposalsTest, GivesTheCountAskedForHalfSideHalfOverhead) {
 
 TEST_F(PlannedProposalsTest, DependsOnTheViewAndTheSeedOnly) {
   ASSERT_TRUE(static_cast<bool>(*view_)) << view_->skip_reason;
-  const PlannedProposals p = proposer();
+  const PlannedProposals p = proposer(2);
+  EXPECT_EQ(p.pooled(), 2);  // loaded up front, one per thread
   const std::vector<PlannedGrasp> a = p.propose(*view_, 4, 11);
   EXPECT_TRUE(same(a, p.propose(*view_, 4, 11)));
   EXPECT_FALSE(same(a, p.propose(*view_, 4, 12)));
+  // A set that planned another view first gives the same proposals as a fresh proposer's.
+  View other = *view_;
+  other.partial.cells.assign(other.partial.cells.size(), 0);
+  other.partial.cells[other.partial.cells.size() / 2] = 1;
+  p.propose(other, 4, 11);
+  EXPECT_TRUE(same(proposer().propose(*view_, 4, 11), p.propose(*view_, 4, 11)));
   // Two threads at once: each takes its own set of models from the pool.
   std::vector<PlannedGrasp> t1, t2;
   std::thread x([&] { t1 = p.propose(*view_, 4, 11); });
@@ -97,6 +104,17 @@ TEST_F(PlannedProposalsTest, DependsOnTheViewAndTheSeedOnly) {
   y.join();
   EXPECT_TRUE(same(a, t1));
   EXPECT_TRUE(same(a, t2));
+}
+
+// Planning that throws (settings the planner refuses): the error reaches the caller and the set
+// of models goes back to the pool.
+TEST_F(PlannedProposalsTest, AFailedCallGivesItsModelsBack) {
+  PlannerOptions po;
+  po.start_draws = 0;
+  const PlannedProposals p(hand_, (dir_ / "models").string(), PriorKind::kMdn,
+                           load_heuristic_planner_options(kHandYaml, *hand_), po, 1);
+  test::expect_error([&] { p.propose(*view_, 2, 1); }, "planner: start_draws is 0");
+  EXPECT_EQ(p.pooled(), 1);
 }
 
 TEST_F(PlannedProposalsTest, AModelsFolderWithoutThePriorIsOneClearError) {

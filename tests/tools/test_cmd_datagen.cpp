@@ -307,10 +307,13 @@ TEST_F(DatagenCli, GraspsTakeProposalsFromAModelsFolder) {
 
   const std::vector<std::pair<std::string, std::string>> bad = {
       {" --set proposals.per_view=5 --set proposals.objects=all", "proposals.per_view must be in [0, 4] (got 5)"},
-      {" --set proposals.per_view=2 --set proposals.prior=flat", "proposals.prior: "},
+      {" --set proposals.per_view=2 --set proposals.prior=flat",
+       "proposals.prior must be uniform, gmm or mdn (got 'flat')"},
       {" --set proposals.per_view=2 --set proposals.objects=some", "proposals.objects must be training or all"},
       // The random models have no run folders: their training objects cannot be told.
-      {" --set proposals.per_view=2", "records no object identities"},
+      {" --set proposals.per_view=2", "cannot tell the classifier's training objects without its split"},
+      {" --set proposals.per_view=2 --set proposals.objects=all --set proposals.plan.start_draws=0",
+       "proposals.plan: planner: start_draws is 0"},
   };
   for (const auto& [set, needle] : bad) {
     r = run_voxgrasp(base + set + " --out " + out("bad.h5"));
@@ -318,6 +321,18 @@ TEST_F(DatagenCli, GraspsTakeProposalsFromAModelsFolder) {
     EXPECT_NE(r.output.find(needle), std::string::npos) << set << "\n" << r.output;
     EXPECT_EQ(r.output.find("terminate"), std::string::npos) << r.output;
   }
+  // A classifier whose training objects are known, none of them among this job's objects.
+  r = run_voxgrasp("datagen grasps" + kSmall + " --set seed=5 --set objects.primitives=3 --out " + out("other/g.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  fs::create_directories(dir_ / "models" / "classifier");
+  std::ofstream(dir_ / "models" / "classifier" / "config.yaml") << "data: " << out("other/g.h5") << "\n";
+  std::ofstream(dir_ / "models" / "classifier" / "split.yaml")
+      << "train_objects: [0, 1]\nval_objects: [2]\ntest_objects: []\n";
+  r = run_voxgrasp(base + " --set proposals.per_view=2 --out " + out("bad.h5"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("proposals.objects is training, but none of the 2 objects is in the train split"),
+            std::string::npos)
+      << r.output;
   r = run_voxgrasp("datagen grasps" + kSmall + " --set proposals.per_view=2 --out " + out("bad.h5"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("proposals.per_view is 2 but proposals.models names no models folder"), std::string::npos)

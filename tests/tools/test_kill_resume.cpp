@@ -26,6 +26,7 @@
 
 #include "../train/toy_data.h"
 #include "data/io/grasp_dataset.h"
+#include "tests/plan/random_models.h"
 #include "tests/tools/cli_runner.h"
 #include "tests/tools/hdf5_contents.h"
 
@@ -170,6 +171,15 @@ const std::string kGrasps = "--set objects.primitives=3 --set views_per_object=2
 const std::string kRecon = "--set objects.primitives=3 --set views_per_object=3";
 
 TEST_F(KillResume, DatagenGraspsEqualsAnUninterruptedRun) { datagen_job("grasps", kGrasps, 11); }
+
+// With proposals planned on a models folder (random weights): the planned rows resume exactly too.
+TEST_F(KillResume, DatagenGraspsWithProposalsEqualsAnUninterruptedRun) {
+  voxgrasp::test::write_random_plan_models(path("models"));
+  datagen_job(
+      "grasps",
+      kGrasps + " --set proposals.models=" + path("models") + " --set proposals.per_view=4 --set proposals.objects=all",
+      13);
+}
 
 TEST_F(KillResume, DatagenReconstructionEqualsAnUninterruptedRun) { datagen_job("reconstruction", kRecon, 23); }
 

@@ -101,6 +101,11 @@ TEST_F(TrainingObjects, ProposalsMarkOnlyTheClassifiersTrainSplit) {
   fs::remove(dir / "models" / "classifier" / "config.yaml");
   test::expect_error([&] { classifier_train_objects({copy(0)}, {1.0}, models(), "proposals"); },
                      "proposals: the classifier in " + models() + " records no object identities");
+  // Without split.yaml every object would read as training: refused.
+  std::ofstream(dir / "models" / "classifier" / "config.yaml") << "data: " << data << "\n";
+  fs::remove(dir / "models" / "classifier" / "split.yaml");
+  test::expect_error([&] { classifier_train_objects({copy(2)}, {1.0}, models(), "proposals"); },
+                     "proposals: cannot tell the classifier's training objects without its split: ");
 }
 
 TEST_F(TrainingObjects, TestSplitObjectsAndOtherScalesPass) {
