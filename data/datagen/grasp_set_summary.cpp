@@ -161,8 +161,12 @@ std::string grasp_file_summary(const std::string& path, bool per_object, double 
   const GraspSetSummary all = summarize_grasp_set(set);
   std::ostringstream out;
   out << path << ": " << set.rows << " grasps, " << objects << " objects, " << all.scenes
-      << " scenes, grasp vector version " << set.grasp_vector_version << "\n"
-      << all.table("  ");
+      << " scenes, grasp vector version " << set.grasp_vector_version << "\n";
+  if (!meta.proposals_yaml.empty()) {  // the first line of the settings: the models folder
+    const std::string first = meta.proposals_yaml.substr(0, meta.proposals_yaml.find('\n'));
+    out << "  some grasps were planned (datagen proposals; `proposals` attribute): " << first << "\n";
+  }
+  out << all.table("  ");
   const bool sourced = meta.object_source.size() == static_cast<size_t>(objects);
   auto source_of = [&](std::int32_t o) {
     return sourced ? meta.object_source[static_cast<size_t>(o)] : std::string("-");

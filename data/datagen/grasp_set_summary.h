@@ -53,7 +53,8 @@ std::vector<GraspSetSummary> summarize_grasp_set_by_object(const GraspSet& set, 
 //
 // With height_bin > 0 (metres; `--heights BIN`) grasp_height_table below follows, one table per
 // object source when the file records two or more ("source ycb:" before each). The file is read
-// once. Throws naming the file when it cannot be read as a grasp file.
+// once. A file some of whose grasps were planned (datagen proposals) says so under its first
+// line. Throws naming the file when it cannot be read as a grasp file.
 std::string grasp_file_summary(const std::string& path, bool per_object, double height_bin = 0.0);
 
 // Rows and the share of each outcome per grasp type and bin of the perceived box's height (the

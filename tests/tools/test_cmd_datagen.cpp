@@ -299,6 +299,11 @@ TEST_F(DatagenCli, GraspsTakeProposalsFromAModelsFolder) {
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("proposals: 8 of this run's grasps planned"), std::string::npos) << r.output;
+  r = run_voxgrasp("datagen summary " + out("g.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("some grasps were planned (datagen proposals; `proposals` attribute): models: "),
+            std::string::npos)
+      << r.output;
   // The file records the settings; resuming it with others is refused.
   r = run_voxgrasp(base + " --set proposals.per_view=1 --set proposals.objects=all --out " + out("g.h5"));
   EXPECT_NE(r.exit_code, 0);
