@@ -60,6 +60,16 @@ std::unique_ptr<GraspSuccessNet<float>> load_ensemble_member(const std::string& 
   return net;
 }
 
+std::vector<std::string> ensemble_member_files(const std::string& dir) {
+  std::vector<std::string> out;
+  for (int k = 2;; ++k) {
+    const std::string member = (std::filesystem::path(dir) / ("classifier_" + std::to_string(k) + ".h5")).string();
+    if (!std::filesystem::exists(member)) break;
+    out.push_back(member);
+  }
+  return out;
+}
+
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic, const UniformPriorOptions& uniform) {
   VG_CHECK(std::filesystem::is_directory(dir), "models: folder " << dir << " does not exist");
@@ -74,12 +84,10 @@ PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared
            "models: " << cls << " takes " << m.classifier->config().theta_dim << "-D grasps, hand '" << hand->name()
                       << "' has " << hand->grasp_dims());
   check_model_grasp_vector(cls, m.classifier->config().grasp_vector_version, *hand);
-  int next = 2;
-  for (;; ++next) {
-    const std::string member = (std::filesystem::path(dir) / ("classifier_" + std::to_string(next) + ".h5")).string();
-    if (!std::filesystem::exists(member)) break;
+  const std::vector<std::string> members = ensemble_member_files(dir);
+  for (const std::string& member : members)
     m.ensemble.push_back(load_ensemble_member(member, *m.classifier, cls, "models"));
-  }
+  const int next = static_cast<int>(members.size()) + 2;  // the first missing member's number
   // A member past a gap would be left out without a word: one error naming both.
   const std::string prefix = "classifier_";
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {

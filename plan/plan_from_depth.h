@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "data/hand/heuristic_planner.h"
 #include "data/perception/perception.h"
@@ -46,6 +47,9 @@ struct PlanModels {
 // prior starts from the heuristic planner with `heuristic` options.
 PlanModels load_plan_models(const std::string& dir, PriorKind prior, std::shared_ptr<const HandModel> hand,
                             const HeuristicPlannerOptions& heuristic = {}, const UniformPriorOptions& uniform = {});
+// The ensemble's further members load_plan_models reads from `dir`: DIR/classifier_2.h5,
+// classifier_3.h5, ... up to the first one missing (paths; empty without an ensemble).
+std::vector<std::string> ensemble_member_files(const std::string& dir);
 // An ensemble's further classifier `path` beside `first` (read from `first_path`), in eval mode
 // and frozen. Throws "<who>: ensemble member PATH ..." unless it is a classifier checkpoint with
 // first's inputs and, bit for bit, first's encoder.

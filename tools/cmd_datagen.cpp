@@ -29,6 +29,7 @@
 #include "data/datagen/shard_merge.h"
 #include "data/datagen/shards.h"
 #include "data/geometry/primitives.h"
+#include "plan/plan_from_depth.h"
 #include "plan/planned_proposals.h"
 #include "plan/priors.h"
 #include "tools/commands.h"
@@ -421,8 +422,8 @@ std::string proposals_yaml(const ProposalSettings& p) {
   for (std::string line; std::getline(plan, line);) os << "  " << line << "\n";
   os << "sha256:\n";
   std::vector<std::string> files = {"classifier.h5"};
-  for (int k = 2; fs::is_regular_file(fs::path(p.models) / ("classifier_" + std::to_string(k) + ".h5")); ++k)
-    files.push_back("classifier_" + std::to_string(k) + ".h5");
+  for (const std::string& member : ensemble_member_files(p.models))
+    files.push_back(fs::path(member).filename().string());
   if (p.prior != PriorKind::kUniform) files.push_back(std::string(prior_kind_name(p.prior)) + ".h5");
   for (const std::string& f : files) {
     const fs::path path = fs::path(p.models) / f;
