@@ -217,6 +217,16 @@ void GraspGridReader::read(std::int64_t start, std::int64_t count, std::uint8_t*
   impl_->voxels.read_into(start, count, out);
 }
 
+bool proposals_settings_match(const std::string& a, const std::string& b) {
+  const auto without_models = [](const std::string& yaml) {
+    if (yaml.rfind("models: ", 0) != 0) return yaml;
+    const size_t end = yaml.find('\n');
+    return end == std::string::npos ? std::string() : yaml.substr(end + 1);
+  };
+  if (a.empty() || b.empty()) return a == b;  // proposals on one side only
+  return without_models(a) == without_models(b);
+}
+
 GraspSetMeta read_grasp_set_meta(const std::string& path) {
   h5::File f = h5::File::open(path, h5::File::Mode::kRead);
   return read_meta(f);
@@ -328,9 +338,9 @@ GraspSetWriter GraspSetWriter::open_for_append(const std::string& path, const Gr
            path << (old.with_outcome ? " has" : " has no") << " 'outcome' dataset, this run "
                 << (meta.with_outcome ? "records" : "does not record") << " outcomes" << fix);
   const auto shown = [](const std::string& yaml) { return yaml.empty() ? std::string("none") : "'" + yaml + "'"; };
-  VG_CHECK(old.proposals_yaml == meta.proposals_yaml, path << " was written with proposals "
-                                                           << shown(old.proposals_yaml) << ", this run has "
-                                                           << shown(meta.proposals_yaml) << fix);
+  VG_CHECK(proposals_settings_match(old.proposals_yaml, meta.proposals_yaml),
+           path << " was written with proposals " << shown(old.proposals_yaml) << ", this run has "
+                << shown(meta.proposals_yaml) << fix);
   VG_CHECK(old.shard_count == meta.shard_count && old.shard_index == meta.shard_index,
            path << " is " << shard_name(old.shard_index, old.shard_count) << ", this run writes "
                 << shard_name(meta.shard_index, meta.shard_count) << fix);

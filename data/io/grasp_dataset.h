@@ -128,6 +128,11 @@ class GraspGridReader {
 // The attributes of a grasp file; absent ones keep GraspSetMeta's defaults (format is not checked).
 GraspSetMeta read_grasp_set_meta(const std::string& path);
 
+// Whether two `proposals` attributes name the same proposals: equal once their first line is
+// dropped when it is the models folder's path ("models: ..."), so a run folder moved with its
+// models resumes; the model files' SHA-256 and every setting below that line must match.
+bool proposals_settings_match(const std::string& a, const std::string& b);
+
 // Appends rows to grasps.h5 and flushes after each append, so an interrupted run keeps every
 // complete row. Not thread-safe: one writer thread.
 class GraspSetWriter {

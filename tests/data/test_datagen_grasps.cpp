@@ -306,18 +306,30 @@ TEST_F(DatagenGrasps, AResumeWithOtherProposalsIsRefused) {
   GraspJobOptions o = options("proposals_resume.h5");
   o.proposer = std::make_shared<FakeProposer>(o, 3);
   o.proposals_per_view = 2;
-  o.proposals_yaml = "models: a\n";
+  o.proposals_yaml = "models: a\nprior: mdn\n";
   o.max_items = 2;
   run_grasp_job(o);
-  EXPECT_EQ(read_grasp_set_meta(o.out_path).proposals_yaml, "models: a\n");
+  EXPECT_EQ(read_grasp_set_meta(o.out_path).proposals_yaml, "models: a\nprior: mdn\n");
   GraspJobOptions other = o;
-  other.proposals_yaml = "models: b\n";
-  expect_error([&] { run_grasp_job(other); }, "was written with proposals 'models: a\n', this run has 'models: b\n'");
+  other.proposals_yaml = "models: a\nprior: gmm\n";
+  expect_error([&] { run_grasp_job(other); },
+               "was written with proposals 'models: a\nprior: mdn\n', this run has 'models: a\nprior: gmm\n'");
   GraspJobOptions none = options("proposals_resume.h5");
-  expect_error([&] { run_grasp_job(none); }, "was written with proposals 'models: a\n', this run has none");
+  expect_error([&] { run_grasp_job(none); }, "was written with proposals 'models: a\nprior: mdn\n', this run has none");
+  // The models folder moved: the same proposals (the settings below the path are what count).
+  o.proposals_yaml = "models: b\nprior: mdn\n";
   o.max_items = -1;
-  EXPECT_TRUE(run_grasp_job(o).complete);                                   // the same settings resume
+  EXPECT_TRUE(run_grasp_job(o).complete);
   EXPECT_EQ(read_grasp_set_meta(path("reference.h5")).proposals_yaml, "");  // none: no attribute
+}
+
+TEST(ProposalsSettings, MatchWhateverTheModelsFoldersPath) {
+  EXPECT_TRUE(proposals_settings_match("models: /a\nprior: mdn\n", "models: /b/c\nprior: mdn\n"));
+  EXPECT_FALSE(proposals_settings_match("models: /a\nprior: mdn\n", "models: /a\nprior: gmm\n"));
+  EXPECT_FALSE(proposals_settings_match("models: /a\nprior: mdn\n", ""));
+  EXPECT_FALSE(proposals_settings_match("", "models: /a\nprior: mdn\n"));
+  EXPECT_TRUE(proposals_settings_match("", ""));
+  EXPECT_FALSE(proposals_settings_match("prior: mdn\n", "prior: gmm\n"));  // no path line: all of it counts
 }
 
 TEST_F(DatagenGrasps, BadProposalSettingsGiveOneClearError) {

@@ -309,6 +309,23 @@ TEST_F(DatagenCli, GraspsTakeProposalsFromAModelsFolder) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("was written with proposals 'models: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("per_view: 2"), std::string::npos) << r.output;
+  // A models folder moved (its files unchanged) is the same proposals; a changed model file is not.
+  fs::rename(dir_ / "models", dir_ / "moved");
+  const std::string moved = "datagen grasps" + kSmall +
+                            " --set grasps_per_view=4 --set proposals.models=" + out("moved") +
+                            " --set proposals.per_view=2 --set proposals.objects=all --out " + out("g.h5");
+  r = run_voxgrasp(moved);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  voxgrasp::MdnConfig other = voxgrasp::MdnConfig::small();
+  other.encoder.grid = 32;
+  other.seed = 99;
+  voxgrasp::Mdn<float> changed(other);
+  voxgrasp::save_checkpoint((dir_ / "moved" / "mdn.h5").string(), voxgrasp::Mdn<float>::kKind, changed.config_yaml(),
+                            changed);
+  r = run_voxgrasp(moved);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("was written with proposals 'models: "), std::string::npos) << r.output;
+  fs::rename(dir_ / "moved", dir_ / "models");
 
   const std::vector<std::pair<std::string, std::string>> bad = {
       {" --set proposals.per_view=5 --set proposals.objects=all", "proposals.per_view must be in [0, 4] (got 5)"},
