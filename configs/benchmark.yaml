@@ -51,6 +51,7 @@ plan:                          # as `voxgrasp plan` (plan/planner.h)
   palm_above_table: true
   collision_barrier: true      # +inf cost where the preshape penetrates the perceived object or table
   start_draws: 20              # starts drawn until collision-free, at most this often
+  start_lift: 0.01             # metres a start that meets only the table is lifted (1 mm steps) to clear it
   scale_variables: true        # L-BFGS-B on θ / (the classifier's θ std): cm and 0.1 rad weigh alike
   collision_geometry: box      # box (the perceived box, covers the unseen side) | voxels (partial grid)
   table_clearance: 0.005       # metres every hand shape keeps above the perceived table

@@ -21,6 +21,8 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (starts < 1) os << "planner: starts is " << starts << ", expected >= 1";
   else if (max_replacements < 0) os << "planner: max_replacements is " << max_replacements << ", expected >= 0";
   else if (start_draws < 1) os << "planner: start_draws is " << start_draws << ", expected >= 1";
+  else if (!(start_lift >= 0.0 && start_lift <= 0.1))
+    os << "planner: start_lift is " << start_lift << ", expected metres in [0, 0.1]";
   else if (!(collision_tolerance >= 0.0))
     os << "planner: collision_tolerance is " << collision_tolerance << ", expected >= 0";
   else if (threads < 0) os << "planner: threads is " << threads << ", expected >= 0";
@@ -202,6 +204,24 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   auto collides = [&](const Eigen::VectorXd& t) {
     return static_cast<bool>(scene->collision(hand, t, opt.type, opt.collision_tolerance, ws));
   };
+  // A start that meets only the table, lifted (PlannerOptions::start_lift): true once it is free.
+  auto lift_off_table = [&](const GraspBounds& b, Eigen::VectorXd* t) {
+    constexpr double kStep = 0.001;  // m
+    const Eigen::Vector3d up = scene->table().normal.normalized();
+    const Eigen::VectorXd drawn = *t;
+    for (int k = 1; k * kStep <= opt.start_lift + 1e-12; ++k) {
+      Eigen::VectorXd lifted = drawn;
+      lifted.head<3>() += (k * kStep) * up;
+      lifted = b.clamp(lifted);
+      const HandCollision c = scene->collision(hand, lifted, opt.type, opt.collision_tolerance, ws);
+      if (!c) {
+        *t = lifted;
+        return true;
+      }
+      if (!c.with_table) return false;  // lifted into the object
+    }
+    return false;
+  };
   GraspBounds box = bounds;
   const int draws = barrier ? opt.start_draws : 1;
   bool start_collides = false;
@@ -214,7 +234,10 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
       box = intersect(bounds, support);
     }
     r.theta0 = box.clamp(theta0);
-    start_collides = barrier && collides(r.theta0);
+    if (!barrier) break;
+    const HandCollision c = scene->collision(hand, r.theta0, opt.type, opt.collision_tolerance, ws);
+    start_collides = static_cast<bool>(c);
+    if (start_collides && c.with_table && opt.start_lift > 0.0) start_collides = !lift_off_table(box, &r.theta0);
     if (!start_collides) break;
   }
   // L-BFGS-B's variables: x = θ / scale (entrywise).

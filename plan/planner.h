@@ -72,6 +72,12 @@ struct PlannerOptions {
   // the final result is checked (the paper's protocol of replacements).
   bool collision_barrier = true;
   int start_draws = 20;
+  // A drawn start whose only collision is with the table is lifted along the perceived table's
+  // normal, 1 mm at a time and at most start_lift metres (within the bounds), until the collision
+  // test passes (scene.table_clearance above the table, less collision_tolerance); a lifted start
+  // that is then free is kept. The heuristic's pinches of low objects (the uniform prior's starts)
+  // sit 1.5 mm above the table, under what the planner keeps. 0: no lift (such a draw collides).
+  double start_lift = 0.01;
   // L-BFGS-B works on θ divided entrywise by the classifier's θ standard deviations (its
   // config.input.std buffer: the training rows' spread; ones without standardised inputs), so a
   // step of 1 is a typical spread in every entry: palm position (cm) and angles (0.1 rad) alike.

@@ -19,6 +19,7 @@ PlannerOptions read_planner_options(Config& c, const std::string& p, const Plann
   o.collision_tolerance = c.get<double>(key("collision_tolerance"), o.collision_tolerance);
   o.collision_barrier = c.get<bool>(key("collision_barrier"), o.collision_barrier);
   o.start_draws = c.get<int>(key("start_draws"), o.start_draws);
+  o.start_lift = c.get<double>(key("start_lift"), o.start_lift);
   o.scale_variables = c.get<bool>(key("scale_variables"), o.scale_variables);
   o.scene.geometry = perceived_geometry_from_string(
       c.get<std::string>(key("collision_geometry"), perceived_geometry_name(o.scene.geometry)));
@@ -36,7 +37,7 @@ std::string planner_options_yaml(const PlannerOptions& o) {
      << "\npalm_above_table: " << (o.bounds.palm_above_table ? "true" : "false")
      << "\ncollision_tolerance: " << o.collision_tolerance
      << "\ncollision_barrier: " << (o.collision_barrier ? "true" : "false") << "\nstart_draws: " << o.start_draws
-     << "\nscale_variables: " << (o.scale_variables ? "true" : "false")
+     << "\nstart_lift: " << o.start_lift << "\nscale_variables: " << (o.scale_variables ? "true" : "false")
      << "\ncollision_geometry: " << perceived_geometry_name(o.scene.geometry)
      << "\ntable_clearance: " << o.scene.table_clearance << "\nbox_margin: " << o.scene.box_margin
      << "\nmax_iterations: " << o.lbfgsb.max_iterations << "\noptimizer: " << to_string(o.lbfgsb.solver) << "\n";

@@ -1,7 +1,7 @@
 // Config → the planner's Options (plan/planner.h), shared by `voxgrasp plan` and
 // `voxgrasp benchmark`. Keys under `prefix` (default "plan"):
 //   prior_weight (λ), starts, max_replacements, position_margin (m), palm_above_table,
-//   collision_tolerance (m), collision_barrier, start_draws, collision_geometry (box | voxels),
+//   collision_tolerance (m), collision_barrier, start_draws, start_lift (m), collision_geometry (box | voxels),
 //   table_clearance (m),
 //   max_iterations (L-BFGS-B).
 #pragma once

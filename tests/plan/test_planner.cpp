@@ -369,6 +369,57 @@ TEST_P(PlanPlannerSolvers, CollisionBarrierKeepsStartsFree) {
   EXPECT_GT(free_starts, 0);
 }
 
+// A table 8 mm above the object's bottom: the heuristic's side grasps (the uniform prior's
+// starts), which clear the real table by 5 mm, meet it. With start_lift the starts that meet only
+// the table are raised off it, straight up and by whole millimetres; without, they collide (one
+// draw each). A start that also meets the object stays where it was drawn.
+TEST_P(PlanPlannerSolvers, StartsThatMeetOnlyTheTableAreLiftedOffIt) {
+  Trained& t = trained();
+  UniformPrior<float> prior(t.hand);
+  TablePlane raised;
+  raised.offset = 0.5 * kSize.z() - 0.008;  // z = −size.z / 2 + 8 mm
+  PerceivedScene scene(box_grid(), kSize, raised);
+  PlannerOptions opt;
+  opt.lbfgsb.solver = GetParam();
+  opt.seed = 11;
+  opt.starts = 8;
+  opt.start_draws = 1;
+  opt.max_replacements = 0;
+  opt.start_lift = 0.0;
+  const PlanSummary unlifted = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &scene, opt);
+  opt.start_lift = 0.02;
+  const PlanSummary lifted = plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &scene, opt);
+  ASSERT_EQ(unlifted.starts.size(), lifted.starts.size());
+  HandWorkspace ws;
+  int raised_free = 0;
+  for (size_t i = 0; i < lifted.starts.size(); ++i) {
+    const Eigen::VectorXd& drawn = unlifted.starts[i].theta0;
+    const Eigen::VectorXd& start = lifted.starts[i].theta0;
+    EXPECT_EQ(start.tail<11>(), drawn.tail<11>()) << "start " << i;
+    EXPECT_EQ(start.head<2>(), drawn.head<2>()) << "start " << i;
+    const bool drawn_collides =
+        static_cast<bool>(scene.collision(*t.hand, drawn, GraspType::kSide, opt.collision_tolerance, &ws));
+    const bool start_collides =
+        static_cast<bool>(scene.collision(*t.hand, start, GraspType::kSide, opt.collision_tolerance, &ws));
+    if (start[2] == drawn[2]) {
+      EXPECT_EQ(start_collides, drawn_collides) << "start " << i;
+      continue;
+    }
+    ++raised_free;
+    EXPECT_TRUE(drawn_collides) << "start " << i << " was free and was moved";
+    EXPECT_FALSE(start_collides) << "start " << i;
+    const double lift_mm = 1000.0 * (start[2] - drawn[2]);
+    EXPECT_GE(lift_mm, 1.0 - 1e-6) << "start " << i;
+    EXPECT_LE(lift_mm, 20.0 + 1e-6) << "start " << i;
+    EXPECT_NEAR(lift_mm, std::round(lift_mm), 1e-6) << "start " << i;
+    // Lifted free, the start runs with the barrier: its result is free too.
+    EXPECT_FALSE(lifted.starts[i].collision) << "start " << i;
+  }
+  EXPECT_GT(raised_free, 0) << "no drawn start met only the raised table: the test does not test the lift";
+  opt.start_lift = -0.001;
+  EXPECT_THROW(plan_grasp(*t.hand, *t.net, prior, t.features, kSize, &scene, opt), Error);
+}
+
 // Every start collides (a table above everything): 5 replacements, status kCollision.
 TEST_P(PlanPlannerSolvers, CollidingResultsAreReplacedAtMostFiveTimes) {
   Trained& t = trained();
