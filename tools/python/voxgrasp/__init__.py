@@ -65,7 +65,7 @@ class Planner(_voxgrasp._Planner):
 
     hand: the name of a shipped hand ("allegro_right") or a hand YAML path.
     plan_settings: the `plan:` keys of `voxgrasp plan` (prior_weight, starts, max_replacements,
-    collision_barrier, start_draws, collision_geometry, table_clearance, box_margin,
+    collision_barrier, start_draws, start_lift, collision_geometry, table_clearance, box_margin,
     collision_tolerance, position_margin, palm_above_table, max_iterations), seed, and
     perception={...} for the `perception:` keys.
     """
