@@ -83,12 +83,11 @@ Mdn<T>::Mdn(const MdnConfig& config) : config_(config) {
   object_ = this->add_module("object", std::make_unique<Sequential<T>>());
   const Index k = config.components, d = config.theta_dim;
   if (config.standardize) {
-    object_input_ =
-        object_->add("input", std::make_unique<Standardize<T>>(config.encoder.latent + config.condition_dim()));
+    object_input_ = object_->add("input", std::make_unique<Standardize<T>>(config.object_input_dim()));
     theta_ = this->add_module("theta", std::make_unique<Standardize<T>>(k * d));
   }
-  const Index w = add_mlp_blocks<T>(*object_, "", config.encoder.latent + config.condition_dim(), config.object_widths,
-                                    config.norm, config.activation, rng);
+  const Index w = add_mlp_blocks<T>(*object_, "", config.object_input_dim(), config.object_widths, config.norm,
+                                    config.activation, rng);
   logits_ = this->add_module("logits", std::make_unique<Linear<T>>(w, k, rng, true, InitKind::Xavier));
   means_ = this->add_module("means", std::make_unique<Linear<T>>(w, k * d, rng, true, InitKind::Xavier));
   log_scales_ = this->add_module("log_scales", std::make_unique<Linear<T>>(w, k * d, rng, true, InitKind::Xavier));
@@ -102,7 +101,12 @@ MdnOutput<T> Mdn<T>::forward_features(const Var<T>& features, const Var<T>& size
            "mdn: features " << features.shape() << ", expected [B," << config_.encoder.latent << "]");
   VG_CHECK(size.ndim() == 2 && size.dim(0) == features.dim(0) && size.dim(1) == config_.condition_dim(),
            "mdn: size " << size.shape() << ", expected [" << features.dim(0) << "," << config_.condition_dim() << "]");
-  Var<T> in = config_.condition_dim() > 0 ? concat<T>({features, size}, 1) : features;
+  Var<T> in;  // the object branch's input: the columns of [latent ‖ condition] that config_.inputs keeps
+  switch (config_.inputs) {
+    case MdnInputs::kObject: in = config_.condition_dim() > 0 ? concat<T>({features, size}, 1) : features; break;
+    case MdnInputs::kSize: in = size; break;
+    case MdnInputs::kType: in = slice_cols(size, config_.size_dim, 1); break;
+  }
   Var<T> h = object_->forward(in);
   if (!theta_) return MdnOutput<T>{logits_->forward(h), means_->forward(h), log_scales_->forward(h)};
   // Standardised units back to θ's: μ = mean + std · m̂, log σ = log std + ŝ.
@@ -121,7 +125,18 @@ void Mdn<T>::set_statistics(const Tensor<T>& object_mean, const Tensor<T>& objec
   VG_CHECK(
       theta_mean.shape() == Shape{d} && theta_std.shape() == Shape{d},
       "mdn: theta statistics " << theta_mean.shape() << " and " << theta_std.shape() << ", expected [" << d << "]");
-  object_input_->set_statistics(object_mean, object_std);
+  // The statistics of [latent ‖ condition]; the object branch keeps the columns config_.inputs names.
+  const Index full = config_.encoder.latent + config_.condition_dim();
+  VG_CHECK(object_mean.shape() == Shape{full} && object_std.shape() == Shape{full},
+           "mdn: object statistics " << object_mean.shape() << " and " << object_std.shape() << ", expected [" << full
+                                     << "]");
+  const Index start = config_.object_input_start(), width = config_.object_input_dim();
+  Tensor<T> in_mean(Shape{width}), in_std(Shape{width});
+  for (Index j = 0; j < width; ++j) {
+    in_mean[j] = object_mean[start + j];
+    in_std[j] = object_std[start + j];
+  }
+  object_input_->set_statistics(in_mean, in_std);
   // The θ statistics, tiled over the K components.
   Tensor<T> mean(Shape{k * d}), stddev(Shape{k * d});
   for (Index c = 0; c < k; ++c)

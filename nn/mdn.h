@@ -1,4 +1,5 @@
-// Mixture density network prior p(θ | z): object branch [latent ‖ size] → 128 → 32 (ReLU), then
+// Mixture density network prior p(θ | z): object branch [latent ‖ size] → 128 → 32 (ReLU) (or only
+// the size, or only the grasp type: MdnConfig::inputs), then
 // K logits, K×D means and K×D log-scales of diagonal Gaussians over the grasp configuration θ
 // (DESIGN.md "The networks"). With standardize the input is standardised and the output layers
 // predict standardised values, which forward_features turns back into θ units (statistics from
@@ -72,7 +73,8 @@ class Mdn : public Module<T> {
   // Clears `tape` and evaluates the mixtures without gradients: one per row of features/size.
   std::vector<DiagonalMixture> mixtures(Tape<T>& tape, const Tensor<T>& features, const Tensor<T>& size);
 
-  // Training-set mean and std of the object input [latent + size_dim] and of θ [theta_dim];
+  // Training-set mean and std of [latent ‖ condition] (the columns config().inputs keeps are used)
+  // and of θ [theta_dim];
   // requires config().standardize.
   void set_statistics(const Tensor<T>& object_mean, const Tensor<T>& object_std, const Tensor<T>& theta_mean,
                       const Tensor<T>& theta_std);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/config_keys.h"
+#include "core/enum_names.h"
 #include "core/error.h"
 
 namespace voxgrasp {
@@ -227,12 +228,37 @@ GraspNetConfig GraspNetConfig::small() {
 }
 
 // ---- mdn ----
+namespace {
+constexpr EnumName<MdnInputs> kMdnInputsNames[] = {
+    {MdnInputs::kObject, "object"}, {MdnInputs::kSize, "size"}, {MdnInputs::kType, "type"}};
+}  // namespace
+
+const char* mdn_inputs_name(MdnInputs inputs) { return enum_name(inputs, kMdnInputsNames); }
+MdnInputs mdn_inputs_from_string(const std::string& name) {
+  return enum_from_name(name, kMdnInputsNames, "mdn config: unknown inputs");
+}
+
+int MdnConfig::object_input_dim() const {
+  switch (inputs) {
+    case MdnInputs::kSize: return condition_dim();
+    case MdnInputs::kType: return 1;
+    case MdnInputs::kObject: break;
+  }
+  return encoder.latent + condition_dim();
+}
+
+int MdnConfig::object_input_start() const { return encoder.latent + condition_dim() - object_input_dim(); }
+
 bool MdnConfig::IsValid(std::string* why) const {
   if (!encoder.IsValid(why)) return false;
   if (!widths_ok(object_widths, "mdn: object_widths", why, false)) return false;
   if (components < 1) return fail(why, "mdn: components is " + std::to_string(components));
   if (theta_dim <= 0 || size_dim < 0)
     return fail(why, "mdn: theta_dim " + std::to_string(theta_dim) + ", size_dim " + std::to_string(size_dim));
+  if (inputs == MdnInputs::kType && grasp_vector_version < 2)
+    return fail(why, "mdn: inputs: type needs grasp vector version 2 (version 1 has no grasp type input)");
+  if (inputs == MdnInputs::kSize && condition_dim() == 0)
+    return fail(why, "mdn: inputs: size needs size_dim > 0 or grasp vector version 2");
   return grasp_vector_version_ok(grasp_vector_version, "mdn", why);
 }
 
@@ -310,7 +336,7 @@ MdnConfig mdn_config_from_yaml(const YAML::Node& n) {
   MdnConfig c;
   check_keys(n, "mdn",
              {"encoder", "object_widths", "components", "norm", "activation", "theta_dim", "size_dim", "standardize",
-              "grasp_vector_version", "seed"});
+              "grasp_vector_version", "inputs", "seed"});
   if (n && n["encoder"]) c.encoder = encoder_config_from_yaml(n["encoder"]);
   read(n, "object_widths", "mdn", &c.object_widths);
   read(n, "components", "mdn", &c.components);
@@ -320,6 +346,9 @@ MdnConfig mdn_config_from_yaml(const YAML::Node& n) {
   read(n, "size_dim", "mdn", &c.size_dim);
   read(n, "standardize", "mdn", &c.standardize);
   read(n, "grasp_vector_version", "mdn", &c.grasp_vector_version);
+  std::string inputs;
+  read(n, "inputs", "mdn", &inputs);
+  if (!inputs.empty()) c.inputs = mdn_inputs_from_string(inputs);
   read(n, "seed", "mdn", &c.seed);
   c.validate();
   return c;
@@ -379,6 +408,7 @@ std::string to_yaml(const MdnConfig& c) {
   n["size_dim"] = c.size_dim;
   n["standardize"] = c.standardize;
   n["grasp_vector_version"] = c.grasp_vector_version;
+  n["inputs"] = mdn_inputs_name(c.inputs);
   n["seed"] = c.seed;
   return dump(n);
 }

@@ -112,6 +112,14 @@ struct GraspNetConfig {
 
 // Mixture density network prior: object branch [latent ‖ size] → object_widths (last with
 // `activation`, ReLU by default), then K logits, K×D means and K×D log-scales.
+// What the MDN's object branch sees: kObject the voxel latent, the object's size and (version 2)
+// the grasp type, as DESIGN.md's MDN; kSize the size and type; kType the type alone (a mixture per
+// grasp type, like the GMM prior but learned by gradient). docs/planning_benchmark.md, "The MDN's
+// shape and the start choice", measures the three.
+enum class MdnInputs { kObject, kSize, kType };
+const char* mdn_inputs_name(MdnInputs inputs);              // "object", "size", "type"
+MdnInputs mdn_inputs_from_string(const std::string& name);  // throws naming the accepted values
+
 struct MdnConfig {
   EncoderConfig encoder;
   std::vector<int> object_widths{128, 32};
@@ -126,8 +134,13 @@ struct MdnConfig {
   // load as false.
   bool standardize = true;
   int grasp_vector_version = 2;
+  MdnInputs inputs = MdnInputs::kObject;  // checkpoints written before this key load as kObject
   std::uint64_t seed = 4;
   int condition_dim() const { return size_dim + (grasp_vector_version >= 2 ? 1 : 0); }
+  // The object branch's input width: the columns of [latent ‖ condition] that `inputs` keeps.
+  int object_input_dim() const;
+  // The first of those columns in [latent ‖ condition] (they are contiguous).
+  int object_input_start() const;
 
   bool IsValid(std::string* why) const;
   void validate() const;

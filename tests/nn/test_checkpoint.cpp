@@ -213,6 +213,24 @@ TEST(Checkpoint, MdnConfigWithoutStandardizeKeyLoadsAsBefore) {
   expect_same_state(mdn, back);
 }
 
+// An MDN that sees only the grasp type round-trips: its narrower object branch is rebuilt from the
+// checkpoint's config; a checkpoint written before the key loads as an MDN of the whole object.
+TEST(Checkpoint, MdnInputsRoundTrip) {
+  MdnConfig c = MdnConfig::small();
+  c.inputs = MdnInputs::kType;
+  Mdn<float> mdn(c);
+  const std::string path = temp_path("type_mdn.h5");
+  save_checkpoint(path, Mdn<float>::kKind, mdn.config_yaml(), mdn);
+  const MdnConfig read = mdn_config_from_checkpoint_yaml(read_checkpoint_info(path).config_yaml);
+  EXPECT_EQ(read.inputs, MdnInputs::kType);
+  Mdn<float> back(read);
+  load_checkpoint(path, "mdn", back);
+  expect_same_state(mdn, back);
+  EXPECT_EQ(
+      mdn_config_from_checkpoint_yaml(yaml_without(Mdn<float>(MdnConfig::small()).config_yaml(), "inputs")).inputs,
+      MdnInputs::kObject);
+}
+
 TEST(Checkpoint, WrongKindIsOneClearError) {
   GraspSuccessNet<float> net(GraspNetConfig::small());
   Mdn<float> mdn(MdnConfig::small());

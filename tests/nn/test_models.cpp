@@ -273,6 +273,54 @@ TEST(Mdn, StandardisedOutputsAreInThetaUnits) {
                Error);
 }
 
+// inputs: the object branch sees [latent ‖ size ‖ type], [size ‖ type] or the type alone: the
+// mixture then ignores what it does not see, and the statistics are sliced to match.
+TEST(Mdn, InputsChooseWhatTheObjectBranchSees) {
+  const TensorD latent_a = random_tensor(Shape{1, 6}, 31), latent_b = random_tensor(Shape{1, 6}, 32);
+  TensorD cond_a = random_tensor(Shape{1, 4}, 33, 0.05, 0.3);
+  cond_a[3] = 0.0;  // side
+  TensorD cond_b = cond_a, cond_c = cond_a;
+  cond_b[0] = 0.2;  // another size, the same type
+  cond_c[3] = 1.0;  // overhead
+  for (MdnInputs inputs : {MdnInputs::kObject, MdnInputs::kSize, MdnInputs::kType}) {
+    MdnConfig c = MdnConfig::small();
+    c.inputs = inputs;
+    c.object_widths = {16, 16};  // wide enough that no input's effect dies in the ReLUs
+    Mdn<double> mdn(c);
+    mdn.eval();
+    const Index full = c.encoder.latent + c.condition_dim();
+    EXPECT_EQ(c.object_input_dim(), inputs == MdnInputs::kObject ? full : inputs == MdnInputs::kSize ? 4 : 1);
+    mdn.set_statistics(random_tensor(Shape{full}, 34), random_tensor(Shape{full}, 35, 0.5, 2.0),
+                       random_tensor(Shape{14}, 36), random_tensor(Shape{14}, 37, 0.05, 1.0));
+    TapeD tape;
+    const auto mean_of = [&](const TensorD& latent, const TensorD& cond) {
+      return mdn.mixtures(tape, latent, cond).at(0).means;
+    };
+    const Eigen::MatrixXd base = mean_of(latent_a, cond_a);
+    EXPECT_EQ((mean_of(latent_b, cond_a) - base).norm() > 1e-9, inputs == MdnInputs::kObject)
+        << mdn_inputs_name(inputs);
+    EXPECT_EQ((mean_of(latent_a, cond_b) - base).norm() > 1e-9, inputs != MdnInputs::kType) << mdn_inputs_name(inputs);
+    EXPECT_GT((mean_of(latent_a, cond_c) - base).norm(), 1e-9) << mdn_inputs_name(inputs) << ": the type always counts";
+    EXPECT_THROW(mdn.set_statistics(TensorD(Shape{c.object_input_dim() + (inputs == MdnInputs::kObject ? 1 : 0)}),
+                                    TensorD(Shape{c.object_input_dim()}), TensorD(Shape{14}), TensorD(Shape{14})),
+                 Error);
+  }
+  // YAML: read, written back, refused when unknown or without a type to see.
+  EXPECT_EQ(mdn_config_from_yaml(std::string("inputs: type\n")).inputs, MdnInputs::kType);
+  EXPECT_EQ(mdn_config_from_yaml(std::string("{}\n")).inputs, MdnInputs::kObject);
+  MdnConfig sized = MdnConfig::small();
+  sized.inputs = MdnInputs::kSize;
+  EXPECT_EQ(mdn_config_from_yaml(to_yaml(sized)).inputs, MdnInputs::kSize);
+  try {
+    mdn_config_from_yaml(std::string("inputs: voxels\n"));
+    FAIL() << "unknown inputs accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown inputs 'voxels' (expected object, size or type)"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(mdn_config_from_yaml(std::string("inputs: type\ngrasp_vector_version: 1\n")), Error);
+}
+
 // draw_component picks, by weight, among the components on its side of the mid palm z.
 TEST(MdnMixture, DrawComponentStaysInItsGroupByWeight) {
   DiagonalMixture m;
