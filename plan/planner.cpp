@@ -194,6 +194,28 @@ Eigen::VectorXd variable_scale(GraspSuccessNet<float>& net, const PlannerOptions
   return s;
 }
 
+// A start whose only collision is with the table, lifted along the perceived table's normal 1 mm
+// at a time, at most opt.start_lift, within `box` (PlannerOptions::start_lift): true once it is
+// free, *theta then the lifted start; false (theta unchanged) when the lift meets the object or
+// ends still on the table.
+bool lift_off_table(const HandModel& hand, const PerceivedScene& scene, const PlannerOptions& opt,
+                    const GraspBounds& box, HandWorkspace* ws, Eigen::VectorXd* theta) {
+  constexpr double kStep = 0.001;  // m
+  const Eigen::Vector3d up = scene.table().normal.normalized();
+  for (int k = 1; k * kStep <= opt.start_lift + 1e-12; ++k) {
+    Eigen::VectorXd lifted = *theta;
+    lifted.head<3>() += (k * kStep) * up;
+    lifted = box.clamp(lifted);
+    const HandCollision c = scene.collision(hand, lifted, opt.type, opt.collision_tolerance, ws);
+    if (!c) {
+      *theta = lifted;
+      return true;
+    }
+    if (!c.with_table) return false;  // lifted into the object
+  }
+  return false;
+}
+
 PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& obj, const GraspPrior<float>& prior,
                     const GraspBounds& bounds, const PerceivedScene* scene, const PlannerOptions& opt,
                     const Eigen::VectorXd& scale, HandWorkspace* ws) {
@@ -201,26 +223,8 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   r.index = index;
   Rng rng = Rng::stream(opt.seed, static_cast<std::uint64_t>(index));
   const bool barrier = opt.check_collisions && opt.collision_barrier && scene != nullptr;
-  auto collides = [&](const Eigen::VectorXd& t) {
-    return static_cast<bool>(scene->collision(hand, t, opt.type, opt.collision_tolerance, ws));
-  };
-  // A start that meets only the table, lifted (PlannerOptions::start_lift): true once it is free.
-  auto lift_off_table = [&](const GraspBounds& b, Eigen::VectorXd* t) {
-    constexpr double kStep = 0.001;  // m
-    const Eigen::Vector3d up = scene->table().normal.normalized();
-    const Eigen::VectorXd drawn = *t;
-    for (int k = 1; k * kStep <= opt.start_lift + 1e-12; ++k) {
-      Eigen::VectorXd lifted = drawn;
-      lifted.head<3>() += (k * kStep) * up;
-      lifted = b.clamp(lifted);
-      const HandCollision c = scene->collision(hand, lifted, opt.type, opt.collision_tolerance, ws);
-      if (!c) {
-        *t = lifted;
-        return true;
-      }
-      if (!c.with_table) return false;  // lifted into the object
-    }
-    return false;
+  auto collision = [&](const Eigen::VectorXd& t) {
+    return scene->collision(hand, t, opt.type, opt.collision_tolerance, ws);
   };
   GraspBounds box = bounds;
   const int draws = barrier ? opt.start_draws : 1;
@@ -235,9 +239,10 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
     }
     r.theta0 = box.clamp(theta0);
     if (!barrier) break;
-    const HandCollision c = scene->collision(hand, r.theta0, opt.type, opt.collision_tolerance, ws);
+    const HandCollision c = collision(r.theta0);
     start_collides = static_cast<bool>(c);
-    if (start_collides && c.with_table && opt.start_lift > 0.0) start_collides = !lift_off_table(box, &r.theta0);
+    if (start_collides && c.with_table && opt.start_lift > 0.0)
+      start_collides = !lift_off_table(hand, *scene, opt, box, ws, &r.theta0);
     if (!start_collides) break;
   }
   // L-BFGS-B's variables: x = θ / scale (entrywise).
@@ -252,7 +257,7 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   const LbfgsbSummary s = lbfgsb_minimize(
       [&](const Eigen::VectorXd& xs, Eigen::VectorXd* g) {
         const Eigen::VectorXd t = xs.cwiseProduct(scale);
-        if (use_barrier && collides(t)) {
+        if (use_barrier && collision(t)) {
           if (g) g->setZero(t.size());
           return std::numeric_limits<double>::infinity();
         }
@@ -271,7 +276,7 @@ PlanStart run_start(int index, const HandModel& hand, PlanningObjective<float>& 
   r.probability = obj.success_probability(x);
   r.prior_log_density = prior.log_density(x);
   r.inside_bounds = bounds.contains(x, 1e-12);
-  if (opt.check_collisions && scene) r.collision = scene->collision(hand, x, opt.type, opt.collision_tolerance, ws);
+  if (opt.check_collisions && scene) r.collision = collision(x);
   return r;
 }
 
